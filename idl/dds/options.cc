@@ -1,0 +1,71 @@
+#include "idl/dds/options.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+namespace quadmpc::dds {
+namespace fs = std::filesystem;
+
+int ParseDomainId(std::string_view text, std::string_view what) {
+  const std::string s(text);
+  char* end = nullptr;
+  errno = 0;
+  const long value = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || end == nullptr || *end != '\0' || errno != 0 || value < 0 ||
+      value > kMaxDomainId) {
+    throw std::invalid_argument(std::string(what) + " must be an integer in [0, " +
+                                std::to_string(kMaxDomainId) + "], got '" + s + "'");
+  }
+  return static_cast<int>(value);
+}
+
+DdsOptions DdsOptions::FromEnvironment() {
+  DdsOptions options;
+  if (const char* domain = std::getenv("QUADMPC_DOMAIN"); domain != nullptr && *domain) {
+    options.domain = ParseDomainId(domain, "QUADMPC_DOMAIN");
+  }
+  if (const char* profile = std::getenv("QUADMPC_PROFILE"); profile != nullptr && *profile) {
+    options.profile = profile;
+  }
+  return options;
+}
+
+namespace {
+fs::path ExecutableDir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe.parent_path();
+}
+}  // namespace
+
+std::string ResolveProfileFile(const std::string& profile) {
+  if (profile.empty()) throw std::runtime_error("DDS profile name is empty");
+  const bool is_path = profile.find('/') != std::string::npos ||
+                       fs::path(profile).extension() == ".xml";
+  if (is_path) {
+    if (fs::is_regular_file(profile)) return fs::absolute(profile).string();
+    throw std::runtime_error("DDS profile file '" + profile + "' does not exist");
+  }
+  std::vector<fs::path> dirs;
+  if (const char* dir = std::getenv("QUADMPC_PROFILES_DIR"); dir != nullptr && *dir) {
+    dirs.emplace_back(dir);
+  }
+  if (const fs::path exe_dir = ExecutableDir(); !exe_dir.empty()) {
+    dirs.push_back(exe_dir / ".." / "share" / "quadmpc" / "profiles");
+  }
+  dirs.emplace_back(QUADMPC_SOURCE_PROFILES_DIR);
+  std::string searched;
+  for (const fs::path& dir : dirs) {
+    const fs::path file = dir / (profile + ".xml");
+    if (fs::is_regular_file(file)) return fs::canonical(file).string();
+    searched += "\n  " + file.string();
+  }
+  throw std::runtime_error("DDS profile '" + profile + "' not found; searched:" + searched);
+}
+
+}  // namespace quadmpc::dds

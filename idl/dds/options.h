@@ -1,0 +1,35 @@
+// How a quadmpc participant joins DDS: domain id and Fast DDS XML profile.
+//
+// Every program takes `--domain N` and `--profile NAME|FILE`; their defaults come from
+// the environment (QUADMPC_DOMAIN, QUADMPC_PROFILE), then from the values below.
+// A profile NAME is looked up as <dir>/<NAME>.xml in, in order: $QUADMPC_PROFILES_DIR,
+// <executable dir>/../share/quadmpc/profiles, the source tree's deploy/profiles.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace quadmpc::dds {
+
+/// Largest domain id whose RTPS ports stay below 65536 (7400 + 250·d + offsets).
+inline constexpr int kMaxDomainId = 232;
+
+struct DdsOptions {
+  int domain = 0;                  ///< DDS domain id, 0..232. Env: QUADMPC_DOMAIN.
+  std::string profile = "default"; ///< "default" (UDP+SHM), "loopback" (UDP on 127.0.0.1
+                                   ///< only) or a path to an XML file. Env: QUADMPC_PROFILE.
+
+  /// Defaults overridden by QUADMPC_DOMAIN / QUADMPC_PROFILE when set.
+  /// Throws std::invalid_argument naming the variable and its value when malformed.
+  static DdsOptions FromEnvironment();
+};
+
+/// Parses a domain id ("17"); throws std::invalid_argument naming `what` and the value
+/// when it is not an integer in [0, kMaxDomainId].
+int ParseDomainId(std::string_view text, std::string_view what);
+
+/// The XML file of a profile name or path; throws std::runtime_error listing the places
+/// searched when it does not exist.
+std::string ResolveProfileFile(const std::string& profile);
+
+}  // namespace quadmpc::dds

@@ -1,0 +1,111 @@
+#include "idl/dds/participant.h"
+
+#include <iostream>
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+namespace quadmpc::dds {
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+// Every quadmpc profile file defines a participant profile of this name.
+constexpr const char* kParticipantProfile = "quadmpc";
+
+std::string Where(const DdsOptions& options, const std::string& file) {
+  return "domain " + std::to_string(options.domain) + ", profile '" + options.profile +
+         "' (" + file + ")";
+}
+}  // namespace
+
+Participant::Participant(const DdsOptions& options, const std::string& name)
+    : options_(options), profile_file_(ResolveProfileFile(options.profile)) {
+  if (options.domain < 0 || options.domain > kMaxDomainId) {
+    throw std::invalid_argument("DDS domain must be in [0, " + std::to_string(kMaxDomainId) +
+                                "], got " + std::to_string(options.domain));
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // load_profiles() before any default QoS is read, or XML defaults are silently ignored.
+  factory->load_profiles();
+  if (factory->load_XML_profiles_file(profile_file_) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("cannot load DDS profile file: " + Where(options, profile_file_));
+  }
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(std::string("DDS profile file has no participant profile '") +
+                             kParticipantProfile + "': " + Where(options, profile_file_));
+  }
+  qos.name(name);
+  participant_ = factory->create_participant(options.domain, qos);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("cannot create DDS participant '" + name + "': " +
+                             Where(options, profile_file_));
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    throw std::runtime_error("cannot create DDS publisher/subscriber: " +
+                             Where(options, profile_file_));
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  if (participant_->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
+    std::cerr << "dds: could not delete the entities of participant\n";
+  }
+  if (fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_) !=
+      ReturnCode_t::RETCODE_OK) {
+    std::cerr << "dds: could not delete participant\n";
+  }
+}
+
+fdds::Topic* Participant::CreateTopic(const char* name, fdds::TypeSupport type) {
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(std::string("cannot register DDS type for topic ") + name);
+  }
+  fdds::Topic* topic = participant_->create_topic(name, type.get_type_name(),
+                                                  fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw std::runtime_error(std::string("cannot create topic ") + name);
+  return topic;
+}
+
+namespace {
+template <class Qos>
+void ApplyContractQos(const TopicQos& topic_qos, const EndpointOptions& options, Qos* qos) {
+  const bool reliable = topic_qos.reliable && !options.best_effort;
+  qos->reliability().kind =
+      reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos->durability().kind = topic_qos.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                     : fdds::VOLATILE_DURABILITY_QOS;
+  qos->history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos->history().depth = options.depth > 0 ? options.depth : topic_qos.depth;
+  qos->data_sharing().off();
+}
+}  // namespace
+
+fdds::DataWriter* Participant::CreateWriter(fdds::Topic* topic, const TopicQos& topic_qos,
+                                            const EndpointOptions& options) {
+  fdds::DataWriterQos qos = publisher_->get_default_datawriter_qos();
+  ApplyContractQos(topic_qos, EndpointOptions{false, options.depth}, &qos);
+  fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos);
+  if (writer == nullptr) {
+    throw std::runtime_error("cannot create DDS writer on " + topic->get_name());
+  }
+  return writer;
+}
+
+fdds::DataReader* Participant::CreateReader(fdds::Topic* topic, const TopicQos& topic_qos,
+                                            const EndpointOptions& options) {
+  fdds::DataReaderQos qos = subscriber_->get_default_datareader_qos();
+  ApplyContractQos(topic_qos, options, &qos);
+  fdds::DataReader* reader = subscriber_->create_datareader(topic, qos);
+  if (reader == nullptr) {
+    throw std::runtime_error("cannot create DDS reader on " + topic->get_name());
+  }
+  return reader;
+}
+
+}  // namespace quadmpc::dds
