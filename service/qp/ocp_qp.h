@@ -78,10 +78,10 @@ struct OcpQp {
 /// nx_{k+1}, the last stage has no dynamics, x0 has nx_0 entries when fixed, lower
 /// bounds <= upper bounds); otherwise one message naming the first bad field, e.g.
 /// "stages[3].B is 12x5, expected 12x6". Allocates.
-std::string CheckOcpQp(const OcpQp& qp);
+[[nodiscard]] std::string CheckOcpQp(const OcpQp& qp);
 
 /// True if any matrix/vector holds NaN/Inf (bounds may be ±Inf but not NaN).
-bool HasNonFiniteData(const OcpQp& qp);
+[[nodiscard]] bool HasNonFiniteData(const OcpQp& qp);
 
 /// Primal–dual solution of an OcpQp, sized by Resize(qp) (allocates) and then written in
 /// place by solvers.
@@ -99,6 +99,6 @@ struct OcpSolution {
 
 /// Objective of (x, u) for `qp` (the full sum, including the x_0 terms). For tests and
 /// tools (evaluates products into temporaries).
-double OcpObjective(const OcpQp& qp, const OcpSolution& sol);
+[[nodiscard]] double OcpObjective(const OcpQp& qp, const OcpSolution& sol);
 
 }  // namespace quadmpc::qp

@@ -77,21 +77,19 @@ double SparseObjective(const SparseQp& qp, const Eigen::Ref<const Eigen::VectorX
   return quad + qp.q.dot(x);
 }
 
-KktResiduals SparseKktResiduals(const SparseQp& qp, const Eigen::Ref<const Eigen::VectorXd>& x,
-                                const Eigen::Ref<const Eigen::VectorXd>& y) {
+KktResiduals ComputeKktResiduals(const SparseQp& qp, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                 const Eigen::Ref<const Eigen::VectorXd>& y) {
   KktResiduals r;
   const Eigen::VectorXd Ax = qp.A * x;
   for (Eigen::Index i = 0; i < Ax.size(); ++i) {
     const double lo = qp.l[i] <= -kInfinity ? -INFINITY : qp.l[i];
     const double hi = qp.u[i] >= kInfinity ? INFINITY : qp.u[i];
     r.primal = std::max({r.primal, lo - Ax[i], Ax[i] - hi});
-    double comp;
+    double comp = 0.0;
     if (y[i] > 0) {
-      comp = std::isfinite(hi) ? y[i] * std::abs(hi - Ax[i]) : y[i];
+      comp = std::isfinite(hi) ? std::min(y[i], std::abs(hi - Ax[i])) : y[i];
     } else if (y[i] < 0) {
-      comp = std::isfinite(lo) ? -y[i] * std::abs(Ax[i] - lo) : -y[i];
-    } else {
-      comp = 0.0;
+      comp = std::isfinite(lo) ? std::min(-y[i], std::abs(Ax[i] - lo)) : -y[i];
     }
     r.complementarity = std::max(r.complementarity, comp);
   }

@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "service/qp/dense_qp.h"  // KktResiduals
 #include "service/qp/qp_types.h"
 
 namespace quadmpc::qp {
@@ -37,27 +38,21 @@ struct SparseQp {
 /// q n, A m×n, l and u m, l <= u elementwise, no NaN in l or u); otherwise one message
 /// naming the first inconsistent field, e.g. "A has 3 columns, expected n = 4". Does not
 /// check finiteness of P, q, A (see HasNonFiniteData). Allocates (returns a string).
-std::string CheckSparseQp(const SparseQp& qp);
+[[nodiscard]] std::string CheckSparseQp(const SparseQp& qp);
 
 /// True if P, q or A hold a NaN or ±Inf, or l or u hold a NaN (infinite bounds are fine).
-bool HasNonFiniteData(const SparseQp& qp);
+[[nodiscard]] bool HasNonFiniteData(const SparseQp& qp);
 
 /// ½ x'P x + q'x, with P given as its upper triangle. Does not allocate.
-double SparseObjective(const SparseQp& qp, const Eigen::Ref<const Eigen::VectorXd>& x);
+[[nodiscard]] double SparseObjective(const SparseQp& qp, const Eigen::Ref<const Eigen::VectorXd>& x);
 
-/// KKT residuals of (x, y) for `qp`, in max-norm, the measures every solver reports:
-///   primal = max_i dist(A_i x, [l_i, u_i]),
-///   dual   = ‖P x + q + A'y‖_∞,
-///   complementarity = max_i |y_i|·(distance of A_i x to the bound y_i's sign selects),
-///                     with y_i > 0 needing a finite u_i and y_i < 0 a finite l_i
-///                     (otherwise the term is |y_i|).
+/// KKT residuals of (x, y) for `qp`, in the max-norm (KktResiduals from dense_qp.h):
+///   primal = max_i dist(A_i x, [l_i, u_i]),  dual = ‖P x + q + A'y‖_∞,
+///   complementarity = max_i min(|y_i|, distance of A_i x to the bound y_i's sign selects),
+///   a multiplier whose bound is infinite counting in full.
 /// Allocates (temporaries); for tests and tools, not hot loops.
-struct KktResiduals {
-  double primal = 0.0;
-  double dual = 0.0;
-  double complementarity = 0.0;
-};
-KktResiduals SparseKktResiduals(const SparseQp& qp, const Eigen::Ref<const Eigen::VectorXd>& x,
-                                const Eigen::Ref<const Eigen::VectorXd>& y);
+[[nodiscard]] KktResiduals ComputeKktResiduals(const SparseQp& qp,
+                                               const Eigen::Ref<const Eigen::VectorXd>& x,
+                                               const Eigen::Ref<const Eigen::VectorXd>& y);
 
 }  // namespace quadmpc::qp
