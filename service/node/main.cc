@@ -1,0 +1,55 @@
+// quadmpc-service: the MPC locomotion controller as a Fast DDS participant.
+//   quadmpc-service [--domain N] [--profile P] [--config FILE] [--model FILE]
+//                   [--realtime] [--formulation NAME] [--solver NAME] [--stale-timeout S]
+#include <csignal>
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "service/node/service_node.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  quadmpc::node::ServiceOptions options;
+  CLI::App app{"quadmpc-service: MPC locomotion controller for the Unitree A1 over DDS"};
+  try {
+    options.dds = quadmpc::dds::DdsOptions::FromEnvironment();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quadmpc-service: %s\n", e.what());
+    return 2;
+  }
+  options.config_file = QUADMPC_SOURCE_DIR "/deploy/config/a1.yaml";
+  options.model_file = QUADMPC_SOURCE_DIR "/models/a1.urdf";
+  app.add_option("--domain", options.dds.domain, "DDS domain id (env QUADMPC_DOMAIN)")
+      ->check(CLI::Range(0, quadmpc::dds::kMaxDomainId));
+  app.add_option("--profile", options.dds.profile,
+                 "DDS profile: loopback, default or an XML file (env QUADMPC_PROFILE)");
+  app.add_option("--config", options.config_file, "controller settings (YAML)")->capture_default_str();
+  app.add_option("--model", options.model_file, "robot URDF")->capture_default_str();
+  app.add_flag("--realtime", options.realtime,
+               "solve the MPC on a worker thread (for a real-time sim or robot)");
+  app.add_option("--formulation", options.formulation,
+                 "MPC formulation: condensed, sparse, sparse_stance (overrides the config)");
+  app.add_option("--solver", options.solver,
+                 "QP solver: dual_active_set, admm, riccati_ipm (overrides the config)");
+  app.add_option("--stale-timeout", options.stale_timeout_s,
+                 "wall seconds without RobotState before damping (default 0.05 real-time, 1 lock-step)");
+  app.add_option("--report-period", options.report_period_s, "console status period, s (0 = off)")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  try {
+    quadmpc::node::ServiceNode node(options);
+    return node.Run(g_stop);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quadmpc-service: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,204 @@
+#include "service/node/message_conversion.h"
+
+#include <cmath>
+
+namespace quadmpc::node {
+namespace {
+
+template <std::size_t N, class Vec>
+void CopyArray(const std::array<double, N>& in, Vec* out) {
+  for (std::size_t i = 0; i < N; ++i) (*out)[static_cast<int>(i)] = in[i];
+}
+
+control::RequestedMode ToCore(msg::Mode mode) {
+  switch (mode) {
+    case msg::MODE_PASSIVE: return control::RequestedMode::kPassive;
+    case msg::MODE_STAND: return control::RequestedMode::kStand;
+    case msg::MODE_LOCOMOTION: return control::RequestedMode::kLocomotion;
+    case msg::MODE_SIT: return control::RequestedMode::kSit;
+    case msg::MODE_DAMP: return control::RequestedMode::kDamp;
+  }
+  return control::RequestedMode::kDamp;
+}
+
+gait::GaitType ToCore(msg::Gait gait) {
+  switch (gait) {
+    case msg::GAIT_STAND: return gait::GaitType::kStand;
+    case msg::GAIT_TROT: return gait::GaitType::kTrot;
+    case msg::GAIT_WALK: return gait::GaitType::kWalk;
+    case msg::GAIT_PACE: return gait::GaitType::kPace;
+    case msg::GAIT_BOUND: return gait::GaitType::kBound;
+    case msg::GAIT_PRONK: return gait::GaitType::kPronk;
+    case msg::GAIT_GALLOP: return gait::GaitType::kGallop;
+  }
+  return gait::GaitType::kStand;
+}
+
+msg::Gait ToMessage(gait::GaitType gait) {
+  switch (gait) {
+    case gait::GaitType::kStand: return msg::GAIT_STAND;
+    case gait::GaitType::kTrot: return msg::GAIT_TROT;
+    case gait::GaitType::kWalk: return msg::GAIT_WALK;
+    case gait::GaitType::kPace: return msg::GAIT_PACE;
+    case gait::GaitType::kBound: return msg::GAIT_BOUND;
+    case gait::GaitType::kPronk: return msg::GAIT_PRONK;
+    case gait::GaitType::kGallop: return msg::GAIT_GALLOP;
+  }
+  return msg::GAIT_STAND;
+}
+
+msg::ControllerState ToMessage(const control::ControllerStatus& status) {
+  switch (status.mode) {
+    case control::ControllerMode::kPassive: return msg::STATE_PASSIVE;
+    case control::ControllerMode::kStandUp: return msg::STATE_STANDING_UP;
+    case control::ControllerMode::kLocomotion:
+      return status.gait == gait::GaitType::kStand ? msg::STATE_STANDING : msg::STATE_LOCOMOTION;
+    case control::ControllerMode::kSitDown: return msg::STATE_SITTING_DOWN;
+    case control::ControllerMode::kDamp:
+      return status.last_fault == control::StateFault::kNone ? msg::STATE_DAMP : msg::STATE_FAULT;
+  }
+  return msg::STATE_FAULT;
+}
+
+msg::MpcStatus ToMessage(control::PlanStatus status) {
+  switch (status) {
+    case control::PlanStatus::kNone: return msg::MPC_NOT_RUN;
+    case control::PlanStatus::kSolved: return msg::MPC_SOLVED;
+    case control::PlanStatus::kSolvedInaccurate: return msg::MPC_INACCURATE;
+    case control::PlanStatus::kFailed:
+    case control::PlanStatus::kInvalidInput:
+    case control::PlanStatus::kNonFiniteInput:
+    case control::PlanStatus::kNonFiniteOutput: return msg::MPC_FAILED;
+  }
+  return msg::MPC_FAILED;
+}
+
+msg::Fault ToMessage(control::StateFault fault) {
+  switch (fault) {
+    case control::StateFault::kNone:
+    case control::StateFault::kTimeNotIncreasing: return msg::FAULT_NONE;
+    case control::StateFault::kTilt: return msg::FAULT_FALLEN;
+    case control::StateFault::kNonFinite:
+    case control::StateFault::kBadQuaternion:
+    case control::StateFault::kJointOutOfRange:
+    case control::StateFault::kJointSpeed:
+    case control::StateFault::kBaseSpeed: return msg::FAULT_INVALID_STATE;
+  }
+  return msg::FAULT_INVALID_STATE;
+}
+
+std::uint32_t Saturate(std::int64_t v) {
+  return v < 0 ? 0u : v > 0xffffffffLL ? 0xffffffffu : static_cast<std::uint32_t>(v);
+}
+
+}  // namespace
+
+void ToCore(const msg::RobotState& in, control::RobotStateSample* out) {
+  out->time = in.stamp();
+  CopyArray(in.position(), &out->p_WB);
+  const auto& q = in.orientation();
+  out->q_WB = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);  // w, x, y, z
+  CopyArray(in.linear_velocity(), &out->v_WB_W);
+  CopyArray(in.angular_velocity_world(), &out->w_WB_W);
+  CopyArray(in.q(), &out->q);
+  CopyArray(in.qd(), &out->qd);
+  for (int leg = 0; leg < 4; ++leg) out->contact[leg] = in.foot_contact()[leg];
+}
+
+void ToCore(const msg::GaitCommand& in, double default_height, control::LocomotionCommand* out) {
+  out->mode = ToCore(in.mode());
+  out->gait = ToCore(in.gait());
+  out->vx = in.vx();
+  out->vy = in.vy();
+  out->yaw_rate = in.yaw_rate();
+  out->height = in.body_height() > 0.0 ? in.body_height() : default_height;
+  out->step_height = in.step_height();
+  out->period = in.gait_period();
+}
+
+void ToMessage(const control::ControllerOutput& out, std::uint64_t seq, std::uint64_t state_seq,
+               double stamp, msg::JointCommand* joint, msg::FootForces* forces) {
+  joint->seq(seq);
+  joint->state_seq(state_seq);
+  joint->stamp(stamp);
+  for (int j = 0; j < 12; ++j) {
+    joint->tau_ff()[j] = out.joint.tau_ff[j];
+    joint->q_des()[j] = out.joint.q_des[j];
+    joint->qd_des()[j] = out.joint.qd_des[j];
+    joint->kp()[j] = out.joint.kp[j];
+    joint->kd()[j] = out.joint.kd[j];
+  }
+  forces->seq(seq);
+  forces->state_seq(state_seq);
+  forces->stamp(stamp);
+  for (int leg = 0; leg < 4; ++leg) {
+    forces->stance()[leg] = out.stance[leg];
+    for (int k = 0; k < 3; ++k) {
+      forces->force()[leg][k] = out.foot_force_W[leg][k];
+      forces->foothold()[leg][k] = out.foothold_W[leg][k];
+    }
+  }
+}
+
+void ToMessage(const control::ControllerOutput& out, const control::LocomotionCommand& applied,
+               const control::RobotStateSample& state, msg::Mode commanded_mode,
+               const NodeCounters& counters, std::uint64_t seq, std::uint64_t state_seq,
+               double stamp, msg::ControllerStatus* status) {
+  const control::ControllerStatus& s = out.status;
+  status->seq(seq);
+  status->state_seq(state_seq);
+  status->stamp(stamp);
+  status->state(counters.stale ? msg::STATE_DAMP : ToMessage(s));
+  status->mode(commanded_mode);
+  status->gait(ToMessage(s.gait));
+  status->phase(s.phase);
+  for (int leg = 0; leg < 4; ++leg) {
+    status->stance()[leg] = out.stance[leg];
+    status->early_contact()[leg] = s.early_touchdown[leg];
+    status->late_contact()[leg] = s.late[leg];
+  }
+  status->vx(applied.vx);
+  status->vy(applied.vy);
+  status->yaw_rate(applied.yaw_rate);
+  status->body_height(applied.height);
+  status->step_height(applied.step_height);
+  status->command_clamped(counters.command_clamped);
+
+  // Measured motion in the heading frame (world rotated by the trunk's yaw).
+  const Eigen::Matrix3d R_WB = state.q_WB.normalized().toRotationMatrix();
+  const double yaw = std::atan2(R_WB(1, 0), R_WB(0, 0));
+  const double c = std::cos(yaw), sn = std::sin(yaw);
+  status->measured_vx(c * state.v_WB_W.x() + sn * state.v_WB_W.y());
+  status->measured_vy(-sn * state.v_WB_W.x() + c * state.v_WB_W.y());
+  status->measured_yaw_rate(state.w_WB_W.z());
+  status->measured_height(state.p_WB.z());
+
+  status->mpc_status(ToMessage(s.mpc_status));
+  status->mpc_solve_time(s.mpc_solve_time_s);
+  status->mpc_iterations(Saturate(s.mpc_iterations));
+  status->horizon_steps(Saturate(s.horizon_steps));
+  status->mpc_dt(0.0);
+
+  status->fault(counters.stale ? msg::FAULT_STALE_STATE : ToMessage(s.last_fault));
+  std::int64_t rejected = 0;
+  for (int f = 0; f < control::kNumStateFaults; ++f) {
+    const auto fault = static_cast<control::StateFault>(f);
+    if (fault != control::StateFault::kNone && fault != control::StateFault::kTimeNotIncreasing) {
+      rejected += s.fault_counts[f];
+    }
+  }
+  status->rejected_states(Saturate(rejected + counters.rejected_states));
+  status->stale_state_events(counters.stale_state_events);
+  status->clamped_commands(Saturate(s.clamped_commands));
+  status->mpc_failures(Saturate(s.mpc_failures));
+  status->mpc_late(counters.mpc_late + Saturate(s.mpc_requests_dropped));
+  std::int64_t early = 0, late = 0;
+  for (int leg = 0; leg < 4; ++leg) {
+    early += s.contact_counters.early[leg];
+    late += s.contact_counters.late[leg];
+  }
+  status->early_contacts(Saturate(early));
+  status->late_contacts(Saturate(late));
+}
+
+}  // namespace quadmpc::node

@@ -1,0 +1,45 @@
+// The one translation unit that converts between the generated DDS types (idl/) and the
+// controller core's plain structs (service/control). Nothing else in the service knows
+// both. Conversions are total: every enum value maps, nothing throws or allocates.
+#pragma once
+
+#include "idl/controller_status.h"
+#include "idl/foot_forces.h"
+#include "idl/gait_command.h"
+#include "idl/joint_command.h"
+#include "idl/robot_state.h"
+#include "service/control/command.h"
+#include "service/control/locomotion_controller.h"
+#include "service/control/robot_state.h"
+
+namespace quadmpc::node {
+
+/// RobotState → the core sample (time, pose, twist in world, joints, contacts).
+/// Non-finite values are copied as they are: the core's CheckState rejects them.
+void ToCore(const msg::RobotState& in, control::RobotStateSample* out);
+
+/// GaitCommand → the core command. body_height <= 0 means `default_height`;
+/// step_height and gait_period <= 0 mean the controller's defaults. An enum value
+/// outside the contract's range maps to the safe choice (mode damp, gait stand).
+void ToCore(const msg::GaitCommand& in, double default_height, control::LocomotionCommand* out);
+
+/// Fields the node adds to the controller's status.
+struct NodeCounters {
+  std::uint32_t stale_state_events = 0;  ///< Times the state stream went stale.
+  std::uint32_t rejected_states = 0;     ///< Samples rejected at the border (node-level).
+  std::uint32_t mpc_late = 0;            ///< MPC requests overwritten before solved.
+  bool stale = false;                    ///< The state stream is stale now.
+  bool command_clamped = false;          ///< The last command was clamped.
+};
+
+void ToMessage(const control::ControllerOutput& out, std::uint64_t seq, std::uint64_t state_seq,
+               double stamp, msg::JointCommand* joint, msg::FootForces* forces);
+
+/// `applied`: the command after clamping; `state`: the latest sample (for the measured
+/// velocities, heading frame).
+void ToMessage(const control::ControllerOutput& out, const control::LocomotionCommand& applied,
+               const control::RobotStateSample& state, msg::Mode commanded_mode,
+               const NodeCounters& counters, std::uint64_t seq, std::uint64_t state_seq,
+               double stamp, msg::ControllerStatus* status);
+
+}  // namespace quadmpc::node

@@ -1,0 +1,188 @@
+#include "service/node/service_node.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "service/control/mpc_force_solver.h"
+#include "service/control/settings_yaml.h"
+
+namespace quadmpc::node {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+control::ControllerSettings LoadSettings(const ServiceOptions& options) {
+  control::ControllerSettings settings =
+      options.config_file.empty() ? control::ControllerSettings{}
+                                  : control::LoadControllerSettingsOrThrow(options.config_file);
+  if (!options.formulation.empty()) settings.mpc.formulation = options.formulation;
+  if (!options.solver.empty()) settings.mpc.solver = options.solver;
+  const std::vector<std::string> errors = settings.Validate();
+  if (!errors.empty()) {
+    std::string text = "invalid controller settings:";
+    for (const std::string& e : errors) text += "\n  " + e;
+    throw std::invalid_argument(text);
+  }
+  return settings;
+}
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+}  // namespace
+
+ServiceNode::ServiceNode(const ServiceOptions& options)
+    : options_(options),
+      settings_(LoadSettings(options)),
+      robot_(model::RobotDescription::FromUrdfFile(options.model_file)),
+      participant_(options.dds, "quadmpc-service") {
+  if (options_.stale_timeout_s < 0) options_.stale_timeout_s = options_.realtime ? 0.05 : 1.0;
+  const control::MpcExecution execution =
+      options_.realtime ? control::MpcExecution::kExternal : control::MpcExecution::kSynchronous;
+  std::unique_ptr<control::ForceSolver> solver = control::MakeMpcForceSolver(settings_);
+  if (options_.realtime) {
+    worker_solver_ = std::move(solver);
+    solver = nullptr;
+  }
+  controller_ = std::make_unique<control::LocomotionController>(robot_, settings_,
+                                                                std::move(solver), execution);
+  command_.height = settings_.posture.stand_height;
+  applied_ = command_;
+
+  state_reader_ = participant_.MakeReader<msg::RobotState>();
+  command_reader_ = participant_.MakeReader<msg::GaitCommand>();
+  joint_writer_ = participant_.MakeWriter<msg::JointCommand>();
+  forces_writer_ = participant_.MakeWriter<msg::FootForces>();
+  status_writer_ = participant_.MakeWriter<msg::ControllerStatus>();
+
+  std::fprintf(stderr,
+               "[service] domain %d, profile %s; model %s; MPC %s/%s, N=%d, dt=%.3f s; %s mode; "
+               "stale after %.3f s\n",
+               options_.dds.domain, participant_.profile_file().c_str(),
+               options_.model_file.c_str(), settings_.mpc.formulation.c_str(),
+               settings_.mpc.solver.c_str(), settings_.mpc.horizon_steps, settings_.mpc.dt,
+               options_.realtime ? "real-time (MPC on a worker thread)" : "lock-step (MPC in the loop)",
+               options_.stale_timeout_s);
+}
+
+ServiceNode::~ServiceNode() {
+  worker_stop_ = true;
+  controller_->plan_exchange().Shutdown();
+  if (worker_.joinable()) worker_.join();
+}
+
+void ServiceNode::WorkerLoop() {
+  control::PlanRequest request;
+  control::PlanResult result;
+  request.problem = controller_->last_problem();  // sized like the controller's
+  result.Resize(settings_.mpc.horizon_steps);
+  while (!worker_stop_) {
+    if (!controller_->plan_exchange().WaitForRequest(&request, 0.1)) continue;
+    control::SolvePlan(*worker_solver_, request, &result);
+    controller_->plan_exchange().PostResult(result);
+  }
+}
+
+int ServiceNode::Run(const std::atomic<bool>& stop) {
+  if (options_.realtime) worker_ = std::thread([this] { WorkerLoop(); });
+  last_state_wall_ = last_report_wall_ = Clock::now();
+  while (!stop) {
+    if (command_reader_.TakeLatest(&command_msg_)) {
+      commanded_mode_ = command_msg_.mode();
+      ToCore(command_msg_, settings_.posture.stand_height, &command_);
+    }
+    if (state_reader_.WaitForData(std::chrono::milliseconds(2))) {
+      // Lock-step: one sample at a time. Real-time: only the newest matters.
+      const bool got = options_.realtime ? state_reader_.TakeLatest(&state_msg_)
+                                         : state_reader_.Take(&state_msg_);
+      if (got) HandleState();
+    } else if (Seconds(Clock::now() - last_state_wall_) > options_.stale_timeout_s &&
+               have_session_) {
+      HandleStale();
+    }
+    Report(false);
+  }
+  // Leave the motors damped, not holding the last torques.
+  const control::ControllerOutput& out = controller_->Damp();
+  Publish(out, last_state_seq_, last_stamp_);
+  Report(true);
+  return 0;
+}
+
+void ServiceNode::HandleState() {
+  last_state_wall_ = Clock::now();
+  if (!have_session_ || state_msg_.sim_session() != session_) {
+    if (have_session_) {
+      ++sim_restarts_;
+      std::fprintf(stderr, "[service] sim restarted (session %u -> %u): controller reset\n",
+                   session_, state_msg_.sim_session());
+      controller_->Reset();
+    }
+    have_session_ = true;
+    session_ = state_msg_.sim_session();
+    last_state_seq_ = 0;
+  } else if (state_msg_.seq() <= last_state_seq_) {
+    ++states_ignored_;  // duplicate or out of order within this session
+    return;
+  }
+  if (counters_.stale) {
+    std::fprintf(stderr, "[service] state stream back after a gap\n");
+    counters_.stale = false;
+  }
+  last_state_seq_ = state_msg_.seq();
+  last_stamp_ = state_msg_.stamp();
+  ToCore(state_msg_, &sample_);
+  const control::ControllerOutput& out = controller_->Step(sample_, command_);
+  counters_.command_clamped = control::ClampCommand(command_, settings_, &applied_) != 0;
+  counters_.mpc_late = static_cast<std::uint32_t>(controller_->plan_exchange().requests_overwritten());
+  ++states_handled_;
+  Publish(out, last_state_seq_, last_stamp_);
+}
+
+void ServiceNode::HandleStale() {
+  if (!counters_.stale) {
+    counters_.stale = true;
+    ++counters_.stale_state_events;
+    std::fprintf(stderr, "[service] no RobotState for %.3f s: damping (event %u)\n",
+                 options_.stale_timeout_s, counters_.stale_state_events);
+  }
+  // Repeat the damp command while stale, so a sim that comes back finds it.
+  const control::ControllerOutput& out = controller_->Damp();
+  Publish(out, last_state_seq_, last_stamp_);
+  last_state_wall_ = Clock::now();
+}
+
+void ServiceNode::Publish(const control::ControllerOutput& out, std::uint64_t state_seq,
+                          double stamp) {
+  ++out_seq_;
+  ToMessage(out, out_seq_, state_seq, stamp, &joint_msg_, &forces_msg_);
+  ToMessage(out, applied_, sample_, commanded_mode_, counters_, out_seq_, state_seq, stamp,
+            &status_msg_);
+  status_msg_.mpc_dt(settings_.mpc.dt);
+  if (!joint_writer_.Write(joint_msg_)) ++write_failures_;
+  if (!forces_writer_.Write(forces_msg_)) ++write_failures_;
+  if (!status_writer_.Write(status_msg_)) ++write_failures_;
+}
+
+void ServiceNode::Report(bool force) {
+  if (options_.report_period_s <= 0 && !force) return;
+  const auto now = Clock::now();
+  const double elapsed = Seconds(now - last_report_wall_);
+  if (!force && elapsed < options_.report_period_s) return;
+  const control::ControllerStatus& s = controller_->output().status;
+  std::fprintf(stderr,
+               "[service] t=%.2f s %s gait=%s | %.0f states/s, ignored %llu | MPC %s %.3f ms "
+               "(%d it), failures %lld | faults %s, stale %u, sim restarts %llu, write errors %llu\n",
+               last_stamp_, std::string(control::ToString(s.mode)).c_str(),
+               std::string(gait::ToString(s.gait)).c_str(),
+               elapsed > 0 ? static_cast<double>(states_handled_ - states_at_last_report_) / elapsed : 0.0,
+               static_cast<unsigned long long>(states_ignored_),
+               std::string(control::ToString(s.mpc_status)).c_str(), s.mpc_solve_time_s * 1e3,
+               s.mpc_iterations, static_cast<long long>(s.mpc_failures),
+               std::string(control::ToString(s.last_fault)).c_str(), counters_.stale_state_events,
+               static_cast<unsigned long long>(sim_restarts_),
+               static_cast<unsigned long long>(write_failures_));
+  last_report_wall_ = now;
+  states_at_last_report_ = states_handled_;
+}
+
+}  // namespace quadmpc::node

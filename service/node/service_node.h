@@ -1,0 +1,104 @@
+// quadmpc-service: the MPC locomotion controller as a DDS participant.
+//
+// Subscribes RobotState and GaitCommand; for every state sample publishes one
+// JointCommand (state_seq = the sample's seq), one FootForces and one ControllerStatus.
+// The node only converts messages and keeps time; everything the controller decides
+// is in service/control (LocomotionController).
+//
+// Modes:
+//  - lock-step (default): the MPC is solved synchronously at its tick, inside the
+//    handling of the state sample it is due on, so its result takes effect at a defined
+//    sim time and a run is reproducible (the sim waits for our answer anyway).
+//  - real-time: a worker thread solves the MPC; the leg loop never waits for it and uses
+//    the latest plan, shifted in time (LocomotionController with MpcExecution::kExternal).
+//
+// Border rules (DESIGN.md §6): a sample older than or equal to the last one of the same
+// sim session is ignored (counted); a new sim_session means the sim restarted: the
+// controller is reset and stands up again when commanded; no state for
+// `stale_timeout_s` of wall time → damp command (kd only), counted, until states return.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "idl/dds/participant.h"
+#include "service/control/locomotion_controller.h"
+#include "service/model/robot_description.h"
+#include "service/node/message_conversion.h"
+
+namespace quadmpc::node {
+
+struct ServiceOptions {
+  dds::DdsOptions dds;          ///< Domain and profile.
+  std::string config_file;      ///< Controller settings (YAML); empty = built-in defaults.
+  std::string model_file;       ///< Robot URDF.
+  bool realtime = false;        ///< MPC on a worker thread (real-time sims).
+  double stale_timeout_s = -1;  ///< Wall time without RobotState before damping, s;
+                                ///< < 0 = default: 0.05 real-time, 1.0 lock-step.
+  std::string formulation;      ///< Overrides mpc.formulation when not empty.
+  std::string solver;           ///< Overrides mpc.solver when not empty.
+  double report_period_s = 2.0; ///< Console status line period (wall), s; <= 0 = off.
+};
+
+class ServiceNode {
+ public:
+  /// Loads the model and settings, joins DDS. Throws with a clear message on bad files.
+  explicit ServiceNode(const ServiceOptions& options);
+  ~ServiceNode();
+
+  /// Runs until `stop` becomes true. Returns the process exit code.
+  int Run(const std::atomic<bool>& stop);
+
+ private:
+  void HandleState();
+  void HandleStale();
+  void Publish(const control::ControllerOutput& out, std::uint64_t state_seq, double stamp);
+  void Report(bool force);
+  void WorkerLoop();
+
+  ServiceOptions options_;
+  control::ControllerSettings settings_;
+  model::RobotDescription robot_;
+  std::unique_ptr<control::LocomotionController> controller_;
+  std::unique_ptr<control::ForceSolver> worker_solver_;  // real-time mode only
+
+  dds::Participant participant_;
+  dds::Reader<msg::RobotState> state_reader_;
+  dds::Reader<msg::GaitCommand> command_reader_;
+  dds::Writer<msg::JointCommand> joint_writer_;
+  dds::Writer<msg::FootForces> forces_writer_;
+  dds::Writer<msg::ControllerStatus> status_writer_;
+
+  // Reused samples (no allocation per tick).
+  msg::RobotState state_msg_;
+  msg::GaitCommand command_msg_;
+  msg::JointCommand joint_msg_;
+  msg::FootForces forces_msg_;
+  msg::ControllerStatus status_msg_;
+  control::RobotStateSample sample_;
+  control::LocomotionCommand command_;
+  control::LocomotionCommand applied_;
+  msg::Mode commanded_mode_ = msg::MODE_PASSIVE;
+
+  // Border bookkeeping.
+  bool have_session_ = false;
+  std::uint32_t session_ = 0;
+  std::uint64_t last_state_seq_ = 0;
+  double last_stamp_ = 0.0;
+  std::uint64_t out_seq_ = 0;
+  std::uint64_t states_handled_ = 0;
+  std::uint64_t states_ignored_ = 0;
+  std::uint64_t write_failures_ = 0;
+  std::uint64_t sim_restarts_ = 0;
+  NodeCounters counters_;
+  std::chrono::steady_clock::time_point last_state_wall_;
+  std::chrono::steady_clock::time_point last_report_wall_;
+  std::uint64_t states_at_last_report_ = 0;
+
+  std::atomic<bool> worker_stop_{false};
+  std::thread worker_;
+};
+
+}  // namespace quadmpc::node

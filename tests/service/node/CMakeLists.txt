@@ -1,0 +1,2 @@
+# The service's DDS node: message conversions.
+quadmpc_add_test(node_test SOURCES message_conversion_test.cc LIBS quadmpc_node)
