@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/LU>
+
 namespace quadmpc::mpc {
 
 Eigen::Matrix3d YawRotation(double yaw) {
