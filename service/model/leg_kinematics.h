@@ -1,0 +1,81 @@
+// Leg kinematics of a RobotDescription, as free functions (Pinocchio style).
+//
+// Analytic forward kinematics of one leg (offsets read from the URDF, joint axes
+// s0*x, s1*y, s2*y with the signs s in LegDescription::axis_sign):
+//   p_BF(q) = p_BH + Rx(s0 q0) [ p_HT + Ry(s1 q1) ( p_TC + Ry(s2 q2) p_CF ) ]
+// where F is the foot sphere's centre and B the trunk frame. J = d p_BF / d q (3x3).
+// EvaluateLegChain() is the general reference: it multiplies the URDF joint frames
+// (any origin rotation, any axis) and gives every body's pose; use it to cross-check.
+//
+// Inputs: `leg` in [0, 4) (kFR, kFL, kRR, kRL), q_leg = (hip, thigh, calf) in rad.
+// FK/Jacobian/chain are pure maths: a non-finite q gives a non-finite result (the state
+// check at the border rejects non-finite measurements). InverseKinematics reports
+// non-finite input as a status and never writes NaN.
+// Nothing here allocates; every function is reentrant (the description is read only).
+#pragma once
+
+#include <array>
+
+#include <Eigen/Core>
+
+#include "service/model/robot_description.h"
+
+namespace quadmpc::model {
+
+/// Foot centre position p_BF in the trunk frame B, m (analytic).
+Eigen::Vector3d FootPositionInBody(const RobotDescription& desc, int leg,
+                                   const LegJointVector& q_leg);
+
+/// Foot Jacobian J_B = d p_BF / d q_leg (3x3, column j for joint role j), m/rad.
+/// Foot velocity in B relative to the trunk: v_BF = J_B qdot. For a ground-reaction force
+/// f_B on the robot at the foot, the joint torques are tau = -J_B^T f_B.
+Eigen::Matrix3d FootJacobianInBody(const RobotDescription& desc, int leg,
+                                   const LegJointVector& q_leg);
+
+/// Both at once (shares the trigonometry).
+void FootPositionAndJacobianInBody(const RobotDescription& desc, int leg,
+                                   const LegJointVector& q_leg, Eigen::Vector3d* p_BF,
+                                   Eigen::Matrix3d* J_B);
+
+/// Outcome of InverseKinematics.
+enum class IkStatus {
+  kOk,               ///< exact solution within the joint limits
+  kOutOfReach,       ///< target not reachable by the chain: q_out stretches (or folds) the
+                     ///< leg toward the target (nearest point in the leg's plane), clamped
+                     ///< to the joint limits
+  kJointLimit,       ///< reachable, but every exact solution violates a joint limit: q_out
+                     ///< is the exact solution nearest the seed, clamped to the limits
+  kNonFiniteInput,   ///< target or seed not finite: q_out = seed clamped to the limits
+                     ///< (or the middle of the range where the seed is not finite)
+};
+const char* ToString(IkStatus status);
+
+/// Analytic inverse kinematics: q_out with FootPositionInBody(desc, leg, q_out) =
+/// p_target_B. Of the (up to four) exact solutions (two hip branches x knee forward /
+/// backward, angles wrapped by 2 pi) it returns one within the joint limits, the one
+/// nearest q_seed when several are; q_seed (rad) also picks the branch when none is.
+/// `q_out` must not be null. Does not allocate.
+[[nodiscard]] IkStatus InverseKinematics(const RobotDescription& desc, int leg,
+                                         const Eigen::Vector3d& p_target_B,
+                                         const LegJointVector& q_seed, LegJointVector* q_out);
+
+/// Poses of one leg's bodies in B, from the general URDF chain.
+struct LegChainPoses {
+  /// R_BL and p_BL of the hip, thigh and calf link frames (role order).
+  std::array<Eigen::Matrix3d, kJointsPerLeg> R_BL;
+  std::array<Eigen::Vector3d, kJointsPerLeg> p_BL;
+  Eigen::Vector3d p_BF;  ///< foot centre in B
+  Eigen::Matrix3d J_B;   ///< foot Jacobian from the joint axes: col j = a_j x (p_BF - o_j)
+};
+
+/// Reference evaluation of a leg from the URDF joint frames (JointDescription), valid
+/// for any joint axes and frame rotations. Slower than the analytic functions.
+LegChainPoses EvaluateLegChain(const RobotDescription& desc, int leg,
+                               const LegJointVector& q_leg);
+
+/// The leg's joint values inside q12 (index 3*leg + role).
+inline LegJointVector LegJoints(const JointVector& q, int leg) {
+  return q.segment<kJointsPerLeg>(kJointsPerLeg * leg);
+}
+
+}  // namespace quadmpc::model
