@@ -1,0 +1,246 @@
+// Loader: names, numbers and limits from the URDF; other URDF styles and robots; errors.
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "service/model/leg_index.h"
+#include "service/model/robot_description.h"
+#include "tests/service/model/urdf_reference.h"
+
+namespace quadmpc::model {
+namespace {
+
+using testing::SourcePath;
+
+const RobotDescription& A1() {
+  static const RobotDescription desc = RobotDescription::FromUrdfFile(SourcePath("models/a1.urdf"));
+  return desc;
+}
+
+TEST(LegIndex, OrderAndNames) {
+  EXPECT_EQ(kNumLegs, 4);
+  EXPECT_STREQ(kLegNames[kFR], "FR");
+  EXPECT_STREQ(kLegNames[kFL], "FL");
+  EXPECT_STREQ(kLegNames[kRR], "RR");
+  EXPECT_STREQ(kLegNames[kRL], "RL");
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    for (int role = 0; role < kJointsPerLeg; ++role) {
+      const int j = JointIndex(leg, role);
+      EXPECT_EQ(j, 3 * leg + role);
+      EXPECT_EQ(LegOfJoint(j), leg);
+      EXPECT_EQ(RoleOfJoint(j), role);
+      EXPECT_EQ(std::string(kJointNames[j]),
+                std::string(kLegNames[leg]) + "_" + kJointRoleNames[role] + "_joint");
+    }
+  }
+  EXPECT_EQ(FrontSign(kFL), 1.0);
+  EXPECT_EQ(FrontSign(kRR), -1.0);
+  EXPECT_EQ(LeftSign(kFL), 1.0);
+  EXPECT_EQ(LeftSign(kRR), -1.0);
+}
+
+TEST(UrdfLoader, A1NamesMappedByNameNotUrdfOrder) {
+  const RobotDescription& d = A1();
+  EXPECT_EQ(d.robot_name(), "a1");
+  EXPECT_EQ(d.trunk_link(), "trunk");
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_EQ(d.joint(j).name, kJointNames[j]);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const LegDescription& l = d.leg(leg);
+    EXPECT_EQ(l.joints[kHip].child_link, std::string(kLegNames[leg]) + "_hip");
+    EXPECT_EQ(l.joints[kCalf].child_link, std::string(kLegNames[leg]) + "_calf");
+    EXPECT_EQ(l.foot_link, kFootLinkNames[leg]);
+    // Hip positions (+-0.1805, +-0.047, 0): + for front / left.
+    EXPECT_NEAR(l.p_BH.x(), FrontSign(leg) * 0.1805, 1e-12) << kLegNames[leg];
+    EXPECT_NEAR(l.p_BH.y(), LeftSign(leg) * 0.047, 1e-12) << kLegNames[leg];
+    EXPECT_NEAR(l.p_BH.z(), 0.0, 1e-12);
+    EXPECT_NEAR(l.hip_offset(), LeftSign(leg) * 0.0838, 1e-12);
+    EXPECT_NEAR(l.thigh_length(), 0.2, 1e-12);
+    EXPECT_NEAR(l.calf_length(), 0.2, 1e-12);
+    EXPECT_NEAR(l.foot_radius, 0.02, 1e-12);
+    EXPECT_TRUE(l.axis_sign.isApprox(Eigen::Vector3d::Ones()));
+    EXPECT_TRUE(l.joints[kHip].axis_J.isApprox(Eigen::Vector3d::UnitX()));
+    EXPECT_TRUE(l.joints[kThigh].axis_J.isApprox(Eigen::Vector3d::UnitY()));
+  }
+  EXPECT_TRUE(d.locked_joints().empty());
+}
+
+TEST(UrdfLoader, A1LimitsFromUrdf) {
+  const RobotDescription& d = A1();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const auto& hip = d.leg(leg).joints[kHip].limits;
+    const auto& thigh = d.leg(leg).joints[kThigh].limits;
+    const auto& calf = d.leg(leg).joints[kCalf].limits;
+    EXPECT_NEAR(hip.lower, -0.8029, 1e-4);
+    EXPECT_NEAR(hip.upper, 0.8029, 1e-4);
+    EXPECT_NEAR(thigh.lower, -1.0472, 1e-4);
+    EXPECT_NEAR(thigh.upper, 4.1888, 1e-4);
+    EXPECT_NEAR(calf.lower, -2.6965, 1e-4);
+    EXPECT_NEAR(calf.upper, -0.9163, 1e-4);
+    for (const auto* lim : {&hip, &thigh, &calf}) {
+      EXPECT_DOUBLE_EQ(lim->effort, 33.5);
+      EXPECT_DOUBLE_EQ(lim->velocity, 21.0);
+      EXPECT_DOUBLE_EQ(lim->damping, 0.01);
+      EXPECT_DOUBLE_EQ(lim->friction, 0.2);
+    }
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    EXPECT_EQ(d.lower_limits()(j), d.joint(j).limits.lower);
+    EXPECT_EQ(d.upper_limits()(j), d.joint(j).limits.upper);
+    EXPECT_EQ(d.effort_limits()(j), 33.5);
+    EXPECT_EQ(d.velocity_limits()(j), 21.0);
+  }
+}
+
+TEST(UrdfLoader, A1MassesLumped) {
+  const RobotDescription& d = A1();
+  EXPECT_NEAR(d.total_mass(), 13.74, 1e-9);
+  EXPECT_NEAR(d.trunk_inertia().mass, 6.0, 1e-12);
+  EXPECT_TRUE(d.trunk_inertia().p_LCom.isApprox(Eigen::Vector3d(0.0, 0.0041, -0.0005)));
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    EXPECT_NEAR(d.leg(leg).bodies[kHip].mass, 0.696, 1e-12);
+    EXPECT_NEAR(d.leg(leg).bodies[kThigh].mass, 1.013, 1e-12);
+    EXPECT_NEAR(d.leg(leg).bodies[kCalf].mass, 0.166 + 0.06, 1e-12);  // foot lumped
+    // Calf COM: (0.166 * (0.006435, 0, -0.107388) + 0.06 * (0, 0, -0.2)) / 0.226.
+    const Eigen::Vector3d expected =
+        (0.166 * Eigen::Vector3d(0.006435, 0.0, -0.107388) + 0.06 * Eigen::Vector3d(0, 0, -0.2)) /
+        0.226;
+    EXPECT_TRUE(d.leg(leg).bodies[kCalf].p_LCom.isApprox(expected, 1e-12));
+    EXPECT_TRUE(d.leg(leg).p_CF.isApprox(Eigen::Vector3d(0, 0, -0.2)));
+  }
+  // Mirrored inertias: the thigh COM lies inboard (toward the trunk's centre plane).
+  EXPECT_NEAR(d.leg(kFL).bodies[kThigh].p_LCom.y(), -0.022327, 1e-12);
+  EXPECT_NEAR(d.leg(kFR).bodies[kThigh].p_LCom.y(), 0.022327, 1e-12);
+}
+
+// The upstream style: mesh visuals, gazebo tags, transmissions, massless root "base",
+// IMU link, massless collision-only links. Same robot as models/a1.urdf.
+TEST(UrdfLoader, UpstreamStyleVariantLoadsLikeTheProjectModel) {
+  const RobotDescription u =
+      RobotDescription::FromUrdfFile(SourcePath("tests/data/model/a1_upstream_style.urdf"));
+  const RobotDescription& a = A1();
+  EXPECT_EQ(u.trunk_link(), "trunk");
+  EXPECT_NEAR(u.total_mass(), 13.741, 1e-9);               // + 0.001 kg IMU
+  EXPECT_NEAR(u.trunk_inertia().mass, 6.001, 1e-12);       // IMU lumped into the trunk
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const LegDescription& lu = u.leg(leg);
+    const LegDescription& la = a.leg(leg);
+    EXPECT_TRUE(lu.p_BH.isApprox(la.p_BH));
+    EXPECT_TRUE(lu.p_HT.isApprox(la.p_HT));
+    EXPECT_TRUE(lu.p_TC.isApprox(la.p_TC));
+    EXPECT_TRUE(lu.p_CF.isApprox(la.p_CF));
+    EXPECT_EQ(lu.foot_radius, la.foot_radius);
+    for (int role = 0; role < kJointsPerLeg; ++role) {
+      EXPECT_NEAR(lu.bodies[role].mass, la.bodies[role].mass, 1e-12);
+      EXPECT_TRUE(lu.bodies[role].p_LCom.isApprox(la.bodies[role].p_LCom, 1e-12));
+      EXPECT_TRUE(lu.bodies[role].I_Com_L.isApprox(la.bodies[role].I_Com_L, 1e-12));
+      EXPECT_EQ(lu.joints[role].limits.lower, la.joints[role].limits.lower);
+      EXPECT_EQ(lu.joints[role].limits.effort, la.joints[role].limits.effort);
+    }
+  }
+}
+
+// An invented, larger Unitree-style robot: every number must come from its URDF.
+TEST(UrdfLoader, SecondQuadrupedLoadsWithItsOwnNumbers) {
+  const RobotDescription d =
+      RobotDescription::FromUrdfFile(SourcePath("tests/data/model/testdog.urdf"));
+  EXPECT_EQ(d.robot_name(), "testdog");
+  EXPECT_EQ(d.trunk_link(), "base");  // no "trunk" link: the hips' parent
+  EXPECT_NEAR(d.total_mass(), 9.0 + 4 * (0.7 + 1.3 + 0.25 + 0.05), 1e-9);
+  EXPECT_NEAR(d.trunk_inertia().mass, 9.0, 1e-12);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const LegDescription& l = d.leg(leg);
+    EXPECT_TRUE(l.p_BH.isApprox(Eigen::Vector3d(FrontSign(leg) * 0.2, LeftSign(leg) * 0.06, -0.01)));
+    EXPECT_NEAR(l.hip_offset(), LeftSign(leg) * 0.09, 1e-12);
+    EXPECT_NEAR(l.thigh_length(), 0.25, 1e-12);
+    EXPECT_NEAR(l.calf_length(), std::hypot(0.005, 0.26), 1e-12);
+    EXPECT_TRUE(l.p_CF.isApprox(Eigen::Vector3d(0.005, 0.0, -0.26)));
+    EXPECT_NEAR(l.foot_radius, 0.025, 1e-12);
+    EXPECT_EQ(l.foot_link, std::string(kLegNames[leg]) + "_toe");  // via <LEG>_foot_fixed
+    EXPECT_EQ(l.axis_sign(kCalf), -1.0);                              // calf axis -y
+    EXPECT_NEAR(l.joints[kCalf].limits.lower, 0.8, 1e-12);
+    EXPECT_NEAR(l.joints[kCalf].limits.upper, 2.8, 1e-12);
+    EXPECT_NEAR(l.joints[kHip].limits.lower, -0.9, 1e-12);
+    EXPECT_DOUBLE_EQ(l.joints[kThigh].limits.effort, 44.0);
+    EXPECT_DOUBLE_EQ(l.joints[kThigh].limits.velocity, 25.0);
+    EXPECT_DOUBLE_EQ(l.joints[kThigh].limits.damping, 0.02);
+    EXPECT_NEAR(l.bodies[kCalf].mass, 0.3, 1e-12);
+  }
+}
+
+// Malformed and incomplete URDFs: the error names what is missing and the file.
+struct BadCase {
+  const char* file;
+  const char* expected;  // substring of the message
+};
+
+class UrdfLoaderErrors : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(UrdfLoaderErrors, NamesWhatIsWrong) {
+  const std::string path = SourcePath(std::string("tests/data/model/") + GetParam().file);
+  try {
+    (void)RobotDescription::FromUrdfFile(path);
+    FAIL() << "no exception for " << GetParam().file;
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(GetParam().expected), std::string::npos)
+        << "message: " << message << "\nexpected to contain: " << GetParam().expected;
+    EXPECT_NE(message.find(GetParam().file), std::string::npos)
+        << "message does not name the file: " << message;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadFiles, UrdfLoaderErrors,
+    ::testing::Values(
+        BadCase{"bad_truncated.urdf", "failed to parse URDF"},
+        BadCase{"bad_missing_rl_calf_joint.urdf", "joint 'RL_calf_joint' not found in"},
+        BadCase{"bad_missing_rr_foot.urdf",
+                "foot of leg RR not found: no link 'RR_foot' and no joint 'RR_foot_fixed'"},
+        BadCase{"bad_no_limit.urdf", "FL_thigh_joint"},
+        BadCase{"bad_zero_effort.urdf", "joint 'FR_hip_joint' has limit effort 0"},
+        BadCase{"bad_massless_trunk.urdf", "trunk body 'trunk' has no mass"},
+        BadCase{"bad_thigh_axis.urdf", "joint 'FR_thigh_joint': the analytic leg kinematics need axis +-y"},
+        BadCase{"bad_calf_parent.urdf",
+                "joint 'RR_calf_joint' must be attached to body 'RR_thigh'"},
+        BadCase{"bad_foot_no_sphere.urdf", "foot link 'FL_foot' has no <collision> sphere"},
+        BadCase{"bad_fixed_hip.urdf", "joint 'FR_hip_joint' must be revolute or continuous, is fixed"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) {
+      std::string name = info.param.file;
+      name = name.substr(0, name.find('.'));
+      return name;
+    });
+
+TEST(UrdfLoader, MissingFileNamesThePath) {
+  try {
+    (void)RobotDescription::FromUrdfFile("models/does_not_exist.urdf");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open URDF file 'models/does_not_exist.urdf'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(UrdfLoader, StringSourceNameUsedInErrors) {
+  try {
+    (void)RobotDescription::FromUrdfString("<robot name=\"x\"><link name=\"trunk\"/></robot>",
+                                           "inline-robot");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("joint 'FR_hip_joint' not found in inline-robot"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    (void)RobotDescription::FromUrdfString("this is not xml", "garbage");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("failed to parse URDF garbage"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace quadmpc::model
