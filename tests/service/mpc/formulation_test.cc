@@ -203,7 +203,9 @@ TEST(CondensedFormulationTest, PredictionEqualsRollingTheDynamicsForward) {
     Vector12d next = d.DenseA() * state + d.AffineTerm();
     for (int leg = 0; leg < 4; ++leg) {
       next += d.DenseBLeg(leg) * u.row(i).segment<3>(3 * leg).transpose();
-      if (!p.contact(i, leg)) EXPECT_EQ(u.row(i).segment<3>(3 * leg).norm(), 0.0);
+      if (!p.contact(i, leg)) {
+        EXPECT_EQ(u.row(i).segment<3>(3 * leg).norm(), 0.0);
+      }
     }
     state = next;
     EXPECT_LT((x.row(i).transpose() - state).cwiseAbs().maxCoeff(), 1e-10);
@@ -230,7 +232,9 @@ TEST(SparseFormulationTest, ObjectiveAndDynamicsRowsAgreeWithRollout) {
       // Dynamics rows hold exactly (equality rows), swing rows hold for zero swing forces.
       const Eigen::VectorXd Az = f.qp().A * z;
       for (int r = 0; r < f.num_constraints(); ++r) {
-        if (f.qp().l[r] == f.qp().u[r]) EXPECT_NEAR(Az[r], f.qp().l[r], 1e-9) << "row " << r;
+        if (f.qp().l[r] == f.qp().u[r]) {
+          EXPECT_NEAR(Az[r], f.qp().l[r], 1e-9) << "row " << r;
+        }
       }
       TrajectoryMatrix u2, x2;
       f.ExtractSolution(p, z, &u2, &x2);
