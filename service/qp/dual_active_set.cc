@@ -1,0 +1,606 @@
+#include "service/qp/dual_active_set.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+
+namespace quadmpc::qp {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+using MatrixMap = Eigen::Map<Eigen::MatrixXd>;
+using ConstMatrixMap = Eigen::Map<const Eigen::MatrixXd>;
+using VectorMap = Eigen::Map<Eigen::VectorXd>;
+
+std::string Join(const std::vector<std::string>& messages) {
+  std::string all;
+  for (const auto& m : messages) {
+    if (!all.empty()) all += "; ";
+    all += m;
+  }
+  return all;
+}
+
+std::string Describe(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+void ThrowIfInvalid(const DualActiveSetSettings& settings) {
+  const std::vector<std::string> messages = settings.Validate();
+  if (!messages.empty()) throw std::invalid_argument("DualActiveSetSettings: " + Join(messages));
+}
+
+// Solves L v = v in place for lower-triangular L (n×n, column-major, leading dimension
+// n), knowing v[0:start) == 0. Column-oriented, so the inner loop is a contiguous axpy.
+void ForwardSubstitute(const double* L, int n, int start, double* v) {
+  for (int j = start; j < n; ++j) {
+    const double* column = L + static_cast<std::ptrdiff_t>(j) * n;
+    if (v[j] == 0.0) continue;
+    const double vj = (v[j] /= column[j]);
+    const int rest = n - j - 1;
+    VectorMap(v + j + 1, rest).noalias() -= vj * Eigen::Map<const Eigen::VectorXd>(column + j + 1, rest);
+  }
+}
+
+// Solves Lᵀ x = x in place (back substitution with the transposed factor): each step is
+// a contiguous dot product with a column of L.
+void BackSubstituteTransposed(const double* L, int n, double* x) {
+  for (int j = n - 1; j >= 0; --j) {
+    const double* column = L + static_cast<std::ptrdiff_t>(j) * n;
+    const int rest = n - j - 1;
+    const double dot = rest > 0 ? Eigen::Map<const Eigen::VectorXd>(column + j + 1, rest)
+                                      .dot(Eigen::Map<const Eigen::VectorXd>(x + j + 1, rest))
+                                : 0.0;
+    x[j] = (x[j] - dot) / column[j];
+  }
+}
+
+// Solves Rᵀ u = u in place, R upper triangular (q×q, leading dimension ld).
+void ForwardSubstituteUpperTransposed(const double* R, int ld, int q, double* u) {
+  for (int j = 0; j < q; ++j) {
+    const double* column = R + static_cast<std::ptrdiff_t>(j) * ld;
+    const double dot = j > 0 ? Eigen::Map<const Eigen::VectorXd>(column, j)
+                                   .dot(Eigen::Map<const Eigen::VectorXd>(u, j))
+                             : 0.0;
+    u[j] = (u[j] - dot) / column[j];
+  }
+}
+
+// Solves R w = w in place (R upper triangular, leading dimension ld), column-oriented.
+void BackSubstituteUpper(const double* R, int ld, int q, double* w) {
+  for (int j = q - 1; j >= 0; --j) {
+    const double* column = R + static_cast<std::ptrdiff_t>(j) * ld;
+    const double wj = (w[j] /= column[j]);
+    if (j > 0) VectorMap(w, j).noalias() -= wj * Eigen::Map<const Eigen::VectorXd>(column, j);
+  }
+}
+
+bool IsFiniteBound(double b) { return std::abs(b) < kInf; }
+
+}  // namespace
+
+std::vector<std::string> DualActiveSetSettings::Validate() const {
+  std::vector<std::string> messages;
+  if (!(common.eps_abs > 0.0) || !std::isfinite(common.eps_abs)) {
+    messages.push_back("common.eps_abs must be finite and > 0, got " + Describe(common.eps_abs));
+  }
+  if (!(common.eps_rel >= 0.0) || !std::isfinite(common.eps_rel)) {
+    messages.push_back("common.eps_rel must be finite and >= 0, got " + Describe(common.eps_rel));
+  }
+  if (common.max_iterations < 1) {
+    messages.push_back("common.max_iterations must be >= 1, got " +
+                       std::to_string(common.max_iterations));
+  }
+  if (!(dependency_tolerance > 0.0 && dependency_tolerance <= 1e-3)) {
+    messages.push_back("dependency_tolerance must be in (0, 1e-3], got " +
+                       Describe(dependency_tolerance));
+  }
+  if (!(hessian_regularization >= 0.0) || !std::isfinite(hessian_regularization)) {
+    messages.push_back("hessian_regularization must be finite and >= 0, got " +
+                       Describe(hessian_regularization));
+  }
+  if (!(min_pivot >= 0.0 && min_pivot <= 1e-3)) {
+    messages.push_back("min_pivot must be in [0, 1e-3], got " + Describe(min_pivot));
+  }
+  return messages;
+}
+
+DualActiveSetSolver::DualActiveSetSolver(const DualActiveSetSettings& settings)
+    : settings_(settings) {
+  ThrowIfInvalid(settings_);
+}
+
+void DualActiveSetSolver::set_settings(const DualActiveSetSettings& settings) {
+  ThrowIfInvalid(settings);
+  settings_ = settings;
+}
+
+void DualActiveSetSolver::Setup(int max_variables, int max_constraints) {
+  if (max_variables < 1) {
+    throw std::invalid_argument("DualActiveSetSolver::Setup: max_variables must be >= 1, got " +
+                                std::to_string(max_variables));
+  }
+  if (max_constraints < 0) {
+    throw std::invalid_argument(
+        "DualActiveSetSolver::Setup: max_constraints must be >= 0, got " +
+        std::to_string(max_constraints));
+  }
+  max_n_ = max_variables;
+  max_m_ = max_constraints;
+  const std::size_t n = static_cast<std::size_t>(max_n_);
+  const std::size_t nc = n + static_cast<std::size_t>(max_m_);
+  l_.setZero(static_cast<Eigen::Index>(n * n));
+  a_col_start_.assign(n + 1, 0);
+  a_row_.assign(n * static_cast<std::size_t>(max_m_), 0);
+  a_value_.setZero(static_cast<Eigen::Index>(n * static_cast<std::size_t>(max_m_)));
+  inv_norm_.setOnes(static_cast<Eigen::Index>(nc));
+  lower_.setZero(static_cast<Eigen::Index>(nc));
+  upper_.setZero(static_cast<Eigen::Index>(nc));
+  slot_constraint_.assign(n, -1);
+  slot_side_.assign(n, ConstraintState::kInactive);
+  w_.setZero(max_n_);
+  v_.setZero(static_cast<Eigen::Index>(n * n));
+  r_.setZero(static_cast<Eigen::Index>(n * n));
+  state_.assign(nc, ConstraintState::kInactive);
+  x_unconstrained_.setZero(max_n_);
+  x_.setZero(max_n_);
+  s_.setZero(static_cast<Eigen::Index>(nc));
+  dx_.setZero(max_n_);
+  ds_.setZero(max_m_);
+  vp_.setZero(max_n_);
+  xi_.setZero(max_n_);
+  u_.setZero(max_n_);
+  dw_.setZero(max_n_);
+  rhs_.setZero(max_n_);
+  y_.setZero(max_m_);
+  z_.setZero(max_n_);
+  working_set_.clear();
+  working_set_.reserve(nc);
+  num_active_ = 0;
+  have_working_set_ = false;
+  n_ = m_ = q_ = 0;
+  info_ = SolveInfo{};
+}
+
+void DualActiveSetSolver::SetWorkingSet(const std::vector<ConstraintState>& working_set) {
+  if (working_set.size() > static_cast<std::size_t>(max_n_ + max_m_)) {
+    throw std::invalid_argument("DualActiveSetSolver::SetWorkingSet: size " +
+                                std::to_string(working_set.size()) +
+                                " exceeds max_variables + max_constraints = " +
+                                std::to_string(max_n_ + max_m_));
+  }
+  working_set_.assign(working_set.begin(), working_set.end());  // within capacity
+  num_active_ = static_cast<int>(std::count_if(working_set_.begin(), working_set_.end(), [](auto s) {
+    return s != ConstraintState::kInactive;
+  }));
+  have_working_set_ = true;
+}
+
+void DualActiveSetSolver::ClearWorkingSet() {
+  working_set_.clear();
+  num_active_ = 0;
+  have_working_set_ = false;
+}
+
+double DualActiveSetSolver::BoundOf(int constraint, ConstraintState side) const {
+  return side == ConstraintState::kUpper ? upper_[constraint] : lower_[constraint];
+}
+
+void DualActiveSetSolver::ComputeScaledNormal(int constraint, double* v) const {
+  const int n = n_;
+  VectorMap vec(v, n);
+  int start = 0;
+  if (constraint < n) {
+    vec.setZero();
+    v[constraint] = 1.0;
+    start = constraint;
+  } else {
+    vec = qp_->A.row(constraint - n).transpose();
+    while (start < n && v[start] == 0.0) ++start;
+  }
+  ForwardSubstitute(l_.data(), n, start, v);
+}
+
+double DualActiveSetSolver::ProjectOnWorkingSet(const double* v, double* norm2) {
+  const int n = n_;
+  const Eigen::Map<const Eigen::VectorXd> vec(v, n);
+  *norm2 = vec.squaredNorm();
+  if (q_ == 0) return *norm2;
+  const ConstMatrixMap V(v_.data(), n, q_);
+  u_.head(q_).noalias() = V.transpose() * vec;
+  ForwardSubstituteUpperTransposed(r_.data(), n, q_, u_.data());
+  return *norm2 - u_.head(q_).squaredNorm();
+}
+
+void DualActiveSetSolver::AppendToWorkingSet(int constraint, ConstraintState side,
+                                             double multiplier, double schur) {
+  const int n = n_;
+  const int k = q_;
+  double* column = r_.data() + static_cast<std::ptrdiff_t>(k) * n;
+  for (int i = 0; i < k; ++i) column[i] = u_[i];
+  column[k] = std::sqrt(schur);
+  VectorMap(v_.data() + static_cast<std::ptrdiff_t>(k) * n, n) = vp_.head(n);
+  slot_constraint_[k] = constraint;
+  slot_side_[k] = side;
+  w_[k] = multiplier;
+  state_[constraint] = side;
+  ++q_;
+}
+
+void DualActiveSetSolver::DropFromWorkingSet(int slot) {
+  const int n = n_;
+  state_[slot_constraint_[slot]] = ConstraintState::kInactive;
+  double* R = r_.data();
+  // Shift slots, V columns and R columns left by one.
+  for (int j = slot; j + 1 < q_; ++j) {
+    slot_constraint_[j] = slot_constraint_[j + 1];
+    slot_side_[j] = slot_side_[j + 1];
+    w_[j] = w_[j + 1];
+    std::copy_n(v_.data() + static_cast<std::ptrdiff_t>(j + 1) * n, n,
+                v_.data() + static_cast<std::ptrdiff_t>(j) * n);
+    std::copy_n(R + static_cast<std::ptrdiff_t>(j + 1) * n, j + 2, R + static_cast<std::ptrdiff_t>(j) * n);
+  }
+  const int cols = q_ - 1;
+  // R is now upper Hessenberg in columns slot..cols-1; rotate rows (j, j+1) to zero the
+  // subdiagonal. Rotations keep RᵀR = M_WW of the remaining slots.
+  for (int j = slot; j < cols; ++j) {
+    double* cj = R + static_cast<std::ptrdiff_t>(j) * n;
+    const double a = cj[j];
+    const double b = cj[j + 1];
+    const double rr = std::hypot(a, b);
+    const double c = a / rr;
+    const double s = b / rr;
+    cj[j] = rr;
+    cj[j + 1] = 0.0;
+    for (int l = j + 1; l < cols; ++l) {
+      double* cl = R + static_cast<std::ptrdiff_t>(l) * n;
+      const double top = cl[j];
+      const double bottom = cl[j + 1];
+      cl[j] = c * top + s * bottom;
+      cl[j + 1] = -s * top + c * bottom;
+    }
+  }
+  q_ = cols;
+}
+
+void DualActiveSetSolver::RecomputeFromWorkingSet() {
+  const int n = n_;
+  const DenseQp& qp = *qp_;
+  if (q_ == 0) {
+    x_.head(n) = x_unconstrained_.head(n);
+    return;
+  }
+  // rhs_k = c_kᵀ x_u − b_k.
+  for (int k = 0; k < q_; ++k) {
+    const int c = slot_constraint_[k];
+    const double value =
+        c < n ? x_unconstrained_[c] : qp.A.row(c - n).dot(x_unconstrained_.head(n));
+    rhs_[k] = value - BoundOf(c, slot_side_[k]);
+  }
+  const ConstMatrixMap V(v_.data(), n, q_);
+  w_.head(q_) = rhs_.head(q_);
+  ForwardSubstituteUpperTransposed(r_.data(), n, q_, w_.data());
+  BackSubstituteUpper(r_.data(), n, q_, w_.data());
+  // One refinement step against M_WW = V_WᵀV_W itself.
+  xi_.head(n).noalias() = V * w_.head(q_);
+  dw_.head(q_) = rhs_.head(q_);
+  dw_.head(q_).noalias() -= V.transpose() * xi_.head(n);
+  ForwardSubstituteUpperTransposed(r_.data(), n, q_, dw_.data());
+  BackSubstituteUpper(r_.data(), n, q_, dw_.data());
+  w_.head(q_) += dw_.head(q_);
+  // x = x_u − L⁻ᵀ V_W w.
+  xi_.head(n).noalias() = V * w_.head(q_);
+  BackSubstituteTransposed(l_.data(), n, xi_.data());
+  x_.head(n) = x_unconstrained_.head(n) - xi_.head(n);
+  // Active bounds hold exactly (x_u − correction can lose digits when x_u is large).
+  for (int k = 0; k < q_; ++k) {
+    const int c = slot_constraint_[k];
+    if (c < n) x_[c] = BoundOf(c, slot_side_[k]);
+  }
+}
+
+void DualActiveSetSolver::ComputeConstraintValues() {
+  const int n = n_;
+  s_.head(n) = x_.head(n);
+  s_.segment(n, m_).setZero();
+  double* rows = s_.data() + n;
+  for (int j = 0; j < n; ++j) {
+    const double xj = x_[j];
+    if (xj == 0.0) continue;
+    for (int k = a_col_start_[j]; k < a_col_start_[j + 1]; ++k) rows[a_row_[k]] += a_value_[k] * xj;
+  }
+}
+
+void DualActiveSetSolver::WarmStart() {
+  const int n = n_;
+  const int total = n_ + m_;
+  for (int i = 0; i < total && q_ < n; ++i) {
+    const ConstraintState side = working_set_[i];
+    if (side == ConstraintState::kInactive || !IsFiniteBound(BoundOf(i, side))) continue;
+    ComputeScaledNormal(i, vp_.data());
+    double norm2 = 0.0;
+    const double schur = ProjectOnWorkingSet(vp_.data(), &norm2);
+    if (!(schur > settings_.dependency_tolerance * norm2)) continue;
+    AppendToWorkingSet(i, side, 0.0, schur);
+  }
+  RecomputeFromWorkingSet();
+  // Drop wrong-signed multipliers (most wrong first) until the start is dual feasible.
+  for (;;) {
+    int worst = -1;
+    double worst_value = 0.0;
+    for (int k = 0; k < q_; ++k) {
+      const int c = slot_constraint_[k];
+      if (lower_[c] == upper_[c]) continue;  // equality: free sign
+      const double signed_w = slot_side_[k] == ConstraintState::kUpper ? w_[k] : -w_[k];
+      if (signed_w < worst_value) {
+        worst_value = signed_w;
+        worst = k;
+      }
+    }
+    if (worst < 0) break;
+    DropFromWorkingSet(worst);
+    RecomputeFromWorkingSet();
+  }
+}
+
+SolveStatus DualActiveSetSolver::Iterate(int* iterations) {
+  const int n = n_;
+  const int total = n_ + m_;
+  const double eps_abs = settings_.common.eps_abs;
+  const double eps_rel = settings_.common.eps_rel;
+  const double dependency = settings_.dependency_tolerance;
+  for (;;) {
+    // Most violated constraint, violations scaled by the row norm.
+    int p = -1;
+    double best = 0.0;
+    ConstraintState side = ConstraintState::kInactive;
+    for (int i = 0; i < total; ++i) {
+      if (state_[i] != ConstraintState::kInactive) continue;
+      const double si = s_[i];
+      double violation;
+      double bound;
+      ConstraintState this_side;
+      if (si > upper_[i]) {
+        bound = upper_[i];
+        violation = si - bound;
+        this_side = ConstraintState::kUpper;
+      } else if (si < lower_[i]) {
+        bound = lower_[i];
+        violation = bound - si;
+        this_side = ConstraintState::kLower;
+      } else {
+        continue;
+      }
+      if (violation <= eps_abs + eps_rel * std::abs(bound)) continue;
+      const double scaled = violation * inv_norm_[i];
+      if (scaled > best) {
+        best = scaled;
+        p = i;
+        side = this_side;
+      }
+    }
+    if (p < 0) return SolveStatus::kSolved;
+    if (!std::isfinite(best)) return SolveStatus::kNonFiniteSolution;
+
+    const double sigma = side == ConstraintState::kUpper ? 1.0 : -1.0;
+    const double bound = BoundOf(p, side);
+    ComputeScaledNormal(p, vp_.data());
+    double wp = 0.0;
+    for (;;) {
+      if (*iterations >= settings_.common.max_iterations) return SolveStatus::kMaxIterations;
+      ++*iterations;
+      double norm2 = 0.0;
+      const double schur = ProjectOnWorkingSet(vp_.data(), &norm2);
+      const bool dependent = !(schur > dependency * norm2);
+      // Multiplier direction of the working set per unit increase of |w_p|: dw = −R⁻¹u.
+      for (int k = 0; k < q_; ++k) dw_[k] = -u_[k];
+      BackSubstituteUpper(r_.data(), n, q_, dw_.data());
+      const double tau_full = dependent ? kInf : sigma * (s_[p] - bound) / schur;
+      double tau_partial = kInf;
+      int blocking = -1;
+      for (int k = 0; k < q_; ++k) {
+        const int c = slot_constraint_[k];
+        if (lower_[c] == upper_[c]) continue;  // equality multipliers are free
+        const double change = sigma * dw_[k];
+        const double side_k = slot_side_[k] == ConstraintState::kUpper ? 1.0 : -1.0;
+        if (side_k * change < 0.0) {
+          const double t = std::max(0.0, -w_[k] / change);
+          if (t < tau_partial) {
+            tau_partial = t;
+            blocking = k;
+          }
+        }
+      }
+      if (blocking < 0 && dependent) return SolveStatus::kPrimalInfeasible;
+      const bool full_step = tau_full <= tau_partial;
+      const double tau = full_step ? tau_full : tau_partial;
+      if (!std::isfinite(tau)) return SolveStatus::kNonFiniteSolution;
+      const double step = sigma * tau;
+      if (!dependent && tau > 0.0) {
+        // dx = −L⁻ᵀ(V_W dw + v_p); x += step·dx; s += step·C dx.
+        xi_.head(n) = vp_.head(n);
+        if (q_ > 0) xi_.head(n).noalias() += ConstMatrixMap(v_.data(), n, q_) * dw_.head(q_);
+        BackSubstituteTransposed(l_.data(), n, xi_.data());
+        x_.head(n).noalias() -= step * xi_.head(n);
+        s_.head(n).noalias() -= step * xi_.head(n);
+        double* rows = s_.data() + n;
+        for (int j = 0; j < n; ++j) {
+          const double dxj = -step * xi_[j];
+          if (dxj == 0.0) continue;
+          for (int k = a_col_start_[j]; k < a_col_start_[j + 1]; ++k) {
+            rows[a_row_[k]] += a_value_[k] * dxj;
+          }
+        }
+      }
+      if (q_ > 0) w_.head(q_).noalias() += step * dw_.head(q_);
+      wp += step;
+      if (full_step) {
+        AppendToWorkingSet(p, side, wp, schur);
+        s_[p] = bound;
+        break;
+      }
+      DropFromWorkingSet(blocking);
+    }
+  }
+}
+
+SolveStatus DualActiveSetSolver::Finish(SolveStatus status, std::int64_t start_ticks) {
+  info_.status = status;
+  const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
+  info_.solve_time_s = static_cast<double>(now - start_ticks) *
+                       std::chrono::steady_clock::period::num /
+                       std::chrono::steady_clock::period::den;
+  return status;
+}
+
+SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
+  const std::int64_t start = std::chrono::steady_clock::now().time_since_epoch().count();
+  info_ = SolveInfo{};
+  qp_ = &qp;
+  const int n = qp.num_variables();
+  const int m = qp.num_constraints();
+  if (max_n_ == 0 || n < 1 || n > max_n_ || m > max_m_) {
+    n_ = m_ = 0;
+    return Finish(SolveStatus::kInvalidInput, start);
+  }
+  if (const auto bad = CheckDenseQp(qp)) {
+    n_ = m_ = 0;
+    if (*bad == SolveStatus::kNonFiniteInput) {
+      n_ = n;
+      m_ = m;
+      x_.head(n).setZero();
+      y_.head(m).setZero();
+      z_.head(n).setZero();
+    }
+    return Finish(*bad, start);
+  }
+  n_ = n;
+  m_ = m;
+  x_.head(n).setZero();
+  y_.head(m).setZero();
+  z_.head(n).setZero();
+
+  // Cholesky factor of H (+ regularisation) in place.
+  MatrixMap L(l_.data(), n, n);
+  L.triangularView<Eigen::Lower>() = qp.H.triangularView<Eigen::Lower>();
+  if (settings_.hessian_regularization > 0.0) {
+    L.diagonal().array() += settings_.hessian_regularization;
+  }
+  const double max_diagonal = L.diagonal().cwiseAbs().maxCoeff();
+  {
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(L);
+    if (llt.info() != Eigen::Success) return Finish(SolveStatus::kInvalidInput, start);
+  }
+  if (L.diagonal().cwiseAbs2().minCoeff() <= settings_.min_pivot * max_diagonal) {
+    return Finish(SolveStatus::kInvalidInput, start);
+  }
+
+  // Unconstrained minimiser x_u = −H⁻¹g.
+  x_unconstrained_.head(n) = -qp.g;
+  ForwardSubstitute(l_.data(), n, 0, x_unconstrained_.data());
+  BackSubstituteTransposed(l_.data(), n, x_unconstrained_.data());
+
+  // Constraint data: bounds first, then rows; A compressed by columns; row norms.
+  for (int j = 0; j < n; ++j) {
+    lower_[j] = qp.lb[j] <= -kInfinity ? -kInf : qp.lb[j];
+    upper_[j] = qp.ub[j] >= kInfinity ? kInf : qp.ub[j];
+    inv_norm_[j] = 1.0;
+  }
+  for (int i = 0; i < m; ++i) {
+    lower_[n + i] = qp.lbA[i] <= -kInfinity ? -kInf : qp.lbA[i];
+    upper_[n + i] = qp.ubA[i] >= kInfinity ? kInf : qp.ubA[i];
+    inv_norm_[n + i] = 0.0;
+  }
+  int nnz = 0;
+  for (int j = 0; j < n; ++j) {
+    a_col_start_[j] = nnz;
+    const double* column = qp.A.data() + static_cast<std::ptrdiff_t>(j) * m;
+    for (int i = 0; i < m; ++i) {
+      const double a = column[i];
+      if (a != 0.0) {
+        a_row_[nnz] = i;
+        a_value_[nnz] = a;
+        inv_norm_[n + i] += a * a;
+        ++nnz;
+      }
+    }
+  }
+  a_col_start_[n] = nnz;
+  for (int i = 0; i < m; ++i) {
+    const double norm2 = inv_norm_[n + i];
+    inv_norm_[n + i] = norm2 > 0.0 ? 1.0 / std::sqrt(norm2) : 1.0;
+  }
+
+  const int total = n + m;
+  std::fill_n(state_.begin(), total, ConstraintState::kInactive);
+  q_ = 0;
+  int iterations = 0;
+  if (settings_.common.warm_start && have_working_set_ &&
+      working_set_.size() == static_cast<std::size_t>(total)) {
+    WarmStart();
+  } else {
+    x_.head(n) = x_unconstrained_.head(n);
+  }
+  ComputeConstraintValues();
+
+  SolveStatus status = Iterate(&iterations);
+  info_.iterations = iterations;
+  if (status == SolveStatus::kSolved || status == SolveStatus::kMaxIterations) {
+    RecomputeFromWorkingSet();
+  }
+  for (int k = 0; k < q_; ++k) {
+    const int c = slot_constraint_[k];
+    if (c < n) {
+      z_[c] = w_[k];
+    } else {
+      y_[c - n] = w_[k];
+    }
+  }
+  if (!x_.head(n).allFinite() || !y_.head(m).allFinite() || !z_.head(n).allFinite()) {
+    x_.head(n).setZero();
+    y_.head(m).setZero();
+    z_.head(n).setZero();
+    have_working_set_ = false;
+    return Finish(SolveStatus::kNonFiniteSolution, start);
+  }
+
+  // Residuals and objective at the returned point (A products through the compressed A).
+  ComputeConstraintValues();
+  double primal = 0.0;
+  for (int i = 0; i < total; ++i) primal = std::max({primal, s_[i] - upper_[i], lower_[i] - s_[i]});
+  xi_.head(n).noalias() = qp.H * x_.head(n);
+  info_.objective = 0.5 * x_.head(n).dot(xi_.head(n)) + qp.g.dot(x_.head(n));
+  dx_.head(n) = xi_.head(n) + qp.g + z_.head(n);
+  for (int j = 0; j < n; ++j) {
+    double sum = 0.0;
+    for (int k = a_col_start_[j]; k < a_col_start_[j + 1]; ++k) sum += a_value_[k] * y_[a_row_[k]];
+    dx_[j] += sum;
+  }
+  info_.primal_residual = primal;
+  info_.dual_residual = dx_.head(n).cwiseAbs().maxCoeff();
+
+  if (IsSolved(status) || status == SolveStatus::kMaxIterations) {
+    // Keep the working set for the next warm start (equalities report their side).
+    working_set_.resize(static_cast<std::size_t>(total));  // within capacity
+    for (int i = 0; i < total; ++i) working_set_[i] = ConstraintState::kInactive;
+    for (int k = 0; k < q_; ++k) {
+      const int c = slot_constraint_[k];
+      ConstraintState side = slot_side_[k];
+      if (lower_[c] == upper_[c]) side = w_[k] >= 0.0 ? ConstraintState::kUpper : ConstraintState::kLower;
+      working_set_[c] = side;
+    }
+    num_active_ = q_;
+    have_working_set_ = true;
+  }
+  return Finish(status, start);
+}
+
+}  // namespace quadmpc::qp
