@@ -6,7 +6,12 @@
 namespace quadmpc::qp {
 namespace {
 
-bool AllFinite(const Eigen::Ref<const Eigen::MatrixXd>& m) { return m.allFinite(); }
+// True if every entry is finite: x·0 is 0 for finite x and NaN for ±inf or NaN, and the
+// sum vectorises (DenseBase::allFinite() does not, and it dominated small solves).
+template <typename Derived>
+bool AllFinite(const Eigen::PlainObjectBase<Derived>& m) {
+  return (Eigen::Map<const Eigen::ArrayXd>(m.data(), m.size()) * 0.0).sum() == 0.0;
+}
 
 // Status of a pair of bounds, or nullopt when fine.
 std::optional<SolveStatus> CheckBounds(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
@@ -41,7 +46,7 @@ std::optional<SolveStatus> CheckDenseQp(const DenseQp& qp) {
       qp.A.rows() != m || (m > 0 && qp.A.cols() != n) || qp.ubA.size() != m) {
     return SolveStatus::kInvalidInput;
   }
-  if (!AllFinite(qp.H) || !qp.g.allFinite() || !AllFinite(qp.A)) {
+  if (!AllFinite(qp.H) || !AllFinite(qp.g) || !AllFinite(qp.A)) {
     return SolveStatus::kNonFiniteInput;
   }
   if (auto s = CheckBounds(qp.lb, qp.ub)) return s;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -38,49 +39,41 @@ void ThrowIfInvalid(const DualActiveSetSettings& settings) {
   if (!messages.empty()) throw std::invalid_argument("DualActiveSetSettings: " + Join(messages));
 }
 
+using StridedMap = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+using ConstStridedMap = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+
 // Solves L v = v in place for lower-triangular L (n×n, column-major, leading dimension
-// n), knowing v[0:start) == 0. Column-oriented, so the inner loop is a contiguous axpy.
+// n), knowing v[0:start) == 0 (so only the trailing block takes part).
 void ForwardSubstitute(const double* L, int n, int start, double* v) {
-  for (int j = start; j < n; ++j) {
-    const double* column = L + static_cast<std::ptrdiff_t>(j) * n;
-    if (v[j] == 0.0) continue;
-    const double vj = (v[j] /= column[j]);
-    const int rest = n - j - 1;
-    VectorMap(v + j + 1, rest).noalias() -= vj * Eigen::Map<const Eigen::VectorXd>(column + j + 1, rest);
-  }
+  const int size = n - start;
+  if (size <= 0) return;
+  const ConstStridedMap block(L + static_cast<std::ptrdiff_t>(start) * n + start, size, size,
+                              Eigen::OuterStride<>(n));
+  VectorMap tail(v + start, size);
+  block.triangularView<Eigen::Lower>().solveInPlace(tail);
 }
 
-// Solves Lᵀ x = x in place (back substitution with the transposed factor): each step is
-// a contiguous dot product with a column of L.
+// Solves Lᵀ x = x in place (back substitution with the transposed factor).
 void BackSubstituteTransposed(const double* L, int n, double* x) {
-  for (int j = n - 1; j >= 0; --j) {
-    const double* column = L + static_cast<std::ptrdiff_t>(j) * n;
-    const int rest = n - j - 1;
-    const double dot = rest > 0 ? Eigen::Map<const Eigen::VectorXd>(column + j + 1, rest)
-                                      .dot(Eigen::Map<const Eigen::VectorXd>(x + j + 1, rest))
-                                : 0.0;
-    x[j] = (x[j] - dot) / column[j];
-  }
+  const ConstMatrixMap Lmap(L, n, n);
+  VectorMap vec(x, n);
+  Lmap.triangularView<Eigen::Lower>().transpose().solveInPlace(vec);
 }
 
 // Solves Rᵀ u = u in place, R upper triangular (q×q, leading dimension ld).
 void ForwardSubstituteUpperTransposed(const double* R, int ld, int q, double* u) {
-  for (int j = 0; j < q; ++j) {
-    const double* column = R + static_cast<std::ptrdiff_t>(j) * ld;
-    const double dot = j > 0 ? Eigen::Map<const Eigen::VectorXd>(column, j)
-                                   .dot(Eigen::Map<const Eigen::VectorXd>(u, j))
-                             : 0.0;
-    u[j] = (u[j] - dot) / column[j];
-  }
+  if (q == 0) return;
+  const ConstStridedMap Rmap(R, q, q, Eigen::OuterStride<>(ld));
+  VectorMap vec(u, q);
+  Rmap.triangularView<Eigen::Upper>().transpose().solveInPlace(vec);
 }
 
-// Solves R w = w in place (R upper triangular, leading dimension ld), column-oriented.
+// Solves R w = w in place (R upper triangular, leading dimension ld).
 void BackSubstituteUpper(const double* R, int ld, int q, double* w) {
-  for (int j = q - 1; j >= 0; --j) {
-    const double* column = R + static_cast<std::ptrdiff_t>(j) * ld;
-    const double wj = (w[j] /= column[j]);
-    if (j > 0) VectorMap(w, j).noalias() -= wj * Eigen::Map<const Eigen::VectorXd>(column, j);
-  }
+  if (q == 0) return;
+  const ConstStridedMap Rmap(R, q, q, Eigen::OuterStride<>(ld));
+  VectorMap vec(w, q);
+  Rmap.triangularView<Eigen::Upper>().solveInPlace(vec);
 }
 
 bool IsFiniteBound(double b) { return std::abs(b) < kInf; }
@@ -139,8 +132,14 @@ void DualActiveSetSolver::Setup(int max_variables, int max_constraints) {
   const std::size_t nc = n + static_cast<std::size_t>(max_m_);
   l_.setZero(static_cast<Eigen::Index>(n * n));
   a_col_start_.assign(n + 1, 0);
-  a_row_.assign(n * static_cast<std::size_t>(max_m_), 0);
-  a_value_.setZero(static_cast<Eigen::Index>(n * static_cast<std::size_t>(max_m_)));
+  // Compressed A holds up to a quarter of the entries; a denser A uses dense products.
+  nnz_capacity_ = static_cast<int>(n * static_cast<std::size_t>(max_m_) / 4);
+  a_row_.assign(static_cast<std::size_t>(nnz_capacity_), 0);
+  a_value_.setZero(nnz_capacity_);
+  row_start_.assign(static_cast<std::size_t>(max_m_) + 1, 0);
+  row_fill_.assign(static_cast<std::size_t>(max_m_), 0);
+  row_col_.assign(static_cast<std::size_t>(nnz_capacity_), 0);
+  row_value_.setZero(nnz_capacity_);
   inv_norm_.setOnes(static_cast<Eigen::Index>(nc));
   lower_.setZero(static_cast<Eigen::Index>(nc));
   upper_.setZero(static_cast<Eigen::Index>(nc));
@@ -202,9 +201,14 @@ void DualActiveSetSolver::ComputeScaledNormal(int constraint, double* v) const {
     vec.setZero();
     v[constraint] = 1.0;
     start = constraint;
-  } else {
+  } else if (dense_rows_) {
     vec = qp_->A.row(constraint - n).transpose();
     while (start < n && v[start] == 0.0) ++start;
+  } else {
+    const int i = constraint - n;
+    vec.setZero();
+    for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) v[row_col_[k]] = row_value_[k];
+    start = row_start_[i] < row_start_[i + 1] ? row_col_[row_start_[i]] : n;
   }
   ForwardSubstitute(l_.data(), n, start, v);
 }
@@ -255,7 +259,7 @@ void DualActiveSetSolver::DropFromWorkingSet(int slot) {
     double* cj = R + static_cast<std::ptrdiff_t>(j) * n;
     const double a = cj[j];
     const double b = cj[j + 1];
-    const double rr = std::hypot(a, b);
+    const double rr = std::sqrt(a * a + b * b);  // entries of R are moderate: no hypot
     const double c = a / rr;
     const double s = b / rr;
     cj[j] = rr;
@@ -310,12 +314,84 @@ void DualActiveSetSolver::RecomputeFromWorkingSet() {
 void DualActiveSetSolver::ComputeConstraintValues() {
   const int n = n_;
   s_.head(n) = x_.head(n);
-  s_.segment(n, m_).setZero();
-  double* rows = s_.data() + n;
+  MultiplyRows(x_.data(), s_.data() + n);
+}
+
+void DualActiveSetSolver::MultiplyRows(const double* x, double* out) const {
+  const int n = n_;
+  const int m = m_;
+  if (m == 0) return;
+  if (dense_rows_) {
+    VectorMap(out, m).noalias() = qp_->A * Eigen::Map<const Eigen::VectorXd>(x, n);
+    return;
+  }
+  for (int i = 0; i < m; ++i) {
+    double sum = 0.0;
+    for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) sum += row_value_[k] * x[row_col_[k]];
+    out[i] = sum;
+  }
+}
+
+void DualActiveSetSolver::CompressRows() {
+  const DenseQp& qp = *qp_;
+  const int n = n_;
+  const int m = m_;
+  // By columns first (one contiguous pass over A), with the squared row norms.
+  for (int i = 0; i < m; ++i) inv_norm_[n + i] = 0.0;
+  std::fill_n(row_start_.begin(), m + 1, 0);
+  int nnz = 0;
+  // Stops compressing (dense products) once a quarter of the entries are nonzero.
+  const int capacity = std::min(nnz_capacity_, static_cast<int>(static_cast<std::int64_t>(m) * n / 4));
+  dense_rows_ = false;
+  auto keep = [&](int row, double a) {
+    if (nnz == capacity) {
+      dense_rows_ = true;
+      return;
+    }
+    a_row_[nnz] = row;
+    a_value_[nnz] = a;
+    inv_norm_[n + row] += a * a;
+    ++row_start_[row + 1];
+    ++nnz;
+  };
   for (int j = 0; j < n; ++j) {
-    const double xj = x_[j];
-    if (xj == 0.0) continue;
-    for (int k = a_col_start_[j]; k < a_col_start_[j + 1]; ++k) rows[a_row_[k]] += a_value_[k] * xj;
+    a_col_start_[j] = nnz;
+    const double* column = qp.A.data() + static_cast<std::ptrdiff_t>(j) * m;
+    int i = 0;
+    // Condensed MPC rows are very sparse: skip all-zero runs of 8 by OR-ing bit patterns.
+    for (; i + 8 <= m; i += 8) {
+      std::uint64_t bits[8];
+      std::memcpy(bits, column + i, sizeof(bits));
+      if ((bits[0] | bits[1] | bits[2] | bits[3] | bits[4] | bits[5] | bits[6] | bits[7]) == 0) {
+        continue;
+      }
+      for (int t = i; t < i + 8; ++t) {
+        if (column[t] != 0.0) keep(t, column[t]);
+      }
+    }
+    for (; i < m; ++i) {
+      if (column[i] != 0.0) keep(i, column[i]);
+    }
+    if (dense_rows_) break;
+  }
+  a_col_start_[n] = nnz;
+  if (dense_rows_) {  // fairly dense A: Eigen's matrix-vector products beat index loops
+    for (int i = 0; i < m; ++i) inv_norm_[n + i] = qp.A.row(i).squaredNorm();
+  }
+  for (int i = 0; i < m; ++i) {
+    const double norm2 = inv_norm_[n + i];
+    inv_norm_[n + i] = norm2 > 0.0 ? 1.0 / std::sqrt(norm2) : 1.0;
+  }
+  if (dense_rows_) return;
+  // Then by rows (counting sort of the column-ordered entries: columns stay sorted).
+  for (int i = 0; i < m; ++i) row_start_[i + 1] += row_start_[i];
+  for (int i = 0; i < m; ++i) row_fill_[i] = row_start_[i];
+  for (int j = 0; j < n; ++j) {
+    for (int k = a_col_start_[j]; k < a_col_start_[j + 1]; ++k) {
+      const int slot = row_fill_[a_row_[k]]++;
+      row_col_[slot] = j;
+      row_value_[slot] = a_value_[k];
+    }
   }
 }
 
@@ -359,36 +435,27 @@ SolveStatus DualActiveSetSolver::Iterate(int* iterations) {
   const double dependency = settings_.dependency_tolerance;
   for (;;) {
     // Most violated constraint, violations scaled by the row norm.
+    // Branch-free scan (the only branch, a new maximum, is rarely taken).
     int p = -1;
     double best = 0.0;
-    ConstraintState side = ConstraintState::kInactive;
     for (int i = 0; i < total; ++i) {
-      if (state_[i] != ConstraintState::kInactive) continue;
-      const double si = s_[i];
-      double violation;
-      double bound;
-      ConstraintState this_side;
-      if (si > upper_[i]) {
-        bound = upper_[i];
-        violation = si - bound;
-        this_side = ConstraintState::kUpper;
-      } else if (si < lower_[i]) {
-        bound = lower_[i];
-        violation = bound - si;
-        this_side = ConstraintState::kLower;
-      } else {
-        continue;
-      }
-      if (violation <= eps_abs + eps_rel * std::abs(bound)) continue;
-      const double scaled = violation * inv_norm_[i];
+      const double above = s_[i] - upper_[i];
+      const double below = lower_[i] - s_[i];
+      const bool upper_side = above > below;
+      const double violation = upper_side ? above : below;
+      const double bound = std::abs(upper_side ? upper_[i] : lower_[i]);
+      const bool candidate = state_[i] == ConstraintState::kInactive &&
+                             violation > eps_abs + eps_rel * bound;
+      const double scaled = candidate ? violation * inv_norm_[i] : 0.0;
       if (scaled > best) {
         best = scaled;
         p = i;
-        side = this_side;
       }
     }
     if (p < 0) return SolveStatus::kSolved;
     if (!std::isfinite(best)) return SolveStatus::kNonFiniteSolution;
+    const ConstraintState side =
+        s_[p] - upper_[p] > lower_[p] - s_[p] ? ConstraintState::kUpper : ConstraintState::kLower;
 
     const double sigma = side == ConstraintState::kUpper ? 1.0 : -1.0;
     const double bound = BoundOf(p, side);
@@ -431,13 +498,9 @@ SolveStatus DualActiveSetSolver::Iterate(int* iterations) {
         BackSubstituteTransposed(l_.data(), n, xi_.data());
         x_.head(n).noalias() -= step * xi_.head(n);
         s_.head(n).noalias() -= step * xi_.head(n);
-        double* rows = s_.data() + n;
-        for (int j = 0; j < n; ++j) {
-          const double dxj = -step * xi_[j];
-          if (dxj == 0.0) continue;
-          for (int k = a_col_start_[j]; k < a_col_start_[j + 1]; ++k) {
-            rows[a_row_[k]] += a_value_[k] * dxj;
-          }
+        if (m_ > 0) {
+          MultiplyRows(xi_.data(), ds_.data());
+          s_.segment(n, m_).noalias() -= step * ds_.head(m_);
         }
       }
       if (q_ > 0) w_.head(q_).noalias() += step * dw_.head(q_);
@@ -517,27 +580,8 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
   for (int i = 0; i < m; ++i) {
     lower_[n + i] = qp.lbA[i] <= -kInfinity ? -kInf : qp.lbA[i];
     upper_[n + i] = qp.ubA[i] >= kInfinity ? kInf : qp.ubA[i];
-    inv_norm_[n + i] = 0.0;
   }
-  int nnz = 0;
-  for (int j = 0; j < n; ++j) {
-    a_col_start_[j] = nnz;
-    const double* column = qp.A.data() + static_cast<std::ptrdiff_t>(j) * m;
-    for (int i = 0; i < m; ++i) {
-      const double a = column[i];
-      if (a != 0.0) {
-        a_row_[nnz] = i;
-        a_value_[nnz] = a;
-        inv_norm_[n + i] += a * a;
-        ++nnz;
-      }
-    }
-  }
-  a_col_start_[n] = nnz;
-  for (int i = 0; i < m; ++i) {
-    const double norm2 = inv_norm_[n + i];
-    inv_norm_[n + i] = norm2 > 0.0 ? 1.0 / std::sqrt(norm2) : 1.0;
-  }
+  CompressRows();
 
   const int total = n + m;
   std::fill_n(state_.begin(), total, ConstraintState::kInactive);
@@ -579,10 +623,14 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
   xi_.head(n).noalias() = qp.H * x_.head(n);
   info_.objective = 0.5 * x_.head(n).dot(xi_.head(n)) + qp.g.dot(x_.head(n));
   dx_.head(n) = xi_.head(n) + qp.g + z_.head(n);
-  for (int j = 0; j < n; ++j) {
-    double sum = 0.0;
-    for (int k = a_col_start_[j]; k < a_col_start_[j + 1]; ++k) sum += a_value_[k] * y_[a_row_[k]];
-    dx_[j] += sum;
+  if (dense_rows_) {
+    dx_.head(n).noalias() += qp.A.transpose() * y_.head(m);
+  } else {
+    for (int j = 0; j < n; ++j) {
+      double sum = 0.0;
+      for (int k = a_col_start_[j]; k < a_col_start_[j + 1]; ++k) sum += a_value_[k] * y_[a_row_[k]];
+      dx_[j] += sum;
+    }
   }
   info_.primal_residual = primal;
   info_.dual_residual = dx_.head(n).cwiseAbs().maxCoeff();

@@ -136,6 +136,10 @@ class DualActiveSetSolver {
   void RecomputeFromWorkingSet();
   // s = [x; A x] for the current x.
   void ComputeConstraintValues();
+  // out = A x (m), through the compressed rows or the dense A.
+  void MultiplyRows(const double* x, double* out) const;
+  // Compresses A (by columns and rows), computes the row norms, picks dense_rows_.
+  void CompressRows();
   // Dual iteration from the current working set. Returns the status.
   SolveStatus Iterate(int* iterations);
   void WarmStart();
@@ -157,6 +161,14 @@ class DualActiveSetSolver {
   std::vector<int> a_col_start_;
   std::vector<int> a_row_;
   Eigen::VectorXd a_value_;
+  // The same by rows (row_start_ m+1, row_col_, row_value_), unless dense_rows_: then
+  // products with A use the dense matrix.
+  std::vector<int> row_start_;
+  std::vector<int> row_fill_;
+  std::vector<int> row_col_;
+  Eigen::VectorXd row_value_;
+  bool dense_rows_ = false;
+  int nnz_capacity_ = 0;
   Eigen::VectorXd inv_norm_;   // 1 / ‖c_i‖ per constraint (n + m); 1 for a zero row.
   Eigen::VectorXd lower_;      // lo_i per constraint (n + m), ±inf for absent.
   Eigen::VectorXd upper_;      // hi_i per constraint (n + m).
