@@ -64,6 +64,7 @@ typedef struct {
   double wait_s;       /* wall s: longest wait for the first / next robot state */
   double print_hz;     /* wall Hz of the status line */
   bool dump;           /* print every field of the first RobotState / ControllerStatus */
+  bool probe;          /* only wait for a ControllerStatus (a health check), publish nothing */
 } Options;
 
 static volatile sig_atomic_t g_interrupted = 0;
@@ -109,6 +110,8 @@ static void Usage(FILE* out) {
           "  --wait S           wall seconds to wait for robot states (default 20)\n"
           "  --print-hz F       status lines per wall second (default 2)\n"
           "  --dump             print every field of the first RobotState and ControllerStatus\n"
+          "  --probe            health check: wait (--wait s) for a ControllerStatus, print\n"
+          "                     it, exit 0; exit 1 when none comes; publishes nothing\n"
           "  --help\n");
 }
 
@@ -134,7 +137,7 @@ static bool ParseDomain(const char* text, int* out) {
 static int ParseOptions(int argc, char** argv, Options* o) {
   *o = (Options){.domain = 0, .profile = "default", .stand_s = 3, .trot_s = 4, .stop_s = 2,
                  .vx = 0.3, .vy = 0, .yaw_rate = 0, .body_height = 0, .wait_s = 20,
-                 .print_hz = 2, .dump = false};
+                 .print_hz = 2, .dump = false, .probe = false};
   const char* env_domain = getenv("QUADMPC_DOMAIN");
   if (env_domain != NULL && *env_domain && !ParseDomain(env_domain, &o->domain)) {
     fprintf(stderr, "QUADMPC_DOMAIN must be an integer in [0, %d], got '%s'\n", kMaxDomainId,
@@ -148,6 +151,7 @@ static int ParseOptions(int argc, char** argv, Options* o) {
     const char* a = argv[i];
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) return -1;
     if (strcmp(a, "--dump") == 0) { o->dump = true; continue; }
+    if (strcmp(a, "--probe") == 0) { o->probe = true; continue; }
     if (i + 1 >= argc) {
       fprintf(stderr, "%s: missing value (or unknown option)\n", a);
       return 2;
@@ -356,6 +360,27 @@ static int32_t MatchedReaders(dds_entity_t writer) {
              ? (int32_t)st.current_count : 0;
 }
 
+/* ------------------------------------------------------------------ the probe */
+/* Waits for one ControllerStatus; prints it on one line. Returns the exit code. */
+static int Probe(Dds* d, double wait_s) {
+  quadmpc_msg_ControllerStatus s;
+  memset(&s, 0, sizeof s);
+  const double deadline = WallNow() + wait_s;
+  while (!g_interrupted && WallNow() < deadline) {
+    dds_attach_t triggered[2];
+    (void)dds_waitset_wait(d->waitset, triggered, 2, DDS_MSECS(50));
+    if (TakeAll(d->status_reader, &s) > 0) {
+      printf("controller: %s mode=%s gait=%s fault=%s mpc=%s state_seq=%" PRIu64
+             " t=%.3f height=%.3f\n",
+             StateName(s.state), ModeName(s.mode), GaitName(s.gait), FaultName(s.fault),
+             MpcName(s.mpc_status), s.state_seq, s.stamp, s.measured_height);
+      return 0;
+    }
+  }
+  fprintf(stderr, "quadmpc-c-client: no %s within %.1f s\n", TOPIC_CONTROLLER_STATUS, wait_s);
+  return 1;
+}
+
 /* ------------------------------------------------------------------ the script */
 typedef enum { kPhaseWaiting, kPhaseStand, kPhaseTrot, kPhaseStop, kPhaseDone } Phase;
 
@@ -415,6 +440,12 @@ int main(int argc, char** argv) {
   if (!DdsOpen(o.domain, &d)) {
     if (d.participant > 0) dds_delete(d.participant);
     return 1;
+  }
+
+  if (o.probe) {
+    const int rc = Probe(&d, o.wait_s);
+    dds_delete(d.participant);
+    return rc;
   }
 
   quadmpc_msg_RobotState state, first_state;

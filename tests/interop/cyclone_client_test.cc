@@ -315,6 +315,34 @@ TEST(CycloneClient, LateJoinerGetsTheLatestControllerStatus) {
       << run.output;
 }
 
+// --probe (the container health check) exits 0 once a ControllerStatus arrives.
+TEST(CycloneClient, ProbeSeesTheControllerStatus) {
+  const ClientRun run = RunClient({"--probe", "--wait", "20"}, "probe");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("controller: LOCOMOTION mode=DAMP gait=PACE fault=FALLEN mpc=LATE"),
+            std::string::npos)
+      << run.output;
+  EXPECT_TRUE(run.commands.empty()) << "the probe publishes nothing";
+}
+
+TEST(CycloneClient, ProbeFailsWithoutService) {
+  const std::string log = (std::filesystem::temp_directory_path() /
+                           ("quadmpc_interop_noservice_" + std::to_string(getpid()) + ".log"))
+                              .string();
+  testing::ChildProcess client({QUADMPC_C_CLIENT, "--domain",
+                                std::to_string(testing::TestDomainId()), "--profile", "loopback",
+                                "--probe", "--wait", "0.5"},
+                               testing::EnvironmentWith({}, {"CYCLONEDDS_URI"}), log);
+  ASSERT_TRUE(client.started());
+  for (int i = 0; i < 500 && !client.Exited(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const std::string output = client.Output();
+  std::filesystem::remove(log);
+  EXPECT_EQ(client.exit_code(), 1) << output;
+  EXPECT_NE(output.find("no quadmpc/controller_status within 0.5 s"), std::string::npos) << output;
+}
+
 TEST(CycloneClient, FailsClearlyWithoutRobotState) {
   const std::string log = (std::filesystem::temp_directory_path() /
                            ("quadmpc_interop_nostate_" + std::to_string(getpid()) + ".log"))

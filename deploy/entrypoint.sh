@@ -1,0 +1,57 @@
+#!/bin/sh
+# Entry point of the quadmpc image: the first argument picks the role.
+#   sim [--mission FILE] ARGS   quadmpc-sim; with --mission, the mission's start pose and
+#                               pushes are added (quadmpc-mission FILE --print-sim-args)
+#   service ARGS                quadmpc-service (the MPC controller)
+#   mission FILE ARGS           quadmpc-mission; FILE may be a name in missions/ ("demo")
+#   teleop ARGS                 quadmpc-teleop (needs a terminal: docker run -it)
+#   c-client ARGS               quadmpc-c-client (the C client on Cyclone DDS)
+#   health                      exit 0 when a ControllerStatus arrives within 4 s
+#   help                        this text and the programs in the image
+#   anything else               run as a command (e.g. sh)
+# Domain and profile come from QUADMPC_DOMAIN and QUADMPC_PROFILE (image default:
+# loopback, so containers on the host network talk over 127.0.0.1 only).
+set -eu
+
+home=${QUADMPC_HOME:-/opt/quadmpc}
+
+mission_file() {
+  case "$1" in
+    */*|*.yaml|*.yml) printf '%s\n' "$1" ;;
+    *) printf '%s\n' "$home/missions/$1.yaml" ;;
+  esac
+}
+
+role=${1:-help}
+[ $# -gt 0 ] && shift
+case "$role" in
+  sim)
+    if [ "${1:-}" = "--mission" ]; then
+      [ $# -ge 2 ] || { echo "sim --mission needs a file" >&2; exit 2; }
+      file=$(mission_file "$2")
+      shift 2
+      sim_args=$(quadmpc-mission "$file" --print-sim-args)
+      echo "[quadmpc] sim flags from $file: $sim_args" >&2
+      # The flags are simple words (--start-pose lying, --push t=..,fx=..): split them.
+      # shellcheck disable=SC2086
+      exec quadmpc-sim $sim_args "$@"
+    fi
+    exec quadmpc-sim "$@" ;;
+  service) exec quadmpc-service "$@" ;;
+  mission)
+    [ $# -ge 1 ] || { echo "mission needs a file or a name in $home/missions" >&2; exit 2; }
+    file=$(mission_file "$1")
+    shift
+    exec quadmpc-mission "$file" "$@" ;;
+  teleop) exec quadmpc-teleop "$@" ;;
+  c-client) exec quadmpc-c-client "$@" ;;
+  health) exec quadmpc-c-client --probe --wait 4 ;;
+  help|-h|--help)
+    sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
+    echo
+    echo "programs in $home/bin:"
+    ls "$home/bin" | sed 's/^/  /'
+    echo "missions in $home/missions:"
+    ls "$home/missions" 2>/dev/null | sed 's/^/  /' ;;
+  *) exec "$role" "$@" ;;
+esac
