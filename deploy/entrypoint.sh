@@ -1,8 +1,9 @@
 #!/bin/sh
 # Entry point of the quadmpc image: the first argument picks the role.
 #   sim [--mission FILE] ARGS   quadmpc-sim; with --mission, the mission's start pose and
-#                               pushes are added (quadmpc-mission FILE --print-sim-args)
-#   service ARGS                quadmpc-service (the MPC controller)
+#                               pushes are added (quadmpc-mission FILE --print-sim-args);
+#                               then the words of $QUADMPC_SIM_ARGS
+#   service ARGS                quadmpc-service (the MPC controller), then $QUADMPC_SERVICE_ARGS
 #   mission FILE ARGS           quadmpc-mission; FILE may be a name in missions/ ("demo")
 #   teleop ARGS                 quadmpc-teleop (needs a terminal: docker run -it)
 #   c-client ARGS               quadmpc-c-client (the C client on Cyclone DDS)
@@ -34,10 +35,12 @@ case "$role" in
       echo "[quadmpc] sim flags from $file: $sim_args" >&2
       # The flags are simple words (--start-pose lying, --push t=..,fx=..): split them.
       # shellcheck disable=SC2086
-      exec quadmpc-sim $sim_args "$@"
+      exec quadmpc-sim $sim_args "$@" ${QUADMPC_SIM_ARGS:-}
     fi
-    exec quadmpc-sim "$@" ;;
-  service) exec quadmpc-service "$@" ;;
+    # shellcheck disable=SC2086
+    exec quadmpc-sim "$@" ${QUADMPC_SIM_ARGS:-} ;;
+  # shellcheck disable=SC2086
+  service) exec quadmpc-service "$@" ${QUADMPC_SERVICE_ARGS:-} ;;
   mission)
     [ $# -ge 1 ] || { echo "mission needs a file or a name in $home/missions" >&2; exit 2; }
     file=$(mission_file "$1")
@@ -47,7 +50,7 @@ case "$role" in
   c-client) exec quadmpc-c-client "$@" ;;
   health) exec quadmpc-c-client --probe --wait 4 ;;
   help|-h|--help)
-    sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'
     echo
     echo "programs in $home/bin:"
     ls "$home/bin" | sed 's/^/  /'

@@ -1,0 +1,177 @@
+#!/usr/bin/env bash
+# The container test (./quadmpc test-containers): builds the image from deploy/Dockerfile,
+# runs the compose demo (deploy/compose.yaml: sim + service + mission) to completion, and
+# checks the mission summary: completed, stood up, no fall. Then removes what it created
+# (containers, the image it built, a base image it made, the engine it started).
+#
+# Engine: a running Docker (docker CLI + compose), or else podman behind the docker CLI:
+# the script starts `podman system service` on a private socket and points DOCKER_HOST
+# at it (DOCKER_BUILDKIT=0). When no registry can be reached, the debian:bookworm base
+# image is made locally from Debian's packages with mmdebstrap.
+# Exit: 0 passed, 1 failed, 77 no container engine available (nothing was run).
+#
+# Options:
+#   --keep          keep the images (built and base) for a faster next run
+#   --image NAME    tag of the image to build (default quadmpc:test-<pid>)
+#   --mission NAME  mission of the demo (default demo; a name in missions/)
+#   --timeout S     wall seconds allowed for the compose run (default 1800)
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+KEEP=0
+IMAGE="quadmpc:test-$$"
+MISSION=demo
+RUN_TIMEOUT=1800
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --keep) KEEP=1 ;;
+    --image) IMAGE=$2; shift ;;
+    --mission) MISSION=$2; shift ;;
+    --timeout) RUN_TIMEOUT=$2; shift ;;
+    -h|--help) sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+say() { printf '[test-containers] %s\n' "$*" >&2; }
+fail() { say "FAILED: $*"; exit 1; }
+
+WORK=$(mktemp -d /tmp/quadmpc-containers.XXXXXX)
+LOGS="$ROOT/out/containers"
+mkdir -p "$LOGS"
+PROJECT="quadmpc-test-$$"
+PODMAN_PID=""
+BASE_CREATED=0
+IMAGE_BUILT=0
+COMPOSE=()
+
+cleanup() {
+  local status=$?
+  set +e
+  if [ ${#COMPOSE[@]} -gt 0 ]; then
+    say "removing the compose project $PROJECT"
+    "${COMPOSE[@]}" -p "$PROJECT" -f "$ROOT/deploy/compose.yaml" down --volumes --remove-orphans \
+      >>"$LOGS/compose.log" 2>&1
+  fi
+  if [ "$KEEP" = 0 ] && [ "$IMAGE_BUILT" = 1 ]; then
+    say "removing image $IMAGE"
+    docker rmi -f "$IMAGE" >/dev/null 2>&1
+  fi
+  if [ "$KEEP" = 0 ] && [ "$BASE_CREATED" = 1 ]; then
+    say "removing the base image debian:bookworm made by this run"
+    docker rmi -f debian:bookworm >/dev/null 2>&1
+  fi
+  if [ -n "$PODMAN_PID" ]; then
+    say "stopping the podman service (pid $PODMAN_PID)"
+    kill "$PODMAN_PID" 2>/dev/null
+    wait "$PODMAN_PID" 2>/dev/null
+  fi
+  rm -rf "$WORK"
+  exit $status
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+no_engine() {
+  say "no container engine available: $*"
+  say "install Docker (with the compose plugin), or on Debian 12:"
+  say "  apt-get install podman runc mmdebstrap docker-compose   (plus a docker CLI)"
+  say "nothing was built or run (exit 77)"
+  exit 77
+}
+
+# ---------------------------------------------------------------- engine
+command -v docker >/dev/null || no_engine "the docker command-line client is not installed"
+if docker info >/dev/null 2>&1; then
+  say "engine: the Docker daemon at ${DOCKER_HOST:-the default socket}"
+elif command -v podman >/dev/null; then
+  # podman behind the docker CLI, on a private socket. Its settings for this run only:
+  # crun fails on hybrid cgroup hosts, and the default rlimits can be refused.
+  {
+    echo '[containers]'
+    echo 'default_ulimits = []'
+    if command -v runc >/dev/null; then printf '[engine]\nruntime = "runc"\n'; fi
+  } >"$WORK/containers.conf"
+  export CONTAINERS_CONF="$WORK/containers.conf"
+  podman system service --time=0 "unix://$WORK/podman.sock" >"$LOGS/podman.log" 2>&1 &
+  PODMAN_PID=$!
+  export DOCKER_HOST="unix://$WORK/podman.sock" DOCKER_BUILDKIT=0
+  for _ in $(seq 50); do docker info >/dev/null 2>&1 && break; sleep 0.2; done
+  docker info >/dev/null 2>&1 || no_engine "podman system service did not come up ($LOGS/podman.log)"
+  say "engine: podman $(podman --version | awk '{print $3}') behind the docker CLI (pid $PODMAN_PID)"
+else
+  no_engine "docker cannot reach a daemon and podman is not installed"
+fi
+if docker compose version >/dev/null 2>&1; then
+  COMPOSE=(docker compose)
+elif command -v docker-compose >/dev/null; then
+  COMPOSE=(docker-compose)
+else
+  no_engine "neither 'docker compose' nor docker-compose is installed"
+fi
+say "compose: $("${COMPOSE[@]}" version 2>/dev/null | head -n 1)"
+
+# ---------------------------------------------------------------- base image
+if docker image inspect debian:bookworm >/dev/null 2>&1; then
+  say "base image debian:bookworm: present"
+elif timeout 120 docker pull debian:bookworm >"$LOGS/pull.log" 2>&1; then
+  say "base image debian:bookworm: pulled"
+  BASE_CREATED=1
+elif command -v mmdebstrap >/dev/null; then
+  say "no registry: making debian:bookworm from Debian's packages (mmdebstrap, about a minute)"
+  mmdebstrap --variant=minbase bookworm "$WORK/bookworm.tar" >"$LOGS/mmdebstrap.log" 2>&1 \
+    || fail "mmdebstrap failed ($LOGS/mmdebstrap.log)"
+  if [ -n "$PODMAN_PID" ]; then
+    podman import "$WORK/bookworm.tar" docker.io/library/debian:bookworm >/dev/null
+  else
+    docker import "$WORK/bookworm.tar" debian:bookworm >/dev/null
+  fi
+  rm -f "$WORK/bookworm.tar"
+  BASE_CREATED=1
+  say "base image debian:bookworm: made locally"
+else
+  fail "no debian:bookworm image, no registry, and no mmdebstrap to make one"
+fi
+
+# ---------------------------------------------------------------- build
+say "building $IMAGE (slow on 2 cores; log: out/containers/build.log)"
+start=$SECONDS
+IMAGE_BUILT=1
+if ! docker build --network host -t "$IMAGE" -f "$ROOT/deploy/Dockerfile" "$ROOT" \
+    >"$LOGS/build.log" 2>&1; then
+  tail -n 40 "$LOGS/build.log" >&2
+  fail "image build failed ($LOGS/build.log)"
+fi
+say "built $IMAGE in $((SECONDS - start)) s, $(docker image inspect -f '{{.Size}}' "$IMAGE" \
+  | awk '{printf "%.0f MB", $1 / 1e6}')"
+docker run --rm "$IMAGE" help >"$LOGS/image-help.txt" 2>&1 || fail "the image does not run"
+user=$(docker run --rm --entrypoint id "$IMAGE" -un)
+[ "$user" = quadmpc ] || fail "the image runs as '$user', not the unprivileged user quadmpc"
+
+# ---------------------------------------------------------------- the compose demo
+domain=$((1 + RANDOM % 232))
+RESULTS="$WORK/out"
+mkdir -p "$RESULTS" && chmod 0777 "$RESULTS"   # written by the image's user (uid 10001)
+export QUADMPC_IMAGE="$IMAGE" QUADMPC_DOMAIN="$domain" QUADMPC_PROFILE=loopback \
+       QUADMPC_MISSION="$MISSION" QUADMPC_OUT="$RESULTS"
+say "compose demo: mission $MISSION, domain $domain, profile loopback (log: out/containers/compose.log)"
+start=$SECONDS
+status=0
+timeout "$RUN_TIMEOUT" "${COMPOSE[@]}" -p "$PROJECT" -f "$ROOT/deploy/compose.yaml" up \
+  --abort-on-container-exit --exit-code-from mission >"$LOGS/compose.log" 2>&1 || status=$?
+say "compose finished in $((SECONDS - start)) s, mission exit code $status"
+grep -E '\[mission\]|quadmpc-mission:' "$LOGS/compose.log" | tail -n 5 >&2 || true
+
+summary="$RESULTS/summary.json"
+[ -s "$summary" ] || { tail -n 40 "$LOGS/compose.log" >&2; fail "no mission summary ($summary)"; }
+cp "$summary" "$LOGS/summary.json"
+python3 - "$summary" <<'PY' || fail "the mission summary says the run failed (out/containers/summary.json)"
+import json, sys
+s = json.load(open(sys.argv[1]))
+print("[test-containers] summary: fell=%s stood_up=%s duration_s=%s distance_m=%s" % (
+    s.get("fell"), s.get("stood_up"), s.get("duration_s"), s.get("distance_m")), file=sys.stderr)
+sys.exit(0 if s.get("fell") is False and s.get("stood_up") is True else 1)
+PY
+[ "$status" = 0 ] || fail "the mission exited with $status"
+say "PASSED: the compose demo ran to completion and the robot did not fall"
