@@ -89,6 +89,14 @@ Eigen::Matrix3d FootJacobianInBody(const RobotDescription& desc, int leg,
   return J;
 }
 
+FootPositions FootPositionsInBody(const RobotDescription& desc, const JointVector& q) {
+  FootPositions p;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    p.col(leg) = FootPositionInBody(desc, leg, q.segment<kJointsPerLeg>(kJointsPerLeg * leg));
+  }
+  return p;
+}
+
 const char* ToString(IkStatus status) {
   switch (status) {
     case IkStatus::kOk: return "ok";

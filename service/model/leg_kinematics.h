@@ -73,6 +73,10 @@ struct LegChainPoses {
 LegChainPoses EvaluateLegChain(const RobotDescription& desc, int leg,
                                const LegJointVector& q_leg);
 
+/// All four feet: column `leg` is FootPositionInBody(desc, leg, q.segment<3>(3 * leg)).
+using FootPositions = Eigen::Matrix<double, 3, kNumLegs>;
+FootPositions FootPositionsInBody(const RobotDescription& desc, const JointVector& q);
+
 /// The leg's joint values inside q12 (index 3*leg + role).
 inline LegJointVector LegJoints(const JointVector& q, int leg) {
   return q.segment<kJointsPerLeg>(kJointsPerLeg * leg);

@@ -44,6 +44,12 @@ Transform FromUrdf(const urdf::Pose& pose) {
   return x;
 }
 
+std::string Num(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
 std::string Vec(const Eigen::Vector3d& v) {
   std::ostringstream s;
   s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
@@ -168,7 +174,7 @@ BodyInertia UrdfLoader::Lump(const std::vector<ClusterLink>& cluster) const {
     const auto& in = cl.link->inertial;
     if (!in) continue;
     if (!std::isfinite(in->mass) || in->mass < 0.0) {
-      Fail("link '" + cl.link->name + "' has mass " + std::to_string(in->mass) +
+      Fail("link '" + cl.link->name + "' has mass " + Num(in->mass) +
            " (must be finite and >= 0)");
     }
     Eigen::Matrix3d I_I;
@@ -210,17 +216,17 @@ JointLimits UrdfLoader::ReadLimits(const urdf::Joint& joint) const {
     limits.upper = joint.limits->upper;
     if (!std::isfinite(limits.lower) || !std::isfinite(limits.upper) ||
         !(limits.lower < limits.upper)) {
-      Fail(where + " has limit lower " + std::to_string(limits.lower) + " >= upper " +
-           std::to_string(limits.upper) + " (need lower < upper)");
+      Fail(where + " has limit lower " + Num(limits.lower) + " >= upper " +
+           Num(limits.upper) + " (need lower < upper)");
     }
   }
   limits.effort = joint.limits->effort;
   limits.velocity = joint.limits->velocity;
   if (!std::isfinite(limits.effort) || !(limits.effort > 0.0)) {
-    Fail(where + " has limit effort " + std::to_string(limits.effort) + " (must be > 0)");
+    Fail(where + " has limit effort " + Num(limits.effort) + " (must be > 0)");
   }
   if (!std::isfinite(limits.velocity) || !(limits.velocity > 0.0)) {
-    Fail(where + " has limit velocity " + std::to_string(limits.velocity) + " (must be > 0)");
+    Fail(where + " has limit velocity " + Num(limits.velocity) + " (must be > 0)");
   }
   if (joint.dynamics) {
     limits.damping = joint.dynamics->damping;
@@ -346,7 +352,7 @@ RobotDescription UrdfLoader::Load() {
       Fail("foot link '" + foot_name + "' has no <collision> sphere (needed for the foot radius)");
     }
     if (!(out.foot_radius >= 0.0) || !std::isfinite(out.foot_radius)) {
-      Fail("foot link '" + foot_name + "' has sphere radius " + std::to_string(out.foot_radius));
+      Fail("foot link '" + foot_name + "' has sphere radius " + Num(out.foot_radius));
     }
     // The inverse kinematics needs both sagittal links to have length.
     if (std::hypot(out.p_TC.x(), out.p_TC.z()) < 1e-6) {

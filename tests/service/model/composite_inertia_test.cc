@@ -61,9 +61,11 @@ TEST(CompositeInertia, A1StandingNearReferenceValues) {
   EXPECT_NEAR(c.I_Com_B(0, 0), 0.152, 0.002);
   EXPECT_NEAR(c.I_Com_B(1, 1), 0.369, 0.002);
   EXPECT_NEAR(c.I_Com_B(2, 2), 0.388, 0.002);
-  EXPECT_LT(std::abs(c.I_Com_B(0, 1)), 0.01);
-  EXPECT_LT(std::abs(c.I_Com_B(0, 2)), 0.01);
-  EXPECT_LT(std::abs(c.I_Com_B(1, 2)), 0.01);
+  // Nearly left/right symmetric: xy and yz products small; xz (front/rear asymmetry of
+  // the legs' COMs) small against the diagonal. Exact values: the summation test above.
+  EXPECT_LT(std::abs(c.I_Com_B(0, 1)), 1e-3);
+  EXPECT_LT(std::abs(c.I_Com_B(1, 2)), 1e-3);
+  EXPECT_LT(std::abs(c.I_Com_B(0, 2)), 0.02);
   EXPECT_NEAR(c.p_BCom.x(), -0.009, 0.002);
   EXPECT_NEAR(c.p_BCom.y(), 0.002, 0.002);
   EXPECT_NEAR(c.p_BCom.z(), -0.020, 0.002);

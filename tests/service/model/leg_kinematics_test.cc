@@ -184,6 +184,38 @@ TEST(LegKinematics, OutOfReachGivesNearestReachableWithinLimits) {
   }
 }
 
+// Targets on or inside the cylinder the hip offset sweeps around the hip axis cannot be
+// reached; the answer is still finite and inside the limits.
+TEST(LegKinematics, TargetOnTheHipAxisIsOutOfReach) {
+  const RobotDescription d = RobotDescription::FromUrdfFile(SourcePath("models/a1.urdf"));
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const Eigen::Vector3d p_BH = d.leg(leg).p_BH;
+    for (const Eigen::Vector3d& target :
+         {p_BH, Eigen::Vector3d(p_BH + Eigen::Vector3d(-0.05, 0.0, -0.02)),
+          Eigen::Vector3d(p_BH + Eigen::Vector3d(0.0, 0.5 * d.leg(leg).hip_offset(), -0.03))}) {
+      LegJointVector q_out;
+      const IkStatus status =
+          InverseKinematics(d, leg, target, LegJointVector(0.0, 0.8, -1.6), &q_out);
+      EXPECT_EQ(status, IkStatus::kOutOfReach) << ToString(status);
+      EXPECT_TRUE(q_out.allFinite());
+      for (int role = 0; role < 3; ++role) {
+        EXPECT_GE(q_out(role), d.leg(leg).joints[role].limits.lower);
+        EXPECT_LE(q_out(role), d.leg(leg).joints[role].limits.upper);
+      }
+    }
+  }
+}
+
+TEST(LegKinematics, AllFeetAtOnce) {
+  const RobotDescription d = RobotDescription::FromUrdfFile(SourcePath("models/a1.urdf"));
+  JointVector q;
+  for (int j = 0; j < kNumJoints; ++j) q(j) = 0.1 * j - 0.5;
+  const FootPositions p = FootPositionsInBody(d, q);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    EXPECT_EQ(p.col(leg), FootPositionInBody(d, leg, q.segment<3>(3 * leg)));
+  }
+}
+
 TEST(LegKinematics, JointLimitStatusWhenOnlyOutOfLimitSolutionsExist) {
   const RobotDescription d = RobotDescription::FromUrdfFile(SourcePath("models/a1.urdf"));
   // Calf folded beyond its limit (both knee branches violate), hip beyond its limit.
@@ -238,6 +270,13 @@ TEST(LegKinematics, HotCallsDoNotAllocate) {
                                               q, &q_out);
     EXPECT_NE(status, IkStatus::kNonFiniteInput);
   }
+  // The repair path (out of reach, joint limit) and the all-feet call.
+  const IkStatus far = InverseKinematics(d, kRR, Eigen::Vector3d(0, 0, -2.0), q, &q_out);
+  EXPECT_EQ(far, IkStatus::kOutOfReach);
+  const IkStatus bent = InverseKinematics(
+      d, kRR, FootPositionInBody(d, kRR, LegJointVector(0.0, 0.3, -2.95)), q, &q_out);
+  EXPECT_EQ(bent, IkStatus::kJointLimit);
+  sink += FootPositionsInBody(d, JointVector::Constant(0.3)).col(2);
   EXPECT_EQ(counter.count(), 0);
   EXPECT_TRUE(sink.allFinite());
 }

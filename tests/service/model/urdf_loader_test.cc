@@ -1,5 +1,7 @@
 // Loader: names, numbers and limits from the URDF; other URDF styles and robots; errors.
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -199,7 +201,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bad_missing_rr_foot.urdf",
                 "foot of leg RR not found: no link 'RR_foot' and no joint 'RR_foot_fixed'"},
         BadCase{"bad_no_limit.urdf", "FL_thigh_joint"},
-        BadCase{"bad_zero_effort.urdf", "joint 'FR_hip_joint' has limit effort 0"},
+        BadCase{"bad_zero_effort.urdf", "joint 'FR_hip_joint' has limit effort 0 (must be > 0)"},
         BadCase{"bad_massless_trunk.urdf", "trunk body 'trunk' has no mass"},
         BadCase{"bad_thigh_axis.urdf", "joint 'FR_thigh_joint': the analytic leg kinematics need axis +-y"},
         BadCase{"bad_calf_parent.urdf",
@@ -211,6 +213,40 @@ INSTANTIATE_TEST_SUITE_P(
       name = name.substr(0, name.find('.'));
       return name;
     });
+
+// A non-leg moving joint (here a revolute "lidar" on the trunk) is locked at 0 and its
+// link's mass lumped into the trunk.
+TEST(UrdfLoader, OtherMovingJointsAreLockedAndLumped) {
+  std::ifstream file(SourcePath("models/a1.urdf"));
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string xml = text.str();
+  const std::string extra = R"(
+  <joint name="lidar_joint" type="revolute">
+    <origin xyz="0.1 0 0.1" rpy="0 0 0"/>
+    <parent link="trunk"/>
+    <child link="lidar"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="lidar">
+    <inertial>
+      <origin xyz="0 0 0"/>
+      <mass value="0.5"/>
+      <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/>
+    </inertial>
+  </link>
+)";
+  xml.insert(xml.rfind("</robot>"), extra);
+  const RobotDescription d = RobotDescription::FromUrdfString(xml, "a1+lidar");
+  ASSERT_EQ(d.locked_joints().size(), 1u);
+  EXPECT_EQ(d.locked_joints()[0], "lidar_joint");
+  EXPECT_NEAR(d.trunk_inertia().mass, 6.5, 1e-12);
+  EXPECT_NEAR(d.total_mass(), 14.24, 1e-9);
+  const Eigen::Vector3d com = (6.0 * Eigen::Vector3d(0, 0.0041, -0.0005) +
+                               0.5 * Eigen::Vector3d(0.1, 0, 0.1)) / 6.5;
+  EXPECT_TRUE(d.trunk_inertia().p_LCom.isApprox(com, 1e-12));
+}
 
 TEST(UrdfLoader, MissingFileNamesThePath) {
   try {
