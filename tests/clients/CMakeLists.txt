@@ -4,3 +4,18 @@ quadmpc_add_test(clients_test
   SOURCES mission_file_test.cc mission_metrics_test.cc teleop_keys_test.cc
   LIBS quadmpc_mission quadmpc_teleop)
 target_compile_definitions(clients_test PRIVATE QUADMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# A fake sim + service for the loopback tests of the clients.
+add_executable(fake_robot fake_robot.cc)
+target_link_libraries(fake_robot PRIVATE quadmpc_dds)
+target_include_directories(fake_robot PRIVATE ${PROJECT_SOURCE_DIR})
+
+find_package(nlohmann_json REQUIRED)
+quadmpc_add_test(clients_loopback_test SOURCES mission_loopback_test.cc
+  LIBS quadmpc_dds nlohmann_json::nlohmann_json LABELS loopback TIMEOUT 120)
+target_include_directories(clients_loopback_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(clients_loopback_test PRIVATE
+  QUADMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  QUADMPC_MISSION_BIN="$<TARGET_FILE:quadmpc-mission>"
+  QUADMPC_FAKE_ROBOT_BIN="$<TARGET_FILE:fake_robot>")
+add_dependencies(clients_loopback_test quadmpc-mission fake_robot)
