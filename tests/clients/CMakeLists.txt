@@ -19,3 +19,10 @@ target_compile_definitions(clients_loopback_test PRIVATE
   QUADMPC_MISSION_BIN="$<TARGET_FILE:quadmpc-mission>"
   QUADMPC_FAKE_ROBOT_BIN="$<TARGET_FILE:fake_robot>")
 add_dependencies(clients_loopback_test quadmpc-mission fake_robot)
+
+quadmpc_add_test(teleop_tmux_test SOURCES teleop_tmux_test.cc
+  LIBS quadmpc_dds LABELS loopback TIMEOUT 120)
+target_include_directories(teleop_tmux_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(teleop_tmux_test PRIVATE
+  QUADMPC_TELEOP_BIN="$<TARGET_FILE:quadmpc-teleop>")
+add_dependencies(teleop_tmux_test quadmpc-teleop)
