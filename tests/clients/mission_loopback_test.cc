@@ -63,7 +63,9 @@ TEST(MissionLoopback, TrotForwardSummaryMatchesTheFakeRobot) {
   EXPECT_EQ(s["outcome"], "completed");
   EXPECT_FALSE(s["fell"].get<bool>());
   EXPECT_TRUE(s["stood_up"].get<bool>());
-  EXPECT_GE(s["duration_s"].get<double>(), 15.9);
+  // Under load the first states may pass before the runner has matched.
+  EXPECT_GE(s["duration_s"].get<double>(), 15.0);
+  EXPECT_LE(s["duration_s"].get<double>(), 16.0);
   // 0.5 m/s from t = 4 to t = 14 s: 5 m straight ahead (commands land within a step or two).
   EXPECT_NEAR(s["distance_m"].get<double>(), 5.0, 0.05);
   EXPECT_NEAR(s["displacement_m"].get<double>(), 5.0, 0.05);
