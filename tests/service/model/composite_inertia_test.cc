@@ -29,6 +29,7 @@ TEST(CompositeInertia, MatchesIndependentPerLinkSummation) {
   std::mt19937 rng(4);
   for (const Robot& robot : {Robot{"models/a1.urdf", "trunk"},
                              Robot{"tests/data/model/a1_upstream_style.urdf", "trunk"},
+                             Robot{"tests/data/model/a1_offset_root.urdf", "trunk"},
                              Robot{"tests/data/model/testdog.urdf", "base"}}) {
     const RobotDescription d = RobotDescription::FromUrdfFile(SourcePath(robot.file));
     const UrdfReference ref(SourcePath(robot.file), robot.body);

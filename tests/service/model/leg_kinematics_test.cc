@@ -21,6 +21,7 @@ struct Robot {
 };
 const Robot kRobots[] = {{"models/a1.urdf", "trunk"},
                          {"tests/data/model/a1_upstream_style.urdf", "trunk"},
+                         {"tests/data/model/a1_offset_root.urdf", "trunk"},
                          {"tests/data/model/testdog.urdf", "base"}};
 
 // Uniform sample in the joint limits (widened by `margin` rad on each side).

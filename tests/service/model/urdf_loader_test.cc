@@ -143,6 +143,21 @@ TEST(UrdfLoader, UpstreamStyleVariantLoadsLikeTheProjectModel) {
   }
 }
 
+// Lumping through fixed joints in both directions, with offsets and rotations: a heavy
+// rotated root above the trunk, a rotated mount between the trunk and the FR hip.
+TEST(UrdfLoader, FixedLinksAboveAndBetweenAreLumpedWithTheirPoses) {
+  const RobotDescription o =
+      RobotDescription::FromUrdfFile(SourcePath("tests/data/model/a1_offset_root.urdf"));
+  const RobotDescription& a = A1();
+  EXPECT_EQ(o.trunk_link(), "trunk");
+  EXPECT_NEAR(o.total_mass(), 13.741 + 0.5 + 0.2, 1e-9);
+  EXPECT_NEAR(o.trunk_inertia().mass, 6.001 + 0.5 + 0.2, 1e-12);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    EXPECT_LT((o.leg(leg).p_BH - a.leg(leg).p_BH).norm(), 1e-12) << kLegNames[leg];
+    EXPECT_LT((o.leg(leg).joints[kHip].R_PJ - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  }
+}
+
 // An invented, larger Unitree-style robot: every number must come from its URDF.
 TEST(UrdfLoader, SecondQuadrupedLoadsWithItsOwnNumbers) {
   const RobotDescription d =
