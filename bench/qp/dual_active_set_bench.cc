@@ -19,20 +19,24 @@ namespace {
 
 constexpr int kPoolSize = 16;
 
-std::vector<DenseQp> TrotPool(int horizon, bool sequence) {
+// level 0: nominal trotting (2-4 active constraints); level 1: hard manoeuvres (large
+// initial error and turn rate: f_z limits bind over much of the horizon, 8-25 active).
+std::vector<DenseQp> TrotPool(int horizon, int level, bool sequence) {
   std::vector<DenseQp> pool;
+  const double base = level == 0 ? 1.0 : 6.0;
   for (int i = 0; i < kPoolSize; ++i) {
     bench::TrotQpOptions o;
     o.horizon = horizon;
     if (sequence) {  // consecutive ticks: same schedule, drifting state error
-      o.disturbance = 1.0 + 0.02 * i;
+      o.disturbance = base + 0.02 * i;
       o.yaw0 = 0.2 + 0.005 * i;
     } else {  // unrelated problems
       o.phase = i % 10;
-      o.disturbance = 0.5 + 0.1 * i;
+      o.disturbance = base * (0.5 + 0.1 * i);
       o.yaw0 = 0.3 * i;
       o.forward_speed = 0.2 + 0.05 * i;
     }
+    o.yaw_rate = 0.3 * o.disturbance;
     pool.push_back(bench::CondensedTrotQp(o));
   }
   return pool;
@@ -43,7 +47,7 @@ class DenseFixture : public benchmark::Fixture {
   void Build(const benchmark::State& state, bool sequence) {
     pool_.clear();
     const int horizon = static_cast<int>(state.range(0));
-    pool_ = TrotPool(horizon, sequence);
+    pool_ = TrotPool(horizon, static_cast<int>(state.range(1)), sequence);
     max_n_ = max_m_ = 0;
     for (const auto& qp : pool_) {
       max_n_ = std::max(max_n_, qp.num_variables());
@@ -119,9 +123,13 @@ BENCHMARK_DEFINE_F(DenseFixture, TrotWarmStart)(benchmark::State& state) {
   Report(state, it, active, solves);
 }
 
-BENCHMARK_REGISTER_F(DenseFixture, TrotNewQp)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMicrosecond);
-BENCHMARK_REGISTER_F(DenseFixture, TrotSetupAndSolve)->Arg(10)->Arg(40)->Unit(benchmark::kMicrosecond);
-BENCHMARK_REGISTER_F(DenseFixture, TrotWarmStart)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMicrosecond);
+// Arguments: horizon N, difficulty level (0 nominal, 1 hard).
+BENCHMARK_REGISTER_F(DenseFixture, TrotNewQp)
+    ->ArgsProduct({{10, 20, 40}, {0, 1}})->ArgNames({"N", "hard"})->Unit(benchmark::kMicrosecond);
+BENCHMARK_REGISTER_F(DenseFixture, TrotSetupAndSolve)
+    ->ArgsProduct({{10, 40}, {0, 1}})->ArgNames({"N", "hard"})->Unit(benchmark::kMicrosecond);
+BENCHMARK_REGISTER_F(DenseFixture, TrotWarmStart)
+    ->ArgsProduct({{10, 20, 40}, {0, 1}})->ArgNames({"N", "hard"})->Unit(benchmark::kMicrosecond);
 
 class RandomFixture : public benchmark::Fixture {
  public:

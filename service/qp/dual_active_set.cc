@@ -332,7 +332,7 @@ void DualActiveSetSolver::MultiplyRows(const double* x, double* out) const {
   }
 }
 
-void DualActiveSetSolver::CompressRows() {
+bool DualActiveSetSolver::CompressRows() {
   const DenseQp& qp = *qp_;
   const int n = n_;
   const int m = m_;
@@ -343,7 +343,9 @@ void DualActiveSetSolver::CompressRows() {
   // Stops compressing (dense products) once a quarter of the entries are nonzero.
   const int capacity = std::min(nnz_capacity_, static_cast<int>(static_cast<std::int64_t>(m) * n / 4));
   dense_rows_ = false;
+  bool finite = true;
   auto keep = [&](int row, double a) {
+    finite = finite && std::isfinite(a);
     if (nnz == capacity) {
       dense_rows_ = true;
       return;
@@ -376,13 +378,14 @@ void DualActiveSetSolver::CompressRows() {
   }
   a_col_start_[n] = nnz;
   if (dense_rows_) {  // fairly dense A: Eigen's matrix-vector products beat index loops
+    finite = (qp.A.array() * 0.0).sum() == 0.0;
     for (int i = 0; i < m; ++i) inv_norm_[n + i] = qp.A.row(i).squaredNorm();
   }
   for (int i = 0; i < m; ++i) {
     const double norm2 = inv_norm_[n + i];
     inv_norm_[n + i] = norm2 > 0.0 ? 1.0 / std::sqrt(norm2) : 1.0;
   }
-  if (dense_rows_) return;
+  if (dense_rows_ || !finite) return finite;
   // Then by rows (counting sort of the column-ordered entries: columns stay sorted).
   for (int i = 0; i < m; ++i) row_start_[i + 1] += row_start_[i];
   for (int i = 0; i < m; ++i) row_fill_[i] = row_start_[i];
@@ -393,6 +396,7 @@ void DualActiveSetSolver::CompressRows() {
       row_value_[slot] = a_value_[k];
     }
   }
+  return true;
 }
 
 void DualActiveSetSolver::WarmStart() {
@@ -534,26 +538,47 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
     n_ = m_ = 0;
     return Finish(SolveStatus::kInvalidInput, start);
   }
-  if (const auto bad = CheckDenseQp(qp)) {
+  // The checks of CheckDenseQp(), fused with the passes over H and A the solver makes
+  // anyway (a separate pass costs as much as the copy for large problems).
+  if (qp.H.rows() != n || qp.H.cols() != n || qp.lb.size() != n || qp.ub.size() != n ||
+      qp.A.rows() != m || (m > 0 && qp.A.cols() != n) || qp.ubA.size() != m) {
     n_ = m_ = 0;
-    if (*bad == SolveStatus::kNonFiniteInput) {
-      n_ = n;
-      m_ = m;
-      x_.head(n).setZero();
-      y_.head(m).setZero();
-      z_.head(n).setZero();
-    }
-    return Finish(*bad, start);
+    return Finish(SolveStatus::kInvalidInput, start);
   }
   n_ = n;
   m_ = m;
   x_.head(n).setZero();
   y_.head(m).setZero();
   z_.head(n).setZero();
+  bool finite = (qp.g.array() * 0.0).sum() == 0.0;
+  bool ordered = true;
+  for (int j = 0; j < n; ++j) {
+    const double lo = qp.lb[j], hi = qp.ub[j];
+    finite = finite && !std::isnan(lo) && !std::isnan(hi);
+    ordered = ordered && lo <= hi && lo < kInfinity && hi > -kInfinity;
+    lower_[j] = lo <= -kInfinity ? -kInf : lo;
+    upper_[j] = hi >= kInfinity ? kInf : hi;
+    inv_norm_[j] = 1.0;
+  }
+  for (int i = 0; i < m; ++i) {
+    const double lo = qp.lbA[i], hi = qp.ubA[i];
+    finite = finite && !std::isnan(lo) && !std::isnan(hi);
+    ordered = ordered && lo <= hi && lo < kInfinity && hi > -kInfinity;
+    lower_[n + i] = lo <= -kInfinity ? -kInf : lo;
+    upper_[n + i] = hi >= kInfinity ? kInf : hi;
+  }
+  // H's lower triangle into the factor's storage, checking all of H on the way.
+  MatrixMap L(l_.data(), n, n);
+  for (int j = 0; j < n; ++j) {
+    const auto column = qp.H.col(j);
+    finite = finite && (column.array() * 0.0).sum() == 0.0;
+    L.col(j).tail(n - j) = column.tail(n - j);
+  }
+  finite = CompressRows() && finite;
+  if (!finite) return Finish(SolveStatus::kNonFiniteInput, start);
+  if (!ordered) return Finish(SolveStatus::kInvalidInput, start);
 
   // Cholesky factor of H (+ regularisation) in place.
-  MatrixMap L(l_.data(), n, n);
-  L.triangularView<Eigen::Lower>() = qp.H.triangularView<Eigen::Lower>();
   if (settings_.hessian_regularization > 0.0) {
     L.diagonal().array() += settings_.hessian_regularization;
   }
@@ -570,18 +595,6 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
   x_unconstrained_.head(n) = -qp.g;
   ForwardSubstitute(l_.data(), n, 0, x_unconstrained_.data());
   BackSubstituteTransposed(l_.data(), n, x_unconstrained_.data());
-
-  // Constraint data: bounds first, then rows; A compressed by columns; row norms.
-  for (int j = 0; j < n; ++j) {
-    lower_[j] = qp.lb[j] <= -kInfinity ? -kInf : qp.lb[j];
-    upper_[j] = qp.ub[j] >= kInfinity ? kInf : qp.ub[j];
-    inv_norm_[j] = 1.0;
-  }
-  for (int i = 0; i < m; ++i) {
-    lower_[n + i] = qp.lbA[i] <= -kInfinity ? -kInf : qp.lbA[i];
-    upper_[n + i] = qp.ubA[i] >= kInfinity ? kInf : qp.ubA[i];
-  }
-  CompressRows();
 
   const int total = n + m;
   std::fill_n(state_.begin(), total, ConstraintState::kInactive);

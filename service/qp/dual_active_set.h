@@ -139,7 +139,8 @@ class DualActiveSetSolver {
   // out = A x (m), through the compressed rows or the dense A.
   void MultiplyRows(const double* x, double* out) const;
   // Compresses A (by columns and rows), computes the row norms, picks dense_rows_.
-  void CompressRows();
+  // Returns false if A holds a NaN or ±inf.
+  bool CompressRows();
   // Dual iteration from the current working set. Returns the status.
   SolveStatus Iterate(int* iterations);
   void WarmStart();

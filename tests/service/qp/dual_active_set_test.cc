@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "bench/qp/condensed_trot_qp.h"
 #include "tests/service/qp/random_qp.h"
 #include "tests/support/alloc_counter.h"
 
@@ -441,6 +442,45 @@ TEST(DualActiveSetTest, SolveDoesNotAllocate) {
     const SolveStatus status = solver.Solve(big);
     EXPECT_EQ(counter.count(), 0);
     EXPECT_EQ(status, SolveStatus::kSolved);
+  }
+}
+
+TEST(DualActiveSetTest, CondensedTrotQpsSatisfyKktAndWarmStartHelps) {
+  // MPC-shaped problems (12-state SRB, 2 stance legs, friction pyramid, f_z limits) from
+  // gentle to hard (f_z limits binding over much of the horizon), N = 10 and 40.
+  for (int horizon : {10, 40}) {
+    for (double disturbance : {1.0, 6.0, 10.0}) {
+      SCOPED_TRACE("N " + std::to_string(horizon) + " disturbance " + std::to_string(disturbance));
+      bench::TrotQpOptions o;
+      o.horizon = horizon;
+      o.disturbance = disturbance;
+      o.yaw_rate = 0.3 * disturbance;
+      const DenseQp qp = bench::CondensedTrotQp(o);
+      EXPECT_EQ(qp.num_variables(), 6 * horizon);
+      EXPECT_EQ(qp.num_constraints(), 10 * horizon);
+      DualActiveSetSettings cold_settings;
+      cold_settings.common.warm_start = false;
+      DualActiveSetSolver cold = MakeSolver(qp, cold_settings);
+      ASSERT_EQ(cold.Solve(qp), SolveStatus::kSolved);
+      // Residuals relative to the problem's scale (forces ~100 N, H entries ~1e-2..1e2).
+      const KktResiduals r = ComputeKktResiduals(qp, cold.x(), cold.y(), cold.z());
+      EXPECT_LE(r.primal, 1e-6);
+      EXPECT_LE(r.dual, 1e-6 * (1.0 + qp.g.cwiseAbs().maxCoeff()));
+      EXPECT_LE(r.complementarity, 1e-6);
+      // The next tick: slightly different state error; warm start from this tick.
+      o.disturbance *= 1.02;
+      o.yaw0 += 0.01;
+      const DenseQp next = bench::CondensedTrotQp(o);
+      DualActiveSetSolver warm = MakeSolver(qp);
+      ASSERT_EQ(warm.Solve(qp), SolveStatus::kSolved);
+      ASSERT_EQ(warm.Solve(next), SolveStatus::kSolved);
+      ASSERT_EQ(cold.Solve(next), SolveStatus::kSolved);
+      EXPECT_LT((warm.x() - cold.x()).cwiseAbs().maxCoeff(), 1e-7 * (1.0 + cold.x().cwiseAbs().maxCoeff()));
+      EXPECT_LE(warm.info().iterations, cold.info().iterations);
+      if (cold.info().iterations > 3) {
+        EXPECT_LT(warm.info().iterations, cold.info().iterations);
+      }
+    }
   }
 }
 
