@@ -26,3 +26,13 @@ target_include_directories(teleop_tmux_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(teleop_tmux_test PRIVATE
   QUADMPC_TELEOP_BIN="$<TARGET_FILE:quadmpc-teleop>")
 add_dependencies(teleop_tmux_test quadmpc-teleop)
+
+# The demo front end with the fake robot: outputs, cleanup (also on Ctrl-C), missing programs.
+find_program(QUADMPC_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(QUADMPC_DEBIAN_PYTHON)
+  add_test(NAME demo_front_end
+    COMMAND ${QUADMPC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/demo_test.py
+            ${PROJECT_BINARY_DIR} $<TARGET_FILE:fake_robot>
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(demo_front_end PROPERTIES LABELS loopback TIMEOUT 300)
+endif()

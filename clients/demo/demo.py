@@ -1,0 +1,395 @@
+#!/usr/bin/python3
+"""quadmpc demo: the simulator, the MPC service and a mission, over DDS on loopback.
+
+Starts quadmpc-sim (lock-step, the mission's start pose and pushes), quadmpc-service and
+quadmpc-mission as separate processes on the loopback profile and a fresh random domain,
+shows one live progress line, cleans every process up on exit or Ctrl-C, then prints a
+summary table and writes summary.json, log.csv, logs/ and PNG plots into out/demo/.
+
+Python 3 with Debian's python3-yaml and python3-matplotlib only.
+"""
+import argparse
+import ctypes
+import json
+import os
+import random
+import select
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+
+PROGRAMS = {
+    "quadmpc-sim": "the Simbody A1 simulator (sim/node, issue 5)",
+    "quadmpc-service": "the MPC controller service (service/node, issue 6)",
+    "quadmpc-mission": "the mission runner (clients/mission, issue 6)",
+}
+
+
+def say(text):
+    print(f"[demo] {text}", file=sys.stderr, flush=True)
+
+
+def find_program(build, name):
+    """The built executable `name` under `build` (as ./quadmpc finds it), or None."""
+    for dirpath, dirnames, filenames in os.walk(build):
+        dirnames[:] = [d for d in dirnames if d != "CMakeFiles"]
+        if name in filenames:
+            path = os.path.join(dirpath, name)
+            if os.access(path, os.X_OK) and os.path.isfile(path):
+                return path
+    return None
+
+
+_libc = None
+
+
+def _die_with_parent():
+    """In the child: SIGTERM when the demo dies, even by SIGKILL (no orphans)."""
+    global _libc
+    try:
+        if _libc is None:
+            _libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        _libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+class Children:
+    """The demo's processes: one process group, stopped in reverse start order."""
+
+    def __init__(self):
+        self.procs = []  # (name, Popen, log file)
+        self.pgid = None
+
+    def start(self, name, argv, log_path, stdout_pipe=False):
+        log = open(log_path, "w")
+        log.write("$ " + " ".join(argv) + "\n")
+        log.flush()
+
+        def preexec():
+            _die_with_parent()
+            os.setpgid(0, self.pgid or 0)
+
+        proc = subprocess.Popen(
+            argv,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.PIPE if stdout_pipe else log,
+            stderr=log,
+            preexec_fn=preexec,
+            cwd=ROOT,
+        )
+        if self.pgid is None:
+            self.pgid = proc.pid
+        self.procs.append((name, proc, log))
+        return proc
+
+    def stop(self, timeout=5.0):
+        """SIGTERM each (mission first), wait, then SIGKILL the group's leftovers."""
+        for name, proc, _ in reversed(self.procs):
+            if proc.poll() is None:
+                try:
+                    proc.send_signal(signal.SIGTERM)
+                except ProcessLookupError:
+                    pass
+        deadline = time.monotonic() + timeout
+        for name, proc, _ in self.procs:
+            try:
+                proc.wait(max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                say(f"{name} did not stop within {timeout:.0f} s: killing it")
+                proc.kill()
+                proc.wait()
+        if self.pgid is not None:
+            try:
+                os.killpg(self.pgid, signal.SIGKILL)  # anything they started
+            except (ProcessLookupError, PermissionError):
+                pass
+        for _, _, log in self.procs:
+            log.close()
+
+    def exited(self):
+        """(name, code) of the first child that has exited, else None."""
+        for name, proc, _ in self.procs:
+            code = proc.poll()
+            if code is not None:
+                return name, code
+        return None
+
+
+def tail(path, lines=15):
+    try:
+        with open(path, errors="replace") as f:
+            return "".join(f.readlines()[-lines:])
+    except OSError:
+        return ""
+
+
+def load_mission(path):
+    import yaml
+
+    with open(path) as f:
+        return yaml.safe_load(f) or {}
+
+
+def progress_line(p):
+    cmd = f"cmd vx {p.get('cmd_vx', 0):+.2f} vy {p.get('cmd_vy', 0):+.2f} yaw {p.get('cmd_yaw_rate', 0):+.2f}"
+    return (f"t {p.get('t', 0):6.2f} / {p.get('duration', 0):.1f} s | mode {p.get('mode', '?'):<10} "
+            f"gait {p.get('gait', '?'):<6} | {cmd} | speed {p.get('speed', 0):4.2f} m/s "
+            f"height {p.get('height', 0):.3f} m | {p.get('state', '?')}"
+            + (" | FELL" if p.get("fell") else ""))
+
+
+def fmt(value, spec="{:.3f}", unit=""):
+    if value is None:
+        return "-"
+    return spec.format(value) + (f" {unit}" if unit else "")
+
+
+def summary_table(s):
+    """Rows (label, value) of the summary, for the terminal."""
+    solve = s.get("mpc_solve_ms", {})
+    lat = s.get("control_latency_ms", {})
+    rows = [
+        ("mission", f"{s.get('mission')} ({s.get('outcome')})"),
+        ("fell", ("YES: " + s.get("fall_reason", "") + f" at {s.get('fell_at', 0):.2f} s")
+         if s.get("fell") else "no"),
+        ("sim time", fmt(s.get("duration_s"), "{:.2f}", "s")),
+        ("distance walked", fmt(s.get("distance_m"), "{:.2f}", "m")
+         + f"  (net {fmt(s.get('displacement_m'), '{:.2f}', 'm')})"),
+        ("vx RMS error", fmt(s.get("vx_rms_error"), "{:.3f}", "m/s")),
+        ("vy RMS error", fmt(s.get("vy_rms_error"), "{:.3f}", "m/s")),
+        ("yaw rate RMS error", fmt(s.get("yaw_rate_rms_error"), "{:.3f}", "rad/s")),
+        ("height RMS error", fmt(s.get("height_rms_error"), "{:.4f}", "m")),
+        ("max |roll| / |pitch|", f"{s.get('max_roll_deg', 0):.1f} / {s.get('max_pitch_deg', 0):.1f} deg"),
+        ("MPC solve p50 / p99 / max", f"{fmt(solve.get('p50'), '{:.2f}')} / {fmt(solve.get('p99'), '{:.2f}')}"
+         f" / {fmt(solve.get('max'), '{:.2f}')} ms  ({solve.get('count', 0)} solves)"),
+        ("control latency p50 / p99", f"{fmt(lat.get('p50'), '{:.2f}')} / {fmt(lat.get('p99'), '{:.2f}')} ms"),
+        ("missed commands (sim)", str(s.get("missed_commands", "-"))),
+        ("faults", ", ".join(f"{f['fault']} at {f['t']:.2f} s" for f in s.get("faults", [])) or "none"),
+    ]
+    run = s.get("run", {})
+    if run:
+        rows.append(("real-time factor", f"{run.get('realtime_factor', 0):.2f} (wall {run.get('wall_time_s', 0):.1f} s)"))
+    return rows
+
+
+def print_table(rows, out=sys.stdout):
+    width = max(len(k) for k, _ in rows)
+    print("", file=out)
+    print("  " + "quadmpc demo summary".center(width + 40), file=out)
+    print("  " + "-" * (width + 40), file=out)
+    for key, value in rows:
+        print(f"  {key:<{width}}  {value}", file=out)
+    print("  " + "-" * (width + 40), file=out)
+
+
+def segments_table(s, out=sys.stdout):
+    segs = s.get("segments", [])
+    if not segs:
+        return
+    print("\n  per command (settled samples only):", file=out)
+    print(f"  {'t [s]':>11}  {'mode':<10} {'gait':<6} {'cmd vx':>6} {'vx':>6} {'cmd vy':>6} {'vy':>6}"
+          f" {'cmd yaw':>7} {'yaw':>6} {'height':>6}", file=out)
+    for g in segs:
+        def m(key):
+            v = g.get(key)
+            return "-" if v is None else f"{v:+.2f}"
+        h = g.get("mean_height")
+        print(f"  {g['t_start']:5.1f}-{g['t_end']:<5.1f}  {g['mode']:<10} {g['gait']:<6} {g['cmd_vx']:+6.2f} "
+              f"{m('mean_vx'):>6} {g['cmd_vy']:+6.2f} {m('mean_vy'):>6} {g['cmd_yaw_rate']:+7.2f} "
+              f"{m('mean_yaw_rate'):>6} {('-' if h is None else f'{h:.3f}'):>6}", file=out)
+
+
+def main():
+    parser = argparse.ArgumentParser(
+        prog="./quadmpc demo",
+        description="Closed-loop demo: quadmpc-sim + quadmpc-service + quadmpc-mission over DDS "
+                    "(loopback profile, fresh random domain). Writes summary.json, log.csv, logs/ "
+                    "and PNG plots into the output directory.")
+    parser.add_argument("--mission", default=os.path.join(ROOT, "missions", "demo.yaml"),
+                        help="mission file (default missions/demo.yaml)")
+    parser.add_argument("--duration", type=float, help="override the mission's duration, s of sim time")
+    parser.add_argument("--formulation", help="MPC formulation for the service: condensed, sparse, sparse_stance")
+    parser.add_argument("--solver", help="QP solver for the service: dual_active_set, admm, riccati_ipm")
+    parser.add_argument("--realtime", action="store_true",
+                        help="sim on the wall clock and the MPC on a worker thread (default: lock-step)")
+    parser.add_argument("--viz", action="store_true", help="open the Simbody visualizer (needs a display)")
+    parser.add_argument("--out", default=os.path.join(ROOT, "out", "demo"), help="output directory (default out/demo)")
+    parser.add_argument("--json", help="also copy the summary JSON here")
+    parser.add_argument("--domain", type=int, help="DDS domain (default: random in 1..232)")
+    parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    parser.add_argument("--build", default=os.path.join(ROOT, "build"), help="build directory (./quadmpc passes it)")
+    parser.add_argument("--fake-robot", help=argparse.SUPPRESS)  # tests only: a stand-in for sim + service
+    args = parser.parse_args()
+
+    if not os.path.isfile(args.mission):
+        say(f"mission file {args.mission} not found")
+        return 2
+    found = {name: find_program(args.build, name) for name in PROGRAMS}
+    needed = ["quadmpc-mission"] if args.fake_robot else list(PROGRAMS)
+    missing = [n for n in needed if not found[n]]
+    if missing:
+        say("the demo cannot run yet: these programs are not built in " + args.build + ":")
+        for name in missing:
+            say(f"  {name}: {PROGRAMS[name]}")
+        for name in PROGRAMS:
+            if found[name]:
+                say(f"  ({name} is there: {found[name]})")
+        say("nothing was started.")
+        return 3
+
+    mission_bin = found["quadmpc-mission"]
+    check = subprocess.run([mission_bin, "--check", args.mission], capture_output=True, text=True)
+    if check.returncode != 0:
+        sys.stderr.write(check.stderr)
+        return 2
+    sim_args = subprocess.run([mission_bin, "--print-sim-args", args.mission], capture_output=True,
+                              text=True, check=True).stdout.split()
+    mission = load_mission(args.mission)
+    duration = args.duration or float(mission.get("duration", 0))
+
+    domain = args.domain if args.domain is not None else random.randint(1, 232)
+    out = os.path.abspath(args.out)
+    logs = os.path.join(out, "logs")
+    os.makedirs(logs, exist_ok=True)
+    for stale in ("summary.json", "log.csv"):
+        if os.path.exists(os.path.join(out, stale)):
+            os.remove(os.path.join(out, stale))
+    env_dds = ["--domain", str(domain), "--profile", "loopback"]
+    os.environ["QUADMPC_DOMAIN"] = str(domain)
+    os.environ["QUADMPC_PROFILE"] = "loopback"
+
+    mission_argv = [mission_bin, args.mission, "--out", out, "--progress", "json"] + env_dds
+    if args.duration:
+        mission_argv += ["--duration", str(args.duration)]
+    service_argv = [found.get("quadmpc-service") or "", "--report-period", "0"] + env_dds
+    if args.formulation:
+        service_argv += ["--formulation", args.formulation]
+    if args.solver:
+        service_argv += ["--solver", args.solver]
+    if args.realtime:
+        service_argv.append("--realtime")
+    sim_argv = [found.get("quadmpc-sim") or "", "--mode", "realtime" if args.realtime else "lockstep"] \
+        + sim_args + env_dds
+    if args.viz:
+        if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
+            sim_argv.append("--visualize")
+        else:
+            say("--viz: no display (DISPLAY is not set); running without the visualizer")
+
+    say(f"mission {os.path.relpath(args.mission, ROOT)}: {duration:.1f} s of sim time, start pose "
+        f"{mission.get('start_pose', 'lying')}, {'real time' if args.realtime else 'lock-step'}; "
+        f"DDS domain {domain}, profile loopback")
+    say(f"output: {out} (process logs in {logs})")
+
+    children = Children()
+    stop_signal = []
+
+    def on_signal(signum, frame):
+        stop_signal.append(signum)
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGHUP, on_signal)
+
+    tty = sys.stdout.isatty()
+    mission_code = None
+    last = {}
+    started = time.monotonic()
+    try:
+        runner = children.start("quadmpc-mission", mission_argv, os.path.join(logs, "mission.log"), stdout_pipe=True)
+        if args.fake_robot:
+            say("TEST MODE: a fake robot stands in for quadmpc-sim and quadmpc-service")
+            children.start("fake_robot", [args.fake_robot, str(domain)], os.path.join(logs, "fake_robot.log"))
+        else:
+            children.start("quadmpc-service", service_argv, os.path.join(logs, "service.log"))
+            children.start("quadmpc-sim", sim_argv, os.path.join(logs, "sim.log"))
+        buffer = b""
+        last_print = 0.0
+        while True:
+            if stop_signal:
+                if tty:
+                    print("", flush=True)
+                say(f"signal {stop_signal[0]}: stopping everything")
+                break
+            ready, _, _ = select.select([runner.stdout], [], [], 0.2)
+            if ready:
+                chunk = os.read(runner.stdout.fileno(), 65536)
+                buffer += chunk
+                while b"\n" in buffer:
+                    line, buffer = buffer.split(b"\n", 1)
+                    try:
+                        p = json.loads(line)
+                    except ValueError:
+                        continue
+                    if p.get("event") == "progress":
+                        last = p
+                now = time.monotonic()
+                if last and tty:
+                    sys.stdout.write("\r\x1b[K" + progress_line(last)[: shutil.get_terminal_size().columns - 1])
+                    sys.stdout.flush()
+                elif last and now - last_print > 5.0:
+                    print(progress_line(last), flush=True)
+                    last_print = now
+                if not chunk:  # the runner closed its stdout: it is finishing
+                    mission_code = runner.wait()
+                    break
+            exited = children.exited()
+            if exited and exited[0] != "quadmpc-mission":
+                name, code = exited
+                if tty:
+                    print("", flush=True)
+                say(f"{name} exited early with status {code}; the end of its log:")
+                sys.stderr.write(tail(os.path.join(logs, name + ".log")))
+                break
+            if exited:
+                mission_code = runner.wait()
+                break
+            if not last and time.monotonic() - started > 60:
+                say("no progress from the mission runner after 60 s; see the logs")
+                break
+    finally:
+        if tty and last:
+            print("", flush=True)
+        children.stop()
+    if mission_code is None:
+        mission_code = children.procs[0][1].returncode
+    say(f"all processes stopped (mission runner exit status {mission_code})")
+
+    summary_path = os.path.join(out, "summary.json")
+    if not os.path.exists(summary_path):
+        say("no summary was written; the end of the mission runner's log:")
+        sys.stderr.write(tail(os.path.join(logs, "mission.log")))
+        return 4
+    with open(summary_path) as f:
+        summary = json.load(f)
+    print_table(summary_table(summary))
+    segments_table(summary)
+    if args.json:
+        os.makedirs(os.path.dirname(os.path.abspath(args.json)) or ".", exist_ok=True)
+        shutil.copyfile(summary_path, args.json)
+
+    if not args.no_plots:
+        try:
+            import plots
+            written = plots.make_all(out)
+            print(f"\n  plots: " + ", ".join(os.path.relpath(p, ROOT) if p.startswith(ROOT) else p
+                                            for p in written))
+        except Exception as e:  # plots are a bonus; the run's result stands
+            say(f"plots failed: {e}")
+    print(f"  summary: {summary_path}\n  log:     {os.path.join(out, 'log.csv')}\n")
+    if stop_signal:
+        return 130
+    if summary.get("fell"):
+        say("the robot FELL: " + summary.get("fall_reason", ""))
+    return mission_code if mission_code is not None else 4
+
+
+if __name__ == "__main__":
+    sys.exit(main())
