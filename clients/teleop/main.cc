@@ -88,18 +88,26 @@ int Send(const quadmpc::dds::DdsOptions& options, const std::vector<std::string>
     quadmpc::dds::Participant reader_participant(options, "quadmpc-teleop-send-base");
     auto command_reader = reader_participant.MakeReader<msg::GaitCommand>();
     auto status_reader = reader_participant.MakeReader<msg::ControllerStatus>();
-    const auto deadline = Clock::now() + std::chrono::milliseconds(
-                                             static_cast<int>(std::min(wait_s, 1.5) * 1000));
+    // Discovery first (up to 3 s), then up to 1 s for the latched (transient local)
+    // samples of whoever matched.
+    const auto match_deadline =
+        Clock::now() + std::chrono::milliseconds(static_cast<int>(std::min(wait_s, 3.0) * 1000));
+    std::optional<Clock::time_point> data_deadline;
     msg::GaitCommand latest_command;
     msg::ControllerStatus latest_status;
     bool have_command = false, have_status = false;
-    while (Clock::now() < deadline && !have_command) {
+    while (!have_command) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       if (command_reader.TakeLatest(&latest_command)) have_command = true;
       if (status_reader.TakeLatest(&latest_status)) have_status = true;
-      // Nobody writes commands but the controller has spoken: its status will do.
+      const auto now = Clock::now();
+      const bool matched = command_reader.matched() > 0 || status_reader.matched() > 0;
+      if (matched && !data_deadline) data_deadline = now + std::chrono::milliseconds(1000);
+      if (!matched && now > match_deadline) break;
+      if (data_deadline && now > *data_deadline) break;
+      // The controller has spoken and no command writer is alive: its status will do.
       if (have_status && command_reader.matched() == 0 &&
-          Clock::now() + std::chrono::milliseconds(1000) > deadline) {
+          now > match_deadline - std::chrono::milliseconds(2500)) {
         break;
       }
     }

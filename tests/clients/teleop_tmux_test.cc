@@ -187,6 +187,7 @@ TEST_F(TeleopTmux, KeysProduceGaitCommandsAndTheScreenShowsTheStatus) {
   // Esc quits and gives the terminal back.
   pane.SendKeys("Escape");
   screen = pane.WaitFor("TELEOP_EXIT=", std::chrono::seconds(5));
+  screen = pane.WaitFor("baud", std::chrono::seconds(5));  // stty -a has printed
   EXPECT_NE(screen.find("TELEOP_EXIT=0"), std::string::npos) << screen;
   EXPECT_TRUE(TerminalRestored(screen)) << screen;
 }
@@ -200,6 +201,7 @@ TEST_F(TeleopTmux, SigtermRestoresTheTerminal) {
   ASSERT_GT(teleop, 0);
   ASSERT_EQ(kill(teleop, SIGTERM), 0);
   screen = pane.WaitFor("TELEOP_EXIT=", std::chrono::seconds(5));
+  screen = pane.WaitFor("baud", std::chrono::seconds(5));  // stty -a has printed
   EXPECT_NE(screen.find("TELEOP_EXIT=143"), std::string::npos) << screen;
   EXPECT_NE(screen.find("stopped by signal 15"), std::string::npos) << screen;
   EXPECT_TRUE(TerminalRestored(screen)) << screen;
@@ -210,7 +212,8 @@ TEST_F(TeleopTmux, CtrlCQuits) {
   ASSERT_NE(pane.WaitFor("quadmpc teleop", std::chrono::seconds(15)).find("quadmpc teleop"),
             std::string::npos);
   pane.SendKeys("C-c");
-  const std::string screen = pane.WaitFor("TELEOP_EXIT=", std::chrono::seconds(5));
+  std::string screen = pane.WaitFor("TELEOP_EXIT=", std::chrono::seconds(5));
+  screen = pane.WaitFor("baud", std::chrono::seconds(5));  // stty -a has printed
   EXPECT_NE(screen.find("TELEOP_EXIT=0"), std::string::npos) << screen;
   EXPECT_TRUE(TerminalRestored(screen)) << screen;
 }
