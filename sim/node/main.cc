@@ -1,0 +1,56 @@
+// quadmpc-sim: the Simbody A1 as a DDS participant. `quadmpc-sim --help` lists the flags.
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <exception>
+
+#include "sim/node/sim_config.h"
+#include "sim/node/sim_node.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop.store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  quadmpc::sim::SimConfig config;
+  const int parsed = quadmpc::sim::ParseCommandLine(argc, argv, &config);
+  if (parsed >= 0) return parsed;
+
+  struct sigaction action {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+
+  try {
+    std::printf("quadmpc-sim: %s, %s start, %.0f Hz, step %.6f s, friction %.2f, %zu push(es), "
+                "domain %d, profile %s, urdf %s\n",
+                std::string(quadmpc::sim::ToString(config.mode)).c_str(),
+                std::string(quadmpc::sim::ToString(config.start_pose)).c_str(), config.rate,
+                config.plant.step_size, config.plant.friction_coefficient, config.plant.pushes.size(),
+                config.dds.domain, config.dds.profile.c_str(), config.plant.urdf_path.c_str());
+    std::fflush(stdout);
+    quadmpc::sim::SimNode node(config);
+    const quadmpc::sim::SimSummary s = node.Run(g_stop);
+    std::printf("quadmpc-sim summary: session %08x, sim %.3f s in %.3f s wall (rtf %.2f), states %llu "
+                "(write failures %llu), commands %llu (accepted %llu, rejected %llu, stale %llu), "
+                "missed %llu, watchdog trips %llu, overruns %llu%s\n",
+                s.sim_session, s.sim_time, s.wall_time, s.real_time_factor(),
+                static_cast<unsigned long long>(s.states_published),
+                static_cast<unsigned long long>(s.write_failures),
+                static_cast<unsigned long long>(s.commands_received),
+                static_cast<unsigned long long>(s.plant.commands_accepted),
+                static_cast<unsigned long long>(s.plant.commands_rejected),
+                static_cast<unsigned long long>(s.stale_commands),
+                static_cast<unsigned long long>(s.missed_commands),
+                static_cast<unsigned long long>(s.plant.watchdog_trips),
+                static_cast<unsigned long long>(s.overruns), s.stopped_by_signal ? " (stopped by signal)" : "");
+    std::fflush(stdout);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quadmpc-sim: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

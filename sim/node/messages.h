@@ -1,0 +1,27 @@
+// The one place where the sim converts between DDS messages and plant structs.
+#pragma once
+
+#include <cstdint>
+
+#include "idl/joint_command.h"
+#include "idl/robot_state.h"
+#include "sim/plant/plant_types.h"
+
+namespace quadmpc::sim {
+
+/// Everything RobotState carries besides the plant sample.
+struct StateHeader {
+  std::uint64_t seq = 0;
+  std::uint32_t sim_session = 0;
+  std::uint32_t missed_commands = 0;
+  std::uint32_t rejected_commands = 0;
+  std::uint32_t watchdog_trips = 0;
+};
+
+/// Fills every field of *out (stamp = sample time).
+void ToRobotState(const PlantSample& sample, const StateHeader& header, msg::RobotState* out);
+
+/// Copies the five per-joint arrays; validation is the plant's (A1Plant::SetCommand).
+void FromJointCommand(const msg::JointCommand& in, MotorCommand* out);
+
+}  // namespace quadmpc::sim

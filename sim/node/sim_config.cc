@@ -1,0 +1,247 @@
+#include "sim/node/sim_config.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace quadmpc::sim {
+namespace {
+
+std::string Trim(std::string_view s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string_view::npos) return "";
+  const auto e = s.find_last_not_of(" \t");
+  return std::string(s.substr(b, e - b + 1));
+}
+
+SteppingMode ParseMode(const std::string& text) {
+  if (text == "lockstep" || text == "lock-step") return SteppingMode::kLockStep;
+  if (text == "realtime" || text == "real-time") return SteppingMode::kRealTime;
+  throw std::invalid_argument("mode must be lockstep or realtime, got '" + text + "'");
+}
+
+StartPose ParseStartPose(const std::string& text) {
+  if (text == "standing") return StartPose::kStanding;
+  if (text == "lying") return StartPose::kLying;
+  throw std::invalid_argument("start_pose must be standing or lying, got '" + text + "'");
+}
+
+std::string ExecutableDir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : exe.parent_path().string();
+}
+
+}  // namespace
+
+std::string_view ToString(SteppingMode mode) {
+  switch (mode) {
+    case SteppingMode::kLockStep: return "lockstep";
+    case SteppingMode::kRealTime: return "realtime";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> SimConfig::Validate() const {
+  std::vector<std::string> e = plant.Validate();
+  std::ostringstream os;
+  if (!(std::isfinite(rate) && rate > 0.0 && rate <= 10000.0)) {
+    os << "rate must be in (0, 10000] Hz, got " << rate;
+    e.push_back(os.str());
+  } else if (std::isfinite(plant.step_size) && plant.step_size > 0.0) {
+    const double steps = 1.0 / (rate * plant.step_size);
+    if (steps < 0.5 || std::abs(steps - std::round(steps)) > 1e-6 * steps) {
+      os << "rate " << rate << " Hz is not a whole number of steps of " << plant.step_size
+         << " s (1 / (rate step) = " << steps << ")";
+      e.push_back(os.str());
+    }
+  }
+  if (!(std::isfinite(duration) && duration >= 0.0)) {
+    e.push_back("duration must be >= 0 s, got " + std::to_string(duration));
+  }
+  if (!(std::isfinite(command_timeout) && command_timeout > 0.0)) {
+    e.push_back("command_timeout must be > 0 s, got " + std::to_string(command_timeout));
+  }
+  if (!(std::isfinite(status_period) && status_period >= 0.0)) {
+    e.push_back("status_period must be >= 0 s, got " + std::to_string(status_period));
+  }
+  if (dds.domain < 0 || dds.domain > dds::kMaxDomainId) {
+    e.push_back("domain must be in [0, " + std::to_string(dds::kMaxDomainId) + "], got " +
+                std::to_string(dds.domain));
+  }
+  return e;
+}
+
+int SimConfig::steps_per_period() const {
+  return static_cast<int>(std::lround(1.0 / (rate * plant.step_size)));
+}
+
+Push ParsePush(std::string_view text) {
+  Push push;
+  bool have_time = false;
+  std::string_view rest = text;
+  while (!rest.empty()) {
+    const auto comma = rest.find(',');
+    const std::string item = Trim(rest.substr(0, comma));
+    rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) {
+      throw std::invalid_argument("push '" + std::string(text) + "': '" + item +
+                                  "' is not key=value (keys t, fx, fy, fz, duration)");
+    }
+    const std::string key = Trim(item.substr(0, eq));
+    const std::string value_text = Trim(item.substr(eq + 1));
+    double value = 0.0;
+    try {
+      std::size_t used = 0;
+      value = std::stod(value_text, &used);
+      if (used != value_text.size()) throw std::invalid_argument("trailing characters");
+    } catch (const std::exception&) {
+      throw std::invalid_argument("push '" + std::string(text) + "': " + key + " = '" +
+                                  value_text + "' is not a number");
+    }
+    if (key == "t") {
+      push.start_time = value;
+      have_time = true;
+    } else if (key == "fx") {
+      push.force_W.x() = value;
+    } else if (key == "fy") {
+      push.force_W.y() = value;
+    } else if (key == "fz") {
+      push.force_W.z() = value;
+    } else if (key == "duration") {
+      push.duration = value;
+    } else {
+      throw std::invalid_argument("push '" + std::string(text) + "': unknown key '" + key +
+                                  "' (keys t, fx, fy, fz, duration)");
+    }
+  }
+  if (!have_time) throw std::invalid_argument("push '" + std::string(text) + "' needs t=<start time>");
+  return push;
+}
+
+void ApplyYamlFile(const std::string& path, SimConfig* config) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("sim config '" + path + "': " + e.what());
+  }
+  if (!root.IsMap() && !root.IsNull()) throw std::runtime_error("sim config '" + path + "': not a map");
+  for (const auto& item : root) {
+    const std::string key = item.first.as<std::string>();
+    const YAML::Node& v = item.second;
+    try {
+      if (key == "rate") config->rate = v.as<double>();
+      else if (key == "step") config->plant.step_size = v.as<double>();
+      else if (key == "mode") config->mode = ParseMode(v.as<std::string>());
+      else if (key == "start_pose") config->start_pose = ParseStartPose(v.as<std::string>());
+      else if (key == "friction") config->plant.friction_coefficient = v.as<double>();
+      else if (key == "contact_stiffness") config->plant.contact_stiffness = v.as<double>();
+      else if (key == "contact_dissipation") config->plant.contact_dissipation = v.as<double>();
+      else if (key == "watchdog_timeout") config->plant.watchdog_timeout = v.as<double>();
+      else if (key == "duration") config->duration = v.as<double>();
+      else if (key == "command_timeout") config->command_timeout = v.as<double>();
+      else if (key == "status_period") config->status_period = v.as<double>();
+      else if (key == "urdf") config->plant.urdf_path = v.as<std::string>();
+      else if (key == "visualize") config->plant.visualize = v.as<bool>();
+      else if (key == "domain") config->dds.domain = v.as<int>();
+      else if (key == "profile") config->dds.profile = v.as<std::string>();
+      else if (key == "pushes") {
+        if (!v.IsSequence()) throw std::invalid_argument("must be a list");
+        for (const auto& p : v) {
+          if (p.IsScalar()) {
+            config->plant.pushes.push_back(ParsePush(p.as<std::string>()));
+          } else {
+            std::string text;
+            for (const auto& kv : p) {
+              text += (text.empty() ? "" : ",") + kv.first.as<std::string>() + "=" + kv.second.as<std::string>();
+            }
+            config->plant.pushes.push_back(ParsePush(text));
+          }
+        }
+      } else {
+        throw std::runtime_error("sim config '" + path + "': unknown key '" + key + "'");
+      }
+    } catch (const std::runtime_error&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw std::runtime_error("sim config '" + path + "': key '" + key + "': " + e.what());
+    }
+  }
+}
+
+std::string ResolveUrdfPath(const std::string& path) {
+  if (!path.empty()) return path;
+  if (const char* env = std::getenv("QUADMPC_URDF"); env != nullptr && *env) return env;
+  const std::string installed = ExecutableDir() + "/../share/quadmpc/models/a1.urdf";
+  if (std::ifstream(installed).good()) return installed;
+  return QUADMPC_SOURCE_DIR "/models/a1.urdf";
+}
+
+int ParseCommandLine(int argc, char** argv, SimConfig* config) {
+  CLI::App app{"quadmpc-sim: the Simbody A1 as a DDS participant (RobotState out, JointCommand in)"};
+  std::string config_file, mode, start_pose, urdf, profile;
+  std::vector<std::string> pushes;
+  double rate = 0, step = 0, friction = 0, duration = 0, command_timeout = 0, status_period = 0;
+  int domain = 0;
+  bool visualize = false;
+  app.add_option("--config", config_file, "YAML config file (flags override it)");
+  auto* o_rate = app.add_option("--rate", rate, "RobotState / control rate [Hz] (500)");
+  auto* o_step = app.add_option("--step", step, "physics step [s] (0.0005)");
+  auto* o_mode = app.add_option("--mode", mode, "lockstep (default) or realtime");
+  auto* o_pose = app.add_option("--start-pose", start_pose, "standing (default) or lying");
+  auto* o_friction = app.add_option("--friction", friction, "ground friction coefficient (0.8)");
+  auto* o_duration = app.add_option("--duration", duration, "sim time to run [s]; 0 = until SIGINT (0)");
+  auto* o_timeout = app.add_option("--command-timeout", command_timeout,
+                                   "lock-step wait for each JointCommand [s wall] (1.0)");
+  auto* o_status = app.add_option("--status-period", status_period, "status line period [s wall]; 0 = off (1)");
+  auto* o_push = app.add_option("--push", pushes, "push on the trunk, e.g. t=5.0,fy=60,duration=0.1 (repeatable)");
+  auto* o_urdf = app.add_option("--urdf", urdf, "robot URDF (models/a1.urdf)");
+  auto* o_domain = app.add_option("--domain", domain, "DDS domain id (QUADMPC_DOMAIN, 0)");
+  auto* o_profile = app.add_option("--profile", profile, "DDS profile: default, loopback or FILE.xml (QUADMPC_PROFILE)");
+  auto* o_viz = app.add_flag("--visualize", visualize, "open the Simbody visualizer (needs a display)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    config->dds = dds::DdsOptions::FromEnvironment();
+    if (!config_file.empty()) ApplyYamlFile(config_file, config);
+    if (o_rate->count()) config->rate = rate;
+    if (o_step->count()) config->plant.step_size = step;
+    if (o_mode->count()) config->mode = ParseMode(mode);
+    if (o_pose->count()) config->start_pose = ParseStartPose(start_pose);
+    if (o_friction->count()) config->plant.friction_coefficient = friction;
+    if (o_duration->count()) config->duration = duration;
+    if (o_timeout->count()) config->command_timeout = command_timeout;
+    if (o_status->count()) config->status_period = status_period;
+    for (const std::string& p : pushes) config->plant.pushes.push_back(ParsePush(p));
+    (void)o_push;
+    if (o_urdf->count()) config->plant.urdf_path = urdf;
+    if (o_domain->count()) config->dds.domain = domain;
+    if (o_profile->count()) config->dds.profile = profile;
+    if (o_viz->count()) config->plant.visualize = visualize;
+    config->plant.urdf_path = ResolveUrdfPath(config->plant.urdf_path);
+    const std::vector<std::string> errors = config->Validate();
+    if (!errors.empty()) {
+      for (const std::string& e : errors) std::cerr << "quadmpc-sim: " << e << "\n";
+      return 2;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "quadmpc-sim: " << e.what() << "\n";
+    return 2;
+  }
+  return -1;
+}
+
+}  // namespace quadmpc::sim

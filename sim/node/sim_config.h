@@ -1,0 +1,66 @@
+// Configuration of the quadmpc-sim participant: YAML file and command-line flags.
+//
+//   quadmpc-sim [--config sim.yaml] [--rate 500] [--step 0.0005] [--mode lockstep|realtime]
+//               [--start-pose standing|lying] [--friction 0.8] [--duration 10]
+//               [--push t=5.0,fy=60,duration=0.1 ...] [--domain N] [--profile NAME|FILE]
+//
+// Flags override the YAML file, which overrides the defaults. The YAML keys are the flag
+// names with '_' for '-' (see kSimConfigKeys); unknown keys are rejected.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "idl/dds/options.h"
+#include "sim/plant/plant_settings.h"
+#include "sim/plant/plant_types.h"
+
+namespace quadmpc::sim {
+
+enum class SteppingMode {
+  kLockStep,  ///< publish a state, wait for the JointCommand answering it, then step
+  kRealTime,  ///< step with the wall clock, holding the latest command
+};
+std::string_view ToString(SteppingMode mode);
+
+struct SimConfig {
+  /// The plant (urdf_path empty = ResolveUrdfPath("")).
+  PlantSettings plant;
+  /// Pose at t = 0.
+  StartPose start_pose = StartPose::kStanding;
+  SteppingMode mode = SteppingMode::kLockStep;
+  /// RobotState rate = control rate [Hz]; 1 / (rate step) must be an integer.
+  double rate = 500.0;
+  /// Sim time to run [s]; 0 runs until SIGINT/SIGTERM.
+  double duration = 0.0;
+  /// Lock-step: wall time to wait for the JointCommand answering a state [s], > 0.
+  double command_timeout = 1.0;
+  /// Wall time between status lines [s]; 0 = none.
+  double status_period = 1.0;
+  /// DDS domain and profile.
+  dds::DdsOptions dds;
+
+  /// One message per bad field (plant settings included); empty if valid.
+  std::vector<std::string> Validate() const;
+  /// Physics steps per control period (valid configs only).
+  int steps_per_period() const;
+};
+
+/// Parses "t=5.0,fy=60,duration=0.1" (keys t, fx, fy, fz, duration; force in world frame,
+/// N; duration defaults to 0.1 s). Throws std::invalid_argument naming the bad part.
+Push ParsePush(std::string_view text);
+
+/// Applies a YAML file onto `config`. Throws std::runtime_error naming the file and the
+/// key for unknown keys, bad values or an unreadable file.
+void ApplyYamlFile(const std::string& path, SimConfig* config);
+
+/// The A1 URDF: `path` if nonempty, else $QUADMPC_URDF, else
+/// <executable dir>/../share/quadmpc/models/a1.urdf, else the source tree's models/a1.urdf.
+std::string ResolveUrdfPath(const std::string& path);
+
+/// Parses the command line into *config (YAML first, then flags). Returns -1 to go on,
+/// otherwise the exit code (0 after --help, 2 after an error, which it prints).
+int ParseCommandLine(int argc, char** argv, SimConfig* config);
+
+}  // namespace quadmpc::sim

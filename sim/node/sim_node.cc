@@ -1,0 +1,190 @@
+#include "sim/node/sim_node.h"
+
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <thread>
+
+#include "idl/dds/participant.h"
+#include "sim/node/messages.h"
+#include "sim/plant/a1_plant.h"
+
+namespace quadmpc::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+std::uint32_t NewSession() {
+  std::random_device rd;
+  std::uint32_t s = 0;
+  while (s == 0) s = rd();
+  return s;
+}
+
+}  // namespace
+
+class SimNode::Impl {
+ public:
+  explicit Impl(const SimConfig& config)
+      : config_(config),
+        plant_(config.plant),
+        participant_(config.dds, "quadmpc-sim"),
+        state_writer_(participant_.MakeWriter<msg::RobotState>()),
+        command_reader_(participant_.MakeReader<msg::JointCommand>()) {
+    plant_.Reset(config_.start_pose);
+    summary_.sim_session = NewSession();
+  }
+
+  SimSummary Run(const std::atomic<bool>& stop);
+
+ private:
+  void Publish(std::uint64_t seq);
+  void Apply(const msg::JointCommand& command);
+  bool WaitForPeers(const std::atomic<bool>& stop);
+  void MaybePrintStatus(bool force);
+
+  SimConfig config_;
+  A1Plant plant_;
+  dds::Participant participant_;
+  dds::Writer<msg::RobotState> state_writer_;
+  dds::Reader<msg::JointCommand> command_reader_;
+  msg::RobotState state_msg_;
+  msg::JointCommand command_msg_;
+  MotorCommand motor_command_;
+  SimSummary summary_;
+  Clock::time_point start_;
+  Clock::time_point last_status_;
+  std::uint64_t seq_ = 0;
+};
+
+void SimNode::Impl::Publish(std::uint64_t seq) {
+  StateHeader header;
+  header.seq = seq;
+  header.sim_session = summary_.sim_session;
+  header.missed_commands = static_cast<std::uint32_t>(summary_.missed_commands);
+  header.rejected_commands = static_cast<std::uint32_t>(plant_.counters().commands_rejected);
+  header.watchdog_trips = static_cast<std::uint32_t>(plant_.counters().watchdog_trips);
+  ToRobotState(plant_.sample(), header, &state_msg_);
+  if (state_writer_.Write(state_msg_)) {
+    ++summary_.states_published;
+  } else {
+    ++summary_.write_failures;
+  }
+}
+
+void SimNode::Impl::Apply(const msg::JointCommand& command) {
+  ++summary_.commands_received;
+  FromJointCommand(command, &motor_command_);
+  const CommandStatus status = plant_.SetCommand(motor_command_);
+  if (status != CommandStatus::kAccepted) {
+    const std::uint64_t n = plant_.counters().commands_rejected;
+    if (n <= 5 || n % 1000 == 0) {
+      std::fprintf(stderr, "quadmpc-sim: JointCommand seq %llu %s (%llu rejected so far)\n",
+                   static_cast<unsigned long long>(command.seq()),
+                   std::string(ToString(status)).c_str(), static_cast<unsigned long long>(n));
+    }
+  }
+}
+
+bool SimNode::Impl::WaitForPeers(const std::atomic<bool>& stop) {
+  Clock::time_point last_print = Clock::now();
+  while (state_writer_.matched() < 1 || command_reader_.matched() < 1) {
+    if (stop.load()) return false;
+    if (config_.status_period > 0 && Seconds(Clock::now() - last_print) >= config_.status_period) {
+      std::printf("quadmpc-sim waiting for a controller: state readers %d, command writers %d (domain %d)\n",
+                  state_writer_.matched(), command_reader_.matched(), config_.dds.domain);
+      std::fflush(stdout);
+      last_print = Clock::now();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+void SimNode::Impl::MaybePrintStatus(bool force) {
+  if (config_.status_period <= 0) return;
+  const Clock::time_point now = Clock::now();
+  if (!force && Seconds(now - last_status_) < config_.status_period) return;
+  last_status_ = now;
+  const PlantSample& s = plant_.sample();
+  const double wall = Seconds(now - start_);
+  std::printf("quadmpc-sim t=%.3f s rtf=%.2f seq=%llu z=%.3f m motors=%s missed=%llu rejected=%llu "
+              "watchdog=%llu\n",
+              s.time, wall > 0 ? s.time / wall : 0.0, static_cast<unsigned long long>(seq_),
+              s.p_WB.z(), std::string(ToString(s.motor_mode)).c_str(),
+              static_cast<unsigned long long>(summary_.missed_commands),
+              static_cast<unsigned long long>(plant_.counters().commands_rejected),
+              static_cast<unsigned long long>(plant_.counters().watchdog_trips));
+  std::fflush(stdout);
+}
+
+SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
+  const bool lock_step = config_.mode == SteppingMode::kLockStep;
+  if (lock_step && !WaitForPeers(stop)) {
+    summary_.stopped_by_signal = true;
+    return summary_;
+  }
+  const int steps = config_.steps_per_period();
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / config_.rate));
+  const auto timeout = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(config_.command_timeout));
+  start_ = last_status_ = Clock::now();
+  std::uint64_t periods = 0;
+  while (true) {
+    if (stop.load()) {
+      summary_.stopped_by_signal = true;
+      break;
+    }
+    if (config_.duration > 0 && plant_.time() >= config_.duration - 0.5 * config_.plant.step_size) break;
+    Publish(++seq_);
+    if (lock_step) {
+      const Clock::time_point deadline = Clock::now() + timeout;
+      bool answered = false;
+      while (!answered && !stop.load()) {
+        const auto remaining = deadline - Clock::now();
+        if (remaining <= Clock::duration::zero()) break;
+        const auto slice = std::min<Clock::duration>(remaining, std::chrono::milliseconds(50));
+        if (!command_reader_.WaitForData(slice)) continue;
+        while (command_reader_.Take(&command_msg_)) {
+          if (command_msg_.state_seq() == seq_) {
+            Apply(command_msg_);
+            answered = true;
+          } else {
+            ++summary_.stale_commands;
+          }
+        }
+      }
+      if (!answered && !stop.load()) ++summary_.missed_commands;
+    } else {
+      bool fresh = false;
+      while (command_reader_.Take(&command_msg_)) fresh = true;
+      if (fresh) Apply(command_msg_);
+    }
+    plant_.Advance(steps);
+    ++periods;
+    if (!lock_step) {
+      const Clock::time_point due = start_ + period * static_cast<long>(periods);
+      const Clock::time_point now = Clock::now();
+      if (now > due + period) {
+        ++summary_.overruns;
+      } else if (now < due) {
+        std::this_thread::sleep_until(due);
+      }
+    }
+    MaybePrintStatus(false);
+  }
+  summary_.sim_time = plant_.time();
+  summary_.wall_time = Seconds(Clock::now() - start_);
+  summary_.plant = plant_.counters();
+  MaybePrintStatus(true);
+  return summary_;
+}
+
+SimNode::SimNode(const SimConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+SimNode::~SimNode() = default;
+SimSummary SimNode::Run(const std::atomic<bool>& stop) { return impl_->Run(stop); }
+
+}  // namespace quadmpc::sim

@@ -1,0 +1,56 @@
+// quadmpc-sim: the A1 plant as a DDS participant (DESIGN.md §4-6).
+//
+// Publishes RobotState (quadmpc/robot_state) once per control period and applies
+// JointCommand (quadmpc/joint_command) through the plant's motor model.
+// - Lock-step: stepping starts once the state writer and the command reader are matched.
+//   Each period: publish state seq k, wait (command_timeout, wall) for the JointCommand
+//   with state_seq == k (older ones are dropped), apply it, advance one period. On
+//   timeout the last command stays in force and `missed_commands` counts it; the plant's
+//   watchdog damps the motors after 50 ms of sim time without a fresh command.
+// - Real-time: advance with the wall clock, applying the newest command that arrived.
+// Rejected commands (non-finite, negative or out-of-range gains) are counted by the plant
+// and never applied. Counters travel in every RobotState.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include "sim/node/sim_config.h"
+
+namespace quadmpc::sim {
+
+struct SimSummary {
+  double sim_time = 0.0;        ///< [s]
+  double wall_time = 0.0;       ///< [s], from the first step
+  std::uint64_t states_published = 0;
+  std::uint64_t write_failures = 0;
+  std::uint64_t commands_received = 0;  ///< answering commands taken (lock-step) or new ones (real time)
+  std::uint64_t stale_commands = 0;     ///< lock-step: commands answering an older state, dropped
+  std::uint64_t missed_commands = 0;    ///< lock-step timeouts
+  std::uint64_t overruns = 0;           ///< real time: periods that finished late
+  PlantCounters plant;                  ///< accepted / rejected / watchdog trips
+  std::uint32_t sim_session = 0;
+  bool stopped_by_signal = false;
+
+  double real_time_factor() const { return wall_time > 0 ? sim_time / wall_time : 0.0; }
+};
+
+class SimNode {
+ public:
+  /// Builds the plant (throws like A1Plant) and joins DDS (throws std::runtime_error).
+  explicit SimNode(const SimConfig& config);
+  ~SimNode();
+  SimNode(const SimNode&) = delete;
+  SimNode& operator=(const SimNode&) = delete;
+
+  /// Runs until `duration` of sim time or until *stop becomes true; prints a status line
+  /// every status_period and returns the totals.
+  SimSummary Run(const std::atomic<bool>& stop);
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace quadmpc::sim

@@ -1,0 +1,177 @@
+// quadmpc-sim configuration (flags, YAML, pushes) and the message conversion.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "sim/node/messages.h"
+#include "sim/node/sim_config.h"
+
+namespace quadmpc::sim {
+namespace {
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+int Parse(std::vector<std::string> args, SimConfig* config) {
+  args.insert(args.begin(), "quadmpc-sim");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  return ParseCommandLine(static_cast<int>(argv.size()), argv.data(), config);
+}
+
+TEST(SimConfigTest, ParsesAPush) {
+  const Push p = ParsePush("t=5.0,fy=60,duration=0.25");
+  EXPECT_EQ(p.start_time, 5.0);
+  EXPECT_EQ(p.duration, 0.25);
+  EXPECT_EQ(p.force_W, Eigen::Vector3d(0, 60, 0));
+  EXPECT_EQ(ParsePush("fx=-10, t=1").duration, 0.1) << "default duration";
+}
+
+TEST(SimConfigTest, BadPushesNameTheProblem) {
+  auto message = [](const char* text) {
+    try {
+      (void)ParsePush(text);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_NE(message("t=1,fw=3").find("unknown key 'fw'"), std::string::npos);
+  EXPECT_NE(message("t=abc").find("t = 'abc' is not a number"), std::string::npos);
+  EXPECT_NE(message("fy=60").find("needs t=<start time>"), std::string::npos);
+  EXPECT_NE(message("t=1,fy").find("'fy' is not key=value"), std::string::npos);
+}
+
+TEST(SimConfigTest, FlagsOverrideYamlWhichOverridesDefaults) {
+  const std::string yaml = WriteTemp("sim_ok.yaml",
+      "rate: 250\nstep: 0.0004\nmode: realtime\nstart_pose: lying\nfriction: 0.5\nduration: 3\n"
+      "pushes:\n  - {t: 1.0, fy: 60, duration: 0.2}\n  - \"t=2,fx=-5\"\ndomain: 7\nprofile: loopback\n");
+  SimConfig c;
+  ASSERT_EQ(Parse({"--config", yaml, "--friction", "0.9", "--push", "t=3,fz=10", "--urdf", "/x/a1.urdf"}, &c), -1);
+  EXPECT_EQ(c.rate, 250.0);
+  EXPECT_EQ(c.plant.step_size, 0.0004);
+  EXPECT_EQ(c.mode, SteppingMode::kRealTime);
+  EXPECT_EQ(c.start_pose, StartPose::kLying);
+  EXPECT_EQ(c.plant.friction_coefficient, 0.9);
+  EXPECT_EQ(c.duration, 3.0);
+  ASSERT_EQ(c.plant.pushes.size(), 3u);
+  EXPECT_EQ(c.plant.pushes[0].duration, 0.2);
+  EXPECT_EQ(c.plant.pushes[1].force_W.x(), -5.0);
+  EXPECT_EQ(c.plant.pushes[2].force_W.z(), 10.0);
+  EXPECT_EQ(c.dds.domain, 7);
+  EXPECT_EQ(c.dds.profile, "loopback");
+  EXPECT_EQ(c.plant.urdf_path, "/x/a1.urdf");
+  EXPECT_EQ(c.steps_per_period(), 10);
+}
+
+TEST(SimConfigTest, UnknownYamlKeysAreRejected) {
+  const std::string yaml = WriteTemp("sim_bad.yaml", "rate: 500\nfriktion: 0.5\n");
+  SimConfig c;
+  try {
+    ApplyYamlFile(yaml, &c);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown key 'friktion'"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(Parse({"--config", yaml}, &c), 2);
+}
+
+TEST(SimConfigTest, ValidateNamesEachBadField) {
+  SimConfig c;
+  c.plant.urdf_path = "/x.urdf";
+  EXPECT_TRUE(c.Validate().empty());
+  EXPECT_EQ(c.steps_per_period(), 4);
+  auto first_error = [](const SimConfig& config) {
+    const auto errors = config.Validate();
+    return errors.empty() ? std::string() : errors[0];
+  };
+  SimConfig bad = c;
+  bad.rate = 300;  // 1 / (300 * 0.0005) = 6.67 steps
+  EXPECT_NE(first_error(bad).find("rate 300 Hz is not a whole number of steps"), std::string::npos);
+  bad = c;
+  bad.rate = -1;
+  EXPECT_NE(first_error(bad).find("rate must be in (0, 10000] Hz, got -1"), std::string::npos);
+  bad = c;
+  bad.command_timeout = 0;
+  EXPECT_NE(first_error(bad).find("command_timeout must be > 0"), std::string::npos);
+  bad = c;
+  bad.duration = -2;
+  EXPECT_NE(first_error(bad).find("duration must be >= 0"), std::string::npos);
+  bad = c;
+  bad.status_period = -1;
+  EXPECT_NE(first_error(bad).find("status_period must be >= 0"), std::string::npos);
+  bad = c;
+  bad.dds.domain = 500;
+  EXPECT_NE(first_error(bad).find("domain must be in [0, 232], got 500"), std::string::npos);
+  bad = c;
+  bad.plant.friction_coefficient = -1;
+  EXPECT_NE(first_error(bad).find("friction_coefficient"), std::string::npos);
+  EXPECT_EQ(Parse({"--rate", "300", "--urdf", "/x.urdf"}, &c), 2);
+  EXPECT_EQ(Parse({"--mode", "sometimes"}, &c), 2);
+}
+
+TEST(SimMessagesTest, RobotStateCarriesEverySampleField) {
+  PlantSample s;
+  s.time = 1.25;
+  s.p_WB = {1, 2, 3};
+  s.quat_WB = Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5);
+  s.v_WB_W = {4, 5, 6};
+  s.w_WB_W = {7, 8, 9};
+  s.w_WB_B = {10, 11, 12};
+  for (int j = 0; j < kNumJoints; ++j) {
+    s.q[j] = j;
+    s.qd[j] = 100 + j;
+    s.tau[j] = 200 + j;
+  }
+  s.foot_contact = {true, false, true, false};
+  s.foot_normal_force = {1, 0, 3, 0};
+  s.imu_gyro_B = {13, 14, 15};
+  s.imu_accel_B = {16, 17, 18};
+  StateHeader h{42, 0xabcdu, 1, 2, 3};
+  msg::RobotState m;
+  ToRobotState(s, h, &m);
+  EXPECT_EQ(m.seq(), 42u);
+  EXPECT_EQ(m.stamp(), 1.25);
+  EXPECT_EQ(m.sim_session(), 0xabcdu);
+  EXPECT_EQ(m.position()[2], 3.0);
+  EXPECT_EQ(m.orientation()[0], 0.5);
+  EXPECT_EQ(m.orientation()[2], -0.5);
+  EXPECT_EQ(m.linear_velocity()[1], 5.0);
+  EXPECT_EQ(m.angular_velocity_world()[2], 9.0);
+  EXPECT_EQ(m.angular_velocity_body()[0], 10.0);
+  EXPECT_EQ(m.q()[11], 11.0);
+  EXPECT_EQ(m.qd()[3], 103.0);
+  EXPECT_EQ(m.tau()[7], 207.0);
+  EXPECT_TRUE(m.foot_contact()[2]);
+  EXPECT_FALSE(m.foot_contact()[3]);
+  EXPECT_EQ(m.foot_normal_force()[2], 3.0);
+  EXPECT_EQ(m.imu_gyro()[1], 14.0);
+  EXPECT_EQ(m.imu_accel()[2], 18.0);
+  EXPECT_EQ(m.missed_commands(), 1u);
+  EXPECT_EQ(m.rejected_commands(), 2u);
+  EXPECT_EQ(m.watchdog_trips(), 3u);
+
+  msg::JointCommand c;
+  for (int j = 0; j < kNumJoints; ++j) {
+    c.tau_ff()[j] = j;
+    c.q_des()[j] = 10 + j;
+    c.qd_des()[j] = 20 + j;
+    c.kp()[j] = 30 + j;
+    c.kd()[j] = 40 + j;
+  }
+  MotorCommand mc;
+  FromJointCommand(c, &mc);
+  EXPECT_EQ(mc.tau_ff[5], 5.0);
+  EXPECT_EQ(mc.q_des[5], 15.0);
+  EXPECT_EQ(mc.qd_des[5], 25.0);
+  EXPECT_EQ(mc.kp[11], 41.0);
+  EXPECT_EQ(mc.kd[0], 40.0);
+}
+
+}  // namespace
+}  // namespace quadmpc::sim

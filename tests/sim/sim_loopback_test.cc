@@ -1,0 +1,235 @@
+// quadmpc-sim as a separate process over DDS (loopback profile, random domain), driven by
+// a tiny PD client in this test process: lock-step, counters, watchdog, restart, SIGTERM.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "idl/dds/participant.h"
+#include "sim/plant/a1_plant.h"
+#include "tests/support/test_domain.h"
+
+extern char** environ;
+
+namespace quadmpc::sim {
+namespace {
+
+using std::chrono::milliseconds;
+
+std::string UrdfPath() {
+  const char* override_path = std::getenv("QUADMPC_TEST_URDF");
+  return override_path != nullptr ? override_path : QUADMPC_SOURCE_DIR "/models/a1.urdf";
+}
+
+/// One quadmpc-sim process; SIGTERM and reaped on destruction unless Wait()ed.
+class SimProcess {
+ public:
+  explicit SimProcess(std::vector<std::string> extra) {
+    std::vector<std::string> args = {QUADMPC_SIM_BINARY, "--domain", std::to_string(testing::TestDomainId()),
+                                     "--profile", "loopback", "--urdf", UrdfPath(), "--status-period", "0"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    started_ = posix_spawn(&pid_, QUADMPC_SIM_BINARY, nullptr, nullptr, argv.data(), environ) == 0;
+  }
+  ~SimProcess() {
+    if (!started_ || reaped_) return;
+    kill(pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+  }
+  bool started() const { return started_; }
+  void Terminate() { kill(pid_, SIGTERM); }
+  /// Exit code, or nullopt if it did not exit normally within the timeout.
+  std::optional<int> Wait(std::chrono::seconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        reaped_ = true;
+        if (WIFEXITED(status)) return WEXITSTATUS(status);
+        return std::nullopt;
+      }
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    return std::nullopt;
+  }
+
+ private:
+  pid_t pid_ = 0;
+  bool started_ = false;
+  bool reaped_ = false;
+};
+
+/// The controller side: reads RobotState, answers with a stand-pose PD JointCommand.
+class PdClient {
+ public:
+  PdClient()
+      : participant_(Options(), "sim_loopback_client"),
+        state_reader_(participant_.MakeReader<msg::RobotState>()),
+        command_writer_(participant_.MakeWriter<msg::JointCommand>()) {}
+
+  static dds::DdsOptions Options() {
+    dds::DdsOptions o;
+    o.domain = testing::TestDomainId();
+    o.profile = "loopback";
+    return o;
+  }
+
+  /// The next state, or nullopt after `timeout`.
+  std::optional<msg::RobotState> NextState(milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    msg::RobotState s;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (state_reader_.Take(&s)) return s;
+      state_reader_.WaitForData(milliseconds(20));
+    }
+    return std::nullopt;
+  }
+
+  /// Answers `state` with the PD hold (optionally spoiled).
+  void Answer(const msg::RobotState& state, bool spoil_with_negative_gain = false) {
+    msg::JointCommand c;
+    c.seq(++seq_);
+    c.state_seq(state.seq());
+    c.stamp(state.stamp());
+    const JointVector q = JointPoseFromLeg(kStandJointPose);
+    for (int j = 0; j < kNumJoints; ++j) {
+      c.q_des()[j] = q[j];
+      c.kp()[j] = 300.0;
+      c.kd()[j] = 5.0;
+    }
+    if (spoil_with_negative_gain) c.kd()[4] = -1.0;
+    ASSERT_TRUE(command_writer_.Write(c));
+  }
+
+ private:
+  dds::Participant participant_;
+  dds::Reader<msg::RobotState> state_reader_;
+  dds::Writer<msg::JointCommand> command_writer_;
+  std::uint64_t seq_ = 0;
+};
+
+TEST(SimLoopbackTest, LockStepAnswersEveryStateFor2000Periods) {
+  PdClient client;
+  SimProcess sim({"--mode", "lockstep", "--duration", "4.0", "--rate", "500"});
+  ASSERT_TRUE(sim.started());
+  std::uint64_t expected_seq = 1;
+  std::uint32_t session = 0;
+  msg::RobotState last;
+  for (int i = 0; i < 2000; ++i) {
+    const std::optional<msg::RobotState> s = client.NextState(milliseconds(i == 0 ? 20000 : 5000));
+    ASSERT_TRUE(s.has_value()) << "no state " << expected_seq;
+    ASSERT_EQ(s->seq(), expected_seq) << "states arrive in order, none lost";
+    if (i == 0) {
+      session = s->sim_session();
+      EXPECT_NE(session, 0u);
+      EXPECT_EQ(s->stamp(), 0.0);
+    }
+    ASSERT_EQ(s->sim_session(), session);
+    EXPECT_NEAR(s->stamp(), 0.002 * i, 1e-9);
+    ++expected_seq;
+    client.Answer(*s, /*spoil_with_negative_gain=*/i == 1000);
+    last = *s;
+  }
+  // Every state was answered in time; the one spoiled command was rejected.
+  EXPECT_EQ(last.missed_commands(), 0u);
+  EXPECT_EQ(last.rejected_commands(), 1u);
+  EXPECT_EQ(last.watchdog_trips(), 0u);
+  const double expected_height = 2 * 0.2 * std::cos(0.8) + 0.02;
+  EXPECT_NEAR(last.position()[2], expected_height, 0.01);
+  for (int leg = 0; leg < kNumLegs; ++leg) EXPECT_TRUE(last.foot_contact()[leg]);
+  EXPECT_NEAR(last.imu_accel()[2], 9.81, 0.1);
+  EXPECT_EQ(sim.Wait(std::chrono::seconds(10)), std::optional<int>(0)) << "exits after --duration";
+}
+
+TEST(SimLoopbackTest, WatchdogDampsWhenTheClientStopsAndRecoversWhenItReturns) {
+  PdClient client;
+  SimProcess sim({"--mode", "lockstep", "--command-timeout", "0.02"});
+  ASSERT_TRUE(sim.started());
+  std::optional<msg::RobotState> s;
+  for (int i = 0; i < 250; ++i) {  // 0.5 s of normal lock-step
+    s = client.NextState(milliseconds(i == 0 ? 20000 : 5000));
+    ASSERT_TRUE(s.has_value());
+    client.Answer(*s);
+  }
+  EXPECT_EQ(s->missed_commands(), 0u);
+  EXPECT_EQ(s->watchdog_trips(), 0u);
+  // Stop answering: every period times out after 20 ms wall; 50 ms of sim time = 25 periods.
+  int silent = 0;
+  while (silent < 200) {
+    s = client.NextState(milliseconds(5000));
+    ASSERT_TRUE(s.has_value());
+    ++silent;
+    if (s->watchdog_trips() > 0) break;
+  }
+  EXPECT_EQ(s->watchdog_trips(), 1u);
+  EXPECT_GE(silent, 25) << "the watchdog waits 50 ms of sim time";
+  EXPECT_LE(silent, 28);
+  const std::uint32_t missed_when_tripped = s->missed_commands();
+  EXPECT_GE(missed_when_tripped, 25u);
+  // A few more silent periods under damping, then answer again.
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE((s = client.NextState(milliseconds(5000))).has_value());
+  const std::uint32_t missed_before_return = s->missed_commands();
+  client.Answer(*s);
+  for (int i = 0; i < 500; ++i) {
+    s = client.NextState(milliseconds(5000));
+    ASSERT_TRUE(s.has_value());
+    client.Answer(*s);
+  }
+  EXPECT_EQ(s->watchdog_trips(), 1u) << "recovered: no further trips";
+  EXPECT_EQ(s->missed_commands(), missed_before_return) << "every state answered again";
+  const double expected_height = 2 * 0.2 * std::cos(0.8) + 0.02;
+  EXPECT_NEAR(s->position()[2], expected_height, 0.01) << "standing again under PD";
+  sim.Terminate();
+  EXPECT_EQ(sim.Wait(std::chrono::seconds(10)), std::optional<int>(0)) << "clean exit on SIGTERM";
+}
+
+TEST(SimLoopbackTest, EachStartHasANewSession) {
+  std::vector<std::uint32_t> sessions;
+  for (int run = 0; run < 2; ++run) {
+    PdClient client;
+    SimProcess sim({"--mode", "lockstep", "--duration", "0.01"});
+    ASSERT_TRUE(sim.started());
+    for (int i = 0; i < 5; ++i) {
+      const std::optional<msg::RobotState> s = client.NextState(milliseconds(i == 0 ? 20000 : 5000));
+      ASSERT_TRUE(s.has_value());
+      if (i == 0) sessions.push_back(s->sim_session());
+      client.Answer(*s);
+    }
+    EXPECT_EQ(sim.Wait(std::chrono::seconds(10)), std::optional<int>(0));
+  }
+  ASSERT_EQ(sessions.size(), 2u);
+  EXPECT_NE(sessions[0], sessions[1]);
+}
+
+TEST(SimLoopbackTest, RealTimeModeRunsOnTheWallClock) {
+  PdClient client;
+  const auto t0 = std::chrono::steady_clock::now();
+  SimProcess sim({"--mode", "realtime", "--duration", "1.0"});
+  ASSERT_TRUE(sim.started());
+  std::optional<msg::RobotState> s, last;
+  while ((s = client.NextState(milliseconds(5000))).has_value()) {
+    client.Answer(*s);
+    last = s;
+    if (s->stamp() >= 0.998 - 1e-9) break;
+  }
+  ASSERT_TRUE(last.has_value());
+  EXPECT_EQ(sim.Wait(std::chrono::seconds(10)), std::optional<int>(0));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GE(wall, 1.0) << "1 s of sim time takes at least 1 s of wall time";
+  EXPECT_NEAR(last->stamp(), 0.998, 1e-9);
+}
+
+}  // namespace
+}  // namespace quadmpc::sim
