@@ -32,12 +32,8 @@ Transform ToTransform(const urdf::Pose& pose) {
   return Transform(Rotation(quat), Vec3(pose.position.x, pose.position.y, pose.position.z));
 }
 
-std::string JointName(int leg, int part) {
-  return std::string(kLegNames[leg]) + "_" + std::string(kJointParts[part]) + "_joint";
-}
-
 std::string LegLinkName(int leg, const char* part) {
-  return std::string(kLegNames[leg]) + "_" + part;
+  return std::string(model::kLegNames[leg]) + "_" + part;
 }
 
 // A link's place in the Simbody tree: the mobilized body it was lumped into and its
@@ -266,7 +262,7 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
   for (int leg = 0; leg < kNumLegs; ++leg) {
     for (int part = 0; part < kJointsPerLeg; ++part) {
       const int j = kJointsPerLeg * leg + part;
-      const std::string name = JointName(leg, part);
+      const std::string name = model::kJointNames[j];
       const auto it = joints_by_name_.find(name);
       if (it == joints_by_name_.end()) {
         throw std::runtime_error("URDF has no revolute joint '" + name + "'");
@@ -294,7 +290,7 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
 
   // --- Collision spheres. ---
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    const std::string foot_name = LegLinkName(leg, "foot");
+    const std::string foot_name = model::kFootLinkNames[leg];
     const LinkFrame& foot = find_link(foot_name);
     double radius = 0.02;
     Vec3 p_BF = foot.X_BL.p();
@@ -644,7 +640,7 @@ JointVector JointPoseFromLeg(const std::array<double, kJointsPerLeg>& leg_pose) 
   JointVector q;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     for (int part = 0; part < kJointsPerLeg; ++part) q[kJointsPerLeg * leg + part] = leg_pose[part];
-    if (kLegNames[leg][1] == 'R') q[kJointsPerLeg * leg] = -leg_pose[0];  // mirror the right side
+    q[kJointsPerLeg * leg] = model::LeftSign(leg) * leg_pose[0];  // mirror the right side
   }
   return q;
 }

@@ -14,16 +14,14 @@
 #include <cstdint>
 #include <string_view>
 
+#include "service/model/leg_index.h"
+
 namespace quadmpc::sim {
 
-inline constexpr int kNumLegs = 4;
-inline constexpr int kNumJoints = 12;
-inline constexpr int kJointsPerLeg = 3;
-
-/// Leg prefixes in the URDF, in the plant's leg order.
-inline constexpr std::array<std::string_view, kNumLegs> kLegNames = {"FR", "FL", "RR", "RL"};
-/// Joint-name parts per leg; the URDF joint is "<leg>_<part>_joint", the foot link "<leg>_foot".
-inline constexpr std::array<std::string_view, kJointsPerLeg> kJointParts = {"hip", "thigh", "calf"};
+// Indexing and URDF names come from the shared robot description (service/model/leg_index.h).
+inline constexpr int kNumLegs = model::kNumLegs;
+inline constexpr int kNumJoints = model::kNumJoints;
+inline constexpr int kJointsPerLeg = model::kJointsPerLeg;
 
 using JointVector = Eigen::Matrix<double, kNumJoints, 1>;
 
