@@ -1,0 +1,10 @@
+# Real-time factor of the plant alone and of the lock-step participant (DDS loopback).
+if(QUADMPC_WITH_SIM)
+  if(QUADMPC_WITH_DDS)
+    quadmpc_add_bench(sim_bench SOURCES sim_bench.cc LIBS quadmpc_sim_plant quadmpc_sim_node)
+    target_compile_definitions(sim_bench PRIVATE QUADMPC_BENCH_WITH_DDS)
+  else()
+    quadmpc_add_bench(sim_bench SOURCES sim_bench.cc LIBS quadmpc_sim_plant)
+  endif()
+  target_compile_definitions(sim_bench PRIVATE QUADMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
