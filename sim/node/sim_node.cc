@@ -122,7 +122,7 @@ void SimNode::Impl::MaybePrintStatus(bool force) {
 
 SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
   const bool lock_step = config_.mode == SteppingMode::kLockStep;
-  if (lock_step && !WaitForPeers(stop)) {
+  if (!WaitForPeers(stop)) {
     summary_.stopped_by_signal = true;
     return summary_;
   }

@@ -2,8 +2,10 @@
 //
 // Publishes RobotState (quadmpc/robot_state) once per control period and applies
 // JointCommand (quadmpc/joint_command) through the plant's motor model.
-// - Lock-step: stepping starts once the state writer and the command reader are matched.
-//   Each period: publish state seq k, wait (command_timeout, wall) for the JointCommand
+// Both modes start stepping only once the state writer and the command reader are matched
+// (discovery time never changes a run, and the robot does not collapse under the watchdog
+// before its controller has joined).
+// - Lock-step: each period: publish state seq k, wait (command_timeout, wall) for the JointCommand
 //   with state_seq == k (older ones are dropped), apply it, advance one period. On
 //   timeout the last command stays in force and `missed_commands` counts it; the plant's
 //   watchdog damps the motors after 50 ms of sim time without a fresh command.

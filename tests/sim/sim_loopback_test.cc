@@ -154,35 +154,37 @@ TEST(SimLoopbackTest, LockStepAnswersEveryStateFor2000Periods) {
 }
 
 TEST(SimLoopbackTest, WatchdogDampsWhenTheClientStopsAndRecoversWhenItReturns) {
+  // 100 Hz: 50 ms of sim time without a command is 5 periods. The lock-step timeout is
+  // generous (0.25 s wall) so that a loaded machine never misses a period by accident.
   PdClient client;
-  SimProcess sim({"--mode", "lockstep", "--command-timeout", "0.02"});
+  SimProcess sim({"--mode", "lockstep", "--rate", "100", "--command-timeout", "0.25"});
   ASSERT_TRUE(sim.started());
   std::optional<msg::RobotState> s;
-  for (int i = 0; i < 250; ++i) {  // 0.5 s of normal lock-step
+  for (int i = 0; i < 50; ++i) {  // 0.5 s of normal lock-step
     s = client.NextState(milliseconds(i == 0 ? 20000 : 5000));
     ASSERT_TRUE(s.has_value());
     client.Answer(*s);
   }
-  EXPECT_EQ(s->missed_commands(), 0u);
+  ASSERT_EQ(s->missed_commands(), 0u);
   EXPECT_EQ(s->watchdog_trips(), 0u);
-  // Stop answering: every period times out after 20 ms wall; 50 ms of sim time = 25 periods.
+  // Stop answering. The last command was applied at state k; the step at t_k + 50 ms is
+  // the first in damping, during the period after state k + 5, so state k + 6 reports it.
   int silent = 0;
-  while (silent < 200) {
+  while (silent < 50) {
     s = client.NextState(milliseconds(5000));
     ASSERT_TRUE(s.has_value());
     ++silent;
     if (s->watchdog_trips() > 0) break;
   }
   EXPECT_EQ(s->watchdog_trips(), 1u);
-  EXPECT_GE(silent, 25) << "the watchdog waits 50 ms of sim time";
-  EXPECT_LE(silent, 28);
-  const std::uint32_t missed_when_tripped = s->missed_commands();
-  EXPECT_GE(missed_when_tripped, 25u);
+  EXPECT_EQ(silent, 6) << "the watchdog waits 50 ms of sim time";
+  EXPECT_EQ(s->missed_commands(), 5u);
   // A few more silent periods under damping, then answer again.
-  for (int i = 0; i < 10; ++i) ASSERT_TRUE((s = client.NextState(milliseconds(5000))).has_value());
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE((s = client.NextState(milliseconds(5000))).has_value());
   const std::uint32_t missed_before_return = s->missed_commands();
+  EXPECT_EQ(missed_before_return, 8u);
   client.Answer(*s);
-  for (int i = 0; i < 500; ++i) {
+  for (int i = 0; i < 100; ++i) {
     s = client.NextState(milliseconds(5000));
     ASSERT_TRUE(s.has_value());
     client.Answer(*s);
