@@ -277,6 +277,9 @@ def main():
         service_argv.append("--realtime")
     sim_argv = [found.get("quadmpc-sim") or "", "--mode", "realtime" if args.realtime else "lockstep"] \
         + sim_args + env_dds
+    # Step only once the service and the mission runner both read the state, so discovery
+    # time never shifts the mission (the run is the same on a loaded machine).
+    sim_argv += ["--wait-readers", "2"]
     if args.viz:
         if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
             sim_argv.append("--visualize")

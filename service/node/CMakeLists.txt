@@ -1,4 +1,8 @@
 # The DDS adapter around the controller core, and the quadmpc-service program.
+if(NOT TARGET quadmpc_control)
+  message(STATUS "quadmpc-service skipped: needs quadmpc_control")
+  return()
+endif()
 find_package(CLI11 REQUIRED)
 
 add_library(quadmpc_node STATIC message_conversion.cc service_node.cc)

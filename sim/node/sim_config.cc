@@ -67,6 +67,9 @@ std::vector<std::string> SimConfig::Validate() const {
   if (!(std::isfinite(duration) && duration >= 0.0)) {
     e.push_back("duration must be >= 0 s, got " + std::to_string(duration));
   }
+  if (wait_readers < 1) {
+    e.push_back("wait_readers must be >= 1, got " + std::to_string(wait_readers));
+  }
   if (!(std::isfinite(command_timeout) && command_timeout > 0.0)) {
     e.push_back("command_timeout must be > 0 s, got " + std::to_string(command_timeout));
   }
@@ -151,6 +154,7 @@ void ApplyYamlFile(const std::string& path, SimConfig* config) {
       else if (key == "duration") config->duration = v.as<double>();
       else if (key == "command_timeout") config->command_timeout = v.as<double>();
       else if (key == "status_period") config->status_period = v.as<double>();
+      else if (key == "wait_readers") config->wait_readers = v.as<int>();
       else if (key == "urdf") config->plant.urdf_path = v.as<std::string>();
       else if (key == "visualize") config->plant.visualize = v.as<bool>();
       else if (key == "domain") config->dds.domain = v.as<int>();
@@ -192,7 +196,7 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
   std::string config_file, mode, start_pose, urdf, profile;
   std::vector<std::string> pushes;
   double rate = 0, step = 0, friction = 0, duration = 0, command_timeout = 0, status_period = 0;
-  int domain = 0;
+  int domain = 0, wait_readers = 0;
   bool visualize = false;
   app.add_option("--config", config_file, "YAML config file (flags override it)");
   auto* o_rate = app.add_option("--rate", rate, "RobotState / control rate [Hz] (500)");
@@ -203,6 +207,8 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
   auto* o_duration = app.add_option("--duration", duration, "sim time to run [s]; 0 = until SIGINT (0)");
   auto* o_timeout = app.add_option("--command-timeout", command_timeout,
                                    "lock-step wait for each JointCommand [s wall] (1.0)");
+  auto* o_wait = app.add_option("--wait-readers", wait_readers,
+                                "start stepping once this many RobotState readers are matched (1)");
   auto* o_status = app.add_option("--status-period", status_period, "status line period [s wall]; 0 = off (1)");
   auto* o_push = app.add_option("--push", pushes, "push on the trunk, e.g. t=5.0,fy=60,duration=0.1 (repeatable)");
   auto* o_urdf = app.add_option("--urdf", urdf, "robot URDF (models/a1.urdf)");
@@ -225,6 +231,7 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
     if (o_duration->count()) config->duration = duration;
     if (o_timeout->count()) config->command_timeout = command_timeout;
     if (o_status->count()) config->status_period = status_period;
+    if (o_wait->count()) config->wait_readers = wait_readers;
     for (const std::string& p : pushes) config->plant.pushes.push_back(ParsePush(p));
     (void)o_push;
     if (o_urdf->count()) config->plant.urdf_path = urdf;

@@ -36,6 +36,9 @@ struct SimConfig {
   double duration = 0.0;
   /// Lock-step: wall time to wait for the JointCommand answering a state [s], > 0.
   double command_timeout = 1.0;
+  /// Stepping starts once this many RobotState readers are matched (the controller plus,
+  /// e.g., a mission runner), so discovery time never changes a run. >= 1.
+  int wait_readers = 1;
   /// Wall time between status lines [s]; 0 = none.
   double status_period = 1.0;
   /// DDS domain and profile.

@@ -90,7 +90,7 @@ void SimNode::Impl::Apply(const msg::JointCommand& command) {
 
 bool SimNode::Impl::WaitForPeers(const std::atomic<bool>& stop) {
   Clock::time_point last_print = Clock::now();
-  while (state_writer_.matched() < 1 || command_reader_.matched() < 1) {
+  while (state_writer_.matched() < config_.wait_readers || command_reader_.matched() < 1) {
     if (stop.load()) return false;
     if (config_.status_period > 0 && Seconds(Clock::now() - last_print) >= config_.status_period) {
       std::printf("quadmpc-sim waiting for a controller: state readers %d, command writers %d (domain %d)\n",
