@@ -156,7 +156,10 @@ def plot_height_attitude(log, summary, out):
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(11, 7), sharex=True)
     mark_segments(ax1, spans)
     ax1.plot(log["t"], log["z"], color="tab:blue", lw=1.0, label="measured body height")
-    ax1.plot(log["t"], log["target_height"], color="tab:red", lw=1.2, ls="--", label="target height")
+    # The target only means something while standing or walking is commanded.
+    target = [h if m in ("stand", "locomotion") and h is not None else float("nan")
+              for h, m in zip(log["target_height"], log["cmd_mode"])]
+    ax1.plot(log["t"], target, color="tab:red", lw=1.2, ls="--", label="target height (stand / locomotion)")
     ax1.axhline(0.15, color="0.3", lw=0.8, ls=":", label="fall threshold 0.15 m")
     ax1.set_ylabel("body height [m]")
     ax1.grid(True, alpha=0.3)
@@ -302,7 +305,7 @@ def plot_solve_time(log, summary, out):
         for key, style in (("p50", "--"), ("p99", ":"), ("max", "-.")):
             if solve.get(key) is not None:
                 ax.axvline(solve[key], color="black", ls=style, lw=1.2, label=f"{key} {solve[key]:.2f} ms")
-        ax.legend(fontsize=9)
+        ax.legend(fontsize=9, loc="best", framealpha=0.9)
     else:
         ax.text(0.5, 0.5, "no MPC solves reported", ha="center", va="center", transform=ax.transAxes)
     ax.set_xlabel("MPC solve time [ms] (build + QP, wall clock)")

@@ -87,6 +87,12 @@ class DemoTest(unittest.TestCase):
                 self.assertIn(name, proc.stderr)
             self.assertIn("nothing was started", proc.stderr)
 
+    def test_drive_without_a_terminal_says_so(self):
+        proc = subprocess.run([os.path.join(ROOT, "clients", "demo", "drive.sh"), BUILD],
+                              stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=30)
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("needs a terminal", proc.stderr)
+
 
 if __name__ == "__main__":
     BUILD, FAKE = sys.argv[1], sys.argv[2]
