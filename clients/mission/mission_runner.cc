@@ -47,26 +47,49 @@ bool TakeTimed(dds::Reader<T>& reader, T* sample, double* receipt) {
   return false;
 }
 
-/// Receipt times of recent RobotStates by seq, for the latency of their JointCommands.
+/// Receipt times of recent RobotStates and JointCommands by (state) seq. The two may be
+/// taken in either order (separate readers), so each side keeps its receipt time until
+/// the other arrives; the latency uses the middleware's reception timestamps, not the
+/// time of the take.
 class LatencyTracker {
  public:
-  void StateReceived(uint64_t seq, double time) {
-    Entry& e = ring_[seq % ring_.size()];
-    e.seq = seq;
-    e.time = time;
+  /// Latency in ms when the JointCommand for `seq` was already received, else negative.
+  double StateReceived(uint64_t seq, double time) {
+    Put(&states_, seq, time);
+    return Match(&commands_, seq, time, +1.0);
   }
-  /// ms from the state's receipt to `time`; negative when the state is unknown.
-  double CommandReceived(uint64_t state_seq, double time) const {
-    const Entry& e = ring_[state_seq % ring_.size()];
-    return e.seq == state_seq ? (time - e.time) * 1e3 : -1.0;
+  /// Latency in ms when the RobotState `state_seq` was already received, else negative.
+  double CommandReceived(uint64_t state_seq, double time) {
+    Put(&commands_, state_seq, time);
+    return Match(&states_, state_seq, time, -1.0);
   }
+  /// JointCommands whose state was never seen (within the ring).
+  std::size_t unmatched_commands() const { return unmatched_; }
 
  private:
   struct Entry {
     uint64_t seq = ~0ull;
     double time = 0.0;
+    bool used = false;
   };
-  std::vector<Entry> ring_ = std::vector<Entry>(4096);
+  using Ring = std::vector<Entry>;
+  void Put(Ring* ring, uint64_t seq, double time) {
+    Entry& e = (*ring)[seq % ring->size()];
+    if (e.seq != ~0ull && !e.used && ring == &commands_) ++unmatched_;
+    e = Entry{seq, time, false};
+  }
+  /// sign +1: `time` is the state's, the other the command's; -1: the reverse.
+  double Match(Ring* other, uint64_t seq, double time, double sign) {
+    Entry& e = (*other)[seq % other->size()];
+    if (e.seq != seq || e.used) return -1.0;
+    e.used = true;
+    Entry& mine = (sign > 0 ? states_ : commands_)[seq % states_.size()];
+    mine.used = true;
+    return sign * (e.time - time) * 1e3;
+  }
+  Ring states_ = Ring(4096);
+  Ring commands_ = Ring(4096);
+  std::size_t unmatched_ = 0;
 };
 
 /// The CSV log: one row per RobotState; a row waits (briefly) for its JointCommand's
@@ -210,7 +233,7 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
   const MissionCommand* current = nullptr;
   uint64_t command_seq = 0;
   std::size_t commands_sent = 0, write_failures = 0;
-  std::size_t states_received = 0, joint_commands_received = 0, unmatched_joint_commands = 0;
+  std::size_t states_received = 0, joint_commands_received = 0;
   std::size_t status_received = 0, forces_received = 0, sim_restarts = 0;
   uint64_t last_state_seq = 0;
   uint32_t sim_session = 0;
@@ -292,7 +315,8 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
     }
     while (TakeTimed(state_reader, &state, &receipt)) {
       ++states_received;
-      latency.StateReceived(state.seq(), receipt);
+      const double state_latency_ms = latency.StateReceived(state.seq(), receipt);
+      if (state_latency_ms >= 0.0) metrics.AddLatency(state_latency_ms);
       if (!have_state) {
         have_state = true;
         first_state_wall = now;
@@ -378,6 +402,7 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
         }
         row += "," + std::to_string(missed) + ",";
         csv.Add(state.seq(), std::move(row));
+        if (state_latency_ms >= 0.0) csv.SetLatency(state.seq(), state_latency_ms);
       }
       if (sim_t >= mission.duration) {
         done = true;
@@ -390,8 +415,6 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
       if (ms >= 0.0) {
         metrics.AddLatency(ms);
         csv.SetLatency(joint.state_seq(), ms);
-      } else {
-        ++unmatched_joint_commands;
       }
     }
 
@@ -457,7 +480,7 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
                 {"profile", options.dds.profile},
                 {"states_received", states_received},
                 {"joint_commands_received", joint_commands_received},
-                {"joint_commands_unmatched", unmatched_joint_commands},
+                {"joint_commands_unmatched", latency.unmatched_commands()},
                 {"status_received", status_received},
                 {"foot_forces_received", forces_received},
                 {"commands_sent", commands_sent},

@@ -10,6 +10,11 @@
 // --fall-at T: from sim time T the trunk is at 0.10 m with 40 degrees of roll.
 // --missed N: RobotState.missed_commands reports N.
 // --step-us US: wall-clock sleep per step (default 500, i.e. 4x real time).
+//
+//   fake_robot DOMAIN --answer-only
+//
+// Only the service's part, for a real quadmpc-sim: answers every RobotState with a
+// passive JointCommand (zero torque and gains) carrying its state_seq.
 #include <signal.h>
 
 #include <atomic>
@@ -41,11 +46,30 @@ int main(int argc, char** argv) {
   }
   signal(SIGTERM, OnSignal);
   signal(SIGINT, OnSignal);
+  bool answer_only = false;
+  for (int i = 2; i < argc; ++i) answer_only |= !std::strcmp(argv[i], "--answer-only");
 
   dds::DdsOptions options;
   options.domain = std::atoi(argv[1]);
   options.profile = "loopback";
   dds::Participant participant(options, "fake_robot");
+  if (answer_only) {
+    auto state_reader = participant.MakeReader<msg::RobotState>();
+    auto command_writer = participant.MakeWriter<msg::JointCommand>();
+    msg::RobotState in;
+    msg::JointCommand passive;
+    uint64_t n = 0;
+    while (!g_stop) {
+      if (!state_reader.WaitForData(std::chrono::milliseconds(100))) continue;
+      while (state_reader.Take(&in)) {
+        passive.seq(++n);
+        passive.state_seq(in.seq());
+        passive.stamp(in.stamp());
+        (void)command_writer.Write(passive);
+      }
+    }
+    return 0;
+  }
   auto state_writer = participant.MakeWriter<msg::RobotState>();
   auto joint_writer = participant.MakeWriter<msg::JointCommand>();
   auto forces_writer = participant.MakeWriter<msg::FootForces>();
