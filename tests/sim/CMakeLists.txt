@@ -6,6 +6,7 @@ target_compile_definitions(sim_plant_test PRIVATE QUADMPC_SOURCE_DIR="${PROJECT_
 
 if(QUADMPC_WITH_DDS)
   quadmpc_add_test(sim_config_test SOURCES sim_config_test.cc LIBS quadmpc_sim_node LABELS unit)
+  target_compile_definitions(sim_config_test PRIVATE QUADMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   quadmpc_add_test(sim_loopback_test SOURCES sim_loopback_test.cc
     LIBS quadmpc_sim_node quadmpc_dds LABELS loopback TIMEOUT 300)
   target_compile_definitions(sim_loopback_test PRIVATE

@@ -175,3 +175,18 @@ TEST(SimMessagesTest, RobotStateCarriesEverySampleField) {
 
 }  // namespace
 }  // namespace quadmpc::sim
+
+namespace quadmpc::sim {
+namespace {
+
+TEST(SimConfigTest, TheExampleConfigIsValid) {
+  SimConfig c;
+  ApplyYamlFile(QUADMPC_SOURCE_DIR "/sim/sim.example.yaml", &c);
+  c.plant.urdf_path = "/x.urdf";
+  EXPECT_TRUE(c.Validate().empty());
+  EXPECT_EQ(c.plant.pushes.size(), 2u);
+  EXPECT_EQ(c.plant.pushes[1].force_W.x(), -40.0);
+}
+
+}  // namespace
+}  // namespace quadmpc::sim
