@@ -144,6 +144,7 @@ MatrixFile ReadMatrixMarket(const fs::path& path) {
   // Entries.
   long found = 0;
   long array_index = 0;  // column-major position for array files
+  long symmetric_row = 0, symmetric_col = 0;  // position in a symmetric array file
   while (std::getline(in, text)) {
     ++line;
     if (IsBlankOrComment(text)) continue;
@@ -169,13 +170,9 @@ MatrixFile ReadMatrixMarket(const fs::path& path) {
         if (!ParseDouble(t, &v)) fail(line, "bad value '" + t + "'");
         int i = 0, j = 0;
         if (m.symmetric) {  // lower triangle by columns
-          long k = array_index;
-          j = 0;
-          while (k >= rows - j) {
-            k -= rows - j;
-            ++j;
-          }
-          i = static_cast<int>(j + k);
+          i = static_cast<int>(symmetric_row);
+          j = static_cast<int>(symmetric_col);
+          if (++symmetric_row == rows) symmetric_row = ++symmetric_col;
         } else {
           i = static_cast<int>(array_index % std::max<long>(rows, 1));
           j = static_cast<int>(array_index / std::max<long>(rows, 1));

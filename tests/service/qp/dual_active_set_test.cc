@@ -422,6 +422,14 @@ TEST(DualActiveSetTest, SolveDoesNotAllocate) {
     EXPECT_EQ(counter.count(), 0);
     EXPECT_EQ(status, SolveStatus::kSolved);
   }
+  const std::vector<ConstraintState> shifted = solver.working_set();  // e.g. an MPC's shift
+  {
+    quadmpc::testing::AllocationCounter counter;
+    solver.SetWorkingSet(shifted);
+    const SolveStatus status = solver.Solve(qp);  // warm from a given working set
+    EXPECT_EQ(counter.count(), 0);
+    EXPECT_EQ(status, SolveStatus::kSolved);
+  }
   DualActiveSetSettings cold;
   cold.common.warm_start = false;
   solver.set_settings(cold);
