@@ -163,7 +163,7 @@ def plot_height_attitude(log, summary, out):
     ax1.axhline(0.15, color="0.3", lw=0.8, ls=":", label="fall threshold 0.15 m")
     ax1.set_ylabel("body height [m]")
     ax1.grid(True, alpha=0.3)
-    ax1.legend(loc="lower right", fontsize=8)
+    ax1.legend(loc="center right", fontsize=8, framealpha=0.9)
     mark_segments(ax2, spans, label=False)
     ax2.plot(log["t"], log["roll_deg"], color="tab:purple", lw=0.8, label="roll")
     ax2.plot(log["t"], log["pitch_deg"], color="tab:green", lw=0.8, label="pitch")
