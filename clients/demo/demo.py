@@ -215,7 +215,7 @@ def main():
     parser.add_argument("--mission", default=os.path.join(ROOT, "missions", "demo.yaml"),
                         help="mission file (default missions/demo.yaml)")
     parser.add_argument("--duration", type=float, help="override the mission's duration, s of sim time")
-    parser.add_argument("--formulation", help="MPC formulation for the service: condensed, sparse, sparse_stance")
+    parser.add_argument("--formulation", help="MPC formulation for the service: condensed, sparse_all_legs, sparse_stance")
     parser.add_argument("--solver", help="QP solver for the service: dual_active_set, admm, riccati_ipm")
     parser.add_argument("--realtime", action="store_true",
                         help="sim on the wall clock and the MPC on a worker thread (default: lock-step)")

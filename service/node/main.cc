@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", options.realtime,
                "solve the MPC on a worker thread (for a real-time sim or robot)");
   app.add_option("--formulation", options.formulation,
-                 "MPC formulation: condensed, sparse, sparse_stance (overrides the config)");
+                 "MPC formulation: condensed, sparse_all_legs, sparse_stance (overrides the config)");
   app.add_option("--solver", options.solver,
                  "QP solver: dual_active_set, admm, riccati_ipm (overrides the config)");
   app.add_option("--stale-timeout", options.stale_timeout_s,
