@@ -1,0 +1,25 @@
+# Closed-loop tests: the real sim, service and mission runner over DDS loopback, lock-step.
+# Each runs one mission through clients/demo/demo.py and checks its summary.
+if(NOT TARGET quadmpc-service OR NOT TARGET quadmpc-sim OR NOT TARGET quadmpc-mission)
+  message(STATUS "closed-loop tests skipped: need quadmpc-service, quadmpc-sim and quadmpc-mission")
+  return()
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+function(quadmpc_closed_loop_test name mission)
+  add_test(NAME closed_loop.${name}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_mission_test.py
+            --build ${PROJECT_BINARY_DIR} --mission ${mission} ${ARGN}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(closed_loop.${name} PROPERTIES LABELS "closed_loop;loopback" TIMEOUT 600)
+endfunction()
+
+quadmpc_closed_loop_test(stand_hold missions/test_stand_hold.yaml --max-tilt-deg 3 --height 0.28 0.02)
+quadmpc_closed_loop_test(trot_in_place missions/test_trot_in_place.yaml)
+quadmpc_closed_loop_test(trot_forward missions/test_trot_forward.yaml --track vx 0.5 0.10)
+quadmpc_closed_loop_test(trot_forward_riccati_ipm missions/test_trot_forward.yaml
+  --formulation sparse_stance --solver riccati_ipm --track vx 0.5 0.10)
+quadmpc_closed_loop_test(turn missions/test_turn.yaml --track yaw_rate 1.0 0.15)
+quadmpc_closed_loop_test(sidestep missions/test_sidestep.yaml --track vy 0.3 0.15)
+quadmpc_closed_loop_test(gait_sequence missions/test_gait_sequence.yaml)
+quadmpc_closed_loop_test(push missions/test_push.yaml)

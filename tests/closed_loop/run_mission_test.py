@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""Closed-loop test: the real quadmpc-sim, quadmpc-service and quadmpc-mission over DDS
+loopback (lock-step), started by the demo orchestrator, then the mission summary checked.
+
+  run_mission_test.py --build BUILD --mission missions/test_trot_forward.yaml \
+      [--formulation F --solver S] [--track vx 0.5 0.10] [--max-tilt-deg 3] [--height 0.28 0.02]
+
+Always required: the robot stood up and did not fall, and the sim missed no command.
+--track KEY VALUE REL: in the locomotion segment(s) commanded KEY=VALUE (after the 1 s
+settling window), the mean measured KEY is within REL*|VALUE| of VALUE.
+Prints the figures it checked, so a CI log shows them.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--build", required=True)
+    p.add_argument("--mission", required=True)
+    p.add_argument("--formulation")
+    p.add_argument("--solver")
+    p.add_argument("--track", nargs=3, action="append", default=[], metavar=("KEY", "VALUE", "REL"))
+    p.add_argument("--max-tilt-deg", type=float)
+    p.add_argument("--height", nargs=2, type=float, metavar=("TARGET", "TOL"))
+    a = p.parse_args()
+
+    name = os.path.splitext(os.path.basename(a.mission))[0]
+    tag = "-".join(x for x in (name, a.formulation, a.solver) if x)
+    out = os.path.join(a.build, "closed_loop", tag)
+    cmd = [sys.executable, os.path.join(ROOT, "clients", "demo", "demo.py"), "--build", a.build,
+           "--mission", os.path.join(ROOT, a.mission), "--no-plots", "--out", out]
+    if a.formulation:
+        cmd += ["--formulation", a.formulation]
+    if a.solver:
+        cmd += ["--solver", a.solver]
+    print("$ " + " ".join(cmd), flush=True)
+    run = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                         timeout=600)
+    print(run.stdout[-4000:])
+    summary_file = os.path.join(out, "summary.json")
+    if not os.path.exists(summary_file):
+        print(f"FAIL: no summary written ({summary_file}); demo exit status {run.returncode}")
+        for log in ("sim.log", "service.log", "mission.log"):
+            path = os.path.join(out, "logs", log)
+            if os.path.exists(path):
+                print(f"--- {log} (tail)\n" + "".join(open(path).readlines()[-15:]))
+        return 1
+    s = json.load(open(summary_file))
+    failures = []
+
+    def check(ok, text):
+        print(("ok   " if ok else "FAIL ") + text)
+        if not ok:
+            failures.append(text)
+
+    check(s.get("stood_up") is True, f"stood up: {s.get('stood_up')}")
+    check(s.get("fell") is False, f"fell: {s.get('fell')} {s.get('fall_reason') or ''}".strip())
+    check(s.get("missed_commands", 1) == 0, f"missed commands: {s.get('missed_commands')}")
+    check(s.get("outcome") == "completed", f"outcome: {s.get('outcome')}")
+    if a.max_tilt_deg is not None:
+        tilt = max(s.get("max_roll_deg", 99), s.get("max_pitch_deg", 99))
+        check(tilt <= a.max_tilt_deg, f"max tilt {tilt:.2f} deg <= {a.max_tilt_deg}")
+    segments = [g for g in s.get("segments", []) if g.get("settled_samples", 0) > 0]
+    if a.height:
+        target, tol = a.height
+        last = segments[-1] if segments else {}
+        h = last.get("mean_height")
+        check(h is not None and abs(h - target) <= tol, f"mean height {h} within {tol} of {target}")
+    for key, value, rel in a.track:
+        value, rel = float(value), float(rel)
+        chosen = [g for g in segments if g.get("mode") == "locomotion" and abs(g.get("cmd_" + key, 0) - value) < 1e-9]
+        if not chosen:
+            check(False, f"no settled locomotion segment with cmd_{key} = {value}")
+            continue
+        for g in chosen:
+            m = g.get("mean_" + key)
+            check(m is not None and abs(m - value) <= rel * abs(value),
+                  f"mean {key} {m:+.3f} vs commanded {value:+.3f} (tolerance {rel:.0%}), t {g['t_start']:.1f}-{g['t_end']:.1f} s")
+    print(f"figures: vx_rms {s.get('vx_rms_error')}, vy_rms {s.get('vy_rms_error')}, "
+          f"yaw_rms {s.get('yaw_rate_rms_error')}, height_rms {s.get('height_rms_error')}, "
+          f"mpc_solve_ms {s.get('mpc_solve_ms')}, latency_ms {s.get('control_latency_ms')}")
+    if run.returncode != 0 and not failures:
+        check(False, f"demo exit status {run.returncode}")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
