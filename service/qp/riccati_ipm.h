@@ -1,0 +1,104 @@
+// Primal–dual interior-point solver for OCP-structured QPs (ocp_qp.h), Mehrotra
+// predictor–corrector, with the Newton system solved by a Riccati recursion over the
+// stages (the HPIPM pattern), O(N) per iteration:
+//   - every finite side of a box bound or general row gets a slack t >= 0 and a
+//     multiplier λ >= 0; slacks and multipliers are eliminated, leaving the stage Hessians
+//     H̃_k = [R S; S' Q] + Gᵀ diag(λ/t) G (G: box selections and [D C]);
+//   - square-root Riccati backward pass: with L_{k+1} the Cholesky factor of the cost-to-go
+//     Hessian P_{k+1}, the stage matrix [R̃ + BᵀPB, ·; Aᵀ P B + S̃ᵀ, Q̃ + AᵀPA] is formed
+//     as H̃ + MᵀM, M = L_{k+1}ᵀ[B A], and one Cholesky of size nu_k + nx_k yields both
+//     the feedback and L_k; the forward pass recovers Δu, Δx, Δπ;
+//   - the factorisation is shared by the predictor and the corrector solve.
+// A fixed x_0 stays at x0 (Δx_0 = 0; only the u_0 block of stage 0 is factored); a free
+// x_0 is solved from P_0. Stages may have nu_k = 0.
+//
+// Termination: ‖stationarity‖∞, ‖dynamics‖∞ and ‖row − bound − slack‖∞ below
+// eps_abs + eps_rel·(data norm), and the mean complementarity μ below
+// eps_complementarity. Infeasibility heuristics: multipliers beyond divergence_threshold
+// (primal infeasible), primal iterates beyond it (dual infeasible / unbounded), or
+// max_stall_iterations successive steps shorter than min_step (primal infeasible if the
+// primal residual is still large); the iteration cap always ends the loop.
+//
+// Allocation contract: Setup() sizes the whole workspace for the stage sizes of the QP;
+// Solve() never allocates (tested), reads the QP in place and writes solution().
+// Not thread-safe. Multiplier signs as OcpSolution (OSQP convention).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "service/qp/ocp_qp.h"
+#include "service/qp/qp_types.h"
+
+namespace quadmpc::qp {
+
+struct RiccatiIpmSettings {
+  /// Tolerances on stationarity/feasibility, iteration cap, warm start (start from the
+  /// previous primal solution, slacks pushed back into the interior).
+  CommonSettings common{1e-6, 1e-6, 100, false};
+  double eps_complementarity = 1e-8;    ///< Tolerance on μ = mean(t·λ), > 0.
+  double fraction_to_boundary = 0.995;  ///< Step back from the boundary, in (0, 1).
+  double regularization = 1e-10;        ///< Added to every Hessian diagonal, >= 0.
+  double initial_slack = 1.0;           ///< Lower limit of initial slacks and λ, > 0.
+  double divergence_threshold = 1e12;   ///< |λ| or |x,u| beyond this: infeasible, > 1.
+  int max_stall_iterations = 5;         ///< Successive tiny steps before giving up, >= 1.
+  double min_step = 1e-10;              ///< A step length below this is "tiny", in (0, 1).
+
+  /// One message per invalid field; empty if valid.
+  [[nodiscard]] std::vector<std::string> Validate() const;
+};
+
+class RiccatiIpmSolver {
+ public:
+  /// Sizes the workspace for the stage sizes of `qp` (which must pass CheckOcpQp) and
+  /// stores the settings. Throws std::invalid_argument with the check's or Validate()'s
+  /// message. Allocates.
+  void Setup(const OcpQp& qp, const RiccatiIpmSettings& settings);
+
+  /// Runtime-changeable settings (all of them). Throws std::invalid_argument if invalid.
+  void UpdateSettings(const RiccatiIpmSettings& settings);
+
+  /// Solves `qp`, which must have the stage sizes given to Setup() (else kInvalidInput;
+  /// lower > upper bound also gives kInvalidInput, NaN/Inf data kNonFiniteInput).
+  /// solution() is written for every status except those input errors (where it is
+  /// zeroed); only solved/solved-inaccurate solutions may be applied. Allocation-free.
+  [[nodiscard]] SolveStatus Solve(const OcpQp& qp);
+
+  const OcpSolution& solution() const { return solution_; }
+  const SolveInfo& info() const { return info_; }
+  /// Mean complementarity μ at the returned point.
+  double complementarity() const { return mu_; }
+
+ private:
+  struct Stage {
+    int nx = 0, nu = 0, ng = 0, nx1 = 0, nv = 0, nr = 0;
+    bool has_c = false;
+    Eigen::MatrixXd Hc, AB, DC, L, M, W;
+    Eigen::VectorXd gc, b, lo, up, ml, mu;
+    Eigen::VectorXd v, dv, pi, dpi, rv, rvt, rb, lvec, tmp_nx1, tmp_nx1b, tmp_nv;
+    Eigen::VectorXd gval, tl, tu, ll, lu, rl, ru, dtl, dtu, dll, dlu, rcl, rcu, sigma, wr;
+    Eigen::VectorXd dtl_aff, dtu_aff, dll_aff, dlu_aff;
+  };
+  bool SizesMatch(const OcpQp& qp) const;
+  void Load(const OcpQp& qp);
+  void Initialise(const OcpQp& qp);
+  void Residuals(double* stat, double* eq, double* ineq);
+  bool Factorise();
+  void SolveNewton();
+  double MaxStep() const;
+  void WriteSolution(const OcpQp& qp);
+
+  RiccatiIpmSettings settings_;
+  std::vector<Stage> stages_;
+  OcpSolution solution_;
+  SolveInfo info_;
+  bool set_up_ = false;
+  bool fixed_x0_ = true;
+  bool have_previous_ = false;
+  int num_sides_ = 0;
+  double mu_ = 0.0;
+};
+
+}  // namespace quadmpc::qp
