@@ -162,6 +162,13 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
       s.mu[i] = (!off && s.up[i] < kInfinity) ? 1.0 : 0.0;
       if (s.ml[i] == 0.0) s.lo[i] = 0.0;  // keep arithmetic finite on absent sides
       if (s.mu[i] == 0.0) s.up[i] = 0.0;
+      // An equality (lo == up) has no interior: widen it to ±equality_margin_ so the
+      // slacks stay positive; the returned point then satisfies it to that margin.
+      if (s.ml[i] != 0.0 && s.mu[i] != 0.0 && s.up[i] - s.lo[i] < 2.0 * equality_margin_) {
+        const double mid = 0.5 * (s.lo[i] + s.up[i]);
+        s.lo[i] = mid - equality_margin_;
+        s.up[i] = mid + equality_margin_;
+      }
       num_sides_ += static_cast<int>(s.ml[i] + s.mu[i]);
     }
   }
@@ -205,6 +212,7 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
 void RiccatiIpmSolver::Residuals(double* stat, double* eq, double* ineq) {
   const int n = static_cast<int>(stages_.size());
   double rs = 0, re = 0, ri = 0, comp = 0;
+  comp_max_ = 0.0;
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
     s.gval.head(s.nv) = s.v;
@@ -230,6 +238,10 @@ void RiccatiIpmSolver::Residuals(double* stat, double* eq, double* ineq) {
     s.ru = s.mu.cwiseProduct(s.up - s.gval - s.tu);
     if (s.nr) ri = std::max({ri, s.rl.lpNorm<Eigen::Infinity>(), s.ru.lpNorm<Eigen::Infinity>()});
     comp += s.ml.dot(s.tl.cwiseProduct(s.ll)) + s.mu.dot(s.tu.cwiseProduct(s.lu));
+    if (s.nr) {
+      comp_max_ = std::max({comp_max_, s.ml.cwiseProduct(s.tl.cwiseProduct(s.ll)).maxCoeff(),
+                            s.mu.cwiseProduct(s.tu.cwiseProduct(s.lu)).maxCoeff()});
+    }
   }
   mu_ = num_sides_ ? comp / num_sides_ : 0.0;
   *stat = rs;
@@ -412,6 +424,7 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       return finish(SolveStatus::kInvalidInput);
     }
   }
+  equality_margin_ = 0.1 * settings_.common.eps_abs;
   Load(qp);
   Initialise(qp);
 
@@ -439,11 +452,11 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
   int iter = 0;
   for (;; ++iter) {
     Residuals(&stat, &eq, &ineq);
-    if (!std::isfinite(stat + eq + ineq + mu_)) {
+    if (!std::isfinite(stat + eq + ineq + comp_max_)) {
       status = SolveStatus::kNonFiniteSolution;
       break;
     }
-    if (stat <= eps_stat && eq <= eps_eq && ineq <= eps_ineq && mu_ <= eps_mu) {
+    if (stat <= eps_stat && eq <= eps_eq && ineq <= eps_ineq && comp_max_ <= eps_mu) {
       status = SolveStatus::kSolved;
       break;
     }
@@ -453,11 +466,11 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       if (s.nr) lam_max = std::max({lam_max, s.ll.lpNorm<Eigen::Infinity>(), s.lu.lpNorm<Eigen::Infinity>()});
       if (s.nv) v_max = std::max(v_max, s.v.lpNorm<Eigen::Infinity>());
     }
-    if (lam_max > big) {
+    if (lam_max > big * std::max(1.0, grad_norm)) {
       status = SolveStatus::kPrimalInfeasible;
       break;
     }
-    if (v_max > big) {
+    if (v_max > big * std::max({1.0, bound_norm, b_norm})) {
       status = SolveStatus::kDualInfeasible;
       break;
     }
@@ -526,8 +539,8 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
   info_.primal_residual = std::max(eq, ineq);
   info_.dual_residual = stat;
   if ((status == SolveStatus::kMaxIterations || status == SolveStatus::kNonFiniteSolution) &&
-      std::isfinite(stat + eq + ineq + mu_) && stat <= 10 * eps_stat && eq <= 10 * eps_eq &&
-      ineq <= 10 * eps_ineq && mu_ <= 10 * eps_mu) {
+      std::isfinite(stat + eq + ineq + comp_max_) && stat <= 10 * eps_stat && eq <= 10 * eps_eq &&
+      ineq <= 10 * eps_ineq && comp_max_ <= 10 * eps_mu) {
     status = SolveStatus::kSolvedInaccurate;
   }
   if (status == SolveStatus::kNonFiniteSolution) {

@@ -10,10 +10,11 @@
 //     the feedback and L_k; the forward pass recovers Δu, Δx, Δπ;
 //   - the factorisation is shared by the predictor and the corrector solve.
 // A fixed x_0 stays at x0 (Δx_0 = 0; only the u_0 block of stage 0 is factored); a free
-// x_0 is solved from P_0. Stages may have nu_k = 0.
+// x_0 is solved from P_0. Stages may have nu_k = 0. A row or bound with lower == upper
+// (an equality, which has no interior) is widened to ±0.1·eps_abs around its value.
 //
 // Termination: ‖stationarity‖∞, ‖dynamics‖∞ and ‖row − bound − slack‖∞ below
-// eps_abs + eps_rel·(data norm), and the mean complementarity μ below
+// eps_abs + eps_rel·(data norm), and the largest complementarity product t·λ below
 // eps_complementarity. Infeasibility heuristics: multipliers beyond divergence_threshold
 // (primal infeasible), primal iterates beyond it (dual infeasible / unbounded), or
 // max_stall_iterations successive steps shorter than min_step (primal infeasible if the
@@ -38,11 +39,13 @@ struct RiccatiIpmSettings {
   /// Tolerances on stationarity/feasibility, iteration cap, warm start (start from the
   /// previous primal solution, slacks pushed back into the interior).
   CommonSettings common{1e-6, 1e-6, 100, false};
-  double eps_complementarity = 1e-8;    ///< Tolerance on μ = mean(t·λ), > 0.
+  double eps_complementarity = 1e-8;    ///< Tolerance on max(t·λ) over all pairs, > 0.
   double fraction_to_boundary = 0.995;  ///< Step back from the boundary, in (0, 1).
   double regularization = 1e-10;        ///< Added to every Hessian diagonal, >= 0.
   double initial_slack = 1.0;           ///< Lower limit of initial slacks and λ, > 0.
-  double divergence_threshold = 1e12;   ///< |λ| or |x,u| beyond this: infeasible, > 1.
+  /// |λ| beyond this × max(1, ‖gradients‖∞): primal infeasible; |x, u| beyond this ×
+  /// max(1, ‖bounds‖∞, ‖b‖∞): unbounded. > 1.
+  double divergence_threshold = 1e8;
   int max_stall_iterations = 5;         ///< Successive tiny steps before giving up, >= 1.
   double min_step = 1e-10;              ///< A step length below this is "tiny", in (0, 1).
 
@@ -99,6 +102,8 @@ class RiccatiIpmSolver {
   bool have_previous_ = false;
   int num_sides_ = 0;
   double mu_ = 0.0;
+  double comp_max_ = 0.0;
+  double equality_margin_ = 0.0;
 };
 
 }  // namespace quadmpc::qp

@@ -10,7 +10,7 @@
 #include "service/qp/ocp_qp.h"
 #include "service/qp/sparse_qp.h"
 
-namespace quadmpc::qp::testing {
+namespace quadmpc::qp::test_problems {
 
 /// Random sparse feasible QP: P = M'M + reg (upper triangle), A with `density`, a known
 /// feasible point x_f; about half the rows two-sided around A x_f, some equalities
@@ -122,4 +122,4 @@ inline OcpQp RandomOcpQp(int nx, const std::vector<int>& nu, const std::vector<i
   return ocp;
 }
 
-}  // namespace quadmpc::qp::testing
+}  // namespace quadmpc::qp::test_problems

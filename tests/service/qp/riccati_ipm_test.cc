@@ -1,0 +1,321 @@
+#include "service/qp/riccati_ipm.h"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "bench/qp/a1_trot_problem.h"
+#include "service/qp/admm.h"
+#include "service/qp/ocp_to_sparse.h"
+#include "tests/service/qp/sparse_test_problems.h"
+#include "tests/support/alloc_counter.h"
+
+namespace quadmpc::qp {
+namespace {
+
+using test_problems::RandomOcpQp;
+
+RiccatiIpmSettings TightIpm() {
+  RiccatiIpmSettings s;
+  s.common.eps_abs = 1e-8;
+  s.common.eps_rel = 0.0;
+  s.eps_complementarity = 1e-11;
+  return s;
+}
+
+AdmmSettings TightAdmm() {
+  AdmmSettings s;
+  s.common.eps_abs = 1e-9;
+  s.common.eps_rel = 0.0;
+  s.common.max_iterations = 50000;
+  return s;
+}
+
+// The IPM's OcpSolution as a SparseQp (x, y) pair through the converter's layout.
+void ToSparse(const OcpQp& ocp, const OcpSparseLayout& layout, const OcpSolution& s,
+              Eigen::VectorXd* x, Eigen::VectorXd* y) {
+  x->setZero(layout.num_variables);
+  y->setZero(layout.num_constraints);
+  for (size_t k = 0; k < ocp.stages.size(); ++k) {
+    x->segment(layout.x_offset[k], s.x[k].size()) = s.x[k];
+    x->segment(layout.u_offset[k], s.u[k].size()) = s.u[k];
+    y->segment(layout.g_row[k], s.y_g[k].size()) = s.y_g[k];
+    for (int i = 0; i < s.x[k].size(); ++i)
+      if (layout.bx_row[k][i] >= 0) (*y)[layout.bx_row[k][i]] = s.y_bx[k][i];
+    for (int i = 0; i < s.u[k].size(); ++i)
+      if (layout.bu_row[k][i] >= 0) (*y)[layout.bu_row[k][i]] = s.y_bu[k][i];
+    if (k + 1 < ocp.stages.size()) y->segment(layout.dynamics_row[k], s.pi[k].size()) = s.pi[k];
+  }
+  if (ocp.fix_initial_state) y->segment(layout.x0_row, s.y_bx[0].size()) = s.y_bx[0];
+}
+
+struct Shape {
+  int N, nx;
+  int nu_pattern;  // nu_k = (k + nu_pattern) % 4, so some stages have no input
+  int ng_pattern;  // ng_k = (3k + ng_pattern) % 4
+  bool fix_x0;
+};
+
+OcpQp MakeRandom(const Shape& sh, unsigned seed, double bound_fraction = 0.5) {
+  std::vector<int> nu(sh.N + 1), ng(sh.N + 1);
+  for (int k = 0; k <= sh.N; ++k) {
+    nu[k] = (k + sh.nu_pattern) % 4;
+    ng[k] = (3 * k + sh.ng_pattern) % 4;
+  }
+  return RandomOcpQp(sh.nx, nu, ng, seed, sh.fix_x0, bound_fraction);
+}
+
+TEST(RiccatiIpmTest, KktHoldsAndAdmmAgreesOnRandomOcpProblems) {
+  const Shape shapes[] = {{0, 3, 1, 1, true},  {0, 2, 2, 0, false}, {1, 2, 0, 1, true},
+                          {3, 4, 1, 2, false}, {5, 5, 2, 3, true},  {8, 3, 3, 0, true},
+                          {12, 6, 1, 1, false}, {20, 4, 2, 2, true}, {30, 2, 0, 3, false},
+                          {40, 8, 3, 1, true}};
+  int solved = 0;
+  for (const Shape& sh : shapes) {
+    for (unsigned seed = 0; seed < 2; ++seed) {
+      const OcpQp ocp = MakeRandom(sh, 1000 * sh.N + 10 * sh.nx + seed);
+      const std::string what = "N=" + std::to_string(sh.N) + " nx=" + std::to_string(sh.nx) +
+                               " fix=" + std::to_string(sh.fix_x0) + " seed=" + std::to_string(seed);
+      RiccatiIpmSolver ipm;
+      ipm.Setup(ocp, TightIpm());
+      ASSERT_EQ(ipm.Solve(ocp), SolveStatus::kSolved) << what;
+      OcpSparseLayout layout;
+      const SparseQp sparse = OcpToSparse(ocp, &layout);
+      Eigen::VectorXd x, y;
+      ToSparse(ocp, layout, ipm.solution(), &x, &y);
+      const KktResiduals r = ComputeKktResiduals(sparse, x, y);
+      EXPECT_LE(r.primal, 1e-6) << what;
+      EXPECT_LE(r.dual, 1e-6) << what;
+      EXPECT_LE(r.complementarity, 1e-6) << what;
+      EXPECT_NEAR(ipm.info().objective, OcpObjective(ocp, ipm.solution()), 1e-9) << what;
+
+      AdmmSolver admm;
+      admm.Setup(sparse, TightAdmm());
+      ASSERT_EQ(admm.Solve(), SolveStatus::kSolved) << what;
+      const double f_ipm = ipm.info().objective, f_admm = admm.info().objective;
+      EXPECT_LE(std::abs(f_ipm - f_admm), 1e-6 * std::max(1.0, std::abs(f_admm))) << what;
+      EXPECT_LE((x - admm.x()).lpNorm<Eigen::Infinity>(), 1e-5) << what;
+      ++solved;
+    }
+  }
+  EXPECT_EQ(solved, 20);
+}
+
+TEST(RiccatiIpmTest, UnconstrainedProblemMatchesADenseKktSolve) {
+  // Equality-only OCP (dynamics + fixed x0): the KKT system is linear; solve it densely.
+  const Shape sh{10, 4, 1, 0, true};
+  std::vector<int> nu(sh.N + 1), ng(sh.N + 1, 0);
+  for (int k = 0; k <= sh.N; ++k) nu[k] = (k + 1) % 3;
+  const OcpQp ocp = RandomOcpQp(sh.nx, nu, ng, 5, true, 0.0);
+  OcpSparseLayout layout;
+  const SparseQp sp = OcpToSparse(ocp, &layout);
+  const int n = sp.num_variables(), m = sp.num_constraints();
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
+  K.topLeftCorner(n, n) = Eigen::MatrixXd(sp.P).selfadjointView<Eigen::Upper>();
+  K.topRightCorner(n, m) = Eigen::MatrixXd(sp.A).transpose();
+  K.bottomLeftCorner(m, n) = Eigen::MatrixXd(sp.A);
+  Eigen::VectorXd rhs(n + m);
+  rhs << -sp.q, sp.l;
+  const Eigen::VectorXd ref = K.fullPivLu().solve(rhs);
+  RiccatiIpmSolver ipm;
+  ipm.Setup(ocp, TightIpm());
+  ASSERT_EQ(ipm.Solve(ocp), SolveStatus::kSolved);
+  EXPECT_LE(ipm.info().iterations, 2);  // no inequalities: one Newton step
+  Eigen::VectorXd x, y;
+  ToSparse(ocp, layout, ipm.solution(), &x, &y);
+  EXPECT_LT((x - ref.head(n)).lpNorm<Eigen::Infinity>(), 1e-8);
+  EXPECT_LT((y - ref.tail(m)).lpNorm<Eigen::Infinity>(), 1e-7);
+}
+
+TEST(RiccatiIpmTest, EqualityStageRowsAndActiveBounds) {
+  // Pin rows and bounds to their values at the optimum (equalities, lower == upper): the
+  // problem stays feasible and its optimum must not move.
+  const OcpQp base = MakeRandom({6, 3, 2, 2, true}, 77);
+  RiccatiIpmSolver ipm;
+  ipm.Setup(base, TightIpm());
+  ASSERT_EQ(ipm.Solve(base), SolveStatus::kSolved);
+  const OcpSolution ref = ipm.solution();
+  OcpQp ocp = base;
+  int pinned = 0;
+  for (size_t k = 0; k < ocp.stages.size(); ++k) {
+    OcpStage& s = ocp.stages[k];
+    if (s.num_constraints() > 0) {
+      const double g0 = (s.C * ref.x[k] + s.D * ref.u[k])[0];
+      s.lg[0] = s.ug[0] = g0;
+      ++pinned;
+    }
+    if (s.num_inputs() > 0) {
+      s.lbu[0] = s.ubu[0] = ref.u[k][0];
+      ++pinned;
+    }
+  }
+  ASSERT_GT(pinned, 6);
+  const SolveStatus status = ipm.Solve(ocp);
+  ASSERT_TRUE(IsSolved(status)) << ToString(status);
+  OcpSparseLayout layout;
+  const SparseQp sp = OcpToSparse(ocp, &layout);
+  Eigen::VectorXd x, y;
+  ToSparse(ocp, layout, ipm.solution(), &x, &y);
+  const KktResiduals r = ComputeKktResiduals(sp, x, y);
+  EXPECT_LE(std::max({r.primal, r.dual, r.complementarity}), 1e-6);
+  for (size_t k = 0; k < ocp.stages.size(); ++k) {
+    EXPECT_LT((ipm.solution().u[k] - ref.u[k]).lpNorm<Eigen::Infinity>(), 1e-6) << k;
+  }
+}
+
+TEST(RiccatiIpmTest, A1TrotProblemAgreesWithAdmmOnTheAllLegsForm) {
+  for (int N : {10, 25}) {
+    bench::A1TrotOptions o;
+    o.horizon = N;
+    o.start_time = 0.07;
+    o.seed = 3;
+    const OcpQp trot = bench::MakeA1TrotOcp(o);
+    RiccatiIpmSolver ipm;
+    ipm.Setup(trot, TightIpm());
+    ASSERT_EQ(ipm.Solve(trot), SolveStatus::kSolved);
+    o.all_legs = true;
+    const OcpQp all = bench::MakeA1TrotOcp(o);
+    const SparseQp sp = OcpToSparse(all, nullptr, {true});
+    AdmmSolver admm;
+    admm.Setup(sp, TightAdmm());
+    ASSERT_EQ(admm.Solve(), SolveStatus::kSolved);
+    // Swing legs are pinned at zero in the all-legs form: the optima coincide.
+    const double f = ipm.info().objective, g = admm.info().objective;
+    EXPECT_LE(std::abs(f - g), 1e-6 * std::abs(g)) << N;
+    // The stance forces hold up the robot: Σ f_z ≈ m g on average.
+    double fz = 0;
+    for (int k = 0; k < N; ++k)
+      for (int leg = 0; leg < trot.stages[k].num_inputs() / 3; ++leg) fz += ipm.solution().u[k][3 * leg + 2];
+    EXPECT_NEAR(fz / N, 13.7 * 9.81, 0.25 * 13.7 * 9.81);
+  }
+}
+
+TEST(RiccatiIpmTest, DetectsPrimalInfeasibilityWithinTheIterationCap) {
+  // x1 = x0 + u with x0 = 0, u in [0, 1] and x1 >= 5.
+  OcpQp ocp;
+  ocp.Resize({1, 1}, {1, 0}, {0, 0});
+  ocp.stages[0].A(0, 0) = 1.0;
+  ocp.stages[0].B(0, 0) = 1.0;
+  ocp.stages[0].R(0, 0) = 1.0;
+  ocp.stages[0].lbu[0] = 0.0;
+  ocp.stages[0].ubu[0] = 1.0;
+  ocp.stages[1].Q(0, 0) = 1.0;
+  ocp.stages[1].lbx[0] = 5.0;
+  RiccatiIpmSolver ipm;
+  ipm.Setup(ocp, RiccatiIpmSettings{});
+  EXPECT_EQ(ipm.Solve(ocp), SolveStatus::kPrimalInfeasible);
+  EXPECT_LT(ipm.info().iterations, RiccatiIpmSettings{}.common.max_iterations);
+  EXPECT_TRUE(ipm.solution().u[0].allFinite());
+}
+
+TEST(RiccatiIpmTest, DetectsAnUnboundedProblem) {
+  // An input that affects nothing, with zero Hessian and a linear cost: unbounded below.
+  OcpQp ocp;
+  ocp.Resize({1, 1}, {1, 0}, {0, 0});
+  ocp.stages[0].A(0, 0) = 1.0;
+  ocp.stages[0].r[0] = 1.0;
+  ocp.stages[1].Q(0, 0) = 1.0;
+  RiccatiIpmSolver ipm;
+  ipm.Setup(ocp, RiccatiIpmSettings{});
+  EXPECT_EQ(ipm.Solve(ocp), SolveStatus::kDualInfeasible);
+  EXPECT_LT(ipm.info().iterations, RiccatiIpmSettings{}.common.max_iterations);
+}
+
+TEST(RiccatiIpmTest, NonFiniteAndInconsistentInputsGiveStatusesNotNaN) {
+  const OcpQp good = MakeRandom({4, 3, 1, 1, true}, 9);
+  RiccatiIpmSolver ipm;
+  ipm.Setup(good, RiccatiIpmSettings{});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int which = 0; which < 4; ++which) {
+    OcpQp qp = good;
+    if (which == 0) qp.stages[1].A(0, 0) = nan;
+    if (which == 1) qp.stages[2].q[0] = std::numeric_limits<double>::infinity();
+    if (which == 2) qp.x0[0] = nan;
+    if (which == 3) qp.stages[0].lbu[0] = nan;
+    EXPECT_EQ(ipm.Solve(qp), SolveStatus::kNonFiniteInput) << which;
+    for (const auto& u : ipm.solution().u) EXPECT_TRUE(u.allFinite());
+  }
+  OcpQp crossed = good;
+  crossed.stages[1].lbx[0] = 1.0;
+  crossed.stages[1].ubx[0] = 0.0;
+  EXPECT_EQ(ipm.Solve(crossed), SolveStatus::kInvalidInput);
+  const OcpQp other_size = MakeRandom({5, 3, 1, 1, true}, 9);
+  EXPECT_EQ(ipm.Solve(other_size), SolveStatus::kInvalidInput);
+  EXPECT_EQ(ipm.Solve(good), SolveStatus::kSolved);
+}
+
+TEST(RiccatiIpmTest, EveryInvalidSettingHasItsOwnMessage) {
+  struct Case {
+    void (*mutate)(RiccatiIpmSettings&);
+    const char* message;
+  };
+  const Case cases[] = {
+      {[](RiccatiIpmSettings& s) { s.common.eps_abs = -1; }, "eps_abs must be > 0"},
+      {[](RiccatiIpmSettings& s) { s.common.eps_rel = -1; }, "eps_rel must be >= 0"},
+      {[](RiccatiIpmSettings& s) { s.common.max_iterations = 0; }, "max_iterations must be >= 1"},
+      {[](RiccatiIpmSettings& s) { s.eps_complementarity = 0; }, "eps_complementarity must be > 0"},
+      {[](RiccatiIpmSettings& s) { s.fraction_to_boundary = 1.0; }, "fraction_to_boundary must be in (0, 1)"},
+      {[](RiccatiIpmSettings& s) { s.regularization = -1; }, "regularization must be >= 0"},
+      {[](RiccatiIpmSettings& s) { s.initial_slack = 0; }, "initial_slack must be > 0"},
+      {[](RiccatiIpmSettings& s) { s.divergence_threshold = 1; }, "divergence_threshold must be > 1"},
+      {[](RiccatiIpmSettings& s) { s.max_stall_iterations = 0; }, "max_stall_iterations must be >= 1"},
+      {[](RiccatiIpmSettings& s) { s.min_step = 0; }, "min_step must be in (0, 1)"},
+  };
+  EXPECT_TRUE(RiccatiIpmSettings{}.Validate().empty());
+  const OcpQp qp = MakeRandom({2, 2, 1, 1, true}, 1);
+  for (const Case& c : cases) {
+    RiccatiIpmSettings s;
+    c.mutate(s);
+    const auto errors = s.Validate();
+    ASSERT_EQ(errors.size(), 1u) << c.message;
+    EXPECT_NE(errors[0].find(c.message), std::string::npos) << errors[0];
+    RiccatiIpmSolver ipm;
+    try {
+      ipm.Setup(qp, s);
+      ADD_FAILURE() << "no throw for " << c.message;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos);
+    }
+  }
+}
+
+TEST(RiccatiIpmTest, SolveDoesNotAllocate) {
+  bench::A1TrotOptions o;
+  o.horizon = 15;
+  OcpQp trot = bench::MakeA1TrotOcp(o);
+  const OcpQp random_free = MakeRandom({7, 4, 2, 1, false}, 4);
+  RiccatiIpmSolver a, b;
+  a.Setup(trot, RiccatiIpmSettings{});
+  b.Setup(random_free, RiccatiIpmSettings{});
+  ASSERT_EQ(a.Solve(trot), SolveStatus::kSolved);  // warm-up
+  trot.x0[5] += 0.01;                               // new data, same sizes
+  trot.stages[3].B(6, 0) *= 1.1;
+  quadmpc::testing::AllocationCounter counter;
+  const SolveStatus s1 = a.Solve(trot);
+  const SolveStatus s2 = b.Solve(random_free);
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(s1, SolveStatus::kSolved);
+  EXPECT_EQ(s2, SolveStatus::kSolved);
+}
+
+TEST(RiccatiIpmTest, WarmStartGivesTheSameSolution) {
+  bench::A1TrotOptions o;
+  o.horizon = 20;
+  OcpQp trot = bench::MakeA1TrotOcp(o);
+  RiccatiIpmSettings s = TightIpm();
+  s.common.warm_start = true;
+  RiccatiIpmSolver warm, cold;
+  warm.Setup(trot, s);
+  ASSERT_EQ(warm.Solve(trot), SolveStatus::kSolved);
+  trot.x0[9] += 0.02;
+  ASSERT_EQ(warm.Solve(trot), SolveStatus::kSolved);
+  cold.Setup(trot, TightIpm());
+  ASSERT_EQ(cold.Solve(trot), SolveStatus::kSolved);
+  for (int k = 0; k < 20; ++k)
+    EXPECT_LT((warm.solution().u[k] - cold.solution().u[k]).lpNorm<Eigen::Infinity>(), 1e-5);
+}
+
+}  // namespace
+}  // namespace quadmpc::qp
