@@ -6,31 +6,63 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 namespace quadmpc::qp {
 namespace {
 
 using Eigen::Lower;
 
-// In-place Cholesky of the lower triangle of H (right-looking, column oriented).
-// Returns false on a non-positive or non-finite pivot.
-bool CholeskyLower(Eigen::Ref<Eigen::MatrixXd> H) {
-  const Eigen::Index n = H.rows();
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const double d = H(j, j);
+// Raw-loop kernels on column-major storage with a compile-time size where known
+// (N = Eigen::Dynamic: the runtime n), so the compiler can unroll and vectorise them.
+template <int N>
+bool CholeskyInPlace(double* a, int n_runtime, int ld) {
+  const int n = (N == Eigen::Dynamic) ? n_runtime : N;
+  for (int j = 0; j < n; ++j) {
+    double* cj = a + j * ld;
+    const double d = cj[j];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double s = std::sqrt(d);
-    H(j, j) = s;
-    const Eigen::Index rest = n - j - 1;
-    if (rest == 0) break;
-    H.col(j).tail(rest) /= s;
-    for (Eigen::Index c = j + 1; c < n; ++c) {
-      H.col(c).tail(n - c) -= H(c, j) * H.col(j).tail(n - c);
+    const double inv = 1.0 / s;
+    cj[j] = s;
+    for (int i = j + 1; i < n; ++i) cj[i] *= inv;
+    for (int c = j + 1; c < n; ++c) {
+      double* cc = a + c * ld;
+      const double f = cj[c];
+      for (int i = c; i < n; ++i) cc[i] -= f * cj[i];
     }
+  }
+  // Zero the strict upper triangle so that the factor can be used as a full matrix.
+  for (int c = 1; c < n; ++c) {
+    double* cc = a + c * ld;
+    for (int i = 0; i < c; ++i) cc[i] = 0.0;
   }
   return true;
 }
 
+// x ← L⁻¹ x (L lower, n×n, leading dimension ld).
+template <int N>
+void LowerSolve(const double* L, int n_runtime, int ld, double* x) {
+  const int n = (N == Eigen::Dynamic) ? n_runtime : N;
+  for (int j = 0; j < n; ++j) {
+    const double* cj = L + j * ld;
+    const double xj = x[j] / cj[j];
+    x[j] = xj;
+    for (int i = j + 1; i < n; ++i) x[i] -= cj[i] * xj;
+  }
+}
+
+// x ← L⁻ᵀ x.
+template <int N>
+void LowerTransposeSolve(const double* L, int n_runtime, int ld, double* x) {
+  const int n = (N == Eigen::Dynamic) ? n_runtime : N;
+  for (int j = n - 1; j >= 0; --j) {
+    const double* cj = L + j * ld;
+    double acc = x[j];
+    for (int i = j + 1; i < n; ++i) acc -= cj[i] * x[i];
+    x[j] = acc / cj[j];
+  }
+}
 }  // namespace
 
 std::vector<std::string> RiccatiIpmSettings::Validate() const {
@@ -66,6 +98,31 @@ void ThrowIfInvalid(const RiccatiIpmSettings& s) {
 }
 }  // namespace
 
+void RiccatiIpmSolver::ChooseKernels(Stage& s) {
+  // Fixed-size kernels for the 12-state single-rigid-body model with 0..4 legs' forces;
+  // everything else runs the same code with dynamic sizes.
+  const bool fixed = s.nx == 12 && s.nx1 == 12 && s.nu % 3 == 0 && s.nu <= 12;
+  auto set = [&](auto nu_tag) {
+    constexpr int NU = decltype(nu_tag)::value;
+    s.factor = &RiccatiIpmSolver::FactorStage<12, NU>;
+    s.backward = &RiccatiIpmSolver::BackwardStage<12, NU>;
+    s.forward = &RiccatiIpmSolver::ForwardStage<12, NU>;
+  };
+  if (fixed) {
+    switch (s.nu) {
+      case 0: set(std::integral_constant<int, 0>{}); return;
+      case 3: set(std::integral_constant<int, 3>{}); return;
+      case 6: set(std::integral_constant<int, 6>{}); return;
+      case 9: set(std::integral_constant<int, 9>{}); return;
+      case 12: set(std::integral_constant<int, 12>{}); return;
+      default: break;
+    }
+  }
+  s.factor = &RiccatiIpmSolver::FactorStage<Eigen::Dynamic, Eigen::Dynamic>;
+  s.backward = &RiccatiIpmSolver::BackwardStage<Eigen::Dynamic, Eigen::Dynamic>;
+  s.forward = &RiccatiIpmSolver::ForwardStage<Eigen::Dynamic, Eigen::Dynamic>;
+}
+
 void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings) {
   ThrowIfInvalid(settings);
   if (const std::string msg = CheckOcpQp(qp); !msg.empty()) {
@@ -91,6 +148,7 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.W.setZero(s.ng, s.nv);
     for (Eigen::VectorXd* v : {&s.gc, &s.v, &s.dv, &s.rv, &s.rvt, &s.lvec, &s.tmp_nv}) v->setZero(s.nv);
     for (Eigen::VectorXd* v : {&s.b, &s.pi, &s.dpi, &s.rb, &s.tmp_nx1, &s.tmp_nx1b}) v->setZero(s.nx1);
+    ChooseKernels(s);
     for (Eigen::VectorXd* v : {&s.lo, &s.up, &s.ml, &s.mu, &s.gval, &s.tl, &s.tu, &s.ll, &s.lu,
                                &s.rl, &s.ru, &s.dtl, &s.dtu, &s.dll, &s.dlu, &s.rcl, &s.rcu,
                                &s.sigma, &s.wr, &s.dtl_aff, &s.dtu_aff, &s.dll_aff, &s.dlu_aff})
@@ -216,15 +274,15 @@ void RiccatiIpmSolver::Residuals(double* stat, double* eq, double* ineq) {
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
     s.gval.head(s.nv) = s.v;
-    s.gval.tail(s.ng).noalias() = s.DC * s.v;
+    s.gval.tail(s.ng).noalias() = s.DC.lazyProduct(s.v);
     // y = λ_u − λ_l per row; G'y.
     s.wr = s.lu - s.ll;
-    s.rv.noalias() = s.Hc * s.v;
+    s.rv.noalias() = s.Hc.lazyProduct(s.v);
     s.rv += s.gc + s.wr.head(s.nv);
-    s.rv.noalias() += s.DC.transpose() * s.wr.tail(s.ng);
+    s.rv.noalias() += s.DC.transpose().lazyProduct(s.wr.tail(s.ng));
     if (s.nx1 > 0) {
-      s.rv.noalias() += s.AB.transpose() * s.pi;
-      s.rb.noalias() = s.AB * s.v;
+      s.rv.noalias() += s.AB.transpose().lazyProduct(s.pi);
+      s.rb.noalias() = s.AB.lazyProduct(s.v);
       s.rb += s.b - stages_[k + 1].v.tail(s.nx1);
       re = std::max(re, s.rb.lpNorm<Eigen::Infinity>());
     }
@@ -249,36 +307,124 @@ void RiccatiIpmSolver::Residuals(double* stat, double* eq, double* ineq) {
   *ineq = ri;
 }
 
+template <int NX, int NU>
+bool RiccatiIpmSolver::FactorStage(Stage& s, const Stage* next, double reg, bool u_only) {
+  constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
+  using MatVV = Eigen::Matrix<double, NV, NV>;
+  using MatXV = Eigen::Matrix<double, NX, NV>;
+  using MatXX = Eigen::Matrix<double, NX, NX>;
+  const int nv = s.nv, nu = s.nu;
+  s.sigma = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu));
+  Eigen::Map<MatVV> L(s.L.data(), nv, nv);
+  L = Eigen::Map<const MatVV>(s.Hc.data(), nv, nv);
+  L.diagonal().array() += reg;
+  L.diagonal() += s.sigma.head(nv);
+  if (s.ng > 0) {
+    s.W = s.sigma.tail(s.ng).cwiseSqrt().asDiagonal() * s.DC;
+    if (s.has_c) {
+      L.noalias() += s.W.transpose().lazyProduct(s.W);
+    } else if (nu > 0) {
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, NU>> Wu(s.W.data(), s.ng, nu);
+      L.template topLeftCorner<NU, NU>(nu, nu).noalias() += Wu.transpose().lazyProduct(Wu);
+    }
+  }
+  if (next != nullptr && s.nx1 > 0) {
+    const int nx1 = s.nx1;
+    Eigen::Map<const MatXX, 0, Eigen::OuterStride<>> Lxx(
+        next->L.data() + next->nu * (next->nv + 1), nx1, nx1, Eigen::OuterStride<>(next->nv));
+    Eigen::Map<const MatXV> AB(s.AB.data(), nx1, nv);
+    Eigen::Map<MatXV> M(s.M.data(), nx1, nv);
+    M.noalias() = Lxx.transpose().lazyProduct(AB);  // Lxx has a zeroed upper triangle
+    L.noalias() += M.transpose().lazyProduct(M);
+  }
+  if (u_only) return CholeskyInPlace<NU>(s.L.data(), nu, nv);
+  return CholeskyInPlace<NV>(s.L.data(), nv, nv);
+}
+
 bool RiccatiIpmSolver::Factorise() {
   const int n = static_cast<int>(stages_.size());
   const double reg = settings_.regularization;
   for (int k = n - 1; k >= 0; --k) {
     Stage& s = stages_[k];
-    s.sigma = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu));
-    s.L = s.Hc;
-    s.L.diagonal().array() += reg;
-    s.L.diagonal() += s.sigma.head(s.nv);
-    if (s.ng > 0) {
-      s.W = s.sigma.tail(s.ng).cwiseSqrt().asDiagonal() * s.DC;
-      if (s.has_c) {
-        s.L.selfadjointView<Lower>().rankUpdate(s.W.transpose());
-      } else if (s.nu > 0) {
-        s.L.topLeftCorner(s.nu, s.nu).selfadjointView<Lower>().rankUpdate(
-            s.W.leftCols(s.nu).transpose());
-      }
-    }
-    if (s.nx1 > 0) {
-      const Stage& next = stages_[k + 1];
-      s.M.noalias() = next.L.bottomRightCorner(s.nx1, s.nx1).triangularView<Lower>().transpose() * s.AB;
-      s.L.selfadjointView<Lower>().rankUpdate(s.M.transpose());
-    }
-    if (k == 0 && fixed_x0_) {
-      if (!CholeskyLower(s.L.topLeftCorner(s.nu, s.nu))) return false;
-    } else if (!CholeskyLower(s.L)) {
-      return false;
-    }
+    const Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
+    const bool u_only = (k == 0 && fixed_x0_);
+    if (!(this->*(s.factor))(s, next, reg, u_only)) return false;
   }
   return true;
+}
+
+template <int NX, int NU>
+void RiccatiIpmSolver::BackwardStage(Stage& s, const Stage* next, bool u_only) {
+  constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
+  using MatXV = Eigen::Matrix<double, NX, NV>;
+  using MatXX = Eigen::Matrix<double, NX, NX>;
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecV = Eigen::Matrix<double, NV, 1>;
+  const int nv = s.nv, nu = s.nu;
+  // r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
+  s.wr = s.ml.cwiseProduct((s.rcl + s.ll.cwiseProduct(s.rl)).cwiseQuotient(s.tl)) -
+         s.mu.cwiseProduct((s.rcu + s.lu.cwiseProduct(s.ru)).cwiseQuotient(s.tu));
+  Eigen::Map<VecV> lvec(s.lvec.data(), nv);
+  lvec = Eigen::Map<const VecV>(s.rv.data(), nv) + Eigen::Map<const VecV>(s.wr.data(), nv);
+  if (s.ng > 0) s.lvec.noalias() += s.DC.transpose().lazyProduct(s.wr.tail(s.ng));
+  if (next != nullptr && s.nx1 > 0) {
+    const int nx1 = s.nx1;
+    Eigen::Map<const MatXX, 0, Eigen::OuterStride<>> Lxx(
+        next->L.data() + next->nu * (next->nv + 1), nx1, nx1, Eigen::OuterStride<>(next->nv));
+    Eigen::Map<const MatXV> AB(s.AB.data(), nx1, nv);
+    Eigen::Map<VecX> tmp(s.tmp_nx1.data(), nx1), tmp2(s.tmp_nx1b.data(), nx1);
+    tmp.noalias() = Lxx.transpose().lazyProduct(Eigen::Map<const VecX>(s.rb.data(), nx1));
+    tmp += Eigen::Map<const VecX>(next->lvec.data() + next->nu, nx1);
+    tmp2.noalias() = Lxx.lazyProduct(tmp);
+    lvec.noalias() += AB.transpose().lazyProduct(tmp2);
+  }
+  if (u_only) {
+    LowerSolve<NU>(s.L.data(), nu, nv, s.lvec.data());
+  } else {
+    LowerSolve<NV>(s.L.data(), nv, nv, s.lvec.data());
+  }
+}
+
+template <int NX, int NU>
+void RiccatiIpmSolver::ForwardStage(Stage& s, Stage* next, bool u_only) {
+  constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
+  using MatXV = Eigen::Matrix<double, NX, NV>;
+  using MatXX = Eigen::Matrix<double, NX, NX>;
+  using MatXU = Eigen::Matrix<double, NX, NU>;
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+  using VecV = Eigen::Matrix<double, NV, 1>;
+  const int nv = s.nv, nu = s.nu, nx = s.nx;
+  if (nu > 0) {
+    Eigen::Map<VecU> du(s.dv.data(), nu);
+    du = -Eigen::Map<const VecU>(s.lvec.data(), nu);
+    if (!u_only) {
+      Eigen::Map<const MatXU, 0, Eigen::OuterStride<>> Lxu(s.L.data() + nu, nx, nu,
+                                                           Eigen::OuterStride<>(nv));
+      du.noalias() -= Lxu.transpose().lazyProduct(Eigen::Map<const VecX>(s.dv.data() + nu, nx));
+    }
+    LowerTransposeSolve<NU>(s.L.data(), nu, nv, s.dv.data());
+  }
+  if (next != nullptr && s.nx1 > 0) {
+    const int nx1 = s.nx1;
+    Eigen::Map<const MatXV> AB(s.AB.data(), nx1, nv);
+    Eigen::Map<VecX> dx1(next->dv.data() + next->nu, nx1);
+    dx1.noalias() = AB.lazyProduct(Eigen::Map<const VecV>(s.dv.data(), nv));
+    dx1 += Eigen::Map<const VecX>(s.rb.data(), nx1);
+    Eigen::Map<const MatXX, 0, Eigen::OuterStride<>> Lxx(
+        next->L.data() + next->nu * (next->nv + 1), nx1, nx1, Eigen::OuterStride<>(next->nv));
+    Eigen::Map<VecX> tmp(s.tmp_nx1.data(), nx1);
+    tmp.noalias() = Lxx.transpose().lazyProduct(dx1);
+    tmp += Eigen::Map<const VecX>(next->lvec.data() + next->nu, nx1);
+    Eigen::Map<VecX>(s.dpi.data(), nx1).noalias() = Lxx.lazyProduct(tmp);
+  }
+  // Slack and multiplier steps.
+  s.gval.head(nv) = s.dv;
+  if (s.ng > 0) s.gval.tail(s.ng).noalias() = s.DC.lazyProduct(s.dv);
+  s.dtl = s.ml.cwiseProduct(s.gval + s.rl);
+  s.dtu = s.mu.cwiseProduct(s.ru - s.gval);
+  s.dll = -s.ml.cwiseProduct((s.rcl + s.ll.cwiseProduct(s.dtl)).cwiseQuotient(s.tl));
+  s.dlu = -s.mu.cwiseProduct((s.rcu + s.lu.cwiseProduct(s.dtu)).cwiseQuotient(s.tu));
 }
 
 // Solves the Newton system for the current rcl/rcu (complementarity right-hand sides),
@@ -287,63 +433,21 @@ void RiccatiIpmSolver::SolveNewton() {
   const int n = static_cast<int>(stages_.size());
   for (int k = n - 1; k >= 0; --k) {
     Stage& s = stages_[k];
-    // r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
-    s.wr = s.ml.cwiseProduct((s.rcl + s.ll.cwiseProduct(s.rl)).cwiseQuotient(s.tl)) -
-           s.mu.cwiseProduct((s.rcu + s.lu.cwiseProduct(s.ru)).cwiseQuotient(s.tu));
-    s.lvec = s.rv + s.wr.head(s.nv);
-    s.lvec.noalias() += s.DC.transpose() * s.wr.tail(s.ng);
-    if (s.nx1 > 0) {
-      const Stage& next = stages_[k + 1];
-      const auto Lxx = next.L.bottomRightCorner(s.nx1, s.nx1).triangularView<Lower>();
-      s.tmp_nx1.noalias() = Lxx.transpose() * s.rb;
-      s.tmp_nx1 += next.lvec.tail(s.nx1);
-      s.tmp_nx1b.noalias() = Lxx * s.tmp_nx1;
-      s.lvec.noalias() += s.AB.transpose() * s.tmp_nx1b;
-    }
-    if (k == 0 && fixed_x0_) {
-      auto lu = s.lvec.head(s.nu);
-      s.L.topLeftCorner(s.nu, s.nu).triangularView<Lower>().solveInPlace(lu);
-    } else {
-      s.L.triangularView<Lower>().solveInPlace(s.lvec);
-    }
+    const Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
+    (this->*(s.backward))(s, next, k == 0 && fixed_x0_);
   }
-  // Forward pass.
+  Stage& first = stages_[0];
+  if (fixed_x0_) {
+    first.dv.tail(first.nx).setZero();
+  } else {
+    first.dv.tail(first.nx) = -first.lvec.tail(first.nx);
+    LowerTransposeSolve<Eigen::Dynamic>(first.L.data() + first.nu * (first.nv + 1), first.nx,
+                                        first.nv, first.dv.data() + first.nu);
+  }
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
-    if (k == 0) {
-      if (fixed_x0_) {
-        s.dv.tail(s.nx).setZero();
-      } else {
-        s.dv.tail(s.nx) = -s.lvec.tail(s.nx);
-        s.L.bottomRightCorner(s.nx, s.nx).triangularView<Lower>().transpose().solveInPlace(
-            s.dv.tail(s.nx));
-      }
-    }
-    if (s.nu > 0) {
-      auto du = s.dv.head(s.nu);
-      du = -s.lvec.head(s.nu);
-      if (!(k == 0 && fixed_x0_)) {
-        du.noalias() -= s.L.bottomLeftCorner(s.nx, s.nu).transpose() * s.dv.tail(s.nx);
-      }
-      s.L.topLeftCorner(s.nu, s.nu).triangularView<Lower>().transpose().solveInPlace(du);
-    }
-    if (s.nx1 > 0) {
-      Stage& next = stages_[k + 1];
-      auto dx1 = next.dv.tail(s.nx1);
-      dx1.noalias() = s.AB * s.dv;
-      dx1 += s.rb;
-      const auto Lxx = next.L.bottomRightCorner(s.nx1, s.nx1).triangularView<Lower>();
-      s.tmp_nx1.noalias() = Lxx.transpose() * dx1;
-      s.tmp_nx1 += next.lvec.tail(s.nx1);
-      s.dpi.noalias() = Lxx * s.tmp_nx1;
-    }
-    // Slack and multiplier steps.
-    s.gval.head(s.nv) = s.dv;
-    s.gval.tail(s.ng).noalias() = s.DC * s.dv;
-    s.dtl = s.ml.cwiseProduct(s.gval + s.rl);
-    s.dtu = s.mu.cwiseProduct(s.ru - s.gval);
-    s.dll = -s.ml.cwiseProduct((s.rcl + s.ll.cwiseProduct(s.dtl)).cwiseQuotient(s.tl));
-    s.dlu = -s.mu.cwiseProduct((s.rcu + s.lu.cwiseProduct(s.dtu)).cwiseQuotient(s.tu));
+    Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
+    (this->*(s.forward))(s, next, k == 0 && fixed_x0_);
   }
 }
 

@@ -83,7 +83,18 @@ class RiccatiIpmSolver {
     Eigen::VectorXd v, dv, pi, dpi, rv, rvt, rb, lvec, tmp_nx1, tmp_nx1b, tmp_nv;
     Eigen::VectorXd gval, tl, tu, ll, lu, rl, ru, dtl, dtu, dll, dlu, rcl, rcu, sigma, wr;
     Eigen::VectorXd dtl_aff, dtu_aff, dll_aff, dlu_aff;
+    // Stage kernels (fixed-size instantiations where the sizes allow).
+    bool (RiccatiIpmSolver::*factor)(Stage&, const Stage*, double, bool) = nullptr;
+    void (RiccatiIpmSolver::*backward)(Stage&, const Stage*, bool) = nullptr;
+    void (RiccatiIpmSolver::*forward)(Stage&, Stage*, bool) = nullptr;
   };
+  void ChooseKernels(Stage& s);
+  template <int NX, int NU>
+  bool FactorStage(Stage& s, const Stage* next, double reg, bool u_only);
+  template <int NX, int NU>
+  void BackwardStage(Stage& s, const Stage* next, bool u_only);
+  template <int NX, int NU>
+  void ForwardStage(Stage& s, Stage* next, bool u_only);
   bool SizesMatch(const OcpQp& qp) const;
   void Load(const OcpQp& qp);
   void Initialise(const OcpQp& qp);

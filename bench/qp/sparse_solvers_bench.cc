@@ -1,0 +1,113 @@
+// Benchmarks of the sparse QP solvers on the MPC-shaped A1 trot problem
+// (bench/qp/a1_trot_problem.h), N = 10, 20, 40, 80:
+//   - RiccatiIpm/<N>:      IPM on the trot OcpQp (stance legs only, nu = 6), a new problem
+//                           every call (cycled through 16 precomputed ticks: gait phase,
+//                           reference and x0 change), cold start;
+//   - RiccatiIpmWarm/<N>:  the same sequence with warm start on;
+//   - AdmmSetupSolve/<N>:  ADMM at eps 1e-6 on the all-legs SparseQp (nu = 12, swing legs
+//                           pinned), Setup() (scaling, AMD, symbolic + numeric LDLᵀ) plus
+//                           Solve() on every new problem, cold;
+//   - AdmmUpdateSolve/<N>: Update() (same pattern) + Solve(), warm-started from the last tick.
+// Run with --benchmark_repetitions=5 (or more) for median and spread.
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "bench/qp/a1_trot_problem.h"
+#include "service/qp/admm.h"
+#include "service/qp/ocp_to_sparse.h"
+#include "service/qp/riccati_ipm.h"
+
+namespace quadmpc::qp {
+namespace {
+
+constexpr int kTicks = 16;
+
+std::vector<OcpQp> Ticks(int N, bool all_legs) {
+  std::vector<OcpQp> ticks;
+  for (int t = 0; t < kTicks; ++t) {
+    bench::A1TrotOptions o;
+    o.horizon = N;
+    o.start_time = 0.03 * t;  // one MPC tick apart
+    o.seed = static_cast<unsigned>(t);
+    o.all_legs = all_legs;
+    ticks.push_back(bench::MakeA1TrotOcp(o));
+  }
+  return ticks;
+}
+
+void RiccatiIpm(benchmark::State& state, bool warm) {
+  const int N = static_cast<int>(state.range(0));
+  const std::vector<OcpQp> ticks = Ticks(N, false);
+  RiccatiIpmSettings settings;
+  settings.common.warm_start = warm;
+  RiccatiIpmSolver solver;
+  solver.Setup(ticks[0], settings);
+  int t = 0;
+  double iterations = 0;
+  int64_t failures = 0;
+  for (auto _ : state) {
+    const SolveStatus s = solver.Solve(ticks[t]);
+    failures += IsSolved(s) ? 0 : 1;
+    iterations += solver.info().iterations;
+    t = (t + 1) % kTicks;
+  }
+  state.counters["iterations"] = iterations / state.iterations();
+  state.counters["failures"] = static_cast<double>(failures);
+}
+
+void AdmmSetupSolve(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  std::vector<SparseQp> ticks;
+  for (const OcpQp& o : Ticks(N, true)) ticks.push_back(OcpToSparse(o));
+  AdmmSettings settings;  // eps_abs = eps_rel = 1e-6
+  int t = 0;
+  double iterations = 0;
+  int64_t failures = 0;
+  for (auto _ : state) {
+    AdmmSolver solver;
+    solver.Setup(ticks[t], settings);
+    const SolveStatus s = solver.Solve();
+    failures += IsSolved(s) ? 0 : 1;
+    iterations += solver.info().iterations;
+    benchmark::DoNotOptimize(solver.x().data());
+    t = (t + 1) % kTicks;
+  }
+  state.counters["iterations"] = iterations / state.iterations();
+  state.counters["failures"] = static_cast<double>(failures);
+}
+
+void AdmmUpdateSolve(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  std::vector<SparseQp> ticks;
+  for (const OcpQp& o : Ticks(N, true)) ticks.push_back(OcpToSparse(o));
+  AdmmSettings settings;
+  AdmmSolver solver;
+  solver.Setup(ticks[0], settings);
+  (void)solver.Solve();
+  int t = 1;
+  double iterations = 0;
+  int64_t failures = 0;
+  for (auto _ : state) {
+    const SolveStatus u = solver.Update(ticks[t]);
+    const SolveStatus s = solver.Solve();
+    failures += (u == SolveStatus::kSolved && IsSolved(s)) ? 0 : 1;
+    iterations += solver.info().iterations;
+    t = (t + 1) % kTicks;
+  }
+  state.counters["iterations"] = iterations / state.iterations();
+  state.counters["failures"] = static_cast<double>(failures);
+}
+
+void Horizons(benchmark::internal::Benchmark* b) {
+  for (int N : {10, 20, 40, 80}) b->Arg(N);
+  b->Unit(benchmark::kMicrosecond);
+}
+
+BENCHMARK_CAPTURE(RiccatiIpm, cold, false)->Apply(Horizons);
+BENCHMARK_CAPTURE(RiccatiIpm, warm, true)->Apply(Horizons);
+BENCHMARK(AdmmSetupSolve)->Apply(Horizons);
+BENCHMARK(AdmmUpdateSolve)->Apply(Horizons);
+
+}  // namespace
+}  // namespace quadmpc::qp
