@@ -335,7 +335,7 @@ bool RiccatiIpmSolver::FactorStage(Stage& s, const Stage* next, double reg, bool
     Eigen::Map<const MatXV> AB(s.AB.data(), nx1, nv);
     Eigen::Map<MatXV> M(s.M.data(), nx1, nv);
     M.noalias() = Lxx.transpose().lazyProduct(AB);  // Lxx has a zeroed upper triangle
-    L.noalias() += M.transpose().lazyProduct(M);
+    L.template triangularView<Eigen::Lower>() += M.transpose().lazyProduct(M);  // lower half only
   }
   if (u_only) return CholeskyInPlace<NU>(s.L.data(), nu, nv);
   return CholeskyInPlace<NV>(s.L.data(), nv, nv);

@@ -1,5 +1,8 @@
 #include "service/qp/solver_registry.h"
 
+#include <stdexcept>
+
+#include "service/qp/admm.h"
 #include "service/qp/dual_active_set.h"
 #include "service/qp/problem_io.h"
 
@@ -36,6 +39,35 @@ SparseSolveResult SolveDualActiveSet(const SparseQp& qp, const SolveOptions& opt
   return r;
 }
 
+// ADMM (OSQP algorithm) on the OSQP form as it is; eps sets eps_abs and eps_rel.
+SparseSolveResult SolveAdmm(const SparseQp& qp, const SolveOptions& options) {
+  if (!CheckSparseQp(qp).empty()) return Failed(qp, SolveStatus::kInvalidInput);
+  AdmmSettings settings;
+  if (options.eps) settings.common.eps_abs = settings.common.eps_rel = *options.eps;
+  if (options.max_iterations) settings.common.max_iterations = *options.max_iterations;
+  if (!settings.Validate().empty()) return Failed(qp, SolveStatus::kInvalidInput);
+  AdmmSolver solver;
+  try {
+    solver.Setup(qp, settings);
+  } catch (const std::invalid_argument&) {
+    return Failed(qp, SolveStatus::kInvalidInput);
+  }
+  const SolveStatus status = solver.Solve();
+  SparseSolveResult r;
+  r.info = solver.info();
+  r.info.status = status;
+  r.x = solver.x();
+  r.y = solver.y();
+  return r;
+}
+
+// The Riccati interior point needs the stage structure of an OcpQp (ocp_qp.h), which an
+// OSQP-form problem does not carry: always kUnsupported here. Programs that have an
+// OcpQp call RiccatiIpmSolver directly (service/qp/riccati_ipm.h).
+SparseSolveResult SolveRiccatiIpm(const SparseQp& qp, const SolveOptions&) {
+  return Failed(qp, SolveStatus::kUnsupported);
+}
+
 }  // namespace
 
 const std::vector<RegisteredSolver>& RegisteredSolvers() {
@@ -43,7 +75,12 @@ const std::vector<RegisteredSolver>& RegisteredSolvers() {
       {"dual-active-set",
        "dense Goldfarb-Idnani dual active set (strictly convex: P positive definite)",
        SolveDualActiveSet},
-      // qp-sparse: add "admm" and "riccati-ipm" here.
+      {"admm",
+       "sparse ADMM (OSQP algorithm: Ruiz scaling, cached LDL^T, adaptive rho, polishing)",
+       SolveAdmm},
+      {"riccati-ipm",
+       "Riccati interior point for OCP-structured QPs (answers unsupported for OSQP-form files)",
+       SolveRiccatiIpm},
   };
   return solvers;
 }
