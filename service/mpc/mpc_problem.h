@@ -56,11 +56,14 @@ struct MpcProblem {
   double mass = 13.0;                      ///< Robot mass (kg), > 0.
   Eigen::Matrix3d inertia =                ///< COM inertia in the body frame (kg·m²),
       Eigen::Vector3d(0.15, 0.37, 0.39).asDiagonal();  ///< symmetric positive definite.
-  /// Diagonal state weight, >= 0 (default: MIT Cheetah's convex-MPC weights).
+  /// Diagonal state weight, >= 0. Default: MIT Cheetah's convex-MPC weights with the v_z
+  /// weight raised from 0.1 to 1: with forward Euler the last force reaches only v_N, and
+  /// MIT's pair (v_z 0.1, force 4e-5) makes a 13 kg robot at rest push 12 % more than m·g
+  /// in the first step at N = 10 (0.2 % with these defaults).
   Vector12d state_weight =
-      (Vector12d() << 0.25, 0.25, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 0.1).finished();
+      (Vector12d() << 0.25, 0.25, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1.0).finished();
   /// Diagonal force weight per stance leg (x, y, z), > 0 (keeps the condensed H definite).
-  Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(4e-5);
+  Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(1e-5);
   double mu = 0.6;       ///< Friction coefficient of the pyramid, > 0.
   double f_min = 1.0;    ///< Minimum normal force of a stance leg (N), > 0.
   double f_max = 150.0;  ///< Maximum normal force of a stance leg (N), > f_min.
