@@ -40,10 +40,10 @@ SparseSolveResult SolveDualActiveSet(const SparseQp& qp, const SolveOptions& opt
 
 const std::vector<RegisteredSolver>& RegisteredSolvers() {
   static const std::vector<RegisteredSolver> solvers = {
-      {"dual-active-set",
+      {"dual_active_set",
        "dense Goldfarb-Idnani dual active set (strictly convex: P positive definite)",
        SolveDualActiveSet},
-      // qp-sparse: add "admm" and "riccati-ipm" here.
+      // qp-sparse: add "admm" and "riccati_ipm" here (the names service/mpc uses).
   };
   return solvers;
 }

@@ -36,7 +36,7 @@ struct SparseSolveResult {
 };
 
 struct RegisteredSolver {
-  std::string name;         ///< Command-line name, e.g. "dual-active-set".
+  std::string name;         ///< Command-line name, e.g. "dual_active_set" (as MpcSettings).
   std::string description;  ///< One line for `quadmpc-qp list-solvers`.
   std::function<SparseSolveResult(const SparseQp&, const SolveOptions&)> solve;
 };

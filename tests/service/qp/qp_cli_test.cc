@@ -55,7 +55,7 @@ TEST(QpCliTest, SolvesSmallProblemAndPrintsJson) {
   ASSERT_EQ(run.exit_code, 0) << run.out;
   const nlohmann::json j = nlohmann::json::parse(run.out);
   EXPECT_EQ(j.at("status"), "solved");
-  EXPECT_EQ(j.at("solver"), "dual-active-set");
+  EXPECT_EQ(j.at("solver"), "dual_active_set");
   for (const char* key : {"objective", "iterations", "solve_time_s", "prim_res", "dual_res"}) {
     EXPECT_TRUE(j.at(key).is_number()) << key;
   }

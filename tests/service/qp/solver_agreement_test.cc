@@ -124,7 +124,7 @@ TEST(SolverAgreementTest, FindSolverByName) {
     EXPECT_FALSE(solver.description.empty());
   }
   EXPECT_EQ(FindSolver("no-such-solver"), nullptr);
-  EXPECT_NE(FindSolver("dual-active-set"), nullptr);
+  EXPECT_NE(FindSolver("dual_active_set"), nullptr);
 }
 
 }  // namespace
