@@ -72,13 +72,13 @@ SparseSolveResult SolveRiccatiIpm(const SparseQp& qp, const SolveOptions&) {
 
 const std::vector<RegisteredSolver>& RegisteredSolvers() {
   static const std::vector<RegisteredSolver> solvers = {
-      {"dual-active-set",
+      {"dual_active_set",
        "dense Goldfarb-Idnani dual active set (strictly convex: P positive definite)",
        SolveDualActiveSet},
       {"admm",
        "sparse ADMM (OSQP algorithm: Ruiz scaling, cached LDL^T, adaptive rho, polishing)",
        SolveAdmm},
-      {"riccati-ipm",
+      {"riccati_ipm",
        "Riccati interior point for OCP-structured QPs (answers unsupported for OSQP-form files)",
        SolveRiccatiIpm},
   };
