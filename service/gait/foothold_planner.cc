@@ -37,8 +37,8 @@ Eigen::Vector3d FootholdPlanner::Plan(int leg, double time_to_touchdown, double 
 void FootholdPlanner::PredictFootholds(
     const HorizonSchedule& schedule, const std::array<Eigen::Vector3d, kNumLegs>& current_foot_W,
     const FootholdInput& in,
-    Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3 * kNumLegs>> out) const {
-  const int steps = std::min<int>(schedule.steps, static_cast<int>(out.rows()));
+    FootholdMatrix* out) const {
+  const int steps = std::min<int>(schedule.steps, static_cast<int>(out->rows()));
   for (int i = 0; i < kNumLegs; ++i) {
     // Footholds of the predicted touchdowns, computed once each.
     std::array<Eigen::Vector3d, HorizonSchedule::kMaxTouchdowns> planned;
@@ -62,7 +62,7 @@ void FootholdPlanner::PredictFootholds(
         }
         p = next > 0 ? planned[std::min(next, n) - 1] : current_foot_W[i];
       }
-      out.block<1, 3>(k, 3 * i) = p.transpose();
+      out->block<1, 3>(k, 3 * i) = p.transpose();
     }
   }
 }

@@ -24,6 +24,10 @@
 
 namespace quadmpc::gait {
 
+/// N×12 foot positions, row k = [FR xyz, FL xyz, RR xyz, RL xyz] (the same type as
+/// mpc::TrajectoryMatrix).
+using FootholdMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3 * kNumLegs, Eigen::RowMajor>;
+
 struct FootholdSettings {
   /// r_i: nominal foot positions under the hips, body frame, m (xy used). Defaults: A1
   /// hips (±0.1805, ±0.047) plus the 0.0838 m thigh offset sideways.
@@ -60,11 +64,11 @@ class FootholdPlanner {
   /// Foot positions for each horizon step: row k, columns 3i..3i+2 = leg i's foot (world).
   /// Legs in their current stance (stance_index 0) use `current_foot_W[i]`; a later
   /// stance uses Plan() for its touchdown; swing steps hold the next foothold (the MPC
-  /// gives them no force). `out` must have >= schedule.steps rows and 12 columns.
+  /// gives them no force). `out` must have >= schedule.steps rows.
   void PredictFootholds(const HorizonSchedule& schedule,
                         const std::array<Eigen::Vector3d, kNumLegs>& current_foot_W,
                         const FootholdInput& in,
-                        Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3 * kNumLegs>> out) const;
+                        FootholdMatrix* out) const;
 
   const FootholdSettings& settings() const { return settings_; }
 

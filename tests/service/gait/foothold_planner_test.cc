@@ -98,9 +98,9 @@ TEST(FootholdPlanner, PredictedFootholdsFollowTheSchedule) {
   in.v_WB_W = {0.5, 0.0, 0.0};
   std::array<Eigen::Vector3d, kNumLegs> current;
   for (int i = 0; i < kNumLegs; ++i) current[i] = Eigen::Vector3d(9.0 + i, 0, 0);
-  Eigen::Matrix<double, Eigen::Dynamic, 12> out(24, 12);
+  FootholdMatrix out(24, 12);
   testing::AllocationCounter counter;
-  planner.PredictFootholds(h, current, in, out);
+  planner.PredictFootholds(h, current, in, &out);
   EXPECT_EQ(counter.count(), 0);
   for (int i = 0; i < kNumLegs; ++i) {
     for (int k = 0; k < h.steps; ++k) {

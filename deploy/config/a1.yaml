@@ -1,0 +1,76 @@
+# quadmpc controller settings for the Unitree A1 (quadmpc-service --config deploy/config/a1.yaml).
+# Every key is optional (a missing key keeps the built-in default shown here); unknown keys
+# are errors. SI units, angles in rad. Gain triples are (hip, thigh, calf) for every leg.
+
+mpc:
+  formulation: condensed      # condensed | sparse | sparse_stance
+  solver: dual_active_set     # dual_active_set | admm | riccati_ipm
+  horizon_steps: 12           # N; 12 x 0.03 s = 0.36 s = one trot cycle
+  dt: 0.03                    # MPC step and re-plan period, s
+  # roll, pitch, yaw, x, y, z, wx, wy, wz, vx, vy, vz
+  state_weight: [20, 20, 10, 2, 2, 80, 0.2, 0.2, 0.3, 2, 2, 1]
+  force_weight: [1.0e-5, 1.0e-5, 1.0e-5]   # per stance leg (fx, fy, fz)
+  mu: 0.4                     # friction pyramid coefficient
+  f_min: 5.0                  # N, per stance foot
+  f_max: 150.0                # N
+  max_plan_age_periods: 4     # older plans are replaced by the balance fallback
+
+gait:
+  period:                     # s, per gait
+    stand: 0.5
+    trot: 0.36
+    walk: 0.6
+    pace: 0.36
+    bound: 0.36
+    pronk: 0.4
+    gallop: 0.4
+  step_height: 0.08           # default swing apex above the foothold, m
+  liftoff_window: 0.25        # a leg may lift off this late (fraction of its swing)
+  early_contact_min_progress: 0.5   # contact believed after this fraction of a swing
+  late_timeout: 0.15          # a late foot is declared down after this, s
+  min_stance_fraction: 0.5    # shortest stance before a liftoff (fraction of nominal)
+  use_contact_sensing: true
+  prediction_substep: 0.002   # s
+  raibert_gain: 1.0
+  capture_point_gain: 1.0
+  centripetal_gain: 0.5
+  max_offset: 0.25            # horizontal foothold reach from the hip, m
+  touchdown_velocity: 0.25    # downward foot speed at touchdown, m/s
+  max_reach_down: 0.08        # a late foot reaches at most this below its foothold, m
+
+gains:
+  swing_kp: [40, 40, 40]      # N m/rad
+  swing_kd: [1.5, 1.5, 1.5]   # N m s/rad
+  stance_kd: [0.5, 0.5, 0.5]
+  stand_kp: [80, 80, 80]
+  stand_kd: [2.5, 2.5, 2.5]
+  damp_kd: 2.0
+  torque_limit: 33.5          # N m, |tau_ff| clamp
+
+posture:
+  stand_up_duration: 1.5      # s, at most 2.5
+  sit_down_duration: 1.5      # s
+  stand_height: 0.28          # m
+  sit_joint: [0.0, 1.15, -2.65]
+
+limits:
+  vx_max: 2.0                 # m/s
+  vy_max: 0.8                 # m/s
+  yaw_rate_max: 2.5           # rad/s
+  height_min: 0.18            # m
+  height_max: 0.32
+  step_height_min: 0.02
+  step_height_max: 0.15
+  period_min: 0.2             # s
+  period_max: 1.0
+  accel_max: 3.0              # command shaping, m/s^2
+  yaw_accel_max: 6.0          # rad/s^2
+  height_rate_max: 0.2        # m/s
+
+state_check:
+  max_speed: 10.0             # m/s
+  max_angular_rate: 40.0      # rad/s
+  max_joint_speed: 60.0       # rad/s
+  joint_limit_margin: 0.3     # rad beyond the URDF limits
+  quaternion_norm_tolerance: 0.1
+  max_tilt: 1.2               # rad of roll or pitch while standing/walking

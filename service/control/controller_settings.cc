@@ -1,0 +1,154 @@
+#include "service/control/controller_settings.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace quadmpc::control {
+namespace {
+
+class Checker {
+ public:
+  explicit Checker(std::vector<std::string>* out) : out_(out) {}
+
+  // lo/hi inclusive unless the open flags say otherwise.
+  void Range(const std::string& name, double v, double lo, double hi, bool lo_open = false,
+             bool hi_open = false) {
+    const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    if (ok) return;
+    std::ostringstream m;
+    m << name << " must be in " << (lo_open ? "(" : "[") << lo << ", " << hi
+      << (hi_open ? ")" : "]") << ", got " << v;
+    out_->push_back(m.str());
+  }
+  void Positive(const std::string& name, double v) {
+    if (std::isfinite(v) && v > 0) return;
+    std::ostringstream m;
+    m << name << " must be > 0, got " << v;
+    out_->push_back(m.str());
+  }
+  void NonNegative(const std::string& name, double v) {
+    if (std::isfinite(v) && v >= 0) return;
+    std::ostringstream m;
+    m << name << " must be >= 0, got " << v;
+    out_->push_back(m.str());
+  }
+  template <int N>
+  void NonNegative(const std::string& name, const Eigen::Matrix<double, N, 1>& v) {
+    for (int i = 0; i < v.size(); ++i) {
+      if (!(std::isfinite(v[i]) && v[i] >= 0)) {
+        std::ostringstream m;
+        m << name << "[" << i << "] must be >= 0, got " << v[i];
+        out_->push_back(m.str());
+      }
+    }
+  }
+  template <int N>
+  void Positive(const std::string& name, const Eigen::Matrix<double, N, 1>& v) {
+    for (int i = 0; i < v.size(); ++i) {
+      if (!(std::isfinite(v[i]) && v[i] > 0)) {
+        std::ostringstream m;
+        m << name << "[" << i << "] must be > 0, got " << v[i];
+        out_->push_back(m.str());
+      }
+    }
+  }
+  void Less(const std::string& a, double va, const std::string& b, double vb) {
+    if (va < vb) return;
+    std::ostringstream m;
+    m << a << " must be < " << b << ", got " << va << " >= " << vb;
+    out_->push_back(m.str());
+  }
+  template <std::size_t N>
+  void OneOf(const std::string& name, const std::string& v, const std::array<const char*, N>& names) {
+    for (const char* n : names) {
+      if (v == n) return;
+    }
+    std::ostringstream m;
+    m << name << " must be one of";
+    for (std::size_t i = 0; i < N; ++i) m << (i ? ", " : " ") << names[i];
+    m << "; got '" << v << "'";
+    out_->push_back(m.str());
+  }
+
+ private:
+  std::vector<std::string>* out_;
+};
+
+}  // namespace
+
+std::vector<std::string> ControllerSettings::Validate() const {
+  std::vector<std::string> out;
+  Checker c(&out);
+  // mpc
+  c.OneOf("mpc.formulation", mpc.formulation, kFormulationNames);
+  c.OneOf("mpc.solver", mpc.solver, kSolverNames);
+  if (mpc.horizon_steps < 1 || mpc.horizon_steps > 60) {
+    out.push_back("mpc.horizon_steps must be in [1, 60], got " + std::to_string(mpc.horizon_steps));
+  }
+  c.Range("mpc.dt", mpc.dt, 0.005, 0.1);
+  c.NonNegative("mpc.state_weight", mpc.state_weight);
+  c.Positive("mpc.force_weight", mpc.force_weight);
+  c.Range("mpc.mu", mpc.mu, 0.0, 2.0, true);
+  c.NonNegative("mpc.f_min", mpc.f_min);
+  c.Positive("mpc.f_max", mpc.f_max);
+  if (std::isfinite(mpc.f_min) && std::isfinite(mpc.f_max)) c.Less("mpc.f_min", mpc.f_min, "mpc.f_max", mpc.f_max);
+  c.Range("mpc.max_plan_age_periods", mpc.max_plan_age_periods, 1.0, 100.0);
+  // gait
+  for (int i = 0; i < gait::kNumGaitTypes; ++i) {
+    const std::string name =
+        "gait.period." + std::string(gait::ToString(static_cast<gait::GaitType>(i)));
+    if (i == 0) {
+      c.Positive(name, gait.period[i]);
+    } else {
+      c.Range(name, gait.period[i], limits.period_min, limits.period_max);
+    }
+  }
+  c.Range("gait.step_height", gait.step_height, limits.step_height_min, limits.step_height_max);
+  c.Range("gait.liftoff_window", gait.scheduler.liftoff_window, 0.0, 0.5);
+  c.Range("gait.early_contact_min_progress", gait.scheduler.early_contact_min_progress, 0.0, 1.0);
+  c.Positive("gait.late_timeout", gait.scheduler.late_timeout);
+  c.Range("gait.min_stance_fraction", gait.scheduler.min_stance_fraction, 0.0, 1.0);
+  c.Range("gait.prediction_substep", gait.scheduler.prediction_substep, 1e-4, 0.05);
+  c.NonNegative("gait.raibert_gain", gait.foothold.raibert_gain);
+  c.NonNegative("gait.capture_point_gain", gait.foothold.capture_point_gain);
+  c.NonNegative("gait.centripetal_gain", gait.foothold.centripetal_gain);
+  c.Range("gait.max_offset", gait.foothold.max_offset, 0.0, 0.5, true);
+  c.NonNegative("gait.touchdown_velocity", gait.swing.touchdown_velocity);
+  c.Range("gait.max_reach_down", gait.swing.max_reach_down, 0.0, 0.2);
+  // gains
+  c.NonNegative("gains.swing_kp", gains.swing_kp);
+  c.NonNegative("gains.swing_kd", gains.swing_kd);
+  c.NonNegative("gains.stance_kd", gains.stance_kd);
+  c.NonNegative("gains.stand_kp", gains.stand_kp);
+  c.NonNegative("gains.stand_kd", gains.stand_kd);
+  c.NonNegative("gains.damp_kd", gains.damp_kd);
+  c.Positive("gains.torque_limit", gains.torque_limit);
+  // posture
+  c.Range("posture.stand_up_duration", posture.stand_up_duration, 0.0, 2.5, true);
+  c.Range("posture.sit_down_duration", posture.sit_down_duration, 0.0, 10.0, true);
+  c.Range("posture.stand_height", posture.stand_height, limits.height_min, limits.height_max);
+  if (!posture.sit_joint.allFinite()) out.push_back("posture.sit_joint must be finite");
+  // limits
+  c.Positive("limits.vx_max", limits.vx_max);
+  c.Positive("limits.vy_max", limits.vy_max);
+  c.Positive("limits.yaw_rate_max", limits.yaw_rate_max);
+  c.Positive("limits.height_min", limits.height_min);
+  c.Less("limits.height_min", limits.height_min, "limits.height_max", limits.height_max);
+  c.NonNegative("limits.step_height_min", limits.step_height_min);
+  c.Less("limits.step_height_min", limits.step_height_min, "limits.step_height_max", limits.step_height_max);
+  c.Positive("limits.period_min", limits.period_min);
+  c.Less("limits.period_min", limits.period_min, "limits.period_max", limits.period_max);
+  c.Positive("limits.accel_max", limits.accel_max);
+  c.Positive("limits.yaw_accel_max", limits.yaw_accel_max);
+  c.Positive("limits.height_rate_max", limits.height_rate_max);
+  // state check
+  c.Positive("state_check.max_speed", state_check.max_speed);
+  c.Positive("state_check.max_angular_rate", state_check.max_angular_rate);
+  c.Positive("state_check.max_joint_speed", state_check.max_joint_speed);
+  c.NonNegative("state_check.joint_limit_margin", state_check.joint_limit_margin);
+  c.Range("state_check.quaternion_norm_tolerance", state_check.quaternion_norm_tolerance, 0.0, 0.5, true);
+  c.Range("state_check.max_tilt", state_check.max_tilt, 0.0, 3.2, true);
+  return out;
+}
+
+}  // namespace quadmpc::control

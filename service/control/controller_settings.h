@@ -1,0 +1,117 @@
+// Settings of the locomotion controller: MPC, gait, footholds, swing and stance gains,
+// stand-up / sit-down, operator limits and state checks. Loaded from YAML
+// (settings_yaml.h, deploy/config/a1.yaml); every field has an A1 default that works.
+//
+// Units SI, angles rad. Leg-joint gain triples are (hip, thigh, calf), applied to all legs.
+// Validate() returns one message per bad field ("mpc.mu must be > 0, got -1"); the
+// controller constructor throws std::invalid_argument with all of them.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "service/gait/foothold_planner.h"
+#include "service/gait/gait_pattern.h"
+#include "service/gait/gait_scheduler.h"
+#include "service/gait/swing_trajectory.h"
+
+namespace quadmpc::control {
+
+/// MPC problem and solver choice (needs a new setup to change horizon / dt / names).
+struct MpcSettings {
+  /// QP formulation: "condensed", "sparse" or "sparse_stance".
+  std::string formulation = "condensed";
+  /// QP solver: "dual_active_set", "admm" or "riccati_ipm".
+  std::string solver = "dual_active_set";
+  int horizon_steps = 12;  ///< N, [1, 60]. 12 × 0.03 s = 0.36 s = one trot cycle.
+  double dt = 0.03;        ///< MPC step and re-plan period dt_mpc, s, [0.005, 0.1].
+  /// Diagonal state weight (roll, pitch, yaw, x, y, z, ωx, ωy, ωz, vx, vy, vz), >= 0.
+  Eigen::Matrix<double, 12, 1> state_weight =
+      (Eigen::Matrix<double, 12, 1>() << 20, 20, 10, 2, 2, 80, 0.2, 0.2, 0.3, 2, 2, 1).finished();
+  /// Diagonal force weight per stance leg (x, y, z), > 0.
+  Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(1e-5);
+  double mu = 0.4;        ///< Friction coefficient of the pyramid, (0, 2].
+  double f_min = 5.0;     ///< Minimum normal force of a stance leg, N, >= 0.
+  double f_max = 150.0;   ///< Maximum normal force of a stance leg, N, > f_min.
+  /// A plan older than this many MPC periods is stale: reported, and the controller
+  /// falls back to the balance force distribution. >= 1.
+  double max_plan_age_periods = 4.0;
+};
+
+/// Gait timing.
+struct GaitSettings {
+  /// Default period per gait, s, indexed by GaitType (stand, trot, walk, pace, bound,
+  /// pronk, gallop); each in [period_min, period_max] (stand: > 0).
+  std::array<double, gait::kNumGaitTypes> period{0.5, 0.36, 0.6, 0.36, 0.36, 0.4, 0.4};
+  double step_height = 0.08;  ///< Default swing apex above the foothold, m.
+  gait::GaitSchedulerSettings scheduler;
+  gait::FootholdSettings foothold;  ///< nominal_foot_B is replaced from the robot model.
+  gait::SwingSettings swing;
+};
+
+/// Joint gains (per role hip, thigh, calf).
+struct GainSettings {
+  Eigen::Vector3d swing_kp{40, 40, 40};   ///< Swing-leg joint stiffness, N·m/rad, >= 0.
+  Eigen::Vector3d swing_kd{1.5, 1.5, 1.5};  ///< Swing-leg joint damping, N·m·s/rad, >= 0.
+  Eigen::Vector3d stance_kd{0.5, 0.5, 0.5};  ///< Stance-leg damping about the consistent qd, >= 0.
+  Eigen::Vector3d stand_kp{80, 80, 80};   ///< Stand-up / sit-down stiffness, >= 0.
+  Eigen::Vector3d stand_kd{2.5, 2.5, 2.5};  ///< Stand-up / sit-down damping, >= 0.
+  double damp_kd = 2.0;                   ///< Damp mode (kd only), >= 0.
+  double torque_limit = 33.5;             ///< |τ_ff| clamp per joint, N·m, > 0.
+};
+
+/// Stand-up and sit-down.
+struct PostureSettings {
+  double stand_up_duration = 1.5;  ///< Joint interpolation to the standing pose, s, (0, 2.5].
+  double sit_down_duration = 1.5;  ///< Interpolation to the sitting pose, s, > 0.
+  double stand_height = 0.28;      ///< Body height at the end of stand-up, m.
+  /// Joint angles of the sitting (folded) pose, per role.
+  Eigen::Vector3d sit_joint{0.0, 1.15, -2.65};
+};
+
+/// Operator command limits (clamped and reported) and shaping rates.
+struct LimitSettings {
+  double vx_max = 2.0;        ///< |vx|, m/s, > 0.
+  double vy_max = 0.8;        ///< |vy|, m/s, > 0.
+  double yaw_rate_max = 2.5;  ///< |yaw rate|, rad/s, > 0.
+  double height_min = 0.18;   ///< Body height range, m, 0 < min < max.
+  double height_max = 0.32;
+  double step_height_min = 0.02;  ///< Swing apex range, m, 0 <= min < max.
+  double step_height_max = 0.15;
+  double period_min = 0.2;    ///< Gait period range, s, 0 < min < max.
+  double period_max = 1.0;
+  double accel_max = 3.0;     ///< Shaping: |dv/dt| of the commanded velocity, m/s², > 0.
+  double yaw_accel_max = 6.0;  ///< |d(yaw rate)/dt|, rad/s², > 0.
+  double height_rate_max = 0.2;  ///< |d(height)/dt|, m/s, > 0.
+};
+
+/// Plausibility bounds of a measured state (beyond: fault → damp).
+struct StateCheckSettings {
+  double max_speed = 10.0;             ///< |v|, m/s.
+  double max_angular_rate = 40.0;      ///< |ω|, rad/s.
+  double max_joint_speed = 60.0;       ///< |qd|, rad/s.
+  double joint_limit_margin = 0.3;     ///< Allowed excursion beyond the URDF limits, rad.
+  double quaternion_norm_tolerance = 0.1;  ///< | |q| − 1 | allowed.
+  double max_tilt = 1.2;               ///< Roll/pitch beyond this in locomotion → fault, rad.
+};
+
+struct ControllerSettings {
+  MpcSettings mpc;
+  GaitSettings gait;
+  GainSettings gains;
+  PostureSettings posture;
+  LimitSettings limits;
+  StateCheckSettings state_check;
+
+  /// One message per bad field; empty when valid. Allocates.
+  std::vector<std::string> Validate() const;
+};
+
+/// The names MpcSettings accepts.
+inline constexpr std::array<const char*, 3> kFormulationNames{"condensed", "sparse", "sparse_stance"};
+inline constexpr std::array<const char*, 3> kSolverNames{"dual_active_set", "admm", "riccati_ipm"};
+
+}  // namespace quadmpc::control

@@ -1,0 +1,576 @@
+#include "service/control/locomotion_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "service/model/composite_inertia.h"
+#include "service/model/leg_kinematics.h"
+#include "service/mpc/reference_trajectory.h"
+
+namespace quadmpc::control {
+
+std::string_view ToString(ControllerMode mode) {
+  switch (mode) {
+    case ControllerMode::kPassive: return "passive";
+    case ControllerMode::kStandUp: return "stand_up";
+    case ControllerMode::kLocomotion: return "locomotion";
+    case ControllerMode::kSitDown: return "sit_down";
+    case ControllerMode::kDamp: return "damp";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr int kLegs = 4;
+
+// Minimum-jerk blend and its derivative.
+void Smooth(double s, double* b, double* db) {
+  s = std::clamp(s, 0.0, 1.0);
+  *b = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+  *db = 30.0 * s * s * (1.0 - s) * (1.0 - s);
+}
+
+double RateLimit(double current, double target, double max_step) {
+  return current + std::clamp(target - current, -max_step, max_step);
+}
+
+// Damped least-squares J⁻¹ v.
+Eigen::Vector3d SolveJacobian(const Eigen::Matrix3d& J, const Eigen::Vector3d& v) {
+  const double lambda2 = 1e-4;
+  const Eigen::Matrix3d JJt = J * J.transpose() + lambda2 * Eigen::Matrix3d::Identity();
+  return J.transpose() * JJt.ldlt().solve(v);
+}
+
+ControllerSettings WithRobotFeet(ControllerSettings s, const model::RobotDescription& robot) {
+  for (int i = 0; i < kLegs; ++i) {
+    const model::LegDescription& leg = robot.leg(i);
+    s.gait.foothold.nominal_foot_B[i] =
+        Eigen::Vector3d(leg.p_BH.x(), leg.p_BH.y() + leg.hip_offset(), 0.0);
+  }
+  return s;
+}
+
+ControllerSettings Validated(const ControllerSettings& s) {
+  const std::vector<std::string> errors = s.Validate();
+  if (!errors.empty()) {
+    std::string all = "invalid controller settings:";
+    for (const std::string& e : errors) all += "\n  " + e;
+    throw std::invalid_argument(all);
+  }
+  return s;
+}
+
+}  // namespace
+
+LocomotionController::LocomotionController(const model::RobotDescription& robot,
+                                           const ControllerSettings& settings,
+                                           std::unique_ptr<ForceSolver> solver,
+                                           MpcExecution execution)
+    : robot_(robot),
+      settings_(WithRobotFeet(Validated(settings), robot)),
+      execution_(execution),
+      solver_(std::move(solver)),
+      exchange_(settings.mpc.horizon_steps),
+      scheduler_(settings_.gait.scheduler, settings.mpc.horizon_steps),
+      footholds_(settings_.gait.foothold) {
+  if (!solver_) solver_ = std::make_unique<BalanceForceSolver>();
+  for (int i = 0; i < kLegs; ++i) nominal_foot_B_[i] = settings_.gait.foothold.nominal_foot_B[i];
+  mass_ = robot_.total_mass();
+  const model::CompositeInertia ci =
+      model::CompositeRigidBody(robot_, StandingPose(settings_.posture.stand_height));
+  inertia_ = ci.I_Com_B;
+
+  const MpcSettings& m = settings_.mpc;
+  mpc::MpcProblem& p = request_.problem;
+  p.Resize(m.horizon_steps);
+  p.dt = m.dt;
+  p.mass = mass_;
+  p.inertia = inertia_;
+  p.state_weight = m.state_weight;
+  p.force_weight = m.force_weight;
+  p.mu = m.mu;
+  p.f_min = m.f_min;
+  p.f_max = m.f_max;
+  plan_.Resize(m.horizon_steps);
+  candidate_.Resize(m.horizon_steps);
+  scheduler_.PredictHorizon(m.dt, m.horizon_steps, &horizon_);  // sizes horizon_
+  Reset();
+}
+
+void LocomotionController::Reset() {
+  mode_ = ControllerMode::kPassive;
+  have_time_ = false;
+  last_time_ = 0.0;
+  mode_start_time_ = 0.0;
+  valid_since_ = 0.0;
+  sit_interpolating_ = false;
+  shaped_vx_ = shaped_vy_ = shaped_yaw_rate_ = 0.0;
+  shaped_height_ = settings_.posture.stand_height;
+  step_height_ = settings_.gait.step_height;
+  scheduler_.Reset(0.0, gait::MakeGaitPattern(gait::GaitType::kStand, settings_.gait.period[0]));
+  plan_.steps = 0;
+  plan_.seq = 0;
+  plan_.info = ForceSolveInfo{};
+  request_seq_ = 0;
+  taken_seq_ = 0;
+  next_mpc_time_ = 0.0;
+  ground_z_ = 0.0;
+  status_ = ControllerStatus{};
+  status_.horizon_steps = settings_.mpc.horizon_steps;
+  out_ = ControllerOutput{};
+  out_.status = status_;
+}
+
+model::JointVector LocomotionController::StandingPose(double height) const {
+  model::JointVector q;
+  for (int i = 0; i < kLegs; ++i) {
+    // Foot centres a radius above the ground, `height` below the trunk origin.
+    const Eigen::Vector3d target(nominal_foot_B_[i].x(), nominal_foot_B_[i].y(),
+                                 -(height - robot_.leg(i).foot_radius));
+    model::LegJointVector q_leg;
+    const model::IkStatus st =
+        model::InverseKinematics(robot_, i, target, model::LegJointVector(0.0, 0.8, -1.6), &q_leg);
+    (void)st;  // out of reach: q_leg is the nearest reachable pose, good enough for a pose
+    q.segment<3>(3 * i) = q_leg;
+  }
+  return q;
+}
+
+void LocomotionController::ComputeKinematics(const RobotStateSample& s) {
+  R_WB_ = s.q_WB.normalized().toRotationMatrix();
+  rpy_.z() = std::atan2(R_WB_(1, 0), R_WB_(0, 0));
+  rpy_.y() = std::asin(std::clamp(-R_WB_(2, 0), -1.0, 1.0));
+  rpy_.x() = std::atan2(R_WB_(2, 1), R_WB_(2, 2));
+  for (int i = 0; i < kLegs; ++i) {
+    model::FootPositionAndJacobianInBody(robot_, i, s.q.segment<3>(3 * i), &p_BF_[i], &J_B_[i]);
+    p_WF_[i] = s.p_WB + R_WB_ * p_BF_[i];
+  }
+}
+
+const ControllerOutput& LocomotionController::Step(const RobotStateSample& s,
+                                                   const LocomotionCommand& command) {
+  if (have_time_ && !(s.time > last_time_)) {
+    ++status_.ignored_samples;
+    FillStatus();
+    return out_;
+  }
+  StateFault fault = CheckState(s, settings_.state_check, robot_);
+  if (fault == StateFault::kNone) {
+    ComputeKinematics(s);
+    const bool upright_expected =
+        mode_ == ControllerMode::kLocomotion || (mode_ == ControllerMode::kSitDown && !sit_interpolating_);
+    if (upright_expected && (std::abs(rpy_.x()) > settings_.state_check.max_tilt ||
+                             std::abs(rpy_.y()) > settings_.state_check.max_tilt)) {
+      fault = StateFault::kTilt;
+    }
+  }
+  if (fault != StateFault::kNone) {
+    ++status_.fault_counts[static_cast<int>(fault)];
+    status_.last_fault = fault;
+    mode_ = ControllerMode::kDamp;
+    if (std::isfinite(s.time)) {
+      valid_since_ = s.time;
+      last_time_ = std::max(last_time_, s.time);
+      have_time_ = true;
+    }
+    DampCommand();
+    FillStatus();
+    return out_;
+  }
+  const double dt = have_time_ ? s.time - last_time_ : 0.0;
+  last_time_ = s.time;
+  have_time_ = true;
+
+  status_.clamp_flags = ClampCommand(command, settings_, &clamped_);
+  if (status_.clamp_flags != 0) ++status_.clamped_commands;
+
+  UpdateMode(s, clamped_);
+  out_.foot_force_W.fill(Eigen::Vector3d::Zero());
+  switch (mode_) {
+    case ControllerMode::kPassive:
+      PassiveCommand();
+      out_.joint.q_des = s.q;
+      break;
+    case ControllerMode::kDamp:
+      DampCommand();
+      break;
+    case ControllerMode::kStandUp:
+      PosturePhase(s, settings_.posture.stand_up_duration, true);
+      if (s.time - mode_start_time_ >= settings_.posture.stand_up_duration) EnterLocomotion(s);
+      break;
+    case ControllerMode::kLocomotion:
+      ShapeCommand(dt, clamped_);
+      LocomotionTick(s, clamped_);
+      break;
+    case ControllerMode::kSitDown:
+      if (!sit_interpolating_) {
+        ShapeCommand(dt, clamped_);
+        LocomotionTick(s, clamped_);
+        const double v = std::hypot(shaped_vx_, shaped_vy_);
+        if (scheduler_.AllStance() && scheduler_.pattern().type == gait::GaitType::kStand &&
+            v < 1e-3 && std::abs(shaped_yaw_rate_) < 1e-3) {
+          sit_interpolating_ = true;
+          mode_start_time_ = s.time;
+          posture_start_q_ = s.q;
+          for (int i = 0; i < kLegs; ++i) posture_target_q_.segment<3>(3 * i) = settings_.posture.sit_joint;
+        }
+      } else {
+        PosturePhase(s, settings_.posture.sit_down_duration, true);
+        if (s.time - mode_start_time_ >= settings_.posture.sit_down_duration) {
+          mode_ = ControllerMode::kPassive;
+          sit_interpolating_ = false;
+        }
+      }
+      break;
+  }
+  FillStatus();
+  return out_;
+}
+
+const ControllerOutput& LocomotionController::Damp() {
+  mode_ = ControllerMode::kDamp;
+  if (have_time_) valid_since_ = last_time_;
+  DampCommand();
+  FillStatus();
+  return out_;
+}
+
+void LocomotionController::UpdateMode(const RobotStateSample& s, const LocomotionCommand& cmd) {
+  const RequestedMode r = cmd.mode;
+  auto start_stand_up = [&] {
+    mode_ = ControllerMode::kStandUp;
+    mode_start_time_ = s.time;
+    posture_start_q_ = s.q;
+    posture_target_q_ = StandingPose(settings_.posture.stand_height);
+  };
+  const bool wants_up = r == RequestedMode::kStand || r == RequestedMode::kLocomotion;
+  if (r == RequestedMode::kPassive) {
+    mode_ = ControllerMode::kPassive;
+    sit_interpolating_ = false;
+    return;
+  }
+  if (r == RequestedMode::kDamp) {
+    if (mode_ != ControllerMode::kDamp) valid_since_ = s.time;
+    mode_ = ControllerMode::kDamp;
+    sit_interpolating_ = false;
+    return;
+  }
+  switch (mode_) {
+    case ControllerMode::kPassive:
+      if (wants_up) start_stand_up();
+      break;
+    case ControllerMode::kDamp:
+      if (wants_up && s.time - valid_since_ >= kFaultHoldTime) start_stand_up();
+      break;
+    case ControllerMode::kStandUp:
+      if (r == RequestedMode::kSit) {
+        mode_ = ControllerMode::kSitDown;
+        sit_interpolating_ = true;
+        mode_start_time_ = s.time;
+        posture_start_q_ = s.q;
+        for (int i = 0; i < kLegs; ++i) posture_target_q_.segment<3>(3 * i) = settings_.posture.sit_joint;
+      }
+      break;
+    case ControllerMode::kLocomotion:
+      if (r == RequestedMode::kSit) {
+        mode_ = ControllerMode::kSitDown;
+        sit_interpolating_ = false;
+      }
+      break;
+    case ControllerMode::kSitDown:
+      if (wants_up) {
+        if (sit_interpolating_) {
+          start_stand_up();
+        } else {
+          mode_ = ControllerMode::kLocomotion;
+        }
+        sit_interpolating_ = false;
+      }
+      break;
+  }
+}
+
+void LocomotionController::ShapeCommand(double dt, const LocomotionCommand& cmd) {
+  const LimitSettings& l = settings_.limits;
+  const bool moving = mode_ == ControllerMode::kLocomotion && cmd.mode == RequestedMode::kLocomotion &&
+                      cmd.gait != gait::GaitType::kStand;
+  const double vx = moving ? cmd.vx : 0.0;
+  const double vy = moving ? cmd.vy : 0.0;
+  const double wz = moving ? cmd.yaw_rate : 0.0;
+  shaped_vx_ = RateLimit(shaped_vx_, vx, l.accel_max * dt);
+  shaped_vy_ = RateLimit(shaped_vy_, vy, l.accel_max * dt);
+  shaped_yaw_rate_ = RateLimit(shaped_yaw_rate_, wz, l.yaw_accel_max * dt);
+  shaped_height_ = RateLimit(shaped_height_, cmd.height, l.height_rate_max * dt);
+  step_height_ = cmd.step_height;
+}
+
+void LocomotionController::EnterLocomotion(const RobotStateSample& s) {
+  mode_ = ControllerMode::kLocomotion;
+  mode_start_time_ = s.time;
+  scheduler_.Reset(s.time, gait::MakeGaitPattern(gait::GaitType::kStand, settings_.gait.period[0]));
+  double ground = 0.0;
+  for (int i = 0; i < kLegs; ++i) ground += p_WF_[i].z() - robot_.leg(i).foot_radius;
+  ground_z_ = ground / kLegs;
+  shaped_vx_ = shaped_vy_ = shaped_yaw_rate_ = 0.0;
+  shaped_height_ = std::clamp(s.p_WB.z() - ground_z_, settings_.limits.height_min,
+                              settings_.limits.height_max);
+  plan_.steps = 0;
+  plan_is_fallback_ = false;
+  next_mpc_time_ = s.time;
+}
+
+void LocomotionController::PosturePhase(const RobotStateSample& s, double duration, bool feed_forward) {
+  double b, db;
+  Smooth((s.time - mode_start_time_) / duration, &b, &db);
+  JointCommand& j = out_.joint;
+  j.q_des = posture_start_q_ + (posture_target_q_ - posture_start_q_) * b;
+  j.qd_des = (posture_target_q_ - posture_start_q_) * (db / duration);
+  const GainSettings& g = settings_.gains;
+  for (int i = 0; i < kLegs; ++i) {
+    j.kp.segment<3>(3 * i) = g.stand_kp;
+    j.kd.segment<3>(3 * i) = g.stand_kd;
+    out_.stance[i] = true;
+    out_.foothold_W[i] = p_WF_[i];
+  }
+  j.tau_ff.setZero();
+  if (feed_forward) {
+    // Carry the weight: standing up it grows with the blend, sitting down it fades.
+    const bool standing_up = mode_ == ControllerMode::kStandUp;
+    const double share = (standing_up ? b : 1.0 - b) * mass_ * 9.81 / kLegs;
+    for (int i = 0; i < kLegs; ++i) {
+      const Eigen::Vector3d f_W(0.0, 0.0, share);
+      j.tau_ff.segment<3>(3 * i) = -J_B_[i].transpose() * (R_WB_.transpose() * f_W);
+      out_.foot_force_W[i] = f_W;
+    }
+    j.tau_ff = j.tau_ff.cwiseMax(-g.torque_limit).cwiseMin(g.torque_limit);
+  }
+}
+
+void LocomotionController::LocomotionTick(const RobotStateSample& s, const LocomotionCommand& cmd) {
+  // The gait: stand while stopping or when asked to stand, else the commanded one.
+  gait::GaitType type = cmd.gait;
+  double period = cmd.period;
+  if (mode_ != ControllerMode::kLocomotion || cmd.mode != RequestedMode::kLocomotion) {
+    type = gait::GaitType::kStand;
+    period = settings_.gait.period[0];
+  }
+  scheduler_.Request(gait::MakeGaitPattern(type, period));
+  scheduler_.Update(s.time, s.contact);
+
+  // Ground height from the feet that are down.
+  double ground = 0.0;
+  int down = 0;
+  for (int i = 0; i < kLegs; ++i) {
+    if (scheduler_.leg(i).mode == gait::LegMode::kStance && s.contact[i]) {
+      ground += p_WF_[i].z() - robot_.leg(i).foot_radius;
+      ++down;
+    }
+  }
+  if (down > 0) ground_z_ += 0.02 * (ground / down - ground_z_);
+
+  gait::FootholdInput in;
+  in.p_WB = s.p_WB;
+  in.yaw = rpy_.z();
+  in.v_WB_W = s.v_WB_W;
+  const double c = std::cos(rpy_.z()), sn = std::sin(rpy_.z());
+  in.v_cmd_W = Eigen::Vector2d(c * shaped_vx_ - sn * shaped_vy_, sn * shaped_vx_ + c * shaped_vy_);
+  in.yaw_rate_cmd = shaped_yaw_rate_;
+  in.height = shaped_height_;
+  in.ground_z = ground_z_ + robot_.leg(0).foot_radius;
+
+  const double stance_duration = scheduler_.pattern().stance_duration();
+  for (int i = 0; i < kLegs; ++i) {
+    const gait::LegState& leg = scheduler_.leg(i);
+    if (leg.lifted_off) {
+      swing_[i].p0_W = p_WF_[i];
+      swing_[i].liftoff_time = leg.liftoff_time;
+      swing_[i].touchdown_time = leg.touchdown_time;
+      swing_[i].apex_height = step_height_;
+    }
+    if (leg.mode == gait::LegMode::kSwing) {
+      swing_[i].p1_W = footholds_.Plan(i, leg.touchdown_time - s.time, stance_duration, in);
+    }
+  }
+
+  RunMpcIfDue(s);
+  AdoptPlans(s);
+
+  const int row = plan_.RowAt(s.time);
+  for (int i = 0; i < kLegs; ++i) {
+    const bool stance = scheduler_.leg(i).mode == gait::LegMode::kStance;
+    out_.stance[i] = stance;
+    if (stance) {
+      const Eigen::Vector3d f_W =
+          row >= 0 ? Eigen::Vector3d(plan_.forces.row(row).segment<3>(3 * i).transpose())
+                   : Eigen::Vector3d::Zero();
+      StanceLeg(i, s, f_W);
+      out_.foothold_W[i] = p_WF_[i];
+    } else {
+      SwingLeg(i, s);
+      out_.foothold_W[i] = swing_[i].p1_W;
+    }
+  }
+}
+
+void LocomotionController::BuildProblem(const RobotStateSample& s, bool new_request) {
+  mpc::MpcProblem& p = request_.problem;
+  const int n = settings_.mpc.horizon_steps;
+  p.x0.segment<3>(mpc::kOrientation) = rpy_;
+  p.x0.segment<3>(mpc::kPosition) = s.p_WB;
+  p.x0.segment<3>(mpc::kAngularVelocity) = s.w_WB_W;
+  p.x0.segment<3>(mpc::kLinearVelocity) = s.v_WB_W;
+  mpc::MotionCommand mc;
+  mc.vx = shaped_vx_;
+  mc.vy = shaped_vy_;
+  mc.yaw_rate = shaped_yaw_rate_;
+  mc.body_height = ground_z_ + shaped_height_;
+  mpc::GenerateReference(p.x0, mc, p.dt, n, &p.x_ref);
+
+  scheduler_.PredictHorizon(p.dt, n, &horizon_);
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < kLegs; ++i) p.contact(k, i) = horizon_.contact(k, i);
+  }
+  gait::FootholdInput in;
+  in.p_WB = s.p_WB;
+  in.yaw = rpy_.z();
+  in.v_WB_W = s.v_WB_W;
+  const double c = std::cos(rpy_.z()), sn = std::sin(rpy_.z());
+  in.v_cmd_W = Eigen::Vector2d(c * shaped_vx_ - sn * shaped_vy_, sn * shaped_vx_ + c * shaped_vy_);
+  in.yaw_rate_cmd = shaped_yaw_rate_;
+  in.height = shaped_height_;
+  in.ground_z = ground_z_ + robot_.leg(0).foot_radius;
+  footholds_.PredictFootholds(horizon_, p_WF_, in, &p.foot_positions);
+  if (new_request) {
+    request_.seq = ++request_seq_;
+    request_.time = s.time;
+  }
+}
+
+void LocomotionController::RunMpcIfDue(const RobotStateSample& s) {
+  if (s.time + 1e-9 < next_mpc_time_) return;
+  const double dt_mpc = settings_.mpc.dt;
+  while (next_mpc_time_ <= s.time + 1e-9) next_mpc_time_ += dt_mpc;
+  BuildProblem(s, true);
+  if (execution_ == MpcExecution::kSynchronous) {
+    SolvePlan(*solver_, request_, &candidate_);
+    ++status_.mpc_solves;
+    Adopt(&candidate_);
+  } else if (!exchange_.TryPostRequest(request_)) {
+    ++status_.mpc_requests_dropped;
+  }
+}
+
+void LocomotionController::Adopt(PlanResult* candidate) {
+  status_.mpc_status = candidate->info.status;
+  status_.mpc_solve_time_s = candidate->info.solve_time_s;
+  status_.mpc_iterations = candidate->info.iterations;
+  if (IsUsable(candidate->info.status) && candidate->steps > 0) {
+    std::swap(plan_, *candidate);  // moves the buffers, no allocation
+    plan_is_fallback_ = false;
+  } else {
+    ++status_.mpc_failures;
+  }
+}
+
+void LocomotionController::AdoptPlans(const RobotStateSample& s) {
+  if (execution_ == MpcExecution::kExternal && exchange_.TryTakeResult(taken_seq_, &candidate_)) {
+    taken_seq_ = candidate_.seq;
+    ++status_.mpc_solves;
+    Adopt(&candidate_);
+  }
+  const double max_age = settings_.mpc.max_plan_age_periods * settings_.mpc.dt;
+  const double age = s.time - plan_.start_time;
+  if (plan_.steps == 0 || age > max_age || (plan_is_fallback_ && age >= settings_.mpc.dt - 1e-9)) {
+    // No plan, or too old to trust even shifted: balance the body on the spot.
+    BuildProblem(s, false);
+    PlanRequest& r = request_;
+    const double saved_time = r.time;
+    const std::uint64_t saved_seq = r.seq;
+    r.time = s.time;
+    r.seq = 0;
+    SolvePlan(balance_, r, &plan_);
+    r.time = saved_time;
+    r.seq = saved_seq;
+    plan_is_fallback_ = true;
+    ++status_.fallback_plans;
+  }
+  status_.using_fallback = plan_is_fallback_;
+  if (plan_is_fallback_) ++status_.fallback_ticks;
+  status_.plan_age_s = s.time - plan_.start_time;
+}
+
+void LocomotionController::StanceLeg(int i, const RobotStateSample& s, const Eigen::Vector3d& f_W) {
+  const Eigen::Vector3d q_leg = s.q.segment<3>(3 * i);
+  const Eigen::Vector3d& p_WB = s.p_WB;
+  const Eigen::Vector3d& v_WB_W = s.v_WB_W;
+  const Eigen::Vector3d& w_WB_W = s.w_WB_W;
+  JointCommand& j = out_.joint;
+  const GainSettings& g = settings_.gains;
+  const Eigen::Vector3d tau = -J_B_[i].transpose() * (R_WB_.transpose() * f_W);
+  j.tau_ff.segment<3>(3 * i) = tau.cwiseMax(-g.torque_limit).cwiseMin(g.torque_limit);
+  j.kp.segment<3>(3 * i).setZero();
+  j.kd.segment<3>(3 * i) = g.stance_kd;
+  j.q_des.segment<3>(3 * i) = q_leg;
+  // Damp toward the joint velocity that keeps the foot still in the world.
+  const Eigen::Vector3d r_W = p_WF_[i] - p_WB;
+  const Eigen::Vector3d v_B = -(R_WB_.transpose() * (v_WB_W + w_WB_W.cross(r_W)));
+  j.qd_des.segment<3>(3 * i) = SolveJacobian(J_B_[i], v_B);
+  out_.foot_force_W[i] = f_W;
+}
+
+void LocomotionController::SwingLeg(int i, const RobotStateSample& s) {
+  JointCommand& j = out_.joint;
+  const GainSettings& g = settings_.gains;
+  const gait::SwingPoint pt = gait::EvaluateSwing(swing_[i], settings_.gait.swing, s.time);
+  const Eigen::Vector3d r_W = pt.p_W - s.p_WB;
+  const Eigen::Vector3d p_B = R_WB_.transpose() * r_W;
+  const Eigen::Vector3d v_B = R_WB_.transpose() * (pt.v_W - s.v_WB_W - s.w_WB_W.cross(r_W));
+  model::LegJointVector q_leg;
+  const model::IkStatus st =
+      model::InverseKinematics(robot_, i, p_B, s.q.segment<3>(3 * i), &q_leg);
+  (void)st;  // out of reach / at a limit: q_leg is the nearest pose, which is what we want
+  j.q_des.segment<3>(3 * i) = q_leg;
+  j.qd_des.segment<3>(3 * i) = SolveJacobian(J_B_[i], v_B);
+  j.kp.segment<3>(3 * i) = g.swing_kp;
+  j.kd.segment<3>(3 * i) = g.swing_kd;
+  j.tau_ff.segment<3>(3 * i).setZero();
+  out_.foot_force_W[i].setZero();
+}
+
+void LocomotionController::PassiveCommand() {
+  out_.joint = JointCommand{};
+  for (int i = 0; i < kLegs; ++i) {
+    out_.stance[i] = false;
+    out_.foothold_W[i] = p_WF_[i];
+    out_.foot_force_W[i].setZero();
+  }
+}
+
+void LocomotionController::DampCommand() {
+  out_.joint = JointCommand{};
+  out_.joint.kd.setConstant(settings_.gains.damp_kd);
+  for (int i = 0; i < kLegs; ++i) {
+    out_.stance[i] = false;
+    out_.foot_force_W[i].setZero();
+  }
+}
+
+void LocomotionController::FillStatus() {
+  status_.mode = mode_;
+  status_.gait = scheduler_.pattern().type;
+  status_.phase = scheduler_.phase();
+  for (int i = 0; i < kLegs; ++i) {
+    const gait::LegState& leg = scheduler_.leg(i);
+    status_.leg_mode[i] = leg.mode;
+    status_.swing_progress[i] = scheduler_.SwingProgress(i);
+    status_.early_touchdown[i] = leg.early_touchdown;
+    status_.late[i] = leg.mode == gait::LegMode::kLate;
+  }
+  status_.contact_counters = scheduler_.counters();
+  status_.horizon_steps = settings_.mpc.horizon_steps;
+  out_.status = status_;
+}
+
+}  // namespace quadmpc::control

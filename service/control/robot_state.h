@@ -1,0 +1,47 @@
+// The measured state the controller steps on (the core form of RobotState), and its
+// plausibility check (DESIGN.md §6: non-finite or implausible measurements are rejected
+// with a counted reason).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "service/control/controller_settings.h"
+#include "service/model/robot_description.h"
+
+namespace quadmpc::control {
+
+struct RobotStateSample {
+  double time = 0.0;                                    ///< Sim clock, s.
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();       ///< Trunk origin, world, m.
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  ///< Trunk orientation (w, x, y, z).
+  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();     ///< Trunk origin velocity, world, m/s.
+  Eigen::Vector3d w_WB_W = Eigen::Vector3d::Zero();     ///< Angular velocity, world, rad/s.
+  model::JointVector q = model::JointVector::Zero();    ///< Joint angles, index 3·leg + role, rad.
+  model::JointVector qd = model::JointVector::Zero();   ///< Joint velocities, rad/s.
+  std::array<bool, 4> contact{false, false, false, false};  ///< Foot contact flags FR, FL, RR, RL.
+};
+
+/// Why a sample was rejected.
+enum class StateFault : std::uint8_t {
+  kNone,               ///< Plausible.
+  kNonFinite,          ///< A NaN or Inf anywhere.
+  kBadQuaternion,      ///< | |q_WB| − 1 | beyond the tolerance.
+  kJointOutOfRange,    ///< A joint angle beyond its URDF limits + margin.
+  kJointSpeed,         ///< |qd| beyond max_joint_speed.
+  kBaseSpeed,          ///< |v| or |ω| beyond the bounds.
+  kTimeNotIncreasing,  ///< time <= the previous accepted sample's (ignored, not a fault).
+  kTilt,               ///< Roll or pitch beyond max_tilt while walking (fallen).
+};
+inline constexpr int kNumStateFaults = 8;
+std::string_view ToString(StateFault fault);
+
+/// Checks a sample against the bounds; no allocation.
+StateFault CheckState(const RobotStateSample& s, const StateCheckSettings& settings,
+                      const model::RobotDescription& robot);
+
+}  // namespace quadmpc::control

@@ -1,0 +1,257 @@
+#include "service/control/settings_yaml.h"
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+namespace quadmpc::control {
+namespace {
+
+using Setter = std::function<bool(const YAML::Node&, std::string* why)>;
+
+std::string Where(const std::string& source, const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  return source + ":" + std::to_string(mark.line + 1);
+}
+
+std::string Text(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a sequence";
+  if (node.IsMap()) return "a map";
+  return "nothing";
+}
+
+Setter Number(double* v) {
+  return [v](const YAML::Node& n, std::string* why) {
+    double x;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, x)) {
+      *why = "expected a number, got " + Text(n);
+      return false;
+    }
+    *v = x;
+    return true;
+  };
+}
+Setter Integer(int* v) {
+  return [v](const YAML::Node& n, std::string* why) {
+    int x;
+    if (!n.IsScalar() || !YAML::convert<int>::decode(n, x)) {
+      *why = "expected an integer, got " + Text(n);
+      return false;
+    }
+    *v = x;
+    return true;
+  };
+}
+Setter Boolean(bool* v) {
+  return [v](const YAML::Node& n, std::string* why) {
+    bool x;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, x)) {
+      *why = "expected true or false, got " + Text(n);
+      return false;
+    }
+    *v = x;
+    return true;
+  };
+}
+Setter String(std::string* v) {
+  return [v](const YAML::Node& n, std::string* why) {
+    if (!n.IsScalar()) {
+      *why = "expected a name, got " + Text(n);
+      return false;
+    }
+    *v = n.Scalar();
+    return true;
+  };
+}
+template <int N>
+Setter Vector(Eigen::Matrix<double, N, 1>* v) {
+  return [v](const YAML::Node& n, std::string* why) {
+    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N)) {
+      *why = "expected a sequence of " + std::to_string(N) + " numbers, got " +
+             (n.IsSequence() ? std::to_string(n.size()) + " elements" : Text(n));
+      return false;
+    }
+    Eigen::Matrix<double, N, 1> x;
+    for (int i = 0; i < N; ++i) {
+      if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], x[i])) {
+        *why = "element " + std::to_string(i) + ": expected a number, got " + Text(n[i]);
+        return false;
+      }
+    }
+    *v = x;
+    return true;
+  };
+}
+
+using Section = std::map<std::string, Setter>;
+
+std::map<std::string, Section> Schema(ControllerSettings* s) {
+  std::map<std::string, Section> schema;
+  MpcSettings& m = s->mpc;
+  schema["mpc"] = {
+      {"formulation", String(&m.formulation)},
+      {"solver", String(&m.solver)},
+      {"horizon_steps", Integer(&m.horizon_steps)},
+      {"dt", Number(&m.dt)},
+      {"state_weight", Vector<12>(&m.state_weight)},
+      {"force_weight", Vector<3>(&m.force_weight)},
+      {"mu", Number(&m.mu)},
+      {"f_min", Number(&m.f_min)},
+      {"f_max", Number(&m.f_max)},
+      {"max_plan_age_periods", Number(&m.max_plan_age_periods)},
+  };
+  GaitSettings& g = s->gait;
+  Section gait = {
+      {"step_height", Number(&g.step_height)},
+      {"liftoff_window", Number(&g.scheduler.liftoff_window)},
+      {"early_contact_min_progress", Number(&g.scheduler.early_contact_min_progress)},
+      {"late_timeout", Number(&g.scheduler.late_timeout)},
+      {"min_stance_fraction", Number(&g.scheduler.min_stance_fraction)},
+      {"use_contact_sensing", Boolean(&g.scheduler.use_contact_sensing)},
+      {"prediction_substep", Number(&g.scheduler.prediction_substep)},
+      {"raibert_gain", Number(&g.foothold.raibert_gain)},
+      {"capture_point_gain", Number(&g.foothold.capture_point_gain)},
+      {"centripetal_gain", Number(&g.foothold.centripetal_gain)},
+      {"max_offset", Number(&g.foothold.max_offset)},
+      {"touchdown_velocity", Number(&g.swing.touchdown_velocity)},
+      {"max_reach_down", Number(&g.swing.max_reach_down)},
+  };
+  for (int i = 0; i < gait::kNumGaitTypes; ++i) {
+    gait["period." + std::string(gait::ToString(static_cast<gait::GaitType>(i)))] =
+        Number(&g.period[i]);
+  }
+  schema["gait"] = gait;
+  GainSettings& k = s->gains;
+  schema["gains"] = {
+      {"swing_kp", Vector<3>(&k.swing_kp)},   {"swing_kd", Vector<3>(&k.swing_kd)},
+      {"stance_kd", Vector<3>(&k.stance_kd)}, {"stand_kp", Vector<3>(&k.stand_kp)},
+      {"stand_kd", Vector<3>(&k.stand_kd)},   {"damp_kd", Number(&k.damp_kd)},
+      {"torque_limit", Number(&k.torque_limit)},
+  };
+  PostureSettings& p = s->posture;
+  schema["posture"] = {
+      {"stand_up_duration", Number(&p.stand_up_duration)},
+      {"sit_down_duration", Number(&p.sit_down_duration)},
+      {"stand_height", Number(&p.stand_height)},
+      {"sit_joint", Vector<3>(&p.sit_joint)},
+  };
+  LimitSettings& l = s->limits;
+  schema["limits"] = {
+      {"vx_max", Number(&l.vx_max)},
+      {"vy_max", Number(&l.vy_max)},
+      {"yaw_rate_max", Number(&l.yaw_rate_max)},
+      {"height_min", Number(&l.height_min)},
+      {"height_max", Number(&l.height_max)},
+      {"step_height_min", Number(&l.step_height_min)},
+      {"step_height_max", Number(&l.step_height_max)},
+      {"period_min", Number(&l.period_min)},
+      {"period_max", Number(&l.period_max)},
+      {"accel_max", Number(&l.accel_max)},
+      {"yaw_accel_max", Number(&l.yaw_accel_max)},
+      {"height_rate_max", Number(&l.height_rate_max)},
+  };
+  StateCheckSettings& c = s->state_check;
+  schema["state_check"] = {
+      {"max_speed", Number(&c.max_speed)},
+      {"max_angular_rate", Number(&c.max_angular_rate)},
+      {"max_joint_speed", Number(&c.max_joint_speed)},
+      {"joint_limit_margin", Number(&c.joint_limit_margin)},
+      {"quaternion_norm_tolerance", Number(&c.quaternion_norm_tolerance)},
+      {"max_tilt", Number(&c.max_tilt)},
+  };
+  return schema;
+}
+
+// Applies the map `node` to `section`; nested maps extend the key with a dot
+// ("period.trot").
+void ApplyMap(const YAML::Node& node, const std::string& prefix, const std::string& section_name,
+              const Section& section, const std::string& source, std::vector<std::string>* errors) {
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    const std::string full = prefix.empty() ? key : prefix + "." + key;
+    const auto it = section.find(full);
+    if (it == section.end()) {
+      if (kv.second.IsMap()) {
+        bool any = false;
+        for (const auto& entry : section) any = any || entry.first.rfind(full + ".", 0) == 0;
+        if (any) {
+          ApplyMap(kv.second, full, section_name, section, source, errors);
+          continue;
+        }
+      }
+      errors->push_back(Where(source, kv.first) + ": unknown key '" + section_name + "." + full + "'");
+      continue;
+    }
+    std::string why;
+    if (!it->second(kv.second, &why)) {
+      errors->push_back(Where(source, kv.second) + ": " + section_name + "." + full + ": " + why);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> ParseControllerSettings(const std::string& yaml_text,
+                                                 ControllerSettings* settings,
+                                                 const std::string& source) {
+  std::vector<std::string> errors;
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    errors.push_back(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    return errors;
+  }
+  ControllerSettings candidate = *settings;
+  if (root.IsNull()) {
+    // An empty file: all defaults.
+  } else if (!root.IsMap()) {
+    errors.push_back(source + ": expected a map of sections at the top level");
+    return errors;
+  } else {
+    const std::map<std::string, Section> schema = Schema(&candidate);
+    for (const auto& kv : root) {
+      const std::string name = kv.first.as<std::string>();
+      const auto it = schema.find(name);
+      if (it == schema.end()) {
+        errors.push_back(Where(source, kv.first) + ": unknown section '" + name + "'");
+        continue;
+      }
+      if (kv.second.IsNull()) continue;
+      if (!kv.second.IsMap()) {
+        errors.push_back(Where(source, kv.second) + ": " + name + ": expected a map, got " + Text(kv.second));
+        continue;
+      }
+      ApplyMap(kv.second, "", name, it->second, source, &errors);
+    }
+  }
+  for (const std::string& m : candidate.Validate()) errors.push_back(source + ": " + m);
+  if (errors.empty()) *settings = candidate;
+  return errors;
+}
+
+std::vector<std::string> LoadControllerSettings(const std::string& path, ControllerSettings* settings) {
+  std::ifstream in(path);
+  if (!in) return {"cannot read settings file '" + path + "'"};
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseControllerSettings(text.str(), settings, path);
+}
+
+ControllerSettings LoadControllerSettingsOrThrow(const std::string& path) {
+  ControllerSettings settings;
+  const std::vector<std::string> errors = LoadControllerSettings(path, &settings);
+  if (!errors.empty()) {
+    std::string all = "invalid controller settings:";
+    for (const std::string& e : errors) all += "\n  " + e;
+    throw std::runtime_error(all);
+  }
+  return settings;
+}
+
+}  // namespace quadmpc::control

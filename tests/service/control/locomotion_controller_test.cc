@@ -1,0 +1,358 @@
+#include "service/control/locomotion_controller.h"
+
+#include <cmath>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "tests/service/control/plants.h"
+#include "tests/support/alloc_counter.h"
+
+namespace quadmpc::control {
+namespace {
+
+using testing::A1;
+using testing::KinematicPlant;
+using testing::LyingPose;
+using testing::SrbPlant;
+
+constexpr double kTick = 0.002;
+
+LocomotionCommand Cmd(RequestedMode mode, gait::GaitType g = gait::GaitType::kTrot, double vx = 0.0) {
+  LocomotionCommand c;
+  c.mode = mode;
+  c.gait = g;
+  c.vx = vx;
+  c.height = 0.28;
+  return c;
+}
+
+TEST(LocomotionController, RejectsBadSettings) {
+  ControllerSettings s;
+  s.mpc.mu = -1;
+  try {
+    LocomotionController c(A1(), s, nullptr);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mpc.mu must be in (0, 2], got -1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LocomotionController, UsesCompositeInertiaAndMass) {
+  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  EXPECT_NEAR(c.mass(), 13.74, 0.05);
+  // About 10x the trunk-only inertia (DESIGN: composite SRB ≈ diag(0.15, 0.37, 0.39)).
+  EXPECT_NEAR(c.inertia()(0, 0), 0.15, 0.04);
+  EXPECT_NEAR(c.inertia()(1, 1), 0.37, 0.06);
+  EXPECT_NEAR(c.inertia()(2, 2), 0.39, 0.06);
+}
+
+TEST(LocomotionController, StandingPosePutsFeetUnderHipsAtHeight) {
+  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  const model::JointVector q = c.StandingPose(0.28);
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d p = model::FootPositionInBody(A1(), i, q.segment<3>(3 * i));
+    EXPECT_NEAR(p.z(), -0.28 + A1().leg(i).foot_radius, 1e-6);
+    EXPECT_NEAR(p.x(), A1().leg(i).p_BH.x(), 1e-6);
+  }
+}
+
+// Passive → stand-up from lying → standing within 2.5 s of controller time, on a
+// kinematic stand-in that tracks q_des perfectly.
+TEST(LocomotionController, StandsUpFromLyingWithinTwoAndAHalfSeconds) {
+  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  KinematicPlant plant(LyingPose());
+  EXPECT_LT(plant.state().p_WB.z(), 0.12);
+  const auto& out0 = c.Step(plant.state(), Cmd(RequestedMode::kPassive));
+  EXPECT_EQ(out0.status.mode, ControllerMode::kPassive);
+  EXPECT_EQ(out0.joint.kp.maxCoeff(), 0.0);
+  EXPECT_EQ(out0.joint.tau_ff.cwiseAbs().maxCoeff(), 0.0);
+  plant.Apply(out0.joint, kTick);
+
+  const double t0 = plant.state().time;
+  double t_standing = -1;
+  model::JointVector q_prev = plant.state().q;
+  double max_joint_step = 0.0;
+  while (plant.state().time < t0 + 3.0) {
+    const auto& out = c.Step(plant.state(), Cmd(RequestedMode::kStand));
+    if (out.status.mode == ControllerMode::kLocomotion && t_standing < 0) t_standing = plant.state().time;
+    plant.Apply(out.joint, kTick);
+    max_joint_step = std::max(max_joint_step, (plant.state().q - q_prev).cwiseAbs().maxCoeff());
+    q_prev = plant.state().q;
+  }
+  ASSERT_GT(t_standing, 0.0);
+  EXPECT_LE(t_standing - t0, 2.5);
+  EXPECT_NEAR(plant.state().p_WB.z(), 0.28, 0.01);
+  // Smooth: no joint moves more than 0.02 rad in a 2 ms tick (10 rad/s).
+  EXPECT_LT(max_joint_step, 0.02);
+}
+
+TEST(LocomotionController, LocomotionCommandDuringStandUpWaitsUntilStanding) {
+  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  KinematicPlant plant(LyingPose());
+  bool saw_stand_up = false;
+  for (int k = 0; k < 1000; ++k) {
+    const auto& out = c.Step(plant.state(), Cmd(RequestedMode::kLocomotion, gait::GaitType::kTrot, 0.5));
+    if (out.status.mode == ControllerMode::kStandUp) {
+      saw_stand_up = true;
+      // Still standing up: every leg in the posture phase, none swinging.
+      for (int i = 0; i < 4; ++i) EXPECT_TRUE(out.stance[i]);
+    }
+    if (out.status.mode == ControllerMode::kLocomotion) break;
+    plant.Apply(out.joint, kTick);
+  }
+  EXPECT_TRUE(saw_stand_up);
+  EXPECT_EQ(c.mode(), ControllerMode::kLocomotion);
+  // Now the trot begins (from the stand gait the change applies at once).
+  plant.Apply(c.output().joint, kTick);
+  c.Step(plant.state(), Cmd(RequestedMode::kLocomotion, gait::GaitType::kTrot, 0.5));
+  EXPECT_EQ(c.output().status.gait, gait::GaitType::kTrot);
+}
+
+TEST(LocomotionController, FaultsDampAndAreCountedByReason) {
+  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  KinematicPlant plant(c.StandingPose(0.28));
+  for (int k = 0; k < 10; ++k) {
+    plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)).joint, kTick);
+  }
+  RobotStateSample bad = plant.state();
+  bad.time += kTick;
+  bad.q[4] = std::nan("");
+  const auto& out = c.Step(bad, Cmd(RequestedMode::kStand));
+  EXPECT_EQ(out.status.mode, ControllerMode::kDamp);
+  EXPECT_EQ(out.status.last_fault, StateFault::kNonFinite);
+  EXPECT_EQ(out.status.fault_counts[static_cast<int>(StateFault::kNonFinite)], 1);
+  EXPECT_TRUE(out.joint.tau_ff.allFinite());
+  EXPECT_TRUE(out.joint.q_des.allFinite());
+  EXPECT_EQ(out.joint.kp.maxCoeff(), 0.0);
+  EXPECT_GT(out.joint.kd.minCoeff(), 0.0);
+
+  RobotStateSample tilted = plant.state();
+  tilted.time = bad.time + kTick;
+  tilted.q_WB = Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5);  // not a unit... it is; rotate 120°
+  RobotStateSample non_unit = plant.state();
+  non_unit.time = tilted.time + kTick;
+  non_unit.q_WB = Eigen::Quaterniond(2, 0, 0, 0);
+  c.Step(non_unit, Cmd(RequestedMode::kStand));
+  EXPECT_EQ(c.output().status.fault_counts[static_cast<int>(StateFault::kBadQuaternion)], 1);
+  RobotStateSample fast = plant.state();
+  fast.time = non_unit.time + kTick;
+  fast.qd[2] = 500;
+  c.Step(fast, Cmd(RequestedMode::kStand));
+  EXPECT_EQ(c.output().status.fault_counts[static_cast<int>(StateFault::kJointSpeed)], 1);
+  RobotStateSample out_of_range = plant.state();
+  out_of_range.time = fast.time + kTick;
+  out_of_range.q[2] = 1.0;  // calf must be negative
+  c.Step(out_of_range, Cmd(RequestedMode::kStand));
+  EXPECT_EQ(c.output().status.fault_counts[static_cast<int>(StateFault::kJointOutOfRange)], 1);
+
+  // A stand command is obeyed only after kFaultHoldTime of valid samples.
+  RobotStateSample s = plant.state();
+  s.time = out_of_range.time;
+  const double t_fault = s.time;
+  double t_up = -1;
+  for (int k = 0; k < 400; ++k) {
+    s.time += kTick;
+    c.Step(s, Cmd(RequestedMode::kStand));
+    if (c.mode() == ControllerMode::kStandUp) { t_up = s.time; break; }
+  }
+  ASSERT_GT(t_up, 0);
+  EXPECT_GE(t_up - t_fault, LocomotionController::kFaultHoldTime - 1e-9);
+  EXPECT_LE(t_up - t_fault, LocomotionController::kFaultHoldTime + 2 * kTick);
+}
+
+TEST(LocomotionController, TimeNotIncreasingIsIgnored) {
+  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  KinematicPlant plant(LyingPose());
+  c.Step(plant.state(), Cmd(RequestedMode::kStand));
+  c.Step(plant.state(), Cmd(RequestedMode::kStand));
+  EXPECT_EQ(c.output().status.ignored_samples, 1);
+  EXPECT_EQ(c.output().status.fault_counts[static_cast<int>(StateFault::kNonFinite)], 0);
+}
+
+TEST(LocomotionController, ClampIsReportedAndReferenceLimited) {
+  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  SrbPlant plant;
+  // Straight into locomotion via stand-up from the standing pose.
+  LocomotionCommand cmd = Cmd(RequestedMode::kLocomotion, gait::GaitType::kTrot, 5.0);
+  for (int k = 0; k < 2000; ++k) {
+    const auto& out = c.Step(plant.state(), cmd);
+    plant.Apply(out, kTick);
+  }
+  EXPECT_TRUE(c.output().status.clamp_flags & kClampVx);
+  EXPECT_GT(c.output().status.clamped_commands, 1000);
+  const auto& ref = c.last_problem().x_ref;
+  const double yaw = ref(0, 2);
+  const double v_heading = std::cos(yaw) * ref(0, 9) + std::sin(yaw) * ref(0, 10);
+  EXPECT_LE(v_heading, 2.0 + 1e-9);
+}
+
+// τ_ff of a stance leg is −J_Bᵀ R_WBᵀ f_W: check it against the virtual work of the
+// foot force, with the foot displacement from finite differences of the FK.
+TEST(LocomotionController, StanceTorqueMatchesVirtualWork) {
+  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  SrbPlant plant;
+  for (int k = 0; k < 900; ++k) plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
+  ASSERT_EQ(c.mode(), ControllerMode::kLocomotion);
+  // One more sample with the body yawed and rolled, so R_WB matters.
+  RobotStateSample s = plant.state();
+  s.time += kTick;
+  s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()));
+  // A fresh MPC tick at this sample.
+  const ControllerOutput* out = &c.Step(s, Cmd(RequestedMode::kStand));
+  ASSERT_EQ(c.mode(), ControllerMode::kLocomotion);
+
+  const Eigen::Matrix3d R = s.q_WB.normalized().toRotationMatrix();
+  int checked = 0;
+  for (int i = 0; i < 4; ++i) {
+    if (!out->stance[i]) continue;
+    const Eigen::Vector3d f_W = out->foot_force_W[i];
+    ASSERT_GT(f_W.z(), 1.0);
+    const Eigen::Vector3d f_B = R.transpose() * f_W;
+    const Eigen::Vector3d q = s.q.segment<3>(3 * i);
+    for (int j = 0; j < 3; ++j) {
+      const double h = 1e-6;
+      Eigen::Vector3d qp = q, qm = q;
+      qp[j] += h;
+      qm[j] -= h;
+      const Eigen::Vector3d dp = (model::FootPositionInBody(A1(), i, qp) -
+                                  model::FootPositionInBody(A1(), i, qm)) / (2 * h);
+      // The motor does work τ·δq on the leg; the leg pushes the ground with −f.
+      EXPECT_NEAR(out->joint.tau_ff[3 * i + j], -f_B.dot(dp), 1e-6) << i << " " << j;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 12);
+  // Standing still: the forces carry the weight.
+  double fz = 0;
+  for (int i = 0; i < 4; ++i) fz += out->foot_force_W[i].z();
+  EXPECT_NEAR(fz, c.mass() * 9.81, 0.15 * c.mass() * 9.81);
+}
+
+TEST(LocomotionController, SitDownEndsPassive) {
+  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  SrbPlant plant;
+  for (int k = 0; k < 1000; ++k) plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
+  ASSERT_EQ(c.mode(), ControllerMode::kLocomotion);
+  KinematicPlant kin(plant.state().q);
+  kin.mutable_state().time = plant.state().time;
+  bool saw_sit = false;
+  for (int k = 0; k < 1500; ++k) {
+    const auto& out = c.Step(kin.state(), Cmd(RequestedMode::kSit));
+    saw_sit = saw_sit || out.status.mode == ControllerMode::kSitDown;
+    if (out.status.mode == ControllerMode::kPassive) break;
+    kin.Apply(out.joint, kTick);
+  }
+  EXPECT_TRUE(saw_sit);
+  EXPECT_EQ(c.mode(), ControllerMode::kPassive);
+  EXPECT_NEAR(kin.state().q[1], c.settings().posture.sit_joint[1], 1e-6);
+}
+
+// A ForceSolver that fails on demand, to exercise the fallback paths.
+class FlakySolver final : public ForceSolver {
+ public:
+  bool fail = false;
+  int calls = 0;
+  ForceSolveInfo Solve(const mpc::MpcProblem& p, mpc::TrajectoryMatrix* forces) override {
+    ++calls;
+    if (fail) {
+      ForceSolveInfo info;
+      info.status = PlanStatus::kFailed;
+      return info;
+    }
+    return inner_.Solve(p, forces);
+  }
+  std::string_view name() const override { return "flaky"; }
+
+ private:
+  BalanceForceSolver inner_;
+};
+
+TEST(LocomotionController, FailedSolveKeepsPreviousPlanThenFallsBack) {
+  auto solver = std::make_unique<FlakySolver>();
+  FlakySolver* flaky = solver.get();
+  ControllerSettings settings;
+  LocomotionController c(A1(), settings, std::move(solver));
+  SrbPlant plant;
+  for (int k = 0; k < 900; ++k) plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
+  ASSERT_EQ(c.mode(), ControllerMode::kLocomotion) << ToString(c.output().status.last_fault);
+  const int calls_before = flaky->calls;
+  EXPECT_GT(calls_before, 0);
+  const std::uint64_t plan_seq = c.plan().seq;
+  flaky->fail = true;
+  // Two MPC periods: failures counted, the old plan stays (shifted), no fallback yet.
+  for (int k = 0; k < 30; ++k) plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
+  EXPECT_GE(c.output().status.mpc_failures, 1);
+  EXPECT_EQ(c.plan().seq, plan_seq);
+  EXPECT_EQ(c.output().status.mpc_status, PlanStatus::kFailed);
+  EXPECT_EQ(c.output().status.fallback_ticks, 0);
+  // Past max_plan_age_periods: the balance fallback takes over, still carrying the weight.
+  for (int k = 0; k < 100; ++k) plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
+  EXPECT_GT(c.output().status.fallback_ticks, 0);
+  EXPECT_TRUE(c.output().status.using_fallback);
+  double fz = 0;
+  for (int i = 0; i < 4; ++i) fz += c.output().foot_force_W[i].z();
+  EXPECT_NEAR(fz, c.mass() * 9.81, 0.2 * c.mass() * 9.81);
+  EXPECT_NEAR(plant.state().p_WB.z(), 0.28, 0.03);
+}
+
+// Real-time mode: Step() never solves; a worker thread does, through the exchange.
+TEST(LocomotionController, ExternalExecutionThroughPlanExchange) {
+  ControllerSettings settings;
+  LocomotionController c(A1(), settings, nullptr, MpcExecution::kExternal);
+  std::atomic<bool> run{true};
+  std::atomic<int> solved{0};
+  std::thread worker([&] {
+    BalanceForceSolver solver;
+    PlanRequest req;
+    req.problem.Resize(settings.mpc.horizon_steps);
+    PlanResult res;
+    res.Resize(settings.mpc.horizon_steps);
+    while (run) {
+      if (c.plan_exchange().WaitForRequest(&req, 0.05)) {
+        SolvePlan(solver, req, &res);
+        c.plan_exchange().PostResult(res);
+        ++solved;
+      }
+    }
+  });
+  SrbPlant plant;
+  for (int k = 0; k < 1500; ++k) {
+    const auto& out = c.Step(plant.state(), Cmd(RequestedMode::kStand));
+    // Lock-step style: wait for the answer to the request just posted.
+    if (c.last_request_seq() > 0) {
+      ASSERT_TRUE(c.plan_exchange().WaitForResult(c.last_request_seq(), 1.0));
+    }
+    plant.Apply(out, kTick);
+  }
+  run = false;
+  c.plan_exchange().Shutdown();
+  worker.join();
+  EXPECT_GT(solved.load(), 10);
+  EXPECT_GT(c.output().status.mpc_solves, 10);
+  EXPECT_EQ(c.mode(), ControllerMode::kLocomotion);
+  EXPECT_NEAR(plant.state().p_WB.z(), 0.28, 0.02);
+  EXPECT_LT(c.output().status.plan_age_s, 2 * settings.mpc.dt + 1e-9);
+}
+
+TEST(LocomotionController, StepDoesNotAllocate) {
+  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  SrbPlant plant;
+  LocomotionCommand cmd = Cmd(RequestedMode::kLocomotion, gait::GaitType::kTrot, 0.3);
+  for (int k = 0; k < 1500; ++k) plant.Apply(c.Step(plant.state(), cmd), kTick);  // warm up
+  ASSERT_EQ(c.mode(), ControllerMode::kLocomotion);
+  ::quadmpc::testing::AllocationCounter counter;
+  for (int k = 0; k < 1000; ++k) {
+    if (k == 300) cmd.gait = gait::GaitType::kPace;
+    if (k == 600) { cmd.gait = gait::GaitType::kTrot; cmd.vx = 9.0; }  // clamped
+    const auto& out = c.Step(plant.state(), cmd);
+    plant.Apply(out, kTick);
+  }
+  const auto n = counter.count();
+  EXPECT_EQ(n, 0);
+  EXPECT_GT(c.output().status.mpc_solves, 30);
+}
+
+}  // namespace
+}  // namespace quadmpc::control

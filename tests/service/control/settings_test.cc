@@ -1,0 +1,131 @@
+#include "service/control/settings_yaml.h"
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace quadmpc::control {
+namespace {
+
+bool Contains(const std::vector<std::string>& messages, const std::string& needle) {
+  for (const std::string& m : messages) {
+    if (m.find(needle) != std::string::npos) return true;
+  }
+  return false;
+}
+
+std::string Joined(const std::vector<std::string>& messages) {
+  std::string all;
+  for (const std::string& m : messages) all += m + "\n";
+  return all;
+}
+
+TEST(ControllerSettings, DefaultsAreValid) {
+  EXPECT_TRUE(ControllerSettings{}.Validate().empty()) << Joined(ControllerSettings{}.Validate());
+}
+
+TEST(ControllerSettings, OneMessagePerBadField) {
+  struct Case { void (*mutate)(ControllerSettings*); const char* message; };
+  const Case cases[] = {
+      {[](ControllerSettings* s) { s->mpc.mu = -1; }, "mpc.mu must be in (0, 2], got -1"},
+      {[](ControllerSettings* s) { s->mpc.horizon_steps = 0; }, "mpc.horizon_steps must be in [1, 60], got 0"},
+      {[](ControllerSettings* s) { s->mpc.dt = 0.5; }, "mpc.dt must be in [0.005, 0.1], got 0.5"},
+      {[](ControllerSettings* s) { s->mpc.f_min = 200; }, "mpc.f_min must be < mpc.f_max"},
+      {[](ControllerSettings* s) { s->mpc.force_weight[2] = 0; }, "mpc.force_weight[2] must be > 0, got 0"},
+      {[](ControllerSettings* s) { s->mpc.state_weight[5] = -2; }, "mpc.state_weight[5] must be >= 0, got -2"},
+      {[](ControllerSettings* s) { s->mpc.formulation = "dense"; }, "mpc.formulation must be one of condensed, sparse, sparse_stance; got 'dense'"},
+      {[](ControllerSettings* s) { s->mpc.solver = "qpoases"; }, "mpc.solver must be one of"},
+      {[](ControllerSettings* s) { s->gait.period[1] = 5.0; }, "gait.period.trot must be in [0.2, 1], got 5"},
+      {[](ControllerSettings* s) { s->gait.scheduler.liftoff_window = 0.9; }, "gait.liftoff_window must be in [0, 0.5], got 0.9"},
+      {[](ControllerSettings* s) { s->gains.swing_kp[1] = -1; }, "gains.swing_kp[1] must be >= 0, got -1"},
+      {[](ControllerSettings* s) { s->posture.stand_up_duration = 3.0; }, "posture.stand_up_duration must be in (0, 2.5], got 3"},
+      {[](ControllerSettings* s) { s->limits.height_min = 0.4; }, "limits.height_min must be < limits.height_max"},
+      {[](ControllerSettings* s) { s->limits.vx_max = std::nan(""); }, "limits.vx_max must be > 0, got nan"},
+      {[](ControllerSettings* s) { s->state_check.max_tilt = 0; }, "state_check.max_tilt must be in (0, 3.2], got 0"},
+  };
+  for (const Case& c : cases) {
+    ControllerSettings s;
+    c.mutate(&s);
+    const std::vector<std::string> m = s.Validate();
+    EXPECT_TRUE(Contains(m, c.message)) << "wanted: " << c.message << "\ngot:\n" << Joined(m);
+    EXPECT_GE(m.size(), 1u);
+  }
+  // Two bad fields: two messages.
+  ControllerSettings s;
+  s.mpc.mu = 0;
+  s.gains.damp_kd = -1;
+  EXPECT_EQ(s.Validate().size(), 2u) << Joined(s.Validate());
+}
+
+TEST(SettingsYaml, ShippedA1FileLoadsAndMatchesDefaults) {
+  ControllerSettings s;
+  const auto errors = LoadControllerSettings(std::string(QUADMPC_SOURCE_DIR) + "/deploy/config/a1.yaml", &s);
+  ASSERT_TRUE(errors.empty()) << Joined(errors);
+  const ControllerSettings d;
+  EXPECT_EQ(s.mpc.formulation, d.mpc.formulation);
+  EXPECT_EQ(s.mpc.horizon_steps, d.mpc.horizon_steps);
+  EXPECT_EQ(s.mpc.state_weight, d.mpc.state_weight);
+  EXPECT_EQ(s.mpc.force_weight, d.mpc.force_weight);
+  EXPECT_EQ(s.mpc.mu, d.mpc.mu);
+  EXPECT_EQ(s.gait.period, d.gait.period);
+  EXPECT_EQ(s.gains.swing_kp, d.gains.swing_kp);
+  EXPECT_EQ(s.posture.sit_joint, d.posture.sit_joint);
+  EXPECT_EQ(s.limits.vx_max, 2.0);
+  EXPECT_EQ(s.limits.vy_max, 0.8);
+  EXPECT_EQ(s.limits.yaw_rate_max, 2.5);
+  EXPECT_EQ(s.limits.height_min, 0.18);
+  EXPECT_EQ(s.limits.height_max, 0.32);
+  EXPECT_EQ(s.state_check.max_tilt, d.state_check.max_tilt);
+}
+
+TEST(SettingsYaml, ValuesAreApplied) {
+  ControllerSettings s;
+  const auto errors = ParseControllerSettings(
+      "mpc:\n  mu: 0.6\n  horizon_steps: 16\n  force_weight: [1e-4, 1e-4, 2e-4]\n"
+      "gait:\n  period:\n    bound: 0.3\n  use_contact_sensing: false\n", &s);
+  ASSERT_TRUE(errors.empty()) << Joined(errors);
+  EXPECT_EQ(s.mpc.mu, 0.6);
+  EXPECT_EQ(s.mpc.horizon_steps, 16);
+  EXPECT_EQ(s.mpc.force_weight.z(), 2e-4);
+  EXPECT_EQ(s.gait.period[static_cast<int>(gait::GaitType::kBound)], 0.3);
+  EXPECT_FALSE(s.gait.scheduler.use_contact_sensing);
+}
+
+TEST(SettingsYaml, ErrorsNameLineAndField) {
+  ControllerSettings s;
+  const std::string text =
+      "mpc:\n"                       // 1
+      "  mu: lots\n"                 // 2
+      "  horizon: 10\n"              // 3
+      "  state_weight: [1, 2]\n"     // 4
+      "gait:\n"                      // 5
+      "  period:\n"                  // 6
+      "    canter: 0.3\n"            // 7
+      "  step_height: 0.5\n"         // 8
+      "wheels: {}\n";                // 9
+  const auto errors = ParseControllerSettings(text, &s, "x.yaml");
+  EXPECT_TRUE(Contains(errors, "x.yaml:2: mpc.mu: expected a number, got 'lots'")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:3: unknown key 'mpc.horizon'")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:4: mpc.state_weight: expected a sequence of 12 numbers, got 2 elements")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:7: unknown key 'gait.period.canter'")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:9: unknown section 'wheels'")) << Joined(errors);
+  // A well-formed but out-of-range value is reported by validation.
+  EXPECT_TRUE(Contains(errors, "x.yaml: gait.step_height must be in [0.02, 0.15], got 0.5")) << Joined(errors);
+  EXPECT_EQ(errors.size(), 6u) << Joined(errors);
+  // Nothing applied on error.
+  EXPECT_EQ(s.mpc.mu, ControllerSettings{}.mpc.mu);
+}
+
+TEST(SettingsYaml, SyntaxErrorAndMissingFile) {
+  ControllerSettings s;
+  EXPECT_TRUE(Contains(ParseControllerSettings("mpc: [1, 2\n", &s, "bad.yaml"), "bad.yaml:"));
+  EXPECT_TRUE(Contains(ParseControllerSettings("- 1\n- 2\n", &s, "list.yaml"),
+                       "list.yaml: expected a map of sections"));
+  EXPECT_TRUE(Contains(LoadControllerSettings("/nonexistent/a1.yaml", &s),
+                       "cannot read settings file '/nonexistent/a1.yaml'"));
+  EXPECT_THROW(LoadControllerSettingsOrThrow("/nonexistent/a1.yaml"), std::runtime_error);
+  EXPECT_TRUE(ParseControllerSettings("", &s).empty());
+}
+
+}  // namespace
+}  // namespace quadmpc::control
