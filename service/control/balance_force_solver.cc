@@ -31,16 +31,23 @@ ForceSolveInfo BalanceForceSolver::Solve(const mpc::MpcProblem& p, mpc::Trajecto
     return info;
   }
   const mpc::Vector12d& x = p.x0;
-  const mpc::Vector12d ref = p.x_ref.row(0).transpose();
+  // x_ref row 0 is the reference one step ahead: bring its pose back to now so the
+  // PD has no feed-forward bias.
+  mpc::Vector12d ref = p.x_ref.row(0).transpose();
+  ref.segment<3>(mpc::kPosition) -= p.dt * ref.segment<3>(mpc::kLinearVelocity);
+  ref.segment<3>(mpc::kOrientation) -= p.dt * ref.segment<3>(mpc::kAngularVelocity);
   const Eigen::Vector3d e_p = ref.segment<3>(mpc::kPosition) - x.segment<3>(mpc::kPosition);
   const Eigen::Vector3d e_v = ref.segment<3>(mpc::kLinearVelocity) - x.segment<3>(mpc::kLinearVelocity);
   Eigen::Vector3d e_th = ref.segment<3>(mpc::kOrientation) - x.segment<3>(mpc::kOrientation);
   for (int k = 0; k < 3; ++k) e_th[k] = WrapAngle(e_th[k]);
   const Eigen::Vector3d e_w = ref.segment<3>(mpc::kAngularVelocity) - x.segment<3>(mpc::kAngularVelocity);
   const Eigen::Vector3d a = gains_.kp_position.cwiseProduct(e_p) + gains_.kd_velocity.cwiseProduct(e_v);
-  const Eigen::Vector3d alpha = gains_.kp_orientation.cwiseProduct(e_th) + gains_.kd_angular.cwiseProduct(e_w);
   const double yaw = x[mpc::kOrientation + 2];
   const Eigen::Matrix3d Rz = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  // Euler-rate errors live in the yaw frame (ω ≈ R_z Θ̇ for small roll and pitch).
+  const Eigen::Vector3d alpha =
+      Rz * (gains_.kp_orientation.cwiseProduct(e_th) +
+            gains_.kd_angular.cwiseProduct(Rz.transpose() * e_w));
   const Eigen::Matrix3d I_W = Rz * p.inertia * Rz.transpose();
   Eigen::Matrix<double, 6, 1> b;
   b.head<3>() = p.mass * (a + Eigen::Vector3d(0, 0, p.gravity));

@@ -3,7 +3,8 @@
 //
 // From the first reference row (the state wanted one MPC step ahead) it forms a desired
 // COM acceleration and angular acceleration by PD,
-//   a = Kp (p_ref − p) + Kd (v_ref − v),   α = Kr (Θ_ref − Θ) + Kw (ω_ref − ω),
+//   a = Kp (p_ref − p) + Kd (v_ref − v),   α = R_z [Kr (Θ_ref − Θ) + Kw R_zᵀ(ω_ref − ω)],
+// (the reference pose taken back to the current time: p_ref − dt·v_ref, Θ_ref − dt·ω_ref),
 // the wrench  F = m (a + g ẑ),  T = I_W α  (I_W = R_z I R_zᵀ), and distributes it over
 // the stance legs of each row of the contact table by regularised least squares
 //   min ‖A f − [F; T]‖²_S + λ‖f‖²,  A = [I … I; [r_1]× … [r_n]×],  r_j = foot_j − p,
