@@ -3,8 +3,8 @@
 # are errors. SI units, angles in rad. Gain triples are (hip, thigh, calf) for every leg.
 
 mpc:
-  formulation: condensed      # condensed | sparse | sparse_stance
-  solver: dual_active_set     # dual_active_set | admm | riccati_ipm
+  formulation: condensed      # condensed | sparse_all_legs | sparse_stance
+  solver: dual_active_set     # dual_active_set (condensed) | admm (sparse_*) | riccati_ipm (sparse_stance)
   horizon_steps: 12           # N; 12 x 0.03 s = 0.36 s = one trot cycle
   dt: 0.03                    # MPC step and re-plan period, s
   # roll, pitch, yaw, x, y, z, wx, wy, wz, vx, vy, vz

@@ -89,7 +89,7 @@ std::vector<std::string> ControllerSettings::Validate() const {
   c.NonNegative("mpc.state_weight", mpc.state_weight);
   c.Positive("mpc.force_weight", mpc.force_weight);
   c.Range("mpc.mu", mpc.mu, 0.0, 2.0, true);
-  c.NonNegative("mpc.f_min", mpc.f_min);
+  c.Positive("mpc.f_min", mpc.f_min);
   c.Positive("mpc.f_max", mpc.f_max);
   if (std::isfinite(mpc.f_min) && std::isfinite(mpc.f_max)) c.Less("mpc.f_min", mpc.f_min, "mpc.f_max", mpc.f_max);
   c.Range("mpc.max_plan_age_periods", mpc.max_plan_age_periods, 1.0, 100.0);

@@ -22,9 +22,10 @@ namespace quadmpc::control {
 
 /// MPC problem and solver choice (needs a new setup to change horizon / dt / names).
 struct MpcSettings {
-  /// QP formulation: "condensed", "sparse" or "sparse_stance".
+  /// QP formulation: "condensed", "sparse_all_legs" or "sparse_stance" (mpc::Formulation).
   std::string formulation = "condensed";
-  /// QP solver: "dual_active_set", "admm" or "riccati_ipm".
+  /// QP solver: "dual_active_set" (condensed), "admm" (either sparse form) or
+  /// "riccati_ipm" (sparse_stance); the MPC's Setup() checks the pairing.
   std::string solver = "dual_active_set";
   int horizon_steps = 12;  ///< N, [1, 60]. 12 × 0.03 s = 0.36 s = one trot cycle.
   double dt = 0.03;        ///< MPC step and re-plan period dt_mpc, s, [0.005, 0.1].
@@ -34,7 +35,7 @@ struct MpcSettings {
   /// Diagonal force weight per stance leg (x, y, z), > 0.
   Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(1e-5);
   double mu = 0.4;        ///< Friction coefficient of the pyramid, (0, 2].
-  double f_min = 5.0;     ///< Minimum normal force of a stance leg, N, >= 0.
+  double f_min = 5.0;     ///< Minimum normal force of a stance leg, N, > 0.
   double f_max = 150.0;   ///< Maximum normal force of a stance leg, N, > f_min.
   /// A plan older than this many MPC periods is stale: reported, and the controller
   /// falls back to the balance force distribution. >= 1.
@@ -111,7 +112,7 @@ struct ControllerSettings {
 };
 
 /// The names MpcSettings accepts.
-inline constexpr std::array<const char*, 3> kFormulationNames{"condensed", "sparse", "sparse_stance"};
+inline constexpr std::array<const char*, 3> kFormulationNames{"condensed", "sparse_all_legs", "sparse_stance"};
 inline constexpr std::array<const char*, 3> kSolverNames{"dual_active_set", "admm", "riccati_ipm"};
 
 }  // namespace quadmpc::control

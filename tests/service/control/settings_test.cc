@@ -33,7 +33,7 @@ TEST(ControllerSettings, OneMessagePerBadField) {
       {[](ControllerSettings* s) { s->mpc.f_min = 200; }, "mpc.f_min must be < mpc.f_max"},
       {[](ControllerSettings* s) { s->mpc.force_weight[2] = 0; }, "mpc.force_weight[2] must be > 0, got 0"},
       {[](ControllerSettings* s) { s->mpc.state_weight[5] = -2; }, "mpc.state_weight[5] must be >= 0, got -2"},
-      {[](ControllerSettings* s) { s->mpc.formulation = "dense"; }, "mpc.formulation must be one of condensed, sparse, sparse_stance; got 'dense'"},
+      {[](ControllerSettings* s) { s->mpc.formulation = "dense"; }, "mpc.formulation must be one of condensed, sparse_all_legs, sparse_stance; got 'dense'"},
       {[](ControllerSettings* s) { s->mpc.solver = "qpoases"; }, "mpc.solver must be one of"},
       {[](ControllerSettings* s) { s->gait.period[1] = 5.0; }, "gait.period.trot must be in [0.2, 1], got 5"},
       {[](ControllerSettings* s) { s->gait.scheduler.liftoff_window = 0.9; }, "gait.liftoff_window must be in [0, 0.5], got 0.9"},
