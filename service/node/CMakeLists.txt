@@ -1,6 +1,6 @@
 # The DDS adapter around the controller core, and the quadmpc-service program.
-if(NOT TARGET quadmpc_control OR NOT EXISTS ${PROJECT_SOURCE_DIR}/service/control/mpc_force_solver.h)
-  message(STATUS "quadmpc-service skipped: needs quadmpc_control and its MPC adapter")
+if(NOT TARGET quadmpc_control)
+  message(STATUS "quadmpc-service skipped: needs quadmpc_control")
   return()
 endif()
 find_package(CLI11 REQUIRED)
