@@ -11,23 +11,25 @@ set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(gen_dir ${gen_root}/idl)
 file(MAKE_DIRECTORY ${gen_dir})   # fastddsgen's -d directory must exist
 
+# One fastddsgen run for every file: each run also writes the code of the files it
+# includes (common.idl), so separate runs in a parallel build would race on common.h.
 set(gen_sources "")
+set(gen_outputs "")
 set(idl_files "")
 foreach(name ${idl_names})
-  set(outputs ${gen_dir}/${name}.cxx ${gen_dir}/${name}.h)
+  list(APPEND gen_outputs ${gen_dir}/${name}.cxx ${gen_dir}/${name}.h)
+  list(APPEND gen_sources ${gen_dir}/${name}.cxx)
   if(NOT name STREQUAL "common")   # common.idl holds only enums: no PubSubType
-    list(APPEND outputs ${gen_dir}/${name}PubSubTypes.cxx ${gen_dir}/${name}PubSubTypes.h)
+    list(APPEND gen_outputs ${gen_dir}/${name}PubSubTypes.cxx ${gen_dir}/${name}PubSubTypes.h)
+    list(APPEND gen_sources ${gen_dir}/${name}PubSubTypes.cxx)
   endif()
-  add_custom_command(OUTPUT ${outputs}
-    COMMAND ${QUADMPC_FASTDDSGEN} -replace -d ${gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR}
-            ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl ${CMAKE_CURRENT_SOURCE_DIR}/common.idl
-    COMMENT "fastddsgen ${name}.idl"
-    VERBATIM)
-  list(FILTER outputs INCLUDE REGEX "\\.cxx$")
-  list(APPEND gen_sources ${outputs})
   list(APPEND idl_files ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
 endforeach()
+add_custom_command(OUTPUT ${gen_outputs}
+  COMMAND ${QUADMPC_FASTDDSGEN} -replace -d ${gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_files}
+  DEPENDS ${idl_files}
+  COMMENT "fastddsgen ${idl_names}"
+  VERBATIM)
 set(QUADMPC_IDL_FILES ${idl_files} CACHE INTERNAL "The contract's .idl files (for other vendors' code generators)")
 
 add_library(quadmpc_idl STATIC ${gen_sources})

@@ -38,7 +38,7 @@ ServiceNode::ServiceNode(const ServiceOptions& options)
   if (options_.stale_timeout_s < 0) options_.stale_timeout_s = options_.realtime ? 0.05 : 1.0;
   const control::MpcExecution execution =
       options_.realtime ? control::MpcExecution::kExternal : control::MpcExecution::kSynchronous;
-  std::unique_ptr<control::ForceSolver> solver = control::MakeMpcForceSolver(settings_);
+  std::unique_ptr<control::ForceSolver> solver = control::MakeMpcForceSolver(settings_.mpc);
   if (options_.realtime) {
     worker_solver_ = std::move(solver);
     solver = nullptr;
