@@ -1,6 +1,7 @@
 #include "service/mpc/convex_mpc.h"
 
 #include <chrono>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,18 +13,19 @@
 #include "service/qp/dual_active_set.h"
 #include "service/qp/ocp_qp.h"
 #include "service/qp/sparse_qp.h"
-// The sparse solvers land separately; ConvexMpc offers them once they are in the tree.
-#if __has_include("service/qp/problem_io.h")
+// The sparse solvers land separately; ConvexMpc offers them once they are in the tree
+// (QUADMPC_QP_HAS_* come from service/mpc/CMakeLists.txt).
+#if defined(QUADMPC_QP_HAS_PROBLEM_IO)
 #include <fstream>
 
 #include "service/qp/problem_io.h"
 #define QUADMPC_MPC_HAVE_PROBLEM_IO 1
 #endif
-#if __has_include("service/qp/admm.h")
+#if defined(QUADMPC_QP_HAS_ADMM)
 #include "service/qp/admm.h"
 #define QUADMPC_MPC_HAVE_ADMM 1
 #endif
-#if __has_include("service/qp/riccati_ipm.h") && __has_include("service/qp/ocp_to_sparse.h")
+#if defined(QUADMPC_QP_HAS_RICCATI_IPM) && defined(QUADMPC_QP_HAS_OCP_TO_SPARSE)
 #include "service/qp/ocp_to_sparse.h"
 #include "service/qp/riccati_ipm.h"
 #define QUADMPC_MPC_HAVE_RICCATI_IPM 1
@@ -369,6 +371,18 @@ MpcStatus ConvexMpc::Solve(const MpcProblem& problem) {
   }
   for (int leg = 0; leg < kNumLegs; ++leg) {
     solution_.forces.row(leg) = solution_.force_plan.row(0).segment<3>(3 * leg);
+  }
+  // The forces that will be applied must satisfy the constraints whatever the solver
+  // claims (a "solved" status with a bad x must not reach the motors).
+  const double tol = 1e-3 * problem.f_max + 10.0 * (settings_.eps_abs + settings_.eps_rel * problem.f_max);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const auto f = solution_.forces.row(leg);
+    const bool ok = problem.contact(0, leg)
+                        ? f.z() >= problem.f_min - tol && f.z() <= problem.f_max + tol &&
+                              std::abs(f.x()) <= problem.mu * f.z() + tol &&
+                              std::abs(f.y()) <= problem.mu * f.z() + tol
+                        : f.cwiseAbs().maxCoeff() <= tol;
+    if (!ok) return Fail(MpcStatus::kSolverFailed, status);
   }
   info.cost = MpcCost(problem, solution_.predicted_states, solution_.force_plan);
   info.status = status == qp::SolveStatus::kSolved ? MpcStatus::kSolved

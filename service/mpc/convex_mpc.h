@@ -78,7 +78,8 @@ enum class MpcStatus : std::uint8_t {
   kSolvedInaccurate,  ///< QP solved to a looser tolerance; forces usable.
   kInvalidProblem,    ///< MpcProblem failed validation (see Validate()) or N > horizon.
   kNonFiniteInput,    ///< MpcProblem holds NaN/Inf; nothing built.
-  kSolverFailed,      ///< The QP solver failed (info.qp_status says how); forces zero.
+  kSolverFailed,      ///< The QP solver failed (info.qp_status says how), or claimed success
+                      ///< with first-step forces that break the constraints; forces zero.
   kNotSetUp,          ///< Solve() before Setup().
 };
 std::string_view ToString(MpcStatus status);

@@ -75,7 +75,9 @@ TEST(ConvexMpcTest, AllFormulationsAndSolversGiveTheSameOptimum) {
         ASSERT_TRUE(IsSolved(status)) << what << ": " << ToString(status) << " / "
                                       << qp::ToString(mpc.solution().info.qp_status);
         EXPECT_NEAR(mpc.solution().info.cost, r.info.cost, 1e-6 * r.info.cost) << what;
-        EXPECT_LT((mpc.solution().forces - r.forces).cwiseAbs().maxCoeff(), 1e-5)
+        // The interior point stops at complementarity 1e-8 (its default), worth ~1e-4 N.
+        const double force_tol = std::string(pair.solver) == "riccati_ipm" ? 1e-4 : 1e-5;
+        EXPECT_LT((mpc.solution().forces - r.forces).cwiseAbs().maxCoeff(), force_tol)
             << what << "\n" << mpc.solution().forces << "\nvs\n" << r.forces;
       }
     }
