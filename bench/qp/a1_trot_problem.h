@@ -8,7 +8,8 @@
 // bounds). Dynamics (forward Euler, dt = 0.03 s): Θ̇ = R_z(ψ)ᵀω, ṗ = v,
 // ω̇ = I_W⁻¹ Σ r_i × f_i, v̇ = Σ f_i / m + g, with gravity as the affine term b.
 // m = 13.7 kg, I_B = diag(0.152, 0.369, 0.388) kg·m². Per stance leg: friction pyramid
-// |f_x|, |f_y| <= μ f_z (μ = 0.6, 4 rows of D) and 10 <= f_z <= 150 N (box).
+// |f_x|, |f_y| <= μ f_z (μ = 0.6, 4 rows of D), 10 <= f_z <= 150 N and the implied
+// |f_x|, |f_y| <= μ·150 N (boxes).
 // Cost: Σ (x − x_ref)ᵀQ(x − x_ref) + uᵀRu with Q = diag(10,10,5, 1,1,50, 0.1,0.1,0.1,
 // 1,1,1), R = 1e-5·I (½-scaled: Q, R below are 2× these weights). Gait: diagonal pairs
 // (FR, RL) and (FL, RR) alternate every 0.15 s.
@@ -118,6 +119,12 @@ inline OcpQp MakeA1TrotOcp(const A1TrotOptions& o) {
         }
       }
       if (on) {
+        // |f_x|, |f_y| <= μ f_z,max is implied by the pyramid; stated as a box so that the
+        // all-legs form has the same rows (sparsity pattern) in every gait phase.
+        for (int a = 0; a < 2; ++a) {
+          s.lbu[col + a] = -kMu * kFzMax;
+          s.ubu[col + a] = kMu * kFzMax;
+        }
         s.lbu[col + 2] = kFzMin;
         s.ubu[col + 2] = kFzMax;
       } else {
