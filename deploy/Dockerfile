@@ -61,10 +61,13 @@ COPY --from=build /opt/quadmpc/missions /opt/quadmpc/missions
 COPY --from=build /opt/quadmpc/deploy/profiles /opt/quadmpc/deploy/profiles
 COPY --from=build /opt/quadmpc/deploy/config /opt/quadmpc/deploy/config
 COPY deploy/entrypoint.sh /opt/quadmpc/bin/quadmpc-entrypoint
-# <bin>/../share/quadmpc/profiles is where the programs look for profile names.
+# <bin>/../share/quadmpc/ is where the programs look for profiles, models, ... first.
 RUN chmod 0755 /opt/quadmpc/bin/quadmpc-entrypoint \
  && mkdir -p /opt/quadmpc/share/quadmpc \
- && ln -s /opt/quadmpc/deploy/profiles /opt/quadmpc/share/quadmpc/profiles
+ && ln -s /opt/quadmpc/deploy/profiles /opt/quadmpc/share/quadmpc/profiles \
+ && ln -s /opt/quadmpc/deploy/config /opt/quadmpc/share/quadmpc/config \
+ && ln -s /opt/quadmpc/models /opt/quadmpc/share/quadmpc/models \
+ && ln -s /opt/quadmpc/missions /opt/quadmpc/share/quadmpc/missions
 
 ENV PATH=/opt/quadmpc/bin:$PATH \
     QUADMPC_HOME=/opt/quadmpc \

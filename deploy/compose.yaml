@@ -17,6 +17,7 @@
 #   QUADMPC_DOMAIN   DDS domain id 0..232              (default 0)
 #   QUADMPC_PROFILE  loopback | default                (default loopback)
 #   QUADMPC_MISSION  mission of the mission service    (default demo; a name in missions/)
+#   QUADMPC_SIM_MODE lockstep | realtime               (default lockstep)
 #   QUADMPC_OUT      host folder for summary.json and log.csv (default ../out/compose;
 #                    it must be writable by uid 10001)
 #   QUADMPC_SIM_ARGS, QUADMPC_SERVICE_ARGS  extra arguments of the sim and the service
@@ -41,9 +42,10 @@ x-quadmpc: &quadmpc
 services:
   sim:
     <<: *quadmpc
-    # Lock-step: the sim waits for the service's answer to every state, so the run is the
-    # same on a slow machine. The mission's start pose and pushes come from its file.
-    command: ["sim", "--mission", "${QUADMPC_MISSION:-demo}", "--lock-step"]
+    # Lock-step by default: the sim waits for the service's answer to every state, so the
+    # run is the same on a slow machine (QUADMPC_SIM_MODE=realtime to drive it by hand).
+    # The mission's start pose and pushes come from its file.
+    command: ["sim", "--mission", "${QUADMPC_MISSION:-demo}", "--mode", "${QUADMPC_SIM_MODE:-lockstep}"]
 
   service:
     <<: *quadmpc

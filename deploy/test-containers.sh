@@ -55,8 +55,18 @@ cleanup() {
       >>"$LOGS/compose.log" 2>&1
   fi
   if [ "$KEEP" = 0 ] && [ "$IMAGE_BUILT" = 1 ]; then
-    say "removing image $IMAGE"
+    # The image, and every image this run added: the build stage and the layers of both
+    # stages that were not there before (podman keeps them as untagged images).
+    local created
+    created=$(comm -13 "$WORK/images-before" <(image_ids))
+    say "removing image $IMAGE and $(printf '%s' "$created" | grep -c . || true) images this run created"
     docker rmi -f "$IMAGE" >/dev/null 2>&1
+    for _ in 1 2 3; do
+      created=$(comm -13 "$WORK/images-before" <(image_ids))
+      [ -n "$created" ] || break
+      # shellcheck disable=SC2086
+      docker rmi -f $created >/dev/null 2>&1
+    done
   fi
   if [ "$KEEP" = 0 ] && [ "$BASE_CREATED" = 1 ]; then
     say "removing the base image debian:bookworm made by this run"
@@ -72,6 +82,9 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
+
+# Every image id of the engine, intermediate ones included, sorted.
+image_ids() { docker images -aq --no-trunc 2>/dev/null | sort -u; }
 
 no_engine() {
   say "no container engine available: $*"
@@ -137,6 +150,7 @@ fi
 # ---------------------------------------------------------------- build
 say "building $IMAGE (slow on 2 cores; log: out/containers/build.log)"
 start=$SECONDS
+image_ids >"$WORK/images-before"
 IMAGE_BUILT=1
 if ! docker build --network host -t "$IMAGE" -f "$ROOT/deploy/Dockerfile" "$ROOT" \
     >"$LOGS/build.log" 2>&1; then
