@@ -1,0 +1,168 @@
+// The C client on Cyclone DDS against the real participants (Fast DDS), each in its own
+// process on the loopback profile and a random domain:
+//  - with quadmpc-sim alone (real time, the motors' watchdog holds the robot): the client
+//    decodes the simulated robot (a unit quaternion, a trunk above the ground, ...);
+//  - with quadmpc-sim and quadmpc-service (lock-step): the client's commands make the
+//    controller stand the robot up and trot it forward, and the client sees it move.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/interop/child_process.h"
+#include "tests/support/test_domain.h"
+
+namespace quadmpc {
+namespace {
+
+std::string LogFile(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("quadmpc_interop_" + name + "_" + std::to_string(getpid()) + ".log"))
+      .string();
+}
+
+/// "key=value" pairs of the client's last "summary:" line.
+std::map<std::string, std::string> Summary(const std::string& output) {
+  std::istringstream in(output);
+  std::string line, summary;
+  while (std::getline(in, line)) {
+    if (line.rfind("summary:", 0) == 0) summary = line;
+  }
+  std::map<std::string, std::string> fields;
+  std::istringstream words(summary);
+  std::string word;
+  while (words >> word) {
+    const auto eq = word.find('=');
+    if (eq != std::string::npos) fields[word.substr(0, eq)] = word.substr(eq + 1);
+  }
+  return fields;
+}
+
+double Number(const std::map<std::string, std::string>& fields, const std::string& key) {
+  const auto it = fields.find(key);
+  return it == fields.end() ? std::nan("") : std::strtod(it->second.c_str(), nullptr);
+}
+
+/// "robot_state.NAME=value" of the client's --dump.
+double Dumped(const std::string& output, const std::string& name) {
+  const std::string key = "robot_state." + name + "=";
+  const auto at = output.find(key);
+  return at == std::string::npos ? std::nan("")
+                                 : std::strtod(output.c_str() + at + key.size(), nullptr);
+}
+
+/// Runs the client to its end (or `timeout`), returns its exit code; output in *output.
+int RunClient(const std::vector<std::string>& args, std::chrono::seconds timeout,
+              std::string* output) {
+  std::vector<std::string> argv = {QUADMPC_C_CLIENT, "--domain",
+                                   std::to_string(testing::TestDomainId()), "--profile",
+                                   "loopback"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const std::string log = LogFile("client");
+  testing::ChildProcess client(
+      argv, testing::EnvironmentWith({}, {"CYCLONEDDS_URI", "QUADMPC_DOMAIN", "QUADMPC_PROFILE"}),
+      log);
+  EXPECT_TRUE(client.started());
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!client.Exited() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  client.Stop();
+  *output = client.Output();
+  std::filesystem::remove(log);
+  return client.exit_code();
+}
+
+std::vector<std::string> DdsArgs() {
+  return {"--domain", std::to_string(testing::TestDomainId()), "--profile", "loopback"};
+}
+
+std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+#ifdef QUADMPC_SIM_BINARY
+TEST(CycloneClientWithSim, DecodesTheSimulatedRobot) {
+  const std::string sim_log = LogFile("sim");
+  testing::ChildProcess sim(
+      Concat({QUADMPC_SIM_BINARY, "--mode", "realtime", "--status-period", "0"}, DdsArgs()),
+      testing::EnvironmentWith({}, {}), sim_log);
+  ASSERT_TRUE(sim.started());
+  std::string output;
+  const int code = RunClient({"--dump", "--stand", "0.3", "--trot", "0.3", "--stop", "0.3",
+                              "--wait", "30", "--print-hz", "2"},
+                             std::chrono::seconds(60), &output);
+  sim.Stop();
+  const std::string sim_output = sim.Output();
+  std::filesystem::remove(sim_log);
+  ASSERT_EQ(code, 0) << output << "\n--- sim:\n" << sim_output;
+
+  // Real data from the Simbody plant, decoded by Cyclone: physically sensible values.
+  const double w = Dumped(output, "orientation[0]"), x = Dumped(output, "orientation[1]"),
+               y = Dumped(output, "orientation[2]"), z = Dumped(output, "orientation[3]");
+  EXPECT_NEAR(w * w + x * x + y * y + z * z, 1.0, 1e-6) << output;
+  EXPECT_GT(Dumped(output, "position[2]"), 0.03) << "trunk above the ground";  // lying: ~0.056
+  EXPECT_LT(Dumped(output, "position[2]"), 0.6);
+  EXPECT_GE(Dumped(output, "seq"), 1.0);
+  EXPECT_GE(Dumped(output, "stamp"), 0.0);
+  // At rest on the ground the IMU reads about +g along body z.
+  EXPECT_NEAR(Dumped(output, "imu_accel[2]"), 9.81, 3.0) << output;
+
+  const auto summary = Summary(output);
+  EXPECT_EQ(summary.at("result"), "ok");
+  EXPECT_GT(Number(summary, "states"), 10);
+  EXPECT_GT(Number(summary, "last_seq"), Number(summary, "first_seq"));
+  EXPECT_GT(Number(summary, "t1"), Number(summary, "t0"));
+}
+#endif
+
+#if defined(QUADMPC_SIM_BINARY) && defined(QUADMPC_SERVICE_BINARY)
+TEST(CycloneClientDrivesService, TheRobotStandsAndTrotsForward) {
+  const std::string sim_log = LogFile("sim"), service_log = LogFile("service");
+  testing::ChildProcess sim(
+      Concat({QUADMPC_SIM_BINARY, "--mode", "lockstep", "--status-period", "0"}, DdsArgs()),
+      testing::EnvironmentWith({}, {}), sim_log);
+  testing::ChildProcess service(Concat({QUADMPC_SERVICE_BINARY}, DdsArgs()),
+                                testing::EnvironmentWith({}, {}), service_log);
+  ASSERT_TRUE(sim.started());
+  ASSERT_TRUE(service.started());
+  std::string output;
+  const double trot_s = 3.0, vx = 0.3;
+  const int code = RunClient({"--stand", "2", "--trot", "3", "--vx", "0.3", "--stop", "1.5",
+                              "--wait", "60", "--print-hz", "1"},
+                             std::chrono::seconds(240), &output);
+  service.Stop();
+  sim.Stop();
+  const std::string logs = "\n--- service:\n" + service.Output() + "\n--- sim:\n" + sim.Output();
+  std::filesystem::remove(sim_log);
+  std::filesystem::remove(service_log);
+  ASSERT_EQ(code, 0) << output << logs;
+
+  const auto summary = Summary(output);
+  EXPECT_EQ(summary.at("result"), "ok");
+  // The controller reported standing (from the client's commands), then locomotion.
+  const std::string states = summary.at("controller_states");
+  EXPECT_NE(states.find("STANDING"), std::string::npos) << output << logs;
+  EXPECT_NE(states.find("LOCOMOTION"), std::string::npos) << output << logs;
+  EXPECT_EQ(states.find("FAULT"), std::string::npos) << output << logs;
+  // The trunk moved forward (+x: it starts facing +x) by a fair part of vx * trot time,
+  // and stands at the end.
+  const double dx = Number(summary, "x1") - Number(summary, "x0");
+  EXPECT_GT(dx, 0.3 * vx * trot_s) << output;
+  EXPECT_LT(dx, 3.0 * vx * trot_s) << output;
+  EXPECT_GT(Number(summary, "z1"), 0.2) << "not standing at the end: " << output;
+}
+#endif
+
+}  // namespace
+}  // namespace quadmpc
