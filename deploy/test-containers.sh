@@ -13,22 +13,25 @@
 # Options:
 #   --keep          keep the images (built and base) for a faster next run
 #   --image NAME    tag of the image to build (default quadmpc:test-<pid>)
+#   --no-build      use --image NAME as it is (not built, not removed)
 #   --mission NAME  mission of the demo (default demo; a name in missions/)
 #   --timeout S     wall seconds allowed for the compose run (default 1800)
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 KEEP=0
+BUILD=1
 IMAGE="quadmpc:test-$$"
 MISSION=demo
 RUN_TIMEOUT=1800
 while [ $# -gt 0 ]; do
   case "$1" in
     --keep) KEEP=1 ;;
+    --no-build) BUILD=0 ;;
     --image) IMAGE=$2; shift ;;
     --mission) MISSION=$2; shift ;;
     --timeout) RUN_TIMEOUT=$2; shift ;;
-    -h|--help) sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -42,6 +45,7 @@ LOGS="$ROOT/out/containers"
 mkdir -p "$LOGS"
 PROJECT="quadmpc-test-$$"
 PODMAN_PID=""
+HEALTH_PID=""
 BASE_CREATED=0
 IMAGE_BUILT=0
 COMPOSE=()
@@ -72,6 +76,7 @@ cleanup() {
     say "removing the base image debian:bookworm made by this run"
     docker rmi -f debian:bookworm >/dev/null 2>&1
   fi
+  [ -z "$HEALTH_PID" ] || kill "$HEALTH_PID" 2>/dev/null
   if [ -n "$PODMAN_PID" ]; then
     say "stopping the podman service (pid $PODMAN_PID)"
     kill "$PODMAN_PID" 2>/dev/null
@@ -148,20 +153,43 @@ else
 fi
 
 # ---------------------------------------------------------------- build
-say "building $IMAGE (slow on 2 cores; log: out/containers/build.log)"
-start=$SECONDS
-image_ids >"$WORK/images-before"
-IMAGE_BUILT=1
-if ! docker build --network host -t "$IMAGE" -f "$ROOT/deploy/Dockerfile" "$ROOT" \
-    >"$LOGS/build.log" 2>&1; then
-  tail -n 40 "$LOGS/build.log" >&2
-  fail "image build failed ($LOGS/build.log)"
+if [ "$BUILD" = 1 ]; then
+  say "building $IMAGE (slow on 2 cores; log: out/containers/build.log)"
+  start=$SECONDS
+  image_ids >"$WORK/images-before"
+  IMAGE_BUILT=1
+  if ! docker build --network host -t "$IMAGE" -f "$ROOT/deploy/Dockerfile" "$ROOT" \
+      >"$LOGS/build.log" 2>&1; then
+    tail -n 40 "$LOGS/build.log" >&2
+    fail "image build failed ($LOGS/build.log)"
+  fi
+  say "built $IMAGE in $((SECONDS - start)) s"
+else
+  docker image inspect "$IMAGE" >/dev/null 2>&1 || fail "--no-build: no image $IMAGE"
+  say "using the image $IMAGE as it is (--no-build)"
 fi
-say "built $IMAGE in $((SECONDS - start)) s, $(docker image inspect -f '{{.Size}}' "$IMAGE" \
-  | awk '{printf "%.0f MB", $1 / 1e6}')"
-docker run --rm "$IMAGE" help >"$LOGS/image-help.txt" 2>&1 || fail "the image does not run"
-user=$(docker run --rm --entrypoint id "$IMAGE" -un)
+say "image size: $(docker image inspect -f '{{.Size}}' "$IMAGE" | awk '{printf "%.0f MB", $1 / 1e6}')"
+# `docker run --rm` through podman's API loses the exit code: run, read it, remove.
+checks=0
+run_check() {
+  checks=$((checks + 1))
+  local name="quadmpc-check-$$-$checks" rc
+  docker run --name "$name" "$@" >"$WORK/check.out" 2>&1 || true
+  rc=$(docker inspect -f '{{.State.ExitCode}}' "$name" 2>/dev/null || echo 125)
+  docker rm -f "$name" >/dev/null 2>&1 || true
+  return "$rc"
+}
+run_check "$IMAGE" help || fail "the image does not run: $(cat "$WORK/check.out")"
+cp "$WORK/check.out" "$LOGS/image-help.txt"
+run_check --entrypoint id "$IMAGE" -un || fail "id failed in the image"
+user=$(tr -d '\r\n' <"$WORK/check.out")
 [ "$user" = quadmpc ] || fail "the image runs as '$user', not the unprivileged user quadmpc"
+missing=""
+for program in quadmpc-sim quadmpc-service quadmpc-mission quadmpc-c-client; do
+  run_check --entrypoint sh "$IMAGE" -c "command -v $program" || missing="$missing $program"
+done
+[ -z "$missing" ] || fail "the image lacks:$missing (is that part built yet?); it has: $(sed -n '/^programs in/,/^missions in/p' "$LOGS/image-help.txt" | grep -o 'quadmpc-[a-z-]*' | tr '\n' ' ')"
+[ -f "$ROOT/missions/$MISSION.yaml" ] || fail "no mission missions/$MISSION.yaml"
 
 # ---------------------------------------------------------------- the compose demo
 domain=$((1 + RANDOM % 232))
@@ -172,8 +200,16 @@ export QUADMPC_IMAGE="$IMAGE" QUADMPC_DOMAIN="$domain" QUADMPC_PROFILE=loopback 
 say "compose demo: mission $MISSION, domain $domain, profile loopback (log: out/containers/compose.log)"
 start=$SECONDS
 status=0
+if [ -n "$PODMAN_PID" ]; then
+  # podman runs healthchecks from systemd timers, which containers started through its
+  # API without systemd do not get: run the service's check here, so that the mission's
+  # depends_on (condition: service_healthy) sees it.
+  ( while sleep 5; do podman healthcheck run "${PROJECT}_service_1" >/dev/null 2>&1 || true; done ) &
+  HEALTH_PID=$!
+fi
 timeout "$RUN_TIMEOUT" "${COMPOSE[@]}" -p "$PROJECT" -f "$ROOT/deploy/compose.yaml" up \
   --abort-on-container-exit --exit-code-from mission >"$LOGS/compose.log" 2>&1 || status=$?
+[ -z "$HEALTH_PID" ] || { kill "$HEALTH_PID" 2>/dev/null; wait "$HEALTH_PID" 2>/dev/null || true; HEALTH_PID=""; }
 say "compose finished in $((SECONDS - start)) s, mission exit code $status"
 grep -E '\[mission\]|quadmpc-mission:' "$LOGS/compose.log" | tail -n 5 >&2 || true
 

@@ -14,7 +14,7 @@ add_dependencies(interop_cyclone_client_test quadmpc-c-client)
 # The C client against the real simulator (and the real service once it is built).
 if(TARGET quadmpc-sim)
   quadmpc_add_test(interop_cyclone_client_sim_test SOURCES cyclone_client_sim_test.cc
-    LABELS loopback interop TIMEOUT 300)
+    LIBS quadmpc_dds LABELS loopback interop TIMEOUT 300)
   target_include_directories(interop_cyclone_client_sim_test PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(interop_cyclone_client_sim_test PRIVATE
     QUADMPC_C_CLIENT="$<TARGET_FILE:quadmpc-c-client>"

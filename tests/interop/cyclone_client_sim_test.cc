@@ -1,7 +1,8 @@
 // The C client on Cyclone DDS against the real participants (Fast DDS), each in its own
 // process on the loopback profile and a random domain:
-//  - with quadmpc-sim alone (real time, the motors' watchdog holds the robot): the client
-//    decodes the simulated robot (a unit quaternion, a trunk above the ground, ...);
+//  - with quadmpc-sim and a silent controller (real time, the motors' watchdog damps the
+//    joints): the client decodes the simulated robot (a unit quaternion, a trunk above
+//    the ground, ...);
 //  - with quadmpc-sim and quadmpc-service (lock-step): the client's commands make the
 //    controller stand the robot up and trot it forward, and the client sees it move.
 #include <unistd.h>
@@ -18,6 +19,7 @@
 
 #include <gtest/gtest.h>
 
+#include "idl/dds/participant.h"
 #include "tests/interop/child_process.h"
 #include "tests/support/test_domain.h"
 
@@ -93,6 +95,13 @@ std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<st
 
 #ifdef QUADMPC_SIM_BINARY
 TEST(CycloneClientWithSim, DecodesTheSimulatedRobot) {
+  // The sim starts once a controller is there: stand in for one with a JointCommand
+  // writer that sends nothing (the sim's motor watchdog then damps the joints).
+  dds::DdsOptions options;
+  options.domain = testing::TestDomainId();
+  options.profile = "loopback";
+  dds::Participant controller(options, "interop_silent_controller");
+  const auto command_writer = controller.MakeWriter<msg::JointCommand>();
   const std::string sim_log = LogFile("sim");
   testing::ChildProcess sim(
       Concat({QUADMPC_SIM_BINARY, "--mode", "realtime", "--status-period", "0"}, DdsArgs()),
@@ -105,7 +114,8 @@ TEST(CycloneClientWithSim, DecodesTheSimulatedRobot) {
   sim.Stop();
   const std::string sim_output = sim.Output();
   std::filesystem::remove(sim_log);
-  ASSERT_EQ(code, 0) << output << "\n--- sim:\n" << sim_output;
+  ASSERT_EQ(code, 0) << output << "\n--- sim:\n" << sim_output
+                     << "\n(JointCommand readers: " << command_writer.matched() << ")";
 
   // Real data from the Simbody plant, decoded by Cyclone: physically sensible values.
   const double w = Dumped(output, "orientation[0]"), x = Dumped(output, "orientation[1]"),
