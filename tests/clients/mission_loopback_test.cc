@@ -66,9 +66,12 @@ TEST(MissionLoopback, TrotForwardSummaryMatchesTheFakeRobot) {
   // Under load the first states may pass before the runner has matched.
   EXPECT_GE(s["duration_s"].get<double>(), 15.0);
   EXPECT_LE(s["duration_s"].get<double>(), 16.0);
-  // 0.5 m/s from t = 4 to t = 14 s: 5 m straight ahead (commands land within a step or two).
-  EXPECT_NEAR(s["distance_m"].get<double>(), 5.0, 0.05);
-  EXPECT_NEAR(s["displacement_m"].get<double>(), 5.0, 0.05);
+  // 0.5 m/s from t = 4 to t = 14 s: 5 m straight ahead. The fake runs 4x faster than
+  // real time without lock-step, so a command that is delivered 100 ms late on a loaded
+  // machine lands 0.4 s of sim time late: allow 0.4 m (the path length itself is checked
+  // exactly in the metrics unit test).
+  EXPECT_NEAR(s["distance_m"].get<double>(), 5.0, 0.4);
+  EXPECT_NEAR(s["displacement_m"].get<double>(), s["distance_m"].get<double>(), 1e-6);
   EXPECT_LT(s["vx_rms_error"].get<double>(), 1e-6);
   EXPECT_LT(s["vy_rms_error"].get<double>(), 1e-6);
   EXPECT_LT(s["height_rms_error"].get<double>(), 1e-6);
