@@ -40,11 +40,14 @@ void FootPositionAndJacobianInBody(const RobotDescription& desc, int leg,
 /// Outcome of InverseKinematics.
 enum class IkStatus {
   kOk,               ///< exact solution within the joint limits
-  kOutOfReach,       ///< target not reachable by the chain: q_out stretches (or folds) the
-                     ///< leg toward the target (nearest point in the leg's plane), clamped
-                     ///< to the joint limits
+  kOutOfReach,       ///< target not reachable by the chain: q_out points the leg at it
+                     ///< (hip solved or clamped, knee stretched/folded as far as the limits
+                     ///< allow, thigh aimed along the ray to the target), within the limits;
+                     ///< for targets in the leg's sagittal plane that is the nearest
+                     ///< reachable foot position (tested against a grid search)
   kJointLimit,       ///< reachable, but every exact solution violates a joint limit: q_out
-                     ///< is the exact solution nearest the seed, clamped to the limits
+                     ///< is the same projection (hip clamped, knee clamped, thigh re-aimed),
+                     ///< within the limits
   kNonFiniteInput,   ///< target or seed not finite: q_out = seed clamped to the limits
                      ///< (or the middle of the range where the seed is not finite)
 };
