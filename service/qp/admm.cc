@@ -1,5 +1,7 @@
 #include "service/qp/admm.h"
 
+#include "service/qp/settings_check.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -87,13 +89,9 @@ bool AllFinite(const SpMat& M) {
 std::vector<std::string> AdmmSettings::Validate() const {
   std::vector<std::string> errors;
   auto add = [&](const char* field, const char* range, double value) {
-    std::ostringstream msg;
-    msg << field << " must be " << range << ", got " << value;
-    errors.push_back(msg.str());
+    AddSettingError(field, range, value, &errors);
   };
-  if (!(common.eps_abs > 0)) add("eps_abs", "> 0", common.eps_abs);
-  if (!(common.eps_rel >= 0)) add("eps_rel", ">= 0", common.eps_rel);
-  if (common.max_iterations < 1) add("max_iterations", ">= 1", common.max_iterations);
+  ValidateCommonSettings(common, &errors);
   if (!(rho > 0) || !std::isfinite(rho)) add("rho", "> 0", rho);
   if (!(sigma > 0) || !std::isfinite(sigma)) add("sigma", "> 0", sigma);
   if (!(alpha > 0 && alpha < 2)) add("alpha", "in (0, 2)", alpha);

@@ -1,5 +1,7 @@
 #include "service/qp/riccati_ipm.h"
 
+#include "service/qp/settings_check.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -68,13 +70,9 @@ void LowerTransposeSolve(const double* L, int n_runtime, int ld, double* x) {
 std::vector<std::string> RiccatiIpmSettings::Validate() const {
   std::vector<std::string> errors;
   auto add = [&](const char* field, const char* range, double value) {
-    std::ostringstream msg;
-    msg << field << " must be " << range << ", got " << value;
-    errors.push_back(msg.str());
+    AddSettingError(field, range, value, &errors);
   };
-  if (!(common.eps_abs > 0)) add("eps_abs", "> 0", common.eps_abs);
-  if (!(common.eps_rel >= 0)) add("eps_rel", ">= 0", common.eps_rel);
-  if (common.max_iterations < 1) add("max_iterations", ">= 1", common.max_iterations);
+  ValidateCommonSettings(common, &errors);
   if (!(eps_complementarity > 0)) add("eps_complementarity", "> 0", eps_complementarity);
   if (!(fraction_to_boundary > 0 && fraction_to_boundary < 1))
     add("fraction_to_boundary", "in (0, 1)", fraction_to_boundary);
