@@ -197,6 +197,30 @@ TEST(SimLoopbackTest, WatchdogDampsWhenTheClientStopsAndRecoversWhenItReturns) {
   EXPECT_EQ(sim.Wait(std::chrono::seconds(10)), std::optional<int>(0)) << "clean exit on SIGTERM";
 }
 
+TEST(SimLoopbackTest, LockStepRunsAreBitIdentical) {
+  auto run = [](std::vector<double>* out) {
+    PdClient client;
+    SimProcess sim({"--mode", "lockstep", "--duration", "1.0", "--push", "t=0.3,fy=40,duration=0.1"});
+    ASSERT_TRUE(sim.started());
+    std::optional<msg::RobotState> s;
+    for (int i = 0; i < 500; ++i) {
+      s = client.NextState(milliseconds(i == 0 ? 20000 : 5000));
+      ASSERT_TRUE(s.has_value());
+      client.Answer(*s);
+    }
+    out->assign(s->q().begin(), s->q().end());
+    out->insert(out->end(), s->position().begin(), s->position().end());
+    out->insert(out->end(), s->tau().begin(), s->tau().end());
+    EXPECT_EQ(sim.Wait(std::chrono::seconds(10)), std::optional<int>(0));
+  };
+  std::vector<double> a, b;
+  run(&a);
+  run(&b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << i;  // exact
+  EXPECT_GT(std::abs(a[12 + 1]), 1e-3) << "the push moved the trunk sideways";
+}
+
 TEST(SimLoopbackTest, EachStartHasANewSession) {
   std::vector<std::uint32_t> sessions;
   for (int run = 0; run < 2; ++run) {
