@@ -85,6 +85,23 @@ BENCHMARK_DEFINE_F(PlantFixture, PeriodLegsMoving)(benchmark::State& state) {
 }
 BENCHMARK_REGISTER_F(PlantFixture, PeriodLegsMoving)->UseRealTime();
 
+// Standing period with feet-only contact (PlantSettings::body_contact = false).
+static void FeetOnlyPeriodStanding(benchmark::State& state) {
+  PlantSettings settings = Settings();
+  settings.body_contact = false;
+  A1Plant plant(settings);
+  for (int i = 0; i < 250; ++i) {
+    (void)plant.SetCommand(Command(plant.time(), false));
+    plant.Advance(4);
+  }
+  for (auto _ : state) {
+    (void)plant.SetCommand(Command(plant.time(), false));
+    plant.Advance(4);
+  }
+  state.counters["rtf"] = benchmark::Counter(state.iterations() * 0.002, benchmark::Counter::kIsRate);
+}
+BENCHMARK(FeetOnlyPeriodStanding)->UseRealTime();
+
 #ifdef QUADMPC_BENCH_WITH_DDS
 // The lock-step participant (SimNode in a thread) with a PD client in this thread, over
 // the loopback profile: one iteration = state received, command sent (one 2 ms period).

@@ -306,12 +306,13 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
     p_BF_[leg] = p_BF;
     info_.foot_radius[leg] = radius;
     spheres_.push_back({foot.body, p_BF, radius, leg});
+    if (!settings_.body_contact) continue;
     const LinkFrame& calf = find_link(LegLinkName(leg, "calf"));
     spheres_.push_back({calf.body, calf.X_BL.p(), settings_.knee_sphere_radius, -1});
     const LinkFrame& thigh = find_link(LegLinkName(leg, "thigh"));
     spheres_.push_back({thigh.body, thigh.X_BL.p(), settings_.shoulder_sphere_radius, -1});
   }
-  {
+  if (settings_.body_contact) {
     const double big = std::numeric_limits<double>::infinity();
     Vec3 lo(big), hi(-big);
     const urdf::LinkConstSharedPtr trunk_link = model.getLink("trunk");

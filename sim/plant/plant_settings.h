@@ -28,6 +28,9 @@ struct PlantSettings {
   double friction_transition_velocity = 0.05;
   /// A foot is "in contact" when its ground normal force exceeds this [N], in [0, 1000].
   double contact_force_threshold = 5.0;
+  /// Collide the trunk, knees and shoulders with the ground too (off: feet only, faster,
+  /// but a fallen robot sinks through the floor).
+  bool body_contact = true;
   /// Radius of the 8 spheres in the corners of the trunk's collision box [m], in (0, 0.1].
   double trunk_sphere_radius = 0.03;
   /// Radius of the knee (calf origin) collision spheres [m], in (0, 0.1].
