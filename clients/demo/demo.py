@@ -217,6 +217,7 @@ def main():
     parser.add_argument("--duration", type=float, help="override the mission's duration, s of sim time")
     parser.add_argument("--formulation", help="MPC formulation for the service: condensed, sparse_all_legs, sparse_stance")
     parser.add_argument("--solver", help="QP solver for the service: dual_active_set, admm, riccati_ipm")
+    parser.add_argument("--config", help="controller settings YAML for the service (default deploy/config/a1.yaml)")
     parser.add_argument("--realtime", action="store_true",
                         help="sim on the wall clock and the MPC on a worker thread (default: lock-step)")
     parser.add_argument("--viz", action="store_true", help="open the Simbody visualizer (needs a display)")
@@ -273,6 +274,10 @@ def main():
         service_argv += ["--formulation", args.formulation]
     if args.solver:
         service_argv += ["--solver", args.solver]
+    if args.config:
+        if not os.path.isfile(args.config):
+            parser.error(f"--config {args.config}: no such file")
+        service_argv += ["--config", os.path.abspath(args.config)]
     if args.realtime:
         service_argv.append("--realtime")
     sim_argv = [found.get("quadmpc-sim") or "", "--mode", "realtime" if args.realtime else "lockstep"] \

@@ -105,7 +105,7 @@ class CsvLog {
         "cmd_mode,cmd_gait,cmd_vx,cmd_vy,cmd_yaw_rate,cmd_height,target_height,active";
     for (const char* leg : kLegs) header += std::string(",contact_") + leg;
     for (const char* leg : kLegs) header += std::string(",normal_force_") + leg;
-    header += ",ctrl_state,ctrl_gait,phase,mpc_status,mpc_solve_ms,mpc_iterations,fault";
+    header += ",ctrl_state,ctrl_gait,phase,mpc_status,mpc_solve_ms,mpc_iterations,fault,ctrl_height";
     for (const char* leg : kLegs) {
       for (const char* axis : {"x", "y", "z"}) header += std::string(",force_") + leg + "_" + axis;
     }
@@ -386,8 +386,9 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
           row += std::string(",") + ToString(status.mpc_status());
           AppendF(&row, ",%.4f", status.mpc_solve_time() * 1e3);
           row += "," + std::to_string(status.mpc_iterations()) + "," + ToString(status.fault());
+          AppendF(&row, ",%.4f", status.measured_height());
         } else {
-          row += ",,,,,,,";
+          row += ",,,,,,,,";
         }
         if (have_forces) {
           for (int i = 0; i < 4; ++i) {

@@ -8,20 +8,21 @@ mpc:
   horizon_steps: 12           # N; 12 x 0.03 s = 0.36 s = one trot cycle
   dt: 0.03                    # MPC step and re-plan period, s
   # roll, pitch, yaw, x, y, z, wx, wy, wz, vx, vy, vz
-  state_weight: [20, 20, 10, 2, 2, 80, 0.2, 0.2, 0.3, 2, 2, 1]
+  state_weight: [0.25, 0.25, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1.0]
   force_weight: [1.0e-5, 1.0e-5, 1.0e-5]   # per stance leg (fx, fy, fz)
   mu: 0.4                     # friction pyramid coefficient
   f_min: 5.0                  # N, per stance foot
   f_max: 150.0                # N
   max_plan_age_periods: 4     # older plans are replaced by the balance fallback
+  inertia_scale: 0.3          # x composite inertia at the standing pose (legs: 55 % of the mass)
 
 gait:
   period:                     # s, per gait
     stand: 0.5
     trot: 0.36
     walk: 0.6
-    pace: 0.36
-    bound: 0.36
+    pace: 0.22
+    bound: 0.26
     pronk: 0.4
     gallop: 0.4
   step_height: 0.08           # default swing apex above the foothold, m
@@ -46,6 +47,7 @@ gains:
   stand_kd: [2.5, 2.5, 2.5]
   damp_kd: 2.0
   torque_limit: 33.5          # N m, |tau_ff| clamp
+  leg_gravity_compensation: true   # legs carry their own weight (tau_ff += g(q))
 
 posture:
   stand_up_duration: 1.5      # s, at most 2.5

@@ -93,6 +93,7 @@ std::vector<std::string> ControllerSettings::Validate() const {
   c.Positive("mpc.f_max", mpc.f_max);
   if (std::isfinite(mpc.f_min) && std::isfinite(mpc.f_max)) c.Less("mpc.f_min", mpc.f_min, "mpc.f_max", mpc.f_max);
   c.Range("mpc.max_plan_age_periods", mpc.max_plan_age_periods, 1.0, 100.0);
+  c.Range("mpc.inertia_scale", mpc.inertia_scale, 0.01, 10.0);
   // gait
   for (int i = 0; i < gait::kNumGaitTypes; ++i) {
     const std::string name =

@@ -31,7 +31,7 @@ struct MpcSettings {
   double dt = 0.03;        ///< MPC step and re-plan period dt_mpc, s, [0.005, 0.1].
   /// Diagonal state weight (roll, pitch, yaw, x, y, z, ωx, ωy, ωz, vx, vy, vz), >= 0.
   Eigen::Matrix<double, 12, 1> state_weight =
-      (Eigen::Matrix<double, 12, 1>() << 20, 20, 10, 2, 2, 80, 0.2, 0.2, 0.3, 2, 2, 1).finished();
+      (Eigen::Matrix<double, 12, 1>() << 0.25, 0.25, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1).finished();
   /// Diagonal force weight per stance leg (x, y, z), > 0.
   Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(1e-5);
   double mu = 0.4;        ///< Friction coefficient of the pyramid, (0, 2].
@@ -40,13 +40,17 @@ struct MpcSettings {
   /// A plan older than this many MPC periods is stale: reported, and the controller
   /// falls back to the balance force distribution. >= 1.
   double max_plan_age_periods = 4.0;
+  /// The MPC's rigid body: composite inertia of the whole robot at the standing pose, times
+  /// this factor (> 0). Stance legs do not turn with the trunk and swing legs lag it, so the
+  /// inertia the forces meet is less than the rigid composite one (A1: legs are 55 % of the mass).
+  double inertia_scale = 0.3;
 };
 
 /// Gait timing.
 struct GaitSettings {
   /// Default period per gait, s, indexed by GaitType (stand, trot, walk, pace, bound,
   /// pronk, gallop); each in [period_min, period_max] (stand: > 0).
-  std::array<double, gait::kNumGaitTypes> period{0.5, 0.36, 0.6, 0.36, 0.36, 0.4, 0.4};
+  std::array<double, gait::kNumGaitTypes> period{0.5, 0.36, 0.6, 0.22, 0.26, 0.4, 0.4};
   double step_height = 0.08;  ///< Default swing apex above the foothold, m.
   gait::GaitSchedulerSettings scheduler;
   gait::FootholdSettings foothold;  ///< nominal_foot_B is replaced from the robot model.
@@ -62,6 +66,10 @@ struct GainSettings {
   Eigen::Vector3d stand_kd{2.5, 2.5, 2.5};  ///< Stand-up / sit-down damping, >= 0.
   double damp_kd = 2.0;                   ///< Damp mode (kd only), >= 0.
   double torque_limit = 33.5;             ///< |τ_ff| clamp per joint, N·m, > 0.
+  /// Add each leg's own gravity torque to τ_ff (stance and swing): the MPC's rigid body
+  /// carries the legs' mass, so the stance feet must push with the planned forces while
+  /// the legs hold themselves up (the A1's legs are over half its mass).
+  bool leg_gravity_compensation = true;
 };
 
 /// Stand-up and sit-down.

@@ -80,7 +80,8 @@ LocomotionController::LocomotionController(const model::RobotDescription& robot,
   mass_ = robot_.total_mass();
   const model::CompositeInertia ci =
       model::CompositeRigidBody(robot_, StandingPose(settings_.posture.stand_height));
-  inertia_ = ci.I_Com_B;
+  inertia_ = ci.I_Com_B * settings_.mpc.inertia_scale;
+  p_BCom_ = ci.p_BCom;
 
   const MpcSettings& m = settings_.mpc;
   mpc::MpcProblem& p = request_.problem;
@@ -394,18 +395,25 @@ void LocomotionController::LocomotionTick(const RobotStateSample& s, const Locom
     }
   }
 
+  // A touchdown or liftoff re-plans at once: the plan in force was made for the old
+  // stance set, and between MPC ticks a new stance leg would get no force (and the legs
+  // left in stance would carry only their old share).
+  bool stance_changed = false;
+  for (int i = 0; i < kLegs; ++i) {
+    stance_changed |= (scheduler_.leg(i).mode == gait::LegMode::kStance) != planned_stance_[i];
+  }
+  if (stance_changed) {
+    next_mpc_time_ = s.time;
+    ++status_.event_replans;
+  }
   RunMpcIfDue(s);
   AdoptPlans(s);
 
-  const int row = plan_.RowAt(s.time);
   for (int i = 0; i < kLegs; ++i) {
     const bool stance = scheduler_.leg(i).mode == gait::LegMode::kStance;
     out_.stance[i] = stance;
     if (stance) {
-      const Eigen::Vector3d f_W =
-          row >= 0 ? Eigen::Vector3d(plan_.forces.row(row).segment<3>(3 * i).transpose())
-                   : Eigen::Vector3d::Zero();
-      StanceLeg(i, s, f_W);
+      StanceLeg(i, s, PlannedForce(i, s.time));
       out_.foothold_W[i] = p_WF_[i];
     } else {
       SwingLeg(i, s);
@@ -414,18 +422,33 @@ void LocomotionController::LocomotionTick(const RobotStateSample& s, const Locom
   }
 }
 
+Eigen::Vector3d LocomotionController::PlannedForce(int leg, double t) const {
+  const int row = plan_.RowAt(t);
+  if (row < 0) return Eigen::Vector3d::Zero();
+  // A leg the plan still has in swing at this row (it touched down early, or the re-plan
+  // is not in yet) takes the force planned for its touchdown: the first row with force.
+  for (int k = row; k < plan_.steps; ++k) {
+    const Eigen::Vector3d f = plan_.forces.row(k).segment<3>(3 * leg).transpose();
+    if (f.z() > 0.0) return f;
+  }
+  return Eigen::Vector3d::Zero();
+}
+
 void LocomotionController::BuildProblem(const RobotStateSample& s, bool new_request) {
   mpc::MpcProblem& p = request_.problem;
   const int n = settings_.mpc.horizon_steps;
   p.x0.segment<3>(mpc::kOrientation) = rpy_;
-  p.x0.segment<3>(mpc::kPosition) = s.p_WB;
+  // The single rigid body is the whole robot: its point is the composite COM, not the
+  // trunk origin (≈ 1 cm apart on the A1; the difference is a constant pitch torque).
+  const Eigen::Vector3d c_W = R_WB_ * p_BCom_;
+  p.x0.segment<3>(mpc::kPosition) = s.p_WB + c_W;
   p.x0.segment<3>(mpc::kAngularVelocity) = s.w_WB_W;
-  p.x0.segment<3>(mpc::kLinearVelocity) = s.v_WB_W;
+  p.x0.segment<3>(mpc::kLinearVelocity) = s.v_WB_W + s.w_WB_W.cross(c_W);
   mpc::MotionCommand mc;
   mc.vx = shaped_vx_;
   mc.vy = shaped_vy_;
   mc.yaw_rate = shaped_yaw_rate_;
-  mc.body_height = ground_z_ + shaped_height_;
+  mc.body_height = ground_z_ + shaped_height_ + p_BCom_.z();  // COM height of a level trunk
   mpc::GenerateReference(p.x0, mc, p.dt, n, &p.x_ref);
 
   scheduler_.PredictHorizon(p.dt, n, &horizon_);
@@ -445,6 +468,7 @@ void LocomotionController::BuildProblem(const RobotStateSample& s, bool new_requ
   if (new_request) {
     request_.seq = ++request_seq_;
     request_.time = s.time;
+    for (int i = 0; i < kLegs; ++i) planned_stance_[i] = scheduler_.leg(i).mode == gait::LegMode::kStance;
   }
 }
 
@@ -508,7 +532,7 @@ void LocomotionController::StanceLeg(int i, const RobotStateSample& s, const Eig
   const Eigen::Vector3d& w_WB_W = s.w_WB_W;
   JointCommand& j = out_.joint;
   const GainSettings& g = settings_.gains;
-  const Eigen::Vector3d tau = -J_B_[i].transpose() * (R_WB_.transpose() * f_W);
+  const Eigen::Vector3d tau = -J_B_[i].transpose() * (R_WB_.transpose() * f_W) + LegGravity(i, s);
   j.tau_ff.segment<3>(3 * i) = tau.cwiseMax(-g.torque_limit).cwiseMin(g.torque_limit);
   j.kp.segment<3>(3 * i).setZero();
   j.kd.segment<3>(3 * i) = g.stance_kd;
@@ -535,8 +559,14 @@ void LocomotionController::SwingLeg(int i, const RobotStateSample& s) {
   j.qd_des.segment<3>(3 * i) = SolveJacobian(J_B_[i], v_B);
   j.kp.segment<3>(3 * i) = g.swing_kp;
   j.kd.segment<3>(3 * i) = g.swing_kd;
-  j.tau_ff.segment<3>(3 * i).setZero();
+  j.tau_ff.segment<3>(3 * i) = LegGravity(i, s).cwiseMax(-g.torque_limit).cwiseMin(g.torque_limit);
   out_.foot_force_W[i].setZero();
+}
+
+Eigen::Vector3d LocomotionController::LegGravity(int i, const RobotStateSample& s) const {
+  if (!settings_.gains.leg_gravity_compensation) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d g_B = R_WB_.transpose() * Eigen::Vector3d(0.0, 0.0, -request_.problem.gravity);
+  return model::LegGravityTorque(robot_, i, s.q.segment<3>(3 * i), g_B);
 }
 
 void LocomotionController::PassiveCommand() {
@@ -570,6 +600,7 @@ void LocomotionController::FillStatus() {
   }
   status_.contact_counters = scheduler_.counters();
   status_.horizon_steps = settings_.mpc.horizon_steps;
+  status_.ground_z = ground_z_;
   out_.status = status_;
 }
 

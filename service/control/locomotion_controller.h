@@ -83,11 +83,13 @@ struct ControllerStatus {
   int mpc_iterations = 0;
   int horizon_steps = 0;
   double plan_age_s = 0.0;                       ///< Now − start time of the plan in force.
+  double ground_z = 0.0;                         ///< Estimated ground height under the stance feet, m (world z).
   bool using_fallback = false;                   ///< The balance fallback plan is in force.
   std::int64_t mpc_solves = 0;                   ///< Solves done (sync) or results adopted (external).
   std::int64_t mpc_failures = 0;                 ///< Unusable results (previous plan kept).
   std::int64_t fallback_ticks = 0;               ///< Ticks on the balance fallback.
   std::int64_t fallback_plans = 0;               ///< Balance fallback plans computed.
+  std::int64_t event_replans = 0;                ///< MPC runs brought forward by a touchdown / liftoff.
   std::int64_t mpc_requests_dropped = 0;         ///< External: post refused (lock busy).
   // Commands
   std::uint32_t clamp_flags = 0;                 ///< ClampFlag bits of the latest command.
@@ -160,11 +162,15 @@ class LocomotionController {
   void PosturePhase(const RobotStateSample& s, double duration, bool feed_forward);
   void LocomotionTick(const RobotStateSample& s, const LocomotionCommand& cmd);
   void RunMpcIfDue(const RobotStateSample& s);
+  /// Force of stance leg `leg` from the plan at time t (see LocomotionTick).
+  Eigen::Vector3d PlannedForce(int leg, double t) const;
   void BuildProblem(const RobotStateSample& s, bool new_request);
   void Adopt(PlanResult* candidate);
   void AdoptPlans(const RobotStateSample& s);
   void StanceLeg(int leg, const RobotStateSample& s, const Eigen::Vector3d& f_W);
   void SwingLeg(int leg, const RobotStateSample& s);
+  /// Torques that hold leg `leg` up against gravity (zero when switched off).
+  Eigen::Vector3d LegGravity(int leg, const RobotStateSample& s) const;
   void PassiveCommand();
   void DampCommand();
   void FillStatus();
@@ -180,6 +186,8 @@ class LocomotionController {
   gait::HorizonSchedule horizon_;
   double mass_ = 0.0;
   Eigen::Matrix3d inertia_ = Eigen::Matrix3d::Identity();
+  /// Whole-robot COM in the trunk frame at the standing pose; the MPC's body point.
+  Eigen::Vector3d p_BCom_ = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, 4> nominal_foot_B_{};
 
   // State machine
@@ -215,6 +223,7 @@ class LocomotionController {
   bool plan_is_fallback_ = false;
   double ground_z_ = 0.0;        // estimated ground height under the feet, m
   double next_mpc_time_ = 0.0;
+  std::array<bool, 4> planned_stance_{};  // stance set the latest MPC request was built for
   ControllerStatus status_;
   ControllerOutput out_;
 };

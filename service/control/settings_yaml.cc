@@ -104,6 +104,7 @@ std::map<std::string, Section> Schema(ControllerSettings* s) {
       {"f_min", Number(&m.f_min)},
       {"f_max", Number(&m.f_max)},
       {"max_plan_age_periods", Number(&m.max_plan_age_periods)},
+      {"inertia_scale", Number(&m.inertia_scale)},
   };
   GaitSettings& g = s->gait;
   Section gait = {
@@ -132,6 +133,7 @@ std::map<std::string, Section> Schema(ControllerSettings* s) {
       {"stance_kd", Vector<3>(&k.stance_kd)}, {"stand_kp", Vector<3>(&k.stand_kp)},
       {"stand_kd", Vector<3>(&k.stand_kd)},   {"damp_kd", Number(&k.damp_kd)},
       {"torque_limit", Number(&k.torque_limit)},
+      {"leg_gravity_compensation", Boolean(&k.leg_gravity_compensation)},
   };
   PostureSettings& p = s->posture;
   schema["posture"] = {

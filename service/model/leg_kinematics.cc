@@ -267,4 +267,23 @@ LegChainPoses EvaluateLegChain(const RobotDescription& desc, int leg,
   return out;
 }
 
+LegJointVector LegGravityTorque(const RobotDescription& desc, int leg, const LegJointVector& q_leg,
+                                const Eigen::Vector3d& g_B) {
+  const LegDescription& d = desc.leg(leg);
+  const LegChainPoses chain = EvaluateLegChain(desc, leg, q_leg);
+  LegJointVector tau = LegJointVector::Zero();
+  for (int c = 0; c < kJointsPerLeg; ++c) {
+    const BodyInertia& body = d.bodies[c];
+    if (body.mass <= 0.0) continue;
+    const Eigen::Vector3d p_c = chain.p_BL[c] + chain.R_BL[c] * body.p_LCom;
+    const Eigen::Vector3d weight = body.mass * g_B;
+    // Joint `role` moves body c (c >= role) about its axis through its origin.
+    for (int role = 0; role <= c; ++role) {
+      const Eigen::Vector3d axis = chain.R_BL[role] * d.joints[role].axis_J;
+      tau(role) -= axis.cross(p_c - chain.p_BL[role]).dot(weight);
+    }
+  }
+  return tau;
+}
+
 }  // namespace quadmpc::model

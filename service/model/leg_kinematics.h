@@ -76,6 +76,14 @@ struct LegChainPoses {
 LegChainPoses EvaluateLegChain(const RobotDescription& desc, int leg,
                                const LegJointVector& q_leg);
 
+/// Joint torques (hip, thigh, calf), N·m, that hold one leg's bodies (hip, thigh, calf
+/// with foot) still against gravity with the trunk held: tau = dV/dq with
+/// V(q) = -sum_c m_c g_B . p_c(q). g_B is gravity in the trunk frame, m/s^2 (R_WB^T
+/// (0, 0, -9.81)). Add it to -J_B^T f_B so the foot pushes with f_B and the leg carries
+/// itself. Uses the URDF chain (EvaluateLegChain); does not allocate.
+LegJointVector LegGravityTorque(const RobotDescription& desc, int leg, const LegJointVector& q_leg,
+                                const Eigen::Vector3d& g_B);
+
 /// All four feet: column `leg` is FootPositionInBody(desc, leg, q.segment<3>(3 * leg)).
 using FootPositions = Eigen::Matrix<double, 3, kNumLegs>;
 FootPositions FootPositionsInBody(const RobotDescription& desc, const JointVector& q);

@@ -171,7 +171,7 @@ void ToMessage(const control::ControllerOutput& out, const control::LocomotionCo
   status->measured_vx(c * state.v_WB_W.x() + sn * state.v_WB_W.y());
   status->measured_vy(-sn * state.v_WB_W.x() + c * state.v_WB_W.y());
   status->measured_yaw_rate(state.w_WB_W.z());
-  status->measured_height(state.p_WB.z());
+  status->measured_height(state.p_WB.z() - s.ground_z);  // above the estimated ground
 
   status->mpc_status(ToMessage(s.mpc_status));
   status->mpc_solve_time(s.mpc_solve_time_s);

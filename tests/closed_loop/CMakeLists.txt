@@ -16,12 +16,6 @@ endfunction()
 
 quadmpc_closed_loop_test(stand_hold missions/test_stand_hold.yaml --max-tilt-deg 3 --height 0.28 0.02)
 
-# KNOWN FAILING (issue 6, open): with the real MPC (condensed / dual active-set) the robot
-# falls within ~0.9 s of the first trot step (stance forces saturate at f_max, the trunk
-# is thrown up and rolls over); with the balance stand-in it trots. These tests are kept,
-# unchanged, and DISABLED so ctest lists them as "Not Run (Disabled)" — never as passed —
-# until the controller/MPC interplay is fixed. Run one by hand:
-#   ctest --test-dir build -R closed_loop.trot_forward -C "" --output-on-failure  (after removing DISABLED)
 quadmpc_closed_loop_test(trot_in_place missions/test_trot_in_place.yaml)
 quadmpc_closed_loop_test(trot_forward missions/test_trot_forward.yaml --track vx 0.5 0.10)
 quadmpc_closed_loop_test(trot_forward_riccati_ipm missions/test_trot_forward.yaml
@@ -30,7 +24,3 @@ quadmpc_closed_loop_test(turn missions/test_turn.yaml --track yaw_rate 1.0 0.15)
 quadmpc_closed_loop_test(sidestep missions/test_sidestep.yaml --track vy 0.3 0.15)
 quadmpc_closed_loop_test(gait_sequence missions/test_gait_sequence.yaml)
 quadmpc_closed_loop_test(push missions/test_push.yaml)
-
-set_tests_properties(closed_loop.trot_in_place closed_loop.trot_forward
-  closed_loop.trot_forward_riccati_ipm closed_loop.turn closed_loop.sidestep
-  closed_loop.gait_sequence closed_loop.push PROPERTIES DISABLED TRUE)

@@ -139,10 +139,9 @@ TEST(CycloneClientWithSim, DecodesTheSimulatedRobot) {
 #endif
 
 #if defined(QUADMPC_SIM_BINARY) && defined(QUADMPC_SERVICE_BINARY)
-// KNOWN FAILING (issue 6, open): the C client drives the service through PASSIVE -> STANDING_UP ->
-// STANDING -> LOCOMOTION over Cyclone<->Fast DDS, but the robot falls in trot with the real MPC
-// (the same failure as the disabled closed_loop trot tests). Disabled, not weakened.
-TEST(CycloneClientDrivesService, DISABLED_TheRobotStandsAndTrotsForward) {
+// The C client drives the service through PASSIVE -> STANDING_UP -> STANDING -> LOCOMOTION
+// over Cyclone <-> Fast DDS, against the real sim.
+TEST(CycloneClientDrivesService, TheRobotStandsAndTrotsForward) {
   const std::string sim_log = LogFile("sim"), service_log = LogFile("service");
   testing::ChildProcess sim(
       Concat({QUADMPC_SIM_BINARY, "--mode", "lockstep", "--status-period", "0"}, DdsArgs()),

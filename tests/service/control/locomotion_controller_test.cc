@@ -39,12 +39,19 @@ TEST(LocomotionController, RejectsBadSettings) {
 }
 
 TEST(LocomotionController, UsesCompositeInertiaAndMass) {
-  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  ControllerSettings rigid;
+  rigid.mpc.inertia_scale = 1.0;
+  LocomotionController c(A1(), rigid, nullptr);
   EXPECT_NEAR(c.mass(), 13.74, 0.05);
   // About 10x the trunk-only inertia (DESIGN: composite SRB ≈ diag(0.15, 0.37, 0.39)).
   EXPECT_NEAR(c.inertia()(0, 0), 0.15, 0.04);
   EXPECT_NEAR(c.inertia()(1, 1), 0.37, 0.06);
   EXPECT_NEAR(c.inertia()(2, 2), 0.39, 0.06);
+  // The default scales it (the A1's heavy legs do not turn rigidly with the trunk).
+  const ControllerSettings defaults;
+  LocomotionController scaled(A1(), defaults, nullptr);
+  EXPECT_LT((scaled.inertia() - defaults.mpc.inertia_scale * c.inertia()).norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(scaled.mass(), c.mass());
 }
 
 TEST(LocomotionController, StandingPosePutsFeetUnderHipsAtHeight) {
@@ -189,8 +196,16 @@ TEST(LocomotionController, ClampIsReportedAndReferenceLimited) {
 
 // τ_ff of a stance leg is −J_Bᵀ R_WBᵀ f_W: check it against the virtual work of the
 // foot force, with the foot displacement from finite differences of the FK.
-TEST(LocomotionController, StanceTorqueMatchesVirtualWork) {
-  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+// τ = −Jᵀ f by virtual work (finite differences of the FK), plus — when switched on — the
+// torque that holds the leg's own weight (checked against LegGravityTorque, itself tested
+// against the potential energy in the model tests).
+class StanceTorque : public ::testing::TestWithParam<bool> {};
+
+TEST_P(StanceTorque, MatchesVirtualWorkPlusLegGravity) {
+  const bool compensate = GetParam();
+  ControllerSettings settings;
+  settings.gains.leg_gravity_compensation = compensate;
+  LocomotionController c(A1(), settings, nullptr);
   SrbPlant plant;
   for (int k = 0; k < 900; ++k) plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
   ASSERT_EQ(c.mode(), ControllerMode::kLocomotion);
@@ -219,7 +234,13 @@ TEST(LocomotionController, StanceTorqueMatchesVirtualWork) {
       const Eigen::Vector3d dp = (model::FootPositionInBody(A1(), i, qp) -
                                   model::FootPositionInBody(A1(), i, qm)) / (2 * h);
       // The motor does work τ·δq on the leg; the leg pushes the ground with −f.
-      EXPECT_NEAR(out->joint.tau_ff[3 * i + j], -f_B.dot(dp), 1e-6) << i << " " << j;
+      const double gravity =
+          compensate ? model::LegGravityTorque(A1(), i, q, R.transpose() * Eigen::Vector3d(0, 0, -9.81))(j)
+                     : 0.0;
+      EXPECT_NEAR(out->joint.tau_ff[3 * i + j], -f_B.dot(dp) + gravity, 1e-6) << i << " " << j;
+      if (compensate && j > 0) {
+        EXPECT_GT(std::abs(gravity), 1e-3);  // the term is really there
+      }
       ++checked;
     }
   }
@@ -229,6 +250,8 @@ TEST(LocomotionController, StanceTorqueMatchesVirtualWork) {
   for (int i = 0; i < 4; ++i) fz += out->foot_force_W[i].z();
   EXPECT_NEAR(fz, c.mass() * 9.81, 0.15 * c.mass() * 9.81);
 }
+
+INSTANTIATE_TEST_SUITE_P(LocomotionController, StanceTorque, ::testing::Bool());
 
 TEST(LocomotionController, SitDownEndsPassive) {
   LocomotionController c(A1(), ControllerSettings{}, nullptr);

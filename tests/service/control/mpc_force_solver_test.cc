@@ -28,7 +28,7 @@ TEST(MpcForceSolver, ReportsAvailability) {
 
 TEST(MpcForceSolver, TrotsForwardOnTheSrbPlant) {
   if (!HasConvexMpc()) GTEST_SKIP() << "no ConvexMpc in this build";
-  ControllerSettings settings;
+  const ControllerSettings settings = testing::SrbPlantSettings();
   LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
   SrbPlant plant;
   LocomotionCommand cmd;
@@ -61,12 +61,9 @@ TEST(MpcForceSolver, TrotsForwardOnTheSrbPlant) {
 namespace quadmpc::control {
 namespace {
 
-// KNOWN FAILING (disabled): with the default weights the bound falls (damp on tilt) about
-// 1 s after the switch on the SRB plant; tuning the MPC weights/horizon for bound and
-// pace is open work.
-TEST(MpcForceSolver, DISABLED_GaitSequenceOnTheSrbPlant) {
+TEST(MpcForceSolver, GaitSequenceOnTheSrbPlant) {
   if (!HasConvexMpc()) GTEST_SKIP() << "no ConvexMpc in this build";
-  ControllerSettings settings;
+  const ControllerSettings settings = testing::SrbPlantSettings();
   LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
   SrbPlant plant;
   LocomotionCommand cmd;

@@ -75,7 +75,15 @@ class KinematicPlant {
   RobotStateSample state_;
 };
 
-/// Single rigid body + massless legs. The body integrates the controller's stance forces
+/// Controller settings that match SrbPlant: its body really is the rigid composite one
+/// (massless legs), so the MPC's inertia is not scaled down as it is for the real A1.
+inline ControllerSettings SrbPlantSettings() {
+  ControllerSettings s;
+  s.mpc.inertia_scale = 1.0;
+  return s;
+}
+
+/// Single rigid body (the whole robot's mass, COM and composite inertia) + massless legs. The body integrates the controller's stance forces
 /// (semi-implicit Euler); a stance foot stays where it touched down; a swing foot goes
 /// where the joint targets put it. Joint angles are recovered by IK, so the controller's
 /// FK sees the plant's feet.
@@ -86,7 +94,9 @@ class SrbPlant {
     mass_ = robot.total_mass();
     model::JointVector q;
     for (int i = 0; i < 4; ++i) q.segment<3>(3 * i) = Eigen::Vector3d(0.0, 0.8, -1.6);
-    inertia_B_ = model::CompositeRigidBody(robot, q).I_Com_B;
+    const model::CompositeInertia ci = model::CompositeRigidBody(robot, q);
+    inertia_B_ = ci.I_Com_B;
+    p_BCom_ = ci.p_BCom;
     state_.q = q;
     double z = 0.0;
     for (int i = 0; i < 4; ++i) {
@@ -135,6 +145,8 @@ class SrbPlant {
       return;
     }
     const Eigen::Matrix3d R = state_.q_WB.toRotationMatrix();
+    Eigen::Vector3d com_W = state_.p_WB + R * p_BCom_;
+    Eigen::Vector3d v_com_W = state_.v_WB_W + state_.w_WB_W.cross(R * p_BCom_);
     Eigen::Vector3d force = Eigen::Vector3d(0, 0, -9.81 * mass_) + push_W;
     Eigen::Vector3d torque = Eigen::Vector3d::Zero();
     for (int i = 0; i < 4; ++i) {
@@ -143,7 +155,7 @@ class SrbPlant {
         if (!pinned_[i]) { pinned_[i] = true; foot_W_[i].z() = r; }
         const Eigen::Vector3d f = out.foot_force_W[i];
         force += f;
-        torque += (foot_W_[i] - state_.p_WB).cross(f);
+        torque += (foot_W_[i] - com_W).cross(f);
       } else {
         pinned_[i] = false;
         // Swing: the foot goes where the joint targets put it, not below the ground.
@@ -152,21 +164,23 @@ class SrbPlant {
         foot_W_[i] = p;
       }
     }
-    // Body dynamics about the trunk origin (COM offset ignored, like the MPC's model).
+    // Rigid-body dynamics about the whole robot's COM (semi-implicit Euler).
     const Eigen::Matrix3d I_W = R * inertia_B_ * R.transpose();
     const Eigen::Vector3d w = state_.w_WB_W;
     const Eigen::Vector3d w_dot = I_W.ldlt().solve(torque - w.cross(I_W * w));
-    state_.v_WB_W += dt * force / mass_;
+    v_com_W += dt * force / mass_;
     state_.w_WB_W += dt * w_dot;
-    state_.p_WB += dt * state_.v_WB_W;
+    com_W += dt * v_com_W;
     const double angle = state_.w_WB_W.norm() * dt;
     if (angle > 0) {
       state_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(angle, state_.w_WB_W.normalized())) * state_.q_WB;
       state_.q_WB.normalize();
     }
     state_.time += dt;
-    // Joint angles from the feet (IK), velocities by difference.
     const Eigen::Matrix3d R1 = state_.q_WB.toRotationMatrix();
+    state_.p_WB = com_W - R1 * p_BCom_;
+    state_.v_WB_W = v_com_W - state_.w_WB_W.cross(R1 * p_BCom_);
+    // Joint angles from the feet (IK), velocities by difference.
     for (int i = 0; i < 4; ++i) {
       const Eigen::Vector3d p_B = R1.transpose() * (foot_W_[i] - state_.p_WB);
       model::LegJointVector q_leg;
@@ -192,6 +206,7 @@ class SrbPlant {
   }
   double mass_ = 13.0;
   Eigen::Matrix3d inertia_B_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_BCom_ = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, 4> foot_W_{};
   std::array<bool, 4> pinned_{};
   RobotStateSample state_;

@@ -30,6 +30,7 @@ TEST(ControllerSettings, OneMessagePerBadField) {
       {[](ControllerSettings* s) { s->mpc.mu = -1; }, "mpc.mu must be in (0, 2], got -1"},
       {[](ControllerSettings* s) { s->mpc.horizon_steps = 0; }, "mpc.horizon_steps must be in [1, 60], got 0"},
       {[](ControllerSettings* s) { s->mpc.dt = 0.5; }, "mpc.dt must be in [0.005, 0.1], got 0.5"},
+      {[](ControllerSettings* s) { s->mpc.inertia_scale = 0.0; }, "mpc.inertia_scale must be in [0.01, 10], got 0"},
       {[](ControllerSettings* s) { s->mpc.f_min = 200; }, "mpc.f_min must be < mpc.f_max"},
       {[](ControllerSettings* s) { s->mpc.force_weight[2] = 0; }, "mpc.force_weight[2] must be > 0, got 0"},
       {[](ControllerSettings* s) { s->mpc.state_weight[5] = -2; }, "mpc.state_weight[5] must be >= 0, got -2"},

@@ -14,6 +14,7 @@ namespace {
 
 using testing::A1;
 using testing::SrbPlant;
+using testing::SrbPlantSettings;
 
 constexpr double kTick = 0.002;
 
@@ -66,7 +67,7 @@ LocomotionCommand Trot(double vx, double vy = 0.0, double yaw_rate = 0.0) {
 
 class SrbClosedLoop : public ::testing::Test {
  protected:
-  SrbClosedLoop() : controller_(A1(), ControllerSettings{}, nullptr) {
+  SrbClosedLoop() : controller_(A1(), SrbPlantSettings(), nullptr) {
     LocomotionCommand stand;
     stand.mode = RequestedMode::kStand;
     Drive(&controller_, &plant_, stand, 2.0, 0.5);

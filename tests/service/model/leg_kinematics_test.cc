@@ -106,6 +106,56 @@ TEST(LegKinematics, JacobianMatchesFiniteDifferences) {
   }
 }
 
+// The holding torque is the gradient of the potential energy V = -M g . com(q), with the
+// whole-robot COM summed straight from the URDF (independent of the loader's lumping and
+// of the chain code), by central differences, for gravity in arbitrary trunk directions.
+TEST(LegKinematics, GravityTorqueIsTheGradientOfThePotentialEnergy) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double h = 1e-6;
+  for (const Robot& robot : kRobots) {
+    const RobotDescription d = RobotDescription::FromUrdfFile(SourcePath(robot.file));
+    const UrdfReference ref(SourcePath(robot.file), robot.body_link);
+    const double mass = ref.TotalMass();
+    for (int sample = 0; sample < 20; ++sample) {
+      JointVector q;
+      for (int leg = 0; leg < kNumLegs; ++leg) q.segment<3>(3 * leg) = SampleLeg(d, leg, rng);
+      const Eigen::Vector3d g_B = 9.81 * Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+      auto potential = [&](const JointVector& qq) {
+        Eigen::Vector3d com;
+        Eigen::Matrix3d inertia;
+        ref.CompositeInertia(qq, &com, &inertia);
+        return -mass * g_B.dot(com);
+      };
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        const LegJointVector tau = LegGravityTorque(d, leg, q.segment<3>(3 * leg), g_B);
+        for (int role = 0; role < kJointsPerLeg; ++role) {
+          JointVector qp = q, qm = q;
+          qp(3 * leg + role) += h;
+          qm(3 * leg + role) -= h;
+          const double fd = (potential(qp) - potential(qm)) / (2 * h);
+          EXPECT_NEAR(tau(role), fd, 1e-6) << robot.file << " " << kLegNames[leg] << " role " << role;
+        }
+      }
+    }
+  }
+  // A1 standing pose, gravity straight down: the thigh holds the leg's weight forward of it.
+  const RobotDescription a1 = RobotDescription::FromUrdfFile(SourcePath("models/a1.urdf"));
+  const LegJointVector tau =
+      LegGravityTorque(a1, kFR, LegJointVector(0.0, 0.8, -1.6), Eigen::Vector3d(0, 0, -9.81));
+  EXPECT_GT(std::abs(tau(1)) + std::abs(tau(2)), 0.05);
+}
+
+TEST(LegKinematics, GravityTorqueDoesNotAllocate) {
+  const RobotDescription d = RobotDescription::FromUrdfFile(SourcePath("models/a1.urdf"));
+  const LegJointVector q(0.1, 0.8, -1.6);
+  LegJointVector tau = LegGravityTorque(d, kRL, q, Eigen::Vector3d(0, 0, -9.81));
+  quadmpc::testing::AllocationCounter counter;
+  for (int i = 0; i < 10; ++i) tau += LegGravityTorque(d, kRL, q, Eigen::Vector3d(0, 0, -9.81));
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_TRUE(tau.allFinite());
+}
+
 // IK(FK(q)) reproduces the foot position over the joint range, and q itself when seeded
 // near it.
 TEST(LegKinematics, InverseKinematicsRoundTripsAcrossTheJointRange) {
