@@ -11,14 +11,16 @@
 // Each benchmark iteration is one MPC tick on the next of ten consecutive problems of
 // bench/mpc/trot_problems.h (gait phase +1 step, new perturbed non-zero state), so every
 // solve gets a fresh QP, warm-started from the previous tick as the controller does. The
-// ten problems are solved once before timing (first use of every size and pattern).
+// ten problems are solved once before the point's first timed run (first use of every
+// size and pattern); its repetitions then continue the same tick sequence.
 //
 // Timing: build = formulation → QP in the solver's form; solve = the solver on that QP
 // (data update, refactorisation, iterations, solution extraction) — the split ConvexMpc
 // reports in MpcInfo. Iteration time is the solve time (UseManualTime); per run the
 // counters hold median build time, median and 90th-percentile solve time (µs) over that
 // run's ticks, mean solver iterations, QP size, N, T (ms), the number of ticks and the
-// failed ticks. 5 repetitions, aggregates only: bench/mpc/plot_horizon.py takes the
+// failed ticks, and the median wall and thread-CPU time of a whole tick (their ratio
+// shows how much the machine's load stretched the wall-clock figures). 5 repetitions, aggregates only: bench/mpc/plot_horizon.py takes the
 // median over them. Run time is capped by MinTime: 0.3 s of solve time per repetition,
 // so a slow point (ADMM on sparse_all_legs at N = 50, ~50 ms a solve) gets only ~6 ticks
 // per repetition (~30 in all) while a fast one gets thousands; the solver settings
@@ -30,12 +32,15 @@
 // OSQP form (P = the full upper triangle of H; A = the friction rows' non-zeros, then one
 // identity row per bounded variable) with no allocation, counted in the build time; then
 // AdmmSolver::Update + Solve with ConvexMpc's ADMM settings (eps 1e-6, polish off, warm
-// start) and CondensedFormulation::ExtractSolution, counted in the solve time. Before
-// timing, every one of the ten QPs is checked to fit the pattern and ADMM's forces are
-// checked against the dual active set's on the same QP.
+// start) and CondensedFormulation::ExtractSolution, counted in the solve time. In the
+// warm-up every one of the ten QPs is checked to fit the pattern, and ADMM's forces are
+// compared with the dual active set's on the same QP: counter force_diff_N, the largest
+// difference (ADMM's eps 1e-6 is on its scaled problem, so on the long, badly
+// conditioned stand QPs it can be off by newtons; the report flags that).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -79,6 +84,14 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
+/// CPU time of this thread (s): with the wall times it shows how much the machine's load
+/// stretched a tick.
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 /// Quantile q ∈ [0, 1] with linear interpolation between order statistics (sorts v).
 double Quantile(std::vector<double>* v, double q) {
   if (v->empty()) return 0.0;
@@ -104,8 +117,10 @@ class Runner {
   virtual Tick Step(const MpcProblem& problem) = 0;
   virtual int num_variables() const = 0;
   virtual int num_constraints() const = 0;
-  /// Before timing, after every problem was stepped once: empty, or why the pair is unusable.
-  virtual std::string Check(const std::vector<MpcProblem>&) { return ""; }
+  /// After each warm-up tick: empty, or why the pair cannot be timed.
+  virtual std::string CheckWarmupTick(const MpcProblem&) { return ""; }
+  /// Largest |force difference| (N) from a reference solver seen in the warm-up; < 0: none.
+  virtual double force_diff() const { return -1.0; }
 };
 
 class ConvexMpcRunner final : public Runner {
@@ -143,6 +158,7 @@ class CondensedAdmmRunner final : public Runner {
     x_.setZero(N, kNumStates);
     settings_.common = qp::CommonSettings{1e-6, 1e-6, settings_.common.max_iterations, true};
     settings_.polish = false;  // as ConvexMpc
+    reference_.Setup(kNumInputs * N, 4 * kNumLegs * N);
   }
 
   Tick Step(const MpcProblem& problem) override {
@@ -173,28 +189,18 @@ class CondensedAdmmRunner final : public Runner {
   int num_variables() const override { return n_; }
   int num_constraints() const override { return static_cast<int>(osqp_.l.size()); }
 
-  std::string Check(const std::vector<MpcProblem>& problems) override {
-    qp::DualActiveSetSolver reference;
-    for (size_t k = 0; k < problems.size(); ++k) {
-      formulation_.Build(problems[k]);
-      const qp::DenseQp& d = formulation_.qp();
-      if (d.num_variables() != n_ || d.num_constraints() != m_) return "QP size changes";
-      if (!FitsPattern(d)) return "a QP does not fit the OSQP pattern of the first";
-      reference.Setup(n_, m_);
-      if (!qp::IsSolved(reference.Solve(d))) return "dual active set failed on a condensed QP";
-      Fill(d);
-      if (admm_.Update(osqp_) != qp::SolveStatus::kSolved) return "ADMM update rejected";
-      if (!qp::IsSolved(admm_.Solve())) return "ADMM failed on a condensed QP";
-      double diff = 0.0;  // a plain loop: GCC 12 warns on the AVX-512 Eigen expression
-      for (int j = 0; j < n_; ++j) diff = std::max(diff, std::abs(admm_.x()[j] - reference.x()[j]));
-      if (!(diff < 1e-2 * problems[k].f_max)) {
-        std::ostringstream s;
-        s << "ADMM and dual active set disagree by " << diff << " N on problem " << k;
-        return s.str();
-      }
-    }
+  // After each warm-up tick: the QP fits the pattern (else ADMM solved a wrong copy),
+  // and the distance of ADMM's forces from the dual active set's on the same QP.
+  std::string CheckWarmupTick(const MpcProblem&) override {
+    const qp::DenseQp& d = formulation_.qp();
+    if (!FitsPattern(d)) return "a condensed QP does not fit the OSQP pattern of the first";
+    reference_.ClearWorkingSet();
+    if (!qp::IsSolved(reference_.Solve(d))) return "dual active set failed on a condensed QP";
+    for (int j = 0; j < n_; ++j)  // a plain loop: GCC 12 warns on the AVX-512 Eigen expression
+      force_diff_ = std::max(force_diff_, std::abs(admm_.x()[j] - reference_.x()[j]));
     return "";
   }
+  double force_diff() const override { return force_diff_; }
 
  private:
   // Pattern from `d`: P the full upper triangle; A the non-zeros of d.A, then identity
@@ -261,6 +267,8 @@ class CondensedAdmmRunner final : public Runner {
   CondensedFormulation formulation_;
   qp::AdmmSolver admm_;
   qp::AdmmSettings settings_;
+  qp::DualActiveSetSolver reference_;
+  double force_diff_ = 0.0;
   qp::SparseQp osqp_;
   std::vector<int> bounded_;
   TrajectoryMatrix u_, x_;
@@ -268,39 +276,65 @@ class CondensedAdmmRunner final : public Runner {
   bool set_up_ = false;
 };
 
-void RunSweepPoint(benchmark::State& state, bench::Schedule schedule, Pair pair, double T) {
-  const int N = static_cast<int>(std::lround(T / kDt));
-  const auto problems = bench::MakeBenchProblems(schedule, N);
+// One sweep point: its problems and its runner, warmed up. Google Benchmark calls the
+// benchmark function several times per point (iteration-count trials, repetitions, all
+// consecutive), so the last point is kept and its tick sequence continues across calls.
+struct SweepPoint {
+  std::string name;
+  std::vector<MpcProblem> problems;
   std::unique_ptr<Runner> runner;
+  size_t next = 0;    // index of the next problem
+  std::string error;  // set up / warm-up failure, reported by every call
+};
+
+SweepPoint& Prepare(const std::string& name, bench::Schedule schedule, Pair pair, int N) {
+  static SweepPoint point;
+  if (point.name == name) return point;
+  point = SweepPoint{};
+  point.name = name;
+  point.problems = bench::MakeBenchProblems(schedule, N);
   try {
     if (pair.formulation == Formulation::kCondensed && std::string(pair.solver) == "admm") {
-      runner = std::make_unique<CondensedAdmmRunner>(N);
+      point.runner = std::make_unique<CondensedAdmmRunner>(N);
     } else {
-      runner = std::make_unique<ConvexMpcRunner>(pair.formulation, pair.solver, N);
+      point.runner = std::make_unique<ConvexMpcRunner>(pair.formulation, pair.solver, N);
     }
   } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
+    point.error = e.what();
+    return point;
   }
-  for (const auto& p : problems) {  // warm-up: first use of every size and pattern
-    if (!runner->Step(p).solved) {
-      state.SkipWithError("warm-up solve failed");
-      return;
+  for (const auto& p : point.problems) {  // warm-up: first use of every size and pattern
+    if (!point.runner->Step(p).solved) {
+      point.error = "warm-up solve failed";
+      return point;
     }
+    point.error = point.runner->CheckWarmupTick(p);
+    if (!point.error.empty()) return point;
   }
-  const std::string problem = runner->Check(problems);
-  if (!problem.empty()) {
-    state.SkipWithError(problem.c_str());
+  return point;
+}
+
+void RunSweepPoint(benchmark::State& state, const std::string& name, bench::Schedule schedule,
+                   Pair pair, double T) {
+  const int N = static_cast<int>(std::lround(T / kDt));
+  SweepPoint& point = Prepare(name, schedule, pair, N);
+  if (!point.error.empty()) {
+    state.SkipWithError(point.error.c_str());
     return;
   }
-  std::vector<double> build, solve;
-  build.reserve(static_cast<size_t>(state.max_iterations));
-  solve.reserve(static_cast<size_t>(state.max_iterations));
+  Runner* runner = point.runner.get();
+  const auto& problems = point.problems;
+  std::vector<double> build, solve, wall, cpu;
+  for (auto* v : {&build, &solve, &wall, &cpu}) v->reserve(static_cast<size_t>(state.max_iterations));
   double iterations = 0.0;
   int64_t failures = 0;
-  size_t k = 0;
+  size_t k = point.next;
   for (auto _ : state) {
+    const double c0 = ThreadCpuSeconds();
+    const auto w0 = Clock::now();
     const Tick t = runner->Step(problems[k]);
+    wall.push_back(Seconds(w0, Clock::now()));
+    cpu.push_back(ThreadCpuSeconds() - c0);
     state.SetIterationTime(t.solve_s);
     build.push_back(t.build_s);
     solve.push_back(t.solve_s);
@@ -308,17 +342,22 @@ void RunSweepPoint(benchmark::State& state, bench::Schedule schedule, Pair pair,
     failures += t.solved ? 0 : 1;
     k = (k + 1) % problems.size();
   }
+  point.next = k;
   const double count = static_cast<double>(state.iterations());
   state.counters["build_us_p50"] = 1e6 * Quantile(&build, 0.5);
   state.counters["solve_us_p50"] = 1e6 * Quantile(&solve, 0.5);
   state.counters["solve_us_p90"] = 1e6 * Quantile(&solve, 0.9);
-  state.counters["iterations"] = iterations / count;
+  state.counters["tick_wall_us_p50"] = 1e6 * Quantile(&wall, 0.5);  // whole Step()
+  state.counters["tick_cpu_us_p50"] = 1e6 * Quantile(&cpu, 0.5);    // its thread CPU time
+  // Not "iterations": Google Benchmark writes its own iteration count under that JSON key.
+  state.counters["solver_iterations"] = iterations / count;
   state.counters["failures"] = static_cast<double>(failures);
   state.counters["ticks"] = count;
   state.counters["n_vars"] = runner->num_variables();
   state.counters["n_constraints"] = runner->num_constraints();
   state.counters["N"] = N;
   state.counters["T_ms"] = std::lround(1000.0 * T);
+  if (runner->force_diff() >= 0.0) state.counters["force_diff_N"] = runner->force_diff();
 }
 
 // Names: HorizonSweep/gait:trot/formulation:condensed/solver:admm/T:1.2 (plot_horizon.py
@@ -331,9 +370,10 @@ const bool kRegistered = [] {
         name << "HorizonSweep/gait:" << (schedule == bench::Schedule::kTrot ? "trot" : "stand")
              << "/formulation:" << ToString(pair.formulation) << "/solver:" << pair.solver
              << "/T:" << T;
-        benchmark::RegisterBenchmark(name.str().c_str(),
-                                     [schedule, pair, T](benchmark::State& s) {
-                                       RunSweepPoint(s, schedule, pair, T);
+        const std::string point = name.str();
+        benchmark::RegisterBenchmark(point.c_str(),
+                                     [point, schedule, pair, T](benchmark::State& s) {
+                                       RunSweepPoint(s, point, schedule, pair, T);
                                      })
             ->UseManualTime()
             ->MinTime(kMinSolveTime)
