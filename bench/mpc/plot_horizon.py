@@ -196,12 +196,13 @@ def table(records, errors, extras):
         horizons = sorted({r["horizon_s"] for r in rows})
         lines.append("gait %s, per formulation+solver: build and solve median, solve p90 and "
                      "spread (stddev of the run medians), ms; mean solver iterations; cpu%% = "
-                     "thread CPU / wall time of a tick (below 100: the load stretched it)" % gait)
+                     "thread CPU / wall time of a tick (below 100: the load stretched it); ticks = timed "
+                     "MPC ticks over all repetitions" % gait)
         for pair in pairs:
             lines.append("  %s" % pair)
-            lines.append("    %5s %3s %7s %7s %9s %9s %9s %9s %8s %5s" % (
+            lines.append("    %5s %3s %7s %7s %9s %9s %9s %9s %8s %5s %6s" % (
                 "T s", "N", "n_vars", "n_cons", "build", "solve", "p90", "spread", "iters",
-                "cpu%"))
+                "cpu%", "ticks"))
             for h in horizons:
                 r = next((x for x in rows if pair_name(x) == pair and x["horizon_s"] == h), None)
                 if r is None:
@@ -214,10 +215,11 @@ def table(records, errors, extras):
                 if e.get("force_diff_N") is not None and e["force_diff_N"] > FORCE_DIFF_NOTE_N:
                     note += "  forces off the reference by up to %.2f N" % e["force_diff_N"]
                 share = e.get("cpu_share")
-                lines.append("    %5.2f %3d %7d %7d %9.3f %9.3f %9.3f %9.3f %8.1f %5s%s" % (
+                lines.append("    %5.2f %3d %7d %7d %9.3f %9.3f %9.3f %9.3f %8.1f %5s %6d%s" % (
                     h, r["N"], r["n_vars"], r["n_constraints"], r["build_ms_median"],
                     r["solve_ms_median"], r["solve_ms_p90"], e.get("solve_ms_stddev", 0.0),
-                    r["iterations"], "%.0f" % (100 * share) if share is not None else "-", note))
+                    r["iterations"], "%.0f" % (100 * share) if share is not None else "-",
+                    e.get("ticks", 0), note))
         lines.append("  compact (solve median / p90 ms):")
         lines.append("    %-5s" % "T s" + "".join(" %27s" % p for p in pairs))
         for h in horizons:
