@@ -68,7 +68,7 @@ def load(raw):
     extras: per (gait, formulation, solver, horizon_s), for the table: 'solve_ms_stddev'
     (spread of the per-run medians), 'failures' and 'ticks' (totals), 'cpu_share' (thread
     CPU / wall time of a tick; < 1 when the machine's load stretched the wall times, None
-    if not measured), 'force_diff_N' (largest force difference from a reference solver,
+    if not measured), 'tick_cpu_ms' (median thread CPU time of a whole tick, or None), 'force_diff_N' (largest force difference from a reference solver,
     None if not checked).
     """
     groups = {}
@@ -136,6 +136,7 @@ def load(raw):
         extras[(record["gait"], record["formulation"], record["solver"], record["horizon_s"])] = {
             "solve_ms_stddev": stddev, "failures": int(round(failures)), "ticks": int(round(ticks)),
             "cpu_share": cpu / wall if wall and cpu is not None else None,
+            "tick_cpu_ms": cpu / 1000.0 if cpu is not None else None,
             "force_diff_N": m.get("force_diff_N")}
 
     order = {f: i for i, f in enumerate(FORMULATIONS)}
@@ -196,13 +197,14 @@ def table(records, errors, extras):
         horizons = sorted({r["horizon_s"] for r in rows})
         lines.append("gait %s, per formulation+solver: build and solve median, solve p90 and "
                      "spread (stddev of the run medians), ms; mean solver iterations; cpu%% = "
-                     "thread CPU / wall time of a tick (below 100: the load stretched it); ticks = timed "
-                     "MPC ticks over all repetitions" % gait)
+                     "thread CPU / wall time of a tick (below 100: the load stretched it); tick_cpu = "
+                     "median thread CPU time of a whole tick (build + solve + checks), ms, less "
+                     "sensitive to load; ticks = timed MPC ticks over all repetitions" % gait)
         for pair in pairs:
             lines.append("  %s" % pair)
-            lines.append("    %5s %3s %7s %7s %9s %9s %9s %9s %8s %5s %6s" % (
+            lines.append("    %5s %3s %7s %7s %9s %9s %9s %9s %8s %5s %9s %6s" % (
                 "T s", "N", "n_vars", "n_cons", "build", "solve", "p90", "spread", "iters",
-                "cpu%", "ticks"))
+                "cpu%", "tick_cpu", "ticks"))
             for h in horizons:
                 r = next((x for x in rows if pair_name(x) == pair and x["horizon_s"] == h), None)
                 if r is None:
@@ -215,11 +217,12 @@ def table(records, errors, extras):
                 if e.get("force_diff_N") is not None and e["force_diff_N"] > FORCE_DIFF_NOTE_N:
                     note += "  forces off the reference by up to %.2f N" % e["force_diff_N"]
                 share = e.get("cpu_share")
-                lines.append("    %5.2f %3d %7d %7d %9.3f %9.3f %9.3f %9.3f %8.1f %5s %6d%s" % (
+                tick_cpu = e.get("tick_cpu_ms")
+                lines.append("    %5.2f %3d %7d %7d %9.3f %9.3f %9.3f %9.3f %8.1f %5s %9s %6d%s" % (
                     h, r["N"], r["n_vars"], r["n_constraints"], r["build_ms_median"],
                     r["solve_ms_median"], r["solve_ms_p90"], e.get("solve_ms_stddev", 0.0),
                     r["iterations"], "%.0f" % (100 * share) if share is not None else "-",
-                    e.get("ticks", 0), note))
+                    "%.3f" % tick_cpu if tick_cpu is not None else "-", e.get("ticks", 0), note))
         lines.append("  compact (solve median / p90 ms):")
         lines.append("    %-5s" % "T s" + "".join(" %27s" % p for p in pairs))
         for h in horizons:
@@ -275,9 +278,11 @@ def plot(records, path):
             ax.fill_between(x, [r["solve_ms_median"] for r in pts],
                             [r["solve_ms_p90"] for r in pts], color=line.get_color(), alpha=0.2)
         ax.axhline(BUDGET_MS, color="red", linestyle="--", linewidth=1)
-        ax.text(0.3, BUDGET_MS * 1.1, "33 ms (30 Hz)", color="red", fontsize=8)
+        ax.text(0.99, BUDGET_MS * 1.1, "33 ms (30 Hz)", color="red", fontsize=8, ha="right",
+                transform=ax.get_yaxis_transform())
         ax.axhline(TARGET_MS, color="gray", linestyle=":", linewidth=1)
-        ax.text(0.3, TARGET_MS * 1.1, "1 ms", color="gray", fontsize=8)
+        ax.text(0.99, TARGET_MS * 1.1, "1 ms", color="gray", fontsize=8, ha="right",
+                transform=ax.get_yaxis_transform())
         ax.set_yscale("log")
         ax.set_xlabel("horizon T (s), dt = 0.03 s")
         ax.set_title("%s: QP solve time (median; band to p90)" % gait)

@@ -66,6 +66,7 @@ class ConvertTest(unittest.TestCase):
         self.assertEqual(e["ticks"], 30)
         self.assertAlmostEqual(e["solve_ms_stddev"], 0.9)
         self.assertAlmostEqual(e["cpu_share"], 0.5)
+        self.assertAlmostEqual(e["tick_cpu_ms"], 10.0)
         self.assertAlmostEqual(e["force_diff_N"], 1.25)
         self.assertIsNone(extras[("trot", "condensed", "dual_active_set", 1.0)]["cpu_share"])
 
