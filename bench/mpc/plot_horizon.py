@@ -278,10 +278,10 @@ def plot(records, path):
             ax.fill_between(x, [r["solve_ms_median"] for r in pts],
                             [r["solve_ms_p90"] for r in pts], color=line.get_color(), alpha=0.2)
         ax.axhline(BUDGET_MS, color="red", linestyle="--", linewidth=1)
-        ax.text(0.99, BUDGET_MS * 1.1, "33 ms (30 Hz)", color="red", fontsize=8, ha="right",
+        ax.text(0.01, BUDGET_MS * 1.1, "33 ms (30 Hz)", color="red", fontsize=8, ha="left",
                 transform=ax.get_yaxis_transform())
         ax.axhline(TARGET_MS, color="gray", linestyle=":", linewidth=1)
-        ax.text(0.99, TARGET_MS * 1.1, "1 ms", color="gray", fontsize=8, ha="right",
+        ax.text(0.01, TARGET_MS * 1.1, "1 ms", color="gray", fontsize=8, ha="left",
                 transform=ax.get_yaxis_transform())
         ax.set_yscale("log")
         ax.set_xlabel("horizon T (s), dt = 0.03 s")
