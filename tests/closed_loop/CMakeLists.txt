@@ -24,3 +24,10 @@ quadmpc_closed_loop_test(turn missions/test_turn.yaml --track yaw_rate 1.0 0.15)
 quadmpc_closed_loop_test(sidestep missions/test_sidestep.yaml --track vy 0.3 0.15)
 quadmpc_closed_loop_test(gait_sequence missions/test_gait_sequence.yaml)
 quadmpc_closed_loop_test(push missions/test_push.yaml)
+
+# The service survives a sim restart mid-run: damps on the silence, sees the new sim_session,
+# stands the new robot up.
+add_test(NAME closed_loop.sim_restart
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sim_restart_test.py --build ${PROJECT_BINARY_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(closed_loop.sim_restart PROPERTIES LABELS "closed_loop;loopback" TIMEOUT 600)

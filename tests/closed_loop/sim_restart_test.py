@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""Closed-loop test: the service survives the simulator being restarted mid-run.
+
+  sim_restart_test.py --build BUILD
+
+One quadmpc-service runs throughout (loopback profile, a fresh random domain, lock-step).
+1. quadmpc-sim #1 starts lying; a mission stands the robot up and holds it (must not fall).
+2. sim #1 is killed (SIGKILL, as a crash would); the service must notice the silence
+   (stale input -> damp).
+3. quadmpc-sim #2 starts (a new sim_session, the robot lying again); a second mission
+   stands it up again: the service must have reset and must stand the new robot up
+   (no fall, height within 2 cm of 0.28 m at the end).
+4. The service's final status line must count the restart ("sim restarts 1") and the stale
+   period ("stale N", N >= 1).
+"""
+import argparse
+import json
+import os
+import random
+import re
+import signal
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+MISSION = os.path.join(ROOT, "missions", "test_stand_hold.yaml")
+
+
+def find(build, name):
+    for dirpath, dirnames, filenames in os.walk(build):
+        dirnames[:] = [d for d in dirnames if d != "CMakeFiles"]
+        if name in filenames:
+            return os.path.join(dirpath, name)
+    sys.exit(f"FAIL: {name} not found under {build}")
+
+
+def run_mission(mission_bin, sim_bin, dds, out, logs, index):
+    """One sim + one mission run to the end; returns (summary, sim process)."""
+    sim_log = open(os.path.join(logs, f"sim{index}.log"), "w")
+    sim = subprocess.Popen([sim_bin, "--mode", "lockstep", "--start-pose", "lying", "--wait-readers", "2"] + dds,
+                           stdout=sim_log, stderr=subprocess.STDOUT)
+    mission_log = os.path.join(logs, f"mission{index}.log")
+    with open(mission_log, "w") as f:
+        code = subprocess.run([mission_bin, MISSION, "--out", out] + dds, stdout=f, stderr=subprocess.STDOUT,
+                              timeout=300).returncode
+    summary_path = os.path.join(out, "summary.json")
+    if not os.path.isfile(summary_path):
+        sim.kill()
+        sys.exit(f"FAIL: mission {index} exited {code} without a summary (see {mission_log})")
+    with open(summary_path) as f:
+        return json.load(f), sim
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--build", required=True)
+    a = p.parse_args()
+    build = os.path.abspath(a.build)
+    service_bin = find(build, "quadmpc-service")
+    sim_bin = find(build, "quadmpc-sim")
+    mission_bin = find(build, "quadmpc-mission")
+    out = os.path.join(build, "closed_loop", "sim_restart")
+    logs = os.path.join(out, "logs")
+    os.makedirs(logs, exist_ok=True)
+    domain = random.randint(1, 232)
+    dds = ["--domain", str(domain), "--profile", "loopback"]
+    print(f"domain {domain}, logs in {logs}")
+
+    service_log_path = os.path.join(logs, "service.log")
+    service_log = open(service_log_path, "w")
+    service = subprocess.Popen([service_bin, "--report-period", "0"] + dds, stdout=service_log,
+                               stderr=subprocess.STDOUT)
+    failures = []
+    try:
+        s1, sim1 = run_mission(mission_bin, sim_bin, dds, os.path.join(out, "run1"), logs, 1)
+        print(f"run 1: fell={s1.get('fell')} height_rms_error={s1.get('height_rms_error')}")
+        if s1.get("fell"):
+            failures.append("run 1: the robot fell")
+        sim1.send_signal(signal.SIGKILL)
+        sim1.wait()
+        time.sleep(2.0)  # > the lock-step stale timeout (1 s of silence)
+        s2, sim2 = run_mission(mission_bin, sim_bin, dds, os.path.join(out, "run2"), logs, 2)
+        print(f"run 2: fell={s2.get('fell')} height_rms_error={s2.get('height_rms_error')}")
+        if s2.get("fell"):
+            failures.append("run 2 (after the restart): the robot fell")
+        if not s2.get("stood_up"):
+            failures.append("run 2: the mission runner never saw the robot stand up")
+        # It stood up again: the last settled stand segment's mean height near the target.
+        heights = [seg.get("mean_height") for seg in s2.get("segments", []) if seg.get("mean_height") is not None]
+        if not heights or abs(heights[-1] - 0.28) > 0.02:
+            failures.append(f"run 2: did not stand again (segment heights {heights})")
+        sim2.terminate()
+        sim2.wait(timeout=10)
+    finally:
+        service.send_signal(signal.SIGINT)
+        try:
+            service.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            service.kill()
+            failures.append("the service did not exit on SIGINT within 15 s")
+        service_log.close()
+    text = open(service_log_path).read()
+    status = [line for line in text.splitlines() if "sim restarts" in line]
+    last = status[-1] if status else ""
+    print(f"service: {last}")
+    restarts = re.search(r"sim restarts (\d+)", last)
+    stale = re.search(r"stale (\d+)", last)
+    if not restarts or int(restarts.group(1)) != 1:
+        failures.append(f"service did not count exactly one sim restart: '{last}'")
+    if not stale or int(stale.group(1)) < 1:
+        failures.append(f"service did not report the stale period: '{last}'")
+    if service.returncode not in (0, None):
+        failures.append(f"service exited {service.returncode}")
+    for f in failures:
+        print(f"FAIL: {f}")
+    if not failures:
+        print("PASS: the service damped on the silence, recognised the new sim session and stood the robot up again")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
