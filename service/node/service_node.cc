@@ -171,13 +171,15 @@ void ServiceNode::Report(bool force) {
   const control::ControllerStatus& s = controller_->output().status;
   std::fprintf(stderr,
                "[service] t=%.2f s %s gait=%s | %.0f states/s, ignored %llu | MPC %s %.3f ms "
-               "(%d it), failures %lld | faults %s, stale %u, sim restarts %llu, write errors %llu\n",
+               "(%d it), %lld solves (%lld on touchdown/liftoff), failures %lld | faults %s, stale %u, "
+               "sim restarts %llu, write errors %llu\n",
                last_stamp_, std::string(control::ToString(s.mode)).c_str(),
                std::string(gait::ToString(s.gait)).c_str(),
                elapsed > 0 ? static_cast<double>(states_handled_ - states_at_last_report_) / elapsed : 0.0,
                static_cast<unsigned long long>(states_ignored_),
                std::string(control::ToString(s.mpc_status)).c_str(), s.mpc_solve_time_s * 1e3,
-               s.mpc_iterations, static_cast<long long>(s.mpc_failures),
+               s.mpc_iterations, static_cast<long long>(s.mpc_solves),
+               static_cast<long long>(s.event_replans), static_cast<long long>(s.mpc_failures),
                std::string(control::ToString(s.last_fault)).c_str(), counters_.stale_state_events,
                static_cast<unsigned long long>(sim_restarts_),
                static_cast<unsigned long long>(write_failures_));

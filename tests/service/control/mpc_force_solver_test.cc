@@ -2,7 +2,9 @@
 // single-rigid-body stand-in plant.
 #include "service/control/mpc_force_solver.h"
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 
 #include <gtest/gtest.h>
 
@@ -53,6 +55,45 @@ TEST(MpcForceSolver, TrotsForwardOnTheSrbPlant) {
   EXPECT_GT(min_z, 0.22);
   EXPECT_EQ(c.output().status.fallback_ticks, 0);
   EXPECT_TRUE(IsUsable(c.output().status.mpc_status)) << ToString(c.output().status.mpc_status);
+}
+
+// A touchdown or liftoff re-plans on that very tick (synchronous MPC): the plan in force
+// is never older than the stance set, and no stance leg goes a tick without force —
+// before, a foot that landed between MPC ticks got zero force until the next one.
+TEST(MpcForceSolver, TouchdownAndLiftoffReplanAtOnce) {
+  if (!HasConvexMpc()) GTEST_SKIP() << "no ConvexMpc in this build";
+  const ControllerSettings settings = testing::SrbPlantSettings();
+  LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
+  SrbPlant plant;
+  LocomotionCommand cmd;
+  cmd.mode = RequestedMode::kStand;
+  for (int k = 0; k < 1000; ++k) plant.Apply(c.Step(plant.state(), cmd), kTick);
+  ASSERT_EQ(c.mode(), ControllerMode::kLocomotion);
+  cmd.mode = RequestedMode::kLocomotion;
+  cmd.gait = gait::GaitType::kTrot;
+  cmd.vx = 0.3;
+  std::array<bool, 4> previous = c.output().stance;
+  int changes = 0, stance_ticks = 0;
+  const std::int64_t events_before = c.output().status.event_replans;
+  for (int k = 0; k < 1500; ++k) {
+    const ControllerOutput& out = c.Step(plant.state(), cmd);
+    ASSERT_NE(out.status.mode, ControllerMode::kDamp) << k;
+    if (out.stance != previous) {
+      ++changes;
+      EXPECT_NEAR(out.status.plan_age_s, 0.0, 1e-12) << "tick " << k << ": the stance set changed, no new plan";
+    }
+    EXPECT_LE(out.status.plan_age_s, settings.mpc.dt + 1e-9) << k;
+    for (int i = 0; i < 4; ++i) {
+      if (!out.stance[i]) continue;
+      ++stance_ticks;
+      EXPECT_GE(out.foot_force_W[i].z(), settings.mpc.f_min - 1e-6) << "tick " << k << " leg " << i;
+    }
+    previous = out.stance;
+    plant.Apply(out, kTick);
+  }
+  EXPECT_GT(changes, 10);  // 3 s of trot at 0.36 s per cycle: about 16 switches
+  EXPECT_GE(c.output().status.event_replans - events_before, changes);
+  EXPECT_GT(stance_ticks, 1500);
 }
 
 }  // namespace
