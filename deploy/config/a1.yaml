@@ -8,13 +8,16 @@ mpc:
   horizon_steps: 12           # N; 12 x 0.03 s = 0.36 s = one trot cycle
   dt: 0.03                    # MPC step and re-plan period, s
   # roll, pitch, yaw, x, y, z, wx, wy, wz, vx, vy, vz
-  state_weight: [0.25, 0.25, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1.0]
+  state_weight: [1, 1, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1.0]
   force_weight: [1.0e-5, 1.0e-5, 1.0e-5]   # per stance leg (fx, fy, fz)
   mu: 0.4                     # friction pyramid coefficient
   f_min: 5.0                  # N, per stance foot
   f_max: 150.0                # N
   max_plan_age_periods: 4     # older plans are replaced by the balance fallback
   inertia_scale: 0.3          # x composite inertia at the standing pose (legs: 55 % of the mass)
+  velocity_integral_gain: 1.0   # 1/s; MPC reference velocity += gain * integral(cmd - measured)
+  velocity_integral_limit: 0.3  # m/s, bound of that correction (vx, vy)
+  yaw_rate_integral_limit: 0.5  # rad/s (yaw rate)
 
 gait:
   period:                     # s, per gait

@@ -94,6 +94,9 @@ std::vector<std::string> ControllerSettings::Validate() const {
   if (std::isfinite(mpc.f_min) && std::isfinite(mpc.f_max)) c.Less("mpc.f_min", mpc.f_min, "mpc.f_max", mpc.f_max);
   c.Range("mpc.max_plan_age_periods", mpc.max_plan_age_periods, 1.0, 100.0);
   c.Range("mpc.inertia_scale", mpc.inertia_scale, 0.01, 10.0);
+  c.Range("mpc.velocity_integral_gain", mpc.velocity_integral_gain, 0.0, 20.0);
+  c.Range("mpc.velocity_integral_limit", mpc.velocity_integral_limit, 0.0, 2.0);
+  c.Range("mpc.yaw_rate_integral_limit", mpc.yaw_rate_integral_limit, 0.0, 2.0);
   // gait
   for (int i = 0; i < gait::kNumGaitTypes; ++i) {
     const std::string name =

@@ -31,7 +31,7 @@ struct MpcSettings {
   double dt = 0.03;        ///< MPC step and re-plan period dt_mpc, s, [0.005, 0.1].
   /// Diagonal state weight (roll, pitch, yaw, x, y, z, ωx, ωy, ωz, vx, vy, vz), >= 0.
   Eigen::Matrix<double, 12, 1> state_weight =
-      (Eigen::Matrix<double, 12, 1>() << 0.25, 0.25, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1).finished();
+      (Eigen::Matrix<double, 12, 1>() << 1, 1, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1).finished();
   /// Diagonal force weight per stance leg (x, y, z), > 0.
   Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(1e-5);
   double mu = 0.4;        ///< Friction coefficient of the pyramid, (0, 2].
@@ -44,6 +44,13 @@ struct MpcSettings {
   /// this factor (> 0). Stance legs do not turn with the trunk and swing legs lag it, so the
   /// inertia the forces meet is less than the rigid composite one (A1: legs are 55 % of the mass).
   double inertia_scale = 0.3;
+  /// Integral action on the velocity: the MPC's reference velocity is the command plus
+  /// gain × ∫(command − measured) dt (heading frame; vx, vy and yaw rate), bounded by the
+  /// limits below and reset whenever the robot is not walking. It removes the steady lag
+  /// the rigid-body model leaves (swing-leg impacts, friction). Gain 1/s, >= 0 (0 = off).
+  double velocity_integral_gain = 1.0;
+  double velocity_integral_limit = 0.3;   ///< |correction| of vx and vy, m/s, >= 0.
+  double yaw_rate_integral_limit = 0.5;   ///< |correction| of the yaw rate, rad/s, >= 0.
 };
 
 /// Gait timing.

@@ -108,6 +108,7 @@ void LocomotionController::Reset() {
   valid_since_ = 0.0;
   sit_interpolating_ = false;
   shaped_vx_ = shaped_vy_ = shaped_yaw_rate_ = 0.0;
+  velocity_integral_.setZero();
   shaped_height_ = settings_.posture.stand_height;
   step_height_ = settings_.gait.step_height;
   scheduler_.Reset(0.0, gait::MakeGaitPattern(gait::GaitType::kStand, settings_.gait.period[0]));
@@ -202,12 +203,12 @@ const ControllerOutput& LocomotionController::Step(const RobotStateSample& s,
       if (s.time - mode_start_time_ >= settings_.posture.stand_up_duration) EnterLocomotion(s);
       break;
     case ControllerMode::kLocomotion:
-      ShapeCommand(dt, clamped_);
+      ShapeCommand(s, dt, clamped_);
       LocomotionTick(s, clamped_);
       break;
     case ControllerMode::kSitDown:
       if (!sit_interpolating_) {
-        ShapeCommand(dt, clamped_);
+        ShapeCommand(s, dt, clamped_);
         LocomotionTick(s, clamped_);
         const double v = std::hypot(shaped_vx_, shaped_vy_);
         if (scheduler_.AllStance() && scheduler_.pattern().type == gait::GaitType::kStand &&
@@ -293,7 +294,8 @@ void LocomotionController::UpdateMode(const RobotStateSample& s, const Locomotio
   }
 }
 
-void LocomotionController::ShapeCommand(double dt, const LocomotionCommand& cmd) {
+void LocomotionController::ShapeCommand(const RobotStateSample& s, double dt,
+                                        const LocomotionCommand& cmd) {
   const LimitSettings& l = settings_.limits;
   const bool moving = mode_ == ControllerMode::kLocomotion && cmd.mode == RequestedMode::kLocomotion &&
                       cmd.gait != gait::GaitType::kStand;
@@ -305,6 +307,18 @@ void LocomotionController::ShapeCommand(double dt, const LocomotionCommand& cmd)
   shaped_yaw_rate_ = RateLimit(shaped_yaw_rate_, wz, l.yaw_accel_max * dt);
   shaped_height_ = RateLimit(shaped_height_, cmd.height, l.height_rate_max * dt);
   step_height_ = cmd.step_height;
+  // Integral of the velocity error, heading frame, only while walking.
+  const MpcSettings& m = settings_.mpc;
+  if (!moving || m.velocity_integral_gain <= 0.0) {
+    velocity_integral_.setZero();
+    return;
+  }
+  const double c = std::cos(rpy_.z()), sn = std::sin(rpy_.z());
+  const Eigen::Vector3d measured(c * s.v_WB_W.x() + sn * s.v_WB_W.y(), -sn * s.v_WB_W.x() + c * s.v_WB_W.y(),
+                                 s.w_WB_W.z());
+  const Eigen::Vector3d error = Eigen::Vector3d(shaped_vx_, shaped_vy_, shaped_yaw_rate_) - measured;
+  const Eigen::Vector3d limit(m.velocity_integral_limit, m.velocity_integral_limit, m.yaw_rate_integral_limit);
+  velocity_integral_ = (velocity_integral_ + m.velocity_integral_gain * dt * error).cwiseMax(-limit).cwiseMin(limit);
 }
 
 void LocomotionController::EnterLocomotion(const RobotStateSample& s) {
@@ -315,6 +329,7 @@ void LocomotionController::EnterLocomotion(const RobotStateSample& s) {
   for (int i = 0; i < kLegs; ++i) ground += p_WF_[i].z() - robot_.leg(i).foot_radius;
   ground_z_ = ground / kLegs;
   shaped_vx_ = shaped_vy_ = shaped_yaw_rate_ = 0.0;
+  velocity_integral_.setZero();
   shaped_height_ = std::clamp(s.p_WB.z() - ground_z_, settings_.limits.height_min,
                               settings_.limits.height_max);
   plan_.steps = 0;
@@ -445,9 +460,11 @@ void LocomotionController::BuildProblem(const RobotStateSample& s, bool new_requ
   p.x0.segment<3>(mpc::kAngularVelocity) = s.w_WB_W;
   p.x0.segment<3>(mpc::kLinearVelocity) = s.v_WB_W + s.w_WB_W.cross(c_W);
   mpc::MotionCommand mc;
-  mc.vx = shaped_vx_;
-  mc.vy = shaped_vy_;
-  mc.yaw_rate = shaped_yaw_rate_;
+  // Command plus the integral correction, still inside the operator limits.
+  const LimitSettings& l = settings_.limits;
+  mc.vx = std::clamp(shaped_vx_ + velocity_integral_.x(), -l.vx_max, l.vx_max);
+  mc.vy = std::clamp(shaped_vy_ + velocity_integral_.y(), -l.vy_max, l.vy_max);
+  mc.yaw_rate = std::clamp(shaped_yaw_rate_ + velocity_integral_.z(), -l.yaw_rate_max, l.yaw_rate_max);
   mc.body_height = ground_z_ + shaped_height_ + p_BCom_.z();  // COM height of a level trunk
   mpc::GenerateReference(p.x0, mc, p.dt, n, &p.x_ref);
 

@@ -157,7 +157,7 @@ class LocomotionController {
  private:
   void ComputeKinematics(const RobotStateSample& s);
   void UpdateMode(const RobotStateSample& s, const LocomotionCommand& cmd);
-  void ShapeCommand(double dt, const LocomotionCommand& cmd);
+  void ShapeCommand(const RobotStateSample& s, double dt, const LocomotionCommand& cmd);
   void EnterLocomotion(const RobotStateSample& s);
   void PosturePhase(const RobotStateSample& s, double duration, bool feed_forward);
   void LocomotionTick(const RobotStateSample& s, const LocomotionCommand& cmd);
@@ -202,6 +202,7 @@ class LocomotionController {
 
   // Shaped command (what the MPC and footholds track), heading frame.
   double shaped_vx_ = 0.0, shaped_vy_ = 0.0, shaped_yaw_rate_ = 0.0, shaped_height_ = 0.28;
+  Eigen::Vector3d velocity_integral_ = Eigen::Vector3d::Zero();  // (vx, vy, yaw rate) correction
   double step_height_ = 0.08;
   LocomotionCommand clamped_;
 

@@ -105,6 +105,9 @@ std::map<std::string, Section> Schema(ControllerSettings* s) {
       {"f_max", Number(&m.f_max)},
       {"max_plan_age_periods", Number(&m.max_plan_age_periods)},
       {"inertia_scale", Number(&m.inertia_scale)},
+      {"velocity_integral_gain", Number(&m.velocity_integral_gain)},
+      {"velocity_integral_limit", Number(&m.velocity_integral_limit)},
+      {"yaw_rate_integral_limit", Number(&m.yaw_rate_integral_limit)},
   };
   GaitSettings& g = s->gait;
   Section gait = {

@@ -194,9 +194,7 @@ TEST(LocomotionController, ClampIsReportedAndReferenceLimited) {
   EXPECT_LE(v_heading, 2.0 + 1e-9);
 }
 
-// τ_ff of a stance leg is −J_Bᵀ R_WBᵀ f_W: check it against the virtual work of the
-// foot force, with the foot displacement from finite differences of the FK.
-// τ = −Jᵀ f by virtual work (finite differences of the FK), plus — when switched on — the
+// τ_ff of a stance leg: τ = −Jᵀ f by virtual work (finite differences of the FK), plus — when switched on — the
 // torque that holds the leg's own weight (checked against LegGravityTorque, itself tested
 // against the potential energy in the model tests).
 class StanceTorque : public ::testing::TestWithParam<bool> {};

@@ -96,6 +96,39 @@ TEST(MpcForceSolver, TouchdownAndLiftoffReplanAtOnce) {
   EXPECT_GT(stance_ticks, 1500);
 }
 
+// Integral action on the velocity: against a constant drag the rigid-body MPC alone
+// settles below the command; with the integral it reaches it. The correction stays inside
+// its bound.
+TEST(MpcForceSolver, VelocityIntegralRemovesTheLagUnderDrag) {
+  if (!HasConvexMpc()) GTEST_SKIP() << "no ConvexMpc in this build";
+  auto mean_vx = [](double gain) {
+    ControllerSettings settings = testing::SrbPlantSettings();
+    settings.mpc.velocity_integral_gain = gain;
+    LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
+    SrbPlant plant;
+    LocomotionCommand cmd;
+    cmd.mode = RequestedMode::kStand;
+    for (int k = 0; k < 1000; ++k) plant.Apply(c.Step(plant.state(), cmd), kTick);
+    cmd.mode = RequestedMode::kLocomotion;
+    cmd.gait = gait::GaitType::kTrot;
+    cmd.vx = 0.5;
+    plant.push_W = Eigen::Vector3d(-15.0, 0.0, 0.0);  // drag, N
+    double sum = 0.0;
+    int n = 0;
+    for (int k = 0; k < 4000; ++k) {
+      plant.Apply(c.Step(plant.state(), cmd), kTick);
+      if (k >= 2500) { sum += plant.state().v_WB_W.x(); ++n; }
+    }
+    const double bound = settings.limits.vx_max;
+    EXPECT_LE(std::abs(c.last_problem().x_ref(0, 9)), bound + 1e-9);
+    return sum / n;
+  };
+  const double without = mean_vx(0.0);
+  const double with = mean_vx(1.0);
+  EXPECT_LT(without, 0.45) << "the drag should make the plain MPC lag (else this test proves nothing)";
+  EXPECT_NEAR(with, 0.5, 0.02);
+}
+
 }  // namespace
 }  // namespace quadmpc::control
 
