@@ -13,10 +13,12 @@
 namespace quadmpc::qp {
 namespace {
 
-using Eigen::Lower;
+constexpr int RoundUp4(int n) { return (n + 3) & ~3; }
 
 // Raw-loop kernels on column-major storage with a compile-time size where known
 // (N = Eigen::Dynamic: the runtime n), so the compiler can unroll and vectorise them.
+// Only the lower triangle of a factor is read or written; the strict upper triangle of
+// the storage holds garbage.
 template <int N>
 bool CholeskyInPlace(double* a, int n_runtime, int ld) {
   const int n = (N == Eigen::Dynamic) ? n_runtime : N;
@@ -33,11 +35,6 @@ bool CholeskyInPlace(double* a, int n_runtime, int ld) {
       const double f = cj[c];
       for (int i = c; i < n; ++i) cc[i] -= f * cj[i];
     }
-  }
-  // Zero the strict upper triangle so that the factor can be used as a full matrix.
-  for (int c = 1; c < n; ++c) {
-    double* cc = a + c * ld;
-    for (int i = 0; i < c; ++i) cc[i] = 0.0;
   }
   return true;
 }
@@ -65,6 +62,12 @@ void LowerTransposeSolve(const double* L, int n_runtime, int ld, double* x) {
     x[j] = acc / cj[j];
   }
 }
+
+// Norms and sums gathered by the residual pass.
+struct ResidualNorms {
+  double stat = 0, eq = 0, ineq = 0, comp = 0, comp_max = 0, lam_max = 0, v_max = 0;
+};
+
 }  // namespace
 
 std::vector<std::string> RiccatiIpmSettings::Validate() const {
@@ -96,29 +99,308 @@ void ThrowIfInvalid(const RiccatiIpmSettings& s) {
 }
 }  // namespace
 
+struct RiccatiIpmSolver::KernelTable {
+  bool (*factor)(Stage& s, const Stage* next, double reg, bool u_only);
+  void (*backward)(Stage& s, const Stage* next, bool u_only);
+  void (*forward)(Stage& s, Stage* next, bool u_only);
+  // prev_pi: π_{k-1} (nullptr at k = 0); x_next: x_{k+1} (nullptr on the last stage);
+  // u_only: the stationarity norm covers u only (fixed x_0).
+  void (*residual)(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
+                   ResidualNorms* out);
+};
+
+// The per-stage kernels. With NX, NU fixed every size but ng is a compile-time constant
+// (and nx_{k+1} is NX or 0); with Eigen::Dynamic they read the stage's sizes.
+template <int NX, int NU>
+struct RiccatiIpmSolver::StageKernels {
+  static constexpr bool kFixed = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
+  static constexpr int kNv = kFixed ? NX + NU : Eigen::Dynamic;
+  static constexpr int kNu = kFixed ? NU : Eigen::Dynamic;
+  static constexpr int kNx = kFixed ? NX : Eigen::Dynamic;
+  static int Nx(const Stage& s) { return kFixed ? NX : s.nx; }
+  static int Nu(const Stage& s) { return kFixed ? NU : s.nu; }
+  static int Nv(const Stage& s) { return kFixed ? NX + NU : s.nv; }
+  static int Ld(const Stage& s) { return kFixed ? RoundUp4(NX + NU) : s.ldv; }
+  static int Nx1(const Stage& s) { return kFixed ? NX : s.nx1; }  // when s.nx1 > 0
+
+  // out[r] = row r of [D C] times v.
+  static void RowsTimes(const Stage& s, const double* v, double* out) {
+    const int nv = Nv(s);
+    for (int r = 0; r < s.ng; ++r) {
+      const int* col = &s.g_col[r * nv];
+      const double* val = &s.g_val[r * nv];
+      double acc = 0.0;
+      for (int a = 0; a < s.g_cnt[r]; ++a) acc += val[a] * v[col[a]];
+      out[r] = acc;
+    }
+  }
+  // out += [D C]' w.
+  static void RowsTransposeTimes(const Stage& s, const double* w, double* out) {
+    const int nv = Nv(s);
+    for (int r = 0; r < s.ng; ++r) {
+      const double wr = w[r];
+      if (wr == 0.0) continue;
+      const int* col = &s.g_col[r * nv];
+      const double* val = &s.g_val[r * nv];
+      for (int a = 0; a < s.g_cnt[r]; ++a) out[col[a]] += val[a] * wr;
+    }
+  }
+
+  static bool Factor(Stage& s, const Stage* next, double reg, bool u_only) {
+    const int nv = Nv(s), nu = Nu(s), ld = Ld(s), nr = s.nr;
+    const double *ml = s.ml.data(), *mu = s.mu.data(), *tl = s.tl.data(), *tu = s.tu.data();
+    const double *ll = s.ll.data(), *lu = s.lu.data();
+    double *itl = s.itl.data(), *itu = s.itu.data(), *sigma = s.sigma.data();
+    for (int i = 0; i < nr; ++i) {
+      const double a = ml[i] / tl[i], c = mu[i] / tu[i];
+      itl[i] = a;
+      itu[i] = c;
+      sigma[i] = ll[i] * a + lu[i] * c;
+    }
+    double* L = s.L.data();
+    const double* H = s.H.data();
+    for (int j = 0; j < nv; ++j) {
+      for (int i = 0; i < nv; ++i) L[i + j * ld] = H[i + j * nv];
+      L[j + j * ld] += reg + sigma[j];
+    }
+    // General rows: Σ σ_r g_r g_r' (lower triangle; columns ascend within a row).
+    for (int r = 0; r < s.ng; ++r) {
+      const double w = sigma[nv + r];
+      if (w == 0.0) continue;
+      const int cnt = s.g_cnt[r];
+      const int* col = &s.g_col[r * nv];
+      const double* val = &s.g_val[r * nv];
+      for (int a = 0; a < cnt; ++a) {
+        const double wa = w * val[a];
+        double* la = L + col[a];
+        for (int b = 0; b <= a; ++b) la[col[b] * ld] += wa * val[b];
+      }
+    }
+    if (next != nullptr && s.nx1 > 0) {
+      const int n1 = Nx1(s), ld1 = next->ldv;
+      const double* Lx = next->L.data() + next->nu * (ld1 + 1);  // L_{k+1,xx}, lower
+      const double* ABt = s.ABt.data();
+      double* Mt = s.Mt.data();
+      // Mt = [B A]' L_{k+1,xx} (ld×n1; padding rows stay zero).
+      for (int c = 0; c < n1; ++c) {
+        double* mc = Mt + c * ld;
+        for (int r = 0; r < ld; ++r) mc[r] = 0.0;
+        for (int i = c; i < n1; ++i) {
+          const double f = Lx[i + c * ld1];
+          const double* a = ABt + i * ld;
+          for (int r = 0; r < ld; ++r) mc[r] += a[r] * f;
+        }
+      }
+      // L += Mt Mt' on the lower triangle (a few entries above it, rounded to a multiple
+      // of 4 rows, are written too; they are never read).
+      const int ncol = u_only ? nu : nv;
+      for (int j = 0; j < ncol; ++j) {
+        double* lj = L + j * ld;
+        const int r0 = j & ~3;
+        for (int c = 0; c < n1; ++c) {
+          const double* mc = Mt + c * ld;
+          const double f = mc[j];
+          for (int r = r0; r < ld; ++r) lj[r] += mc[r] * f;
+        }
+      }
+    }
+    if (u_only) return CholeskyInPlace<kNu>(L, nu, ld);
+    return CholeskyInPlace<kNv>(L, nv, ld);
+  }
+
+  static void Backward(Stage& s, const Stage* next, bool u_only) {
+    const int nv = Nv(s), nu = Nu(s), ld = Ld(s), nr = s.nr;
+    const double *rcl = s.rcl.data(), *rcu = s.rcu.data(), *ll = s.ll.data(), *lu = s.lu.data();
+    const double *rl = s.rl.data(), *ru = s.ru.data(), *itl = s.itl.data(), *itu = s.itu.data();
+    double* wr = s.wr.data();
+    // r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
+    for (int i = 0; i < nr; ++i)
+      wr[i] = (rcl[i] + ll[i] * rl[i]) * itl[i] - (rcu[i] + lu[i] * ru[i]) * itu[i];
+    double* l = s.lvec.data();
+    const double* rv = s.rv.data();
+    for (int i = 0; i < nv; ++i) l[i] = rv[i] + wr[i];
+    RowsTransposeTimes(s, wr + nv, l);
+    if (next != nullptr && s.nx1 > 0) {
+      const int n1 = Nx1(s), ld1 = next->ldv;
+      const double* Lx = next->L.data() + next->nu * (ld1 + 1);
+      const double* ln = next->lvec.data() + next->nu;
+      const double* rb = s.rb.data();
+      double* t = s.tmp_nx1.data();
+      // t = L_{k+1,xx}' b̃ + l_{k+1,x};  l += [B A]' L_{k+1,xx} t = Mt t.
+      for (int c = 0; c < n1; ++c) {
+        const double* lc = Lx + c * ld1;
+        double acc = ln[c];
+        for (int i = c; i < n1; ++i) acc += lc[i] * rb[i];
+        t[c] = acc;
+      }
+      const double* Mt = s.Mt.data();
+      for (int c = 0; c < n1; ++c) {
+        const double f = t[c];
+        const double* mc = Mt + c * ld;
+        for (int r = 0; r < ld; ++r) l[r] += mc[r] * f;
+      }
+    }
+    if (u_only) {
+      LowerSolve<kNu>(s.L.data(), nu, ld, l);
+    } else {
+      LowerSolve<kNv>(s.L.data(), nv, ld, l);
+    }
+  }
+
+  static void Forward(Stage& s, Stage* next, bool u_only) {
+    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
+    double* dv = s.dv.data();
+    const double* l = s.lvec.data();
+    const double* L = s.L.data();
+    if (nu > 0) {
+      for (int i = 0; i < nu; ++i) dv[i] = -l[i];
+      if (!u_only) {
+        for (int i = 0; i < nu; ++i) {
+          const double* li = L + i * ld + nu;  // L_xu column i
+          double acc = 0.0;
+          for (int p = 0; p < nx; ++p) acc += li[p] * dv[nu + p];
+          dv[i] -= acc;
+        }
+      }
+      LowerTransposeSolve<kNu>(L, nu, ld, dv);
+    }
+    if (next != nullptr && s.nx1 > 0) {
+      const int n1 = Nx1(s), ld1 = next->ldv;
+      double* dx1 = next->dv.data() + next->nu;
+      const double* AB = s.AB.data();
+      const double* rb = s.rb.data();
+      for (int i = 0; i < n1; ++i) dx1[i] = rb[i];
+      for (int j = 0; j < nv; ++j) {
+        const double f = dv[j];
+        const double* a = AB + j * n1;
+        for (int i = 0; i < n1; ++i) dx1[i] += a[i] * f;
+      }
+      // Δπ = L_{k+1,xx}(L_{k+1,xx}' Δx_{k+1} + l_{k+1,x}).
+      const double* Lx = next->L.data() + next->nu * (ld1 + 1);
+      const double* ln = next->lvec.data() + next->nu;
+      double* t = s.tmp_nx1.data();
+      double* dpi = s.dpi.data();
+      for (int c = 0; c < n1; ++c) {
+        const double* lc = Lx + c * ld1;
+        double acc = ln[c];
+        for (int i = c; i < n1; ++i) acc += lc[i] * dx1[i];
+        t[c] = acc;
+        dpi[c] = 0.0;
+      }
+      for (int c = 0; c < n1; ++c) {
+        const double* lc = Lx + c * ld1;
+        const double f = t[c];
+        for (int i = c; i < n1; ++i) dpi[i] += lc[i] * f;
+      }
+    }
+    // Slack and multiplier steps.
+    double* gv = s.gval.data();
+    for (int i = 0; i < nv; ++i) gv[i] = dv[i];
+    RowsTimes(s, dv, gv + nv);
+    const double *ml = s.ml.data(), *mu = s.mu.data(), *rl = s.rl.data(), *ru = s.ru.data();
+    const double *rcl = s.rcl.data(), *rcu = s.rcu.data(), *ll = s.ll.data(), *lu = s.lu.data();
+    const double *itl = s.itl.data(), *itu = s.itu.data();
+    double *dtl = s.dtl.data(), *dtu = s.dtu.data(), *dll = s.dll.data(), *dlu = s.dlu.data();
+    for (int i = 0; i < nr; ++i) {
+      const double a = ml[i] * (gv[i] + rl[i]);
+      const double b = mu[i] * (ru[i] - gv[i]);
+      dtl[i] = a;
+      dtu[i] = b;
+      dll[i] = -(rcl[i] + ll[i] * a) * itl[i];
+      dlu[i] = -(rcu[i] + lu[i] * b) * itu[i];
+    }
+  }
+
+  static void Residual(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
+                       ResidualNorms* out) {
+    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
+    const double* v = s.v.data();
+    double *gv = s.gval.data(), *y = s.wr.data(), *rv = s.rv.data();
+    const double *ll = s.ll.data(), *lu = s.lu.data(), *g = s.g.data(), *H = s.H.data();
+    for (int i = 0; i < nv; ++i) gv[i] = v[i];
+    RowsTimes(s, v, gv + nv);
+    for (int i = 0; i < nr; ++i) y[i] = lu[i] - ll[i];  // y = λ_u − λ_l per row
+    for (int i = 0; i < nv; ++i) rv[i] = g[i] + y[i];
+    RowsTransposeTimes(s, y + nv, rv);
+    for (int j = 0; j < nv; ++j) {
+      const double f = v[j];
+      const double* h = H + j * nv;
+      for (int i = 0; i < nv; ++i) rv[i] += h[i] * f;
+    }
+    if (s.nx1 > 0) {
+      const int n1 = Nx1(s);
+      const double* pi = s.pi.data();
+      const double* ABt = s.ABt.data();
+      for (int c = 0; c < n1; ++c) {
+        const double f = pi[c];
+        const double* a = ABt + c * ld;
+        for (int i = 0; i < nv; ++i) rv[i] += a[i] * f;
+      }
+      double* rb = s.rb.data();
+      const double* b = s.b.data();
+      const double* AB = s.AB.data();
+      for (int i = 0; i < n1; ++i) rb[i] = b[i] - x_next[i];
+      for (int j = 0; j < nv; ++j) {
+        const double f = v[j];
+        const double* a = AB + j * n1;
+        for (int i = 0; i < n1; ++i) rb[i] += a[i] * f;
+      }
+      double eq = out->eq;
+      for (int i = 0; i < n1; ++i) eq = std::max(eq, std::abs(rb[i]));
+      out->eq = eq;
+    }
+    if (prev_pi != nullptr) {
+      for (int i = 0; i < nx; ++i) rv[nu + i] -= prev_pi[i];
+    }
+    double stat = out->stat, vmax = out->v_max;
+    const int nstat = u_only ? nu : nv;
+    for (int i = 0; i < nstat; ++i) stat = std::max(stat, std::abs(rv[i]));
+    for (int i = 0; i < nv; ++i) vmax = std::max(vmax, std::abs(v[i]));
+    out->stat = stat;
+    out->v_max = vmax;
+    const double *ml = s.ml.data(), *mu = s.mu.data(), *lo = s.lo.data(), *up = s.up.data();
+    const double *tl = s.tl.data(), *tu = s.tu.data();
+    double *rl = s.rl.data(), *ru = s.ru.data();
+    double ineq = out->ineq, comp = 0.0, cmax = out->comp_max, lmax = out->lam_max;
+    for (int i = 0; i < nr; ++i) {
+      const double a = ml[i] * (gv[i] - lo[i] - tl[i]);
+      const double b = mu[i] * (up[i] - gv[i] - tu[i]);
+      rl[i] = a;
+      ru[i] = b;
+      ineq = std::max(ineq, std::max(std::abs(a), std::abs(b)));
+      // Absent sides have λ = 0, so their products vanish.
+      const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
+      comp += pl + pu;
+      cmax = std::max(cmax, std::max(pl, pu));
+      lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
+    }
+    out->ineq = ineq;
+    out->comp += comp;
+    out->comp_max = cmax;
+    out->lam_max = lmax;
+  }
+
+  static constexpr KernelTable kTable{&Factor, &Backward, &Forward, &Residual};
+};
+
+template <int NX, int NU>
+constexpr RiccatiIpmSolver::KernelTable RiccatiIpmSolver::StageKernels<NX, NU>::kTable;
+
 void RiccatiIpmSolver::ChooseKernels(Stage& s) {
   // Fixed-size kernels for the 12-state single-rigid-body model with 0..4 legs' forces;
   // everything else runs the same code with dynamic sizes.
-  const bool fixed = s.nx == 12 && s.nx1 == 12 && s.nu % 3 == 0 && s.nu <= 12;
-  auto set = [&](auto nu_tag) {
-    constexpr int NU = decltype(nu_tag)::value;
-    s.factor = &RiccatiIpmSolver::FactorStage<12, NU>;
-    s.backward = &RiccatiIpmSolver::BackwardStage<12, NU>;
-    s.forward = &RiccatiIpmSolver::ForwardStage<12, NU>;
-  };
+  const bool fixed = s.nx == 12 && (s.nx1 == 12 || s.nx1 == 0) && s.nu % 3 == 0 && s.nu <= 12;
   if (fixed) {
     switch (s.nu) {
-      case 0: set(std::integral_constant<int, 0>{}); return;
-      case 3: set(std::integral_constant<int, 3>{}); return;
-      case 6: set(std::integral_constant<int, 6>{}); return;
-      case 9: set(std::integral_constant<int, 9>{}); return;
-      case 12: set(std::integral_constant<int, 12>{}); return;
+      case 0: s.kernels = &StageKernels<12, 0>::kTable; return;
+      case 3: s.kernels = &StageKernels<12, 3>::kTable; return;
+      case 6: s.kernels = &StageKernels<12, 6>::kTable; return;
+      case 9: s.kernels = &StageKernels<12, 9>::kTable; return;
+      case 12: s.kernels = &StageKernels<12, 12>::kTable; return;
       default: break;
     }
   }
-  s.factor = &RiccatiIpmSolver::FactorStage<Eigen::Dynamic, Eigen::Dynamic>;
-  s.backward = &RiccatiIpmSolver::BackwardStage<Eigen::Dynamic, Eigen::Dynamic>;
-  s.forward = &RiccatiIpmSolver::ForwardStage<Eigen::Dynamic, Eigen::Dynamic>;
+  s.kernels = &StageKernels<Eigen::Dynamic, Eigen::Dynamic>::kTable;
 }
 
 void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings) {
@@ -138,19 +420,23 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.nx1 = q.num_next_states();
     s.nv = s.nu + s.nx;
     s.nr = s.nv + s.ng;
-    s.Hc.setZero(s.nv, s.nv);
+    s.ldv = RoundUp4(s.nv);
+    s.H.setZero(s.nv, s.nv);
     s.AB.setZero(s.nx1, s.nv);
-    s.DC.setZero(s.ng, s.nv);
-    s.L.setZero(s.nv, s.nv);
-    s.M.setZero(s.nx1, s.nv);
-    s.W.setZero(s.ng, s.nv);
-    for (Eigen::VectorXd* v : {&s.gc, &s.v, &s.dv, &s.rv, &s.rvt, &s.lvec, &s.tmp_nv}) v->setZero(s.nv);
-    for (Eigen::VectorXd* v : {&s.b, &s.pi, &s.dpi, &s.rb, &s.tmp_nx1, &s.tmp_nx1b}) v->setZero(s.nx1);
-    ChooseKernels(s);
+    s.ABt.setZero(s.ldv, s.nx1);
+    s.L.setZero(s.ldv, s.nv);
+    s.Mt.setZero(s.ldv, s.nx1);
+    s.g_cnt.assign(s.ng, 0);
+    s.g_col.assign(static_cast<size_t>(s.ng) * s.nv, 0);
+    s.g_val.assign(static_cast<size_t>(s.ng) * s.nv, 0.0);
+    for (Eigen::VectorXd* v : {&s.g, &s.v, &s.dv, &s.rv, &s.tmp_nv}) v->setZero(s.nv);
+    s.lvec.setZero(s.ldv);
+    for (Eigen::VectorXd* v : {&s.b, &s.pi, &s.dpi, &s.rb, &s.tmp_nx1}) v->setZero(s.nx1);
     for (Eigen::VectorXd* v : {&s.lo, &s.up, &s.ml, &s.mu, &s.gval, &s.tl, &s.tu, &s.ll, &s.lu,
                                &s.rl, &s.ru, &s.dtl, &s.dtu, &s.dll, &s.dlu, &s.rcl, &s.rcu,
-                               &s.sigma, &s.wr, &s.dtl_aff, &s.dtu_aff, &s.dll_aff, &s.dlu_aff})
+                               &s.sigma, &s.wr, &s.itl, &s.itu})
       v->setZero(s.nr);
+    ChooseKernels(s);
   }
   solution_.Resize(qp);
   have_previous_ = false;
@@ -190,21 +476,31 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
   for (int k = 0; k < n; ++k) {
     const OcpStage& q = qp.stages[k];
     Stage& s = stages_[k];
-    const int nu = s.nu, nx = s.nx;
-    s.Hc.topLeftCorner(nu, nu) = q.R;
-    s.Hc.bottomLeftCorner(nx, nu) = q.S.transpose();
-    s.Hc.topRightCorner(nu, nx) = q.S;
-    s.Hc.bottomRightCorner(nx, nx) = q.Q;
-    s.gc.head(nu) = q.r;
-    s.gc.tail(nx) = q.q;
+    const int nu = s.nu, nx = s.nx, nv = s.nv;
+    s.H.topLeftCorner(nu, nu) = q.R;
+    s.H.bottomLeftCorner(nx, nu) = q.S.transpose();
+    s.H.topRightCorner(nu, nx) = q.S;
+    s.H.bottomRightCorner(nx, nx) = q.Q;
+    s.g.head(nu) = q.r;
+    s.g.tail(nx) = q.q;
     if (s.nx1 > 0) {
       s.AB.leftCols(nu) = q.B;
       s.AB.rightCols(nx) = q.A;
+      s.ABt.topRows(nv) = s.AB.transpose();
       s.b = q.b;
     }
-    s.DC.leftCols(nu) = q.D;
-    s.DC.rightCols(nx) = q.C;
-    s.has_c = s.ng > 0 && nx > 0 && (q.C.array() != 0.0).any();
+    // General rows [D C] by row, columns ascending.
+    std::fill(s.g_cnt.begin(), s.g_cnt.end(), 0);
+    for (int j = 0; j < nv; ++j) {
+      const double* col = j < nu ? q.D.data() + static_cast<Eigen::Index>(j) * s.ng
+                                 : q.C.data() + static_cast<Eigen::Index>(j - nu) * s.ng;
+      for (int r = 0; r < s.ng; ++r) {
+        if (col[r] == 0.0) continue;
+        const int at = r * nv + s.g_cnt[r]++;
+        s.g_col[at] = j;
+        s.g_val[at] = col[r];
+      }
+    }
     s.lo.head(nu) = q.lbu;
     s.up.head(nu) = q.ubu;
     s.lo.segment(nu, nx) = q.lbx;
@@ -255,7 +551,11 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
   const double s0 = settings_.initial_slack;
   for (Stage& s : stages_) {
     s.gval.head(s.nv) = s.v;
-    s.gval.tail(s.ng).noalias() = s.DC * s.v;
+    for (int r = 0; r < s.ng; ++r) {
+      double acc = 0.0;
+      for (int a = 0; a < s.g_cnt[r]; ++a) acc += s.g_val[r * s.nv + a] * s.v[s.g_col[r * s.nv + a]];
+      s.gval[s.nv + r] = acc;
+    }
     for (int i = 0; i < s.nr; ++i) {
       s.tl[i] = s.ml[i] ? std::max(s.gval[i] - s.lo[i], s0) : 1.0;
       s.tu[i] = s.mu[i] ? std::max(s.up[i] - s.gval[i], s0) : 1.0;
@@ -267,76 +567,20 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
 
 void RiccatiIpmSolver::Residuals(double* stat, double* eq, double* ineq) {
   const int n = static_cast<int>(stages_.size());
-  double rs = 0, re = 0, ri = 0, comp = 0;
-  comp_max_ = 0.0;
+  ResidualNorms norms;
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
-    s.gval.head(s.nv) = s.v;
-    s.gval.tail(s.ng).noalias() = s.DC.lazyProduct(s.v);
-    // y = λ_u − λ_l per row; G'y.
-    s.wr = s.lu - s.ll;
-    s.rv.noalias() = s.Hc.lazyProduct(s.v);
-    s.rv += s.gc + s.wr.head(s.nv);
-    s.rv.noalias() += s.DC.transpose().lazyProduct(s.wr.tail(s.ng));
-    if (s.nx1 > 0) {
-      s.rv.noalias() += s.AB.transpose().lazyProduct(s.pi);
-      s.rb.noalias() = s.AB.lazyProduct(s.v);
-      s.rb += s.b - stages_[k + 1].v.tail(s.nx1);
-      re = std::max(re, s.rb.lpNorm<Eigen::Infinity>());
-    }
-    if (k > 0) s.rv.tail(s.nx) -= stages_[k - 1].pi;
-    if (k == 0 && fixed_x0_) {
-      if (s.nu) rs = std::max(rs, s.rv.head(s.nu).lpNorm<Eigen::Infinity>());
-    } else if (s.nv) {
-      rs = std::max(rs, s.rv.lpNorm<Eigen::Infinity>());
-    }
-    s.rl = s.ml.cwiseProduct(s.gval - s.lo - s.tl);
-    s.ru = s.mu.cwiseProduct(s.up - s.gval - s.tu);
-    if (s.nr) ri = std::max({ri, s.rl.lpNorm<Eigen::Infinity>(), s.ru.lpNorm<Eigen::Infinity>()});
-    comp += s.ml.dot(s.tl.cwiseProduct(s.ll)) + s.mu.dot(s.tu.cwiseProduct(s.lu));
-    if (s.nr) {
-      comp_max_ = std::max({comp_max_, s.ml.cwiseProduct(s.tl.cwiseProduct(s.ll)).maxCoeff(),
-                            s.mu.cwiseProduct(s.tu.cwiseProduct(s.lu)).maxCoeff()});
-    }
+    const double* prev_pi = k > 0 ? stages_[k - 1].pi.data() : nullptr;
+    const double* x_next = s.nx1 > 0 ? stages_[k + 1].v.data() + stages_[k + 1].nu : nullptr;
+    s.kernels->residual(s, prev_pi, x_next, k == 0 && fixed_x0_, &norms);
   }
-  mu_ = num_sides_ ? comp / num_sides_ : 0.0;
-  *stat = rs;
-  *eq = re;
-  *ineq = ri;
-}
-
-template <int NX, int NU>
-bool RiccatiIpmSolver::FactorStage(Stage& s, const Stage* next, double reg, bool u_only) {
-  constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
-  using MatVV = Eigen::Matrix<double, NV, NV>;
-  using MatXV = Eigen::Matrix<double, NX, NV>;
-  using MatXX = Eigen::Matrix<double, NX, NX>;
-  const int nv = s.nv, nu = s.nu;
-  s.sigma = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu));
-  Eigen::Map<MatVV> L(s.L.data(), nv, nv);
-  L = Eigen::Map<const MatVV>(s.Hc.data(), nv, nv);
-  L.diagonal().array() += reg;
-  L.diagonal() += s.sigma.head(nv);
-  if (s.ng > 0) {
-    s.W = s.sigma.tail(s.ng).cwiseSqrt().asDiagonal() * s.DC;
-    if (s.has_c) {
-      L.noalias() += s.W.transpose().lazyProduct(s.W);
-    } else if (nu > 0) {
-      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, NU>> Wu(s.W.data(), s.ng, nu);
-      L.template topLeftCorner<NU, NU>(nu, nu).noalias() += Wu.transpose().lazyProduct(Wu);
-    }
-  }
-  if (next != nullptr && s.nx1 > 0) {
-    const int nx1 = s.nx1;
-    Eigen::Map<const MatXX, 0, Eigen::OuterStride<>> Lxx(
-        next->L.data() + next->nu * (next->nv + 1), nx1, nx1, Eigen::OuterStride<>(next->nv));
-    Eigen::Map<const MatXV> AB(s.AB.data(), nx1, nv);
-    Eigen::Map<MatXV> M(s.M.data(), nx1, nv);
-    M.noalias() = Lxx.transpose().lazyProduct(AB);  // Lxx has a zeroed upper triangle
-    L.template triangularView<Eigen::Lower>() += M.transpose().lazyProduct(M);  // lower half only
-  }
-  if (u_only) return CholeskyInPlace<NU>(s.L.data(), nu, nv);
-  return CholeskyInPlace<NV>(s.L.data(), nv, nv);
+  comp_max_ = norms.comp_max;
+  lam_max_ = norms.lam_max;
+  v_max_ = norms.v_max;
+  mu_ = num_sides_ ? norms.comp / num_sides_ : 0.0;
+  *stat = norms.stat;
+  *eq = norms.eq;
+  *ineq = norms.ineq;
 }
 
 bool RiccatiIpmSolver::Factorise() {
@@ -345,84 +589,9 @@ bool RiccatiIpmSolver::Factorise() {
   for (int k = n - 1; k >= 0; --k) {
     Stage& s = stages_[k];
     const Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    const bool u_only = (k == 0 && fixed_x0_);
-    if (!(this->*(s.factor))(s, next, reg, u_only)) return false;
+    if (!s.kernels->factor(s, next, reg, k == 0 && fixed_x0_)) return false;
   }
   return true;
-}
-
-template <int NX, int NU>
-void RiccatiIpmSolver::BackwardStage(Stage& s, const Stage* next, bool u_only) {
-  constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
-  using MatXV = Eigen::Matrix<double, NX, NV>;
-  using MatXX = Eigen::Matrix<double, NX, NX>;
-  using VecX = Eigen::Matrix<double, NX, 1>;
-  using VecV = Eigen::Matrix<double, NV, 1>;
-  const int nv = s.nv, nu = s.nu;
-  // r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
-  s.wr = s.ml.cwiseProduct((s.rcl + s.ll.cwiseProduct(s.rl)).cwiseQuotient(s.tl)) -
-         s.mu.cwiseProduct((s.rcu + s.lu.cwiseProduct(s.ru)).cwiseQuotient(s.tu));
-  Eigen::Map<VecV> lvec(s.lvec.data(), nv);
-  lvec = Eigen::Map<const VecV>(s.rv.data(), nv) + Eigen::Map<const VecV>(s.wr.data(), nv);
-  if (s.ng > 0) s.lvec.noalias() += s.DC.transpose().lazyProduct(s.wr.tail(s.ng));
-  if (next != nullptr && s.nx1 > 0) {
-    const int nx1 = s.nx1;
-    Eigen::Map<const MatXX, 0, Eigen::OuterStride<>> Lxx(
-        next->L.data() + next->nu * (next->nv + 1), nx1, nx1, Eigen::OuterStride<>(next->nv));
-    Eigen::Map<const MatXV> AB(s.AB.data(), nx1, nv);
-    Eigen::Map<VecX> tmp(s.tmp_nx1.data(), nx1), tmp2(s.tmp_nx1b.data(), nx1);
-    tmp.noalias() = Lxx.transpose().lazyProduct(Eigen::Map<const VecX>(s.rb.data(), nx1));
-    tmp += Eigen::Map<const VecX>(next->lvec.data() + next->nu, nx1);
-    tmp2.noalias() = Lxx.lazyProduct(tmp);
-    lvec.noalias() += AB.transpose().lazyProduct(tmp2);
-  }
-  if (u_only) {
-    LowerSolve<NU>(s.L.data(), nu, nv, s.lvec.data());
-  } else {
-    LowerSolve<NV>(s.L.data(), nv, nv, s.lvec.data());
-  }
-}
-
-template <int NX, int NU>
-void RiccatiIpmSolver::ForwardStage(Stage& s, Stage* next, bool u_only) {
-  constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
-  using MatXV = Eigen::Matrix<double, NX, NV>;
-  using MatXX = Eigen::Matrix<double, NX, NX>;
-  using MatXU = Eigen::Matrix<double, NX, NU>;
-  using VecX = Eigen::Matrix<double, NX, 1>;
-  using VecU = Eigen::Matrix<double, NU, 1>;
-  using VecV = Eigen::Matrix<double, NV, 1>;
-  const int nv = s.nv, nu = s.nu, nx = s.nx;
-  if (nu > 0) {
-    Eigen::Map<VecU> du(s.dv.data(), nu);
-    du = -Eigen::Map<const VecU>(s.lvec.data(), nu);
-    if (!u_only) {
-      Eigen::Map<const MatXU, 0, Eigen::OuterStride<>> Lxu(s.L.data() + nu, nx, nu,
-                                                           Eigen::OuterStride<>(nv));
-      du.noalias() -= Lxu.transpose().lazyProduct(Eigen::Map<const VecX>(s.dv.data() + nu, nx));
-    }
-    LowerTransposeSolve<NU>(s.L.data(), nu, nv, s.dv.data());
-  }
-  if (next != nullptr && s.nx1 > 0) {
-    const int nx1 = s.nx1;
-    Eigen::Map<const MatXV> AB(s.AB.data(), nx1, nv);
-    Eigen::Map<VecX> dx1(next->dv.data() + next->nu, nx1);
-    dx1.noalias() = AB.lazyProduct(Eigen::Map<const VecV>(s.dv.data(), nv));
-    dx1 += Eigen::Map<const VecX>(s.rb.data(), nx1);
-    Eigen::Map<const MatXX, 0, Eigen::OuterStride<>> Lxx(
-        next->L.data() + next->nu * (next->nv + 1), nx1, nx1, Eigen::OuterStride<>(next->nv));
-    Eigen::Map<VecX> tmp(s.tmp_nx1.data(), nx1);
-    tmp.noalias() = Lxx.transpose().lazyProduct(dx1);
-    tmp += Eigen::Map<const VecX>(next->lvec.data() + next->nu, nx1);
-    Eigen::Map<VecX>(s.dpi.data(), nx1).noalias() = Lxx.lazyProduct(tmp);
-  }
-  // Slack and multiplier steps.
-  s.gval.head(nv) = s.dv;
-  if (s.ng > 0) s.gval.tail(s.ng).noalias() = s.DC.lazyProduct(s.dv);
-  s.dtl = s.ml.cwiseProduct(s.gval + s.rl);
-  s.dtu = s.mu.cwiseProduct(s.ru - s.gval);
-  s.dll = -s.ml.cwiseProduct((s.rcl + s.ll.cwiseProduct(s.dtl)).cwiseQuotient(s.tl));
-  s.dlu = -s.mu.cwiseProduct((s.rcu + s.lu.cwiseProduct(s.dtu)).cwiseQuotient(s.tu));
 }
 
 // Solves the Newton system for the current rcl/rcu (complementarity right-hand sides),
@@ -432,35 +601,34 @@ void RiccatiIpmSolver::SolveNewton() {
   for (int k = n - 1; k >= 0; --k) {
     Stage& s = stages_[k];
     const Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    (this->*(s.backward))(s, next, k == 0 && fixed_x0_);
+    s.kernels->backward(s, next, k == 0 && fixed_x0_);
   }
   Stage& first = stages_[0];
   if (fixed_x0_) {
     first.dv.tail(first.nx).setZero();
   } else {
-    first.dv.tail(first.nx) = -first.lvec.tail(first.nx);
-    LowerTransposeSolve<Eigen::Dynamic>(first.L.data() + first.nu * (first.nv + 1), first.nx,
-                                        first.nv, first.dv.data() + first.nu);
+    first.dv.tail(first.nx) = -first.lvec.segment(first.nu, first.nx);
+    LowerTransposeSolve<Eigen::Dynamic>(first.L.data() + first.nu * (first.ldv + 1), first.nx,
+                                        first.ldv, first.dv.data() + first.nu);
   }
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
     Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    (this->*(s.forward))(s, next, k == 0 && fixed_x0_);
+    s.kernels->forward(s, next, k == 0 && fixed_x0_);
   }
 }
 
 double RiccatiIpmSolver::MaxStep() const {
+  // Absent sides have Δt = Δλ = 0, so no masks are needed.
   double alpha = 1.0;
   for (const Stage& s : stages_) {
+    const double *tl = s.tl.data(), *tu = s.tu.data(), *ll = s.ll.data(), *lu = s.lu.data();
+    const double *dtl = s.dtl.data(), *dtu = s.dtu.data(), *dll = s.dll.data(), *dlu = s.dlu.data();
     for (int i = 0; i < s.nr; ++i) {
-      if (s.ml[i]) {
-        if (s.dtl[i] < 0) alpha = std::min(alpha, -s.tl[i] / s.dtl[i]);
-        if (s.dll[i] < 0) alpha = std::min(alpha, -s.ll[i] / s.dll[i]);
-      }
-      if (s.mu[i]) {
-        if (s.dtu[i] < 0) alpha = std::min(alpha, -s.tu[i] / s.dtu[i]);
-        if (s.dlu[i] < 0) alpha = std::min(alpha, -s.lu[i] / s.dlu[i]);
-      }
+      if (dtl[i] < 0) alpha = std::min(alpha, -tl[i] / dtl[i]);
+      if (dll[i] < 0) alpha = std::min(alpha, -ll[i] / dll[i]);
+      if (dtu[i] < 0) alpha = std::min(alpha, -tu[i] / dtu[i]);
+      if (dlu[i] < 0) alpha = std::min(alpha, -lu[i] / dlu[i]);
     }
   }
   return alpha;
@@ -478,10 +646,14 @@ void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
     solution_.y_bx[k] = s.wr.segment(s.nu, s.nx);
     solution_.y_g[k] = s.wr.tail(s.ng);
     if (s.nx1 > 0) solution_.pi[k] = s.pi;
-    s.tmp_nv.noalias() = s.Hc * s.v;
-    obj += 0.5 * s.v.dot(s.tmp_nv) + s.gc.dot(s.v);
+    s.tmp_nv.noalias() = s.H * s.v;
+    obj += 0.5 * s.v.dot(s.tmp_nv) + s.g.dot(s.v);
     s.gval.head(s.nv) = s.v;
-    s.gval.tail(s.ng).noalias() = s.DC * s.v;
+    for (int r = 0; r < s.ng; ++r) {
+      double acc = 0.0;
+      for (int a = 0; a < s.g_cnt[r]; ++a) acc += s.g_val[r * s.nv + a] * s.v[s.g_col[r * s.nv + a]];
+      s.gval[s.nv + r] = acc;
+    }
     for (int i = 0; i < s.nr; ++i) {
       if (s.ml[i]) viol = std::max(viol, s.lo[i] - s.gval[i]);
       if (s.mu[i]) viol = std::max(viol, s.gval[i] - s.up[i]);
@@ -490,9 +662,12 @@ void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
   if (fixed_x0_) {
     // Multiplier of x_0 = x0 from stationarity in x_0: Q x0 + S'u + q + A'π + C'y_g + y = 0.
     Stage& s = stages_[0];
-    s.tmp_nv.noalias() = s.Hc * s.v;
-    s.tmp_nv += s.gc;
-    s.tmp_nv.noalias() += s.DC.transpose() * s.wr.tail(s.ng);
+    s.tmp_nv.noalias() = s.H * s.v;
+    s.tmp_nv += s.g;
+    for (int r = 0; r < s.ng; ++r) {
+      const double w = s.wr[s.nv + r];
+      for (int a = 0; a < s.g_cnt[r]; ++a) s.tmp_nv[s.g_col[r * s.nv + a]] += s.g_val[r * s.nv + a] * w;
+    }
     if (s.nx1 > 0) s.tmp_nv.noalias() += s.AB.transpose() * s.pi;
     solution_.y_bx[0] = -s.tmp_nv.tail(s.nx);
   }
@@ -533,7 +708,7 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
   // Tolerance scales from the data.
   double grad_norm = 0, b_norm = 0, bound_norm = 0;
   for (const Stage& s : stages_) {
-    if (s.nv) grad_norm = std::max(grad_norm, s.gc.lpNorm<Eigen::Infinity>());
+    if (s.nv) grad_norm = std::max(grad_norm, s.g.lpNorm<Eigen::Infinity>());
     if (s.nx1) b_norm = std::max(b_norm, s.b.lpNorm<Eigen::Infinity>());
     for (int i = 0; i < s.nr; ++i) {
       if (s.ml[i]) bound_norm = std::max(bound_norm, std::abs(s.lo[i]));
@@ -563,16 +738,11 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       break;
     }
     if (iter >= settings_.common.max_iterations) break;
-    double lam_max = 0, v_max = 0;
-    for (const Stage& s : stages_) {
-      if (s.nr) lam_max = std::max({lam_max, s.ll.lpNorm<Eigen::Infinity>(), s.lu.lpNorm<Eigen::Infinity>()});
-      if (s.nv) v_max = std::max(v_max, s.v.lpNorm<Eigen::Infinity>());
-    }
-    if (lam_max > big * std::max(1.0, grad_norm)) {
+    if (lam_max_ > big * std::max(1.0, grad_norm)) {
       status = SolveStatus::kPrimalInfeasible;
       break;
     }
-    if (v_max > big * std::max({1.0, bound_norm, b_norm})) {
+    if (v_max_ > big * std::max({1.0, bound_norm, b_norm})) {
       status = SolveStatus::kDualInfeasible;
       break;
     }
@@ -591,39 +761,45 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
     }
     // Predictor (affine scaling) step.
     for (Stage& s : stages_) {
-      s.rcl = s.ml.cwiseProduct(s.tl.cwiseProduct(s.ll));
-      s.rcu = s.mu.cwiseProduct(s.tu.cwiseProduct(s.lu));
+      for (int i = 0; i < s.nr; ++i) {
+        s.rcl[i] = s.tl[i] * s.ll[i];  // λ = 0 on absent sides
+        s.rcu[i] = s.tu[i] * s.lu[i];
+      }
     }
     SolveNewton();
     double alpha = MaxStep();
     if (num_sides_ > 0) {
       double mu_aff = 0;
-      for (Stage& s : stages_) {
-        mu_aff += s.ml.dot((s.tl + alpha * s.dtl).cwiseProduct(s.ll + alpha * s.dll)) +
-                  s.mu.dot((s.tu + alpha * s.dtu).cwiseProduct(s.lu + alpha * s.dlu));
+      for (const Stage& s : stages_) {
+        for (int i = 0; i < s.nr; ++i) {
+          mu_aff += (s.tl[i] + alpha * s.dtl[i]) * (s.ll[i] + alpha * s.dll[i]) +
+                    (s.tu[i] + alpha * s.dtu[i]) * (s.lu[i] + alpha * s.dlu[i]);
+        }
       }
       mu_aff /= num_sides_;
       const double ratio = std::clamp(mu_aff / std::max(mu_, 1e-300), 0.0, 1.0);
       // Centring target σμ, floored at a tenth of the μ tolerance so that λ/t does not
       // grow far past what the termination test needs.
       const double sigma_mu = std::max(ratio * ratio * ratio * mu_, 0.1 * eps_mu);
-      // Corrector: rc = tλ + Δt_aff Δλ_aff − σμ.
+      // Corrector: rc = tλ + Δt_aff Δλ_aff − σμ (the factorisation is reused).
       for (Stage& s : stages_) {
-        s.rcl = s.ml.cwiseProduct(s.tl.cwiseProduct(s.ll) + s.dtl.cwiseProduct(s.dll) -
-                                  Eigen::VectorXd::Constant(s.nr, sigma_mu));
-        s.rcu = s.mu.cwiseProduct(s.tu.cwiseProduct(s.lu) + s.dtu.cwiseProduct(s.dlu) -
-                                  Eigen::VectorXd::Constant(s.nr, sigma_mu));
+        for (int i = 0; i < s.nr; ++i) {
+          s.rcl[i] = s.ml[i] * (s.tl[i] * s.ll[i] + s.dtl[i] * s.dll[i] - sigma_mu);
+          s.rcu[i] = s.mu[i] * (s.tu[i] * s.lu[i] + s.dtu[i] * s.dlu[i] - sigma_mu);
+        }
       }
       SolveNewton();
       alpha = std::min(1.0, tau * MaxStep());
     }
     for (Stage& s : stages_) {
-      s.v += alpha * s.dv;
-      s.pi += alpha * s.dpi;
-      s.tl += alpha * s.dtl;
-      s.tu += alpha * s.dtu;
-      s.ll += alpha * s.dll;
-      s.lu += alpha * s.dlu;
+      for (int i = 0; i < s.nv; ++i) s.v[i] += alpha * s.dv[i];
+      for (int i = 0; i < s.nx1; ++i) s.pi[i] += alpha * s.dpi[i];
+      for (int i = 0; i < s.nr; ++i) {
+        s.tl[i] += alpha * s.dtl[i];
+        s.tu[i] += alpha * s.dtu[i];
+        s.ll[i] += alpha * s.dll[i];
+        s.lu[i] += alpha * s.dlu[i];
+      }
     }
     if (alpha < settings_.min_step) {
       if (++stall >= settings_.max_stall_iterations) {

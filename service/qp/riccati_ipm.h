@@ -75,26 +75,30 @@ class RiccatiIpmSolver {
   double complementarity() const { return mu_; }
 
  private:
+  struct KernelTable;  // per-stage kernel entry points (fixed-size or dynamic), in the .cc
+  template <int NX, int NU>
+  struct StageKernels;
+  // Per-stage data and workspace. Stage variables v = [u; x] (nv = nu + nx); rows
+  // r = [u bounds; x bounds; general rows] (nr = nv + ng). Matrices used by the
+  // vectorised kernels have a leading dimension ldv >= nv (nv rounded up to 4, rows
+  // beyond nv kept zero).
   struct Stage {
-    int nx = 0, nu = 0, ng = 0, nx1 = 0, nv = 0, nr = 0;
-    bool has_c = false;
-    Eigen::MatrixXd Hc, AB, DC, L, M, W;
-    Eigen::VectorXd gc, b, lo, up, ml, mu;
-    Eigen::VectorXd v, dv, pi, dpi, rv, rvt, rb, lvec, tmp_nx1, tmp_nx1b, tmp_nv;
+    int nx = 0, nu = 0, ng = 0, nx1 = 0, nv = 0, nr = 0, ldv = 0;
+    Eigen::MatrixXd H;    // nv×nv stage Hessian [R S; S' Q].
+    Eigen::MatrixXd AB;   // nx1×nv [B A].
+    Eigen::MatrixXd ABt;  // ldv×nx1 [B A]'.
+    Eigen::MatrixXd L;    // ldv×nv Cholesky factor of the stage Riccati matrix (lower).
+    Eigen::MatrixXd Mt;   // ldv×nx1 [B A]' L_{k+1,xx}.
+    // General rows [D C] by row, sparse: row r holds g_cnt[r] entries at r*nv.
+    std::vector<int> g_cnt, g_col;
+    std::vector<double> g_val;
+    Eigen::VectorXd g, b, lo, up, ml, mu;
+    Eigen::VectorXd v, dv, pi, dpi, rv, rb, lvec, tmp_nx1, tmp_nv;
     Eigen::VectorXd gval, tl, tu, ll, lu, rl, ru, dtl, dtu, dll, dlu, rcl, rcu, sigma, wr;
-    Eigen::VectorXd dtl_aff, dtu_aff, dll_aff, dlu_aff;
-    // Stage kernels (fixed-size instantiations where the sizes allow).
-    bool (RiccatiIpmSolver::*factor)(Stage&, const Stage*, double, bool) = nullptr;
-    void (RiccatiIpmSolver::*backward)(Stage&, const Stage*, bool) = nullptr;
-    void (RiccatiIpmSolver::*forward)(Stage&, Stage*, bool) = nullptr;
+    Eigen::VectorXd itl, itu;  // ml/tl, mu/tu (0 on absent sides)
+    const KernelTable* kernels = nullptr;
   };
   void ChooseKernels(Stage& s);
-  template <int NX, int NU>
-  bool FactorStage(Stage& s, const Stage* next, double reg, bool u_only);
-  template <int NX, int NU>
-  void BackwardStage(Stage& s, const Stage* next, bool u_only);
-  template <int NX, int NU>
-  void ForwardStage(Stage& s, Stage* next, bool u_only);
   bool SizesMatch(const OcpQp& qp) const;
   void Load(const OcpQp& qp);
   void Initialise(const OcpQp& qp);
@@ -114,6 +118,8 @@ class RiccatiIpmSolver {
   int num_sides_ = 0;
   double mu_ = 0.0;
   double comp_max_ = 0.0;
+  double lam_max_ = 0.0;  // max λ at the last Residuals()
+  double v_max_ = 0.0;    // max |v| at the last Residuals()
   double equality_margin_ = 0.0;
 };
 
