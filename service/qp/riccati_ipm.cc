@@ -30,10 +30,11 @@ bool CholeskyInPlace(double* a, int n_runtime, int ld) {
     const double inv = 1.0 / s;
     cj[j] = s;
     for (int i = j + 1; i < n; ++i) cj[i] *= inv;
+    const double* __restrict cjr = cj;
     for (int c = j + 1; c < n; ++c) {
-      double* cc = a + c * ld;
-      const double f = cj[c];
-      for (int i = c; i < n; ++i) cc[i] -= f * cj[i];
+      double* __restrict cc = a + c * ld;
+      const double f = cjr[c];
+      for (int i = c; i < n; ++i) cc[i] -= f * cjr[i];
     }
   }
   return true;
@@ -60,6 +61,42 @@ void LowerTransposeSolve(const double* L, int n_runtime, int ld, double* x) {
     double acc = x[j];
     for (int i = j + 1; i < n; ++i) acc -= cj[i] * x[i];
     x[j] = acc / cj[j];
+  }
+}
+
+// y[0:m] += A[0:m, 0:n] x: A column-major with leading dimension lda, x with stride incx.
+// M, N: compile-time m, n or Eigen::Dynamic; with a fixed M, y is accumulated in
+// registers (axpy form: no floating-point reductions, which would not vectorise).
+using Vec4 = double __attribute__((vector_size(32)));  // one AVX register
+inline Vec4 Load4(const double* p) {
+  Vec4 v;
+  __builtin_memcpy(&v, p, sizeof(v));
+  return v;
+}
+inline void Store4(double* p, Vec4 v) { __builtin_memcpy(p, &v, sizeof(v)); }
+
+template <int M, int N>
+inline void Gemv(int m_rt, int n_rt, const double* __restrict A, int lda,
+                 const double* __restrict x, int incx, double* __restrict y) {
+  const int n = (N == Eigen::Dynamic) ? n_rt : N;
+  if constexpr (M != Eigen::Dynamic && M % 4 == 0) {
+    constexpr int kBlocks = M / 4;
+    Vec4 acc[kBlocks];
+    for (int b = 0; b < kBlocks; ++b) acc[b] = Load4(y + 4 * b);
+    for (int j = 0; j < n; ++j) {
+      const double f = x[j * incx];
+      const Vec4 fv = {f, f, f, f};
+      const double* __restrict a = A + j * lda;
+      for (int b = 0; b < kBlocks; ++b) acc[b] += Load4(a + 4 * b) * fv;
+    }
+    for (int b = 0; b < kBlocks; ++b) Store4(y + 4 * b, acc[b]);
+  } else {
+    const int m = (M == Eigen::Dynamic) ? m_rt : M;
+    for (int j = 0; j < n; ++j) {
+      const double f = x[j * incx];
+      const double* __restrict a = A + j * lda;
+      for (int i = 0; i < m; ++i) y[i] += a[i] * f;
+    }
   }
 }
 
@@ -146,8 +183,10 @@ struct RiccatiIpmSolver::StageKernels {
     }
   }
 
+  static constexpr int kLd = kFixed ? RoundUp4(NX + NU) : Eigen::Dynamic;
+
   static bool Factor(Stage& s, const Stage* next, double reg, bool u_only) {
-    const int nv = Nv(s), nu = Nu(s), ld = Ld(s), nr = s.nr;
+    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
     const double *ml = s.ml.data(), *mu = s.mu.data(), *tl = s.tl.data(), *tu = s.tu.data();
     const double *ll = s.ll.data(), *lu = s.lu.data();
     double *itl = s.itl.data(), *itu = s.itu.data(), *sigma = s.sigma.data();
@@ -157,10 +196,10 @@ struct RiccatiIpmSolver::StageKernels {
       itu[i] = c;
       sigma[i] = ll[i] * a + lu[i] * c;
     }
-    double* L = s.L.data();
-    const double* H = s.H.data();
+    double* __restrict L = s.L.data();
+    const double* __restrict H = s.H.data();
     for (int j = 0; j < nv; ++j) {
-      for (int i = 0; i < nv; ++i) L[i + j * ld] = H[i + j * nv];
+      for (int i = 0; i < nv; ++i) L[i + j * ld] = H[i + j * ld];
       L[j + j * ld] += reg + sigma[j];
     }
     // General rows: Σ σ_r g_r g_r' (lower triangle; columns ascend within a row).
@@ -180,32 +219,28 @@ struct RiccatiIpmSolver::StageKernels {
       const int n1 = Nx1(s), ld1 = next->ldv;
       const double* Lx = next->L.data() + next->nu * (ld1 + 1);  // L_{k+1,xx}, lower
       const double* ABt = s.ABt.data();
-      double* Mt = s.Mt.data();
+      double* __restrict Mt = s.Mt.data();
       // Mt = [B A]' L_{k+1,xx} (ld×n1; padding rows stay zero).
       for (int c = 0; c < n1; ++c) {
         double* mc = Mt + c * ld;
         for (int r = 0; r < ld; ++r) mc[r] = 0.0;
-        for (int i = c; i < n1; ++i) {
-          const double f = Lx[i + c * ld1];
-          const double* a = ABt + i * ld;
-          for (int r = 0; r < ld; ++r) mc[r] += a[r] * f;
-        }
+        Gemv<kLd, Eigen::Dynamic>(ld, n1 - c, ABt + c * ld, ld, Lx + c * (ld1 + 1), 1, mc);
       }
-      // L += Mt Mt' on the lower triangle (a few entries above it, rounded to a multiple
-      // of 4 rows, are written too; they are never read).
+      // L(:, j) += Mt Mt(j, :)' (whole columns; only the lower triangle is read later).
       const int ncol = u_only ? nu : nv;
-      for (int j = 0; j < ncol; ++j) {
-        double* lj = L + j * ld;
-        const int r0 = j & ~3;
-        for (int c = 0; c < n1; ++c) {
-          const double* mc = Mt + c * ld;
-          const double f = mc[j];
-          for (int r = r0; r < ld; ++r) lj[r] += mc[r] * f;
-        }
-      }
+      for (int j = 0; j < ncol; ++j) Gemv<kLd, kNx>(ld, n1, Mt, ld, Mt + j, ld, L + j * ld);
     }
     if (u_only) return CholeskyInPlace<kNu>(L, nu, ld);
-    return CholeskyInPlace<kNv>(L, nv, ld);
+    if (!CholeskyInPlace<kNv>(L, nv, ld)) return false;
+    // Zero the strict upper triangle of L_xx and store U = L_xx', so that the solves
+    // can use both in whole-column (vectorised) products.
+    double* __restrict U = s.U.data();
+    double* __restrict Lx = L + nu * (ld + 1);
+    for (int c = 0; c < nx; ++c) {
+      for (int i = 0; i < c; ++i) Lx[i + c * ld] = 0.0;
+      for (int i = 0; i < nx; ++i) U[c + i * nx] = Lx[i + c * ld];
+    }
+    return true;
   }
 
   static void Backward(Stage& s, const Stage* next, bool u_only) {
@@ -221,24 +256,13 @@ struct RiccatiIpmSolver::StageKernels {
     for (int i = 0; i < nv; ++i) l[i] = rv[i] + wr[i];
     RowsTransposeTimes(s, wr + nv, l);
     if (next != nullptr && s.nx1 > 0) {
-      const int n1 = Nx1(s), ld1 = next->ldv;
-      const double* Lx = next->L.data() + next->nu * (ld1 + 1);
-      const double* ln = next->lvec.data() + next->nu;
-      const double* rb = s.rb.data();
+      const int n1 = Nx1(s);
       double* t = s.tmp_nx1.data();
       // t = L_{k+1,xx}' b̃ + l_{k+1,x};  l += [B A]' L_{k+1,xx} t = Mt t.
-      for (int c = 0; c < n1; ++c) {
-        const double* lc = Lx + c * ld1;
-        double acc = ln[c];
-        for (int i = c; i < n1; ++i) acc += lc[i] * rb[i];
-        t[c] = acc;
-      }
-      const double* Mt = s.Mt.data();
-      for (int c = 0; c < n1; ++c) {
-        const double f = t[c];
-        const double* mc = Mt + c * ld;
-        for (int r = 0; r < ld; ++r) l[r] += mc[r] * f;
-      }
+      const double* ln = next->lvec.data() + next->nu;
+      for (int c = 0; c < n1; ++c) t[c] = ln[c];
+      Gemv<kNx, kNx>(n1, n1, next->U.data(), n1, s.rb.data(), 1, t);
+      Gemv<kLd, kNx>(ld, n1, s.Mt.data(), ld, t, 1, l);
     }
     if (u_only) {
       LowerSolve<kNu>(s.L.data(), nu, ld, l);
@@ -267,31 +291,19 @@ struct RiccatiIpmSolver::StageKernels {
     if (next != nullptr && s.nx1 > 0) {
       const int n1 = Nx1(s), ld1 = next->ldv;
       double* dx1 = next->dv.data() + next->nu;
-      const double* AB = s.AB.data();
       const double* rb = s.rb.data();
       for (int i = 0; i < n1; ++i) dx1[i] = rb[i];
-      for (int j = 0; j < nv; ++j) {
-        const double f = dv[j];
-        const double* a = AB + j * n1;
-        for (int i = 0; i < n1; ++i) dx1[i] += a[i] * f;
-      }
+      Gemv<kNx, kNv>(n1, nv, s.AB.data(), n1, dv, 1, dx1);
       // Δπ = L_{k+1,xx}(L_{k+1,xx}' Δx_{k+1} + l_{k+1,x}).
-      const double* Lx = next->L.data() + next->nu * (ld1 + 1);
       const double* ln = next->lvec.data() + next->nu;
       double* t = s.tmp_nx1.data();
       double* dpi = s.dpi.data();
       for (int c = 0; c < n1; ++c) {
-        const double* lc = Lx + c * ld1;
-        double acc = ln[c];
-        for (int i = c; i < n1; ++i) acc += lc[i] * dx1[i];
-        t[c] = acc;
+        t[c] = ln[c];
         dpi[c] = 0.0;
       }
-      for (int c = 0; c < n1; ++c) {
-        const double* lc = Lx + c * ld1;
-        const double f = t[c];
-        for (int i = c; i < n1; ++i) dpi[i] += lc[i] * f;
-      }
+      Gemv<kNx, kNx>(n1, n1, next->U.data(), n1, dx1, 1, t);
+      Gemv<kNx, kNx>(n1, n1, next->L.data() + next->nu * (ld1 + 1), ld1, t, 1, dpi);
     }
     // Slack and multiplier steps.
     double* gv = s.gval.data();
@@ -322,29 +334,14 @@ struct RiccatiIpmSolver::StageKernels {
     for (int i = 0; i < nr; ++i) y[i] = lu[i] - ll[i];  // y = λ_u − λ_l per row
     for (int i = 0; i < nv; ++i) rv[i] = g[i] + y[i];
     RowsTransposeTimes(s, y + nv, rv);
-    for (int j = 0; j < nv; ++j) {
-      const double f = v[j];
-      const double* h = H + j * nv;
-      for (int i = 0; i < nv; ++i) rv[i] += h[i] * f;
-    }
+    Gemv<kLd, kNv>(ld, nv, H, ld, v, 1, rv);
     if (s.nx1 > 0) {
       const int n1 = Nx1(s);
-      const double* pi = s.pi.data();
-      const double* ABt = s.ABt.data();
-      for (int c = 0; c < n1; ++c) {
-        const double f = pi[c];
-        const double* a = ABt + c * ld;
-        for (int i = 0; i < nv; ++i) rv[i] += a[i] * f;
-      }
+      Gemv<kLd, kNx>(ld, n1, s.ABt.data(), ld, s.pi.data(), 1, rv);
       double* rb = s.rb.data();
       const double* b = s.b.data();
-      const double* AB = s.AB.data();
       for (int i = 0; i < n1; ++i) rb[i] = b[i] - x_next[i];
-      for (int j = 0; j < nv; ++j) {
-        const double f = v[j];
-        const double* a = AB + j * n1;
-        for (int i = 0; i < n1; ++i) rb[i] += a[i] * f;
-      }
+      Gemv<kNx, kNv>(n1, nv, s.AB.data(), n1, v, 1, rb);
       double eq = out->eq;
       for (int i = 0; i < n1; ++i) eq = std::max(eq, std::abs(rb[i]));
       out->eq = eq;
@@ -421,16 +418,18 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.nv = s.nu + s.nx;
     s.nr = s.nv + s.ng;
     s.ldv = RoundUp4(s.nv);
-    s.H.setZero(s.nv, s.nv);
+    s.H.setZero(s.ldv, s.nv);
     s.AB.setZero(s.nx1, s.nv);
     s.ABt.setZero(s.ldv, s.nx1);
     s.L.setZero(s.ldv, s.nv);
     s.Mt.setZero(s.ldv, s.nx1);
+    s.U.setZero(s.nx, s.nx);
     s.g_cnt.assign(s.ng, 0);
     s.g_col.assign(static_cast<size_t>(s.ng) * s.nv, 0);
     s.g_val.assign(static_cast<size_t>(s.ng) * s.nv, 0.0);
-    for (Eigen::VectorXd* v : {&s.g, &s.v, &s.dv, &s.rv, &s.tmp_nv}) v->setZero(s.nv);
+    for (Eigen::VectorXd* v : {&s.g, &s.v, &s.dv, &s.tmp_nv}) v->setZero(s.nv);
     s.lvec.setZero(s.ldv);
+    s.rv.setZero(s.ldv);
     for (Eigen::VectorXd* v : {&s.b, &s.pi, &s.dpi, &s.rb, &s.tmp_nx1}) v->setZero(s.nx1);
     for (Eigen::VectorXd* v : {&s.lo, &s.up, &s.ml, &s.mu, &s.gval, &s.tl, &s.tu, &s.ll, &s.lu,
                                &s.rl, &s.ru, &s.dtl, &s.dtu, &s.dll, &s.dlu, &s.rcl, &s.rcu,
@@ -477,10 +476,10 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
     const OcpStage& q = qp.stages[k];
     Stage& s = stages_[k];
     const int nu = s.nu, nx = s.nx, nv = s.nv;
-    s.H.topLeftCorner(nu, nu) = q.R;
-    s.H.bottomLeftCorner(nx, nu) = q.S.transpose();
-    s.H.topRightCorner(nu, nx) = q.S;
-    s.H.bottomRightCorner(nx, nx) = q.Q;
+    s.H.block(0, 0, nu, nu) = q.R;
+    s.H.block(nu, 0, nx, nu) = q.S.transpose();
+    s.H.block(0, nu, nu, nx) = q.S;
+    s.H.block(nu, nu, nx, nx) = q.Q;
     s.g.head(nu) = q.r;
     s.g.tail(nx) = q.q;
     if (s.nx1 > 0) {
@@ -646,7 +645,7 @@ void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
     solution_.y_bx[k] = s.wr.segment(s.nu, s.nx);
     solution_.y_g[k] = s.wr.tail(s.ng);
     if (s.nx1 > 0) solution_.pi[k] = s.pi;
-    s.tmp_nv.noalias() = s.H * s.v;
+    s.tmp_nv.noalias() = s.H.topRows(s.nv) * s.v;
     obj += 0.5 * s.v.dot(s.tmp_nv) + s.g.dot(s.v);
     s.gval.head(s.nv) = s.v;
     for (int r = 0; r < s.ng; ++r) {
@@ -662,7 +661,7 @@ void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
   if (fixed_x0_) {
     // Multiplier of x_0 = x0 from stationarity in x_0: Q x0 + S'u + q + A'π + C'y_g + y = 0.
     Stage& s = stages_[0];
-    s.tmp_nv.noalias() = s.H * s.v;
+    s.tmp_nv.noalias() = s.H.topRows(s.nv) * s.v;
     s.tmp_nv += s.g;
     for (int r = 0; r < s.ng; ++r) {
       const double w = s.wr[s.nv + r];

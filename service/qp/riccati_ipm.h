@@ -84,11 +84,12 @@ class RiccatiIpmSolver {
   // beyond nv kept zero).
   struct Stage {
     int nx = 0, nu = 0, ng = 0, nx1 = 0, nv = 0, nr = 0, ldv = 0;
-    Eigen::MatrixXd H;    // nv×nv stage Hessian [R S; S' Q].
+    Eigen::MatrixXd H;    // ldv×nv stage Hessian [R S; S' Q] (rows >= nv zero).
     Eigen::MatrixXd AB;   // nx1×nv [B A].
     Eigen::MatrixXd ABt;  // ldv×nx1 [B A]'.
     Eigen::MatrixXd L;    // ldv×nv Cholesky factor of the stage Riccati matrix (lower).
     Eigen::MatrixXd Mt;   // ldv×nx1 [B A]' L_{k+1,xx}.
+    Eigen::MatrixXd U;    // nx×nx L_xx' (upper triangular, explicit zeros below).
     // General rows [D C] by row, sparse: row r holds g_cnt[r] entries at r*nv.
     std::vector<int> g_cnt, g_col;
     std::vector<double> g_val;
