@@ -75,6 +75,42 @@ inline Vec4 Load4(const double* p) {
 }
 inline void Store4(double* p, Vec4 v) { __builtin_memcpy(p, &v, sizeof(v)); }
 
+// Cholesky for a compile-time size N with leading dimension LD (a multiple of 4), on the
+// unscaled columns (A = L̃ D L̃'): only one division per pivot lies on the dependency
+// chain from one column to the next (a square root and a division per pivot did, which
+// made the factorisation latency-bound); the square roots are taken afterwards, all
+// independent. Whole 4-row blocks are updated, so a few entries above the diagonal are
+// written too (never read). Rows LD > i >= N must be zero; they stay zero.
+template <int N, int LD>
+bool CholeskyFixed(double* a) {
+  static_assert(LD % 4 == 0 && LD >= N, "LD must be a multiple of 4, >= N");
+  constexpr int kBlocks = LD / 4;
+  double dinv[N > 0 ? N : 1];
+  for (int j = 0; j < N; ++j) {
+    double* __restrict cj = a + j * LD;
+    const double d = cj[j];
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    const double r = 1.0 / d;
+    dinv[j] = r;
+    for (int c = j + 1; c < N; ++c) {
+      double* __restrict cc = a + c * LD;
+      const double f = cj[c] * r;
+      const Vec4 fv = {f, f, f, f};
+      for (int b = c / 4; b < kBlocks; ++b)
+        Store4(cc + 4 * b, Load4(cc + 4 * b) - Load4(cj + 4 * b) * fv);
+    }
+  }
+  for (int j = 0; j < N; ++j) {
+    double* __restrict cj = a + j * LD;
+    const double is = std::sqrt(dinv[j]);  // 1/sqrt(d_j)
+    const double s = cj[j] * is;
+    const Vec4 iv = {is, is, is, is};
+    for (int b = j / 4; b < kBlocks; ++b) Store4(cj + 4 * b, Load4(cj + 4 * b) * iv);
+    cj[j] = s;
+  }
+  return true;
+}
+
 template <int M, int N>
 inline void Gemv(int m_rt, int n_rt, const double* __restrict A, int lda,
                  const double* __restrict x, int incx, double* __restrict y) {
@@ -185,6 +221,15 @@ struct RiccatiIpmSolver::StageKernels {
 
   static constexpr int kLd = kFixed ? RoundUp4(NX + NU) : Eigen::Dynamic;
 
+  template <int N>
+  static bool Cholesky(double* L, int n, int ld) {
+    if constexpr (kFixed) {
+      return CholeskyFixed<N, kLd>(L);
+    } else {
+      return CholeskyInPlace<Eigen::Dynamic>(L, n, ld);
+    }
+  }
+
   static bool Factor(Stage& s, const Stage* next, double reg, bool u_only) {
     const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
     const double *ml = s.ml.data(), *mu = s.mu.data(), *tl = s.tl.data(), *tu = s.tu.data();
@@ -230,8 +275,8 @@ struct RiccatiIpmSolver::StageKernels {
       const int ncol = u_only ? nu : nv;
       for (int j = 0; j < ncol; ++j) Gemv<kLd, kNx>(ld, n1, Mt, ld, Mt + j, ld, L + j * ld);
     }
-    if (u_only) return CholeskyInPlace<kNu>(L, nu, ld);
-    if (!CholeskyInPlace<kNv>(L, nv, ld)) return false;
+    if (u_only) return Cholesky<kNu>(L, nu, ld);
+    if (!Cholesky<kNv>(L, nv, ld)) return false;
     // Zero the strict upper triangle of L_xx and store U = L_xx', so that the solves
     // can use both in whole-column (vectorised) products.
     double* __restrict U = s.U.data();
