@@ -19,8 +19,9 @@ constexpr int RoundUp4(int n) { return (n + 3) & ~3; }
 // (N = Eigen::Dynamic: the runtime n), so the compiler can unroll and vectorise them.
 // Only the lower triangle of a factor is read or written; the strict upper triangle of
 // the storage holds garbage.
+// inv_diag receives 1 / L(j, j).
 template <int N>
-bool CholeskyInPlace(double* a, int n_runtime, int ld) {
+bool CholeskyInPlace(double* a, int n_runtime, int ld, double* inv_diag) {
   const int n = (N == Eigen::Dynamic) ? n_runtime : N;
   for (int j = 0; j < n; ++j) {
     double* cj = a + j * ld;
@@ -29,6 +30,7 @@ bool CholeskyInPlace(double* a, int n_runtime, int ld) {
     const double s = std::sqrt(d);
     const double inv = 1.0 / s;
     cj[j] = s;
+    inv_diag[j] = inv;
     for (int i = j + 1; i < n; ++i) cj[i] *= inv;
     const double* __restrict cjr = cj;
     for (int c = j + 1; c < n; ++c) {
@@ -40,13 +42,15 @@ bool CholeskyInPlace(double* a, int n_runtime, int ld) {
   return true;
 }
 
-// x ← L⁻¹ x (L lower, n×n, leading dimension ld).
+// x ← L⁻¹ x (L lower, n×n, leading dimension ld; inv_diag[j] = 1 / L(j, j), so that no
+// division lies on the dependency chain).
 template <int N>
-void LowerSolve(const double* L, int n_runtime, int ld, double* x) {
+void LowerSolve(const double* __restrict L, const double* __restrict inv_diag, int n_runtime,
+                int ld, double* __restrict x) {
   const int n = (N == Eigen::Dynamic) ? n_runtime : N;
   for (int j = 0; j < n; ++j) {
     const double* cj = L + j * ld;
-    const double xj = x[j] / cj[j];
+    const double xj = x[j] * inv_diag[j];
     x[j] = xj;
     for (int i = j + 1; i < n; ++i) x[i] -= cj[i] * xj;
   }
@@ -54,13 +58,14 @@ void LowerSolve(const double* L, int n_runtime, int ld, double* x) {
 
 // x ← L⁻ᵀ x.
 template <int N>
-void LowerTransposeSolve(const double* L, int n_runtime, int ld, double* x) {
+void LowerTransposeSolve(const double* __restrict L, const double* __restrict inv_diag,
+                         int n_runtime, int ld, double* __restrict x) {
   const int n = (N == Eigen::Dynamic) ? n_runtime : N;
   for (int j = n - 1; j >= 0; --j) {
     const double* cj = L + j * ld;
     double acc = x[j];
     for (int i = j + 1; i < n; ++i) acc -= cj[i] * x[i];
-    x[j] = acc / cj[j];
+    x[j] = acc * inv_diag[j];
   }
 }
 
@@ -82,7 +87,7 @@ inline void Store4(double* p, Vec4 v) { __builtin_memcpy(p, &v, sizeof(v)); }
 // independent. Whole 4-row blocks are updated, so a few entries above the diagonal are
 // written too (never read). Rows LD > i >= N must be zero; they stay zero.
 template <int N, int LD>
-bool CholeskyFixed(double* a) {
+bool CholeskyFixed(double* a, double* inv_diag) {
   static_assert(LD % 4 == 0 && LD >= N, "LD must be a multiple of 4, >= N");
   constexpr int kBlocks = LD / 4;
   double dinv[N > 0 ? N : 1];
@@ -104,6 +109,7 @@ bool CholeskyFixed(double* a) {
     double* __restrict cj = a + j * LD;
     const double is = std::sqrt(dinv[j]);  // 1/sqrt(d_j)
     const double s = cj[j] * is;
+    inv_diag[j] = is;
     const Vec4 iv = {is, is, is, is};
     for (int b = j / 4; b < kBlocks; ++b) Store4(cj + 4 * b, Load4(cj + 4 * b) * iv);
     cj[j] = s;
@@ -222,11 +228,11 @@ struct RiccatiIpmSolver::StageKernels {
   static constexpr int kLd = kFixed ? RoundUp4(NX + NU) : Eigen::Dynamic;
 
   template <int N>
-  static bool Cholesky(double* L, int n, int ld) {
+  static bool Cholesky(double* L, int n, int ld, double* inv_diag) {
     if constexpr (kFixed) {
-      return CholeskyFixed<N, kLd>(L);
+      return CholeskyFixed<N, kLd>(L, inv_diag);
     } else {
-      return CholeskyInPlace<Eigen::Dynamic>(L, n, ld);
+      return CholeskyInPlace<Eigen::Dynamic>(L, n, ld, inv_diag);
     }
   }
 
@@ -275,8 +281,8 @@ struct RiccatiIpmSolver::StageKernels {
       const int ncol = u_only ? nu : nv;
       for (int j = 0; j < ncol; ++j) Gemv<kLd, kNx>(ld, n1, Mt, ld, Mt + j, ld, L + j * ld);
     }
-    if (u_only) return Cholesky<kNu>(L, nu, ld);
-    if (!Cholesky<kNv>(L, nv, ld)) return false;
+    if (u_only) return Cholesky<kNu>(L, nu, ld, s.dinv.data());
+    if (!Cholesky<kNv>(L, nv, ld, s.dinv.data())) return false;
     // Zero the strict upper triangle of L_xx and store U = L_xx', so that the solves
     // can use both in whole-column (vectorised) products.
     double* __restrict U = s.U.data();
@@ -310,9 +316,9 @@ struct RiccatiIpmSolver::StageKernels {
       Gemv<kLd, kNx>(ld, n1, s.Mt.data(), ld, t, 1, l);
     }
     if (u_only) {
-      LowerSolve<kNu>(s.L.data(), nu, ld, l);
+      LowerSolve<kNu>(s.L.data(), s.dinv.data(), nu, ld, l);
     } else {
-      LowerSolve<kNv>(s.L.data(), nv, ld, l);
+      LowerSolve<kNv>(s.L.data(), s.dinv.data(), nv, ld, l);
     }
   }
 
@@ -331,7 +337,7 @@ struct RiccatiIpmSolver::StageKernels {
           dv[i] -= acc;
         }
       }
-      LowerTransposeSolve<kNu>(L, nu, ld, dv);
+      LowerTransposeSolve<kNu>(L, s.dinv.data(), nu, ld, dv);
     }
     if (next != nullptr && s.nx1 > 0) {
       const int n1 = Nx1(s), ld1 = next->ldv;
@@ -475,6 +481,7 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     for (Eigen::VectorXd* v : {&s.g, &s.v, &s.dv, &s.tmp_nv}) v->setZero(s.nv);
     s.lvec.setZero(s.ldv);
     s.rv.setZero(s.ldv);
+    s.dinv.setZero(s.ldv);
     for (Eigen::VectorXd* v : {&s.b, &s.pi, &s.dpi, &s.rb, &s.tmp_nx1}) v->setZero(s.nx1);
     for (Eigen::VectorXd* v : {&s.lo, &s.up, &s.ml, &s.mu, &s.gval, &s.tl, &s.tu, &s.ll, &s.lu,
                                &s.rl, &s.ru, &s.dtl, &s.dtu, &s.dll, &s.dlu, &s.rcl, &s.rcu,
@@ -652,8 +659,9 @@ void RiccatiIpmSolver::SolveNewton() {
     first.dv.tail(first.nx).setZero();
   } else {
     first.dv.tail(first.nx) = -first.lvec.segment(first.nu, first.nx);
-    LowerTransposeSolve<Eigen::Dynamic>(first.L.data() + first.nu * (first.ldv + 1), first.nx,
-                                        first.ldv, first.dv.data() + first.nu);
+    LowerTransposeSolve<Eigen::Dynamic>(first.L.data() + first.nu * (first.ldv + 1),
+                                        first.dinv.data() + first.nu, first.nx, first.ldv,
+                                        first.dv.data() + first.nu);
   }
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];

@@ -97,6 +97,7 @@ class RiccatiIpmSolver {
     Eigen::VectorXd v, dv, pi, dpi, rv, rb, lvec, tmp_nx1, tmp_nv;
     Eigen::VectorXd gval, tl, tu, ll, lu, rl, ru, dtl, dtu, dll, dlu, rcl, rcu, sigma, wr;
     Eigen::VectorXd itl, itu;  // ml/tl, mu/tu (0 on absent sides)
+    Eigen::VectorXd dinv;      // 1 / L(j, j)
     const KernelTable* kernels = nullptr;
   };
   void ChooseKernels(Stage& s);
