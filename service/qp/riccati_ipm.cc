@@ -142,6 +142,29 @@ inline void Gemv(int m_rt, int n_rt, const double* __restrict A, int lda,
   }
 }
 
+// Element-wise loops of the iteration, on restrict pointers so that they vectorise.
+void Axpy(int n, double alpha, const double* __restrict dx, double* __restrict x) {
+  for (int i = 0; i < n; ++i) x[i] += alpha * dx[i];
+}
+// rc = t λ (predictor) or m (t λ + Δt Δλ − σμ) (corrector, with dt, dl and m).
+void ComplementarityRhs(int n, const double* __restrict m, const double* __restrict t,
+                        const double* __restrict l, const double* __restrict dt,
+                        const double* __restrict dl, double sigma_mu, double* __restrict rc) {
+  if (dt == nullptr) {
+    for (int i = 0; i < n; ++i) rc[i] = t[i] * l[i];
+  } else {
+    for (int i = 0; i < n; ++i) rc[i] = m[i] * (t[i] * l[i] + dt[i] * dl[i] - sigma_mu);
+  }
+}
+// Σ (t + α Δt)(λ + α Δλ).
+double StepComplementarity(int n, double alpha, const double* __restrict t,
+                           const double* __restrict l, const double* __restrict dt,
+                           const double* __restrict dl) {
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) sum += (t[i] + alpha * dt[i]) * (l[i] + alpha * dl[i]);
+  return sum;
+}
+
 // Norms and sums gathered by the residual pass.
 struct ResidualNorms {
   double stat = 0, eq = 0, ineq = 0, comp = 0, comp_max = 0, lam_max = 0, v_max = 0;
@@ -238,9 +261,9 @@ struct RiccatiIpmSolver::StageKernels {
 
   static bool Factor(Stage& s, const Stage* next, double reg, bool u_only) {
     const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
-    const double *ml = s.ml.data(), *mu = s.mu.data(), *tl = s.tl.data(), *tu = s.tu.data();
-    const double *ll = s.ll.data(), *lu = s.lu.data();
-    double *itl = s.itl.data(), *itu = s.itu.data(), *sigma = s.sigma.data();
+    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
+    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data(), *__restrict sigma = s.sigma.data();
     for (int i = 0; i < nr; ++i) {
       const double a = ml[i] / tl[i], c = mu[i] / tu[i];
       itl[i] = a;
@@ -269,7 +292,7 @@ struct RiccatiIpmSolver::StageKernels {
     if (next != nullptr && s.nx1 > 0) {
       const int n1 = Nx1(s), ld1 = next->ldv;
       const double* Lx = next->L.data() + next->nu * (ld1 + 1);  // L_{k+1,xx}, lower
-      const double* ABt = s.ABt.data();
+      const double* __restrict ABt = s.ABt.data();
       double* __restrict Mt = s.Mt.data();
       // Mt = [B A]' L_{k+1,xx} (ld×n1; padding rows stay zero).
       for (int c = 0; c < n1; ++c) {
@@ -296,19 +319,19 @@ struct RiccatiIpmSolver::StageKernels {
 
   static void Backward(Stage& s, const Stage* next, bool u_only) {
     const int nv = Nv(s), nu = Nu(s), ld = Ld(s), nr = s.nr;
-    const double *rcl = s.rcl.data(), *rcu = s.rcu.data(), *ll = s.ll.data(), *lu = s.lu.data();
-    const double *rl = s.rl.data(), *ru = s.ru.data(), *itl = s.itl.data(), *itu = s.itu.data();
-    double* wr = s.wr.data();
+    const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    const double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data(), *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
+    double* __restrict wr = s.wr.data();
     // r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
     for (int i = 0; i < nr; ++i)
       wr[i] = (rcl[i] + ll[i] * rl[i]) * itl[i] - (rcu[i] + lu[i] * ru[i]) * itu[i];
-    double* l = s.lvec.data();
-    const double* rv = s.rv.data();
+    double* __restrict l = s.lvec.data();
+    const double* __restrict rv = s.rv.data();
     for (int i = 0; i < nv; ++i) l[i] = rv[i] + wr[i];
     RowsTransposeTimes(s, wr + nv, l);
     if (next != nullptr && s.nx1 > 0) {
       const int n1 = Nx1(s);
-      double* t = s.tmp_nx1.data();
+      double* __restrict t = s.tmp_nx1.data();
       // t = L_{k+1,xx}' b̃ + l_{k+1,x};  l += [B A]' L_{k+1,xx} t = Mt t.
       const double* ln = next->lvec.data() + next->nu;
       for (int c = 0; c < n1; ++c) t[c] = ln[c];
@@ -324,9 +347,9 @@ struct RiccatiIpmSolver::StageKernels {
 
   static void Forward(Stage& s, Stage* next, bool u_only) {
     const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
-    double* dv = s.dv.data();
-    const double* l = s.lvec.data();
-    const double* L = s.L.data();
+    double* __restrict dv = s.dv.data();
+    const double* __restrict l = s.lvec.data();
+    const double* __restrict L = s.L.data();
     if (nu > 0) {
       for (int i = 0; i < nu; ++i) dv[i] = -l[i];
       if (!u_only) {
@@ -342,13 +365,13 @@ struct RiccatiIpmSolver::StageKernels {
     if (next != nullptr && s.nx1 > 0) {
       const int n1 = Nx1(s), ld1 = next->ldv;
       double* dx1 = next->dv.data() + next->nu;
-      const double* rb = s.rb.data();
+      const double* __restrict rb = s.rb.data();
       for (int i = 0; i < n1; ++i) dx1[i] = rb[i];
       Gemv<kNx, kNv>(n1, nv, s.AB.data(), n1, dv, 1, dx1);
       // Δπ = L_{k+1,xx}(L_{k+1,xx}' Δx_{k+1} + l_{k+1,x}).
       const double* ln = next->lvec.data() + next->nu;
-      double* t = s.tmp_nx1.data();
-      double* dpi = s.dpi.data();
+      double* __restrict t = s.tmp_nx1.data();
+      double* __restrict dpi = s.dpi.data();
       for (int c = 0; c < n1; ++c) {
         t[c] = ln[c];
         dpi[c] = 0.0;
@@ -357,13 +380,13 @@ struct RiccatiIpmSolver::StageKernels {
       Gemv<kNx, kNx>(n1, n1, next->L.data() + next->nu * (ld1 + 1), ld1, t, 1, dpi);
     }
     // Slack and multiplier steps.
-    double* gv = s.gval.data();
+    double* __restrict gv = s.gval.data();
     for (int i = 0; i < nv; ++i) gv[i] = dv[i];
     RowsTimes(s, dv, gv + nv);
-    const double *ml = s.ml.data(), *mu = s.mu.data(), *rl = s.rl.data(), *ru = s.ru.data();
-    const double *rcl = s.rcl.data(), *rcu = s.rcu.data(), *ll = s.ll.data(), *lu = s.lu.data();
-    const double *itl = s.itl.data(), *itu = s.itu.data();
-    double *dtl = s.dtl.data(), *dtu = s.dtu.data(), *dll = s.dll.data(), *dlu = s.dlu.data();
+    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
+    const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    const double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
+    double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
     for (int i = 0; i < nr; ++i) {
       const double a = ml[i] * (gv[i] + rl[i]);
       const double b = mu[i] * (ru[i] - gv[i]);
@@ -377,9 +400,9 @@ struct RiccatiIpmSolver::StageKernels {
   static void Residual(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
                        ResidualNorms* out) {
     const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
-    const double* v = s.v.data();
-    double *gv = s.gval.data(), *y = s.wr.data(), *rv = s.rv.data();
-    const double *ll = s.ll.data(), *lu = s.lu.data(), *g = s.g.data(), *H = s.H.data();
+    const double* __restrict v = s.v.data();
+    double *__restrict gv = s.gval.data(), *__restrict y = s.wr.data(), *__restrict rv = s.rv.data();
+    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data(), *__restrict g = s.g.data(), *__restrict H = s.H.data();
     for (int i = 0; i < nv; ++i) gv[i] = v[i];
     RowsTimes(s, v, gv + nv);
     for (int i = 0; i < nr; ++i) y[i] = lu[i] - ll[i];  // y = λ_u − λ_l per row
@@ -389,8 +412,8 @@ struct RiccatiIpmSolver::StageKernels {
     if (s.nx1 > 0) {
       const int n1 = Nx1(s);
       Gemv<kLd, kNx>(ld, n1, s.ABt.data(), ld, s.pi.data(), 1, rv);
-      double* rb = s.rb.data();
-      const double* b = s.b.data();
+      double* __restrict rb = s.rb.data();
+      const double* __restrict b = s.b.data();
       for (int i = 0; i < n1; ++i) rb[i] = b[i] - x_next[i];
       Gemv<kNx, kNv>(n1, nv, s.AB.data(), n1, v, 1, rb);
       double eq = out->eq;
@@ -406,9 +429,9 @@ struct RiccatiIpmSolver::StageKernels {
     for (int i = 0; i < nv; ++i) vmax = std::max(vmax, std::abs(v[i]));
     out->stat = stat;
     out->v_max = vmax;
-    const double *ml = s.ml.data(), *mu = s.mu.data(), *lo = s.lo.data(), *up = s.up.data();
-    const double *tl = s.tl.data(), *tu = s.tu.data();
-    double *rl = s.rl.data(), *ru = s.ru.data();
+    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
+    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
+    double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
     double ineq = out->ineq, comp = 0.0, cmax = out->comp_max, lmax = out->lam_max;
     for (int i = 0; i < nr; ++i) {
       const double a = ml[i] * (gv[i] - lo[i] - tl[i]);
@@ -674,8 +697,8 @@ double RiccatiIpmSolver::MaxStep() const {
   // Absent sides have Δt = Δλ = 0, so no masks are needed.
   double alpha = 1.0;
   for (const Stage& s : stages_) {
-    const double *tl = s.tl.data(), *tu = s.tu.data(), *ll = s.ll.data(), *lu = s.lu.data();
-    const double *dtl = s.dtl.data(), *dtu = s.dtu.data(), *dll = s.dll.data(), *dlu = s.dlu.data();
+    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
     for (int i = 0; i < s.nr; ++i) {
       if (dtl[i] < 0) alpha = std::min(alpha, -tl[i] / dtl[i]);
       if (dll[i] < 0) alpha = std::min(alpha, -ll[i] / dll[i]);
@@ -813,20 +836,16 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
     }
     // Predictor (affine scaling) step.
     for (Stage& s : stages_) {
-      for (int i = 0; i < s.nr; ++i) {
-        s.rcl[i] = s.tl[i] * s.ll[i];  // λ = 0 on absent sides
-        s.rcu[i] = s.tu[i] * s.lu[i];
-      }
+      ComplementarityRhs(s.nr, nullptr, s.tl.data(), s.ll.data(), nullptr, nullptr, 0.0, s.rcl.data());
+      ComplementarityRhs(s.nr, nullptr, s.tu.data(), s.lu.data(), nullptr, nullptr, 0.0, s.rcu.data());
     }
     SolveNewton();
     double alpha = MaxStep();
     if (num_sides_ > 0) {
       double mu_aff = 0;
       for (const Stage& s : stages_) {
-        for (int i = 0; i < s.nr; ++i) {
-          mu_aff += (s.tl[i] + alpha * s.dtl[i]) * (s.ll[i] + alpha * s.dll[i]) +
-                    (s.tu[i] + alpha * s.dtu[i]) * (s.lu[i] + alpha * s.dlu[i]);
-        }
+        mu_aff += StepComplementarity(s.nr, alpha, s.tl.data(), s.ll.data(), s.dtl.data(), s.dll.data()) +
+                  StepComplementarity(s.nr, alpha, s.tu.data(), s.lu.data(), s.dtu.data(), s.dlu.data());
       }
       mu_aff /= num_sides_;
       const double ratio = std::clamp(mu_aff / std::max(mu_, 1e-300), 0.0, 1.0);
@@ -835,23 +854,21 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       const double sigma_mu = std::max(ratio * ratio * ratio * mu_, 0.1 * eps_mu);
       // Corrector: rc = tλ + Δt_aff Δλ_aff − σμ (the factorisation is reused).
       for (Stage& s : stages_) {
-        for (int i = 0; i < s.nr; ++i) {
-          s.rcl[i] = s.ml[i] * (s.tl[i] * s.ll[i] + s.dtl[i] * s.dll[i] - sigma_mu);
-          s.rcu[i] = s.mu[i] * (s.tu[i] * s.lu[i] + s.dtu[i] * s.dlu[i] - sigma_mu);
-        }
+        ComplementarityRhs(s.nr, s.ml.data(), s.tl.data(), s.ll.data(), s.dtl.data(), s.dll.data(),
+                           sigma_mu, s.rcl.data());
+        ComplementarityRhs(s.nr, s.mu.data(), s.tu.data(), s.lu.data(), s.dtu.data(), s.dlu.data(),
+                           sigma_mu, s.rcu.data());
       }
       SolveNewton();
       alpha = std::min(1.0, tau * MaxStep());
     }
     for (Stage& s : stages_) {
-      for (int i = 0; i < s.nv; ++i) s.v[i] += alpha * s.dv[i];
-      for (int i = 0; i < s.nx1; ++i) s.pi[i] += alpha * s.dpi[i];
-      for (int i = 0; i < s.nr; ++i) {
-        s.tl[i] += alpha * s.dtl[i];
-        s.tu[i] += alpha * s.dtu[i];
-        s.ll[i] += alpha * s.dll[i];
-        s.lu[i] += alpha * s.dlu[i];
-      }
+      Axpy(s.nv, alpha, s.dv.data(), s.v.data());
+      Axpy(s.nx1, alpha, s.dpi.data(), s.pi.data());
+      Axpy(s.nr, alpha, s.dtl.data(), s.tl.data());
+      Axpy(s.nr, alpha, s.dtu.data(), s.tu.data());
+      Axpy(s.nr, alpha, s.dll.data(), s.ll.data());
+      Axpy(s.nr, alpha, s.dlu.data(), s.lu.data());
     }
     if (alpha < settings_.min_step) {
       if (++stall >= settings_.max_stall_iterations) {
