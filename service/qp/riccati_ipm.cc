@@ -185,6 +185,8 @@ std::vector<std::string> RiccatiIpmSettings::Validate() const {
     add("regularization", ">= 0", regularization);
   if (!(initial_slack > 0) || !std::isfinite(initial_slack))
     add("initial_slack", "> 0", initial_slack);
+  if (!(initial_slack_bound_fraction >= 0) || !std::isfinite(initial_slack_bound_fraction))
+    add("initial_slack_bound_fraction", ">= 0", initial_slack_bound_fraction);
   if (!(divergence_threshold > 1)) add("divergence_threshold", "> 1", divergence_threshold);
   if (max_stall_iterations < 1) add("max_stall_iterations", ">= 1", max_stall_iterations);
   if (!(min_step > 0 && min_step < 1)) add("min_step", "in (0, 1)", min_step);
@@ -622,7 +624,18 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
       stages_[k + 1].v.tail(stages_[k + 1].nx) += s.b;
     }
   }
-  const double s0 = settings_.initial_slack;
+  const double l0 = settings_.initial_slack;
+  double s0 = l0;
+  if (!warm) {
+    double bound_norm = 0.0;
+    for (const Stage& s : stages_) {
+      for (int i = 0; i < s.nr; ++i) {
+        if (s.ml[i]) bound_norm = std::max(bound_norm, std::abs(s.lo[i]));
+        if (s.mu[i]) bound_norm = std::max(bound_norm, std::abs(s.up[i]));
+      }
+    }
+    s0 = std::max(s0, settings_.initial_slack_bound_fraction * bound_norm);
+  }
   for (Stage& s : stages_) {
     s.gval.head(s.nv) = s.v;
     for (int r = 0; r < s.ng; ++r) {
@@ -633,8 +646,8 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
     for (int i = 0; i < s.nr; ++i) {
       s.tl[i] = s.ml[i] ? std::max(s.gval[i] - s.lo[i], s0) : 1.0;
       s.tu[i] = s.mu[i] ? std::max(s.up[i] - s.gval[i], s0) : 1.0;
-      s.ll[i] = s.ml[i] ? s0 : 0.0;
-      s.lu[i] = s.mu[i] ? s0 : 0.0;
+      s.ll[i] = s.ml[i] ? l0 : 0.0;
+      s.lu[i] = s.mu[i] ? l0 : 0.0;
     }
   }
 }

@@ -43,6 +43,10 @@ struct RiccatiIpmSettings {
   double fraction_to_boundary = 0.995;  ///< Step back from the boundary, in (0, 1).
   double regularization = 1e-10;        ///< Added to every Hessian diagonal, >= 0.
   double initial_slack = 1.0;           ///< Lower limit of initial slacks and λ, > 0.
+  /// Cold start: slacks are also at least this × the largest finite bound magnitude
+  /// (|lbx|, |ubu|, |lg|, ...), so the start scales with the problem (>= 0; 0: off).
+  /// On the A1 trot QP (bounds up to 150 N) 1/3 takes 7 iterations instead of 10-13.
+  double initial_slack_bound_fraction = 1.0 / 3.0;
   /// |λ| beyond this × max(1, ‖gradients‖∞): primal infeasible; |x, u| beyond this ×
   /// max(1, ‖bounds‖∞, ‖b‖∞): unbounded. > 1.
   double divergence_threshold = 1e8;

@@ -259,6 +259,8 @@ TEST(RiccatiIpmTest, EveryInvalidSettingHasItsOwnMessage) {
       {[](RiccatiIpmSettings& s) { s.fraction_to_boundary = 1.0; }, "fraction_to_boundary must be in (0, 1)"},
       {[](RiccatiIpmSettings& s) { s.regularization = -1; }, "regularization must be >= 0"},
       {[](RiccatiIpmSettings& s) { s.initial_slack = 0; }, "initial_slack must be > 0"},
+      {[](RiccatiIpmSettings& s) { s.initial_slack_bound_fraction = -1; },
+       "initial_slack_bound_fraction must be >= 0"},
       {[](RiccatiIpmSettings& s) { s.divergence_threshold = 1; }, "divergence_threshold must be > 1"},
       {[](RiccatiIpmSettings& s) { s.max_stall_iterations = 0; }, "max_stall_iterations must be >= 1"},
       {[](RiccatiIpmSettings& s) { s.min_step = 0; }, "min_step must be in (0, 1)"},
@@ -298,6 +300,30 @@ TEST(RiccatiIpmTest, SolveDoesNotAllocate) {
   EXPECT_EQ(counter.count(), 0);
   EXPECT_EQ(s1, SolveStatus::kSolved);
   EXPECT_EQ(s2, SolveStatus::kSolved);
+}
+
+TEST(RiccatiIpmTest, BoundScaledInitialSlacksGiveTheSameSolutionInFewerIterations) {
+  // The A1 trot QP has bounds up to 150 N; slacks started at 1 (fraction 0) need
+  // 10-13 Mehrotra iterations, slacks scaled to the bounds about 7, flat in N.
+  for (int N : {10, 40, 80}) {
+    bench::A1TrotOptions o;
+    o.horizon = N;
+    const OcpQp trot = bench::MakeA1TrotOcp(o);
+    RiccatiIpmSettings unit = TightIpm();
+    unit.initial_slack_bound_fraction = 0.0;
+    RiccatiIpmSolver scaled_ipm, unit_ipm;
+    scaled_ipm.Setup(trot, TightIpm());
+    unit_ipm.Setup(trot, unit);
+    ASSERT_EQ(scaled_ipm.Solve(trot), SolveStatus::kSolved) << N;
+    ASSERT_EQ(unit_ipm.Solve(trot), SolveStatus::kSolved) << N;
+    EXPECT_LT(scaled_ipm.info().iterations, unit_ipm.info().iterations) << N;
+    EXPECT_LE(scaled_ipm.info().iterations, 9) << N;
+    for (int k = 0; k < N; ++k) {
+      EXPECT_LT((scaled_ipm.solution().u[k] - unit_ipm.solution().u[k]).lpNorm<Eigen::Infinity>(),
+                1e-5)
+          << N << " " << k;
+    }
+  }
 }
 
 TEST(RiccatiIpmTest, WarmStartGivesTheSameSolution) {
