@@ -10,7 +10,7 @@ mpc:
   # roll, pitch, yaw, x, y, z, wx, wy, wz, vx, vy, vz
   state_weight: [1, 1, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1.0]
   force_weight: [1.0e-5, 1.0e-5, 1.0e-5]   # per stance leg (fx, fy, fz)
-  mu: 0.4                     # friction pyramid coefficient
+  mu: 0.6                     # friction pyramid coefficient (the MPC's; below the floor's)
   f_min: 5.0                  # N, per stance foot
   f_max: 150.0                # N
   max_plan_age_periods: 4     # older plans are replaced by the balance fallback
@@ -25,7 +25,7 @@ gait:
     trot: 0.36
     walk: 0.6
     pace: 0.22
-    bound: 0.26
+    bound: 0.3
     pronk: 0.4
     gallop: 0.4
   step_height: 0.08           # default swing apex above the foothold, m

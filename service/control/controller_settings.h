@@ -34,7 +34,7 @@ struct MpcSettings {
       (Eigen::Matrix<double, 12, 1>() << 1, 1, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1).finished();
   /// Diagonal force weight per stance leg (x, y, z), > 0.
   Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(1e-5);
-  double mu = 0.4;        ///< Friction coefficient of the pyramid, (0, 2].
+  double mu = 0.6;        ///< Friction coefficient of the pyramid, (0, 2].
   double f_min = 5.0;     ///< Minimum normal force of a stance leg, N, > 0.
   double f_max = 150.0;   ///< Maximum normal force of a stance leg, N, > f_min.
   /// A plan older than this many MPC periods is stale: reported, and the controller
@@ -57,7 +57,7 @@ struct MpcSettings {
 struct GaitSettings {
   /// Default period per gait, s, indexed by GaitType (stand, trot, walk, pace, bound,
   /// pronk, gallop); each in [period_min, period_max] (stand: > 0).
-  std::array<double, gait::kNumGaitTypes> period{0.5, 0.36, 0.6, 0.22, 0.26, 0.4, 0.4};
+  std::array<double, gait::kNumGaitTypes> period{0.5, 0.36, 0.6, 0.22, 0.3, 0.4, 0.4};
   double step_height = 0.08;  ///< Default swing apex above the foothold, m.
   gait::GaitSchedulerSettings scheduler;
   gait::FootholdSettings foothold;  ///< nominal_foot_B is replaced from the robot model.
