@@ -24,14 +24,26 @@ RUN apt-get update -q \
       libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
  && rm -rf /var/lib/apt/lists/*
 
+# ccache (its own layer, so the big layer above stays cached): with the build cache mount
+# below, a rebuild after a source change recompiles only what changed.
+RUN apt-get update -q \
+ && apt-get install -y -q --no-install-recommends ccache \
+ && rm -rf /var/lib/apt/lists/*
+
 WORKDIR /opt/quadmpc
 COPY . /opt/quadmpc
 # Data folders the runtime stage copies, present even while a part is not written yet.
 RUN mkdir -p models missions deploy/profiles deploy/config
 ARG QUADMPC_BUILD_JOBS=2
-RUN cmake -S /opt/quadmpc -B /opt/quadmpc/build -G Ninja -DCMAKE_BUILD_TYPE=Release \
+# The compiler cache lives in a build cache mount (BuildKit, or podman/buildah): it is
+# kept by the engine between builds and is not part of any image. The legacy Docker
+# builder (DOCKER_BUILDKIT=0 on a Docker daemon) does not know RUN --mount.
+ENV CCACHE_DIR=/var/cache/ccache
+RUN --mount=type=cache,target=/var/cache/ccache,id=quadmpc-ccache \
+    cmake -S /opt/quadmpc -B /opt/quadmpc/build -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DQUADMPC_NATIVE=OFF -DQUADMPC_BUILD_TESTS=OFF -DQUADMPC_BUILD_BENCH=OFF \
- && cmake --build /opt/quadmpc/build -j "${QUADMPC_BUILD_JOBS}"
+ && cmake --build /opt/quadmpc/build -j "${QUADMPC_BUILD_JOBS}" \
+ && ccache --show-stats
 
 # The programs, and the Debian packages of the shared libraries they link.
 RUN set -eu; mkdir -p /opt/quadmpc/bin; \

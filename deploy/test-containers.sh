@@ -8,7 +8,15 @@
 # the script starts `podman system service` on a private socket and points DOCKER_HOST
 # at it (DOCKER_BUILDKIT=0). When no registry can be reached, the debian:bookworm base
 # image is made locally from Debian's packages with mmdebstrap.
-# Exit: 0 passed, 1 failed, 77 no container engine available (nothing was run).
+# Exit codes:
+#   0   passed
+#   1   the image or the demo failed a check (the summary and the container logs are printed)
+#   2   bad option
+#   3   the image build failed (the end of the build log is printed, and its path)
+#   77  no container engine available (nothing was built or run)
+# Logs: out/containers/ (build.log, compose.log, <service>.log, summary.json).
+# The compiler cache of the image build (a build cache mount, id quadmpc-ccache) is kept by
+# the engine for the next build; it is not an image (podman: /var/tmp/buildah-cache).
 #
 # Options:
 #   --keep          keep the images (built and base) for a faster next run
@@ -31,7 +39,7 @@ while [ $# -gt 0 ]; do
     --image) IMAGE=$2; shift ;;
     --mission) MISSION=$2; shift ;;
     --timeout) RUN_TIMEOUT=$2; shift ;;
-    -h|--help) sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) echo "unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -39,6 +47,7 @@ done
 
 say() { printf '[test-containers] %s\n' "$*" >&2; }
 fail() { say "FAILED: $*"; exit 1; }
+build_failed() { say "FAILED: $*"; exit 3; }
 
 WORK=$(mktemp -d /tmp/quadmpc-containers.XXXXXX)
 LOGS="$ROOT/out/containers"
@@ -139,7 +148,7 @@ elif timeout 120 docker pull debian:bookworm >"$LOGS/pull.log" 2>&1; then
 elif command -v mmdebstrap >/dev/null; then
   say "no registry: making debian:bookworm from Debian's packages (mmdebstrap, about a minute)"
   mmdebstrap --variant=minbase bookworm "$WORK/bookworm.tar" >"$LOGS/mmdebstrap.log" 2>&1 \
-    || fail "mmdebstrap failed ($LOGS/mmdebstrap.log)"
+    || build_failed "mmdebstrap failed ($LOGS/mmdebstrap.log)"
   if [ -n "$PODMAN_PID" ]; then
     podman import "$WORK/bookworm.tar" docker.io/library/debian:bookworm >/dev/null
   else
@@ -149,7 +158,7 @@ elif command -v mmdebstrap >/dev/null; then
   BASE_CREATED=1
   say "base image debian:bookworm: made locally"
 else
-  fail "no debian:bookworm image, no registry, and no mmdebstrap to make one"
+  build_failed "no debian:bookworm image, no registry, and no mmdebstrap to make one"
 fi
 
 # ---------------------------------------------------------------- build
@@ -161,7 +170,7 @@ if [ "$BUILD" = 1 ]; then
   if ! docker build --network host -t "$IMAGE" -f "$ROOT/deploy/Dockerfile" "$ROOT" \
       >"$LOGS/build.log" 2>&1; then
     tail -n 40 "$LOGS/build.log" >&2
-    fail "image build failed ($LOGS/build.log)"
+    build_failed "image build failed after $((SECONDS - start)) s; the whole log: $LOGS/build.log"
   fi
   say "built $IMAGE in $((SECONDS - start)) s"
 else
@@ -211,17 +220,64 @@ timeout "$RUN_TIMEOUT" "${COMPOSE[@]}" -p "$PROJECT" -f "$ROOT/deploy/compose.ya
   --abort-on-container-exit --exit-code-from mission >"$LOGS/compose.log" 2>&1 || status=$?
 [ -z "$HEALTH_PID" ] || { kill "$HEALTH_PID" 2>/dev/null; wait "$HEALTH_PID" 2>/dev/null || true; HEALTH_PID=""; }
 say "compose finished in $((SECONDS - start)) s, mission exit code $status"
+# Each container's own log, kept in out/containers/ (the compose log interleaves them).
+for service in sim service mission; do
+  "${COMPOSE[@]}" -p "$PROJECT" -f "$ROOT/deploy/compose.yaml" logs --no-color "$service" \
+    >"$LOGS/$service.log" 2>&1 || true
+done
 grep -E '\[mission\]|quadmpc-mission:' "$LOGS/compose.log" | tail -n 5 >&2 || true
 
-summary="$RESULTS/summary.json"
-[ -s "$summary" ] || { tail -n 40 "$LOGS/compose.log" >&2; fail "no mission summary ($summary)"; }
-cp "$summary" "$LOGS/summary.json"
-python3 - "$summary" <<'PY' || fail "the mission summary says the run failed (out/containers/summary.json)"
+# On a failed demo: the summary (when there is one) and the end of every container's log.
+demo_failed() {
+  say "FAILED: $*"
+  if [ -s "$RESULTS/summary.json" ]; then
+    say "mission summary ($LOGS/summary.json):"
+    python3 - "$RESULTS/summary.json" <<'PY' >&2 || cat "$RESULTS/summary.json" >&2
 import json, sys
 s = json.load(open(sys.argv[1]))
-print("[test-containers] summary: fell=%s stood_up=%s duration_s=%s distance_m=%s" % (
-    s.get("fell"), s.get("stood_up"), s.get("duration_s"), s.get("distance_m")), file=sys.stderr)
-sys.exit(0 if s.get("fell") is False and s.get("stood_up") is True else 1)
+s.pop("segments", None)
+print(json.dumps(s, indent=1, sort_keys=True))
 PY
-[ "$status" = 0 ] || fail "the mission exited with $status"
+  else
+    say "no mission summary was written"
+  fi
+  for service in sim service mission; do
+    say "---- last 30 lines of the $service container ($LOGS/$service.log)"
+    tail -n 30 "$LOGS/$service.log" >&2
+  done
+  if [ -n "$PODMAN_PID" ]; then
+    say "---- container states"
+    docker ps -a --filter "name=$PROJECT" --format '{{.Names}} {{.Status}}' >&2 || true
+  fi
+  exit 1
+}
+
+summary="$RESULTS/summary.json"
+[ -s "$summary" ] || demo_failed "no mission summary ($summary), mission exit code $status"
+cp "$summary" "$LOGS/summary.json"
+python3 - "$summary" <<'PY' || demo_failed "the mission summary says the run failed"
+import json, sys
+s = json.load(open(sys.argv[1]))
+def num(v, fmt):
+    return "n/a" if v is None else fmt % v
+solve = s.get("mpc_solve_ms") or {}
+lat = s.get("control_latency_ms") or {}
+run = s.get("run") or {}
+print("[test-containers] summary: outcome=%s fell=%s stood_up=%s duration_s=%s distance_m=%s" % (
+    s.get("outcome"), s.get("fell"), s.get("stood_up"), s.get("duration_s"),
+    num(s.get("distance_m"), "%.2f")), file=sys.stderr)
+print("[test-containers] tracking: vx RMS %s m/s, vy RMS %s m/s, yaw rate RMS %s rad/s, height RMS %s m" % (
+    num(s.get("vx_rms_error"), "%.3f"), num(s.get("vy_rms_error"), "%.3f"),
+    num(s.get("yaw_rate_rms_error"), "%.3f"), num(s.get("height_rms_error"), "%.4f")), file=sys.stderr)
+print("[test-containers] MPC solve: p50 %s ms, p99 %s ms, max %s ms (%s solves); control latency p50 %s ms, p99 %s ms" % (
+    num(solve.get("p50"), "%.3f"), num(solve.get("p99"), "%.3f"), num(solve.get("max"), "%.3f"),
+    solve.get("count"), num(lat.get("p50"), "%.3f"), num(lat.get("p99"), "%.3f")), file=sys.stderr)
+print("[test-containers] run: realtime factor %s, wall %s s, domain %s, profile %s" % (
+    num(run.get("realtime_factor"), "%.2f"), num(run.get("wall_time_s"), "%.1f"),
+    run.get("domain"), run.get("profile")), file=sys.stderr)
+ok = (s.get("fell") is False and s.get("stood_up") is True
+      and s.get("outcome", "completed") == "completed")
+sys.exit(0 if ok else 1)
+PY
+[ "$status" = 0 ] || demo_failed "the mission exited with $status"
 say "PASSED: the compose demo ran to completion and the robot did not fall"
