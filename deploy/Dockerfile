@@ -6,7 +6,8 @@
 #
 # Two stages: "build" has the -dev packages and compiles a portable build (no
 # -march=native, no tests, no benchmarks); the runtime stage has only the shared
-# libraries the binaries link (found with ldd + dpkg -S in the build stage), the
+# libraries the binaries link (found with ldd + dpkg -S in the build stage; Simbody's
+# libraries are copied, as its package drags in OpenGL), the
 # binaries, models/, missions/, deploy/profiles/ and deploy/config/, and runs as the
 # unprivileged user "quadmpc" (uid 10001).
 # Everything lives under /opt/quadmpc in both stages, so paths compiled into the
@@ -31,9 +32,18 @@ RUN apt-get update -q \
  && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /opt/quadmpc
-COPY . /opt/quadmpc
-# Data folders the runtime stage copies, present even while a part is not written yet.
-RUN mkdir -p models missions deploy/profiles deploy/config
+# Only what the build and the runtime stage use: a change to README, docs/, tests/ or the
+# rest of deploy/ keeps the compiled layer below cached.
+COPY CMakeLists.txt CMakePresets.json /opt/quadmpc/
+COPY cmake /opt/quadmpc/cmake
+COPY idl /opt/quadmpc/idl
+COPY service /opt/quadmpc/service
+COPY sim /opt/quadmpc/sim
+COPY clients /opt/quadmpc/clients
+COPY models /opt/quadmpc/models
+COPY missions /opt/quadmpc/missions
+COPY deploy/profiles /opt/quadmpc/deploy/profiles
+COPY deploy/config /opt/quadmpc/deploy/config
 ARG QUADMPC_BUILD_JOBS=2
 # The compiler cache lives in a build cache mount (BuildKit, or podman/buildah): it is
 # kept by the engine between builds and is not part of any image. The legacy Docker
@@ -45,17 +55,29 @@ RUN --mount=type=cache,target=/var/cache/ccache,id=quadmpc-ccache \
  && cmake --build /opt/quadmpc/build -j "${QUADMPC_BUILD_JOBS}" \
  && ccache --show-stats
 
-# The programs, and the Debian packages of the shared libraries they link.
-RUN set -eu; mkdir -p /opt/quadmpc/bin; \
+# The programs, and the Debian packages of the shared libraries they link (ldd + dpkg -S).
+# Exception: Debian's libsimbody3.7 Depends on OpenGL and GLUT (for the visualizer, which
+# the headless programs never load), and with them Mesa and LLVM, a few hundred MB: its
+# libraries are copied to /opt/quadmpc/lib instead, and the packages they need (BLAS,
+# LAPACK) are installed as usual.
+ARG QUADMPC_COPY_LIBS_OF="libsimbody3.7"
+RUN set -eu; mkdir -p /opt/quadmpc/bin /opt/quadmpc/lib; \
     find /opt/quadmpc/build -type f -perm -u+x -name 'quadmpc-*' -not -path '*/CMakeFiles/*' \
       -exec install -m 0755 -t /opt/quadmpc/bin {} +; \
     ls /opt/quadmpc/bin; \
     for b in /opt/quadmpc/bin/*; do ldd "$b"; done | awk '$2 == "=>" && $3 ~ /^\// {print $3}' \
       | sort -u | while read -r lib; do \
-          dpkg -S "$lib" 2>/dev/null || dpkg -S "$(readlink -f "$lib")" 2>/dev/null \
-          || dpkg -S "/usr$lib" 2>/dev/null || { echo "no package owns $lib" >&2; exit 1; }; \
-        done | cut -d: -f1 | sort -u > /opt/quadmpc/runtime-packages.txt; \
-    echo "runtime packages:"; cat /opt/quadmpc/runtime-packages.txt
+          owner=$(dpkg -S "$lib" 2>/dev/null || dpkg -S "$(readlink -f "$lib")" 2>/dev/null \
+                  || dpkg -S "/usr$lib" 2>/dev/null) || { echo "no package owns $lib" >&2; exit 1; }; \
+          echo "${owner%%:*} $lib"; \
+        done > /tmp/libs.txt; \
+    for p in ${QUADMPC_COPY_LIBS_OF}; do \
+      awk -v p="$p" '$1 == p {print $2}' /tmp/libs.txt | xargs -r cp -L -t /opt/quadmpc/lib; \
+    done; \
+    awk -v skip=" ${QUADMPC_COPY_LIBS_OF} " 'index(skip, " " $1 " ") == 0 {print $1}' /tmp/libs.txt \
+      | sort -u > /opt/quadmpc/runtime-packages.txt; \
+    echo "runtime packages:"; cat /opt/quadmpc/runtime-packages.txt; \
+    echo "copied libraries:"; ls -l /opt/quadmpc/lib
 
 # ---------------------------------------------------------------- runtime stage
 FROM debian:bookworm
@@ -67,6 +89,8 @@ RUN apt-get update -q \
  && useradd --uid 10001 --user-group --create-home --home-dir /home/quadmpc \
       --shell /usr/sbin/nologin quadmpc
 
+COPY --from=build /opt/quadmpc/lib /opt/quadmpc/lib
+RUN echo /opt/quadmpc/lib > /etc/ld.so.conf.d/quadmpc.conf && ldconfig
 COPY --from=build /opt/quadmpc/bin /opt/quadmpc/bin
 COPY --from=build /opt/quadmpc/models /opt/quadmpc/models
 COPY --from=build /opt/quadmpc/missions /opt/quadmpc/missions

@@ -18,6 +18,9 @@
 #   QUADMPC_PROFILE  loopback | default                (default loopback)
 #   QUADMPC_MISSION  mission of the mission service    (default demo; a name in missions/)
 #   QUADMPC_SIM_MODE lockstep | realtime               (default lockstep)
+#   QUADMPC_SIM_WAIT_READERS  the sim starts stepping once this many RobotState readers
+#                    are matched (default 2: the service and the mission, so the mission
+#                    sees its timeline from t = 0; use 1 to run sim + service alone)
 #   QUADMPC_OUT      host folder for summary.json and log.csv (default ../out/compose;
 #                    it must be writable by uid 10001)
 #   QUADMPC_SIM_ARGS, QUADMPC_SERVICE_ARGS  extra arguments of the sim and the service
@@ -44,15 +47,21 @@ services:
     <<: *quadmpc
     # Lock-step by default: the sim waits for the service's answer to every state, so the
     # run is the same on a slow machine (QUADMPC_SIM_MODE=realtime to drive it by hand).
+    # It starts stepping once the service and the mission read its state: the mission's
+    # commands are on sim time, so a late mission would miss the start of its timeline.
     # The mission's start pose and pushes come from its file.
-    command: ["sim", "--mission", "${QUADMPC_MISSION:-demo}", "--mode", "${QUADMPC_SIM_MODE:-lockstep}"]
+    command: ["sim", "--mission", "${QUADMPC_MISSION:-demo}", "--mode", "${QUADMPC_SIM_MODE:-lockstep}",
+              "--wait-readers", "${QUADMPC_SIM_WAIT_READERS:-2}"]
 
   service:
     <<: *quadmpc
     command: ["service"]
     healthcheck:
       # Healthy while the service publishes quadmpc/controller_status (read by the C
-      # client on Cyclone DDS: `quadmpc-c-client --probe`).
+      # client on Cyclone DDS: `quadmpc-c-client --probe`). The service publishes once
+      # the sim steps, so this says "the control loop runs", and the mission cannot wait
+      # for it (the sim waits for the mission). Docker runs the check by itself; podman
+      # without systemd does not: `podman healthcheck run <container>` runs it once.
       test: ["CMD", "quadmpc-entrypoint", "health"]
       interval: 5s
       timeout: 10s
@@ -65,10 +74,8 @@ services:
     volumes:
       - ${QUADMPC_OUT:-../out/compose}:/home/quadmpc/out
     depends_on:
-      service:
-        condition: service_healthy
-      sim:
-        condition: service_started
+      - service
+      - sim
 
   teleop:
     <<: *quadmpc

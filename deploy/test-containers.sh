@@ -209,16 +209,28 @@ export QUADMPC_IMAGE="$IMAGE" QUADMPC_DOMAIN="$domain" QUADMPC_PROFILE=loopback 
 say "compose demo: mission $MISSION, domain $domain, profile loopback (log: out/containers/compose.log)"
 start=$SECONDS
 status=0
-if [ -n "$PODMAN_PID" ]; then
-  # podman runs healthchecks from systemd timers, which containers started through its
-  # API without systemd do not get: run the service's check here, so that the mission's
-  # depends_on (condition: service_healthy) sees it.
-  ( while sleep 5; do podman healthcheck run "${PROJECT}_service_1" >/dev/null 2>&1 || true; done ) &
-  HEALTH_PID=$!
-fi
+# The service's healthcheck, watched during the run: the service must become healthy.
+# podman runs healthchecks from systemd timers, which containers started through its API
+# without systemd do not get: run the check here (Docker runs it by itself).
+(
+  while sleep 4; do
+    service_container=$("${COMPOSE[@]}" -p "$PROJECT" -f "$ROOT/deploy/compose.yaml" ps -q service \
+                          2>/dev/null) || continue
+    [ -n "$service_container" ] || continue
+    if [ -n "$PODMAN_PID" ]; then
+      podman healthcheck run "$service_container" >/dev/null 2>&1 && h=healthy || h=unhealthy
+    else
+      h=$(docker inspect -f '{{if .State.Health}}{{.State.Health.Status}}{{end}}' \
+            "$service_container" 2>/dev/null) || continue
+    fi
+    echo "$((SECONDS - start)) $h"
+  done >"$WORK/health"
+) &
+HEALTH_PID=$!
 timeout "$RUN_TIMEOUT" "${COMPOSE[@]}" -p "$PROJECT" -f "$ROOT/deploy/compose.yaml" up \
   --abort-on-container-exit --exit-code-from mission >"$LOGS/compose.log" 2>&1 || status=$?
-[ -z "$HEALTH_PID" ] || { kill "$HEALTH_PID" 2>/dev/null; wait "$HEALTH_PID" 2>/dev/null || true; HEALTH_PID=""; }
+kill "$HEALTH_PID" 2>/dev/null; wait "$HEALTH_PID" 2>/dev/null || true; HEALTH_PID=""
+cp "$WORK/health" "$LOGS/health.txt" 2>/dev/null || true
 say "compose finished in $((SECONDS - start)) s, mission exit code $status"
 # Each container's own log, kept in out/containers/ (the compose log interleaves them).
 for service in sim service mission; do
@@ -277,7 +289,17 @@ print("[test-containers] run: realtime factor %s, wall %s s, domain %s, profile 
     run.get("domain"), run.get("profile")), file=sys.stderr)
 ok = (s.get("fell") is False and s.get("stood_up") is True
       and s.get("outcome", "completed") == "completed")
+# The mission's commands are on sim time: it must have seen its timeline from the start
+# (the sim waits for the mission before it steps).
+first = (s.get("segments") or [{}])[0].get("t_start")
+if first is not None and first > 0.5:
+    print("[test-containers] the mission joined at sim time %.2f s, not at the start" % first,
+          file=sys.stderr)
+    ok = False
 sys.exit(0 if ok else 1)
 PY
 [ "$status" = 0 ] || demo_failed "the mission exited with $status"
+healthy_at=$(awk '$2 == "healthy" {print $1; exit}' "$LOGS/health.txt" 2>/dev/null)
+[ -n "$healthy_at" ] || demo_failed "the service never reported healthy (checks: $(tr '\n' ' ' <"$LOGS/health.txt" 2>/dev/null))"
+say "service healthcheck: healthy ${healthy_at} s after up"
 say "PASSED: the compose demo ran to completion and the robot did not fall"
