@@ -13,12 +13,15 @@
 namespace quadmpc::qp {
 namespace {
 
-using Eigen::Lower;
+constexpr int RoundUp4(int n) { return (n + 3) & ~3; }
 
 // Raw-loop kernels on column-major storage with a compile-time size where known
 // (N = Eigen::Dynamic: the runtime n), so the compiler can unroll and vectorise them.
+// Only the lower triangle of a factor is read or written; the strict upper triangle of
+// the storage holds garbage.
+// inv_diag receives 1 / L(j, j).
 template <int N>
-bool CholeskyInPlace(double* a, int n_runtime, int ld) {
+bool CholeskyInPlace(double* a, int n_runtime, int ld, double* inv_diag) {
   const int n = (N == Eigen::Dynamic) ? n_runtime : N;
   for (int j = 0; j < n; ++j) {
     double* cj = a + j * ld;
@@ -27,28 +30,27 @@ bool CholeskyInPlace(double* a, int n_runtime, int ld) {
     const double s = std::sqrt(d);
     const double inv = 1.0 / s;
     cj[j] = s;
+    inv_diag[j] = inv;
     for (int i = j + 1; i < n; ++i) cj[i] *= inv;
+    const double* __restrict cjr = cj;
     for (int c = j + 1; c < n; ++c) {
-      double* cc = a + c * ld;
-      const double f = cj[c];
-      for (int i = c; i < n; ++i) cc[i] -= f * cj[i];
+      double* __restrict cc = a + c * ld;
+      const double f = cjr[c];
+      for (int i = c; i < n; ++i) cc[i] -= f * cjr[i];
     }
-  }
-  // Zero the strict upper triangle so that the factor can be used as a full matrix.
-  for (int c = 1; c < n; ++c) {
-    double* cc = a + c * ld;
-    for (int i = 0; i < c; ++i) cc[i] = 0.0;
   }
   return true;
 }
 
-// x ← L⁻¹ x (L lower, n×n, leading dimension ld).
+// x ← L⁻¹ x (L lower, n×n, leading dimension ld; inv_diag[j] = 1 / L(j, j), so that no
+// division lies on the dependency chain).
 template <int N>
-void LowerSolve(const double* L, int n_runtime, int ld, double* x) {
+void LowerSolve(const double* __restrict L, const double* __restrict inv_diag, int n_runtime,
+                int ld, double* __restrict x) {
   const int n = (N == Eigen::Dynamic) ? n_runtime : N;
   for (int j = 0; j < n; ++j) {
     const double* cj = L + j * ld;
-    const double xj = x[j] / cj[j];
+    const double xj = x[j] * inv_diag[j];
     x[j] = xj;
     for (int i = j + 1; i < n; ++i) x[i] -= cj[i] * xj;
   }
@@ -56,15 +58,118 @@ void LowerSolve(const double* L, int n_runtime, int ld, double* x) {
 
 // x ← L⁻ᵀ x.
 template <int N>
-void LowerTransposeSolve(const double* L, int n_runtime, int ld, double* x) {
+void LowerTransposeSolve(const double* __restrict L, const double* __restrict inv_diag,
+                         int n_runtime, int ld, double* __restrict x) {
   const int n = (N == Eigen::Dynamic) ? n_runtime : N;
   for (int j = n - 1; j >= 0; --j) {
     const double* cj = L + j * ld;
     double acc = x[j];
     for (int i = j + 1; i < n; ++i) acc -= cj[i] * x[i];
-    x[j] = acc / cj[j];
+    x[j] = acc * inv_diag[j];
   }
 }
+
+// y[0:m] += A[0:m, 0:n] x: A column-major with leading dimension lda, x with stride incx.
+// M, N: compile-time m, n or Eigen::Dynamic; with a fixed M, y is accumulated in
+// registers (axpy form: no floating-point reductions, which would not vectorise).
+using Vec4 = double __attribute__((vector_size(32)));  // one AVX register
+inline Vec4 Load4(const double* p) {
+  Vec4 v;
+  __builtin_memcpy(&v, p, sizeof(v));
+  return v;
+}
+inline void Store4(double* p, Vec4 v) { __builtin_memcpy(p, &v, sizeof(v)); }
+
+// Cholesky for a compile-time size N with leading dimension LD (a multiple of 4), on the
+// unscaled columns (A = L̃ D L̃'): only one division per pivot lies on the dependency
+// chain from one column to the next (a square root and a division per pivot did, which
+// made the factorisation latency-bound); the square roots are taken afterwards, all
+// independent. Whole 4-row blocks are updated, so a few entries above the diagonal are
+// written too (never read). Rows LD > i >= N must be zero; they stay zero.
+template <int N, int LD>
+bool CholeskyFixed(double* a, double* inv_diag) {
+  static_assert(LD % 4 == 0 && LD >= N, "LD must be a multiple of 4, >= N");
+  constexpr int kBlocks = LD / 4;
+  double dinv[N > 0 ? N : 1];
+  for (int j = 0; j < N; ++j) {
+    double* __restrict cj = a + j * LD;
+    const double d = cj[j];
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    const double r = 1.0 / d;
+    dinv[j] = r;
+    for (int c = j + 1; c < N; ++c) {
+      double* __restrict cc = a + c * LD;
+      const double f = cj[c] * r;
+      const Vec4 fv = {f, f, f, f};
+      for (int b = c / 4; b < kBlocks; ++b)
+        Store4(cc + 4 * b, Load4(cc + 4 * b) - Load4(cj + 4 * b) * fv);
+    }
+  }
+  for (int j = 0; j < N; ++j) {
+    double* __restrict cj = a + j * LD;
+    const double is = std::sqrt(dinv[j]);  // 1/sqrt(d_j)
+    const double s = cj[j] * is;
+    inv_diag[j] = is;
+    const Vec4 iv = {is, is, is, is};
+    for (int b = j / 4; b < kBlocks; ++b) Store4(cj + 4 * b, Load4(cj + 4 * b) * iv);
+    cj[j] = s;
+  }
+  return true;
+}
+
+template <int M, int N>
+inline void Gemv(int m_rt, int n_rt, const double* __restrict A, int lda,
+                 const double* __restrict x, int incx, double* __restrict y) {
+  const int n = (N == Eigen::Dynamic) ? n_rt : N;
+  if constexpr (M != Eigen::Dynamic && M % 4 == 0) {
+    constexpr int kBlocks = M / 4;
+    Vec4 acc[kBlocks];
+    for (int b = 0; b < kBlocks; ++b) acc[b] = Load4(y + 4 * b);
+    for (int j = 0; j < n; ++j) {
+      const double f = x[j * incx];
+      const Vec4 fv = {f, f, f, f};
+      const double* __restrict a = A + j * lda;
+      for (int b = 0; b < kBlocks; ++b) acc[b] += Load4(a + 4 * b) * fv;
+    }
+    for (int b = 0; b < kBlocks; ++b) Store4(y + 4 * b, acc[b]);
+  } else {
+    const int m = (M == Eigen::Dynamic) ? m_rt : M;
+    for (int j = 0; j < n; ++j) {
+      const double f = x[j * incx];
+      const double* __restrict a = A + j * lda;
+      for (int i = 0; i < m; ++i) y[i] += a[i] * f;
+    }
+  }
+}
+
+// Element-wise loops of the iteration, on restrict pointers so that they vectorise.
+void Axpy(int n, double alpha, const double* __restrict dx, double* __restrict x) {
+  for (int i = 0; i < n; ++i) x[i] += alpha * dx[i];
+}
+// rc = t λ (predictor) or m (t λ + Δt Δλ − σμ) (corrector, with dt, dl and m).
+void ComplementarityRhs(int n, const double* __restrict m, const double* __restrict t,
+                        const double* __restrict l, const double* __restrict dt,
+                        const double* __restrict dl, double sigma_mu, double* __restrict rc) {
+  if (dt == nullptr) {
+    for (int i = 0; i < n; ++i) rc[i] = t[i] * l[i];
+  } else {
+    for (int i = 0; i < n; ++i) rc[i] = m[i] * (t[i] * l[i] + dt[i] * dl[i] - sigma_mu);
+  }
+}
+// Σ (t + α Δt)(λ + α Δλ).
+double StepComplementarity(int n, double alpha, const double* __restrict t,
+                           const double* __restrict l, const double* __restrict dt,
+                           const double* __restrict dl) {
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) sum += (t[i] + alpha * dt[i]) * (l[i] + alpha * dl[i]);
+  return sum;
+}
+
+// Norms and sums gathered by the residual pass.
+struct ResidualNorms {
+  double stat = 0, eq = 0, ineq = 0, comp = 0, comp_max = 0, lam_max = 0, v_max = 0;
+};
+
 }  // namespace
 
 std::vector<std::string> RiccatiIpmSettings::Validate() const {
@@ -80,6 +185,8 @@ std::vector<std::string> RiccatiIpmSettings::Validate() const {
     add("regularization", ">= 0", regularization);
   if (!(initial_slack > 0) || !std::isfinite(initial_slack))
     add("initial_slack", "> 0", initial_slack);
+  if (!(initial_slack_bound_fraction >= 0) || !std::isfinite(initial_slack_bound_fraction))
+    add("initial_slack_bound_fraction", ">= 0", initial_slack_bound_fraction);
   if (!(divergence_threshold > 1)) add("divergence_threshold", "> 1", divergence_threshold);
   if (max_stall_iterations < 1) add("max_stall_iterations", ">= 1", max_stall_iterations);
   if (!(min_step > 0 && min_step < 1)) add("min_step", "in (0, 1)", min_step);
@@ -96,29 +203,277 @@ void ThrowIfInvalid(const RiccatiIpmSettings& s) {
 }
 }  // namespace
 
+struct RiccatiIpmSolver::KernelTable {
+  bool (*factor)(Stage& s, const Stage* next, double reg, bool u_only);
+  void (*backward)(Stage& s, const Stage* next, bool u_only);
+  void (*forward)(Stage& s, Stage* next, bool u_only);
+  // prev_pi: π_{k-1} (nullptr at k = 0); x_next: x_{k+1} (nullptr on the last stage);
+  // u_only: the stationarity norm covers u only (fixed x_0).
+  void (*residual)(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
+                   ResidualNorms* out);
+};
+
+// The per-stage kernels. With NX, NU fixed every size but ng is a compile-time constant
+// (and nx_{k+1} is NX or 0); with Eigen::Dynamic they read the stage's sizes.
+template <int NX, int NU>
+struct RiccatiIpmSolver::StageKernels {
+  static constexpr bool kFixed = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
+  static constexpr int kNv = kFixed ? NX + NU : Eigen::Dynamic;
+  static constexpr int kNu = kFixed ? NU : Eigen::Dynamic;
+  static constexpr int kNx = kFixed ? NX : Eigen::Dynamic;
+  static int Nx(const Stage& s) { return kFixed ? NX : s.nx; }
+  static int Nu(const Stage& s) { return kFixed ? NU : s.nu; }
+  static int Nv(const Stage& s) { return kFixed ? NX + NU : s.nv; }
+  static int Ld(const Stage& s) { return kFixed ? RoundUp4(NX + NU) : s.ldv; }
+  static int Nx1(const Stage& s) { return kFixed ? NX : s.nx1; }  // when s.nx1 > 0
+
+  // out[r] = row r of [D C] times v.
+  static void RowsTimes(const Stage& s, const double* v, double* out) {
+    const int nv = Nv(s);
+    for (int r = 0; r < s.ng; ++r) {
+      const int* col = &s.g_col[r * nv];
+      const double* val = &s.g_val[r * nv];
+      double acc = 0.0;
+      for (int a = 0; a < s.g_cnt[r]; ++a) acc += val[a] * v[col[a]];
+      out[r] = acc;
+    }
+  }
+  // out += [D C]' w.
+  static void RowsTransposeTimes(const Stage& s, const double* w, double* out) {
+    const int nv = Nv(s);
+    for (int r = 0; r < s.ng; ++r) {
+      const double wr = w[r];
+      if (wr == 0.0) continue;
+      const int* col = &s.g_col[r * nv];
+      const double* val = &s.g_val[r * nv];
+      for (int a = 0; a < s.g_cnt[r]; ++a) out[col[a]] += val[a] * wr;
+    }
+  }
+
+  static constexpr int kLd = kFixed ? RoundUp4(NX + NU) : Eigen::Dynamic;
+
+  template <int N>
+  static bool Cholesky(double* L, int n, int ld, double* inv_diag) {
+    if constexpr (kFixed) {
+      return CholeskyFixed<N, kLd>(L, inv_diag);
+    } else {
+      return CholeskyInPlace<Eigen::Dynamic>(L, n, ld, inv_diag);
+    }
+  }
+
+  static bool Factor(Stage& s, const Stage* next, double reg, bool u_only) {
+    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
+    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
+    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data(), *__restrict sigma = s.sigma.data();
+    for (int i = 0; i < nr; ++i) {
+      const double a = ml[i] / tl[i], c = mu[i] / tu[i];
+      itl[i] = a;
+      itu[i] = c;
+      sigma[i] = ll[i] * a + lu[i] * c;
+    }
+    double* __restrict L = s.L.data();
+    const double* __restrict H = s.H.data();
+    for (int j = 0; j < nv; ++j) {
+      for (int i = 0; i < nv; ++i) L[i + j * ld] = H[i + j * ld];
+      L[j + j * ld] += reg + sigma[j];
+    }
+    // General rows: Σ σ_r g_r g_r' (lower triangle; columns ascend within a row).
+    for (int r = 0; r < s.ng; ++r) {
+      const double w = sigma[nv + r];
+      if (w == 0.0) continue;
+      const int cnt = s.g_cnt[r];
+      const int* col = &s.g_col[r * nv];
+      const double* val = &s.g_val[r * nv];
+      for (int a = 0; a < cnt; ++a) {
+        const double wa = w * val[a];
+        double* la = L + col[a];
+        for (int b = 0; b <= a; ++b) la[col[b] * ld] += wa * val[b];
+      }
+    }
+    if (next != nullptr && s.nx1 > 0) {
+      const int n1 = Nx1(s), ld1 = next->ldv;
+      const double* Lx = next->L.data() + next->nu * (ld1 + 1);  // L_{k+1,xx}, lower
+      const double* __restrict ABt = s.ABt.data();
+      double* __restrict Mt = s.Mt.data();
+      // Mt = [B A]' L_{k+1,xx} (ld×n1; padding rows stay zero).
+      for (int c = 0; c < n1; ++c) {
+        double* mc = Mt + c * ld;
+        for (int r = 0; r < ld; ++r) mc[r] = 0.0;
+        Gemv<kLd, Eigen::Dynamic>(ld, n1 - c, ABt + c * ld, ld, Lx + c * (ld1 + 1), 1, mc);
+      }
+      // L(:, j) += Mt Mt(j, :)' (whole columns; only the lower triangle is read later).
+      const int ncol = u_only ? nu : nv;
+      for (int j = 0; j < ncol; ++j) Gemv<kLd, kNx>(ld, n1, Mt, ld, Mt + j, ld, L + j * ld);
+    }
+    if (u_only) return Cholesky<kNu>(L, nu, ld, s.dinv.data());
+    if (!Cholesky<kNv>(L, nv, ld, s.dinv.data())) return false;
+    // Zero the strict upper triangle of L_xx and store U = L_xx', so that the solves
+    // can use both in whole-column (vectorised) products.
+    double* __restrict U = s.U.data();
+    double* __restrict Lx = L + nu * (ld + 1);
+    for (int c = 0; c < nx; ++c) {
+      for (int i = 0; i < c; ++i) Lx[i + c * ld] = 0.0;
+      for (int i = 0; i < nx; ++i) U[c + i * nx] = Lx[i + c * ld];
+    }
+    return true;
+  }
+
+  static void Backward(Stage& s, const Stage* next, bool u_only) {
+    const int nv = Nv(s), nu = Nu(s), ld = Ld(s), nr = s.nr;
+    const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    const double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data(), *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
+    double* __restrict wr = s.wr.data();
+    // r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
+    for (int i = 0; i < nr; ++i)
+      wr[i] = (rcl[i] + ll[i] * rl[i]) * itl[i] - (rcu[i] + lu[i] * ru[i]) * itu[i];
+    double* __restrict l = s.lvec.data();
+    const double* __restrict rv = s.rv.data();
+    for (int i = 0; i < nv; ++i) l[i] = rv[i] + wr[i];
+    RowsTransposeTimes(s, wr + nv, l);
+    if (next != nullptr && s.nx1 > 0) {
+      const int n1 = Nx1(s);
+      double* __restrict t = s.tmp_nx1.data();
+      // t = L_{k+1,xx}' b̃ + l_{k+1,x};  l += [B A]' L_{k+1,xx} t = Mt t.
+      const double* ln = next->lvec.data() + next->nu;
+      for (int c = 0; c < n1; ++c) t[c] = ln[c];
+      Gemv<kNx, kNx>(n1, n1, next->U.data(), n1, s.rb.data(), 1, t);
+      Gemv<kLd, kNx>(ld, n1, s.Mt.data(), ld, t, 1, l);
+    }
+    if (u_only) {
+      LowerSolve<kNu>(s.L.data(), s.dinv.data(), nu, ld, l);
+    } else {
+      LowerSolve<kNv>(s.L.data(), s.dinv.data(), nv, ld, l);
+    }
+  }
+
+  static void Forward(Stage& s, Stage* next, bool u_only) {
+    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
+    double* __restrict dv = s.dv.data();
+    const double* __restrict l = s.lvec.data();
+    const double* __restrict L = s.L.data();
+    if (nu > 0) {
+      for (int i = 0; i < nu; ++i) dv[i] = -l[i];
+      if (!u_only) {
+        for (int i = 0; i < nu; ++i) {
+          const double* li = L + i * ld + nu;  // L_xu column i
+          double acc = 0.0;
+          for (int p = 0; p < nx; ++p) acc += li[p] * dv[nu + p];
+          dv[i] -= acc;
+        }
+      }
+      LowerTransposeSolve<kNu>(L, s.dinv.data(), nu, ld, dv);
+    }
+    if (next != nullptr && s.nx1 > 0) {
+      const int n1 = Nx1(s), ld1 = next->ldv;
+      double* dx1 = next->dv.data() + next->nu;
+      const double* __restrict rb = s.rb.data();
+      for (int i = 0; i < n1; ++i) dx1[i] = rb[i];
+      Gemv<kNx, kNv>(n1, nv, s.AB.data(), n1, dv, 1, dx1);
+      // Δπ = L_{k+1,xx}(L_{k+1,xx}' Δx_{k+1} + l_{k+1,x}).
+      const double* ln = next->lvec.data() + next->nu;
+      double* __restrict t = s.tmp_nx1.data();
+      double* __restrict dpi = s.dpi.data();
+      for (int c = 0; c < n1; ++c) {
+        t[c] = ln[c];
+        dpi[c] = 0.0;
+      }
+      Gemv<kNx, kNx>(n1, n1, next->U.data(), n1, dx1, 1, t);
+      Gemv<kNx, kNx>(n1, n1, next->L.data() + next->nu * (ld1 + 1), ld1, t, 1, dpi);
+    }
+    // Slack and multiplier steps.
+    double* __restrict gv = s.gval.data();
+    for (int i = 0; i < nv; ++i) gv[i] = dv[i];
+    RowsTimes(s, dv, gv + nv);
+    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
+    const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    const double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
+    double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
+    for (int i = 0; i < nr; ++i) {
+      const double a = ml[i] * (gv[i] + rl[i]);
+      const double b = mu[i] * (ru[i] - gv[i]);
+      dtl[i] = a;
+      dtu[i] = b;
+      dll[i] = -(rcl[i] + ll[i] * a) * itl[i];
+      dlu[i] = -(rcu[i] + lu[i] * b) * itu[i];
+    }
+  }
+
+  static void Residual(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
+                       ResidualNorms* out) {
+    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
+    const double* __restrict v = s.v.data();
+    double *__restrict gv = s.gval.data(), *__restrict y = s.wr.data(), *__restrict rv = s.rv.data();
+    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data(), *__restrict g = s.g.data(), *__restrict H = s.H.data();
+    for (int i = 0; i < nv; ++i) gv[i] = v[i];
+    RowsTimes(s, v, gv + nv);
+    for (int i = 0; i < nr; ++i) y[i] = lu[i] - ll[i];  // y = λ_u − λ_l per row
+    for (int i = 0; i < nv; ++i) rv[i] = g[i] + y[i];
+    RowsTransposeTimes(s, y + nv, rv);
+    Gemv<kLd, kNv>(ld, nv, H, ld, v, 1, rv);
+    if (s.nx1 > 0) {
+      const int n1 = Nx1(s);
+      Gemv<kLd, kNx>(ld, n1, s.ABt.data(), ld, s.pi.data(), 1, rv);
+      double* __restrict rb = s.rb.data();
+      const double* __restrict b = s.b.data();
+      for (int i = 0; i < n1; ++i) rb[i] = b[i] - x_next[i];
+      Gemv<kNx, kNv>(n1, nv, s.AB.data(), n1, v, 1, rb);
+      double eq = out->eq;
+      for (int i = 0; i < n1; ++i) eq = std::max(eq, std::abs(rb[i]));
+      out->eq = eq;
+    }
+    if (prev_pi != nullptr) {
+      for (int i = 0; i < nx; ++i) rv[nu + i] -= prev_pi[i];
+    }
+    double stat = out->stat, vmax = out->v_max;
+    const int nstat = u_only ? nu : nv;
+    for (int i = 0; i < nstat; ++i) stat = std::max(stat, std::abs(rv[i]));
+    for (int i = 0; i < nv; ++i) vmax = std::max(vmax, std::abs(v[i]));
+    out->stat = stat;
+    out->v_max = vmax;
+    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
+    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
+    double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
+    double ineq = out->ineq, comp = 0.0, cmax = out->comp_max, lmax = out->lam_max;
+    for (int i = 0; i < nr; ++i) {
+      const double a = ml[i] * (gv[i] - lo[i] - tl[i]);
+      const double b = mu[i] * (up[i] - gv[i] - tu[i]);
+      rl[i] = a;
+      ru[i] = b;
+      ineq = std::max(ineq, std::max(std::abs(a), std::abs(b)));
+      // Absent sides have λ = 0, so their products vanish.
+      const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
+      comp += pl + pu;
+      cmax = std::max(cmax, std::max(pl, pu));
+      lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
+    }
+    out->ineq = ineq;
+    out->comp += comp;
+    out->comp_max = cmax;
+    out->lam_max = lmax;
+  }
+
+  static constexpr KernelTable kTable{&Factor, &Backward, &Forward, &Residual};
+};
+
+template <int NX, int NU>
+constexpr RiccatiIpmSolver::KernelTable RiccatiIpmSolver::StageKernels<NX, NU>::kTable;
+
 void RiccatiIpmSolver::ChooseKernels(Stage& s) {
   // Fixed-size kernels for the 12-state single-rigid-body model with 0..4 legs' forces;
   // everything else runs the same code with dynamic sizes.
-  const bool fixed = s.nx == 12 && s.nx1 == 12 && s.nu % 3 == 0 && s.nu <= 12;
-  auto set = [&](auto nu_tag) {
-    constexpr int NU = decltype(nu_tag)::value;
-    s.factor = &RiccatiIpmSolver::FactorStage<12, NU>;
-    s.backward = &RiccatiIpmSolver::BackwardStage<12, NU>;
-    s.forward = &RiccatiIpmSolver::ForwardStage<12, NU>;
-  };
+  const bool fixed = s.nx == 12 && (s.nx1 == 12 || s.nx1 == 0) && s.nu % 3 == 0 && s.nu <= 12;
   if (fixed) {
     switch (s.nu) {
-      case 0: set(std::integral_constant<int, 0>{}); return;
-      case 3: set(std::integral_constant<int, 3>{}); return;
-      case 6: set(std::integral_constant<int, 6>{}); return;
-      case 9: set(std::integral_constant<int, 9>{}); return;
-      case 12: set(std::integral_constant<int, 12>{}); return;
+      case 0: s.kernels = &StageKernels<12, 0>::kTable; return;
+      case 3: s.kernels = &StageKernels<12, 3>::kTable; return;
+      case 6: s.kernels = &StageKernels<12, 6>::kTable; return;
+      case 9: s.kernels = &StageKernels<12, 9>::kTable; return;
+      case 12: s.kernels = &StageKernels<12, 12>::kTable; return;
       default: break;
     }
   }
-  s.factor = &RiccatiIpmSolver::FactorStage<Eigen::Dynamic, Eigen::Dynamic>;
-  s.backward = &RiccatiIpmSolver::BackwardStage<Eigen::Dynamic, Eigen::Dynamic>;
-  s.forward = &RiccatiIpmSolver::ForwardStage<Eigen::Dynamic, Eigen::Dynamic>;
+  s.kernels = &StageKernels<Eigen::Dynamic, Eigen::Dynamic>::kTable;
 }
 
 void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings) {
@@ -138,19 +493,26 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.nx1 = q.num_next_states();
     s.nv = s.nu + s.nx;
     s.nr = s.nv + s.ng;
-    s.Hc.setZero(s.nv, s.nv);
+    s.ldv = RoundUp4(s.nv);
+    s.H.setZero(s.ldv, s.nv);
     s.AB.setZero(s.nx1, s.nv);
-    s.DC.setZero(s.ng, s.nv);
-    s.L.setZero(s.nv, s.nv);
-    s.M.setZero(s.nx1, s.nv);
-    s.W.setZero(s.ng, s.nv);
-    for (Eigen::VectorXd* v : {&s.gc, &s.v, &s.dv, &s.rv, &s.rvt, &s.lvec, &s.tmp_nv}) v->setZero(s.nv);
-    for (Eigen::VectorXd* v : {&s.b, &s.pi, &s.dpi, &s.rb, &s.tmp_nx1, &s.tmp_nx1b}) v->setZero(s.nx1);
-    ChooseKernels(s);
+    s.ABt.setZero(s.ldv, s.nx1);
+    s.L.setZero(s.ldv, s.nv);
+    s.Mt.setZero(s.ldv, s.nx1);
+    s.U.setZero(s.nx, s.nx);
+    s.g_cnt.assign(s.ng, 0);
+    s.g_col.assign(static_cast<size_t>(s.ng) * s.nv, 0);
+    s.g_val.assign(static_cast<size_t>(s.ng) * s.nv, 0.0);
+    for (Eigen::VectorXd* v : {&s.g, &s.v, &s.dv, &s.tmp_nv}) v->setZero(s.nv);
+    s.lvec.setZero(s.ldv);
+    s.rv.setZero(s.ldv);
+    s.dinv.setZero(s.ldv);
+    for (Eigen::VectorXd* v : {&s.b, &s.pi, &s.dpi, &s.rb, &s.tmp_nx1}) v->setZero(s.nx1);
     for (Eigen::VectorXd* v : {&s.lo, &s.up, &s.ml, &s.mu, &s.gval, &s.tl, &s.tu, &s.ll, &s.lu,
                                &s.rl, &s.ru, &s.dtl, &s.dtu, &s.dll, &s.dlu, &s.rcl, &s.rcu,
-                               &s.sigma, &s.wr, &s.dtl_aff, &s.dtu_aff, &s.dll_aff, &s.dlu_aff})
+                               &s.sigma, &s.wr, &s.itl, &s.itu})
       v->setZero(s.nr);
+    ChooseKernels(s);
   }
   solution_.Resize(qp);
   have_previous_ = false;
@@ -190,21 +552,31 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
   for (int k = 0; k < n; ++k) {
     const OcpStage& q = qp.stages[k];
     Stage& s = stages_[k];
-    const int nu = s.nu, nx = s.nx;
-    s.Hc.topLeftCorner(nu, nu) = q.R;
-    s.Hc.bottomLeftCorner(nx, nu) = q.S.transpose();
-    s.Hc.topRightCorner(nu, nx) = q.S;
-    s.Hc.bottomRightCorner(nx, nx) = q.Q;
-    s.gc.head(nu) = q.r;
-    s.gc.tail(nx) = q.q;
+    const int nu = s.nu, nx = s.nx, nv = s.nv;
+    s.H.block(0, 0, nu, nu) = q.R;
+    s.H.block(nu, 0, nx, nu) = q.S.transpose();
+    s.H.block(0, nu, nu, nx) = q.S;
+    s.H.block(nu, nu, nx, nx) = q.Q;
+    s.g.head(nu) = q.r;
+    s.g.tail(nx) = q.q;
     if (s.nx1 > 0) {
       s.AB.leftCols(nu) = q.B;
       s.AB.rightCols(nx) = q.A;
+      s.ABt.topRows(nv) = s.AB.transpose();
       s.b = q.b;
     }
-    s.DC.leftCols(nu) = q.D;
-    s.DC.rightCols(nx) = q.C;
-    s.has_c = s.ng > 0 && nx > 0 && (q.C.array() != 0.0).any();
+    // General rows [D C] by row, columns ascending.
+    std::fill(s.g_cnt.begin(), s.g_cnt.end(), 0);
+    for (int j = 0; j < nv; ++j) {
+      const double* col = j < nu ? q.D.data() + static_cast<Eigen::Index>(j) * s.ng
+                                 : q.C.data() + static_cast<Eigen::Index>(j - nu) * s.ng;
+      for (int r = 0; r < s.ng; ++r) {
+        if (col[r] == 0.0) continue;
+        const int at = r * nv + s.g_cnt[r]++;
+        s.g_col[at] = j;
+        s.g_val[at] = col[r];
+      }
+    }
     s.lo.head(nu) = q.lbu;
     s.up.head(nu) = q.ubu;
     s.lo.segment(nu, nx) = q.lbx;
@@ -252,91 +624,50 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
       stages_[k + 1].v.tail(stages_[k + 1].nx) += s.b;
     }
   }
-  const double s0 = settings_.initial_slack;
+  const double l0 = settings_.initial_slack;
+  double s0 = l0;
+  if (!warm) {
+    double bound_norm = 0.0;
+    for (const Stage& s : stages_) {
+      for (int i = 0; i < s.nr; ++i) {
+        if (s.ml[i]) bound_norm = std::max(bound_norm, std::abs(s.lo[i]));
+        if (s.mu[i]) bound_norm = std::max(bound_norm, std::abs(s.up[i]));
+      }
+    }
+    s0 = std::max(s0, settings_.initial_slack_bound_fraction * bound_norm);
+  }
   for (Stage& s : stages_) {
     s.gval.head(s.nv) = s.v;
-    s.gval.tail(s.ng).noalias() = s.DC * s.v;
+    for (int r = 0; r < s.ng; ++r) {
+      double acc = 0.0;
+      for (int a = 0; a < s.g_cnt[r]; ++a) acc += s.g_val[r * s.nv + a] * s.v[s.g_col[r * s.nv + a]];
+      s.gval[s.nv + r] = acc;
+    }
     for (int i = 0; i < s.nr; ++i) {
       s.tl[i] = s.ml[i] ? std::max(s.gval[i] - s.lo[i], s0) : 1.0;
       s.tu[i] = s.mu[i] ? std::max(s.up[i] - s.gval[i], s0) : 1.0;
-      s.ll[i] = s.ml[i] ? s0 : 0.0;
-      s.lu[i] = s.mu[i] ? s0 : 0.0;
+      s.ll[i] = s.ml[i] ? l0 : 0.0;
+      s.lu[i] = s.mu[i] ? l0 : 0.0;
     }
   }
 }
 
 void RiccatiIpmSolver::Residuals(double* stat, double* eq, double* ineq) {
   const int n = static_cast<int>(stages_.size());
-  double rs = 0, re = 0, ri = 0, comp = 0;
-  comp_max_ = 0.0;
+  ResidualNorms norms;
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
-    s.gval.head(s.nv) = s.v;
-    s.gval.tail(s.ng).noalias() = s.DC.lazyProduct(s.v);
-    // y = λ_u − λ_l per row; G'y.
-    s.wr = s.lu - s.ll;
-    s.rv.noalias() = s.Hc.lazyProduct(s.v);
-    s.rv += s.gc + s.wr.head(s.nv);
-    s.rv.noalias() += s.DC.transpose().lazyProduct(s.wr.tail(s.ng));
-    if (s.nx1 > 0) {
-      s.rv.noalias() += s.AB.transpose().lazyProduct(s.pi);
-      s.rb.noalias() = s.AB.lazyProduct(s.v);
-      s.rb += s.b - stages_[k + 1].v.tail(s.nx1);
-      re = std::max(re, s.rb.lpNorm<Eigen::Infinity>());
-    }
-    if (k > 0) s.rv.tail(s.nx) -= stages_[k - 1].pi;
-    if (k == 0 && fixed_x0_) {
-      if (s.nu) rs = std::max(rs, s.rv.head(s.nu).lpNorm<Eigen::Infinity>());
-    } else if (s.nv) {
-      rs = std::max(rs, s.rv.lpNorm<Eigen::Infinity>());
-    }
-    s.rl = s.ml.cwiseProduct(s.gval - s.lo - s.tl);
-    s.ru = s.mu.cwiseProduct(s.up - s.gval - s.tu);
-    if (s.nr) ri = std::max({ri, s.rl.lpNorm<Eigen::Infinity>(), s.ru.lpNorm<Eigen::Infinity>()});
-    comp += s.ml.dot(s.tl.cwiseProduct(s.ll)) + s.mu.dot(s.tu.cwiseProduct(s.lu));
-    if (s.nr) {
-      comp_max_ = std::max({comp_max_, s.ml.cwiseProduct(s.tl.cwiseProduct(s.ll)).maxCoeff(),
-                            s.mu.cwiseProduct(s.tu.cwiseProduct(s.lu)).maxCoeff()});
-    }
+    const double* prev_pi = k > 0 ? stages_[k - 1].pi.data() : nullptr;
+    const double* x_next = s.nx1 > 0 ? stages_[k + 1].v.data() + stages_[k + 1].nu : nullptr;
+    s.kernels->residual(s, prev_pi, x_next, k == 0 && fixed_x0_, &norms);
   }
-  mu_ = num_sides_ ? comp / num_sides_ : 0.0;
-  *stat = rs;
-  *eq = re;
-  *ineq = ri;
-}
-
-template <int NX, int NU>
-bool RiccatiIpmSolver::FactorStage(Stage& s, const Stage* next, double reg, bool u_only) {
-  constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
-  using MatVV = Eigen::Matrix<double, NV, NV>;
-  using MatXV = Eigen::Matrix<double, NX, NV>;
-  using MatXX = Eigen::Matrix<double, NX, NX>;
-  const int nv = s.nv, nu = s.nu;
-  s.sigma = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu));
-  Eigen::Map<MatVV> L(s.L.data(), nv, nv);
-  L = Eigen::Map<const MatVV>(s.Hc.data(), nv, nv);
-  L.diagonal().array() += reg;
-  L.diagonal() += s.sigma.head(nv);
-  if (s.ng > 0) {
-    s.W = s.sigma.tail(s.ng).cwiseSqrt().asDiagonal() * s.DC;
-    if (s.has_c) {
-      L.noalias() += s.W.transpose().lazyProduct(s.W);
-    } else if (nu > 0) {
-      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, NU>> Wu(s.W.data(), s.ng, nu);
-      L.template topLeftCorner<NU, NU>(nu, nu).noalias() += Wu.transpose().lazyProduct(Wu);
-    }
-  }
-  if (next != nullptr && s.nx1 > 0) {
-    const int nx1 = s.nx1;
-    Eigen::Map<const MatXX, 0, Eigen::OuterStride<>> Lxx(
-        next->L.data() + next->nu * (next->nv + 1), nx1, nx1, Eigen::OuterStride<>(next->nv));
-    Eigen::Map<const MatXV> AB(s.AB.data(), nx1, nv);
-    Eigen::Map<MatXV> M(s.M.data(), nx1, nv);
-    M.noalias() = Lxx.transpose().lazyProduct(AB);  // Lxx has a zeroed upper triangle
-    L.template triangularView<Eigen::Lower>() += M.transpose().lazyProduct(M);  // lower half only
-  }
-  if (u_only) return CholeskyInPlace<NU>(s.L.data(), nu, nv);
-  return CholeskyInPlace<NV>(s.L.data(), nv, nv);
+  comp_max_ = norms.comp_max;
+  lam_max_ = norms.lam_max;
+  v_max_ = norms.v_max;
+  mu_ = num_sides_ ? norms.comp / num_sides_ : 0.0;
+  *stat = norms.stat;
+  *eq = norms.eq;
+  *ineq = norms.ineq;
 }
 
 bool RiccatiIpmSolver::Factorise() {
@@ -345,84 +676,9 @@ bool RiccatiIpmSolver::Factorise() {
   for (int k = n - 1; k >= 0; --k) {
     Stage& s = stages_[k];
     const Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    const bool u_only = (k == 0 && fixed_x0_);
-    if (!(this->*(s.factor))(s, next, reg, u_only)) return false;
+    if (!s.kernels->factor(s, next, reg, k == 0 && fixed_x0_)) return false;
   }
   return true;
-}
-
-template <int NX, int NU>
-void RiccatiIpmSolver::BackwardStage(Stage& s, const Stage* next, bool u_only) {
-  constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
-  using MatXV = Eigen::Matrix<double, NX, NV>;
-  using MatXX = Eigen::Matrix<double, NX, NX>;
-  using VecX = Eigen::Matrix<double, NX, 1>;
-  using VecV = Eigen::Matrix<double, NV, 1>;
-  const int nv = s.nv, nu = s.nu;
-  // r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
-  s.wr = s.ml.cwiseProduct((s.rcl + s.ll.cwiseProduct(s.rl)).cwiseQuotient(s.tl)) -
-         s.mu.cwiseProduct((s.rcu + s.lu.cwiseProduct(s.ru)).cwiseQuotient(s.tu));
-  Eigen::Map<VecV> lvec(s.lvec.data(), nv);
-  lvec = Eigen::Map<const VecV>(s.rv.data(), nv) + Eigen::Map<const VecV>(s.wr.data(), nv);
-  if (s.ng > 0) s.lvec.noalias() += s.DC.transpose().lazyProduct(s.wr.tail(s.ng));
-  if (next != nullptr && s.nx1 > 0) {
-    const int nx1 = s.nx1;
-    Eigen::Map<const MatXX, 0, Eigen::OuterStride<>> Lxx(
-        next->L.data() + next->nu * (next->nv + 1), nx1, nx1, Eigen::OuterStride<>(next->nv));
-    Eigen::Map<const MatXV> AB(s.AB.data(), nx1, nv);
-    Eigen::Map<VecX> tmp(s.tmp_nx1.data(), nx1), tmp2(s.tmp_nx1b.data(), nx1);
-    tmp.noalias() = Lxx.transpose().lazyProduct(Eigen::Map<const VecX>(s.rb.data(), nx1));
-    tmp += Eigen::Map<const VecX>(next->lvec.data() + next->nu, nx1);
-    tmp2.noalias() = Lxx.lazyProduct(tmp);
-    lvec.noalias() += AB.transpose().lazyProduct(tmp2);
-  }
-  if (u_only) {
-    LowerSolve<NU>(s.L.data(), nu, nv, s.lvec.data());
-  } else {
-    LowerSolve<NV>(s.L.data(), nv, nv, s.lvec.data());
-  }
-}
-
-template <int NX, int NU>
-void RiccatiIpmSolver::ForwardStage(Stage& s, Stage* next, bool u_only) {
-  constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
-  using MatXV = Eigen::Matrix<double, NX, NV>;
-  using MatXX = Eigen::Matrix<double, NX, NX>;
-  using MatXU = Eigen::Matrix<double, NX, NU>;
-  using VecX = Eigen::Matrix<double, NX, 1>;
-  using VecU = Eigen::Matrix<double, NU, 1>;
-  using VecV = Eigen::Matrix<double, NV, 1>;
-  const int nv = s.nv, nu = s.nu, nx = s.nx;
-  if (nu > 0) {
-    Eigen::Map<VecU> du(s.dv.data(), nu);
-    du = -Eigen::Map<const VecU>(s.lvec.data(), nu);
-    if (!u_only) {
-      Eigen::Map<const MatXU, 0, Eigen::OuterStride<>> Lxu(s.L.data() + nu, nx, nu,
-                                                           Eigen::OuterStride<>(nv));
-      du.noalias() -= Lxu.transpose().lazyProduct(Eigen::Map<const VecX>(s.dv.data() + nu, nx));
-    }
-    LowerTransposeSolve<NU>(s.L.data(), nu, nv, s.dv.data());
-  }
-  if (next != nullptr && s.nx1 > 0) {
-    const int nx1 = s.nx1;
-    Eigen::Map<const MatXV> AB(s.AB.data(), nx1, nv);
-    Eigen::Map<VecX> dx1(next->dv.data() + next->nu, nx1);
-    dx1.noalias() = AB.lazyProduct(Eigen::Map<const VecV>(s.dv.data(), nv));
-    dx1 += Eigen::Map<const VecX>(s.rb.data(), nx1);
-    Eigen::Map<const MatXX, 0, Eigen::OuterStride<>> Lxx(
-        next->L.data() + next->nu * (next->nv + 1), nx1, nx1, Eigen::OuterStride<>(next->nv));
-    Eigen::Map<VecX> tmp(s.tmp_nx1.data(), nx1);
-    tmp.noalias() = Lxx.transpose().lazyProduct(dx1);
-    tmp += Eigen::Map<const VecX>(next->lvec.data() + next->nu, nx1);
-    Eigen::Map<VecX>(s.dpi.data(), nx1).noalias() = Lxx.lazyProduct(tmp);
-  }
-  // Slack and multiplier steps.
-  s.gval.head(nv) = s.dv;
-  if (s.ng > 0) s.gval.tail(s.ng).noalias() = s.DC.lazyProduct(s.dv);
-  s.dtl = s.ml.cwiseProduct(s.gval + s.rl);
-  s.dtu = s.mu.cwiseProduct(s.ru - s.gval);
-  s.dll = -s.ml.cwiseProduct((s.rcl + s.ll.cwiseProduct(s.dtl)).cwiseQuotient(s.tl));
-  s.dlu = -s.mu.cwiseProduct((s.rcu + s.lu.cwiseProduct(s.dtu)).cwiseQuotient(s.tu));
 }
 
 // Solves the Newton system for the current rcl/rcu (complementarity right-hand sides),
@@ -432,35 +688,35 @@ void RiccatiIpmSolver::SolveNewton() {
   for (int k = n - 1; k >= 0; --k) {
     Stage& s = stages_[k];
     const Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    (this->*(s.backward))(s, next, k == 0 && fixed_x0_);
+    s.kernels->backward(s, next, k == 0 && fixed_x0_);
   }
   Stage& first = stages_[0];
   if (fixed_x0_) {
     first.dv.tail(first.nx).setZero();
   } else {
-    first.dv.tail(first.nx) = -first.lvec.tail(first.nx);
-    LowerTransposeSolve<Eigen::Dynamic>(first.L.data() + first.nu * (first.nv + 1), first.nx,
-                                        first.nv, first.dv.data() + first.nu);
+    first.dv.tail(first.nx) = -first.lvec.segment(first.nu, first.nx);
+    LowerTransposeSolve<Eigen::Dynamic>(first.L.data() + first.nu * (first.ldv + 1),
+                                        first.dinv.data() + first.nu, first.nx, first.ldv,
+                                        first.dv.data() + first.nu);
   }
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
     Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    (this->*(s.forward))(s, next, k == 0 && fixed_x0_);
+    s.kernels->forward(s, next, k == 0 && fixed_x0_);
   }
 }
 
 double RiccatiIpmSolver::MaxStep() const {
+  // Absent sides have Δt = Δλ = 0, so no masks are needed.
   double alpha = 1.0;
   for (const Stage& s : stages_) {
+    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
     for (int i = 0; i < s.nr; ++i) {
-      if (s.ml[i]) {
-        if (s.dtl[i] < 0) alpha = std::min(alpha, -s.tl[i] / s.dtl[i]);
-        if (s.dll[i] < 0) alpha = std::min(alpha, -s.ll[i] / s.dll[i]);
-      }
-      if (s.mu[i]) {
-        if (s.dtu[i] < 0) alpha = std::min(alpha, -s.tu[i] / s.dtu[i]);
-        if (s.dlu[i] < 0) alpha = std::min(alpha, -s.lu[i] / s.dlu[i]);
-      }
+      if (dtl[i] < 0) alpha = std::min(alpha, -tl[i] / dtl[i]);
+      if (dll[i] < 0) alpha = std::min(alpha, -ll[i] / dll[i]);
+      if (dtu[i] < 0) alpha = std::min(alpha, -tu[i] / dtu[i]);
+      if (dlu[i] < 0) alpha = std::min(alpha, -lu[i] / dlu[i]);
     }
   }
   return alpha;
@@ -478,10 +734,14 @@ void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
     solution_.y_bx[k] = s.wr.segment(s.nu, s.nx);
     solution_.y_g[k] = s.wr.tail(s.ng);
     if (s.nx1 > 0) solution_.pi[k] = s.pi;
-    s.tmp_nv.noalias() = s.Hc * s.v;
-    obj += 0.5 * s.v.dot(s.tmp_nv) + s.gc.dot(s.v);
+    s.tmp_nv.noalias() = s.H.topRows(s.nv) * s.v;
+    obj += 0.5 * s.v.dot(s.tmp_nv) + s.g.dot(s.v);
     s.gval.head(s.nv) = s.v;
-    s.gval.tail(s.ng).noalias() = s.DC * s.v;
+    for (int r = 0; r < s.ng; ++r) {
+      double acc = 0.0;
+      for (int a = 0; a < s.g_cnt[r]; ++a) acc += s.g_val[r * s.nv + a] * s.v[s.g_col[r * s.nv + a]];
+      s.gval[s.nv + r] = acc;
+    }
     for (int i = 0; i < s.nr; ++i) {
       if (s.ml[i]) viol = std::max(viol, s.lo[i] - s.gval[i]);
       if (s.mu[i]) viol = std::max(viol, s.gval[i] - s.up[i]);
@@ -490,9 +750,12 @@ void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
   if (fixed_x0_) {
     // Multiplier of x_0 = x0 from stationarity in x_0: Q x0 + S'u + q + A'π + C'y_g + y = 0.
     Stage& s = stages_[0];
-    s.tmp_nv.noalias() = s.Hc * s.v;
-    s.tmp_nv += s.gc;
-    s.tmp_nv.noalias() += s.DC.transpose() * s.wr.tail(s.ng);
+    s.tmp_nv.noalias() = s.H.topRows(s.nv) * s.v;
+    s.tmp_nv += s.g;
+    for (int r = 0; r < s.ng; ++r) {
+      const double w = s.wr[s.nv + r];
+      for (int a = 0; a < s.g_cnt[r]; ++a) s.tmp_nv[s.g_col[r * s.nv + a]] += s.g_val[r * s.nv + a] * w;
+    }
     if (s.nx1 > 0) s.tmp_nv.noalias() += s.AB.transpose() * s.pi;
     solution_.y_bx[0] = -s.tmp_nv.tail(s.nx);
   }
@@ -533,7 +796,7 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
   // Tolerance scales from the data.
   double grad_norm = 0, b_norm = 0, bound_norm = 0;
   for (const Stage& s : stages_) {
-    if (s.nv) grad_norm = std::max(grad_norm, s.gc.lpNorm<Eigen::Infinity>());
+    if (s.nv) grad_norm = std::max(grad_norm, s.g.lpNorm<Eigen::Infinity>());
     if (s.nx1) b_norm = std::max(b_norm, s.b.lpNorm<Eigen::Infinity>());
     for (int i = 0; i < s.nr; ++i) {
       if (s.ml[i]) bound_norm = std::max(bound_norm, std::abs(s.lo[i]));
@@ -563,16 +826,11 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       break;
     }
     if (iter >= settings_.common.max_iterations) break;
-    double lam_max = 0, v_max = 0;
-    for (const Stage& s : stages_) {
-      if (s.nr) lam_max = std::max({lam_max, s.ll.lpNorm<Eigen::Infinity>(), s.lu.lpNorm<Eigen::Infinity>()});
-      if (s.nv) v_max = std::max(v_max, s.v.lpNorm<Eigen::Infinity>());
-    }
-    if (lam_max > big * std::max(1.0, grad_norm)) {
+    if (lam_max_ > big * std::max(1.0, grad_norm)) {
       status = SolveStatus::kPrimalInfeasible;
       break;
     }
-    if (v_max > big * std::max({1.0, bound_norm, b_norm})) {
+    if (v_max_ > big * std::max({1.0, bound_norm, b_norm})) {
       status = SolveStatus::kDualInfeasible;
       break;
     }
@@ -591,39 +849,39 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
     }
     // Predictor (affine scaling) step.
     for (Stage& s : stages_) {
-      s.rcl = s.ml.cwiseProduct(s.tl.cwiseProduct(s.ll));
-      s.rcu = s.mu.cwiseProduct(s.tu.cwiseProduct(s.lu));
+      ComplementarityRhs(s.nr, nullptr, s.tl.data(), s.ll.data(), nullptr, nullptr, 0.0, s.rcl.data());
+      ComplementarityRhs(s.nr, nullptr, s.tu.data(), s.lu.data(), nullptr, nullptr, 0.0, s.rcu.data());
     }
     SolveNewton();
     double alpha = MaxStep();
     if (num_sides_ > 0) {
       double mu_aff = 0;
-      for (Stage& s : stages_) {
-        mu_aff += s.ml.dot((s.tl + alpha * s.dtl).cwiseProduct(s.ll + alpha * s.dll)) +
-                  s.mu.dot((s.tu + alpha * s.dtu).cwiseProduct(s.lu + alpha * s.dlu));
+      for (const Stage& s : stages_) {
+        mu_aff += StepComplementarity(s.nr, alpha, s.tl.data(), s.ll.data(), s.dtl.data(), s.dll.data()) +
+                  StepComplementarity(s.nr, alpha, s.tu.data(), s.lu.data(), s.dtu.data(), s.dlu.data());
       }
       mu_aff /= num_sides_;
       const double ratio = std::clamp(mu_aff / std::max(mu_, 1e-300), 0.0, 1.0);
       // Centring target σμ, floored at a tenth of the μ tolerance so that λ/t does not
       // grow far past what the termination test needs.
       const double sigma_mu = std::max(ratio * ratio * ratio * mu_, 0.1 * eps_mu);
-      // Corrector: rc = tλ + Δt_aff Δλ_aff − σμ.
+      // Corrector: rc = tλ + Δt_aff Δλ_aff − σμ (the factorisation is reused).
       for (Stage& s : stages_) {
-        s.rcl = s.ml.cwiseProduct(s.tl.cwiseProduct(s.ll) + s.dtl.cwiseProduct(s.dll) -
-                                  Eigen::VectorXd::Constant(s.nr, sigma_mu));
-        s.rcu = s.mu.cwiseProduct(s.tu.cwiseProduct(s.lu) + s.dtu.cwiseProduct(s.dlu) -
-                                  Eigen::VectorXd::Constant(s.nr, sigma_mu));
+        ComplementarityRhs(s.nr, s.ml.data(), s.tl.data(), s.ll.data(), s.dtl.data(), s.dll.data(),
+                           sigma_mu, s.rcl.data());
+        ComplementarityRhs(s.nr, s.mu.data(), s.tu.data(), s.lu.data(), s.dtu.data(), s.dlu.data(),
+                           sigma_mu, s.rcu.data());
       }
       SolveNewton();
       alpha = std::min(1.0, tau * MaxStep());
     }
     for (Stage& s : stages_) {
-      s.v += alpha * s.dv;
-      s.pi += alpha * s.dpi;
-      s.tl += alpha * s.dtl;
-      s.tu += alpha * s.dtu;
-      s.ll += alpha * s.dll;
-      s.lu += alpha * s.dlu;
+      Axpy(s.nv, alpha, s.dv.data(), s.v.data());
+      Axpy(s.nx1, alpha, s.dpi.data(), s.pi.data());
+      Axpy(s.nr, alpha, s.dtl.data(), s.tl.data());
+      Axpy(s.nr, alpha, s.dtu.data(), s.tu.data());
+      Axpy(s.nr, alpha, s.dll.data(), s.ll.data());
+      Axpy(s.nr, alpha, s.dlu.data(), s.lu.data());
     }
     if (alpha < settings_.min_step) {
       if (++stall >= settings_.max_stall_iterations) {
