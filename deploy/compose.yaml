@@ -70,7 +70,7 @@ services:
 
   mission:
     <<: *quadmpc
-    command: ["mission", "${QUADMPC_MISSION:-demo}", "--out", "/home/quadmpc/out", "--progress", "line"]
+    command: ["mission", "${QUADMPC_MISSION:-demo}", "--out", "/home/quadmpc/out", "--progress", "none"]
     volumes:
       - ${QUADMPC_OUT:-../out/compose}:/home/quadmpc/out
     depends_on:
