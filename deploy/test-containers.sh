@@ -178,14 +178,19 @@ else
   say "using the image $IMAGE as it is (--no-build)"
 fi
 say "image size: $(docker image inspect -f '{{.Size}}' "$IMAGE" | awk '{printf "%.0f MB", $1 / 1e6}')"
-# `docker run --rm` through podman's API loses the exit code: run, read it, remove.
+# Runs a container detached, waits for it, keeps its output in $WORK/check.out, removes it.
+# (Not `docker run --rm`: through podman's API it loses the exit code, and attaching
+# fails with some docker CLIs: "unable to upgrade to tcp, received 409".)
 checks=0
 run_check() {
   checks=$((checks + 1))
   local name="quadmpc-check-$$-$checks" rc
-  docker run --name "$name" "$@" >"$WORK/check.out" 2>&1 || true
-  rc=$(docker inspect -f '{{.State.ExitCode}}' "$name" 2>/dev/null || echo 125)
+  if docker run -d --name "$name" "$@" >/dev/null 2>"$WORK/check.out"; then
+    rc=$(docker wait "$name" 2>>"$WORK/check.out" | tail -n 1)
+    docker logs "$name" >"$WORK/check.out" 2>&1 || true
+  fi
   docker rm -f "$name" >/dev/null 2>&1 || true
+  case "${rc:-}" in ''|*[!0-9]*) rc=125 ;; esac
   return "$rc"
 }
 run_check "$IMAGE" help || fail "the image does not run: $(cat "$WORK/check.out")"
