@@ -225,6 +225,9 @@ void AdmmSolver::Setup(const SparseQp& qp, const AdmmSettings& settings) {
   z_.setZero(m_);
   y_.setZero(m_);
   x_prev_.setZero(n_);
+  x_saved_.setZero(n_);
+  y_saved_.setZero(m_);
+  z_saved_.setZero(m_);
   z_prev_.setZero(m_);
   y_prev_.setZero(m_);
   delta_x_.setZero(n_);
@@ -545,9 +548,11 @@ bool AdmmSolver::Polish(double prim, double dual) {
     if (active_[i] > 0 && yi < -sign_tol) return false;
   }
   // Residuals of the polished point: keep the ADMM point if they are worse.
-  work_n_ = x_;  // Save the ADMM iterate.
-  work_m_ = y_;
-  work_m2_ = z_;
+  // Save the ADMM iterate in buffers of its own: ComputeResiduals() below uses the work
+  // vectors as scratch.
+  x_saved_ = x_;
+  y_saved_ = y_;
+  z_saved_ = z_;
   x_ = sol_.head(n_);
   for (int i = 0; i < m_; ++i) y_[i] = active_[i] ? sol_[n_ + i] : 0.0;
   Times(As_, x_, z_);
@@ -559,9 +564,9 @@ bool AdmmSolver::Polish(double prim, double dual) {
     info_.dual_residual = pd;
     return true;
   }
-  x_ = work_n_;
-  y_ = work_m_;
-  z_ = work_m2_;
+  x_ = x_saved_;
+  y_ = y_saved_;
+  z_ = z_saved_;
   return false;
 }
 

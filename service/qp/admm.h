@@ -136,6 +136,7 @@ class AdmmSolver {
   Eigen::VectorXd x_, z_, y_, x_prev_, z_prev_, y_prev_, delta_x_, delta_y_;
   Eigen::VectorXd rhs_, work_n_, work_n2_, work_m_, work_m2_;
   Eigen::VectorXd sol_, res_;       // Polishing (n + m).
+  Eigen::VectorXd x_saved_, y_saved_, z_saved_;  // Polishing: the ADMM iterate (n, m, m).
   Eigen::VectorXi active_;          // Polishing: -1 lower, +1 upper, 0 inactive.
   Eigen::VectorXd x_out_, y_out_, x_start_, y_start_;
   bool have_start_ = false;

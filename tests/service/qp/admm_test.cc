@@ -141,6 +141,48 @@ SparseQp TwoVariableQp() {
   return qp;
 }
 
+// A polish that is rejected must leave the ADMM solution as it was. (It used to restore
+// x, y from work vectors that the residual evaluation of the polished point had
+// overwritten: a "solved" x with primal residual ~1, e.g. at n=30, m=61, seed 7 at 1e-3.)
+TEST(AdmmTest, ARejectedPolishKeepsTheAdmmSolution) {
+  int rejected = 0, accepted = 0;
+  for (int n : {5, 10, 30}) {
+    for (int m_factor : {1, 2}) {
+      for (unsigned seed = 0; seed < 20; ++seed) {
+        for (double eps : {1e-3, 1e-4}) {
+          const int m = m_factor * n + 1;
+          const SparseQp qp = RandomSparseQp(n, m, 0.3, 100 * n + 10 * m_factor + seed, false);
+          const std::string what = "n=" + std::to_string(n) + " m=" + std::to_string(m) +
+                                   " seed=" + std::to_string(seed) + " eps=" + std::to_string(eps);
+          AdmmSettings s;
+          s.common.eps_abs = s.common.eps_rel = eps;
+          s.polish = false;
+          AdmmSolver plain, polished;
+          plain.Setup(qp, s);
+          s.polish = true;
+          polished.Setup(qp, s);
+          const SolveStatus a = plain.Solve(), b = polished.Solve();
+          ASSERT_EQ(IsSolved(a), IsSolved(b)) << what;
+          if (!IsSolved(a)) continue;
+          const KktResiduals ra = ComputeKktResiduals(qp, plain.x(), plain.y());
+          const KktResiduals rb = ComputeKktResiduals(qp, polished.x(), polished.y());
+          if (polished.polished()) {
+            ++accepted;
+            EXPECT_LE(rb.primal, std::max(ra.primal, 1e-9)) << what;
+          } else {
+            ++rejected;
+            EXPECT_EQ((polished.x() - plain.x()).lpNorm<Eigen::Infinity>(), 0.0) << what;
+            EXPECT_EQ((polished.y() - plain.y()).lpNorm<Eigen::Infinity>(), 0.0) << what;
+            EXPECT_EQ(rb.primal, ra.primal) << what;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(accepted, 100);
+  EXPECT_GT(rejected, 0);
+}
+
 TEST(AdmmTest, DetectsPrimalInfeasibility) {
   const SparseQp qp = TwoVariableQp();
   AdmmSolver solver;
