@@ -507,46 +507,60 @@ bool AdmmSolver::Polish(double prim, double dual) {
       active_[i] = 0;
     }
   }
-  double* kv = polish_kkt_.values();
-  std::fill(kv, kv + polish_kkt_.num_values(), 0.0);
-  for (int p = 0; p < Ps_.nonZeros(); ++p) kv[p_to_k_[p]] += Ps_.valuePtr()[p];
-  for (int j = 0; j < n_; ++j) kv[p_diag_k_[j]] += delta;
-  for (int j = 0; j < n_; ++j) {
-    for (int p = As_.outerIndexPtr()[j]; p < As_.outerIndexPtr()[j + 1]; ++p) {
-      kv[a_to_k_[p]] = active_[As_.innerIndexPtr()[p]] ? As_.valuePtr()[p] : 0.0;
+  // A guessed row whose multiplier comes out with the wrong sign is dropped and the
+  // reduced system solved again (a few passes). This happens with degenerate active
+  // sets, e.g. a variable pinned by l = u that also sits on other rows at their bound
+  // (swing-leg forces fixed at 0 and their friction-pyramid rows at 0 <= 0): the
+  // regularised solve splits the multiplier between dependent rows, some with the
+  // wrong sign, though x is right.
+  constexpr int kPolishPasses = 4;
+  bool signs_ok = false;
+  for (int pass = 0; pass < kPolishPasses && !signs_ok; ++pass) {
+    double* kv = polish_kkt_.values();
+    std::fill(kv, kv + polish_kkt_.num_values(), 0.0);
+    for (int p = 0; p < Ps_.nonZeros(); ++p) kv[p_to_k_[p]] += Ps_.valuePtr()[p];
+    for (int j = 0; j < n_; ++j) kv[p_diag_k_[j]] += delta;
+    for (int j = 0; j < n_; ++j) {
+      for (int p = As_.outerIndexPtr()[j]; p < As_.outerIndexPtr()[j + 1]; ++p) {
+        kv[a_to_k_[p]] = active_[As_.innerIndexPtr()[p]] ? As_.valuePtr()[p] : 0.0;
+      }
     }
-  }
-  for (int i = 0; i < m_; ++i) kv[c_diag_k_[i]] = active_[i] ? -delta : -1.0;
-  if (!polish_kkt_.Factor()) return false;
-  // rhs = [−q̄; b_active].
-  for (int j = 0; j < n_; ++j) rhs_[j] = -qs_[j];
-  for (int i = 0; i < m_; ++i) {
-    rhs_[n_ + i] = active_[i] < 0 ? ls_[i] : (active_[i] > 0 ? us_[i] : 0.0);
-  }
-  sol_ = rhs_;
-  polish_kkt_.Solve(sol_);
-  for (int it = 0; it < settings_.polish_refine_iterations; ++it) {
-    // res = rhs − K₀ sol, K₀ the unregularised reduced KKT.
-    work_n_ = sol_.head(n_);
-    SymUpperTimes(Ps_, work_n_, work_n2_);
-    for (int i = 0; i < m_; ++i) work_m_[i] = active_[i] ? sol_[n_ + i] : 0.0;
-    TransposeTimes(As_, work_m_, x_prev_);  // x_prev_ as scratch (n)
-    Times(As_, work_n_, work_m2_);
-    for (int j = 0; j < n_; ++j) res_[j] = rhs_[j] - work_n2_[j] - x_prev_[j];
+    for (int i = 0; i < m_; ++i) kv[c_diag_k_[i]] = active_[i] ? -delta : -1.0;
+    if (!polish_kkt_.Factor()) return false;
+    // rhs = [−q̄; b_active].
+    for (int j = 0; j < n_; ++j) rhs_[j] = -qs_[j];
     for (int i = 0; i < m_; ++i) {
-      res_[n_ + i] = active_[i] ? rhs_[n_ + i] - work_m2_[i] : rhs_[n_ + i] + sol_[n_ + i];
+      rhs_[n_ + i] = active_[i] < 0 ? ls_[i] : (active_[i] > 0 ? us_[i] : 0.0);
     }
-    polish_kkt_.Solve(res_);
-    sol_ += res_;
+    sol_ = rhs_;
+    polish_kkt_.Solve(sol_);
+    for (int it = 0; it < settings_.polish_refine_iterations; ++it) {
+      // res = rhs − K₀ sol, K₀ the unregularised reduced KKT.
+      work_n_ = sol_.head(n_);
+      SymUpperTimes(Ps_, work_n_, work_n2_);
+      for (int i = 0; i < m_; ++i) work_m_[i] = active_[i] ? sol_[n_ + i] : 0.0;
+      TransposeTimes(As_, work_m_, x_prev_);  // x_prev_ as scratch (n)
+      Times(As_, work_n_, work_m2_);
+      for (int j = 0; j < n_; ++j) res_[j] = rhs_[j] - work_n2_[j] - x_prev_[j];
+      for (int i = 0; i < m_; ++i) {
+        res_[n_ + i] = active_[i] ? rhs_[n_ + i] - work_m2_[i] : rhs_[n_ + i] + sol_[n_ + i];
+      }
+      polish_kkt_.Solve(res_);
+      sol_ += res_;
+    }
+    if (!sol_.allFinite()) return false;
+    // Multiplier signs must match the guessed active bounds.
+    signs_ok = true;
+    for (int i = 0; i < m_; ++i) {
+      if (row_type_[i] == 1) continue;
+      const double yi = sol_[n_ + i] * E_[i] * c_inv_;
+      if ((active_[i] < 0 && yi > sign_tol) || (active_[i] > 0 && yi < -sign_tol)) {
+        active_[i] = 0;
+        signs_ok = false;
+      }
+    }
   }
-  if (!sol_.allFinite()) return false;
-  // Multiplier signs must match the guessed active bounds.
-  for (int i = 0; i < m_; ++i) {
-    if (row_type_[i] == 1) continue;
-    const double yi = sol_[n_ + i] * E_[i] * c_inv_;
-    if (active_[i] < 0 && yi > sign_tol) return false;
-    if (active_[i] > 0 && yi < -sign_tol) return false;
-  }
+  if (!signs_ok) return false;
   // Residuals of the polished point: keep the ADMM point if they are worse.
   // Save the ADMM iterate in buffers of its own: ComputeResiduals() below uses the work
   // vectors as scratch.

@@ -6,6 +6,9 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "bench/qp/a1_trot_problem.h"
+#include "service/qp/ocp_to_sparse.h"
+#include "service/qp/riccati_ipm.h"
 #include "tests/service/qp/sparse_test_problems.h"
 #include "tests/support/alloc_counter.h"
 
@@ -181,6 +184,43 @@ TEST(AdmmTest, ARejectedPolishKeepsTheAdmmSolution) {
   }
   EXPECT_GT(accepted, 100);
   EXPECT_GT(rejected, 0);
+}
+
+// The MPC-shaped all-legs QP has degenerate active sets: swing-leg forces pinned by
+// l = u = 0 also sit on their friction-pyramid rows at 0 <= 0. The first reduced solve
+// splits the multiplier between those dependent rows with wrong signs; polishing drops
+// them and solves again, and lands on the optimum (the IPM's) to KKT accuracy.
+TEST(AdmmTest, PolishSucceedsOnTheA1TrotQpWithItsDegenerateRows) {
+  for (int N : {10, 20}) {
+    for (int tick = 0; tick < 3; ++tick) {
+      bench::A1TrotOptions o;
+      o.horizon = N;
+      o.start_time = 0.03 * tick;
+      o.seed = static_cast<unsigned>(tick);
+      o.all_legs = true;
+      const OcpQp ocp = bench::MakeA1TrotOcp(o);
+      const SparseQp qp = OcpToSparse(ocp);
+      const std::string what = "N=" + std::to_string(N) + " tick=" + std::to_string(tick);
+      AdmmSolver admm;
+      admm.Setup(qp, AdmmSettings{});  // eps 1e-6, polish on
+      ASSERT_EQ(admm.Solve(), SolveStatus::kSolved) << what;
+      EXPECT_TRUE(admm.polished()) << what;
+      const KktResiduals r = ComputeKktResiduals(qp, admm.x(), admm.y());
+      EXPECT_LE(r.primal, 1e-8) << what;
+      EXPECT_LE(r.dual, 1e-6) << what;
+      EXPECT_LE(r.complementarity, 1e-8) << what;
+      RiccatiIpmSettings tight;
+      tight.common.eps_abs = 1e-9;
+      tight.common.eps_rel = 0.0;
+      tight.eps_complementarity = 1e-11;
+      RiccatiIpmSolver ipm;
+      ipm.Setup(ocp, tight);
+      ASSERT_EQ(ipm.Solve(ocp), SolveStatus::kSolved) << what;
+      EXPECT_LE(std::abs(admm.info().objective - ipm.info().objective),
+                1e-7 * std::abs(ipm.info().objective))
+          << what;
+    }
+  }
 }
 
 TEST(AdmmTest, DetectsPrimalInfeasibility) {
