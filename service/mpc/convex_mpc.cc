@@ -340,10 +340,9 @@ MpcStatus ConvexMpc::Solve(const MpcProblem& problem) {
         if (!ready) {  // first solve or a new sparsity pattern
           qp::AdmmSettings s;
           s.common = Common(settings_, s.common.max_iterations);
-          // Polishing is off: on the MPC's QPs (qp-sparse at 1633217) it returned a
-          // "solved" x with primal residual ~1 (f_z = 0 below f_min); unpolished ADMM
-          // converges to the optimum.
-          s.polish = false;
+          // Polishing is on (the ADMM default): its rejected-polish path used to return
+          // a clobbered x (primal residual ~1), and the pinned swing-leg rows made it
+          // fail; both fixed in service/qp/admm.cc (tests in tests/service/qp).
           m.admm.Setup(m.sparse.qp(), s);
           m.admm_set_up = true;
         }

@@ -206,9 +206,10 @@ TEST(AdmmTest, PolishSucceedsOnTheA1TrotQpWithItsDegenerateRows) {
       ASSERT_EQ(admm.Solve(), SolveStatus::kSolved) << what;
       EXPECT_TRUE(admm.polished()) << what;
       const KktResiduals r = ComputeKktResiduals(qp, admm.x(), admm.y());
-      EXPECT_LE(r.primal, 1e-8) << what;
-      EXPECT_LE(r.dual, 1e-6) << what;
-      EXPECT_LE(r.complementarity, 1e-8) << what;
+      // Stationarity to 1e-9 needs the 10 refinement steps (3 left ~4e-7 here).
+      EXPECT_LE(r.primal, 1e-9) << what;
+      EXPECT_LE(r.dual, 1e-9) << what;
+      EXPECT_LE(r.complementarity, 1e-9) << what;
       RiccatiIpmSettings tight;
       tight.common.eps_abs = 1e-9;
       tight.common.eps_rel = 0.0;
