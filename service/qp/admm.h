@@ -47,7 +47,10 @@ struct AdmmSettings {
   double eps_dual_infeasible = 1e-5;     ///< Dual infeasibility tolerance, > 0.
   bool polish = true;                    ///< Polish the solution (exact active-set solve).
   double polish_delta = 1e-6;            ///< Polishing regularisation δ, > 0.
-  int polish_refine_iterations = 3;      ///< Iterative-refinement steps, in [0, 50].
+  /// Iterative-refinement steps, in [0, 50]. With degenerate active sets (dependent
+  /// rows) the refinement contracts slowly: 3 left stationarity ~5e-7 on MPC QPs, 10
+  /// reach ~1e-11.
+  int polish_refine_iterations = 10;
 
   /// One message per invalid field ("alpha must be in (0, 2), got 2.5"); empty if valid.
   [[nodiscard]] std::vector<std::string> Validate() const;
@@ -136,6 +139,7 @@ class AdmmSolver {
   Eigen::VectorXd x_, z_, y_, x_prev_, z_prev_, y_prev_, delta_x_, delta_y_;
   Eigen::VectorXd rhs_, work_n_, work_n2_, work_m_, work_m2_;
   Eigen::VectorXd sol_, res_;       // Polishing (n + m).
+  Eigen::VectorXd x_saved_, y_saved_, z_saved_;  // Polishing: the ADMM iterate (n, m, m).
   Eigen::VectorXi active_;          // Polishing: -1 lower, +1 upper, 0 inactive.
   Eigen::VectorXd x_out_, y_out_, x_start_, y_start_;
   bool have_start_ = false;

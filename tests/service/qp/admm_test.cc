@@ -6,6 +6,9 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "bench/qp/a1_trot_problem.h"
+#include "service/qp/ocp_to_sparse.h"
+#include "service/qp/riccati_ipm.h"
 #include "tests/service/qp/sparse_test_problems.h"
 #include "tests/support/alloc_counter.h"
 
@@ -139,6 +142,86 @@ SparseQp TwoVariableQp() {
   qp.l = Eigen::Vector2d(1.0, -kInfinity);
   qp.u = Eigen::Vector2d(kInfinity, 0.0);  // x0 >= 1 and x0 <= 0
   return qp;
+}
+
+// A polish that is rejected must leave the ADMM solution as it was. (It used to restore
+// x, y from work vectors that the residual evaluation of the polished point had
+// overwritten: a "solved" x with primal residual ~1, e.g. at n=30, m=61, seed 7 at 1e-3.)
+TEST(AdmmTest, ARejectedPolishKeepsTheAdmmSolution) {
+  int rejected = 0, accepted = 0;
+  for (int n : {5, 10, 30}) {
+    for (int m_factor : {1, 2}) {
+      for (unsigned seed = 0; seed < 20; ++seed) {
+        for (double eps : {1e-3, 1e-4}) {
+          const int m = m_factor * n + 1;
+          const SparseQp qp = RandomSparseQp(n, m, 0.3, 100 * n + 10 * m_factor + seed, false);
+          const std::string what = "n=" + std::to_string(n) + " m=" + std::to_string(m) +
+                                   " seed=" + std::to_string(seed) + " eps=" + std::to_string(eps);
+          AdmmSettings s;
+          s.common.eps_abs = s.common.eps_rel = eps;
+          s.polish = false;
+          AdmmSolver plain, polished;
+          plain.Setup(qp, s);
+          s.polish = true;
+          polished.Setup(qp, s);
+          const SolveStatus a = plain.Solve(), b = polished.Solve();
+          ASSERT_EQ(IsSolved(a), IsSolved(b)) << what;
+          if (!IsSolved(a)) continue;
+          const KktResiduals ra = ComputeKktResiduals(qp, plain.x(), plain.y());
+          const KktResiduals rb = ComputeKktResiduals(qp, polished.x(), polished.y());
+          if (polished.polished()) {
+            ++accepted;
+            EXPECT_LE(rb.primal, std::max(ra.primal, 1e-9)) << what;
+          } else {
+            ++rejected;
+            EXPECT_EQ((polished.x() - plain.x()).lpNorm<Eigen::Infinity>(), 0.0) << what;
+            EXPECT_EQ((polished.y() - plain.y()).lpNorm<Eigen::Infinity>(), 0.0) << what;
+            EXPECT_EQ(rb.primal, ra.primal) << what;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(accepted, 100);
+  EXPECT_GT(rejected, 0);
+}
+
+// The MPC-shaped all-legs QP has degenerate active sets: swing-leg forces pinned by
+// l = u = 0 also sit on their friction-pyramid rows at 0 <= 0. The first reduced solve
+// splits the multiplier between those dependent rows with wrong signs; polishing drops
+// them and solves again, and lands on the optimum (the IPM's) to KKT accuracy.
+TEST(AdmmTest, PolishSucceedsOnTheA1TrotQpWithItsDegenerateRows) {
+  for (int N : {10, 20}) {
+    for (int tick = 0; tick < 3; ++tick) {
+      bench::A1TrotOptions o;
+      o.horizon = N;
+      o.start_time = 0.03 * tick;
+      o.seed = static_cast<unsigned>(tick);
+      o.all_legs = true;
+      const OcpQp ocp = bench::MakeA1TrotOcp(o);
+      const SparseQp qp = OcpToSparse(ocp);
+      const std::string what = "N=" + std::to_string(N) + " tick=" + std::to_string(tick);
+      AdmmSolver admm;
+      admm.Setup(qp, AdmmSettings{});  // eps 1e-6, polish on
+      ASSERT_EQ(admm.Solve(), SolveStatus::kSolved) << what;
+      EXPECT_TRUE(admm.polished()) << what;
+      const KktResiduals r = ComputeKktResiduals(qp, admm.x(), admm.y());
+      // Stationarity to 1e-9 needs the 10 refinement steps (3 left ~4e-7 here).
+      EXPECT_LE(r.primal, 1e-9) << what;
+      EXPECT_LE(r.dual, 1e-9) << what;
+      EXPECT_LE(r.complementarity, 1e-9) << what;
+      RiccatiIpmSettings tight;
+      tight.common.eps_abs = 1e-9;
+      tight.common.eps_rel = 0.0;
+      tight.eps_complementarity = 1e-11;
+      RiccatiIpmSolver ipm;
+      ipm.Setup(ocp, tight);
+      ASSERT_EQ(ipm.Solve(ocp), SolveStatus::kSolved) << what;
+      EXPECT_LE(std::abs(admm.info().objective - ipm.info().objective),
+                1e-7 * std::abs(ipm.info().objective))
+          << what;
+    }
+  }
 }
 
 TEST(AdmmTest, DetectsPrimalInfeasibility) {
