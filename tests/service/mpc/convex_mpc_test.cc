@@ -39,11 +39,8 @@ MpcSettings Settings(const Pair& pair, int N, double eps = 1e-9);
 // The pairs whose solver is built in (the sparse solvers may land later than the dense).
 std::vector<Pair> AvailablePairs() {
   std::vector<Pair> pairs;
-  // ADMM is left out for now: at the tight tolerances these tests use it has not been
-  // validated (its polished solutions were wrong; ConvexMpc runs it unpolished) — see
-  // the MPC report. Its pairs still run in bench/mpc.
   for (const Pair& p : kPairs)
-    if (Settings(p, 10).Validate().empty() && std::string(p.solver) != "admm") pairs.push_back(p);
+    if (Settings(p, 10).Validate().empty()) pairs.push_back(p);
   return pairs;
 }
 
