@@ -670,6 +670,36 @@ void RiccatiIpmSolver::Residuals(double* stat, double* eq, double* ineq) {
   *ineq = norms.ineq;
 }
 
+void RiccatiIpmSolver::ScaleResiduals(double f) {
+  double comp = 0.0, cmax = 0.0, lmax = 0.0, vmax = 0.0;
+  for (Stage& s : stages_) {
+    double* __restrict rv = s.rv.data();
+    double* __restrict rb = s.rb.data();
+    double* __restrict rl = s.rl.data();
+    double* __restrict ru = s.ru.data();
+    const double* __restrict v = s.v.data();
+    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
+    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    for (int i = 0; i < s.nv; ++i) {
+      rv[i] *= f;
+      vmax = std::max(vmax, std::abs(v[i]));
+    }
+    for (int i = 0; i < s.nx1; ++i) rb[i] *= f;
+    for (int i = 0; i < s.nr; ++i) {
+      rl[i] *= f;
+      ru[i] *= f;
+      const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
+      comp += pl + pu;
+      cmax = std::max(cmax, std::max(pl, pu));
+      lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
+    }
+  }
+  comp_max_ = cmax;
+  lam_max_ = lmax;
+  v_max_ = vmax;
+  mu_ = num_sides_ ? comp / num_sides_ : 0.0;
+}
+
 bool RiccatiIpmSolver::Factorise() {
   const int n = static_cast<int>(stages_.size());
   const double reg = settings_.regularization;
@@ -815,15 +845,38 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
   double stat = 0, eq = 0, ineq = 0;
   int stall = 0;
   int iter = 0;
+  // The stationarity, dynamics and slack equations are linear, and the Newton step
+  // solves them exactly: after a step of length α their residuals are (1 − α) times
+  // the old ones (up to the regularisation and rounding). They are scaled so after a
+  // step, and evaluated from the data at the start, after a regularisation retry, every
+  // kResidualRefresh iterations and before any convergence decision.
+  constexpr int kResidualRefresh = 4;
+  double residual_scale = -1.0;  // < 0: evaluate from the data
+  int since_refresh = 0;
   for (;; ++iter) {
-    Residuals(&stat, &eq, &ineq);
+    if (residual_scale < 0.0 || since_refresh >= kResidualRefresh) {
+      Residuals(&stat, &eq, &ineq);
+      since_refresh = 0;
+    } else {
+      ScaleResiduals(residual_scale);
+      stat *= residual_scale;
+      eq *= residual_scale;
+      ineq *= residual_scale;
+      ++since_refresh;
+    }
     if (!std::isfinite(stat + eq + ineq + comp_max_)) {
       status = SolveStatus::kNonFiniteSolution;
       break;
     }
     if (stat <= eps_stat && eq <= eps_eq && ineq <= eps_ineq && comp_max_ <= eps_mu) {
-      status = SolveStatus::kSolved;
-      break;
+      if (since_refresh > 0) {  // confirm on residuals from the data
+        Residuals(&stat, &eq, &ineq);
+        since_refresh = 0;
+      }
+      if (stat <= eps_stat && eq <= eps_eq && ineq <= eps_ineq && comp_max_ <= eps_mu) {
+        status = SolveStatus::kSolved;
+        break;
+      }
     }
     if (iter >= settings_.common.max_iterations) break;
     if (lam_max_ > big * std::max(1.0, grad_norm)) {
@@ -834,7 +887,9 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       status = SolveStatus::kDualInfeasible;
       break;
     }
+    residual_scale = 0.0;  // set from the step below
     if (!Factorise()) {
+      residual_scale = -1.0;  // the step will not solve the equations exactly
       // Retry once with a much larger regularisation before giving up.
       const double saved = settings_.regularization;
       settings_.regularization = std::max(1e-6, 1e4 * saved);
@@ -883,6 +938,7 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       Axpy(s.nr, alpha, s.dll.data(), s.ll.data());
       Axpy(s.nr, alpha, s.dlu.data(), s.lu.data());
     }
+    if (residual_scale >= 0.0) residual_scale = 1.0 - alpha;
     if (alpha < settings_.min_step) {
       if (++stall >= settings_.max_stall_iterations) {
         Residuals(&stat, &eq, &ineq);
@@ -895,6 +951,7 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       stall = 0;
     }
   }
+  if (since_refresh > 0) Residuals(&stat, &eq, &ineq);  // report values from the data
   info_.iterations = iter;
   info_.primal_residual = std::max(eq, ineq);
   info_.dual_residual = stat;

@@ -109,6 +109,7 @@ class RiccatiIpmSolver {
   void Load(const OcpQp& qp);
   void Initialise(const OcpQp& qp);
   void Residuals(double* stat, double* eq, double* ineq);
+  void ScaleResiduals(double f);  // r ← f r for the linear residuals; μ, max λ, max |v|
   bool Factorise();
   void SolveNewton();
   double MaxStep() const;
