@@ -24,6 +24,8 @@ quadmpc_closed_loop_test(turn missions/test_turn.yaml --track yaw_rate 1.0 0.15)
 quadmpc_closed_loop_test(sidestep missions/test_sidestep.yaml --track vy 0.3 0.15)
 quadmpc_closed_loop_test(gait_sequence missions/test_gait_sequence.yaml)
 quadmpc_closed_loop_test(push missions/test_push.yaml)
+quadmpc_closed_loop_test(trot_fast missions/test_trot_fast.yaml --track vx 1.5 0.10)
+quadmpc_closed_loop_test(push_strong missions/test_push_strong.yaml)
 
 # The service survives a sim restart mid-run: damps on the silence, sees the new sim_session,
 # stands the new robot up.
