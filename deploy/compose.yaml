@@ -41,6 +41,7 @@ x-quadmpc: &quadmpc
     QUADMPC_PROFILE: ${QUADMPC_PROFILE:-loopback}
     QUADMPC_SIM_ARGS: ${QUADMPC_SIM_ARGS:-}
     QUADMPC_SERVICE_ARGS: ${QUADMPC_SERVICE_ARGS:-}
+    QUADMPC_SIM_MODE: ${QUADMPC_SIM_MODE:-lockstep}   # the service follows the sim's mode
 
 services:
   sim:

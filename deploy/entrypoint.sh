@@ -3,7 +3,9 @@
 #   sim [--mission FILE] ARGS   quadmpc-sim; with --mission, the mission's start pose and
 #                               pushes are added (quadmpc-mission FILE --print-sim-args);
 #                               then the words of $QUADMPC_SIM_ARGS
-#   service ARGS                quadmpc-service (the MPC controller), then $QUADMPC_SERVICE_ARGS
+#   service ARGS                quadmpc-service (the MPC controller), then $QUADMPC_SERVICE_ARGS;
+#                               --realtime when QUADMPC_SIM_MODE=realtime, else
+#                               --stale-timeout 5 (unless the arguments set either)
 #   mission FILE ARGS           quadmpc-mission; FILE may be a name in missions/ ("demo")
 #   teleop ARGS                 quadmpc-teleop (needs a terminal: docker run -it)
 #   c-client ARGS               quadmpc-c-client (the C client on Cyclone DDS)
@@ -39,8 +41,17 @@ case "$role" in
     fi
     # shellcheck disable=SC2086
     exec quadmpc-sim "$@" ${QUADMPC_SIM_ARGS:-} ;;
-  # shellcheck disable=SC2086
-  service) exec quadmpc-service "$@" ${QUADMPC_SERVICE_ARGS:-} ;;
+  service)
+    # The service follows the sim's mode (QUADMPC_SIM_MODE): --realtime with a real-time
+    # sim; in lock-step, 5 wall seconds without a state before it damps (not 1), so a
+    # loaded machine that stalls the sim for a moment does not make the robot fall.
+    case "$* ${QUADMPC_SERVICE_ARGS:-}" in
+      *--realtime*|*--stale-timeout*) mode_args="" ;;
+      *) if [ "${QUADMPC_SIM_MODE:-lockstep}" = realtime ]; then mode_args="--realtime"
+         else mode_args="--stale-timeout 5"; fi ;;
+    esac
+    # shellcheck disable=SC2086
+    exec quadmpc-service $mode_args "$@" ${QUADMPC_SERVICE_ARGS:-} ;;
   mission)
     [ $# -ge 1 ] || { echo "mission needs a file or a name in $home/missions" >&2; exit 2; }
     file=$(mission_file "$1")
@@ -50,7 +61,7 @@ case "$role" in
   c-client) exec quadmpc-c-client "$@" ;;
   health) exec quadmpc-c-client --probe --wait 4 ;;
   help|-h|--help)
-    sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,/^set -eu/p' "$0" | sed '$d; s/^# \{0,1\}//'
     echo
     echo "programs in $home/bin:"
     ls "$home/bin" | sed 's/^/  /'
