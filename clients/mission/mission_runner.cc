@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <memory>
 #include <stdexcept>
@@ -163,10 +165,16 @@ void AppendF(std::string* out, const char* format, double value) {
   *out += buffer;
 }
 
+// How far ahead of its time a command is published (s of sim time); see apply_at.
+constexpr double kCommandLead = 0.1;
+
 msg::GaitCommand ToMessage(const MissionCommand& c, uint64_t seq) {
   msg::GaitCommand m;
   m.seq(seq);
   m.stamp(c.t);
+  // Commands at the very start wait for kCommandLead: the first state samples race the
+  // command's delivery, and a defined tick is the point.
+  m.apply_at(std::max(c.t, kCommandLead));
   m.mode(c.mode);
   m.gait(c.gait);
   m.vx(c.vx);
@@ -198,6 +206,15 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
                       nlohmann::json* summary_out) {
   dds::Participant participant(options.dds, "quadmpc-mission");
   auto command_writer = participant.MakeWriter<msg::GaitCommand>();
+  // Match the service's command reader before subscribing the state: a lock-step sim that
+  // waits for our state reader then starts only once our commands can reach the service,
+  // so even the first command is applied on its tick (apply_at). Bounded: without a
+  // service the run goes on (and the first-state timeout reports what is missing).
+  const double match_wait = std::min(options.first_state_timeout, 10.0);
+  if (!command_writer.WaitForMatch(std::chrono::milliseconds(static_cast<int>(match_wait * 1000)))) {
+    std::fprintf(stderr, "quadmpc-mission: no GaitCommand reader (service) matched within %.0f s; going on\n",
+                 match_wait);
+  }
   dds::EndpointOptions deep;
   deep.depth = 256;   // record every state sample even when this process lags briefly
   auto state_reader = participant.MakeReader<msg::RobotState>(deep);
@@ -230,6 +247,7 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
   nlohmann::json faults = nlohmann::json::array();
 
   std::size_t next_command = 0;
+  std::size_t next_published = 0;
   const MissionCommand* current = nullptr;
   uint64_t command_seq = 0;
   std::size_t commands_sent = 0, write_failures = 0;
@@ -332,15 +350,21 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
       rejected = state.rejected_commands();
       watchdog = state.watchdog_trips();
 
-      // Publish the commands that are due.
-      while (next_command < mission.commands.size() &&
-             mission.commands[next_command].t <= sim_t) {
-        current = &mission.commands[next_command++];
-        if (command_writer.Write(ToMessage(*current, ++command_seq))) {
+      // Publish each command kCommandLead s of sim time ahead of its t, with apply_at = t:
+      // the service applies it on the tick that reaches t (reproducible in lock-step). At
+      // most one is in flight: the next goes out once the previous one's time has come.
+      while (next_published < mission.commands.size() &&
+             mission.commands[next_published].t - kCommandLead <= sim_t &&
+             (next_published == 0 || mission.commands[next_published - 1].t <= sim_t)) {
+        if (command_writer.Write(ToMessage(mission.commands[next_published], ++command_seq))) {
           ++commands_sent;
         } else {
           ++write_failures;
         }
+        ++next_published;
+      }
+      while (next_command < mission.commands.size() && mission.commands[next_command].t <= sim_t) {
+        current = &mission.commands[next_command++];
       }
 
       StateSample sample;

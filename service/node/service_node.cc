@@ -1,5 +1,6 @@
 #include "service/node/service_node.h"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -86,9 +87,14 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
   if (options_.realtime) worker_ = std::thread([this] { WorkerLoop(); });
   last_state_wall_ = last_report_wall_ = Clock::now();
   while (!stop) {
-    if (command_reader_.TakeLatest(&command_msg_)) {
-      commanded_mode_ = command_msg_.mode();
-      ToCore(command_msg_, settings_.posture.stand_height, &command_);
+    if (command_reader_.TakeLatest(&incoming_command_)) {
+      if (pending_count_ == kPendingCommands) {  // full: drop the oldest
+        pending_head_ = (pending_head_ + 1) % kPendingCommands;
+        --pending_count_;
+      }
+      pending_[(pending_head_ + pending_count_) % kPendingCommands] = incoming_command_;
+      ++pending_count_;
+      ApplyDueCommand(last_stamp_);  // immediate commands take effect at once
     }
     if (state_reader_.WaitForData(std::chrono::milliseconds(2))) {
       // Lock-step: one sample at a time. Real-time: only the newest matters.
@@ -106,6 +112,24 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
   Publish(out, last_state_seq_, last_stamp_);
   Report(true);
   return 0;
+}
+
+void ServiceNode::ApplyDueCommand(double stamp) {
+  // apply_at is simulator time: a command scheduled ahead waits for the state sample that
+  // reaches it, so in lock-step it takes effect on a defined tick whatever the DDS timing.
+  bool applied = false;
+  while (pending_count_ > 0) {
+    const msg::GaitCommand& next = pending_[pending_head_];
+    const double at = next.apply_at();
+    if (std::isfinite(at) && at > 0.0 && at > stamp + 1e-9) break;
+    command_msg_ = next;
+    pending_head_ = (pending_head_ + 1) % kPendingCommands;
+    --pending_count_;
+    applied = true;
+  }
+  if (!applied) return;
+  commanded_mode_ = command_msg_.mode();
+  ToCore(command_msg_, settings_.posture.stand_height, &command_);
 }
 
 void ServiceNode::HandleState() {
@@ -130,6 +154,7 @@ void ServiceNode::HandleState() {
   }
   last_state_seq_ = state_msg_.seq();
   last_stamp_ = state_msg_.stamp();
+  ApplyDueCommand(last_stamp_);
   ToCore(state_msg_, &sample_);
   const control::ControllerOutput& out = controller_->Step(sample_, command_);
   counters_.command_clamped = control::ClampCommand(command_, settings_, &applied_) != 0;

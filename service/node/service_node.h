@@ -9,6 +9,8 @@
 //  - lock-step (default): the MPC is solved synchronously at its tick, inside the
 //    handling of the state sample it is due on, so its result takes effect at a defined
 //    sim time and a run is reproducible (the sim waits for our answer anyway).
+//    GaitCommands carrying apply_at (sim time) wait for the state sample that reaches
+//    it, so scripted commands (the mission runner's) also take effect on a defined tick.
 //  - real-time: a worker thread solves the MPC; the leg loop never waits for it and uses
 //    the latest plan, shifted in time (LocomotionController with MpcExecution::kExternal).
 //
@@ -17,6 +19,8 @@
 // controller is reset and stands up again when commanded; no state for
 // `stale_timeout_s` of wall time → damp command (kd only), counted, until states return.
 #pragma once
+
+#include <array>
 
 #include <atomic>
 #include <memory>
@@ -52,6 +56,8 @@ class ServiceNode {
   int Run(const std::atomic<bool>& stop);
 
  private:
+  /// Makes the pending GaitCommand the current one once `stamp` (sim time) reaches its apply_at.
+  void ApplyDueCommand(double stamp);
   void HandleState();
   void HandleStale();
   void Publish(const control::ControllerOutput& out, std::uint64_t state_seq, double stamp);
@@ -74,6 +80,12 @@ class ServiceNode {
   // Reused samples (no allocation per tick).
   msg::RobotState state_msg_;
   msg::GaitCommand command_msg_;
+  // Received commands waiting for their apply_at, in arrival order (a ring; the oldest is
+  // dropped when full). A scripted sender keeps one or two in flight.
+  static constexpr int kPendingCommands = 4;
+  std::array<msg::GaitCommand, kPendingCommands> pending_{};
+  int pending_head_ = 0, pending_count_ = 0;
+  msg::GaitCommand incoming_command_;
   msg::JointCommand joint_msg_;
   msg::FootForces forces_msg_;
   msg::ControllerStatus status_msg_;

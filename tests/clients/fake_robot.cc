@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <string>
 #include <thread>
 
@@ -90,8 +91,16 @@ int main(int argc, char** argv) {
   uint64_t seq = 0;
   msg::ControllerState controller = msg::STATE_PASSIVE;
   const double stand_rate = 0.2;  // m/s: lying 0.08 m -> 0.28 m in 1 s
+  // Like the service: a command with apply_at (sim time) waits until t reaches it; a few
+  // can be in flight (the mission runner publishes 0.1 s ahead).
+  std::deque<msg::GaitCommand> pending;
+  msg::GaitCommand incoming;
   while (!g_stop) {
-    command_reader.TakeLatest(&command);
+    if (command_reader.TakeLatest(&incoming)) pending.push_back(incoming);
+    while (!pending.empty() && !(pending.front().apply_at() > t + 1e-9)) {
+      command = pending.front();
+      pending.pop_front();
+    }
     const double target = command.body_height() > 0 ? command.body_height() : 0.28;
     vx_w = vy_w = yaw_rate = 0;
     switch (command.mode()) {

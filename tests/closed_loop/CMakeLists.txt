@@ -33,3 +33,9 @@ add_test(NAME closed_loop.sim_restart
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sim_restart_test.py --build ${PROJECT_BINARY_DIR}
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(closed_loop.sim_restart PROPERTIES LABELS "closed_loop;loopback" TIMEOUT 600)
+
+# Lock-step reproducibility: the same mission twice gives the same trajectory, row by row.
+add_test(NAME closed_loop.reproducibility
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reproducibility_test.py --build ${PROJECT_BINARY_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(closed_loop.reproducibility PROPERTIES LABELS "closed_loop;loopback" TIMEOUT 600)
