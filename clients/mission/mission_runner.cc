@@ -215,6 +215,18 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
     std::fprintf(stderr, "quadmpc-mission: no GaitCommand reader (service) matched within %.0f s; going on\n",
                  match_wait);
   }
+  // A first command due before kCommandLead goes out now, before the state reader exists
+  // (so before a waiting lock-step sim can start): it is at the service in time for its tick.
+  std::size_t next_published = 0;
+  uint64_t command_seq = 0;
+  std::size_t commands_sent = 0;
+  if (!mission.commands.empty() && mission.commands[0].t < kCommandLead &&
+      command_writer.Write(ToMessage(mission.commands[0], ++command_seq))) {
+    ++commands_sent;
+    next_published = 1;
+    // Matched is not delivered: wait until the service's reader has acknowledged it.
+    command_writer.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  }
   dds::EndpointOptions deep;
   deep.depth = 256;   // record every state sample even when this process lags briefly
   auto state_reader = participant.MakeReader<msg::RobotState>(deep);
@@ -247,10 +259,8 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
   nlohmann::json faults = nlohmann::json::array();
 
   std::size_t next_command = 0;
-  std::size_t next_published = 0;
   const MissionCommand* current = nullptr;
-  uint64_t command_seq = 0;
-  std::size_t commands_sent = 0, write_failures = 0;
+  std::size_t write_failures = 0;
   std::size_t states_received = 0, joint_commands_received = 0;
   std::size_t status_received = 0, forces_received = 0, sim_restarts = 0;
   uint64_t last_state_seq = 0;
