@@ -386,15 +386,7 @@ void LocomotionController::LocomotionTick(const RobotStateSample& s, const Locom
   }
   if (down > 0) ground_z_ += 0.02 * (ground / down - ground_z_);
 
-  gait::FootholdInput in;
-  in.p_WB = s.p_WB;
-  in.yaw = rpy_.z();
-  in.v_WB_W = s.v_WB_W;
-  const double c = std::cos(rpy_.z()), sn = std::sin(rpy_.z());
-  in.v_cmd_W = Eigen::Vector2d(c * shaped_vx_ - sn * shaped_vy_, sn * shaped_vx_ + c * shaped_vy_);
-  in.yaw_rate_cmd = shaped_yaw_rate_;
-  in.height = shaped_height_;
-  in.ground_z = ground_z_ + robot_.leg(0).foot_radius;
+  const gait::FootholdInput in = FootholdInputFor(s);
 
   const double stance_duration = scheduler_.pattern().stance_duration();
   for (int i = 0; i < kLegs; ++i) {
@@ -437,6 +429,19 @@ void LocomotionController::LocomotionTick(const RobotStateSample& s, const Locom
   }
 }
 
+gait::FootholdInput LocomotionController::FootholdInputFor(const RobotStateSample& s) const {
+  gait::FootholdInput in;
+  in.p_WB = s.p_WB;
+  in.yaw = rpy_.z();
+  in.v_WB_W = s.v_WB_W;
+  const double c = std::cos(rpy_.z()), sn = std::sin(rpy_.z());
+  in.v_cmd_W = Eigen::Vector2d(c * shaped_vx_ - sn * shaped_vy_, sn * shaped_vx_ + c * shaped_vy_);
+  in.yaw_rate_cmd = shaped_yaw_rate_;
+  in.height = shaped_height_;
+  in.ground_z = ground_z_ + robot_.leg(0).foot_radius;
+  return in;
+}
+
 Eigen::Vector3d LocomotionController::PlannedForce(int leg, double t) const {
   const int row = plan_.RowAt(t);
   if (row < 0) return Eigen::Vector3d::Zero();
@@ -472,15 +477,7 @@ void LocomotionController::BuildProblem(const RobotStateSample& s, bool new_requ
   for (int k = 0; k < n; ++k) {
     for (int i = 0; i < kLegs; ++i) p.contact(k, i) = horizon_.contact(k, i);
   }
-  gait::FootholdInput in;
-  in.p_WB = s.p_WB;
-  in.yaw = rpy_.z();
-  in.v_WB_W = s.v_WB_W;
-  const double c = std::cos(rpy_.z()), sn = std::sin(rpy_.z());
-  in.v_cmd_W = Eigen::Vector2d(c * shaped_vx_ - sn * shaped_vy_, sn * shaped_vx_ + c * shaped_vy_);
-  in.yaw_rate_cmd = shaped_yaw_rate_;
-  in.height = shaped_height_;
-  in.ground_z = ground_z_ + robot_.leg(0).foot_radius;
+  const gait::FootholdInput in = FootholdInputFor(s);
   footholds_.PredictFootholds(horizon_, p_WF_, in, &p.foot_positions);
   if (new_request) {
     request_.seq = ++request_seq_;

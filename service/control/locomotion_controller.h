@@ -162,6 +162,8 @@ class LocomotionController {
   void PosturePhase(const RobotStateSample& s, double duration, bool feed_forward);
   void LocomotionTick(const RobotStateSample& s, const LocomotionCommand& cmd);
   void RunMpcIfDue(const RobotStateSample& s);
+  /// The foothold planner's input from the sample and the shaped command.
+  gait::FootholdInput FootholdInputFor(const RobotStateSample& s) const;
   /// Force of stance leg `leg` from the plan at time t (see LocomotionTick).
   Eigen::Vector3d PlannedForce(int leg, double t) const;
   void BuildProblem(const RobotStateSample& s, bool new_request);

@@ -20,6 +20,13 @@ using testing::SrbPlant;
 
 constexpr double kTick = 0.002;
 
+// 2 s of stand commands from the plant's standing start: stand-up done, in locomotion.
+void StandUp(LocomotionController* c, SrbPlant* plant) {
+  LocomotionCommand stand;
+  stand.mode = RequestedMode::kStand;
+  for (int k = 0; k < 1000; ++k) plant->Apply(c->Step(plant->state(), stand), kTick);
+}
+
 TEST(MpcForceSolver, ReportsAvailability) {
   if (HasConvexMpc()) {
     EXPECT_NE(MakeMpcForceSolver(ControllerSettings{}.mpc), nullptr);
@@ -33,9 +40,8 @@ TEST(MpcForceSolver, TrotsForwardOnTheSrbPlant) {
   const ControllerSettings settings = testing::SrbPlantSettings();
   LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
   SrbPlant plant;
+  StandUp(&c, &plant);
   LocomotionCommand cmd;
-  cmd.mode = RequestedMode::kStand;
-  for (int k = 0; k < 1000; ++k) plant.Apply(c.Step(plant.state(), cmd), kTick);
   ASSERT_EQ(c.mode(), ControllerMode::kLocomotion);
   cmd.mode = RequestedMode::kLocomotion;
   cmd.gait = gait::GaitType::kTrot;
@@ -65,9 +71,8 @@ TEST(MpcForceSolver, TouchdownAndLiftoffReplanAtOnce) {
   const ControllerSettings settings = testing::SrbPlantSettings();
   LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
   SrbPlant plant;
+  StandUp(&c, &plant);
   LocomotionCommand cmd;
-  cmd.mode = RequestedMode::kStand;
-  for (int k = 0; k < 1000; ++k) plant.Apply(c.Step(plant.state(), cmd), kTick);
   ASSERT_EQ(c.mode(), ControllerMode::kLocomotion);
   cmd.mode = RequestedMode::kLocomotion;
   cmd.gait = gait::GaitType::kTrot;
@@ -106,9 +111,8 @@ TEST(MpcForceSolver, VelocityIntegralRemovesTheLagUnderDrag) {
     settings.mpc.velocity_integral_gain = gain;
     LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
     SrbPlant plant;
+    StandUp(&c, &plant);
     LocomotionCommand cmd;
-    cmd.mode = RequestedMode::kStand;
-    for (int k = 0; k < 1000; ++k) plant.Apply(c.Step(plant.state(), cmd), kTick);
     cmd.mode = RequestedMode::kLocomotion;
     cmd.gait = gait::GaitType::kTrot;
     cmd.vx = 0.5;
@@ -140,9 +144,8 @@ TEST(MpcForceSolver, GaitSequenceOnTheSrbPlant) {
   const ControllerSettings settings = testing::SrbPlantSettings();
   LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
   SrbPlant plant;
+  StandUp(&c, &plant);
   LocomotionCommand cmd;
-  cmd.mode = RequestedMode::kStand;
-  for (int k = 0; k < 1000; ++k) plant.Apply(c.Step(plant.state(), cmd), kTick);
   cmd.mode = RequestedMode::kLocomotion;
   cmd.vx = 0.3;
   for (gait::GaitType g : {gait::GaitType::kTrot, gait::GaitType::kBound, gait::GaitType::kPace,
