@@ -4,9 +4,12 @@
 //                           every call (cycled through 16 precomputed ticks: gait phase,
 //                           reference and x0 change), cold start;
 //   - RiccatiIpmWarm/<N>:  the same sequence with warm start on;
-//   - AdmmSetupSolve/<N>:  ADMM at eps 1e-6 on the all-legs SparseQp (nu = 12, swing legs
+//   - AdmmSetupSolve/dense_blocks/<N>:  ADMM at eps 1e-6 on the all-legs SparseQp (nu = 12, swing legs
 //                           pinned), Setup() (scaling, AMD, symbolic + numeric LDLᵀ) plus
 //                           Solve() on every new problem, cold;
+//   - AdmmSetupSolve/drop_zeros/<N>: the same with the exact zeros of the stage blocks left
+//                           out of the pattern (OcpToSparseOptions::drop_zeros: a new Setup
+//                           per tick may take a new pattern); K has ~5x fewer entries;
 //   - AdmmUpdateSolve/<N>: Update() (same pattern) + Solve(), warm-started from the last tick.
 // Run with --benchmark_repetitions=5 (or more) for median and spread.
 #include <vector>
@@ -56,13 +59,15 @@ void RiccatiIpm(benchmark::State& state, bool warm) {
   state.counters["failures"] = static_cast<double>(failures);
 }
 
-void AdmmSetupSolve(benchmark::State& state) {
+void AdmmSetupSolve(benchmark::State& state, bool drop_zeros) {
   const int N = static_cast<int>(state.range(0));
   std::vector<SparseQp> ticks;
-  for (const OcpQp& o : Ticks(N, true)) ticks.push_back(OcpToSparse(o));
+  OcpToSparseOptions options;
+  options.drop_zeros = drop_zeros;
+  for (const OcpQp& o : Ticks(N, true)) ticks.push_back(OcpToSparse(o, nullptr, options));
   AdmmSettings settings;  // eps_abs = eps_rel = 1e-6
   int t = 0;
-  double iterations = 0;
+  double iterations = 0, refactorisations = 0;
   int64_t failures = 0;
   for (auto _ : state) {
     AdmmSolver solver;
@@ -70,10 +75,12 @@ void AdmmSetupSolve(benchmark::State& state) {
     const SolveStatus s = solver.Solve();
     failures += IsSolved(s) ? 0 : 1;
     iterations += solver.info().iterations;
+    refactorisations += solver.num_refactorisations();
     benchmark::DoNotOptimize(solver.x().data());
     t = (t + 1) % kTicks;
   }
   state.counters["iterations"] = iterations / state.iterations();
+  state.counters["factorisations"] = refactorisations / state.iterations();
   state.counters["failures"] = static_cast<double>(failures);
 }
 
@@ -106,7 +113,8 @@ void Horizons(benchmark::internal::Benchmark* b) {
 
 BENCHMARK_CAPTURE(RiccatiIpm, cold, false)->Apply(Horizons);
 BENCHMARK_CAPTURE(RiccatiIpm, warm, true)->Apply(Horizons);
-BENCHMARK(AdmmSetupSolve)->Apply(Horizons);
+BENCHMARK_CAPTURE(AdmmSetupSolve, dense_blocks, false)->Apply(Horizons);
+BENCHMARK_CAPTURE(AdmmSetupSolve, drop_zeros, true)->Apply(Horizons);
 BENCHMARK(AdmmUpdateSolve)->Apply(Horizons);
 
 }  // namespace

@@ -156,19 +156,29 @@ bool SparseLdl::Factor() {
 }
 
 void SparseLdl::Solve(Eigen::Ref<Eigen::VectorXd> b) {
-  double* x = work_.data();
-  for (int k = 0; k < n_; ++k) x[k] = b[perm_[k]];
-  for (int i = 0; i < n_; ++i) {
+  // Raw restrict pointers: the factor's values, its indices and the work vector do not
+  // alias, so the compiler need not reload x[i] after every scattered update.
+  double* __restrict x = work_.data();
+  const int* __restrict perm = perm_.data();
+  const int* __restrict outer = l_outer_.data();
+  const int* __restrict index = l_index_.data();
+  const double* __restrict value = l_values_.data();
+  const double* __restrict d_inv = d_inv_.data();
+  double* __restrict bp = b.data();
+  const int n = n_;
+  for (int k = 0; k < n; ++k) x[k] = bp[perm[k]];
+  for (int i = 0; i < n; ++i) {
     const double xi = x[i];
-    for (int j = l_outer_[i]; j < l_outer_[i + 1]; ++j) x[l_index_[j]] -= l_values_[j] * xi;
+    if (xi == 0.0) continue;  // sparse right-hand sides (polishing, unit vectors)
+    for (int j = outer[i]; j < outer[i + 1]; ++j) x[index[j]] -= value[j] * xi;
   }
-  for (int i = 0; i < n_; ++i) x[i] *= d_inv_[i];
-  for (int i = n_ - 1; i >= 0; --i) {
+  for (int i = 0; i < n; ++i) x[i] *= d_inv[i];
+  for (int i = n - 1; i >= 0; --i) {
     double xi = x[i];
-    for (int j = l_outer_[i]; j < l_outer_[i + 1]; ++j) xi -= l_values_[j] * x[l_index_[j]];
+    for (int j = outer[i]; j < outer[i + 1]; ++j) xi -= value[j] * x[index[j]];
     x[i] = xi;
   }
-  for (int k = 0; k < n_; ++k) b[perm_[k]] = x[k];
+  for (int k = 0; k < n; ++k) bp[perm[k]] = x[k];
 }
 
 }  // namespace quadmpc::qp
