@@ -117,6 +117,48 @@ bool CholeskyFixed(double* a, double* inv_diag) {
   return true;
 }
 
+// C(i, c) += Σ_{p0 <= p < p1} A(i, p) B(p, c) for the 4·RB rows i of a panel and its
+// first `ncols` <= 4 columns c: A column-major (A(i, p) = A[i + p·lda]), B addressed by
+// strides (B(p, c) = B[p·bp + c·bc], so B may be a transposed view), C column-major
+// with leading dimension ldc. The 4·RB × 4 block is accumulated in registers (RB <= 6:
+// at most 24 accumulators), so every loaded column of A serves four columns of C.
+// Columns c >= ncols are computed but not stored (B must be readable there).
+template <int RB>
+inline void GemmPanel(const double* __restrict A, int lda, const double* __restrict B, int bp,
+                      int bc, int p0, int p1, int ncols, double* __restrict C, int ldc) {
+  Vec4 acc[RB][4];
+  for (int c = 0; c < 4; ++c)
+    for (int b = 0; b < RB; ++b) acc[b][c] = Vec4{0.0, 0.0, 0.0, 0.0};
+  for (int p = p0; p < p1; ++p) {
+    Vec4 a[RB];
+    for (int b = 0; b < RB; ++b) a[b] = Load4(A + p * lda + 4 * b);
+    for (int c = 0; c < 4; ++c) {
+      const double f = B[p * bp + c * bc];
+      const Vec4 fv = {f, f, f, f};
+      for (int b = 0; b < RB; ++b) acc[b][c] += a[b] * fv;
+    }
+  }
+  for (int c = 0; c < ncols; ++c)
+    for (int b = 0; b < RB; ++b) Store4(C + c * ldc + 4 * b, Load4(C + c * ldc + 4 * b) + acc[b][c]);
+}
+
+// GemmPanel with the row-block count chosen at run time; taller panels in strips of 24.
+inline void GemmPanelDispatch(int rb, const double* A, int lda, const double* B, int bp, int bc,
+                              int p0, int p1, int ncols, double* C, int ldc) {
+  for (int r = 0; r < rb; r += 6) {
+    const double* Ar = A + 4 * r;
+    double* Cr = C + 4 * r;
+    switch (std::min(6, rb - r)) {
+      case 1: GemmPanel<1>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
+      case 2: GemmPanel<2>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
+      case 3: GemmPanel<3>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
+      case 4: GemmPanel<4>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
+      case 5: GemmPanel<5>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
+      default: GemmPanel<6>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
+    }
+  }
+}
+
 template <int M, int N>
 inline void Gemv(int m_rt, int n_rt, const double* __restrict A, int lda,
                  const double* __restrict x, int incx, double* __restrict y) {
@@ -296,15 +338,31 @@ struct RiccatiIpmSolver::StageKernels {
       const double* Lx = next->L.data() + next->nu * (ld1 + 1);  // L_{k+1,xx}, lower
       const double* __restrict ABt = s.ABt.data();
       double* __restrict Mt = s.Mt.data();
-      // Mt = [B A]' L_{k+1,xx} (ld×n1; padding rows stay zero).
-      for (int c = 0; c < n1; ++c) {
-        double* mc = Mt + c * ld;
-        for (int r = 0; r < ld; ++r) mc[r] = 0.0;
-        Gemv<kLd, Eigen::Dynamic>(ld, n1 - c, ABt + c * ld, ld, Lx + c * (ld1 + 1), 1, mc);
-      }
-      // L(:, j) += Mt Mt(j, :)' (whole columns; only the lower triangle is read later).
       const int ncol = u_only ? nu : nv;
-      for (int j = 0; j < ncol; ++j) Gemv<kLd, kNx>(ld, n1, Mt, ld, Mt + j, ld, L + j * ld);
+      if constexpr (kFixed && NX % 4 == 0) {
+        // Mt = [B A]' L_{k+1,xx}, four columns at a time: L_xx is lower triangular with
+        // explicit zeros above the diagonal, so columns c0..c0+3 need rows p >= c0 only.
+        constexpr int kBlocks = kLd / 4;
+        for (int i = 0; i < ld * n1; ++i) Mt[i] = 0.0;
+        for (int c0 = 0; c0 < n1; c0 += 4)
+          GemmPanel<kBlocks>(ABt, ld, Lx + c0 * ld1, 1, ld1, c0, n1, 4, Mt + c0 * ld, ld);
+        // Lower triangle of L += Mt Mt', in 4-column panels from the diagonal block down
+        // (a few entries above the diagonal inside those blocks are written too, never
+        // read): panel j0 is rows j0.. of Mt times (rows j0..j0+3 of Mt)'.
+        for (int j0 = 0; j0 < ncol; j0 += 4) {
+          GemmPanelDispatch(kBlocks - j0 / 4, Mt + j0, ld, Mt + j0, ld, 1, 0, n1,
+                            std::min(4, ncol - j0), L + j0 * (ld + 1), ld);
+        }
+      } else {
+        // Mt = [B A]' L_{k+1,xx} (ld×n1; padding rows stay zero).
+        for (int c = 0; c < n1; ++c) {
+          double* mc = Mt + c * ld;
+          for (int r = 0; r < ld; ++r) mc[r] = 0.0;
+          Gemv<kLd, Eigen::Dynamic>(ld, n1 - c, ABt + c * ld, ld, Lx + c * (ld1 + 1), 1, mc);
+        }
+        // L(:, j) += Mt Mt(j, :)' (whole columns; only the lower triangle is read later).
+        for (int j = 0; j < ncol; ++j) Gemv<kLd, kNx>(ld, n1, Mt, ld, Mt + j, ld, L + j * ld);
+      }
     }
     if (u_only) return Cholesky<kNu>(L, nu, ld, s.dinv.data());
     if (!Cholesky<kNv>(L, nv, ld, s.dinv.data())) return false;
