@@ -39,7 +39,10 @@ struct RiccatiIpmSettings {
   /// Tolerances on stationarity/feasibility, iteration cap, warm start (start from the
   /// previous primal solution, slacks pushed back into the interior).
   CommonSettings common{1e-6, 1e-6, 100, false};
-  double eps_complementarity = 1e-8;    ///< Tolerance on max(t·λ) over all pairs, > 0.
+  /// Tolerance on max(t·λ) over all pairs, > 0. 1e-6 is the KKT tolerance of the tests
+  /// (complementarity to 1e-6); 1e-8 took one more iteration (7.1 instead of 6.1 on the
+  /// A1 trot QP) for products the MPC cannot use.
+  double eps_complementarity = 1e-6;
   double fraction_to_boundary = 0.995;  ///< Step back from the boundary, in (0, 1).
   double regularization = 1e-10;        ///< Added to every Hessian diagonal, >= 0.
   double initial_slack = 1.0;           ///< Lower limit of initial slacks and λ, > 0.

@@ -192,6 +192,37 @@ TEST(RiccatiIpmTest, A1TrotProblemAgreesWithAdmmOnTheAllLegsForm) {
   }
 }
 
+TEST(RiccatiIpmTest, DefaultSettingsMeetTheKktTolerancesOnTheA1TrotProblem) {
+  // The default termination (complementarity products <= 1e-6, stationarity and
+  // feasibility to 1e-6 absolute + 1e-6 relative) still returns a point whose KKT
+  // residuals, checked independently on the OSQP form, are within 1e-6, and whose
+  // objective agrees with a tight solve to 1e-6 relative.
+  for (int N : {10, 40}) {
+    for (int tick = 0; tick < 4; ++tick) {
+      bench::A1TrotOptions o;
+      o.horizon = N;
+      o.start_time = 0.03 * tick;
+      o.seed = static_cast<unsigned>(tick);
+      const OcpQp trot = bench::MakeA1TrotOcp(o);
+      RiccatiIpmSolver ipm, tight;
+      ipm.Setup(trot, RiccatiIpmSettings{});
+      tight.Setup(trot, TightIpm());
+      ASSERT_EQ(ipm.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
+      ASSERT_EQ(tight.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
+      OcpSparseLayout layout;
+      const SparseQp sp = OcpToSparse(trot, &layout);
+      Eigen::VectorXd x, y;
+      ToSparse(trot, layout, ipm.solution(), &x, &y);
+      const KktResiduals r = ComputeKktResiduals(sp, x, y);
+      EXPECT_LE(r.primal, 1e-6) << N << " " << tick;
+      EXPECT_LE(r.dual, 1e-6) << N << " " << tick;
+      EXPECT_LE(r.complementarity, 1e-6) << N << " " << tick;
+      const double f = ipm.info().objective, g = tight.info().objective;
+      EXPECT_LE(std::abs(f - g), 1e-6 * std::abs(g)) << N << " " << tick;
+    }
+  }
+}
+
 TEST(RiccatiIpmTest, DetectsPrimalInfeasibilityWithinTheIterationCap) {
   // x1 = x0 + u with x0 = 0, u in [0, 1] and x1 >= 5.
   OcpQp ocp;
