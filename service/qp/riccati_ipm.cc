@@ -308,11 +308,13 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data(), *__restrict sigma = s.sigma.data();
-    for (int i = 0; i < nr; ++i) {
-      const double a = ml[i] / tl[i], c = mu[i] / tu[i];
-      itl[i] = a;
-      itu[i] = c;
-      sigma[i] = ll[i] * a + lu[i] * c;
+    for (int seg = 0; seg < 2; ++seg) {
+      for (int i = seg ? s.r2 : 0, e = seg ? nr : s.r1; i < e; ++i) {
+        const double a = ml[i] / tl[i], c = mu[i] / tu[i];
+        itl[i] = a;
+        itu[i] = c;
+        sigma[i] = ll[i] * a + lu[i] * c;
+      }
     }
     double* __restrict L = s.L.data();
     const double* __restrict H = s.H.data();
@@ -383,8 +385,10 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data(), *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
     double* __restrict wr = s.wr.data();
     // r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
-    for (int i = 0; i < nr; ++i)
-      wr[i] = (rcl[i] + ll[i] * rl[i]) * itl[i] - (rcu[i] + lu[i] * ru[i]) * itu[i];
+    for (int seg = 0; seg < 2; ++seg) {
+      for (int i = seg ? s.r2 : 0, e = seg ? nr : s.r1; i < e; ++i)
+        wr[i] = (rcl[i] + ll[i] * rl[i]) * itl[i] - (rcu[i] + lu[i] * ru[i]) * itu[i];
+    }
     double* __restrict l = s.lvec.data();
     const double* __restrict rv = s.rv.data();
     for (int i = 0; i < nv; ++i) l[i] = rv[i] + wr[i];
@@ -447,13 +451,15 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     const double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
     double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
-    for (int i = 0; i < nr; ++i) {
-      const double a = ml[i] * (gv[i] + rl[i]);
-      const double b = mu[i] * (ru[i] - gv[i]);
-      dtl[i] = a;
-      dtu[i] = b;
-      dll[i] = -(rcl[i] + ll[i] * a) * itl[i];
-      dlu[i] = -(rcu[i] + lu[i] * b) * itu[i];
+    for (int seg = 0; seg < 2; ++seg) {
+      for (int i = seg ? s.r2 : 0, e = seg ? nr : s.r1; i < e; ++i) {
+        const double a = ml[i] * (gv[i] + rl[i]);
+        const double b = mu[i] * (ru[i] - gv[i]);
+        dtl[i] = a;
+        dtu[i] = b;
+        dll[i] = -(rcl[i] + ll[i] * a) * itl[i];
+        dlu[i] = -(rcu[i] + lu[i] * b) * itu[i];
+      }
     }
   }
 
@@ -465,7 +471,9 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data(), *__restrict g = s.g.data(), *__restrict H = s.H.data();
     for (int i = 0; i < nv; ++i) gv[i] = v[i];
     RowsTimes(s, v, gv + nv);
-    for (int i = 0; i < nr; ++i) y[i] = lu[i] - ll[i];  // y = λ_u − λ_l per row
+    for (int seg = 0; seg < 2; ++seg) {  // y = λ_u − λ_l per row
+      for (int i = seg ? s.r2 : 0, e = seg ? nr : s.r1; i < e; ++i) y[i] = lu[i] - ll[i];
+    }
     for (int i = 0; i < nv; ++i) rv[i] = g[i] + y[i];
     RowsTransposeTimes(s, y + nv, rv);
     Gemv<kLd, kNv>(ld, nv, H, ld, v, 1, rv);
@@ -493,17 +501,19 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
     double ineq = out->ineq, comp = 0.0, cmax = out->comp_max, lmax = out->lam_max;
-    for (int i = 0; i < nr; ++i) {
-      const double a = ml[i] * (gv[i] - lo[i] - tl[i]);
-      const double b = mu[i] * (up[i] - gv[i] - tu[i]);
-      rl[i] = a;
-      ru[i] = b;
-      ineq = std::max(ineq, std::max(std::abs(a), std::abs(b)));
-      // Absent sides have λ = 0, so their products vanish.
-      const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
-      comp += pl + pu;
-      cmax = std::max(cmax, std::max(pl, pu));
-      lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
+    for (int seg = 0; seg < 2; ++seg) {
+      for (int i = seg ? s.r2 : 0, e = seg ? nr : s.r1; i < e; ++i) {
+        const double a = ml[i] * (gv[i] - lo[i] - tl[i]);
+        const double b = mu[i] * (up[i] - gv[i] - tu[i]);
+        rl[i] = a;
+        ru[i] = b;
+        ineq = std::max(ineq, std::max(std::abs(a), std::abs(b)));
+        // Absent sides have λ = 0, so their products vanish.
+        const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
+        comp += pl + pu;
+        cmax = std::max(cmax, std::max(pl, pu));
+        lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
+      }
     }
     out->ineq = ineq;
     out->comp += comp;
@@ -657,6 +667,18 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
       }
       num_sides_ += static_cast<int>(s.ml[i] + s.mu[i]);
     }
+    bool state_bounds = false;
+    for (int i = nu; i < nu + nx; ++i) state_bounds |= (s.ml[i] != 0.0 || s.mu[i] != 0.0);
+    s.r1 = state_bounds ? nv : nu;
+    s.r2 = nv;
+    if (!state_bounds) {
+      // The iteration skips these rows: give them the values of absent sides once.
+      for (Eigen::VectorXd* w : {&s.sigma, &s.itl, &s.itu, &s.wr, &s.rl, &s.ru, &s.rcl, &s.rcu,
+                                 &s.dtl, &s.dtu, &s.dll, &s.dlu, &s.ll, &s.lu})
+        w->segment(nu, nx).setZero();
+      s.tl.segment(nu, nx).setOnes();
+      s.tu.segment(nu, nx).setOnes();
+    }
   }
 }
 
@@ -743,13 +765,15 @@ void RiccatiIpmSolver::ScaleResiduals(double f) {
       vmax = std::max(vmax, std::abs(v[i]));
     }
     for (int i = 0; i < s.nx1; ++i) rb[i] *= f;
-    for (int i = 0; i < s.nr; ++i) {
-      rl[i] *= f;
-      ru[i] *= f;
-      const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
-      comp += pl + pu;
-      cmax = std::max(cmax, std::max(pl, pu));
-      lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
+    for (int seg = 0; seg < 2; ++seg) {
+      for (int i = seg ? s.r2 : 0, e = seg ? s.nr : s.r1; i < e; ++i) {
+        rl[i] *= f;
+        ru[i] *= f;
+        const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
+        comp += pl + pu;
+        cmax = std::max(cmax, std::max(pl, pu));
+        lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
+      }
     }
   }
   comp_max_ = cmax;
@@ -800,11 +824,13 @@ double RiccatiIpmSolver::MaxStep() const {
   for (const Stage& s : stages_) {
     const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
-    for (int i = 0; i < s.nr; ++i) {
-      if (dtl[i] < 0) alpha = std::min(alpha, -tl[i] / dtl[i]);
-      if (dll[i] < 0) alpha = std::min(alpha, -ll[i] / dll[i]);
-      if (dtu[i] < 0) alpha = std::min(alpha, -tu[i] / dtu[i]);
-      if (dlu[i] < 0) alpha = std::min(alpha, -lu[i] / dlu[i]);
+    for (int seg = 0; seg < 2; ++seg) {
+      for (int i = seg ? s.r2 : 0, e = seg ? s.nr : s.r1; i < e; ++i) {
+        if (dtl[i] < 0) alpha = std::min(alpha, -tl[i] / dtl[i]);
+        if (dll[i] < 0) alpha = std::min(alpha, -ll[i] / dll[i]);
+        if (dtu[i] < 0) alpha = std::min(alpha, -tu[i] / dtu[i]);
+        if (dlu[i] < 0) alpha = std::min(alpha, -lu[i] / dlu[i]);
+      }
     }
   }
   return alpha;
@@ -962,16 +988,22 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
     }
     // Predictor (affine scaling) step.
     for (Stage& s : stages_) {
-      ComplementarityRhs(s.nr, nullptr, s.tl.data(), s.ll.data(), nullptr, nullptr, 0.0, s.rcl.data());
-      ComplementarityRhs(s.nr, nullptr, s.tu.data(), s.lu.data(), nullptr, nullptr, 0.0, s.rcu.data());
+      for (int seg = 0; seg < 2; ++seg) {
+        const int b = seg ? s.r2 : 0, n = (seg ? s.nr : s.r1) - b;
+        ComplementarityRhs(n, nullptr, s.tl.data() + b, s.ll.data() + b, nullptr, nullptr, 0.0, s.rcl.data() + b);
+        ComplementarityRhs(n, nullptr, s.tu.data() + b, s.lu.data() + b, nullptr, nullptr, 0.0, s.rcu.data() + b);
+      }
     }
     SolveNewton();
     double alpha = MaxStep();
     if (num_sides_ > 0) {
       double mu_aff = 0;
       for (const Stage& s : stages_) {
-        mu_aff += StepComplementarity(s.nr, alpha, s.tl.data(), s.ll.data(), s.dtl.data(), s.dll.data()) +
-                  StepComplementarity(s.nr, alpha, s.tu.data(), s.lu.data(), s.dtu.data(), s.dlu.data());
+        for (int seg = 0; seg < 2; ++seg) {
+          const int b = seg ? s.r2 : 0, n = (seg ? s.nr : s.r1) - b;
+          mu_aff += StepComplementarity(n, alpha, s.tl.data() + b, s.ll.data() + b, s.dtl.data() + b, s.dll.data() + b) +
+                    StepComplementarity(n, alpha, s.tu.data() + b, s.lu.data() + b, s.dtu.data() + b, s.dlu.data() + b);
+        }
       }
       mu_aff /= num_sides_;
       const double ratio = std::clamp(mu_aff / std::max(mu_, 1e-300), 0.0, 1.0);
@@ -980,10 +1012,13 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       const double sigma_mu = std::max(ratio * ratio * ratio * mu_, 0.1 * eps_mu);
       // Corrector: rc = tλ + Δt_aff Δλ_aff − σμ (the factorisation is reused).
       for (Stage& s : stages_) {
-        ComplementarityRhs(s.nr, s.ml.data(), s.tl.data(), s.ll.data(), s.dtl.data(), s.dll.data(),
-                           sigma_mu, s.rcl.data());
-        ComplementarityRhs(s.nr, s.mu.data(), s.tu.data(), s.lu.data(), s.dtu.data(), s.dlu.data(),
-                           sigma_mu, s.rcu.data());
+        for (int seg = 0; seg < 2; ++seg) {
+          const int b = seg ? s.r2 : 0, n = (seg ? s.nr : s.r1) - b;
+          ComplementarityRhs(n, s.ml.data() + b, s.tl.data() + b, s.ll.data() + b, s.dtl.data() + b,
+                             s.dll.data() + b, sigma_mu, s.rcl.data() + b);
+          ComplementarityRhs(n, s.mu.data() + b, s.tu.data() + b, s.lu.data() + b, s.dtu.data() + b,
+                             s.dlu.data() + b, sigma_mu, s.rcu.data() + b);
+        }
       }
       SolveNewton();
       alpha = std::min(1.0, tau * MaxStep());
@@ -991,10 +1026,13 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
     for (Stage& s : stages_) {
       Axpy(s.nv, alpha, s.dv.data(), s.v.data());
       Axpy(s.nx1, alpha, s.dpi.data(), s.pi.data());
-      Axpy(s.nr, alpha, s.dtl.data(), s.tl.data());
-      Axpy(s.nr, alpha, s.dtu.data(), s.tu.data());
-      Axpy(s.nr, alpha, s.dll.data(), s.ll.data());
-      Axpy(s.nr, alpha, s.dlu.data(), s.lu.data());
+      for (int seg = 0; seg < 2; ++seg) {
+        const int b = seg ? s.r2 : 0, n = (seg ? s.nr : s.r1) - b;
+        Axpy(n, alpha, s.dtl.data() + b, s.tl.data() + b);
+        Axpy(n, alpha, s.dtu.data() + b, s.tu.data() + b);
+        Axpy(n, alpha, s.dll.data() + b, s.ll.data() + b);
+        Axpy(n, alpha, s.dlu.data() + b, s.lu.data() + b);
+      }
     }
     if (residual_scale >= 0.0) residual_scale = 1.0 - alpha;
     if (alpha < settings_.min_step) {

@@ -91,6 +91,11 @@ class RiccatiIpmSolver {
   // beyond nv kept zero).
   struct Stage {
     int nx = 0, nu = 0, ng = 0, nx1 = 0, nv = 0, nr = 0, ldv = 0;
+    // The rows the iteration visits: [0, r1) and [r2, nr). r1 = nu, r2 = nv when no state
+    // bound of the stage is present (the usual MPC case: 12 of 26 rows skipped), else
+    // r1 = r2 = nv. Skipped rows hold the neutral values of absent sides (σ = 0, t = 1,
+    // λ = 0, all steps and residuals 0), set by Load().
+    int r1 = 0, r2 = 0;
     Eigen::MatrixXd H;    // ldv×nv stage Hessian [R S; S' Q] (rows >= nv zero).
     Eigen::MatrixXd AB;   // nx1×nv [B A].
     Eigen::MatrixXd ABt;  // ldv×nx1 [B A]'.
