@@ -1,9 +1,11 @@
 // Benchmarks of the sparse QP solvers on the MPC-shaped A1 trot problem
 // (bench/qp/a1_trot_problem.h), N = 10, 20, 40, 80:
-//   - RiccatiIpm/<N>:      IPM on the trot OcpQp (stance legs only, nu = 6), a new problem
+//   - RiccatiIpm/cold/<N>: IPM on the trot OcpQp (stance legs only, nu = 6), a new problem
 //                           every call (cycled through 16 precomputed ticks: gait phase,
 //                           reference and x0 change), cold start;
-//   - RiccatiIpmWarm/<N>:  the same sequence with warm start on;
+//   - RiccatiIpm/warm/<N>: the same sequence with warm start on (previous solution);
+//   - RiccatiIpm/warm_shift/<N>: warm start shifted by one stage (warm_start_shift), as
+//                           the ticks are one stage apart;
 //   - AdmmSetupSolve/dense_blocks/<N>:  ADMM at eps 1e-6 on the all-legs SparseQp (nu = 12, swing legs
 //                           pinned), Setup() (scaling, AMD, symbolic + numeric LDLᵀ) plus
 //                           Solve() on every new problem, cold;
@@ -39,11 +41,12 @@ std::vector<OcpQp> Ticks(int N, bool all_legs) {
   return ticks;
 }
 
-void RiccatiIpm(benchmark::State& state, bool warm) {
+void RiccatiIpm(benchmark::State& state, bool warm, bool shift) {
   const int N = static_cast<int>(state.range(0));
   const std::vector<OcpQp> ticks = Ticks(N, false);
   RiccatiIpmSettings settings;
   settings.common.warm_start = warm;
+  settings.warm_start_shift = shift;
   RiccatiIpmSolver solver;
   solver.Setup(ticks[0], settings);
   int t = 0;
@@ -111,8 +114,9 @@ void Horizons(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMicrosecond);
 }
 
-BENCHMARK_CAPTURE(RiccatiIpm, cold, false)->Apply(Horizons);
-BENCHMARK_CAPTURE(RiccatiIpm, warm, true)->Apply(Horizons);
+BENCHMARK_CAPTURE(RiccatiIpm, cold, false, false)->Apply(Horizons);
+BENCHMARK_CAPTURE(RiccatiIpm, warm, true, false)->Apply(Horizons);
+BENCHMARK_CAPTURE(RiccatiIpm, warm_shift, true, true)->Apply(Horizons);
 BENCHMARK_CAPTURE(AdmmSetupSolve, dense_blocks, false)->Apply(Horizons);
 BENCHMARK_CAPTURE(AdmmSetupSolve, drop_zeros, true)->Apply(Horizons);
 BENCHMARK(AdmmUpdateSolve)->Apply(Horizons);

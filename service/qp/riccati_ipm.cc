@@ -688,8 +688,12 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
     if (warm) {
-      s.v.head(s.nu) = solution_.u[k];
-      s.v.tail(s.nx) = solution_.x[k];
+      // Shifted: stage k starts from the previous stage k + 1 where the sizes agree (the
+      // last stage, and stages whose input size changed, from their own previous values).
+      int j = settings_.warm_start_shift ? std::min(k + 1, n - 1) : k;
+      if (solution_.u[j].size() != s.nu || solution_.x[j].size() != s.nx) j = k;
+      s.v.head(s.nu) = solution_.u[j];
+      s.v.tail(s.nx) = solution_.x[j];
     } else {
       s.v.setZero();
     }

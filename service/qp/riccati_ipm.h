@@ -43,6 +43,10 @@ struct RiccatiIpmSettings {
   /// (complementarity to 1e-6); 1e-8 took one more iteration (7.1 instead of 6.1 on the
   /// A1 trot QP) for products the MPC cannot use.
   double eps_complementarity = 1e-6;
+  /// With warm start: each Solve() is one stage (dt) later than the previous one, so
+  /// stage k starts from the previous solution's stage k + 1 (the receding horizon
+  /// shift); stages whose sizes differ from their successor's keep their own values.
+  bool warm_start_shift = false;
   double fraction_to_boundary = 0.995;  ///< Step back from the boundary, in (0, 1).
   double regularization = 1e-10;        ///< Added to every Hessian diagonal, >= 0.
   double initial_slack = 1.0;           ///< Lower limit of initial slacks and λ, > 0.

@@ -374,5 +374,45 @@ TEST(RiccatiIpmTest, WarmStartGivesTheSameSolution) {
     EXPECT_LT((warm.solution().u[k] - cold.solution().u[k]).lpNorm<Eigen::Infinity>(), 1e-5);
 }
 
+TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
+  // Consecutive MPC ticks (one stage, 0.03 s, apart; the gait phase moves with them):
+  // the shifted warm start returns each tick's cold solution and, summed over the
+  // ticks, needs fewer iterations than cold starts (and than the unshifted warm start).
+  for (int N : {10, 40}) {
+    RiccatiIpmSettings shifted_settings = TightIpm(), unshifted_settings = TightIpm();
+    shifted_settings.common.warm_start = unshifted_settings.common.warm_start = true;
+    shifted_settings.warm_start_shift = true;
+    RiccatiIpmSolver shifted, unshifted, cold;
+    int shifted_iterations = 0, unshifted_iterations = 0, cold_iterations = 0;
+    for (int tick = 0; tick < 8; ++tick) {
+      bench::A1TrotOptions o;
+      o.horizon = N;
+      o.start_time = 0.03 * tick;
+      o.seed = 7;  // the same state noise every tick: the plan moves on smoothly
+      const OcpQp trot = bench::MakeA1TrotOcp(o);
+      if (tick == 0) {
+        shifted.Setup(trot, shifted_settings);
+        unshifted.Setup(trot, unshifted_settings);
+        cold.Setup(trot, TightIpm());
+      }
+      ASSERT_EQ(shifted.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
+      ASSERT_EQ(unshifted.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
+      ASSERT_EQ(cold.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
+      if (tick == 0) continue;  // the first solve is cold for all three
+      shifted_iterations += shifted.info().iterations;
+      unshifted_iterations += unshifted.info().iterations;
+      cold_iterations += cold.info().iterations;
+      EXPECT_LE(std::abs(shifted.info().objective - cold.info().objective),
+                1e-6 * std::abs(cold.info().objective)) << N << " " << tick;
+      for (int k = 0; k < N; ++k) {
+        EXPECT_LT((shifted.solution().u[k] - cold.solution().u[k]).lpNorm<Eigen::Infinity>(), 1e-5)
+            << N << " " << tick << " " << k;
+      }
+    }
+    EXPECT_LT(shifted_iterations, cold_iterations) << N;
+    EXPECT_LE(shifted_iterations, unshifted_iterations) << N;
+  }
+}
+
 }  // namespace
 }  // namespace quadmpc::qp
