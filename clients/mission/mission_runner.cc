@@ -261,7 +261,7 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
   std::size_t next_command = 0;
   const MissionCommand* current = nullptr;
   std::size_t write_failures = 0;
-  std::size_t states_received = 0, joint_commands_received = 0;
+  std::size_t states_received = 0, states_repeated = 0, joint_commands_received = 0;
   std::size_t status_received = 0, forces_received = 0, sim_restarts = 0;
   uint64_t last_state_seq = 0;
   uint32_t sim_session = 0;
@@ -342,6 +342,10 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
       ++forces_received;
     }
     while (TakeTimed(state_reader, &state, &receipt)) {
+      if (have_state && state.sim_session() == sim_session && state.seq() <= last_state_seq) {
+        ++states_repeated;  // a lock-step sim's resend of an unanswered state
+        continue;
+      }
       ++states_received;
       const double state_latency_ms = latency.StateReceived(state.seq(), receipt);
       if (state_latency_ms >= 0.0) metrics.AddLatency(state_latency_ms);
@@ -514,6 +518,7 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
   out["run"] = {{"domain", options.dds.domain},
                 {"profile", options.dds.profile},
                 {"states_received", states_received},
+                {"states_repeated", states_repeated},
                 {"joint_commands_received", joint_commands_received},
                 {"joint_commands_unmatched", latency.unmatched_commands()},
                 {"status_received", status_received},

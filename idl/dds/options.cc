@@ -24,6 +24,18 @@ int ParseDomainId(std::string_view text, std::string_view what) {
   return static_cast<int>(value);
 }
 
+int ParsePercent(std::string_view text, std::string_view what) {
+  const std::string s(text);
+  char* end = nullptr;
+  errno = 0;
+  const long value = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || end == nullptr || *end != '\0' || errno != 0 || value < 0 || value > 100) {
+    throw std::invalid_argument(std::string(what) +
+                                " must be an integer percentage in [0, 100], got '" + s + "'");
+  }
+  return static_cast<int>(value);
+}
+
 DdsOptions DdsOptions::FromEnvironment() {
   DdsOptions options;
   if (const char* domain = std::getenv("QUADMPC_DOMAIN"); domain != nullptr && *domain) {
@@ -31,6 +43,9 @@ DdsOptions DdsOptions::FromEnvironment() {
   }
   if (const char* profile = std::getenv("QUADMPC_PROFILE"); profile != nullptr && *profile) {
     options.profile = profile;
+  }
+  if (const char* drop = std::getenv("QUADMPC_DDS_DROP_PERCENT"); drop != nullptr && *drop) {
+    options.drop_data_percent = ParsePercent(drop, "QUADMPC_DDS_DROP_PERCENT");
   }
   return options;
 }

@@ -2,6 +2,10 @@
 //
 // Every program takes `--domain N` and `--profile NAME|FILE`; their defaults come from
 // the environment (QUADMPC_DOMAIN, QUADMPC_PROFILE), then from the values below.
+// Fault injection for tests: QUADMPC_DDS_DROP_PERCENT=P makes the participant send over a
+// lossy UDP transport on 127.0.0.1 that drops P % of its DATA messages (Fast DDS's test
+// transport), whatever the profile says; the tests use it to prove that a lost sample
+// costs milliseconds, not a lock-step timeout.
 // A profile NAME is looked up as <dir>/<NAME>.xml in, in order: $QUADMPC_PROFILES_DIR,
 // <executable dir>/../share/quadmpc/profiles, the source tree's deploy/profiles.
 #pragma once
@@ -18,8 +22,11 @@ struct DdsOptions {
   int domain = 0;                  ///< DDS domain id, 0..232. Env: QUADMPC_DOMAIN.
   std::string profile = "default"; ///< "default" (UDP+SHM), "loopback" (UDP on 127.0.0.1
                                    ///< only) or a path to an XML file. Env: QUADMPC_PROFILE.
+  int drop_data_percent = 0;       ///< Fault injection, 0..100 (see above); 0 = off.
+                                   ///< Env: QUADMPC_DDS_DROP_PERCENT.
 
-  /// Defaults overridden by QUADMPC_DOMAIN / QUADMPC_PROFILE when set.
+  /// Defaults overridden by QUADMPC_DOMAIN / QUADMPC_PROFILE / QUADMPC_DDS_DROP_PERCENT
+  /// when set.
   /// Throws std::invalid_argument naming the variable and its value when malformed.
   static DdsOptions FromEnvironment();
 };
@@ -27,6 +34,10 @@ struct DdsOptions {
 /// Parses a domain id ("17"); throws std::invalid_argument naming `what` and the value
 /// when it is not an integer in [0, kMaxDomainId].
 int ParseDomainId(std::string_view text, std::string_view what);
+
+/// Parses a percentage ("5"); throws std::invalid_argument naming `what` and the value
+/// when it is not an integer in [0, 100].
+int ParsePercent(std::string_view text, std::string_view what);
 
 /// The XML file of a profile name or path; throws std::runtime_error listing the places
 /// searched when it does not exist.

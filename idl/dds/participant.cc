@@ -1,9 +1,12 @@
 #include "idl/dds/participant.h"
 
+#include <cstdint>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 
 namespace quadmpc::dds {
 namespace fdds = eprosima::fastdds::dds;
@@ -12,6 +15,23 @@ using eprosima::fastrtps::types::ReturnCode_t;
 namespace {
 // Every quadmpc profile file defines a participant profile of this name.
 constexpr const char* kParticipantProfile = "quadmpc";
+
+// Heartbeat period of every reliable writer (see CreateWriter): a lost sample costs
+// about this plus the 5 ms ACKNACK response delays.
+const eprosima::fastrtps::Duration_t kReliableHeartbeatPeriod{0, 10'000'000};  // 10 ms
+
+// Fault injection (DdsOptions::drop_data_percent): Fast DDS's test UDP transport on
+// 127.0.0.1, dropping that share of the DATA messages this participant sends.
+void UseLossyLoopback(int percent, const std::string& name, fdds::DomainParticipantQos* qos) {
+  auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+  lossy->dropDataMessagesPercentage = static_cast<std::uint8_t>(percent);
+  lossy->interfaceWhiteList.emplace_back("127.0.0.1");
+  qos->transport().user_transports.clear();
+  qos->transport().user_transports.push_back(lossy);
+  qos->transport().use_builtin_transports = false;
+  std::cerr << "dds: " << name << ": FAULT INJECTION: dropping " << percent
+            << " % of the DATA messages it sends (QUADMPC_DDS_DROP_PERCENT), UDP on 127.0.0.1\n";
+}
 
 std::string Where(const DdsOptions& options, const std::string& file) {
   return "domain " + std::to_string(options.domain) + ", profile '" + options.profile +
@@ -38,6 +58,11 @@ Participant::Participant(const DdsOptions& options, const std::string& name)
                              kParticipantProfile + "': " + Where(options, profile_file_));
   }
   qos.name(name);
+  if (options.drop_data_percent < 0 || options.drop_data_percent > 100) {
+    throw std::invalid_argument("DDS drop percentage must be in [0, 100], got " +
+                                std::to_string(options.drop_data_percent));
+  }
+  if (options.drop_data_percent > 0) UseLossyLoopback(options.drop_data_percent, name, &qos);
   participant_ = factory->create_participant(options.domain, qos);
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create DDS participant '" + name + "': " +
@@ -90,6 +115,12 @@ fdds::DataWriter* Participant::CreateWriter(fdds::Topic* topic, const TopicQos& 
                                             const EndpointOptions& options) {
   fdds::DataWriterQos qos = publisher_->get_default_datawriter_qos();
   ApplyContractQos(topic_qos, EndpointOptions{false, options.depth}, &qos);
+  if (topic_qos.reliable) {
+    // A lost sample is repaired after the next heartbeat; Fast DDS's default period (3 s)
+    // would stall a lock-step sim that waits for each answer far longer than a tick.
+    qos.reliable_writer_qos().times.heartbeatPeriod = kReliableHeartbeatPeriod;
+    qos.reliable_writer_qos().times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
+  }
   fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos);
   if (writer == nullptr) {
     throw std::runtime_error("cannot create DDS writer on " + topic->get_name());
@@ -101,6 +132,9 @@ fdds::DataReader* Participant::CreateReader(fdds::Topic* topic, const TopicQos& 
                                             const EndpointOptions& options) {
   fdds::DataReaderQos qos = subscriber_->get_default_datareader_qos();
   ApplyContractQos(topic_qos, options, &qos);
+  if (qos.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS) {
+    qos.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
+  }
   fdds::DataReader* reader = subscriber_->create_datareader(topic, qos);
   if (reader == nullptr) {
     throw std::runtime_error("cannot create DDS reader on " + topic->get_name());

@@ -144,6 +144,12 @@ void ServiceNode::HandleState() {
     have_session_ = true;
     session_ = state_msg_.sim_session();
     last_state_seq_ = 0;
+  } else if (state_msg_.seq() == last_state_seq_ && joint_msg_.state_seq() == last_state_seq_) {
+    // A lock-step sim publishes a state again when our answer has not reached it (lost, or
+    // written before our writer had discovered its reader): answer again, do not step.
+    ++states_repeated_;
+    if (!joint_writer_.Write(joint_msg_)) ++write_failures_;
+    return;
   } else if (state_msg_.seq() <= last_state_seq_) {
     ++states_ignored_;  // duplicate or out of order within this session
     return;
@@ -195,13 +201,14 @@ void ServiceNode::Report(bool force) {
   if (!force && elapsed < options_.report_period_s) return;
   const control::ControllerStatus& s = controller_->output().status;
   std::fprintf(stderr,
-               "[service] t=%.2f s %s gait=%s | %.0f states/s, ignored %llu | MPC %s %.3f ms "
+               "[service] t=%.2f s %s gait=%s | %.0f states/s, ignored %llu, answered again %llu | MPC %s %.3f ms "
                "(%d it), %lld solves (%lld on touchdown/liftoff), failures %lld | faults %s, stale %u, "
                "sim restarts %llu, write errors %llu\n",
                last_stamp_, std::string(control::ToString(s.mode)).c_str(),
                std::string(gait::ToString(s.gait)).c_str(),
                elapsed > 0 ? static_cast<double>(states_handled_ - states_at_last_report_) / elapsed : 0.0,
                static_cast<unsigned long long>(states_ignored_),
+               static_cast<unsigned long long>(states_repeated_),
                std::string(control::ToString(s.mpc_status)).c_str(), s.mpc_solve_time_s * 1e3,
                s.mpc_iterations, static_cast<long long>(s.mpc_solves),
                static_cast<long long>(s.event_replans), static_cast<long long>(s.mpc_failures),

@@ -14,8 +14,9 @@
 //  - real-time: a worker thread solves the MPC; the leg loop never waits for it and uses
 //    the latest plan, shifted in time (LocomotionController with MpcExecution::kExternal).
 //
-// Border rules (DESIGN.md §6): a sample older than or equal to the last one of the same
-// sim session is ignored (counted); a new sim_session means the sim restarted: the
+// Border rules (DESIGN.md §6): a sample older than the last one of the same sim session
+// is ignored (counted); the same sample again (a lock-step sim's resend) gets the same
+// answer again, without stepping the controller (counted); a new sim_session means the sim restarted: the
 // controller is reset and stands up again when commanded; no state for
 // `stale_timeout_s` of wall time → damp command (kd only), counted, until states return.
 #pragma once
@@ -102,6 +103,7 @@ class ServiceNode {
   std::uint64_t out_seq_ = 0;
   std::uint64_t states_handled_ = 0;
   std::uint64_t states_ignored_ = 0;
+  std::uint64_t states_repeated_ = 0;  ///< repeated states (lock-step resend) answered again
   std::uint64_t write_failures_ = 0;
   std::uint64_t sim_restarts_ = 0;
   NodeCounters counters_;

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
     const quadmpc::sim::SimSummary s = node.Run(g_stop);
     std::printf("quadmpc-sim summary: session %08x, sim %.3f s in %.3f s wall (rtf %.2f), states %llu "
                 "(write failures %llu), commands %llu (accepted %llu, rejected %llu, stale %llu), "
-                "missed %llu, watchdog trips %llu, overruns %llu%s\n",
+                "missed %llu (states resent %llu), watchdog trips %llu, overruns %llu%s\n",
                 s.sim_session, s.sim_time, s.wall_time, s.real_time_factor(),
                 static_cast<unsigned long long>(s.states_published),
                 static_cast<unsigned long long>(s.write_failures),
@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(s.plant.commands_rejected),
                 static_cast<unsigned long long>(s.stale_commands),
                 static_cast<unsigned long long>(s.missed_commands),
+                static_cast<unsigned long long>(s.states_resent),
                 static_cast<unsigned long long>(s.plant.watchdog_trips),
                 static_cast<unsigned long long>(s.overruns), s.stopped_by_signal ? " (stopped by signal)" : "");
     std::fflush(stdout);

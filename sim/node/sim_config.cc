@@ -73,6 +73,9 @@ std::vector<std::string> SimConfig::Validate() const {
   if (!(std::isfinite(command_timeout) && command_timeout > 0.0)) {
     e.push_back("command_timeout must be > 0 s, got " + std::to_string(command_timeout));
   }
+  if (!(std::isfinite(resend_period) && resend_period > 0.0)) {
+    e.push_back("resend_period must be > 0 s, got " + std::to_string(resend_period));
+  }
   if (!(std::isfinite(status_period) && status_period >= 0.0)) {
     e.push_back("status_period must be >= 0 s, got " + std::to_string(status_period));
   }
@@ -153,6 +156,7 @@ void ApplyYamlFile(const std::string& path, SimConfig* config) {
       else if (key == "watchdog_timeout") config->plant.watchdog_timeout = v.as<double>();
       else if (key == "duration") config->duration = v.as<double>();
       else if (key == "command_timeout") config->command_timeout = v.as<double>();
+      else if (key == "resend_period") config->resend_period = v.as<double>();
       else if (key == "status_period") config->status_period = v.as<double>();
       else if (key == "wait_readers") config->wait_readers = v.as<int>();
       else if (key == "urdf") config->plant.urdf_path = v.as<std::string>();
@@ -196,6 +200,7 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
   std::string config_file, mode, start_pose, urdf, profile;
   std::vector<std::string> pushes;
   double rate = 0, step = 0, friction = 0, duration = 0, command_timeout = 0, status_period = 0;
+  double resend_period = 0;
   int domain = 0, wait_readers = 0;
   bool visualize = false;
   app.add_option("--config", config_file, "YAML config file (flags override it)");
@@ -207,6 +212,8 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
   auto* o_duration = app.add_option("--duration", duration, "sim time to run [s]; 0 = until SIGINT (0)");
   auto* o_timeout = app.add_option("--command-timeout", command_timeout,
                                    "lock-step wait for each JointCommand [s wall] (1.0)");
+  auto* o_resend = app.add_option("--resend-period", resend_period,
+                                  "lock-step: publish an unanswered state again after [s wall] (0.05)");
   auto* o_wait = app.add_option("--wait-readers", wait_readers,
                                 "start stepping once this many RobotState readers are matched (1)");
   auto* o_status = app.add_option("--status-period", status_period, "status line period [s wall]; 0 = off (1)");
@@ -230,6 +237,7 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
     if (o_friction->count()) config->plant.friction_coefficient = friction;
     if (o_duration->count()) config->duration = duration;
     if (o_timeout->count()) config->command_timeout = command_timeout;
+    if (o_resend->count()) config->resend_period = resend_period;
     if (o_status->count()) config->status_period = status_period;
     if (o_wait->count()) config->wait_readers = wait_readers;
     for (const std::string& p : pushes) config->plant.pushes.push_back(ParsePush(p));

@@ -36,6 +36,11 @@ struct SimConfig {
   double duration = 0.0;
   /// Lock-step: wall time to wait for the JointCommand answering a state [s], > 0.
   double command_timeout = 1.0;
+  /// Lock-step: wall time after which an unanswered state is published again (same seq,
+  /// same content) [s], > 0. The controller answers a repeated state with its answer
+  /// again, so a sample lost on the way (or written before discovery finished) costs
+  /// this long, not command_timeout.
+  double resend_period = 0.05;
   /// Stepping starts once this many RobotState readers are matched (the controller plus,
   /// e.g., a mission runner), so discovery time never changes a run. >= 1.
   int wait_readers = 1;

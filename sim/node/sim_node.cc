@@ -41,6 +41,7 @@ class SimNode::Impl {
 
  private:
   void Publish(std::uint64_t seq);
+  void Resend();  // the last state again (lock-step, unanswered)
   void Apply(const msg::JointCommand& command);
   bool WaitForPeers(const std::atomic<bool>& stop);
   void MaybePrintStatus(bool force);
@@ -69,6 +70,14 @@ void SimNode::Impl::Publish(std::uint64_t seq) {
   ToRobotState(plant_.sample(), header, &state_msg_);
   if (state_writer_.Write(state_msg_)) {
     ++summary_.states_published;
+  } else {
+    ++summary_.write_failures;
+  }
+}
+
+void SimNode::Impl::Resend() {
+  if (state_writer_.Write(state_msg_)) {
+    ++summary_.states_resent;
   } else {
     ++summary_.write_failures;
   }
@@ -111,12 +120,13 @@ void SimNode::Impl::MaybePrintStatus(bool force) {
   const PlantSample& s = plant_.sample();
   const double wall = Seconds(now - start_);
   std::printf("quadmpc-sim t=%.3f s rtf=%.2f seq=%llu z=%.3f m motors=%s missed=%llu rejected=%llu "
-              "watchdog=%llu\n",
+              "watchdog=%llu resent=%llu\n",
               s.time, wall > 0 ? s.time / wall : 0.0, static_cast<unsigned long long>(seq_),
               s.p_WB.z(), std::string(ToString(s.motor_mode)).c_str(),
               static_cast<unsigned long long>(summary_.missed_commands),
               static_cast<unsigned long long>(plant_.counters().commands_rejected),
-              static_cast<unsigned long long>(plant_.counters().watchdog_trips));
+              static_cast<unsigned long long>(plant_.counters().watchdog_trips),
+              static_cast<unsigned long long>(summary_.states_resent));
   std::fflush(stdout);
 }
 
@@ -131,6 +141,8 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
       std::chrono::duration<double>(1.0 / config_.rate));
   const auto timeout = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(config_.command_timeout));
+  const auto resend = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(config_.resend_period));
   start_ = last_status_ = Clock::now();
   std::uint64_t periods = 0;
   while (true) {
@@ -142,11 +154,17 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
     Publish(++seq_);
     if (lock_step) {
       const Clock::time_point deadline = Clock::now() + timeout;
+      Clock::time_point resend_at = Clock::now() + resend;
       bool answered = false;
       while (!answered && !stop.load()) {
-        const auto remaining = deadline - Clock::now();
-        if (remaining <= Clock::duration::zero()) break;
-        const auto slice = std::min<Clock::duration>(remaining, std::chrono::milliseconds(50));
+        const Clock::time_point now = Clock::now();
+        if (now >= deadline) break;
+        if (now >= resend_at) {
+          Resend();
+          resend_at = now + resend;
+        }
+        const auto slice = std::min<Clock::duration>(std::min(deadline, resend_at) - now,
+                                                     std::chrono::milliseconds(50));
         if (!command_reader_.WaitForData(slice)) continue;
         while (command_reader_.Take(&command_msg_)) {
           if (command_msg_.state_seq() == seq_) {
@@ -157,7 +175,14 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
           }
         }
       }
-      if (!answered && !stop.load()) ++summary_.missed_commands;
+      if (!answered && !stop.load()) {
+        ++summary_.missed_commands;
+        std::fprintf(stderr,
+                     "quadmpc-sim: no JointCommand answered state seq %llu (t=%.3f s) within "
+                     "%.3f s: the last command stays in force (miss %llu)\n",
+                     static_cast<unsigned long long>(seq_), plant_.time(), config_.command_timeout,
+                     static_cast<unsigned long long>(summary_.missed_commands));
+      }
     } else {
       bool fresh = false;
       while (command_reader_.Take(&command_msg_)) fresh = true;

@@ -8,7 +8,11 @@
 // - Lock-step: each period: publish state seq k, wait (command_timeout, wall) for the JointCommand
 //   with state_seq == k (older ones are dropped), apply it, advance one period. On
 //   timeout the last command stays in force and `missed_commands` counts it; the plant's
-//   watchdog damps the motors after 50 ms of sim time without a fresh command.
+//   watchdog damps the motors after 50 ms of sim time without a fresh command. While it
+//   waits, the state is published again every resend_period (same seq and content;
+//   `states_resent`): the controller answers a repeated state with its previous answer,
+//   so a sample lost in transport, or a command written before the controller's writer
+//   had discovered this reader, costs a resend period, not a miss.
 // - Real-time: advance with the wall clock, applying the newest command that arrived.
 // Rejected commands (non-finite, negative or out-of-range gains) are counted by the plant
 // and never applied. Counters travel in every RobotState.
@@ -30,6 +34,7 @@ struct SimSummary {
   std::uint64_t commands_received = 0;  ///< answering commands taken (lock-step) or new ones (real time)
   std::uint64_t stale_commands = 0;     ///< lock-step: commands answering an older state, dropped
   std::uint64_t missed_commands = 0;    ///< lock-step timeouts
+  std::uint64_t states_resent = 0;      ///< lock-step: unanswered states published again
   std::uint64_t overruns = 0;           ///< real time: periods that finished late
   PlantCounters plant;                  ///< accepted / rejected / watchdog trips
   std::uint32_t sim_session = 0;

@@ -39,3 +39,9 @@ add_test(NAME closed_loop.reproducibility
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reproducibility_test.py --build ${PROJECT_BINARY_DIR}
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(closed_loop.reproducibility PROPERTIES LABELS "closed_loop;loopback" TIMEOUT 600)
+
+# Lossy transport: every participant drops 5 % of the DATA messages it sends. DDS repairs
+# them (10 ms heartbeats) and the sim republishes an unanswered state, so the lock-step
+# run still misses no command and walks as commanded.
+quadmpc_closed_loop_test(trot_forward_lossy missions/test_trot_forward.yaml
+  --tag test_trot_forward-lossy --drop-percent 5 --track vx 0.5 0.10)

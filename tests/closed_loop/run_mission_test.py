@@ -4,11 +4,16 @@ loopback (lock-step), started by the demo orchestrator, then the mission summary
 
   run_mission_test.py --build BUILD --mission missions/test_trot_forward.yaml \
       [--formulation F --solver S] [--track vx 0.5 0.10] [--max-tilt-deg 3] [--height 0.28 0.02]
+      [--tag NAME] [--drop-percent P]
 
 Always required: the robot stood up and did not fall, and the sim missed no command.
 --track KEY VALUE REL: in the locomotion segment(s) commanded KEY=VALUE (after the 1 s
 settling window), the mean measured KEY is within REL*|VALUE| of VALUE.
-Prints the figures it checked, so a CI log shows them.
+--drop-percent P: every participant drops P % of the DATA messages it sends
+(QUADMPC_DDS_DROP_PERCENT, a lossy loopback transport): lost samples must be repaired by
+DDS fast enough that the lock-step sim still misses no command.
+Prints the figures it checked, so a CI log shows them; on a failure, the end of each
+process log.
 """
 import argparse
 import json
@@ -28,10 +33,12 @@ def main():
     p.add_argument("--track", nargs=3, action="append", default=[], metavar=("KEY", "VALUE", "REL"))
     p.add_argument("--max-tilt-deg", type=float)
     p.add_argument("--height", nargs=2, type=float, metavar=("TARGET", "TOL"))
+    p.add_argument("--tag", help="output directory name under BUILD/closed_loop (default from the mission)")
+    p.add_argument("--drop-percent", type=int, default=0)
     a = p.parse_args()
 
     name = os.path.splitext(os.path.basename(a.mission))[0]
-    tag = "-".join(x for x in (name, a.formulation, a.solver) if x)
+    tag = a.tag or "-".join(x for x in (name, a.formulation, a.solver) if x)
     out = os.path.join(a.build, "closed_loop", tag)
     cmd = [sys.executable, os.path.join(ROOT, "clients", "demo", "demo.py"), "--build", a.build,
            "--mission", os.path.join(ROOT, a.mission), "--no-plots", "--out", out]
@@ -39,17 +46,25 @@ def main():
         cmd += ["--formulation", a.formulation]
     if a.solver:
         cmd += ["--solver", a.solver]
-    print("$ " + " ".join(cmd), flush=True)
+    env = dict(os.environ)
+    if a.drop_percent:
+        env["QUADMPC_DDS_DROP_PERCENT"] = str(a.drop_percent)
+    print("$ " + (f"QUADMPC_DDS_DROP_PERCENT={a.drop_percent} " if a.drop_percent else "") + " ".join(cmd),
+          flush=True)
     run = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                         timeout=600)
+                         timeout=600, env=env)
     print(run.stdout[-4000:])
-    summary_file = os.path.join(out, "summary.json")
-    if not os.path.exists(summary_file):
-        print(f"FAIL: no summary written ({summary_file}); demo exit status {run.returncode}")
+
+    def print_logs():
         for log in ("sim.log", "service.log", "mission.log"):
             path = os.path.join(out, "logs", log)
             if os.path.exists(path):
-                print(f"--- {log} (tail)\n" + "".join(open(path).readlines()[-15:]))
+                print(f"--- {log} (tail)\n" + "".join(open(path, errors="replace").readlines()[-15:]))
+
+    summary_file = os.path.join(out, "summary.json")
+    if not os.path.exists(summary_file):
+        print(f"FAIL: no summary written ({summary_file}); demo exit status {run.returncode}")
+        print_logs()
         return 1
     s = json.load(open(summary_file))
     failures = []
@@ -87,6 +102,8 @@ def main():
           f"mpc_solve_ms {s.get('mpc_solve_ms')}, latency_ms {s.get('control_latency_ms')}")
     if run.returncode != 0 and not failures:
         check(False, f"demo exit status {run.returncode}")
+    if failures:
+        print_logs()
     return 1 if failures else 0
 
 

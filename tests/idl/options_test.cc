@@ -37,6 +37,24 @@ TEST(DdsOptions, EnvironmentOverridesDefaults) {
   EXPECT_EQ(DdsOptions::FromEnvironment().profile, "default");
 }
 
+TEST(DdsOptions, DropPercentageComesFromTheEnvironmentAndIsChecked) {
+  unsetenv("QUADMPC_DDS_DROP_PERCENT");
+  EXPECT_EQ(DdsOptions::FromEnvironment().drop_data_percent, 0) << "off by default";
+  setenv("QUADMPC_DDS_DROP_PERCENT", "5", 1);
+  EXPECT_EQ(DdsOptions::FromEnvironment().drop_data_percent, 5);
+  for (const char* bad : {"101", "-1", "2.5", "x"}) {
+    setenv("QUADMPC_DDS_DROP_PERCENT", bad, 1);
+    try {
+      (void)DdsOptions::FromEnvironment();
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("QUADMPC_DDS_DROP_PERCENT must be an integer percentage"),
+                std::string::npos) << e.what();
+    }
+  }
+  unsetenv("QUADMPC_DDS_DROP_PERCENT");
+}
+
 TEST(DdsOptions, ResolvesProfileNamesAndRejectsUnknown) {
   EXPECT_NE(ResolveProfileFile("loopback").find("loopback.xml"), std::string::npos);
   EXPECT_NE(ResolveProfileFile("default").find("default.xml"), std::string::npos);

@@ -20,7 +20,7 @@
 #include <gtest/gtest.h>
 
 #include "idl/dds/participant.h"
-#include "tests/interop/child_process.h"
+#include "tests/support/child_process.h"
 #include "tests/support/test_domain.h"
 
 namespace quadmpc {

@@ -20,7 +20,7 @@
 #include <gtest/gtest.h>
 
 #include "idl/dds/participant.h"
-#include "tests/interop/child_process.h"
+#include "tests/support/child_process.h"
 #include "tests/loopback/message_samples.h"
 #include "tests/support/test_domain.h"
 
@@ -299,9 +299,9 @@ TEST(CycloneClient, ItsGaitCommandsReachFastDds) {
 }
 
 // ControllerStatus is transient local: a client that joins late still gets the latest.
-// Across vendors the historical sample can wait for Fast DDS's next periodic heartbeat
-// (3 s by default) when the Fast writer discovered the Cyclone reader first, so the
-// client runs for 5 s of sim time here.
+// Across vendors the historical sample can wait for the Fast DDS writer's next periodic
+// heartbeat when it discovered the Cyclone reader first (10 ms for quadmpc's writers,
+// 3 s by Fast DDS's default); the client runs for 5 s of sim time here all the same.
 TEST(CycloneClient, LateJoinerGetsTheLatestControllerStatus) {
   const ClientRun run = RunClient({"--stand", "5", "--trot", "0.1", "--stop", "0.1", "--wait",
                                    "20", "--print-hz", "0"},

@@ -86,8 +86,24 @@ class PdClient {
     return o;
   }
 
-  /// The next state, or nullopt after `timeout`.
+  /// The next new state (a lock-step resend of the last one is skipped and counted in
+  /// repeats()), or nullopt after `timeout`.
   std::optional<msg::RobotState> NextState(milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      const std::optional<msg::RobotState> s = NextSample(deadline - std::chrono::steady_clock::now());
+      if (!s) break;
+      if (last_ && s->sim_session() == last_->sim_session() && s->seq() <= last_->seq()) {
+        ++repeats_;
+        continue;
+      }
+      last_ = s;
+      return s;
+    }
+    return std::nullopt;
+  }
+  /// The next sample as it arrives, repeats included, or nullopt after `timeout`.
+  std::optional<msg::RobotState> NextSample(std::chrono::nanoseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     msg::RobotState s;
     while (std::chrono::steady_clock::now() < deadline) {
@@ -96,6 +112,7 @@ class PdClient {
     }
     return std::nullopt;
   }
+  int repeats() const { return repeats_; }
 
   /// Answers `state` with the PD hold (optionally spoiled).
   void Answer(const msg::RobotState& state, bool spoil_with_negative_gain = false) {
@@ -118,6 +135,8 @@ class PdClient {
   dds::Reader<msg::RobotState> state_reader_;
   dds::Writer<msg::JointCommand> command_writer_;
   std::uint64_t seq_ = 0;
+  std::optional<msg::RobotState> last_;
+  int repeats_ = 0;
 };
 
 TEST(SimLoopbackTest, LockStepAnswersEveryStateFor2000Periods) {
@@ -151,6 +170,35 @@ TEST(SimLoopbackTest, LockStepAnswersEveryStateFor2000Periods) {
   for (int leg = 0; leg < kNumLegs; ++leg) EXPECT_TRUE(last.foot_contact()[leg]);
   EXPECT_NEAR(last.imu_accel()[2], 9.81, 0.1);
   EXPECT_EQ(sim.Wait(std::chrono::seconds(10)), std::optional<int>(0)) << "exits after --duration";
+}
+
+TEST(SimLoopbackTest, LockStepPublishesAnUnansweredStateAgain) {
+  // A lost answer costs a resend period, not a miss: the sim publishes the same state
+  // again (same seq, same content) until it is answered or the timeout passes.
+  PdClient client;
+  SimProcess sim({"--mode", "lockstep", "--rate", "500", "--resend-period", "0.05",
+                  "--command-timeout", "30"});
+  ASSERT_TRUE(sim.started());
+  const std::optional<msg::RobotState> first = client.NextState(milliseconds(20000));
+  ASSERT_TRUE(first.has_value());
+  ASSERT_EQ(first->seq(), 1u);
+  // Not answered: the same state comes again, within a few resend periods.
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::optional<msg::RobotState> again = client.NextSample(std::chrono::seconds(10));
+  ASSERT_TRUE(again.has_value()) << "an unanswered state is published again";
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, milliseconds(30));
+  EXPECT_EQ(again->seq(), first->seq());
+  EXPECT_EQ(again->sim_session(), first->sim_session());
+  EXPECT_EQ(again->stamp(), first->stamp());
+  EXPECT_EQ(again->q(), first->q());
+  EXPECT_EQ(again->position(), first->position());
+  client.Answer(*again);
+  const std::optional<msg::RobotState> next = client.NextState(milliseconds(5000));
+  ASSERT_TRUE(next.has_value());
+  EXPECT_EQ(next->seq(), 2u) << "answered: the sim stepped on";
+  EXPECT_EQ(next->missed_commands(), 0u) << "a resend is not a miss";
+  sim.Terminate();
+  EXPECT_EQ(sim.Wait(std::chrono::seconds(10)), std::optional<int>(0));
 }
 
 TEST(SimLoopbackTest, WatchdogDampsWhenTheClientStopsAndRecoversWhenItReturns) {

@@ -1,4 +1,4 @@
-// A child process for the interop tests: started with posix_spawn, its stdout and
+// A child process for the loopback tests: started with posix_spawn, its stdout and
 // stderr written to a file, the environment passed in explicitly, stopped (SIGTERM,
 // then SIGKILL) when the object goes away.
 #pragma once
