@@ -39,10 +39,11 @@ struct RiccatiIpmSettings {
   /// Tolerances on stationarity/feasibility, iteration cap, warm start (start from the
   /// previous primal solution, slacks pushed back into the interior).
   CommonSettings common{1e-6, 1e-6, 100, false};
-  /// Tolerance on max(t·λ) over all pairs, > 0. 1e-6 is the KKT tolerance of the tests
-  /// (complementarity to 1e-6); 1e-8 took one more iteration (7.1 instead of 6.1 on the
-  /// A1 trot QP) for products the MPC cannot use.
-  double eps_complementarity = 1e-6;
+  /// Tolerance on max(t·λ) over all pairs, > 0. 1e-6 (the KKT tolerance of the QP
+  /// tests) would save one iteration of seven on the A1 trot QP, but the MPC's forces
+  /// then differ from the other solvers' by up to 7e-3 N (1e-7: 2e-3 N), beyond the
+  /// 1e-3 N the MPC agreement test allows (R = 1e-5 makes forces sensitive to it).
+  double eps_complementarity = 1e-8;
   /// With warm start: each Solve() is one stage (dt) later than the previous one, so
   /// stage k starts from the previous solution's stage k + 1 (the receding horizon
   /// shift); stages whose sizes differ from their successor's keep their own values.

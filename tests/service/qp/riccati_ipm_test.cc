@@ -193,10 +193,10 @@ TEST(RiccatiIpmTest, A1TrotProblemAgreesWithAdmmOnTheAllLegsForm) {
 }
 
 TEST(RiccatiIpmTest, DefaultSettingsMeetTheKktTolerancesOnTheA1TrotProblem) {
-  // The default termination (complementarity products <= 1e-6, stationarity and
-  // feasibility to 1e-6 absolute + 1e-6 relative) still returns a point whose KKT
-  // residuals, checked independently on the OSQP form, are within 1e-6, and whose
-  // objective agrees with a tight solve to 1e-6 relative.
+  // The default termination (complementarity products <= eps_complementarity,
+  // stationarity and feasibility to 1e-6 absolute + 1e-6 relative) returns a point
+  // whose KKT residuals, checked independently on the OSQP form, are within 1e-6, and
+  // whose objective agrees with a tight solve to 1e-6 relative.
   for (int N : {10, 40}) {
     for (int tick = 0; tick < 4; ++tick) {
       bench::A1TrotOptions o;
