@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   app.add_option("--solver", options.solver,
                  "QP solver: dual_active_set, admm, riccati_ipm (overrides the config)");
   app.add_option("--stale-timeout", options.stale_timeout_s,
-                 "wall seconds without RobotState before damping (default 0.05 real-time, 1 lock-step)");
+                 "wall seconds without RobotState before damping (default 0.05 real-time, 5 lock-step)");
   app.add_option("--report-period", options.report_period_s, "console status period, s (0 = off)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);

@@ -36,7 +36,7 @@ ServiceNode::ServiceNode(const ServiceOptions& options)
       settings_(LoadSettings(options)),
       robot_(model::RobotDescription::FromUrdfFile(options.model_file)),
       participant_(options.dds, "quadmpc-service") {
-  if (options_.stale_timeout_s < 0) options_.stale_timeout_s = options_.realtime ? 0.05 : 1.0;
+  if (options_.stale_timeout_s < 0) options_.stale_timeout_s = options_.realtime ? 0.05 : 5.0;
   const control::MpcExecution execution =
       options_.realtime ? control::MpcExecution::kExternal : control::MpcExecution::kSynchronous;
   std::unique_ptr<control::ForceSolver> solver = control::MakeMpcForceSolver(settings_.mpc);

@@ -41,7 +41,10 @@ struct ServiceOptions {
   std::string model_file;       ///< Robot URDF.
   bool realtime = false;        ///< MPC on a worker thread (real-time sims).
   double stale_timeout_s = -1;  ///< Wall time without RobotState before damping, s;
-                                ///< < 0 = default: 0.05 real-time, 1.0 lock-step.
+                                ///< < 0 = default: 0.05 real-time; 5.0 lock-step, where
+                                ///< the sim's clock stops while it waits for us, so a
+                                ///< gap is a starved or dead sim, never a robot falling
+                                ///< uncontrolled (the plant's own watchdog is sim time).
   std::string formulation;      ///< Overrides mpc.formulation when not empty.
   std::string solver;           ///< Overrides mpc.solver when not empty.
   double report_period_s = 2.0; ///< Console status line period (wall), s; <= 0 = off.

@@ -69,7 +69,9 @@ def main():
 
     service_log_path = os.path.join(logs, "service.log")
     service_log = open(service_log_path, "w")
-    service = subprocess.Popen([service_bin, "--report-period", "0"] + dds, stdout=service_log,
+    # --stale-timeout 1: shorter than the lock-step default (5 s) so the 2 s gap below is stale.
+    service = subprocess.Popen([service_bin, "--report-period", "0", "--stale-timeout", "1"] + dds,
+                               stdout=service_log,
                                stderr=subprocess.STDOUT)
     failures = []
     try:
@@ -79,7 +81,7 @@ def main():
             failures.append("run 1: the robot fell")
         sim1.send_signal(signal.SIGKILL)
         sim1.wait()
-        time.sleep(2.0)  # > the lock-step stale timeout (1 s of silence)
+        time.sleep(2.0)  # > the service's stale timeout (1 s of silence)
         s2, sim2 = run_mission(mission_bin, sim_bin, dds, os.path.join(out, "run2"), logs, 2)
         print(f"run 2: fell={s2.get('fell')} height_rms_error={s2.get('height_rms_error')}")
         if s2.get("fell"):
