@@ -25,7 +25,7 @@ gait:
     trot: 0.36
     walk: 0.6
     pace: 0.22
-    bound: 0.3
+    bound: 0.24
     pronk: 0.4
     gallop: 0.4
   step_height: 0.08           # default swing apex above the foothold, m
@@ -50,6 +50,7 @@ gains:
   stand_kd: [2.5, 2.5, 2.5]
   damp_kd: 2.0
   torque_limit: 33.5          # N m, |tau_ff| clamp
+  touchdown_force_ramp: 0.01  # s, a foot that touches down takes its planned force over this long
   leg_gravity_compensation: true   # legs carry their own weight (tau_ff += g(q))
 
 posture:

@@ -127,6 +127,7 @@ std::vector<std::string> ControllerSettings::Validate() const {
   c.NonNegative("gains.stand_kd", gains.stand_kd);
   c.NonNegative("gains.damp_kd", gains.damp_kd);
   c.Positive("gains.torque_limit", gains.torque_limit);
+  c.Range("gains.touchdown_force_ramp", gains.touchdown_force_ramp, 0.0, 0.1);
   // posture
   c.Range("posture.stand_up_duration", posture.stand_up_duration, 0.0, 2.5, true);
   c.Range("posture.sit_down_duration", posture.sit_down_duration, 0.0, 10.0, true);

@@ -57,7 +57,7 @@ struct MpcSettings {
 struct GaitSettings {
   /// Default period per gait, s, indexed by GaitType (stand, trot, walk, pace, bound,
   /// pronk, gallop); each in [period_min, period_max] (stand: > 0).
-  std::array<double, gait::kNumGaitTypes> period{0.5, 0.36, 0.6, 0.22, 0.3, 0.4, 0.4};
+  std::array<double, gait::kNumGaitTypes> period{0.5, 0.36, 0.6, 0.22, 0.24, 0.4, 0.4};
   double step_height = 0.08;  ///< Default swing apex above the foothold, m.
   gait::GaitSchedulerSettings scheduler;
   gait::FootholdSettings foothold;  ///< nominal_foot_B is replaced from the robot model.
@@ -73,6 +73,10 @@ struct GainSettings {
   Eigen::Vector3d stand_kd{2.5, 2.5, 2.5};  ///< Stand-up / sit-down damping, >= 0.
   double damp_kd = 2.0;                   ///< Damp mode (kd only), >= 0.
   double torque_limit = 33.5;             ///< |τ_ff| clamp per joint, N·m, > 0.
+  /// A leg that has just touched down takes its planned force over this long, s, [0, 0.1]
+  /// (linear from mpc.f_min; 0 = at once). A step from no force to the full planned force
+  /// rings the stiff foot contact: the measured normal force overshoots the plan for a few ms.
+  double touchdown_force_ramp = 0.01;
   /// Add each leg's own gravity torque to τ_ff (stance and swing): the MPC's rigid body
   /// carries the legs' mass, so the stance feet must push with the planned forces while
   /// the legs hold themselves up (the A1's legs are over half its mass).

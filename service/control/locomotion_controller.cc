@@ -420,7 +420,9 @@ void LocomotionController::LocomotionTick(const RobotStateSample& s, const Locom
     const bool stance = scheduler_.leg(i).mode == gait::LegMode::kStance;
     out_.stance[i] = stance;
     if (stance) {
-      StanceLeg(i, s, PlannedForce(i, s.time));
+      Eigen::Vector3d f_W = PlannedForce(i, s.time);
+      f_W *= TouchdownForceShare(i, s.time, f_W.z());
+      StanceLeg(i, s, f_W);
       out_.foothold_W[i] = p_WF_[i];
     } else {
       SwingLeg(i, s);
@@ -440,6 +442,14 @@ gait::FootholdInput LocomotionController::FootholdInputFor(const RobotStateSampl
   in.height = shaped_height_;
   in.ground_z = ground_z_ + robot_.leg(0).foot_radius;
   return in;
+}
+
+double LocomotionController::TouchdownForceShare(int leg, double t, double planned_fz) const {
+  const double ramp = settings_.gains.touchdown_force_ramp;
+  if (!(ramp > 0.0) || !(planned_fz > 0.0)) return 1.0;
+  const double share = std::clamp((t - scheduler_.leg(leg).stance_start_time) / ramp, 0.0, 1.0);
+  // Never below the MPC's least normal force: a stance foot always pushes.
+  return std::max(share, std::min(1.0, settings_.mpc.f_min / planned_fz));
 }
 
 Eigen::Vector3d LocomotionController::PlannedForce(int leg, double t) const {

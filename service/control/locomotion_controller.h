@@ -166,6 +166,9 @@ class LocomotionController {
   gait::FootholdInput FootholdInputFor(const RobotStateSample& s) const;
   /// Force of stance leg `leg` from the plan at time t (see LocomotionTick).
   Eigen::Vector3d PlannedForce(int leg, double t) const;
+  // The share of its planned force a stance leg takes at time t: ramps from f_min to 1
+  // over gains.touchdown_force_ramp after its stance began.
+  double TouchdownForceShare(int leg, double t, double planned_fz) const;
   void BuildProblem(const RobotStateSample& s, bool new_request);
   void Adopt(PlanResult* candidate);
   void AdoptPlans(const RobotStateSample& s);

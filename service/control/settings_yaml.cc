@@ -136,6 +136,7 @@ std::map<std::string, Section> Schema(ControllerSettings* s) {
       {"stance_kd", Vector<3>(&k.stance_kd)}, {"stand_kp", Vector<3>(&k.stand_kp)},
       {"stand_kd", Vector<3>(&k.stand_kd)},   {"damp_kd", Number(&k.damp_kd)},
       {"torque_limit", Number(&k.torque_limit)},
+      {"touchdown_force_ramp", Number(&k.touchdown_force_ramp)},
       {"leg_gravity_compensation", Boolean(&k.leg_gravity_compensation)},
   };
   PostureSettings& p = s->posture;

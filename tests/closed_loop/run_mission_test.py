@@ -4,19 +4,46 @@ loopback (lock-step), started by the demo orchestrator, then the mission summary
 
   run_mission_test.py --build BUILD --mission missions/test_trot_forward.yaml \
       [--formulation F --solver S] [--track vx 0.5 0.10] [--max-tilt-deg 3] [--height 0.28 0.02]
+      [--max-touchdown-force 115]
 
 Always required: the robot stood up and did not fall, and the sim missed no command.
 --track KEY VALUE REL: in the locomotion segment(s) commanded KEY=VALUE (after the 1 s
 settling window), the mean measured KEY is within REL*|VALUE| of VALUE.
+--max-touchdown-force N: in locomotion, the largest measured normal force of any foot within
+20 ms after its contact begins (log.csv, one row per RobotState) is at most N newtons.
 Prints the figures it checked, so a CI log shows them.
 """
 import argparse
+import csv
 import json
 import os
 import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+LEGS = ("FR", "FL", "RR", "RL")
+TOUCHDOWN_WINDOW_S = 0.02
+
+
+def touchdown_peaks(log_file):
+    """Per foot: the peak measured normal force within TOUCHDOWN_WINDOW_S after each contact
+    onset (0 -> 1) while locomotion is commanded and running."""
+    rows = list(csv.DictReader(open(log_file)))
+    peaks = {leg: [] for leg in LEGS}
+    for leg in LEGS:
+        contact, force = "contact_" + leg, "normal_force_" + leg
+        for i in range(1, len(rows)):
+            r = rows[i]
+            if r["cmd_mode"] != "locomotion" or r["ctrl_state"] != "locomotion":
+                continue
+            if not (r[contact] == "1" and rows[i - 1][contact] == "0"):
+                continue
+            t0, peak, j = float(r["t"]), 0.0, i
+            while j < len(rows) and float(rows[j]["t"]) - t0 <= TOUCHDOWN_WINDOW_S + 1e-9:
+                peak = max(peak, float(rows[j][force]))
+                j += 1
+            peaks[leg].append(peak)
+    return peaks
 
 
 def main():
@@ -28,6 +55,7 @@ def main():
     p.add_argument("--track", nargs=3, action="append", default=[], metavar=("KEY", "VALUE", "REL"))
     p.add_argument("--max-tilt-deg", type=float)
     p.add_argument("--height", nargs=2, type=float, metavar=("TARGET", "TOL"))
+    p.add_argument("--max-touchdown-force", type=float, metavar="N")
     a = p.parse_args()
 
     name = os.path.splitext(os.path.basename(a.mission))[0]
@@ -66,6 +94,18 @@ def main():
     if a.max_tilt_deg is not None:
         tilt = max(s.get("max_roll_deg", 99), s.get("max_pitch_deg", 99))
         check(tilt <= a.max_tilt_deg, f"max tilt {tilt:.2f} deg <= {a.max_tilt_deg}")
+    if a.max_touchdown_force is not None:
+        peaks = touchdown_peaks(os.path.join(out, "log.csv"))
+        count = sum(len(v) for v in peaks.values())
+        check(count > 0, f"touchdowns in locomotion: {count}")
+        for leg in LEGS:
+            if not peaks[leg]:
+                continue
+            ordered = sorted(peaks[leg])
+            top, median = ordered[-1], ordered[len(ordered) // 2]
+            check(top <= a.max_touchdown_force,
+                  f"{leg} touchdown peak force {top:.1f} N <= {a.max_touchdown_force:.0f} "
+                  f"(median {median:.1f} N, {len(ordered)} touchdowns)")
     segments = [g for g in s.get("segments", []) if g.get("settled_samples", 0) > 0]
     if a.height:
         target, tol = a.height

@@ -1,5 +1,6 @@
 #include "service/control/locomotion_controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -250,6 +251,46 @@ TEST_P(StanceTorque, MatchesVirtualWorkPlusLegGravity) {
 }
 
 INSTANTIATE_TEST_SUITE_P(LocomotionController, StanceTorque, ::testing::Bool());
+
+// A foot that touches down takes its planned force over gains.touchdown_force_ramp: the
+// same states through a controller without the ramp give the plan, and the ramped force is
+// that plan times (t − stance start) / ramp, at least f_min / f_z and at most 1.
+TEST(LocomotionController, TouchdownForceRampsIn) {
+  ControllerSettings ramped_settings;
+  const double ramp = ramped_settings.gains.touchdown_force_ramp;
+  ASSERT_GT(ramp, 2 * kTick);
+  ControllerSettings step_settings;
+  step_settings.gains.touchdown_force_ramp = 0.0;
+  LocomotionController ramped(A1(), ramped_settings, nullptr);
+  LocomotionController stepped(A1(), step_settings, nullptr);
+  SrbPlant plant;
+  for (int k = 0; k < 900; ++k) {
+    const RobotStateSample s = plant.state();
+    (void)stepped.Step(s, Cmd(RequestedMode::kStand));
+    plant.Apply(ramped.Step(s, Cmd(RequestedMode::kStand)), kTick);
+  }
+  ASSERT_EQ(ramped.mode(), ControllerMode::kLocomotion);
+  int ramping = 0, full = 0;
+  for (int k = 0; k < 600; ++k) {
+    const RobotStateSample s = plant.state();
+    const ControllerOutput& plan = stepped.Step(s, Cmd(RequestedMode::kLocomotion));
+    const ControllerOutput& out = ramped.Step(s, Cmd(RequestedMode::kLocomotion));
+    for (int i = 0; i < 4; ++i) {
+      ASSERT_EQ(out.stance[i], plan.stance[i]) << k << " " << i;
+      if (!out.stance[i]) continue;
+      const double since = s.time - ramped.scheduler().leg(i).stance_start_time;
+      const double fz = plan.foot_force_W[i].z();
+      const double floor = fz > 0.0 ? std::min(1.0, ramped_settings.mpc.f_min / fz) : 1.0;
+      const double share = std::max(std::clamp(since / ramp, 0.0, 1.0), floor);
+      EXPECT_LT((out.foot_force_W[i] - share * plan.foot_force_W[i]).norm(), 1e-9) << k << " " << i;
+      if (share < 1.0 && plan.foot_force_W[i].z() > 10.0) ++ramping;
+      if (share >= 1.0) ++full;
+    }
+    plant.Apply(out, kTick);
+  }
+  EXPECT_GT(ramping, 8);  // several touchdowns, each ramped over a few samples
+  EXPECT_GT(full, 100);
+}
 
 TEST(LocomotionController, SitDownEndsPassive) {
   LocomotionController c(A1(), ControllerSettings{}, nullptr);

@@ -39,6 +39,7 @@ TEST(ControllerSettings, OneMessagePerBadField) {
       {[](ControllerSettings* s) { s->gait.period[1] = 5.0; }, "gait.period.trot must be in [0.2, 1], got 5"},
       {[](ControllerSettings* s) { s->gait.scheduler.liftoff_window = 0.9; }, "gait.liftoff_window must be in [0, 0.5], got 0.9"},
       {[](ControllerSettings* s) { s->gains.swing_kp[1] = -1; }, "gains.swing_kp[1] must be >= 0, got -1"},
+      {[](ControllerSettings* s) { s->gains.touchdown_force_ramp = 0.5; }, "gains.touchdown_force_ramp must be in [0, 0.1], got 0.5"},
       {[](ControllerSettings* s) { s->posture.stand_up_duration = 3.0; }, "posture.stand_up_duration must be in (0, 2.5], got 3"},
       {[](ControllerSettings* s) { s->limits.height_min = 0.4; }, "limits.height_min must be < limits.height_max"},
       {[](ControllerSettings* s) { s->limits.vx_max = std::nan(""); }, "limits.vx_max must be > 0, got nan"},
