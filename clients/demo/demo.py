@@ -12,7 +12,6 @@ import argparse
 import ctypes
 import json
 import os
-import random
 import select
 import shutil
 import signal
@@ -23,6 +22,8 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
+
+import dds_domain  # noqa: E402
 
 PROGRAMS = {
     "quadmpc-sim": "the Simbody A1 simulator (sim/node, issue 5)",
@@ -223,7 +224,8 @@ def main():
     parser.add_argument("--viz", action="store_true", help="open the Simbody visualizer (needs a display)")
     parser.add_argument("--out", default=os.path.join(ROOT, "out", "demo"), help="output directory (default out/demo)")
     parser.add_argument("--json", help="also copy the summary JSON here")
-    parser.add_argument("--domain", type=int, help="DDS domain (default: random in 1..232)")
+    parser.add_argument("--domain", type=int,
+                        help="DDS domain (default: a random one in 1..232 that no other quadmpc run here holds)")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("--build", default=os.path.join(ROOT, "build"), help="build directory (./quadmpc passes it)")
     parser.add_argument("--fake-robot", help=argparse.SUPPRESS)  # tests only: a stand-in for sim + service
@@ -255,7 +257,9 @@ def main():
     mission = load_mission(args.mission)
     duration = args.duration or float(mission.get("duration", 0))
 
-    domain = args.domain if args.domain is not None else random.randint(1, 232)
+    # A domain no other quadmpc run on this machine holds (held until this process ends).
+    claim = None if args.domain is not None else dds_domain.claim_domain()
+    domain = args.domain if args.domain is not None else claim.domain
     out = os.path.abspath(args.out)
     logs = os.path.join(out, "logs")
     os.makedirs(logs, exist_ok=True)

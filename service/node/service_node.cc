@@ -101,8 +101,9 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
       const bool got = options_.realtime ? state_reader_.TakeLatest(&state_msg_)
                                          : state_reader_.Take(&state_msg_);
       if (got) HandleState();
-    } else if (Seconds(Clock::now() - last_state_wall_) > options_.stale_timeout_s &&
-               have_session_) {
+    }
+    // Only our sim session's states count: another simulator's do not keep us fresh.
+    if (have_session_ && Seconds(Clock::now() - last_state_wall_) > options_.stale_timeout_s) {
       HandleStale();
     }
     Report(false);
@@ -133,8 +134,21 @@ void ServiceNode::ApplyDueCommand(double stamp) {
 }
 
 void ServiceNode::HandleState() {
-  last_state_wall_ = Clock::now();
+  const Clock::time_point now = Clock::now();
   if (!have_session_ || state_msg_.sim_session() != session_) {
+    if (have_session_ && Seconds(now - last_state_wall_) < kRestartSilenceS) {
+      // A restarted sim comes after a silence; this one publishes while ours is live.
+      ++foreign_states_;
+      if (!have_foreign_ || foreign_session_ != state_msg_.sim_session()) {
+        have_foreign_ = true;
+        foreign_session_ = state_msg_.sim_session();
+        std::fprintf(stderr,
+                     "[service] RobotState from another simulator (session %u) while session %u "
+                     "is live: ignored (is a second sim on domain %d?)\n",
+                     foreign_session_, session_, options_.dds.domain);
+      }
+      return;
+    }
     if (have_session_) {
       ++sim_restarts_;
       std::fprintf(stderr, "[service] sim restarted (session %u -> %u): controller reset\n",
@@ -154,6 +168,7 @@ void ServiceNode::HandleState() {
     ++states_ignored_;  // duplicate or out of order within this session
     return;
   }
+  last_state_wall_ = now;
   if (counters_.stale) {
     std::fprintf(stderr, "[service] state stream back after a gap\n");
     counters_.stale = false;
@@ -201,7 +216,8 @@ void ServiceNode::Report(bool force) {
   if (!force && elapsed < options_.report_period_s) return;
   const control::ControllerStatus& s = controller_->output().status;
   std::fprintf(stderr,
-               "[service] t=%.2f s %s gait=%s | %.0f states/s, ignored %llu, answered again %llu | MPC %s %.3f ms "
+               "[service] t=%.2f s %s gait=%s | %.0f states/s, ignored %llu, answered again %llu, "
+               "other sim %llu | MPC %s %.3f ms "
                "(%d it), %lld solves (%lld on touchdown/liftoff), failures %lld | faults %s, stale %u, "
                "sim restarts %llu, write errors %llu\n",
                last_stamp_, std::string(control::ToString(s.mode)).c_str(),
@@ -209,6 +225,7 @@ void ServiceNode::Report(bool force) {
                elapsed > 0 ? static_cast<double>(states_handled_ - states_at_last_report_) / elapsed : 0.0,
                static_cast<unsigned long long>(states_ignored_),
                static_cast<unsigned long long>(states_repeated_),
+               static_cast<unsigned long long>(foreign_states_),
                std::string(control::ToString(s.mpc_status)).c_str(), s.mpc_solve_time_s * 1e3,
                s.mpc_iterations, static_cast<long long>(s.mpc_solves),
                static_cast<long long>(s.event_replans), static_cast<long long>(s.mpc_failures),

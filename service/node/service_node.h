@@ -16,8 +16,10 @@
 //
 // Border rules (DESIGN.md §6): a sample older than the last one of the same sim session
 // is ignored (counted); the same sample again (a lock-step sim's resend) gets the same
-// answer again, without stepping the controller (counted); a new sim_session means the sim restarted: the
-// controller is reset and stands up again when commanded; no state for
+// answer again, without stepping the controller (counted); states of a second sim session
+// while ours is live (two sims on one domain) are ignored, counted and logged; a new
+// sim_session after 0.2 s of silence means the sim restarted: the controller is reset and
+// stands up again when commanded; no state of our session for
 // `stale_timeout_s` of wall time → damp command (kd only), counted, until states return.
 #pragma once
 
@@ -107,6 +109,12 @@ class ServiceNode {
   std::uint64_t states_handled_ = 0;
   std::uint64_t states_ignored_ = 0;
   std::uint64_t states_repeated_ = 0;  ///< repeated states (lock-step resend) answered again
+  /// A new sim_session is a restart only after this much silence of the current one
+  /// (wall, s); before that it is a second simulator on the domain, and ignored.
+  static constexpr double kRestartSilenceS = 0.2;
+  std::uint64_t foreign_states_ = 0;  ///< states of another, concurrent sim session
+  bool have_foreign_ = false;
+  std::uint32_t foreign_session_ = 0;
   std::uint64_t write_failures_ = 0;
   std::uint64_t sim_restarts_ = 0;
   NodeCounters counters_;

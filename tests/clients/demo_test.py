@@ -16,6 +16,8 @@ import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "clients", "demo"))
+import dds_domain  # noqa: E402
 DEMO = os.path.join(ROOT, "clients", "demo", "demo.py")
 BUILD = FAKE = None
 
@@ -34,7 +36,8 @@ class DemoTest(unittest.TestCase):
                                 cwd=ROOT)
 
     def test_short_mission_writes_everything_and_leaves_no_process(self):
-        domain = 1 + int.from_bytes(os.urandom(1), "little") % 232
+        claim = dds_domain.claim_domain()  # held until the test ends
+        domain = claim.domain
         with tempfile.TemporaryDirectory() as out:
             copy = os.path.join(out, "copy", "summary_copy.json")
             proc = self.run_demo(out, ["--mission", os.path.join(ROOT, "missions", "test_trot_forward.yaml"),
@@ -57,7 +60,8 @@ class DemoTest(unittest.TestCase):
             self.assertEqual(processes_with(f"--domain {domain} --profile loopback"), [], "runner left behind")
 
     def test_ctrl_c_stops_every_process(self):
-        domain = 1 + int.from_bytes(os.urandom(1), "little") % 232
+        claim = dds_domain.claim_domain()  # held until the test ends
+        domain = claim.domain
         with tempfile.TemporaryDirectory() as out:
             proc = self.run_demo(out, ["--no-plots"], domain)
             # Wait until the mission runs (its progress shows up), then Ctrl-C.

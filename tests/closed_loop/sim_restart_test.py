@@ -16,7 +16,6 @@ One quadmpc-service runs throughout (loopback profile, a fresh random domain, lo
 import argparse
 import json
 import os
-import random
 import re
 import signal
 import subprocess
@@ -24,6 +23,8 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "clients", "demo"))
+import dds_domain  # noqa: E402
 MISSION = os.path.join(ROOT, "missions", "test_stand_hold.yaml")
 
 
@@ -63,7 +64,8 @@ def main():
     out = os.path.join(build, "closed_loop", "sim_restart")
     logs = os.path.join(out, "logs")
     os.makedirs(logs, exist_ok=True)
-    domain = random.randint(1, 232)
+    claim = dds_domain.claim_domain()  # held until this test ends
+    domain = claim.domain
     dds = ["--domain", str(domain), "--profile", "loopback"]
     print(f"domain {domain}, logs in {logs}")
 

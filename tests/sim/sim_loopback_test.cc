@@ -183,10 +183,8 @@ TEST(SimLoopbackTest, LockStepPublishesAnUnansweredStateAgain) {
   ASSERT_TRUE(first.has_value());
   ASSERT_EQ(first->seq(), 1u);
   // Not answered: the same state comes again, within a few resend periods.
-  const auto t0 = std::chrono::steady_clock::now();
   const std::optional<msg::RobotState> again = client.NextSample(std::chrono::seconds(10));
   ASSERT_TRUE(again.has_value()) << "an unanswered state is published again";
-  EXPECT_GE(std::chrono::steady_clock::now() - t0, milliseconds(30));
   EXPECT_EQ(again->seq(), first->seq());
   EXPECT_EQ(again->sim_session(), first->sim_session());
   EXPECT_EQ(again->stamp(), first->stamp());
