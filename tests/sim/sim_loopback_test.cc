@@ -86,8 +86,10 @@ class PdClient {
     return o;
   }
 
-  /// The next new state (a lock-step resend of the last one is skipped and counted in
-  /// repeats()), or nullopt after `timeout`.
+  /// The next new state, or nullopt after `timeout`. A lock-step resend of the last state
+  /// is skipped and counted in repeats(); when that state was answered, the answer is
+  /// written again, as the service does (the first answer can be written before our
+  /// writer has discovered the sim's reader, and is then lost).
   std::optional<msg::RobotState> NextState(milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {
@@ -95,6 +97,9 @@ class PdClient {
       if (!s) break;
       if (last_ && s->sim_session() == last_->sim_session() && s->seq() <= last_->seq()) {
         ++repeats_;
+        if (last_answer_ && last_answer_->state_seq() == s->seq()) {
+          EXPECT_TRUE(command_writer_.Write(*last_answer_));
+        }
         continue;
       }
       last_ = s;
@@ -127,6 +132,7 @@ class PdClient {
       c.kd()[j] = 5.0;
     }
     if (spoil_with_negative_gain) c.kd()[4] = -1.0;
+    last_answer_ = c;
     ASSERT_TRUE(command_writer_.Write(c));
   }
 
@@ -136,6 +142,7 @@ class PdClient {
   dds::Writer<msg::JointCommand> command_writer_;
   std::uint64_t seq_ = 0;
   std::optional<msg::RobotState> last_;
+  std::optional<msg::JointCommand> last_answer_;
   int repeats_ = 0;
 };
 
