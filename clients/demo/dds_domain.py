@@ -17,22 +17,17 @@ MAX_DOMAIN = 232
 class DomainClaim:
     def __init__(self, domain, handle):
         self.domain = domain
-        self._handle = handle
-
-    def release(self):
-        if self._handle is not None:
-            self._handle.close()
-            self._handle = None
+        self._handle = handle  # the open, locked file: the claim lasts while it is open
 
 
 def lock_path(domain):
     return os.path.join(tempfile.gettempdir(), f"quadmpc-domain-{domain}.lock")
 
 
-def claim_domain(rng=random):
+def claim_domain():
     """A DomainClaim on a domain no other quadmpc run on this machine holds."""
     candidates = list(range(1, MAX_DOMAIN + 1))
-    rng.shuffle(candidates)
+    random.shuffle(candidates)
     for domain in candidates:
         try:
             handle = open(lock_path(domain), "a")

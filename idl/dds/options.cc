@@ -11,29 +11,30 @@
 namespace quadmpc::dds {
 namespace fs = std::filesystem;
 
-int ParseDomainId(std::string_view text, std::string_view what) {
+namespace {
+// A decimal integer in [lo, hi]; otherwise std::invalid_argument
+// "<what> must be <kind> in [lo, hi], got '<text>'".
+int ParseIntInRange(std::string_view text, std::string_view what, long lo, long hi,
+                    const char* kind) {
   const std::string s(text);
   char* end = nullptr;
   errno = 0;
   const long value = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || end == nullptr || *end != '\0' || errno != 0 || value < 0 ||
-      value > kMaxDomainId) {
-    throw std::invalid_argument(std::string(what) + " must be an integer in [0, " +
-                                std::to_string(kMaxDomainId) + "], got '" + s + "'");
+  if (s.empty() || end == nullptr || *end != '\0' || errno != 0 || value < lo || value > hi) {
+    throw std::invalid_argument(std::string(what) + " must be " + kind + " in [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + s +
+                                "'");
   }
   return static_cast<int>(value);
 }
+}  // namespace
+
+int ParseDomainId(std::string_view text, std::string_view what) {
+  return ParseIntInRange(text, what, 0, kMaxDomainId, "an integer");
+}
 
 int ParsePercent(std::string_view text, std::string_view what) {
-  const std::string s(text);
-  char* end = nullptr;
-  errno = 0;
-  const long value = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || end == nullptr || *end != '\0' || errno != 0 || value < 0 || value > 100) {
-    throw std::invalid_argument(std::string(what) +
-                                " must be an integer percentage in [0, 100], got '" + s + "'");
-  }
-  return static_cast<int>(value);
+  return ParseIntInRange(text, what, 0, 100, "an integer percentage");
 }
 
 DdsOptions DdsOptions::FromEnvironment() {

@@ -17,7 +17,7 @@ namespace {
 constexpr const char* kParticipantProfile = "quadmpc";
 
 // Heartbeat period of every reliable writer (see CreateWriter): a lost sample costs
-// about this plus the 5 ms ACKNACK response delays.
+// about this (the heartbeat and ACKNACK response delays are set to 0).
 const eprosima::fastrtps::Duration_t kReliableHeartbeatPeriod{0, 10'000'000};  // 10 ms
 
 // Fault injection (DdsOptions::drop_data_percent): Fast DDS's test UDP transport on

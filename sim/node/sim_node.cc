@@ -153,8 +153,9 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
     if (config_.duration > 0 && plant_.time() >= config_.duration - 0.5 * config_.plant.step_size) break;
     Publish(++seq_);
     if (lock_step) {
-      const Clock::time_point deadline = Clock::now() + timeout;
-      Clock::time_point resend_at = Clock::now() + resend;
+      const Clock::time_point published = Clock::now();
+      const Clock::time_point deadline = published + timeout;
+      Clock::time_point resend_at = published + resend;
       bool answered = false;
       while (!answered && !stop.load()) {
         const Clock::time_point now = Clock::now();

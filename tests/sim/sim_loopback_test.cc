@@ -87,7 +87,7 @@ class PdClient {
   }
 
   /// The next new state, or nullopt after `timeout`. A lock-step resend of the last state
-  /// is skipped and counted in repeats(); when that state was answered, the answer is
+  /// is skipped; when that state was answered, the answer is
   /// written again, as the service does (the first answer can be written before our
   /// writer has discovered the sim's reader, and is then lost).
   std::optional<msg::RobotState> NextState(milliseconds timeout) {
@@ -96,7 +96,6 @@ class PdClient {
       const std::optional<msg::RobotState> s = NextSample(deadline - std::chrono::steady_clock::now());
       if (!s) break;
       if (last_ && s->sim_session() == last_->sim_session() && s->seq() <= last_->seq()) {
-        ++repeats_;
         if (last_answer_ && last_answer_->state_seq() == s->seq()) {
           EXPECT_TRUE(command_writer_.Write(*last_answer_));
         }
@@ -117,7 +116,6 @@ class PdClient {
     }
     return std::nullopt;
   }
-  int repeats() const { return repeats_; }
 
   /// Answers `state` with the PD hold (optionally spoiled).
   void Answer(const msg::RobotState& state, bool spoil_with_negative_gain = false) {
@@ -143,7 +141,6 @@ class PdClient {
   std::uint64_t seq_ = 0;
   std::optional<msg::RobotState> last_;
   std::optional<msg::JointCommand> last_answer_;
-  int repeats_ = 0;
 };
 
 TEST(SimLoopbackTest, LockStepAnswersEveryStateFor2000Periods) {
