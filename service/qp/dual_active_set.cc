@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <Eigen/Cholesky>
+#include "service/qp/dense_cholesky.h"
 
 namespace quadmpc::qp {
 namespace {
@@ -74,29 +74,6 @@ void BackSubstituteUpper(const double* R, int ld, int q, double* w) {
   const ConstStridedMap Rmap(R, q, q, Eigen::OuterStride<>(ld));
   VectorMap vec(w, q);
   Rmap.triangularView<Eigen::Upper>().solveInPlace(vec);
-}
-
-// Cholesky factor of the lower triangle of L, in place; false if a pivot is not positive.
-// Small matrices (the condensed MPC at N ≲ 20): left-looking, one matrix-vector product
-// per column (measured 2x faster than Eigen's LLT at n = 60); larger ones: Eigen's
-// blocked algorithm (the one inside Eigen::LLT, without its L1-norm pass).
-bool CholeskyInPlace(MatrixMap& L) {
-  const int n = static_cast<int>(L.rows());
-  if (n > 128) {
-    Eigen::Ref<Eigen::MatrixXd> ref(L);
-    return Eigen::internal::llt_inplace<double, Eigen::Lower>::blocked(ref) < 0;
-  }
-  for (int j = 0; j < n; ++j) {
-    if (j > 0) {
-      L.col(j).tail(n - j).noalias() -= L.block(j, 0, n - j, j) * L.row(j).head(j).transpose();
-    }
-    const double pivot = L(j, j);
-    if (!(pivot > 0.0)) return false;
-    const double d = std::sqrt(pivot);
-    L(j, j) = d;
-    L.col(j).tail(n - j - 1) /= d;
-  }
-  return true;
 }
 
 bool IsFiniteBound(double b) { return std::abs(b) < kInf; }
@@ -606,7 +583,7 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
     L.diagonal().array() += settings_.hessian_regularization;
   }
   const double max_diagonal = L.diagonal().cwiseAbs().maxCoeff();
-  if (!CholeskyInPlace(L)) return Finish(SolveStatus::kInvalidInput, start);
+  if (!CholeskyInPlace(l_.data(), n, n)) return Finish(SolveStatus::kInvalidInput, start);
   if (L.diagonal().cwiseAbs2().minCoeff() <= settings_.min_pivot * max_diagonal) {
     return Finish(SolveStatus::kInvalidInput, start);
   }

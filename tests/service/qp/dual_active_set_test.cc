@@ -439,7 +439,7 @@ TEST(DualActiveSetTest, SolveDoesNotAllocate) {
     EXPECT_EQ(counter.count(), 0);
     EXPECT_EQ(status, SolveStatus::kSolved);
   }
-  // A large problem takes Eigen's blocked Cholesky path: still no allocation.
+  // A large problem takes the Cholesky's wide-panel path: still no allocation.
   o.n = 300;
   o.m = 400;
   const DenseQp big = RandomFeasibleQp(o);

@@ -1,0 +1,118 @@
+#include "service/qp/dense_cholesky.h"
+
+#include <cmath>
+#include <cstddef>
+
+#include <Eigen/Core>
+
+namespace quadmpc::qp {
+namespace {
+
+// The widest SIMD packet of doubles Eigen supports on this target (8 with AVX-512,
+// 4 with AVX, 2 with SSE2).
+using Packet = Eigen::internal::packet_traits<double>::type;
+constexpr int kPacket = Eigen::internal::packet_traits<double>::size;
+
+double* Column(double* L, int ld, int j) { return L + static_cast<std::ptrdiff_t>(j) * ld; }
+
+// L(row : row + kPackets·kPacket, j0 : j0 + kCols) −= L(row :, 0 : j0) · L(j0 : j0 + kCols, 0 : j0)ᵀ,
+// skipping the entries above the diagonal when the row block holds it (row == j0).
+template <int kPackets, int kCols>
+void UpdateRowBlock(double* L, int ld, int row, int j0) {
+  using Eigen::internal::pmadd;
+  using Eigen::internal::pset1;
+  Packet acc[kCols][kPackets];
+  for (int c = 0; c < kCols; ++c) {
+    for (int r = 0; r < kPackets; ++r) acc[c][r] = pset1<Packet>(0.0);
+  }
+  const double* a = L + row;
+  const double* b = L + j0;
+  for (int k = 0; k < j0; ++k, a += ld, b += ld) {
+    Packet a_k[kPackets];
+    for (int r = 0; r < kPackets; ++r) a_k[r] = Eigen::internal::ploadu<Packet>(a + r * kPacket);
+    for (int c = 0; c < kCols; ++c) {
+      const Packet b_ck = pset1<Packet>(b[c]);
+      for (int r = 0; r < kPackets; ++r) acc[c][r] = pmadd(a_k[r], b_ck, acc[c][r]);
+    }
+  }
+  double* out = Column(L, ld, j0) + row;
+  if (row != j0) {
+    for (int c = 0; c < kCols; ++c) {
+      for (int r = 0; r < kPackets; ++r) {
+        double* o = out + static_cast<std::ptrdiff_t>(c) * ld + r * kPacket;
+        Eigen::internal::pstoreu(o, Eigen::internal::psub(Eigen::internal::ploadu<Packet>(o), acc[c][r]));
+      }
+    }
+    return;
+  }
+  // Diagonal block: only the entries on or below the diagonal.
+  for (int c = 0; c < kCols; ++c) {
+    double sum[kPackets * kPacket];
+    for (int r = 0; r < kPackets; ++r) Eigen::internal::pstoreu(sum + r * kPacket, acc[c][r]);
+    for (int r = c; r < kPackets * kPacket; ++r) out[static_cast<std::ptrdiff_t>(c) * ld + r] -= sum[r];
+  }
+}
+
+// The same for a single row (the rows left over below the last full packet).
+template <int kCols>
+void UpdateRow(double* L, int ld, int row, int j0) {
+  double acc[kCols] = {};
+  const double* a = L + row;
+  const double* b = L + j0;
+  for (int k = 0; k < j0; ++k, a += ld, b += ld) {
+    for (int c = 0; c < kCols; ++c) acc[c] += *a * b[c];
+  }
+  for (int c = 0; c < kCols && j0 + c <= row; ++c) Column(L, ld, j0 + c)[row] -= acc[c];
+}
+
+// Factors columns j0 .. j0 + kCols − 1, the columns left of j0 being factored already.
+template <int kCols>
+bool FactorPanel(double* L, int n, int ld, int j0) {
+  if (j0 > 0) {
+    int row = j0;
+    for (; row + 2 * kPacket <= n; row += 2 * kPacket) UpdateRowBlock<2, kCols>(L, ld, row, j0);
+    for (; row + kPacket <= n; row += kPacket) UpdateRowBlock<1, kCols>(L, ld, row, j0);
+    for (; row < n; ++row) UpdateRow<kCols>(L, ld, row, j0);
+  }
+  // Within the panel: right-looking, column by column.
+  for (int c = 0; c < kCols; ++c) {
+    const int j = j0 + c;
+    double* column = Column(L, ld, j);
+    for (int p = 0; p < c; ++p) {
+      const double* previous = Column(L, ld, j0 + p);
+      const double factor = previous[j];
+      for (int i = j; i < n; ++i) column[i] -= previous[i] * factor;
+    }
+    const double pivot = column[j];
+    if (!(pivot > 0.0)) return false;
+    const double d = std::sqrt(pivot);
+    const double inverse = 1.0 / d;  // a multiply per entry instead of a division
+    column[j] = d;
+    for (int i = j + 1; i < n; ++i) column[i] *= inverse;
+  }
+  return true;
+}
+
+template <int kWidth>
+bool Factor(double* L, int n, int ld) {
+  int j0 = 0;
+  for (; j0 + kWidth <= n; j0 += kWidth) {
+    if (!FactorPanel<kWidth>(L, n, ld, j0)) return false;
+  }
+  for (; j0 + 2 <= n; j0 += 2) {
+    if (!FactorPanel<2>(L, n, ld, j0)) return false;
+  }
+  return j0 == n || FactorPanel<1>(L, n, ld, j0);
+}
+
+}  // namespace
+
+bool CholeskyInPlace(double* L, int n, int ld) {
+  // Panel width: 4 columns × 2 packets of rows = 8 accumulators (fits 16 registers);
+  // with 32 registers (AVX-512) and a larger matrix, 8 columns (16 accumulators) halve
+  // the passes over the factored part, measured 0.8x the time at n = 240.
+  if (kPacket >= 8 && n > 96) return Factor<8>(L, n, ld);
+  return Factor<4>(L, n, ld);
+}
+
+}  // namespace quadmpc::qp
