@@ -78,6 +78,18 @@ void BackSubstituteUpper(const double* R, int ld, int q, double* w) {
 
 bool IsFiniteBound(double b) { return std::abs(b) < kInf; }
 
+// Rows per SIMD zero test in CompressRows(): two packets of doubles.
+using Packet = Eigen::internal::packet_traits<double>::type;
+constexpr int kZeroTestBlock = 2 * Eigen::internal::packet_traits<double>::size;
+
+// False when a[0 : kZeroTestBlock) are all ±0 (then sum |a| is exactly 0); true otherwise,
+// also when one is NaN or ±inf.
+bool MayHoldNonzero(const double* a) {
+  using namespace Eigen::internal;
+  const Packet sum = padd(pabs(ploadu<Packet>(a)), pabs(ploadu<Packet>(a + kZeroTestBlock / 2)));
+  return !(predux(sum) == 0.0);
+}
+
 }  // namespace
 
 std::vector<std::string> DualActiveSetSettings::Validate() const {
@@ -131,9 +143,9 @@ void DualActiveSetSolver::Setup(int max_variables, int max_constraints) {
   const std::size_t n = static_cast<std::size_t>(max_n_);
   const std::size_t nc = n + static_cast<std::size_t>(max_m_);
   l_.setZero(static_cast<Eigen::Index>(n * n));
-  a_col_start_.assign(n + 1, 0);
   // Compressed A holds up to a quarter of the entries; a denser A uses dense products.
   nnz_capacity_ = static_cast<int>(n * static_cast<std::size_t>(max_m_) / 4);
+  a_col_start_.assign(n + 1, 0);
   a_row_.assign(static_cast<std::size_t>(nnz_capacity_), 0);
   a_value_.setZero(nnz_capacity_);
   row_start_.assign(static_cast<std::size_t>(max_m_) + 1, 0);
@@ -277,7 +289,6 @@ void DualActiveSetSolver::DropFromWorkingSet(int slot) {
 
 void DualActiveSetSolver::RecomputeFromWorkingSet() {
   const int n = n_;
-  const DenseQp& qp = *qp_;
   if (q_ == 0) {
     x_.head(n) = x_unconstrained_.head(n);
     return;
@@ -285,8 +296,7 @@ void DualActiveSetSolver::RecomputeFromWorkingSet() {
   // rhs_k = c_kᵀ x_u − b_k.
   for (int k = 0; k < q_; ++k) {
     const int c = slot_constraint_[k];
-    const double value =
-        c < n ? x_unconstrained_[c] : qp.A.row(c - n).dot(x_unconstrained_.head(n));
+    const double value = c < n ? x_unconstrained_[c] : RowDot(c - n, x_unconstrained_.data());
     rhs_[k] = value - BoundOf(c, slot_side_[k]);
   }
   const ConstMatrixMap V(v_.data(), n, q_);
@@ -317,6 +327,13 @@ void DualActiveSetSolver::ComputeConstraintValues() {
   MultiplyRows(x_.data(), s_.data() + n);
 }
 
+double DualActiveSetSolver::RowDot(int row, const double* x) const {
+  if (dense_rows_) return qp_->A.row(row).dot(Eigen::Map<const Eigen::VectorXd>(x, n_));
+  double sum = 0.0;
+  for (int k = row_start_[row]; k < row_start_[row + 1]; ++k) sum += row_value_[k] * x[row_col_[k]];
+  return sum;
+}
+
 void DualActiveSetSolver::MultiplyRows(const double* x, double* out) const {
   const int n = n_;
   const int m = m_;
@@ -336,62 +353,60 @@ bool DualActiveSetSolver::CompressRows() {
   const DenseQp& qp = *qp_;
   const int n = n_;
   const int m = m_;
-  // By columns first (one contiguous pass over A), with the squared row norms.
-  for (int i = 0; i < m; ++i) inv_norm_[n + i] = 0.0;
-  std::fill_n(row_start_.begin(), m + 1, 0);
+  // By columns first (one contiguous pass over A), with the squared row norms and the
+  // nonzeros per row; the entries go to scratch (a_row_, a_value_) in column order.
+  double* norm2 = inv_norm_.data() + n;
+  int* count = row_fill_.data();
+  std::fill_n(norm2, m, 0.0);
+  std::fill_n(count, m, 0);
   int nnz = 0;
   // Stops compressing (dense products) once a quarter of the entries are nonzero.
   const int capacity = std::min(nnz_capacity_, static_cast<int>(static_cast<std::int64_t>(m) * n / 4));
   dense_rows_ = false;
   bool finite = true;
-  auto keep = [&](int row, double a) {
-    finite = finite && std::isfinite(a);
-    if (nnz == capacity) {
-      dense_rows_ = true;
-      return;
-    }
-    a_row_[nnz] = row;
-    a_value_[nnz] = a;
-    inv_norm_[n + row] += a * a;
-    ++row_start_[row + 1];
-    ++nnz;
-  };
-  for (int j = 0; j < n; ++j) {
+  for (int j = 0; j < n && !dense_rows_; ++j) {
     a_col_start_[j] = nnz;
     const double* column = qp.A.data() + static_cast<std::ptrdiff_t>(j) * m;
+    auto keep = [&](int row) {
+      const double a = column[row];
+      if (a == 0.0) return;
+      if (nnz == capacity) {
+        dense_rows_ = true;
+        return;
+      }
+      finite = finite && std::isfinite(a);
+      a_row_[nnz] = row;
+      a_value_[nnz] = a;
+      norm2[row] += a * a;
+      ++count[row];
+      ++nnz;
+    };
     int i = 0;
-    // Condensed MPC rows are very sparse: skip all-zero runs of 8 by OR-ing bit patterns.
-    for (; i + 8 <= m; i += 8) {
-      std::uint64_t bits[8];
-      std::memcpy(bits, column + i, sizeof(bits));
-      if ((bits[0] | bits[1] | bits[2] | bits[3] | bits[4] | bits[5] | bits[6] | bits[7]) == 0) {
-        continue;
-      }
-      for (int t = i; t < i + 8; ++t) {
-        if (column[t] != 0.0) keep(t, column[t]);
-      }
+    // Condensed MPC rows are very sparse: skip all-zero blocks of rows, tested with SIMD
+    // (the sum of |a| over a block is 0 exactly when all are ±0; NaN or ±inf make it
+    // nonzero, so those entries are looked at).
+    for (; i + kZeroTestBlock <= m; i += kZeroTestBlock) {
+      if (!MayHoldNonzero(column + i)) continue;
+      for (int t = i; t < i + kZeroTestBlock; ++t) keep(t);
     }
-    for (; i < m; ++i) {
-      if (column[i] != 0.0) keep(i, column[i]);
-    }
-    if (dense_rows_) break;
+    for (; i < m; ++i) keep(i);
   }
-  a_col_start_[n] = nnz;
   if (dense_rows_) {  // fairly dense A: Eigen's matrix-vector products beat index loops
     finite = (qp.A.array() * 0.0).sum() == 0.0;
-    for (int i = 0; i < m; ++i) inv_norm_[n + i] = qp.A.row(i).squaredNorm();
+    for (int i = 0; i < m; ++i) norm2[i] = qp.A.row(i).squaredNorm();
   }
-  for (int i = 0; i < m; ++i) {
-    const double norm2 = inv_norm_[n + i];
-    inv_norm_[n + i] = norm2 > 0.0 ? 1.0 / std::sqrt(norm2) : 1.0;
-  }
+  for (int i = 0; i < m; ++i) norm2[i] = norm2[i] > 0.0 ? 1.0 / std::sqrt(norm2[i]) : 1.0;  // now 1/‖row‖
   if (dense_rows_ || !finite) return finite;
+  a_col_start_[n] = nnz;
   // Then by rows (counting sort of the column-ordered entries: columns stay sorted).
-  for (int i = 0; i < m; ++i) row_start_[i + 1] += row_start_[i];
-  for (int i = 0; i < m; ++i) row_fill_[i] = row_start_[i];
+  row_start_[0] = 0;
+  for (int i = 0; i < m; ++i) {
+    row_start_[i + 1] = row_start_[i] + count[i];
+    count[i] = row_start_[i];  // fill position
+  }
   for (int j = 0; j < n; ++j) {
     for (int k = a_col_start_[j]; k < a_col_start_[j + 1]; ++k) {
-      const int slot = row_fill_[a_row_[k]]++;
+      const int slot = count[a_row_[k]]++;
       row_col_[slot] = j;
       row_value_[slot] = a_value_[k];
     }
@@ -635,11 +650,11 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
   dx_.head(n) = xi_.head(n) + qp.g + z_.head(n);
   if (dense_rows_) {
     dx_.head(n).noalias() += qp.A.transpose() * y_.head(m);
-  } else {
-    for (int j = 0; j < n; ++j) {
-      double sum = 0.0;
-      for (int k = a_col_start_[j]; k < a_col_start_[j + 1]; ++k) sum += a_value_[k] * y_[a_row_[k]];
-      dx_[j] += sum;
+  } else {  // Aᵀy: y is nonzero on working rows only
+    for (int k = 0; k < q_; ++k) {
+      const int i = slot_constraint_[k] - n;
+      if (i < 0) continue;
+      for (int e = row_start_[i]; e < row_start_[i + 1]; ++e) dx_[row_col_[e]] += row_value_[e] * y_[i];
     }
   }
   info_.primal_residual = primal;

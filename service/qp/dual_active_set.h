@@ -136,9 +136,11 @@ class DualActiveSetSolver {
   void RecomputeFromWorkingSet();
   // s = [x; A x] for the current x.
   void ComputeConstraintValues();
+  // A.row(row)·x, through the compressed row or the dense A.
+  double RowDot(int row, const double* x) const;
   // out = A x (m), through the compressed rows or the dense A.
   void MultiplyRows(const double* x, double* out) const;
-  // Compresses A (by columns and rows), computes the row norms, picks dense_rows_.
+  // Compresses A by rows, computes the inverse row norms, picks dense_rows_.
   // Returns false if A holds a NaN or ±inf.
   bool CompressRows();
   // Dual iteration from the current working set. Returns the status.
@@ -158,12 +160,12 @@ class DualActiveSetSolver {
 
   // Cholesky factor of H (n×n, leading dimension n) in l_.
   Eigen::VectorXd l_;
-  // A compressed by columns: a_col_start_ (n+1), a_row_ and a_value_ (nnz).
+  // A compressed by rows (row_start_ m+1, row_col_ and row_value_ nnz, columns sorted),
+  // unless dense_rows_: then products with A use the dense matrix. Scratch of the
+  // compression: A by columns (a_col_start_ n+1, a_row_ and a_value_ nnz), row_fill_ (m).
   std::vector<int> a_col_start_;
   std::vector<int> a_row_;
   Eigen::VectorXd a_value_;
-  // The same by rows (row_start_ m+1, row_col_, row_value_), unless dense_rows_: then
-  // products with A use the dense matrix.
   std::vector<int> row_start_;
   std::vector<int> row_fill_;
   std::vector<int> row_col_;

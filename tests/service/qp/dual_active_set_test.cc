@@ -237,6 +237,37 @@ TEST(DualActiveSetTest, RejectsNonFiniteInput) {
   expect_rejected(qp);
 }
 
+TEST(DualActiveSetTest, RejectsNonFiniteEntriesOfASparseA) {
+  // The compression of a sparse A skips blocks of rows whose entries are all zero with a
+  // SIMD test: a lone NaN or ±inf in such a block (every row and column tried) must still
+  // be seen, and entries −0.0 must count as zeros.
+  bench::TrotQpOptions o;
+  o.horizon = 4;  // n = 24, m = 40
+  const DenseQp good = bench::CondensedTrotQp(o);
+  DualActiveSetSettings cold;
+  cold.common.warm_start = false;
+  DualActiveSetSolver solver = MakeSolver(good, cold);
+  ASSERT_EQ(solver.Solve(good), SolveStatus::kSolved);
+  const Eigen::VectorXd x_good = solver.x();
+  for (const double bad : {kNaN, std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()}) {
+    for (int i = 0; i < good.num_constraints(); ++i) {
+      for (int j = 0; j < good.num_variables(); j += 5) {
+        DenseQp qp = good;
+        qp.A(i, j) = bad;
+        ASSERT_EQ(solver.Solve(qp), SolveStatus::kNonFiniteInput) << "A(" << i << ", " << j << ") = " << bad;
+      }
+    }
+  }
+  DenseQp signed_zeros = good;
+  for (int k = 0; k < signed_zeros.A.size(); ++k) {
+    if (signed_zeros.A.data()[k] == 0.0 && k % 3 == 0) signed_zeros.A.data()[k] = -0.0;
+  }
+  ASSERT_EQ(solver.Solve(signed_zeros), SolveStatus::kSolved);
+  EXPECT_LE((solver.x() - x_good).cwiseAbs().maxCoeff(), 1e-12);
+  ExpectKkt(signed_zeros, solver, 1e-6);
+}
+
 TEST(DualActiveSetTest, RejectsInvalidInput) {
   DenseQp qp(3, 2);
   qp.H.setIdentity();
