@@ -5,6 +5,10 @@
 
 #include <Eigen/Core>
 
+// Eigen's packet types (__m512d, …) as template arguments: their alignment attributes do
+// not take part in the type, which is what is wanted here.
+#pragma GCC diagnostic ignored "-Wignored-attributes"
+
 namespace quadmpc::qp {
 namespace {
 
@@ -12,26 +16,30 @@ namespace {
 // 4 with AVX, 2 with SSE2).
 using Packet = Eigen::internal::packet_traits<double>::type;
 constexpr int kPacket = Eigen::internal::packet_traits<double>::size;
+// Half of it (the same as Packet with SSE2), for the rows left over below full packets.
+using HalfPacket = Eigen::internal::unpacket_traits<Packet>::half;
+constexpr int kHalfPacket = Eigen::internal::unpacket_traits<HalfPacket>::size;
 
 double* Column(double* L, int ld, int j) { return L + static_cast<std::ptrdiff_t>(j) * ld; }
 
-// L(row : row + kPackets·kPacket, j0 : j0 + kCols) −= L(row :, 0 : j0) · L(j0 : j0 + kCols, 0 : j0)ᵀ,
+// L(row : row + kPackets·size(P), j0 : j0 + kCols) −= L(row :, 0 : j0) · L(j0 : j0 + kCols, 0 : j0)ᵀ,
 // skipping the entries above the diagonal when the row block holds it (row == j0).
-template <int kPackets, int kCols>
+template <typename P, int kPackets, int kCols>
 void UpdateRowBlock(double* L, int ld, int row, int j0) {
   using Eigen::internal::pmadd;
   using Eigen::internal::pset1;
-  Packet acc[kCols][kPackets];
+  constexpr int kSize = Eigen::internal::unpacket_traits<P>::size;
+  P acc[kCols][kPackets];
   for (int c = 0; c < kCols; ++c) {
-    for (int r = 0; r < kPackets; ++r) acc[c][r] = pset1<Packet>(0.0);
+    for (int r = 0; r < kPackets; ++r) acc[c][r] = pset1<P>(0.0);
   }
   const double* a = L + row;
   const double* b = L + j0;
   for (int k = 0; k < j0; ++k, a += ld, b += ld) {
-    Packet a_k[kPackets];
-    for (int r = 0; r < kPackets; ++r) a_k[r] = Eigen::internal::ploadu<Packet>(a + r * kPacket);
+    P a_k[kPackets];
+    for (int r = 0; r < kPackets; ++r) a_k[r] = Eigen::internal::ploadu<P>(a + r * kSize);
     for (int c = 0; c < kCols; ++c) {
-      const Packet b_ck = pset1<Packet>(b[c]);
+      const P b_ck = pset1<P>(b[c]);
       for (int r = 0; r < kPackets; ++r) acc[c][r] = pmadd(a_k[r], b_ck, acc[c][r]);
     }
   }
@@ -39,17 +47,17 @@ void UpdateRowBlock(double* L, int ld, int row, int j0) {
   if (row != j0) {
     for (int c = 0; c < kCols; ++c) {
       for (int r = 0; r < kPackets; ++r) {
-        double* o = out + static_cast<std::ptrdiff_t>(c) * ld + r * kPacket;
-        Eigen::internal::pstoreu(o, Eigen::internal::psub(Eigen::internal::ploadu<Packet>(o), acc[c][r]));
+        double* o = out + static_cast<std::ptrdiff_t>(c) * ld + r * kSize;
+        Eigen::internal::pstoreu(o, Eigen::internal::psub(Eigen::internal::ploadu<P>(o), acc[c][r]));
       }
     }
     return;
   }
   // Diagonal block: only the entries on or below the diagonal.
   for (int c = 0; c < kCols; ++c) {
-    double sum[kPackets * kPacket];
-    for (int r = 0; r < kPackets; ++r) Eigen::internal::pstoreu(sum + r * kPacket, acc[c][r]);
-    for (int r = c; r < kPackets * kPacket; ++r) out[static_cast<std::ptrdiff_t>(c) * ld + r] -= sum[r];
+    double sum[kPackets * kSize];
+    for (int r = 0; r < kPackets; ++r) Eigen::internal::pstoreu(sum + r * kSize, acc[c][r]);
+    for (int r = c; r < kPackets * kSize; ++r) out[static_cast<std::ptrdiff_t>(c) * ld + r] -= sum[r];
   }
 }
 
@@ -70,25 +78,63 @@ template <int kCols>
 bool FactorPanel(double* L, int n, int ld, int j0) {
   if (j0 > 0) {
     int row = j0;
-    for (; row + 2 * kPacket <= n; row += 2 * kPacket) UpdateRowBlock<2, kCols>(L, ld, row, j0);
-    for (; row + kPacket <= n; row += kPacket) UpdateRowBlock<1, kCols>(L, ld, row, j0);
+    for (; row + 2 * kPacket <= n; row += 2 * kPacket) UpdateRowBlock<Packet, 2, kCols>(L, ld, row, j0);
+    for (; row + kPacket <= n; row += kPacket) UpdateRowBlock<Packet, 1, kCols>(L, ld, row, j0);
+    if (kHalfPacket < kPacket && row + kHalfPacket <= n) {
+      UpdateRowBlock<HalfPacket, 1, kCols>(L, ld, row, j0);
+      row += kHalfPacket;
+    }
     for (; row < n; ++row) UpdateRow<kCols>(L, ld, row, j0);
   }
-  // Within the panel: right-looking, column by column.
+  double* column[kCols];
+  for (int c = 0; c < kCols; ++c) column[c] = Column(L, ld, j0 + c);
+  // The diagonal block, right-looking.
+  double inverse[kCols];
   for (int c = 0; c < kCols; ++c) {
     const int j = j0 + c;
-    double* column = Column(L, ld, j);
     for (int p = 0; p < c; ++p) {
-      const double* previous = Column(L, ld, j0 + p);
-      const double factor = previous[j];
-      for (int i = j; i < n; ++i) column[i] -= previous[i] * factor;
+      const double factor = column[p][j];
+      for (int i = j; i < j0 + kCols; ++i) column[c][i] -= column[p][i] * factor;
     }
-    const double pivot = column[j];
+    const double pivot = column[c][j];
     if (!(pivot > 0.0)) return false;
     const double d = std::sqrt(pivot);
-    const double inverse = 1.0 / d;  // a multiply per entry instead of a division
-    column[j] = d;
-    for (int i = j + 1; i < n; ++i) column[i] *= inverse;
+    inverse[c] = 1.0 / d;  // a multiply per entry instead of a division
+    column[c][j] = d;
+    for (int i = j + 1; i < j0 + kCols; ++i) column[c][i] *= inverse[c];
+  }
+  // The rows below it: L(i, panel) ← L(i, panel) · L_panel⁻ᵀ, one pass over the rows.
+  double l[kCols][kCols];
+  for (int c = 0; c < kCols; ++c) {
+    for (int p = 0; p < c; ++p) l[c][p] = column[p][j0 + c];
+  }
+  int i = j0 + kCols;
+  {
+    using namespace Eigen::internal;
+    Packet l_packet[kCols][kCols];  // −l
+    Packet inverse_packet[kCols];
+    for (int c = 0; c < kCols; ++c) {
+      inverse_packet[c] = pset1<Packet>(inverse[c]);
+      for (int p = 0; p < c; ++p) l_packet[c][p] = pset1<Packet>(-l[c][p]);
+    }
+    for (; i + kPacket <= n; i += kPacket) {
+      Packet r[kCols];
+      for (int c = 0; c < kCols; ++c) {
+        Packet value = ploadu<Packet>(column[c] + i);
+        for (int p = 0; p < c; ++p) value = pmadd(r[p], l_packet[c][p], value);
+        r[c] = pmul(value, inverse_packet[c]);
+        pstoreu(column[c] + i, r[c]);
+      }
+    }
+  }
+  for (; i < n; ++i) {
+    double r[kCols];
+    for (int c = 0; c < kCols; ++c) {
+      double value = column[c][i];
+      for (int p = 0; p < c; ++p) value -= r[p] * l[c][p];
+      r[c] = value * inverse[c];
+      column[c][i] = r[c];
+    }
   }
   return true;
 }

@@ -158,8 +158,10 @@ class DualActiveSetSolver {
   int n_ = 0;
   int m_ = 0;
 
-  // Cholesky factor of H (n×n, leading dimension n) in l_.
+  // Cholesky factor of H (n×n, leading dimension n) in l_; its transpose Lᵀ in lt_ (for
+  // column-oriented back substitutions).
   Eigen::VectorXd l_;
+  Eigen::VectorXd lt_;
   // A compressed by rows (row_start_ m+1, row_col_ and row_value_ nnz, columns sorted),
   // unless dense_rows_: then products with A use the dense matrix. Scratch of the
   // compression: A by columns (a_col_start_ n+1, a_row_ and a_value_ nnz), row_fill_ (m).
