@@ -96,16 +96,32 @@ void BackSubstituteUpper(const double* R, int ld, int q, double* w) {
 
 bool IsFiniteBound(double b) { return std::abs(b) < kInf; }
 
-// Rows per SIMD zero test in CompressRows(): two packets of doubles.
+// SIMD zero tests in CompressRows(): blocks of 4 packets of rows, then single packets.
 using Packet = Eigen::internal::packet_traits<double>::type;
-constexpr int kZeroTestBlock = 2 * Eigen::internal::packet_traits<double>::size;
+constexpr int kPacketSize = Eigen::internal::packet_traits<double>::size;
 
-// False when a[0 : kZeroTestBlock) are all ±0 (then sum |a| is exactly 0); true otherwise,
-// also when one is NaN or ±inf.
+// True when every bit of p is 0 (all entries +0.0): one test instruction with AVX-512 or
+// AVX (a horizontal sum costs several times more and was the hot spot of CompressRows).
+bool AllBitsZero(const Packet& p) {
+#if defined(EIGEN_VECTORIZE_AVX512)
+  const __m512i bits = _mm512_castpd_si512(p);
+  return _mm512_test_epi64_mask(bits, bits) == 0;
+#elif defined(EIGEN_VECTORIZE_AVX)
+  const __m256i bits = _mm256_castpd_si256(p);
+  return _mm256_testz_si256(bits, bits) != 0;
+#else  // |OR of the bit patterns| sums to 0 only if they are all ±0.0 (NaN ≠ 0)
+  return Eigen::internal::predux(Eigen::internal::pabs(p)) == 0.0;
+#endif
+}
+
+// False when the bits of a[0 : kPackets·kPacketSize) are all zero; true otherwise (then an
+// entry is nonzero, −0.0, NaN or ±inf, and the entries are looked at one by one).
+template <int kPackets>
 bool MayHoldNonzero(const double* a) {
   using namespace Eigen::internal;
-  const Packet sum = padd(pabs(ploadu<Packet>(a)), pabs(ploadu<Packet>(a + kZeroTestBlock / 2)));
-  return !(predux(sum) == 0.0);
+  Packet bits = ploadu<Packet>(a);
+  for (int k = 1; k < kPackets; ++k) bits = por(bits, ploadu<Packet>(a + k * kPacketSize));
+  return !AllBitsZero(bits);
 }
 
 }  // namespace
@@ -401,12 +417,19 @@ bool DualActiveSetSolver::CompressRows() {
       ++nnz;
     };
     int i = 0;
-    // Condensed MPC rows are very sparse: skip all-zero blocks of rows, tested with SIMD
-    // (the sum of |a| over a block is 0 exactly when all are ±0; NaN or ±inf make it
-    // nonzero, so those entries are looked at).
-    for (; i + kZeroTestBlock <= m; i += kZeroTestBlock) {
-      if (!MayHoldNonzero(column + i)) continue;
-      for (int t = i; t < i + kZeroTestBlock; ++t) keep(t);
+    // Condensed MPC rows are very sparse: skip blocks of rows whose bits are all zero,
+    // tested with SIMD (NaN and ±inf have nonzero bits, so those entries are looked at).
+    constexpr int kBlock = 4 * kPacketSize;
+    for (; i + kBlock <= m; i += kBlock) {
+      if (!MayHoldNonzero<4>(column + i)) continue;
+      for (int b = i; b < i + kBlock; b += kPacketSize) {
+        if (!MayHoldNonzero<1>(column + b)) continue;
+        for (int t = b; t < b + kPacketSize; ++t) keep(t);
+      }
+    }
+    for (; i + kPacketSize <= m; i += kPacketSize) {
+      if (!MayHoldNonzero<1>(column + i)) continue;
+      for (int t = i; t < i + kPacketSize; ++t) keep(t);
     }
     for (; i < m; ++i) keep(i);
   }
