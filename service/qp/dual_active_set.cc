@@ -240,7 +240,7 @@ double DualActiveSetSolver::BoundOf(int constraint, ConstraintState side) const 
   return side == ConstraintState::kUpper ? upper_[constraint] : lower_[constraint];
 }
 
-void DualActiveSetSolver::ComputeScaledNormal(int constraint, double* v) const {
+int DualActiveSetSolver::ComputeScaledNormal(int constraint, double* v) const {
   const int n = n_;
   VectorMap vec(v, n);
   int start = 0;
@@ -258,14 +258,16 @@ void DualActiveSetSolver::ComputeScaledNormal(int constraint, double* v) const {
     start = row_start_[i] < row_start_[i + 1] ? row_col_[row_start_[i]] : n;
   }
   ForwardSubstitute(l_.data(), n, start, v);
+  return start;
 }
 
-double DualActiveSetSolver::ProjectOnWorkingSet(const double* v, double* norm2) {
+double DualActiveSetSolver::ProjectOnWorkingSet(const double* v, int start, double* norm2) {
   const int n = n_;
-  const Eigen::Map<const Eigen::VectorXd> vec(v, n);
+  const int size = n - start;  // v[0 : start) == 0
+  const Eigen::Map<const Eigen::VectorXd> vec(v + start, size);
   *norm2 = vec.squaredNorm();
   if (q_ == 0) return *norm2;
-  const ConstMatrixMap V(v_.data(), n, q_);
+  const ConstStridedMap V(v_.data() + start, size, q_, Eigen::OuterStride<>(n));
   u_.head(q_).noalias() = V.transpose() * vec;
   ForwardSubstituteUpperTransposed(r_.data(), n, q_, u_.data());
   return *norm2 - u_.head(q_).squaredNorm();
@@ -462,9 +464,9 @@ void DualActiveSetSolver::WarmStart() {
   for (int i = 0; i < total && q_ < n; ++i) {
     const ConstraintState side = working_set_[i];
     if (side == ConstraintState::kInactive || !IsFiniteBound(BoundOf(i, side))) continue;
-    ComputeScaledNormal(i, vp_.data());
+    const int start = ComputeScaledNormal(i, vp_.data());
     double norm2 = 0.0;
-    const double schur = ProjectOnWorkingSet(vp_.data(), &norm2);
+    const double schur = ProjectOnWorkingSet(vp_.data(), start, &norm2);
     if (!(schur > settings_.dependency_tolerance * norm2)) continue;
     AppendToWorkingSet(i, side, 0.0, schur);
   }
@@ -520,13 +522,13 @@ SolveStatus DualActiveSetSolver::Iterate(int* iterations) {
 
     const double sigma = side == ConstraintState::kUpper ? 1.0 : -1.0;
     const double bound = BoundOf(p, side);
-    ComputeScaledNormal(p, vp_.data());
+    const int start = ComputeScaledNormal(p, vp_.data());
     double wp = 0.0;
     for (;;) {
       if (*iterations >= settings_.common.max_iterations) return SolveStatus::kMaxIterations;
       ++*iterations;
       double norm2 = 0.0;
-      const double schur = ProjectOnWorkingSet(vp_.data(), &norm2);
+      const double schur = ProjectOnWorkingSet(vp_.data(), start, &norm2);
       const bool dependent = !(schur > dependency * norm2);
       // Multiplier direction of the working set per unit increase of |w_p|: dw = −R⁻¹u.
       for (int k = 0; k < q_; ++k) dw_[k] = -u_[k];

@@ -128,10 +128,12 @@ class DualActiveSetSolver {
   // Removes working slot k, restoring the triangular factor with Givens rotations.
   void DropFromWorkingSet(int slot);
   // v = L⁻¹ c_i (c_i the normal of constraint i) into column `column` of V.
-  void ComputeScaledNormal(int constraint, double* v) const;
+  // Returns the index of its first possibly nonzero entry (v[0 : start) == 0).
+  int ComputeScaledNormal(int constraint, double* v) const;
   // u = R⁻ᵀ(V_Wᵀ v) for the current slots; returns S = ‖v‖² − ‖u‖² (Schur complement) and
   // sets *norm2 = ‖v‖².
-  double ProjectOnWorkingSet(const double* v, double* norm2);
+  // v[0 : start) must be 0 (only the rest of v and of V_W is read).
+  double ProjectOnWorkingSet(const double* v, int start, double* norm2);
   // Multipliers w_W from R'R w = C_W x_u − b_W plus one refinement step; x from them.
   void RecomputeFromWorkingSet();
   // s = [x; A x] for the current x.
