@@ -17,6 +17,38 @@ void MultiplyPB(const Matrix12d& P, const StepDynamics& d, const StepLegs& legs,
   }
 }
 
+// K ← A_iᵀ K for a 12 × kCols block (StepDynamics::ApplyATransposeInPlace at a fixed size).
+template <int kCols>
+void ApplyATranspose(const StepDynamics& d, Eigen::Matrix<double, kNumStates, kCols>* K) {
+  K->template middleRows<3>(kAngularVelocity).noalias() +=
+      d.dt * d.R_yaw * K->template middleRows<3>(kOrientation);
+  K->template middleRows<3>(kLinearVelocity) += d.dt * K->template middleRows<3>(kPosition);
+}
+
+// The blocks H(i, j), i = j, j − 1, …, 0, of column block j (kCols = its variables) from
+// K = P_{j+1} B_j, swept backwards K ← A_{i+1}ᵀ K; the blocks H(j, i) by symmetry.
+// Fixed-size products: the sizes are known per stance count (3, 6, 9, 12 columns).
+template <int kCols>
+void FillColumnBlock(int j, const std::vector<StepLegs>& layout, const std::vector<int>& offset,
+                     const std::vector<StepDynamics>& steps, const Block12& K_full,
+                     Eigen::MatrixXd* H) {
+  Eigen::Matrix<double, kNumStates, kCols> K = K_full.leftCols<kCols>();
+  const int oj = offset[j];
+  for (int i = j; i >= 0; --i) {
+    if (i < j) ApplyATranspose<kCols>(steps[i + 1], &K);
+    const StepLegs& legs_i = layout[i];
+    const StepDynamics& di = steps[i];
+    const int oi = offset[i];
+    for (int a = 0; a < legs_i.count; ++a) {
+      Eigen::Matrix<double, 3, kCols> Hij;
+      Hij.noalias() = 2.0 * di.B_omega[legs_i.leg[a]].transpose() * K.template middleRows<3>(kAngularVelocity);
+      Hij += (2.0 * di.dt_over_mass) * K.template middleRows<3>(kLinearVelocity);
+      H->block<3, kCols>(oi + 3 * a, oj) = Hij;
+      if (i < j) H->block<kCols, 3>(oj, oi + 3 * a) = Hij.transpose();
+    }
+  }
+}
+
 }  // namespace
 
 void CondensedFormulation::Setup(int max_horizon) {
@@ -93,21 +125,12 @@ void CondensedFormulation::Build(const MpcProblem& p) {
     }
     // Column block j: K = P_{j+1} B_j, then rows i = j, j-1, …, 0.
     MultiplyPB(P_[j + 1], dj, legs_j, &K);
-    for (int i = j; i >= 0; --i) {
-      if (i < j) steps_[i + 1].ApplyATransposeInPlace(K.leftCols(cols));
-      const StepLegs& legs_i = layout_[i];
-      const StepDynamics& di = steps_[i];
-      const int oi = offset_[i];
-      for (int a = 0; a < legs_i.count; ++a) {
-        auto Hij = H.block(oi + 3 * a, oj, 3, cols);
-        Hij.noalias() = 2.0 * di.B_omega[legs_i.leg[a]].transpose() *
-                        K.block(kAngularVelocity, 0, 3, cols);
-        Hij += (2.0 * di.dt_over_mass) * K.block(kLinearVelocity, 0, 3, cols);
-      }
-      if (i < j) {
-        H.block(oj, oi, cols, legs_i.num_inputs()) =
-            H.block(oi, oj, legs_i.num_inputs(), cols).transpose();
-      }
+    switch (cols) {
+      case 3: FillColumnBlock<3>(j, layout_, offset_, steps_, K, &H); break;
+      case 6: FillColumnBlock<6>(j, layout_, offset_, steps_, K, &H); break;
+      case 9: FillColumnBlock<9>(j, layout_, offset_, steps_, K, &H); break;
+      case 12: FillColumnBlock<12>(j, layout_, offset_, steps_, K, &H); break;
+      default: break;  // 3 variables per stance leg, 1–4 legs: no other size
     }
     // + 2W on the diagonal block.
     for (int a = 0; a < legs_j.count; ++a) {

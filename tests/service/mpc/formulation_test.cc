@@ -147,6 +147,30 @@ TEST(CondensedFormulationTest, ObjectiveEqualsCostOfRollout) {
   }
 }
 
+// Every stance count per step (1, 2, 3, 4 legs and none: the condensing has a code path
+// per count), against the cost of the rollout.
+TEST(CondensedFormulationTest, ObjectiveEqualsCostOfRolloutForEveryStanceCount) {
+  std::mt19937 rng(11);
+  MpcProblem p = testing::MakeProblem(Gait::kStand, 10, 3);
+  const int legs_in_step[10] = {1, 3, 2, 4, 0, 3, 1, 4, 2, 1};
+  for (int i = 0; i < p.horizon_steps; ++i) {
+    for (int leg = 0; leg < kNumLegs; ++leg) p.contact(i, leg) = ((leg + i) % kNumLegs) < legs_in_step[i];
+  }
+  CondensedFormulation f;
+  f.Setup(12);
+  f.Build(p);
+  for (int trial = 0; trial < 3; ++trial) {
+    const TrajectoryMatrix u = RandomForces(p, &rng);
+    TrajectoryMatrix x;
+    RollOut(p, u, &x);
+    const Eigen::VectorXd z = CondensedVariables(p, u);
+    ASSERT_EQ(z.size(), f.num_variables());
+    const double J = MpcCost(p, x, u);
+    EXPECT_NEAR(qp::DenseQpObjective(f.qp(), z) + f.constant(), J, 1e-9 * J);
+  }
+  EXPECT_LT((f.qp().H - f.qp().H.transpose()).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 // H and g against the textbook construction from explicit prediction matrices Γ
 // (built column by column from unit-force rollouts) — an independent derivation.
 TEST(CondensedFormulationTest, MatchesExplicitPredictionMatrices) {
