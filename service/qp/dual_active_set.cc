@@ -70,6 +70,14 @@ void TransposeFactor(const double* L, int n, double* U) {
     const int j1 = std::min(n, j0 + kTile);
     for (int i0 = j0; i0 < n; i0 += kTile) {
       const int i1 = std::min(n, i0 + kTile);
+      if (i0 > j0 && i1 - i0 == kTile && j1 - j0 == kTile) {  // a full tile below the diagonal
+        for (int i = 0; i < kTile; ++i) {
+          double* row = U + static_cast<std::ptrdiff_t>(i0 + i) * n + j0;
+          const double* column = L + static_cast<std::ptrdiff_t>(j0) * n + i0 + i;
+          for (int j = 0; j < kTile; ++j) row[j] = column[static_cast<std::ptrdiff_t>(j) * n];
+        }
+        continue;
+      }
       for (int i = i0; i < i1; ++i) {
         double* row = U + static_cast<std::ptrdiff_t>(i) * n;
         for (int j = j0; j < std::min(j1, i + 1); ++j) row[j] = L[static_cast<std::ptrdiff_t>(j) * n + i];
