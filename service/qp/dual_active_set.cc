@@ -634,13 +634,11 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
     lower_[n + i] = lo <= -kInfinity ? -kInf : lo;
     upper_[n + i] = hi >= kInfinity ? kInf : hi;
   }
-  // H's lower triangle into the factor's storage, checking all of H on the way.
+  // All of H finite (one vectorised sum over the contiguous matrix: a sum per column paid
+  // a horizontal reduction each), then its lower triangle into the factor's storage.
+  finite = finite && (qp.H.array() * 0.0).sum() == 0.0;
   MatrixMap L(l_.data(), n, n);
-  for (int j = 0; j < n; ++j) {
-    const auto column = qp.H.col(j);
-    finite = finite && (column.array() * 0.0).sum() == 0.0;
-    L.col(j).tail(n - j) = column.tail(n - j);
-  }
+  for (int j = 0; j < n; ++j) L.col(j).tail(n - j) = qp.H.col(j).tail(n - j);
   finite = CompressRows() && finite;
   if (!finite) return Finish(SolveStatus::kNonFiniteInput, start);
   if (!ordered) return Finish(SolveStatus::kInvalidInput, start);
