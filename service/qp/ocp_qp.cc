@@ -6,7 +6,29 @@
 namespace quadmpc::qp {
 namespace {
 
-bool BoundsNaN(const Eigen::VectorXd& v) { return v.hasNaN(); }
+// Raw loops instead of Eigen's allFinite()/hasNaN(), which cost about 1 ns an entry here
+// (a solver checks every entry of the QP on every Solve()).
+// x·0 is 0 for a finite x and NaN for NaN or ±Inf, so the sum of the products is 0
+// exactly when every entry is finite; four partial sums let the loop vectorise.
+template <typename Derived>
+bool Finite(const Eigen::PlainObjectBase<Derived>& m) {
+  const double* p = m.data();
+  const Eigen::Index n = m.size();
+  double acc[4] = {0.0, 0.0, 0.0, 0.0};
+  Eigen::Index i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (int j = 0; j < 4; ++j) acc[j] += p[i + j] * 0.0;
+  }
+  for (; i < n; ++i) acc[0] += p[i] * 0.0;
+  return (acc[0] + acc[1]) + (acc[2] + acc[3]) == 0.0;
+}
+
+bool BoundsNaN(const Eigen::VectorXd& v) {
+  const double* p = v.data();
+  bool nan = false;
+  for (Eigen::Index i = 0; i < v.size(); ++i) nan |= p[i] != p[i];
+  return nan;
+}
 
 std::string SizeMessage(int k, const char* name, Eigen::Index r, Eigen::Index c,
                         Eigen::Index er, Eigen::Index ec) {
@@ -104,15 +126,14 @@ std::string CheckOcpQp(const OcpQp& qp) {
 
 bool HasNonFiniteData(const OcpQp& qp) {
   for (const OcpStage& s : qp.stages) {
-    if (!s.A.allFinite() || !s.B.allFinite() || !s.b.allFinite() || !s.Q.allFinite() ||
-        !s.S.allFinite() || !s.R.allFinite() || !s.q.allFinite() || !s.r.allFinite() ||
-        !s.C.allFinite() || !s.D.allFinite())
+    if (!Finite(s.A) || !Finite(s.B) || !Finite(s.b) || !Finite(s.Q) || !Finite(s.S) ||
+        !Finite(s.R) || !Finite(s.q) || !Finite(s.r) || !Finite(s.C) || !Finite(s.D))
       return true;
     if (BoundsNaN(s.lg) || BoundsNaN(s.ug) || BoundsNaN(s.lbx) || BoundsNaN(s.ubx) ||
         BoundsNaN(s.lbu) || BoundsNaN(s.ubu))
       return true;
   }
-  return qp.fix_initial_state && !qp.x0.allFinite();
+  return qp.fix_initial_state && !Finite(qp.x0);
 }
 
 void OcpSolution::Resize(const OcpQp& qp) {

@@ -56,6 +56,9 @@ void LowerSolve(const double* __restrict L, const double* __restrict inv_diag, i
   }
 }
 
+// Vec4 helpers are declared below; the fixed-size solves that use them follow the Vec4
+// definitions.
+
 // x ← L⁻ᵀ x.
 template <int N>
 void LowerTransposeSolve(const double* __restrict L, const double* __restrict inv_diag,
@@ -80,6 +83,15 @@ inline Vec4 Load4(const double* p) {
 }
 inline void Store4(double* p, Vec4 v) { __builtin_memcpy(p, &v, sizeof(v)); }
 
+// Calls f(std::integral_constant<int, I>{}) for I = B..E-1, unrolled at compile time.
+template <int B, int E, typename F>
+inline __attribute__((always_inline)) void Unroll(F&& f) {
+  if constexpr (B < E) {
+    f(std::integral_constant<int, B>{});
+    Unroll<B + 1, E>(f);
+  }
+}
+
 // Cholesky for a compile-time size N with leading dimension LD (a multiple of 4), on the
 // unscaled columns (A = L̃ D L̃'): only one division per pivot lies on the dependency
 // chain from one column to the next (a square root and a division per pivot did, which
@@ -91,30 +103,92 @@ bool CholeskyFixed(double* a, double* inv_diag) {
   static_assert(LD % 4 == 0 && LD >= N, "LD must be a multiple of 4, >= N");
   constexpr int kBlocks = LD / 4;
   double dinv[N > 0 ? N : 1];
-  for (int j = 0; j < N; ++j) {
+  bool ok = true;
+  // Fully unrolled (every loop bound is a compile-time constant), so the column updates
+  // are straight-line code and the pivots' dependency chain is all that remains.
+  Unroll<0, N>([&](auto jc) {
+    constexpr int j = decltype(jc)::value;
+    if (!ok) return;
     double* __restrict cj = a + j * LD;
     const double d = cj[j];
-    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    if (!(d > 0.0) || !std::isfinite(d)) {
+      ok = false;
+      return;
+    }
     const double r = 1.0 / d;
     dinv[j] = r;
-    for (int c = j + 1; c < N; ++c) {
+    Unroll<j + 1, N>([&](auto cc_) {
+      constexpr int c = decltype(cc_)::value;
       double* __restrict cc = a + c * LD;
       const double f = cj[c] * r;
       const Vec4 fv = {f, f, f, f};
-      for (int b = c / 4; b < kBlocks; ++b)
+      Unroll<c / 4, kBlocks>([&](auto bc) {
+        constexpr int b = decltype(bc)::value;
         Store4(cc + 4 * b, Load4(cc + 4 * b) - Load4(cj + 4 * b) * fv);
-    }
-  }
-  for (int j = 0; j < N; ++j) {
+      });
+    });
+  });
+  if (!ok) return false;
+  Unroll<0, N>([&](auto jc) {
+    constexpr int j = decltype(jc)::value;
     double* __restrict cj = a + j * LD;
     const double is = std::sqrt(dinv[j]);  // 1/sqrt(d_j)
     const double s = cj[j] * is;
     inv_diag[j] = is;
     const Vec4 iv = {is, is, is, is};
-    for (int b = j / 4; b < kBlocks; ++b) Store4(cj + 4 * b, Load4(cj + 4 * b) * iv);
+    Unroll<j / 4, kBlocks>([&](auto bc) {
+      constexpr int b = decltype(bc)::value;
+      Store4(cj + 4 * b, Load4(cj + 4 * b) * iv);
+    });
     cj[j] = s;
-  }
+  });
   return true;
+}
+
+// x ← L⁻¹ x for a compile-time size N with leading dimension LD, fully unrolled: each
+// column's update runs on whole 4-row blocks once past the diagonal's block (rows of x
+// at or beyond N are never written, so a leading sub-block of a larger factor works).
+template <int N, int LD>
+inline void LowerSolveFixed(const double* __restrict L, const double* __restrict inv_diag,
+                            double* __restrict x) {
+  Unroll<0, N>([&](auto jc) {
+    constexpr int j = decltype(jc)::value;
+    const double* cj = L + j * LD;
+    const double xj = x[j] * inv_diag[j];
+    x[j] = xj;
+    constexpr int kHeadEnd = std::min(N, (j + 4) / 4 * 4);  // scalar up to a block edge
+    constexpr int kFull = (N - kHeadEnd) / 4;               // then whole blocks
+    constexpr int kTail = kHeadEnd + 4 * kFull;             // then the rest, scalar
+    Unroll<j + 1, kHeadEnd>([&](auto ic) {
+      constexpr int i = decltype(ic)::value;
+      x[i] -= cj[i] * xj;
+    });
+    const Vec4 xv = {xj, xj, xj, xj};
+    Unroll<0, kFull>([&](auto bc) {
+      constexpr int i = kHeadEnd + 4 * decltype(bc)::value;
+      Store4(x + i, Load4(x + i) - Load4(cj + i) * xv);
+    });
+    Unroll<kTail, N>([&](auto ic) {
+      constexpr int i = decltype(ic)::value;
+      x[i] -= cj[i] * xj;
+    });
+  });
+}
+
+// x ← L⁻ᵀ x for a compile-time size N, fully unrolled.
+template <int N, int LD>
+inline void LowerTransposeSolveFixed(const double* __restrict L,
+                                     const double* __restrict inv_diag, double* __restrict x) {
+  Unroll<0, N>([&](auto jr) {
+    constexpr int j = N - 1 - decltype(jr)::value;
+    const double* cj = L + j * LD;
+    double acc = x[j];
+    Unroll<j + 1, N>([&](auto ic) {
+      constexpr int i = decltype(ic)::value;
+      acc -= cj[i] * x[i];
+    });
+    x[j] = acc * inv_diag[j];
+  });
 }
 
 // C(i, c) += Σ_{p0 <= p < p1} A(i, p) B(p, c) for the 4·RB rows i of a panel and its
@@ -402,7 +476,13 @@ struct RiccatiIpmSolver::StageKernels {
       Gemv<kNx, kNx>(n1, n1, next->U.data(), n1, s.rb.data(), 1, t);
       Gemv<kLd, kNx>(ld, n1, s.Mt.data(), ld, t, 1, l);
     }
-    if (u_only) {
+    if constexpr (kFixed) {
+      if (u_only) {
+        LowerSolveFixed<NU, kLd>(s.L.data(), s.dinv.data(), l);
+      } else {
+        LowerSolveFixed<NX + NU, kLd>(s.L.data(), s.dinv.data(), l);
+      }
+    } else if (u_only) {
       LowerSolve<kNu>(s.L.data(), s.dinv.data(), nu, ld, l);
     } else {
       LowerSolve<kNv>(s.L.data(), s.dinv.data(), nv, ld, l);
@@ -424,7 +504,11 @@ struct RiccatiIpmSolver::StageKernels {
           dv[i] -= acc;
         }
       }
-      LowerTransposeSolve<kNu>(L, s.dinv.data(), nu, ld, dv);
+      if constexpr (kFixed) {
+        LowerTransposeSolveFixed<NU, kLd>(L, s.dinv.data(), dv);
+      } else {
+        LowerTransposeSolve<kNu>(L, s.dinv.data(), nu, ld, dv);
+      }
     }
     if (next != nullptr && s.nx1 > 0) {
       const int n1 = Nx1(s), ld1 = next->ldv;
@@ -638,11 +722,11 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
     for (int j = 0; j < nv; ++j) {
       const double* col = j < nu ? q.D.data() + static_cast<Eigen::Index>(j) * s.ng
                                  : q.C.data() + static_cast<Eigen::Index>(j - nu) * s.ng;
-      for (int r = 0; r < s.ng; ++r) {
-        if (col[r] == 0.0) continue;
-        const int at = r * nv + s.g_cnt[r]++;
+      for (int r = 0; r < s.ng; ++r) {  // branch-free: a zero is written, then overwritten
+        const int at = r * nv + s.g_cnt[r];
         s.g_col[at] = j;
         s.g_val[at] = col[r];
+        s.g_cnt[r] += col[r] != 0.0;
       }
     }
     s.lo.head(nu) = q.lbu;
