@@ -99,7 +99,7 @@ inline __attribute__((always_inline)) void Unroll(F&& f) {
 // independent. Whole 4-row blocks are updated, so a few entries above the diagonal are
 // written too (never read). Rows LD > i >= N must be zero; they stay zero.
 template <int N, int LD>
-bool CholeskyFixed(double* a, double* inv_diag) {
+__attribute__((flatten)) bool CholeskyFixed(double* a, double* inv_diag) {
   static_assert(LD % 4 == 0 && LD >= N, "LD must be a multiple of 4, >= N");
   constexpr int kBlocks = LD / 4;
   double dinv[N > 0 ? N : 1];
@@ -149,7 +149,7 @@ bool CholeskyFixed(double* a, double* inv_diag) {
 // column's update runs on whole 4-row blocks once past the diagonal's block (rows of x
 // at or beyond N are never written, so a leading sub-block of a larger factor works).
 template <int N, int LD>
-inline void LowerSolveFixed(const double* __restrict L, const double* __restrict inv_diag,
+__attribute__((flatten)) inline void LowerSolveFixed(const double* __restrict L, const double* __restrict inv_diag,
                             double* __restrict x) {
   Unroll<0, N>([&](auto jc) {
     constexpr int j = decltype(jc)::value;
@@ -177,7 +177,7 @@ inline void LowerSolveFixed(const double* __restrict L, const double* __restrict
 
 // x ← L⁻ᵀ x for a compile-time size N, fully unrolled.
 template <int N, int LD>
-inline void LowerTransposeSolveFixed(const double* __restrict L,
+__attribute__((flatten)) inline void LowerTransposeSolveFixed(const double* __restrict L,
                                      const double* __restrict inv_diag, double* __restrict x) {
   Unroll<0, N>([&](auto jr) {
     constexpr int j = N - 1 - decltype(jr)::value;
@@ -499,9 +499,18 @@ struct RiccatiIpmSolver::StageKernels {
       if (!u_only) {
         for (int i = 0; i < nu; ++i) {
           const double* li = L + i * ld + nu;  // L_xu column i
-          double acc = 0.0;
-          for (int p = 0; p < nx; ++p) acc += li[p] * dv[nu + p];
-          dv[i] -= acc;
+          if constexpr (kFixed && NX % 4 == 0) {  // four partial sums, one per lane
+            Vec4 acc4 = {0.0, 0.0, 0.0, 0.0};
+            Unroll<0, NX / 4>([&](auto bc) {
+              constexpr int b = 4 * decltype(bc)::value;
+              acc4 += Load4(li + b) * Load4(dv + nu + b);
+            });
+            dv[i] -= (acc4[0] + acc4[1]) + (acc4[2] + acc4[3]);
+          } else {
+            double acc = 0.0;
+            for (int p = 0; p < nx; ++p) acc += li[p] * dv[nu + p];
+            dv[i] -= acc;
+          }
         }
       }
       if constexpr (kFixed) {
@@ -718,16 +727,26 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
       s.b = q.b;
     }
     // General rows [D C] by row, columns ascending.
-    std::fill(s.g_cnt.begin(), s.g_cnt.end(), 0);
-    for (int j = 0; j < nv; ++j) {
-      const double* col = j < nu ? q.D.data() + static_cast<Eigen::Index>(j) * s.ng
-                                 : q.C.data() + static_cast<Eigen::Index>(j - nu) * s.ng;
-      for (int r = 0; r < s.ng; ++r) {  // branch-free: a zero is written, then overwritten
-        const int at = r * nv + s.g_cnt[r];
-        s.g_col[at] = j;
-        s.g_val[at] = col[r];
-        s.g_cnt[r] += col[r] != 0.0;
+    // Branch-free, the count in a register: a zero is written, then overwritten.
+    for (int r = 0; r < s.ng; ++r) {
+      int* __restrict gc = &s.g_col[static_cast<size_t>(r) * nv];
+      double* __restrict gv = &s.g_val[static_cast<size_t>(r) * nv];
+      const double* __restrict d = q.D.data() + r;
+      const double* __restrict c = q.C.data() + r;
+      int cnt = 0;
+      for (int j = 0; j < nu; ++j) {
+        const double x = d[static_cast<Eigen::Index>(j) * s.ng];
+        gc[cnt] = j;
+        gv[cnt] = x;
+        cnt += x != 0.0;
       }
+      for (int j = 0; j < nx; ++j) {
+        const double x = c[static_cast<Eigen::Index>(j) * s.ng];
+        gc[cnt] = nu + j;
+        gv[cnt] = x;
+        cnt += x != 0.0;
+      }
+      s.g_cnt[r] = cnt;
     }
     s.lo.head(nu) = q.lbu;
     s.up.head(nu) = q.ubu;
