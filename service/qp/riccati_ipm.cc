@@ -774,8 +774,12 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
     for (int i = nu; i < nu + nx; ++i) state_bounds |= (s.ml[i] != 0.0 || s.mu[i] != 0.0);
     s.r1 = state_bounds ? nv : nu;
     s.r2 = nv;
-    if (!state_bounds) {
-      // The iteration skips these rows: give them the values of absent sides once.
+    if (state_bounds) {
+      s.state_rows_neutral = false;  // the iteration will write them
+    } else if (!s.state_rows_neutral) {
+      // The iteration skips these rows: give them the values of absent sides once (only
+      // Initialise() and WriteSolution() touch them otherwise, and both keep those values).
+      s.state_rows_neutral = true;
       for (Eigen::VectorXd* w : {&s.sigma, &s.itl, &s.itu, &s.wr, &s.rl, &s.ru, &s.rcl, &s.rcu,
                                  &s.dtl, &s.dtu, &s.dll, &s.dlu, &s.ll, &s.lu})
         w->segment(nu, nx).setZero();

@@ -101,6 +101,7 @@ class RiccatiIpmSolver {
     // r1 = r2 = nv. Skipped rows hold the neutral values of absent sides (σ = 0, t = 1,
     // λ = 0, all steps and residuals 0), set by Load().
     int r1 = 0, r2 = 0;
+    bool state_rows_neutral = false;  // rows [nu, nv) hold the neutral values (see Load())
     Eigen::MatrixXd H;    // ldv×nv stage Hessian [R S; S' Q] (rows >= nv zero).
     Eigen::MatrixXd AB;   // nx1×nv [B A].
     Eigen::MatrixXd ABt;  // ldv×nx1 [B A]'.
