@@ -197,7 +197,8 @@ __attribute__((flatten)) inline void LowerTransposeSolveFixed(const double* __re
 // with leading dimension ldc. The 4·RB × 4 block is accumulated in registers (RB <= 6:
 // at most 24 accumulators), so every loaded column of A serves four columns of C.
 // Columns c >= ncols are computed but not stored (B must be readable there).
-template <int RB>
+// kAssign: C = instead of C += (C need not be initialised).
+template <int RB, bool kAssign = false>
 inline void GemmPanel(const double* __restrict A, int lda, const double* __restrict B, int bp,
                       int bc, int p0, int p1, int ncols, double* __restrict C, int ldc) {
   Vec4 acc[RB][4];
@@ -212,8 +213,15 @@ inline void GemmPanel(const double* __restrict A, int lda, const double* __restr
       for (int b = 0; b < RB; ++b) acc[b][c] += a[b] * fv;
     }
   }
-  for (int c = 0; c < ncols; ++c)
-    for (int b = 0; b < RB; ++b) Store4(C + c * ldc + 4 * b, Load4(C + c * ldc + 4 * b) + acc[b][c]);
+  for (int c = 0; c < ncols; ++c) {
+    for (int b = 0; b < RB; ++b) {
+      if constexpr (kAssign) {
+        Store4(C + c * ldc + 4 * b, acc[b][c]);
+      } else {
+        Store4(C + c * ldc + 4 * b, Load4(C + c * ldc + 4 * b) + acc[b][c]);
+      }
+    }
+  }
 }
 
 // GemmPanel with the row-block count chosen at run time; taller panels in strips of 24.
@@ -419,9 +427,8 @@ struct RiccatiIpmSolver::StageKernels {
         // Mt = [B A]' L_{k+1,xx}, four columns at a time: L_xx is lower triangular with
         // explicit zeros above the diagonal, so columns c0..c0+3 need rows p >= c0 only.
         constexpr int kBlocks = kLd / 4;
-        for (int i = 0; i < ld * n1; ++i) Mt[i] = 0.0;
-        for (int c0 = 0; c0 < n1; c0 += 4)
-          GemmPanel<kBlocks>(ABt, ld, Lx + c0 * ld1, 1, ld1, c0, n1, 4, Mt + c0 * ld, ld);
+        for (int c0 = 0; c0 < n1; c0 += 4)  // every entry of Mt (padding rows: 0) is written
+          GemmPanel<kBlocks, true>(ABt, ld, Lx + c0 * ld1, 1, ld1, c0, n1, 4, Mt + c0 * ld, ld);
         // Lower triangle of L += Mt Mt', in 4-column panels from the diagonal block down
         // (a few entries above the diagonal inside those blocks are written too, never
         // read): panel j0 is rows j0.. of Mt times (rows j0..j0+3 of Mt)'.
