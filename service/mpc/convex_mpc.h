@@ -63,9 +63,11 @@ struct MpcSettings {
   double eps_rel = 1e-6;     ///< QP relative tolerance, >= 0.
   int max_iterations = 0;    ///< QP iteration cap, >= 0; 0: the solver's default.
   bool warm_start = true;    ///< Start the QP from the previous solve.
-  /// With warm_start and the dual active set: assume each Solve() is one step (dt) later
-  /// than the previous one and shift the previous working set by the first step's
-  /// variables (the receding horizon), instead of reusing it index for index.
+  /// With warm_start: assume each Solve() is one step (dt) later than the previous one and
+  /// shift the previous solution by a stage (the receding horizon) instead of reusing it
+  /// index for index — the dual active set shifts its working set by the first step's
+  /// variables, the Riccati IPM starts stage k from the previous stage k + 1. (ADMM
+  /// warm-starts unshifted.)
   bool warm_start_shift = true;
 
   /// One message per bad field (empty when valid), e.g.
