@@ -71,8 +71,11 @@ def main():
 
     service_log_path = os.path.join(logs, "service.log")
     service_log = open(service_log_path, "w")
-    # --stale-timeout 1: shorter than the lock-step default (5 s) so the 2 s gap below is stale.
-    service = subprocess.Popen([service_bin, "--report-period", "0", "--stale-timeout", "1"] + dds,
+    # --stale-timeout 2: shorter than the lock-step default (5 s) so the 4 s gap below is
+    # stale, and long enough that a sim starved of CPU on a loaded machine during run 1
+    # does not damp the standing robot (a likely cause of the one unexplained failure,
+    # at load ~8, when this was 1 s).
+    service = subprocess.Popen([service_bin, "--report-period", "0", "--stale-timeout", "2"] + dds,
                                stdout=service_log,
                                stderr=subprocess.STDOUT)
     failures = []
@@ -83,7 +86,7 @@ def main():
             failures.append("run 1: the robot fell")
         sim1.send_signal(signal.SIGKILL)
         sim1.wait()
-        time.sleep(2.0)  # > the service's stale timeout (1 s of silence)
+        time.sleep(4.0)  # > the service's stale timeout (2 s of silence)
         s2, sim2 = run_mission(mission_bin, sim_bin, dds, os.path.join(out, "run2"), logs, 2)
         print(f"run 2: fell={s2.get('fell')} height_rms_error={s2.get('height_rms_error')}")
         if s2.get("fell"):
