@@ -167,6 +167,10 @@ void AppendF(std::string* out, const char* format, double value) {
 
 // How far ahead of its time a command is published (s of sim time); see apply_at.
 constexpr double kCommandLead = 0.1;
+/// A new sim_session counts as a sim restart only after this long (s, wall) without a
+/// state of ours; before that it is a second simulator, ignored and counted. (The service
+/// waits for its stale timeout, 5 s in lock-step; 1 s here rides out a loaded machine.)
+constexpr double kRestartSilence = 1.0;
 
 msg::GaitCommand ToMessage(const MissionCommand& c, uint64_t seq) {
   msg::GaitCommand m;
@@ -262,9 +266,11 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
   const MissionCommand* current = nullptr;
   std::size_t write_failures = 0;
   std::size_t states_received = 0, states_repeated = 0, joint_commands_received = 0;
-  std::size_t status_received = 0, forces_received = 0, sim_restarts = 0;
+  std::size_t status_received = 0, forces_received = 0, sim_restarts = 0, states_foreign = 0;
   uint64_t last_state_seq = 0;
   uint32_t sim_session = 0;
+  bool have_foreign = false;
+  uint32_t foreign_session = 0;
   bool have_state = false;
   uint32_t missed = 0, rejected = 0, watchdog = 0;
   double sim_t = 0.0;
@@ -344,6 +350,21 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
     while (TakeTimed(state_reader, &state, &receipt)) {
       if (have_state && state.sim_session() == sim_session && state.seq() <= last_state_seq) {
         ++states_repeated;  // a lock-step sim's resend of an unanswered state
+        continue;
+      }
+      if (have_state && state.sim_session() != sim_session &&
+          Seconds(now - last_state_wall) < kRestartSilence) {
+        // As the service does: a restarted sim comes after a silence; a session that
+        // publishes while ours is live is a second simulator on the domain.
+        ++states_foreign;
+        if (!have_foreign || foreign_session != state.sim_session()) {
+          have_foreign = true;
+          foreign_session = state.sim_session();
+          std::fprintf(stderr,
+                       "\nquadmpc-mission: RobotState from another simulator (session %u) while "
+                       "session %u is live: ignored (is a second sim on domain %d?)\n",
+                       foreign_session, sim_session, options.dds.domain);
+        }
         continue;
       }
       ++states_received;
@@ -526,6 +547,7 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
                 {"commands_sent", commands_sent},
                 {"command_write_failures", write_failures},
                 {"sim_restarts", sim_restarts},
+                {"states_foreign", states_foreign},
                 {"wall_time_s", wall},
                 {"realtime_factor", wall > 0 ? summary.duration_s / wall : 0.0}};
   *summary_out = out;

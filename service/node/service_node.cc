@@ -1,5 +1,6 @@
 #include "service/node/service_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -103,7 +104,11 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
       if (got) HandleState();
     }
     // Only our sim session's states count: another simulator's do not keep us fresh.
-    if (have_session_ && Seconds(Clock::now() - last_state_wall_) > options_.stale_timeout_s) {
+    // While stale the damp is repeated every stale timeout; last_state_wall_ keeps the
+    // time of our last state, so a new session after the silence is a restart at once.
+    const Clock::time_point now = Clock::now();
+    if (have_session_ && Seconds(now - last_state_wall_) > options_.stale_timeout_s &&
+        (!counters_.stale || Seconds(now - last_damp_wall_) > options_.stale_timeout_s)) {
       HandleStale();
     }
     Report(false);
@@ -136,7 +141,8 @@ void ServiceNode::ApplyDueCommand(double stamp) {
 void ServiceNode::HandleState() {
   const Clock::time_point now = Clock::now();
   if (!have_session_ || state_msg_.sim_session() != session_) {
-    if (have_session_ && Seconds(now - last_state_wall_) < kRestartSilenceS) {
+    if (have_session_ &&
+        Seconds(now - last_state_wall_) < std::max(kRestartSilenceS, options_.stale_timeout_s)) {
       // A restarted sim comes after a silence; this one publishes while ours is live.
       ++foreign_states_;
       if (!have_foreign_ || foreign_session_ != state_msg_.sim_session()) {
@@ -194,7 +200,7 @@ void ServiceNode::HandleStale() {
   // Repeat the damp command while stale, so a sim that comes back finds it.
   const control::ControllerOutput& out = controller_->Damp();
   Publish(out, last_state_seq_, last_stamp_);
-  last_state_wall_ = Clock::now();
+  last_damp_wall_ = Clock::now();
 }
 
 void ServiceNode::Publish(const control::ControllerOutput& out, std::uint64_t state_seq,

@@ -109,8 +109,10 @@ class ServiceNode {
   std::uint64_t states_handled_ = 0;
   std::uint64_t states_ignored_ = 0;
   std::uint64_t states_repeated_ = 0;  ///< repeated states (lock-step resend) answered again
-  /// A new sim_session is a restart only after this much silence of the current one
-  /// (wall, s); before that it is a second simulator on the domain, and ignored.
+  /// A new sim_session is a restart only after our session has been silent for its stale
+  /// timeout, and at least this long (wall, s); before that it is a second simulator on
+  /// the domain, and ignored. (A fixed 0.2 s let a second sim take over whenever a loaded
+  /// machine held a lock-step sim up for 0.2 s, and the two then took turns.)
   static constexpr double kRestartSilenceS = 0.2;
   std::uint64_t foreign_states_ = 0;  ///< states of another, concurrent sim session
   bool have_foreign_ = false;
@@ -118,7 +120,8 @@ class ServiceNode {
   std::uint64_t write_failures_ = 0;
   std::uint64_t sim_restarts_ = 0;
   NodeCounters counters_;
-  std::chrono::steady_clock::time_point last_state_wall_;
+  std::chrono::steady_clock::time_point last_state_wall_;  // our session's last state
+  std::chrono::steady_clock::time_point last_damp_wall_;   // last damp sent while stale
   std::chrono::steady_clock::time_point last_report_wall_;
   std::uint64_t states_at_last_report_ = 0;
 

@@ -10,8 +10,12 @@ One quadmpc-service runs throughout (loopback profile, a fresh random domain, lo
 3. quadmpc-sim #2 starts (a new sim_session, the robot lying again); a second mission
    stands it up again: the service must have reset and must stand the new robot up
    (no fall, height within 2 cm of 0.28 m at the end).
-4. The service's final status line must count the restart ("sim restarts 1") and the stale
-   period ("stale N", N >= 1).
+   About 1 s into that mission a third quadmpc-sim (an intruder: a second simulator on the same
+   domain, its own sim_session) starts publishing too: the service and the mission runner
+   must ignore it (the runner's summary: sim_restarts 0, states_foreign > 0), and the robot
+   must still stand.
+4. The service's final status line must count the restart ("sim restarts 1", so not the
+   intruder) and the stale period ("stale N", N >= 1), and its log must name the intruder.
 """
 import argparse
 import json
@@ -20,6 +24,7 @@ import re
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -36,11 +41,15 @@ def find(build, name):
     sys.exit(f"FAIL: {name} not found under {build}")
 
 
+def start_sim(sim_bin, dds, logs, name):
+    log = open(os.path.join(logs, f"{name}.log"), "w")
+    return subprocess.Popen([sim_bin, "--mode", "lockstep", "--start-pose", "lying", "--wait-readers", "2"] + dds,
+                            stdout=log, stderr=subprocess.STDOUT)
+
+
 def run_mission(mission_bin, sim_bin, dds, out, logs, index):
     """One sim + one mission run to the end; returns (summary, sim process)."""
-    sim_log = open(os.path.join(logs, f"sim{index}.log"), "w")
-    sim = subprocess.Popen([sim_bin, "--mode", "lockstep", "--start-pose", "lying", "--wait-readers", "2"] + dds,
-                           stdout=sim_log, stderr=subprocess.STDOUT)
+    sim = start_sim(sim_bin, dds, logs, f"sim{index}")
     mission_log = os.path.join(logs, f"mission{index}.log")
     with open(mission_log, "w") as f:
         code = subprocess.run([mission_bin, MISSION, "--out", out] + dds, stdout=f, stderr=subprocess.STDOUT,
@@ -87,10 +96,38 @@ def main():
         sim1.send_signal(signal.SIGKILL)
         sim1.wait()
         time.sleep(4.0)  # > the service's stale timeout (2 s of silence)
-        s2, sim2 = run_mission(mission_bin, sim_bin, dds, os.path.join(out, "run2"), logs, 2)
-        print(f"run 2: fell={s2.get('fell')} height_rms_error={s2.get('height_rms_error')}")
+        intruder = []
+        done = threading.Event()
+
+        def start_intruder():
+            # Once sim 2 runs (its first status line, about 1 s in), a third sim joins.
+            path = os.path.join(logs, "sim2.log")
+            while not done.wait(0.1):
+                if os.path.isfile(path) and "quadmpc-sim t=" in open(path).read():
+                    intruder.append(start_sim(sim_bin, dds, logs, "intruder"))
+                    return
+
+        watcher = threading.Thread(target=start_intruder)
+        watcher.start()
+        try:
+            s2, sim2 = run_mission(mission_bin, sim_bin, dds, os.path.join(out, "run2"), logs, 2)
+        finally:
+            done.set()
+            watcher.join()
+            for p in intruder:
+                p.kill()
+                p.wait()
+        run2 = s2.get("run", {})
+        print(f"run 2: fell={s2.get('fell')} height_rms_error={s2.get('height_rms_error')} "
+              f"sim_restarts={run2.get('sim_restarts')} states_foreign={run2.get('states_foreign')}")
         if s2.get("fell"):
             failures.append("run 2 (after the restart): the robot fell")
+        if not intruder:
+            failures.append("the intruder sim was not started (sim 2 never printed a status line?)")
+        if run2.get("sim_restarts") != 0:
+            failures.append(f"run 2: the mission runner counted {run2.get('sim_restarts')} sim restarts (the intruder?)")
+        if not run2.get("states_foreign"):
+            failures.append("run 2: the mission runner saw no states from the intruder sim")
         if not s2.get("stood_up"):
             failures.append("run 2: the mission runner never saw the robot stand up")
         # It stood up again: the last settled stand segment's mean height near the target.
@@ -115,6 +152,8 @@ def main():
     stale = re.search(r"stale (\d+)", last)
     if not restarts or int(restarts.group(1)) != 1:
         failures.append(f"service did not count exactly one sim restart: '{last}'")
+    if "RobotState from another simulator" not in text:
+        failures.append("the service log does not name the intruder sim")
     if not stale or int(stale.group(1)) < 1:
         failures.append(f"service did not report the stale period: '{last}'")
     if service.returncode not in (0, None):
@@ -122,7 +161,8 @@ def main():
     for f in failures:
         print(f"FAIL: {f}")
     if not failures:
-        print("PASS: the service damped on the silence, recognised the new sim session and stood the robot up again")
+        print("PASS: the service damped on the silence, recognised the new sim session, ignored a second sim "
+              "and stood the robot up again")
     return 1 if failures else 0
 
 
