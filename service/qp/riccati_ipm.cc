@@ -376,6 +376,24 @@ struct RiccatiIpmSolver::StageKernels {
 
   static constexpr int kLd = kFixed ? RoundUp4(NX + NU) : Eigen::Dynamic;
 
+  // Calls f(b, e) for the row ranges the iteration visits, [0, r1) and [r2, nr). In the
+  // fixed-size kernels with the MPC's rows (no state bound, ng = 4 nu / 3: a friction
+  // pyramid per stance leg) both ranges are compile-time constants, so the row loops
+  // have fixed trip counts.
+  template <typename F>
+  static void ForRows(const Stage& s, F&& f) {
+    if constexpr (kFixed) {
+      constexpr int kNg = 4 * NU / 3;
+      if (s.r1 == NU && s.r2 == NX + NU && s.ng == kNg) {
+        f(std::integral_constant<int, 0>{}, std::integral_constant<int, NU>{});
+        f(std::integral_constant<int, NX + NU>{}, std::integral_constant<int, NX + NU + kNg>{});
+        return;
+      }
+    }
+    f(0, s.r1);
+    f(s.r2, s.nr);
+  }
+
   template <int N>
   static bool Cholesky(double* L, int n, int ld, double* inv_diag) {
     if constexpr (kFixed) {
@@ -386,18 +404,18 @@ struct RiccatiIpmSolver::StageKernels {
   }
 
   static bool Factor(Stage& s, const Stage* next, double reg, bool u_only) {
-    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
+    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s);
     const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data(), *__restrict sigma = s.sigma.data();
-    for (int seg = 0; seg < 2; ++seg) {
-      for (int i = seg ? s.r2 : 0, e = seg ? nr : s.r1; i < e; ++i) {
+    ForRows(s, [&](auto b, auto e) {
+      for (int i = b; i < e; ++i) {
         const double a = ml[i] / tl[i], c = mu[i] / tu[i];
         itl[i] = a;
         itu[i] = c;
         sigma[i] = ll[i] * a + lu[i] * c;
       }
-    }
+    });
     double* __restrict L = s.L.data();
     const double* __restrict H = s.H.data();
     for (int j = 0; j < nv; ++j) {
@@ -461,15 +479,15 @@ struct RiccatiIpmSolver::StageKernels {
   }
 
   static void Backward(Stage& s, const Stage* next, bool u_only) {
-    const int nv = Nv(s), nu = Nu(s), ld = Ld(s), nr = s.nr;
+    const int nv = Nv(s), nu = Nu(s), ld = Ld(s);
     const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     const double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data(), *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
     double* __restrict wr = s.wr.data();
     // r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
-    for (int seg = 0; seg < 2; ++seg) {
-      for (int i = seg ? s.r2 : 0, e = seg ? nr : s.r1; i < e; ++i)
+    ForRows(s, [&](auto b, auto e) {
+      for (int i = b; i < e; ++i)
         wr[i] = (rcl[i] + ll[i] * rl[i]) * itl[i] - (rcu[i] + lu[i] * ru[i]) * itu[i];
-    }
+    });
     double* __restrict l = s.lvec.data();
     const double* __restrict rv = s.rv.data();
     for (int i = 0; i < nv; ++i) l[i] = rv[i] + wr[i];
@@ -497,7 +515,7 @@ struct RiccatiIpmSolver::StageKernels {
   }
 
   static void Forward(Stage& s, Stage* next, bool u_only) {
-    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
+    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s);
     double* __restrict dv = s.dv.data();
     const double* __restrict l = s.lvec.data();
     const double* __restrict L = s.L.data();
@@ -551,8 +569,8 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     const double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
     double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
-    for (int seg = 0; seg < 2; ++seg) {
-      for (int i = seg ? s.r2 : 0, e = seg ? nr : s.r1; i < e; ++i) {
+    ForRows(s, [&](auto b, auto e) {
+      for (int i = b; i < e; ++i) {
         const double a = ml[i] * (gv[i] + rl[i]);
         const double b = mu[i] * (ru[i] - gv[i]);
         dtl[i] = a;
@@ -560,20 +578,20 @@ struct RiccatiIpmSolver::StageKernels {
         dll[i] = -(rcl[i] + ll[i] * a) * itl[i];
         dlu[i] = -(rcu[i] + lu[i] * b) * itu[i];
       }
-    }
+    });
   }
 
   static void Residual(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
                        ResidualNorms* out) {
-    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s), nr = s.nr;
+    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s);
     const double* __restrict v = s.v.data();
     double *__restrict gv = s.gval.data(), *__restrict y = s.wr.data(), *__restrict rv = s.rv.data();
     const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data(), *__restrict g = s.g.data(), *__restrict H = s.H.data();
     for (int i = 0; i < nv; ++i) gv[i] = v[i];
     RowsTimes(s, v, gv + nv);
-    for (int seg = 0; seg < 2; ++seg) {  // y = λ_u − λ_l per row
-      for (int i = seg ? s.r2 : 0, e = seg ? nr : s.r1; i < e; ++i) y[i] = lu[i] - ll[i];
-    }
+    ForRows(s, [&](auto b, auto e) {  // y = λ_u − λ_l per row
+      for (int i = b; i < e; ++i) y[i] = lu[i] - ll[i];
+    });
     for (int i = 0; i < nv; ++i) rv[i] = g[i] + y[i];
     RowsTransposeTimes(s, y + nv, rv);
     Gemv<kLd, kNv>(ld, nv, H, ld, v, 1, rv);
@@ -601,8 +619,8 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
     double ineq = out->ineq, comp = 0.0, cmax = out->comp_max, lmax = out->lam_max;
-    for (int seg = 0; seg < 2; ++seg) {
-      for (int i = seg ? s.r2 : 0, e = seg ? nr : s.r1; i < e; ++i) {
+    ForRows(s, [&](auto b, auto e) {
+      for (int i = b; i < e; ++i) {
         const double a = ml[i] * (gv[i] - lo[i] - tl[i]);
         const double b = mu[i] * (up[i] - gv[i] - tu[i]);
         rl[i] = a;
@@ -614,7 +632,7 @@ struct RiccatiIpmSolver::StageKernels {
         cmax = std::max(cmax, std::max(pl, pu));
         lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
       }
-    }
+    });
     out->ineq = ineq;
     out->comp += comp;
     out->comp_max = cmax;
