@@ -56,9 +56,6 @@ void LowerSolve(const double* __restrict L, const double* __restrict inv_diag, i
   }
 }
 
-// Vec4 helpers are declared below; the fixed-size solves that use them follow the Vec4
-// definitions.
-
 // x ← L⁻ᵀ x.
 template <int N>
 void LowerTransposeSolve(const double* __restrict L, const double* __restrict inv_diag,
@@ -149,8 +146,9 @@ __attribute__((flatten)) bool CholeskyFixed(double* a, double* inv_diag) {
 // column's update runs on whole 4-row blocks once past the diagonal's block (rows of x
 // at or beyond N are never written, so a leading sub-block of a larger factor works).
 template <int N, int LD>
-__attribute__((flatten)) inline void LowerSolveFixed(const double* __restrict L, const double* __restrict inv_diag,
-                            double* __restrict x) {
+__attribute__((flatten)) inline void LowerSolveFixed(const double* __restrict L,
+                                                     const double* __restrict inv_diag,
+                                                     double* __restrict x) {
   Unroll<0, N>([&](auto jc) {
     constexpr int j = decltype(jc)::value;
     const double* cj = L + j * LD;
@@ -178,7 +176,8 @@ __attribute__((flatten)) inline void LowerSolveFixed(const double* __restrict L,
 // x ← L⁻ᵀ x for a compile-time size N, fully unrolled.
 template <int N, int LD>
 __attribute__((flatten)) inline void LowerTransposeSolveFixed(const double* __restrict L,
-                                     const double* __restrict inv_diag, double* __restrict x) {
+                                                              const double* __restrict inv_diag,
+                                                              double* __restrict x) {
   Unroll<0, N>([&](auto jr) {
     constexpr int j = N - 1 - decltype(jr)::value;
     const double* cj = L + j * LD;
