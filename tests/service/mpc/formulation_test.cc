@@ -125,25 +125,31 @@ TEST(StepDynamicsTest, UsesReferenceYawAndComAtLaterSteps) {
   EXPECT_LT((d.B_omega[1] - expected).norm(), 1e-12);
 }
 
+// Condenses p and checks ½zᵀHz + gᵀz + c against the MPC cost of the rolled-out
+// trajectory for three random force plans, and the symmetry of H.
+void ExpectObjectiveEqualsCostOfRollout(const MpcProblem& p, std::mt19937* rng,
+                                        const std::string& label) {
+  CondensedFormulation f;
+  f.Setup(16);
+  f.Build(p);
+  for (int trial = 0; trial < 3; ++trial) {
+    const TrajectoryMatrix u = RandomForces(p, rng);
+    TrajectoryMatrix x;
+    RollOut(p, u, &x);
+    const Eigen::VectorXd z = CondensedVariables(p, u);
+    ASSERT_EQ(z.size(), f.num_variables()) << label;
+    const double J = MpcCost(p, x, u);
+    EXPECT_NEAR(qp::DenseQpObjective(f.qp(), z) + f.constant(), J, 1e-9 * J) << label;
+  }
+  EXPECT_LT((f.qp().H - f.qp().H.transpose()).cwiseAbs().maxCoeff(), 1e-9) << label;
+}
+
 // ½zᵀHz + gᵀz + c equals the MPC cost of the rolled-out trajectory, for any z.
 TEST(CondensedFormulationTest, ObjectiveEqualsCostOfRollout) {
   std::mt19937 rng(7);
   for (Gait gait : kGaits) {
-    MpcProblem p = testing::MakeProblem(gait, 12, 11);
-    CondensedFormulation f;
-    f.Setup(16);
-    f.Build(p);
-    for (int trial = 0; trial < 3; ++trial) {
-      const TrajectoryMatrix u = RandomForces(p, &rng);
-      TrajectoryMatrix x;
-      RollOut(p, u, &x);
-      const Eigen::VectorXd z = CondensedVariables(p, u);
-      ASSERT_EQ(z.size(), f.num_variables());
-      const double J = MpcCost(p, x, u);
-      const double objective = qp::DenseQpObjective(f.qp(), z) + f.constant();
-      EXPECT_NEAR(objective, J, 1e-9 * J) << testing::GaitName(gait);
-    }
-    EXPECT_LT((f.qp().H - f.qp().H.transpose()).cwiseAbs().maxCoeff(), 1e-9);
+    ExpectObjectiveEqualsCostOfRollout(testing::MakeProblem(gait, 12, 11), &rng,
+                                       testing::GaitName(gait));
   }
 }
 
@@ -156,19 +162,7 @@ TEST(CondensedFormulationTest, ObjectiveEqualsCostOfRolloutForEveryStanceCount) 
   for (int i = 0; i < p.horizon_steps; ++i) {
     for (int leg = 0; leg < kNumLegs; ++leg) p.contact(i, leg) = ((leg + i) % kNumLegs) < legs_in_step[i];
   }
-  CondensedFormulation f;
-  f.Setup(12);
-  f.Build(p);
-  for (int trial = 0; trial < 3; ++trial) {
-    const TrajectoryMatrix u = RandomForces(p, &rng);
-    TrajectoryMatrix x;
-    RollOut(p, u, &x);
-    const Eigen::VectorXd z = CondensedVariables(p, u);
-    ASSERT_EQ(z.size(), f.num_variables());
-    const double J = MpcCost(p, x, u);
-    EXPECT_NEAR(qp::DenseQpObjective(f.qp(), z) + f.constant(), J, 1e-9 * J);
-  }
-  EXPECT_LT((f.qp().H - f.qp().H.transpose()).cwiseAbs().maxCoeff(), 1e-9);
+  ExpectObjectiveEqualsCostOfRollout(p, &rng, "1, 3, 2, 4, 0, 3, 1, 4, 2, 1 legs");
 }
 
 // H and g against the textbook construction from explicit prediction matrices Γ
