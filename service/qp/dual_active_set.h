@@ -127,7 +127,7 @@ class DualActiveSetSolver {
   void AppendToWorkingSet(int constraint, ConstraintState side, double multiplier, double schur);
   // Removes working slot k, restoring the triangular factor with Givens rotations.
   void DropFromWorkingSet(int slot);
-  // v = L⁻¹ c_i (c_i the normal of constraint i) into column `column` of V.
+  // v = L⁻¹ c_i (c_i the normal of constraint i; v has n entries).
   // Returns the index of its first possibly nonzero entry (v[0 : start) == 0).
   int ComputeScaledNormal(int constraint, double* v) const;
   // u = R⁻ᵀ(V_Wᵀ v) for the current slots; returns S = ‖v‖² − ‖u‖² (Schur complement) and
