@@ -1,6 +1,8 @@
 #include "service/qp/solver_registry.h"
 
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "service/qp/admm.h"
 #include "service/qp/dual_active_set.h"
@@ -9,9 +11,10 @@
 namespace quadmpc::qp {
 namespace {
 
-SparseSolveResult Failed(const SparseQp& qp, SolveStatus status) {
+SparseSolveResult Failed(const SparseQp& qp, SolveStatus status, std::string message = {}) {
   SparseSolveResult r;
   r.info.status = status;
+  r.message = std::move(message);
   r.x = Eigen::VectorXd::Zero(qp.num_variables());
   r.y = Eigen::VectorXd::Zero(qp.num_constraints());
   return r;
@@ -20,13 +23,16 @@ SparseSolveResult Failed(const SparseQp& qp, SolveStatus status) {
 // Dense dual active set: P is densified (so it must be positive definite: a semidefinite
 // P answers kInvalidInput), the rows of A become general rows, no variable bounds.
 SparseSolveResult SolveDualActiveSet(const SparseQp& qp, const SolveOptions& options) {
-  if (!CheckSparseQp(qp).empty() || qp.num_variables() < 1) {
-    return Failed(qp, SolveStatus::kInvalidInput);
+  if (std::string msg = CheckSparseQp(qp); !msg.empty()) {
+    return Failed(qp, SolveStatus::kInvalidInput, std::move(msg));
   }
+  if (qp.num_variables() < 1) return Failed(qp, SolveStatus::kInvalidInput, "no variables");
   DualActiveSetSettings settings;
   if (options.eps) settings.common.eps_abs = settings.common.eps_rel = *options.eps;
   if (options.max_iterations) settings.common.max_iterations = *options.max_iterations;
-  if (!settings.Validate().empty()) return Failed(qp, SolveStatus::kInvalidInput);
+  if (const auto errors = settings.Validate(); !errors.empty()) {
+    return Failed(qp, SolveStatus::kInvalidInput, errors.front());
+  }
   const DenseQp dense = ToDenseQp(qp);
   DualActiveSetSolver solver(settings);
   solver.Setup(dense.num_variables(), dense.num_constraints());
@@ -36,21 +42,31 @@ SparseSolveResult SolveDualActiveSet(const SparseQp& qp, const SolveOptions& opt
   r.info.status = status;
   r.x = solver.x();
   r.y = solver.y();
+  if (status == SolveStatus::kInvalidInput) {
+    // Sizes and bounds passed CheckSparseQp, so it is the Hessian.
+    r.message =
+        "P is not positive definite (the dual active set takes strictly convex QPs only; "
+        "admm takes a positive semidefinite P)";
+  }
   return r;
 }
 
 // ADMM (OSQP algorithm) on the OSQP form as it is; eps sets eps_abs and eps_rel.
 SparseSolveResult SolveAdmm(const SparseQp& qp, const SolveOptions& options) {
-  if (!CheckSparseQp(qp).empty()) return Failed(qp, SolveStatus::kInvalidInput);
+  if (std::string msg = CheckSparseQp(qp); !msg.empty()) {
+    return Failed(qp, SolveStatus::kInvalidInput, std::move(msg));
+  }
   AdmmSettings settings;
   if (options.eps) settings.common.eps_abs = settings.common.eps_rel = *options.eps;
   if (options.max_iterations) settings.common.max_iterations = *options.max_iterations;
-  if (!settings.Validate().empty()) return Failed(qp, SolveStatus::kInvalidInput);
+  if (const auto errors = settings.Validate(); !errors.empty()) {
+    return Failed(qp, SolveStatus::kInvalidInput, errors.front());
+  }
   AdmmSolver solver;
   try {
     solver.Setup(qp, settings);
-  } catch (const std::invalid_argument&) {
-    return Failed(qp, SolveStatus::kInvalidInput);
+  } catch (const std::invalid_argument& e) {
+    return Failed(qp, SolveStatus::kInvalidInput, e.what());
   }
   const SolveStatus status = solver.Solve();
   SparseSolveResult r;

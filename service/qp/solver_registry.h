@@ -33,6 +33,9 @@ struct SparseSolveResult {
   SolveInfo info;     ///< info.status is the outcome.
   Eigen::VectorXd x;  ///< n (zeros when nothing was solved).
   Eigen::VectorXd y;  ///< m, multipliers of l <= Ax <= u.
+  /// Why the input is invalid (status kInvalidInput), e.g. "P is not positive definite
+  /// ..."; empty otherwise.
+  std::string message;
 };
 
 struct RegisteredSolver {

@@ -6,7 +6,8 @@
 // DIR holds P.mtx q.mtx A.mtx l.mtx u.mtx (service/qp/problem_io.h). --json prints one
 // object: status, solver, objective, iterations, solve_time_s, prim_res, dual_res, x, y
 // (y: multipliers of the rows of A, y > 0 at an active upper bound), plus "error" when
-// the files could not be read.
+// the files could not be read or the solver found the input invalid (e.g. a semidefinite
+// P for the dual active set; the reason also goes to stderr).
 //
 // Exit codes: 0 solved or solved_inaccurate; 1 any other solver outcome (infeasible,
 // iteration cap, non-finite or invalid input); 2 malformed problem files or command line;
@@ -64,6 +65,9 @@ int Solve(const std::string& directory, const std::string& solver_name,
   }
   const quadmpc::qp::SparseSolveResult result = solver->solve(qp, options);
   const SolveStatus status = result.info.status;
+  if (!result.message.empty()) {
+    std::cerr << "quadmpc-qp: " << solver->name << ": invalid input: " << result.message << "\n";
+  }
   if (json) {
     nlohmann::ordered_json out;
     out["status"] = std::string(quadmpc::qp::ToString(status));
@@ -75,6 +79,7 @@ int Solve(const std::string& directory, const std::string& solver_name,
     out["dual_res"] = result.info.dual_residual;
     out["x"] = Array(result.x);
     out["y"] = Array(result.y);
+    if (!result.message.empty()) out["error"] = result.message;
     std::cout << out.dump() << "\n";
   } else {
     std::printf("%-12s %s\n", "status", std::string(quadmpc::qp::ToString(status)).c_str());

@@ -73,6 +73,23 @@ TEST(QpCliTest, SolvesSmallProblemAndPrintsJson) {
   EXPECT_GT(y[3], 0.0);  // x3 <= 0.5 active at its upper bound: y > 0 (OSQP's sign)
 }
 
+// P = diag(4, 0): the dense dual active set rejects it and says why (JSON "error", exit
+// 1); ADMM solves it (unique optimum x = (0.5, 0.5): x1 + x2 >= 1 active).
+TEST(QpCliTest, SemidefinitePIsRejectedByTheDenseSolverWithItsReason) {
+  const CliRun das = RunCli("solve " + Dir("semidefinite") + " --json");
+  EXPECT_EQ(das.exit_code, 1) << das.out;
+  const nlohmann::json j = nlohmann::json::parse(das.out);
+  EXPECT_EQ(j.at("status"), "invalid_input");
+  EXPECT_NE(j.at("error").get<std::string>().find("not positive definite"), std::string::npos);
+  const CliRun admm = RunCli("solve " + Dir("semidefinite") + " --solver admm --eps 1e-8 --json");
+  ASSERT_EQ(admm.exit_code, 0) << admm.out;
+  const nlohmann::json a = nlohmann::json::parse(admm.out);
+  EXPECT_EQ(a.at("status"), "solved");
+  EXPECT_FALSE(a.contains("error"));
+  EXPECT_NEAR(a.at("x")[0].get<double>(), 0.5, 1e-5);
+  EXPECT_NEAR(a.at("x")[1].get<double>(), 0.5, 1e-5);
+}
+
 TEST(QpCliTest, ExitCodesForOutcomes) {
   CliRun run = RunCli("solve " + Dir("infeasible") + " --json");
   EXPECT_EQ(run.exit_code, 1);
