@@ -6,13 +6,6 @@
 namespace quadmpc::qp {
 namespace {
 
-// True if every entry is finite: x·0 is 0 for finite x and NaN for ±inf or NaN, and the
-// sum vectorises (DenseBase::allFinite() does not, and it dominated small solves).
-template <typename Derived>
-bool AllFinite(const Eigen::PlainObjectBase<Derived>& m) {
-  return (Eigen::Map<const Eigen::ArrayXd>(m.data(), m.size()) * 0.0).sum() == 0.0;
-}
-
 // Status of a pair of bounds, or nullopt when fine.
 std::optional<SolveStatus> CheckBounds(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
   for (Eigen::Index i = 0; i < lo.size(); ++i) {

@@ -444,7 +444,7 @@ bool DualActiveSetSolver::CompressRows() {
     for (; i < m; ++i) keep(i);
   }
   if (dense_rows_) {  // fairly dense A: Eigen's matrix-vector products beat index loops
-    finite = (qp.A.array() * 0.0).sum() == 0.0;
+    finite = AllFinite(qp.A);
     for (int i = 0; i < m; ++i) norm2[i] = qp.A.row(i).squaredNorm();
   }
   for (int i = 0; i < m; ++i) norm2[i] = norm2[i] > 0.0 ? 1.0 / std::sqrt(norm2[i]) : 1.0;  // now 1/‖row‖
@@ -617,7 +617,7 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
   x_.head(n).setZero();
   y_.head(m).setZero();
   z_.head(n).setZero();
-  bool finite = (qp.g.array() * 0.0).sum() == 0.0;
+  bool finite = AllFinite(qp.g);
   bool ordered = true;
   for (int j = 0; j < n; ++j) {
     const double lo = qp.lb[j], hi = qp.ub[j];
@@ -636,7 +636,7 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
   }
   // All of H finite (one vectorised sum over the contiguous matrix: a sum per column paid
   // a horizontal reduction each), then its lower triangle into the factor's storage.
-  finite = finite && (qp.H.array() * 0.0).sum() == 0.0;
+  finite = finite && AllFinite(qp.H);
   MatrixMap L(l_.data(), n, n);
   for (int j = 0; j < n; ++j) L.col(j).tail(n - j) = qp.H.col(j).tail(n - j);
   finite = CompressRows() && finite;

@@ -6,23 +6,8 @@
 namespace quadmpc::qp {
 namespace {
 
-// Raw loops instead of Eigen's allFinite()/hasNaN(), which cost about 1 ns an entry here
-// (a solver checks every entry of the QP on every Solve()).
-// x·0 is 0 for a finite x and NaN for NaN or ±Inf, so the sum of the products is 0
-// exactly when every entry is finite; four partial sums let the loop vectorise.
-template <typename Derived>
-bool Finite(const Eigen::PlainObjectBase<Derived>& m) {
-  const double* p = m.data();
-  const Eigen::Index n = m.size();
-  double acc[4] = {0.0, 0.0, 0.0, 0.0};
-  Eigen::Index i = 0;
-  for (; i + 4 <= n; i += 4) {
-    for (int j = 0; j < 4; ++j) acc[j] += p[i + j] * 0.0;
-  }
-  for (; i < n; ++i) acc[0] += p[i] * 0.0;
-  return (acc[0] + acc[1]) + (acc[2] + acc[3]) == 0.0;
-}
-
+// A raw loop instead of Eigen's hasNaN(), which costs about 1 ns an entry (a solver checks
+// every entry of the QP on every Solve()).
 bool BoundsNaN(const Eigen::VectorXd& v) {
   const double* p = v.data();
   bool nan = false;
@@ -126,14 +111,15 @@ std::string CheckOcpQp(const OcpQp& qp) {
 
 bool HasNonFiniteData(const OcpQp& qp) {
   for (const OcpStage& s : qp.stages) {
-    if (!Finite(s.A) || !Finite(s.B) || !Finite(s.b) || !Finite(s.Q) || !Finite(s.S) ||
-        !Finite(s.R) || !Finite(s.q) || !Finite(s.r) || !Finite(s.C) || !Finite(s.D))
+    if (!AllFinite(s.A) || !AllFinite(s.B) || !AllFinite(s.b) || !AllFinite(s.Q) ||
+        !AllFinite(s.S) || !AllFinite(s.R) || !AllFinite(s.q) || !AllFinite(s.r) ||
+        !AllFinite(s.C) || !AllFinite(s.D))
       return true;
     if (BoundsNaN(s.lg) || BoundsNaN(s.ug) || BoundsNaN(s.lbx) || BoundsNaN(s.ubx) ||
         BoundsNaN(s.lbu) || BoundsNaN(s.ubu))
       return true;
   }
-  return qp.fix_initial_state && !Finite(qp.x0);
+  return qp.fix_initial_state && !AllFinite(qp.x0);
 }
 
 void OcpSolution::Resize(const OcpQp& qp) {

@@ -70,4 +70,12 @@ struct SolveInfo {
   double solve_time_s = 0.0;     ///< Wall time of Solve() (steady clock).
 };
 
+/// True if every entry of `m` is finite: x·0 is 0 for a finite x and NaN for ±Inf or NaN,
+/// and the sum vectorises (DenseBase::allFinite() does not: about 1 ns an entry, which
+/// dominated the input checks of small solves).
+template <typename Derived>
+bool AllFinite(const Eigen::DenseBase<Derived>& m) {
+  return (m.derived().array() * 0.0).sum() == 0.0;
+}
+
 }  // namespace quadmpc::qp
