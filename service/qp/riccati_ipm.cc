@@ -288,6 +288,14 @@ double StepComplementarity(int n, double alpha, const double* __restrict t,
   return sum;
 }
 
+// Calls f(b, e) for the row ranges of stage s that the iteration visits, [0, r1) and
+// [r2, nr) (the state-bound rows between are skipped when the stage has none).
+template <typename Stage, typename F>
+void ForRowRanges(const Stage& s, F&& f) {
+  f(0, s.r1);
+  f(s.r2, s.nr);
+}
+
 // Norms and sums gathered by the residual pass.
 struct ResidualNorms {
   double stat = 0, eq = 0, ineq = 0, comp = 0, comp_max = 0, lam_max = 0, v_max = 0;
@@ -389,8 +397,7 @@ struct RiccatiIpmSolver::StageKernels {
         return;
       }
     }
-    f(0, s.r1);
-    f(s.r2, s.nr);
+    ForRowRanges(s, f);
   }
 
   template <int N>
@@ -900,8 +907,8 @@ void RiccatiIpmSolver::ScaleResiduals(double f) {
       vmax = std::max(vmax, std::abs(v[i]));
     }
     for (int i = 0; i < s.nx1; ++i) rb[i] *= f;
-    for (int seg = 0; seg < 2; ++seg) {
-      for (int i = seg ? s.r2 : 0, e = seg ? s.nr : s.r1; i < e; ++i) {
+    ForRowRanges(s, [&](int b, int e) {
+      for (int i = b; i < e; ++i) {
         rl[i] *= f;
         ru[i] *= f;
         const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
@@ -909,7 +916,7 @@ void RiccatiIpmSolver::ScaleResiduals(double f) {
         cmax = std::max(cmax, std::max(pl, pu));
         lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
       }
-    }
+    });
   }
   comp_max_ = cmax;
   lam_max_ = lmax;
@@ -959,14 +966,14 @@ double RiccatiIpmSolver::MaxStep() const {
   for (const Stage& s : stages_) {
     const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
-    for (int seg = 0; seg < 2; ++seg) {
-      for (int i = seg ? s.r2 : 0, e = seg ? s.nr : s.r1; i < e; ++i) {
+    ForRowRanges(s, [&](int b, int e) {
+      for (int i = b; i < e; ++i) {
         if (dtl[i] < 0) alpha = std::min(alpha, -tl[i] / dtl[i]);
         if (dll[i] < 0) alpha = std::min(alpha, -ll[i] / dll[i]);
         if (dtu[i] < 0) alpha = std::min(alpha, -tu[i] / dtu[i]);
         if (dlu[i] < 0) alpha = std::min(alpha, -lu[i] / dlu[i]);
       }
-    }
+    });
   }
   return alpha;
 }
@@ -1123,22 +1130,22 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
     }
     // Predictor (affine scaling) step.
     for (Stage& s : stages_) {
-      for (int seg = 0; seg < 2; ++seg) {
-        const int b = seg ? s.r2 : 0, n = (seg ? s.nr : s.r1) - b;
+      ForRowRanges(s, [&](int b, int e) {
+        const int n = e - b;
         ComplementarityRhs(n, nullptr, s.tl.data() + b, s.ll.data() + b, nullptr, nullptr, 0.0, s.rcl.data() + b);
         ComplementarityRhs(n, nullptr, s.tu.data() + b, s.lu.data() + b, nullptr, nullptr, 0.0, s.rcu.data() + b);
-      }
+      });
     }
     SolveNewton();
     double alpha = MaxStep();
     if (num_sides_ > 0) {
       double mu_aff = 0;
       for (const Stage& s : stages_) {
-        for (int seg = 0; seg < 2; ++seg) {
-          const int b = seg ? s.r2 : 0, n = (seg ? s.nr : s.r1) - b;
+        ForRowRanges(s, [&](int b, int e) {
+          const int n = e - b;
           mu_aff += StepComplementarity(n, alpha, s.tl.data() + b, s.ll.data() + b, s.dtl.data() + b, s.dll.data() + b) +
                     StepComplementarity(n, alpha, s.tu.data() + b, s.lu.data() + b, s.dtu.data() + b, s.dlu.data() + b);
-        }
+        });
       }
       mu_aff /= num_sides_;
       const double ratio = std::clamp(mu_aff / std::max(mu_, 1e-300), 0.0, 1.0);
@@ -1147,13 +1154,13 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       const double sigma_mu = std::max(ratio * ratio * ratio * mu_, 0.1 * eps_mu);
       // Corrector: rc = tλ + Δt_aff Δλ_aff − σμ (the factorisation is reused).
       for (Stage& s : stages_) {
-        for (int seg = 0; seg < 2; ++seg) {
-          const int b = seg ? s.r2 : 0, n = (seg ? s.nr : s.r1) - b;
+        ForRowRanges(s, [&](int b, int e) {
+          const int n = e - b;
           ComplementarityRhs(n, s.ml.data() + b, s.tl.data() + b, s.ll.data() + b, s.dtl.data() + b,
                              s.dll.data() + b, sigma_mu, s.rcl.data() + b);
           ComplementarityRhs(n, s.mu.data() + b, s.tu.data() + b, s.lu.data() + b, s.dtu.data() + b,
                              s.dlu.data() + b, sigma_mu, s.rcu.data() + b);
-        }
+        });
       }
       SolveNewton();
       alpha = std::min(1.0, tau * MaxStep());
@@ -1161,13 +1168,13 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
     for (Stage& s : stages_) {
       Axpy(s.nv, alpha, s.dv.data(), s.v.data());
       Axpy(s.nx1, alpha, s.dpi.data(), s.pi.data());
-      for (int seg = 0; seg < 2; ++seg) {
-        const int b = seg ? s.r2 : 0, n = (seg ? s.nr : s.r1) - b;
+      ForRowRanges(s, [&](int b, int e) {
+        const int n = e - b;
         Axpy(n, alpha, s.dtl.data() + b, s.tl.data() + b);
         Axpy(n, alpha, s.dtu.data() + b, s.tu.data() + b);
         Axpy(n, alpha, s.dll.data() + b, s.ll.data() + b);
         Axpy(n, alpha, s.dlu.data() + b, s.lu.data() + b);
-      }
+      });
     }
     if (residual_scale >= 0.0) residual_scale = 1.0 - alpha;
     if (alpha < settings_.min_step) {
