@@ -18,8 +18,9 @@
 // is ignored (counted); the same sample again (a lock-step sim's resend) gets the same
 // answer again, without stepping the controller (counted); states of a second sim session
 // while ours is live (two sims on one domain) are ignored, counted and logged; a new
-// sim_session after 0.2 s of silence means the sim restarted: the controller is reset and
-// stands up again when commanded; no state of our session for
+// sim_session after our session's stale timeout of silence (kRestartSilenceS at least)
+// means the sim restarted: the controller is reset and stands up again when commanded;
+// no state of our session for
 // `stale_timeout_s` of wall time → damp command (kd only), counted, until states return.
 #pragma once
 
