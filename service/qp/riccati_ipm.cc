@@ -15,14 +15,11 @@ namespace {
 
 constexpr int RoundUp4(int n) { return (n + 3) & ~3; }
 
-// Raw-loop kernels on column-major storage with a compile-time size where known
-// (N = Eigen::Dynamic: the runtime n), so the compiler can unroll and vectorise them.
-// Only the lower triangle of a factor is read or written; the strict upper triangle of
-// the storage holds garbage.
+// Raw-loop kernels on column-major storage for the run-time sizes (the fixed-size
+// kernels below serve the 12-state model). Only the lower triangle of a factor is read or
+// written; the strict upper triangle of the storage holds garbage.
 // inv_diag receives 1 / L(j, j).
-template <int N>
-bool CholeskyInPlace(double* a, int n_runtime, int ld, double* inv_diag) {
-  const int n = (N == Eigen::Dynamic) ? n_runtime : N;
+bool CholeskyInPlace(double* a, int n, int ld, double* inv_diag) {
   for (int j = 0; j < n; ++j) {
     double* cj = a + j * ld;
     const double d = cj[j];
@@ -44,10 +41,8 @@ bool CholeskyInPlace(double* a, int n_runtime, int ld, double* inv_diag) {
 
 // x ← L⁻¹ x (L lower, n×n, leading dimension ld; inv_diag[j] = 1 / L(j, j), so that no
 // division lies on the dependency chain).
-template <int N>
-void LowerSolve(const double* __restrict L, const double* __restrict inv_diag, int n_runtime,
-                int ld, double* __restrict x) {
-  const int n = (N == Eigen::Dynamic) ? n_runtime : N;
+void LowerSolve(const double* __restrict L, const double* __restrict inv_diag, int n, int ld,
+                double* __restrict x) {
   for (int j = 0; j < n; ++j) {
     const double* cj = L + j * ld;
     const double xj = x[j] * inv_diag[j];
@@ -57,10 +52,8 @@ void LowerSolve(const double* __restrict L, const double* __restrict inv_diag, i
 }
 
 // x ← L⁻ᵀ x.
-template <int N>
-void LowerTransposeSolve(const double* __restrict L, const double* __restrict inv_diag,
-                         int n_runtime, int ld, double* __restrict x) {
-  const int n = (N == Eigen::Dynamic) ? n_runtime : N;
+void LowerTransposeSolve(const double* __restrict L, const double* __restrict inv_diag, int n,
+                         int ld, double* __restrict x) {
   for (int j = n - 1; j >= 0; --j) {
     const double* cj = L + j * ld;
     double acc = x[j];
@@ -405,7 +398,7 @@ struct RiccatiIpmSolver::StageKernels {
     if constexpr (kFixed) {
       return CholeskyFixed<N, kLd>(L, inv_diag);
     } else {
-      return CholeskyInPlace<Eigen::Dynamic>(L, n, ld, inv_diag);
+      return CholeskyInPlace(L, n, ld, inv_diag);
     }
   }
 
@@ -514,9 +507,9 @@ struct RiccatiIpmSolver::StageKernels {
         LowerSolveFixed<NX + NU, kLd>(s.L.data(), s.dinv.data(), l);
       }
     } else if (u_only) {
-      LowerSolve<kNu>(s.L.data(), s.dinv.data(), nu, ld, l);
+      LowerSolve(s.L.data(), s.dinv.data(), nu, ld, l);
     } else {
-      LowerSolve<kNv>(s.L.data(), s.dinv.data(), nv, ld, l);
+      LowerSolve(s.L.data(), s.dinv.data(), nv, ld, l);
     }
   }
 
@@ -547,7 +540,7 @@ struct RiccatiIpmSolver::StageKernels {
       if constexpr (kFixed) {
         LowerTransposeSolveFixed<NU, kLd>(L, s.dinv.data(), dv);
       } else {
-        LowerTransposeSolve<kNu>(L, s.dinv.data(), nu, ld, dv);
+        LowerTransposeSolve(L, s.dinv.data(), nu, ld, dv);
       }
     }
     if (next != nullptr && s.nx1 > 0) {
@@ -949,9 +942,8 @@ void RiccatiIpmSolver::SolveNewton() {
     first.dv.tail(first.nx).setZero();
   } else {
     first.dv.tail(first.nx) = -first.lvec.segment(first.nu, first.nx);
-    LowerTransposeSolve<Eigen::Dynamic>(first.L.data() + first.nu * (first.ldv + 1),
-                                        first.dinv.data() + first.nu, first.nx, first.ldv,
-                                        first.dv.data() + first.nu);
+    LowerTransposeSolve(first.L.data() + first.nu * (first.ldv + 1), first.dinv.data() + first.nu,
+                        first.nx, first.ldv, first.dv.data() + first.nu);
   }
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
