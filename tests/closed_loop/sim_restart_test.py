@@ -103,7 +103,11 @@ def main():
             # Once sim 2 runs (its first status line, about 1 s in), a third sim joins.
             path = os.path.join(logs, "sim2.log")
             while not done.wait(0.1):
-                if os.path.isfile(path) and "quadmpc-sim t=" in open(path).read():
+                if not os.path.isfile(path):
+                    continue
+                with open(path) as f:
+                    running = "quadmpc-sim t=" in f.read()
+                if running:
                     intruder.append(start_sim(sim_bin, dds, logs, "intruder"))
                     return
 
