@@ -730,72 +730,170 @@ bool RiccatiIpmSolver::SizesMatch(const OcpQp& qp) const {
   return true;
 }
 
-void RiccatiIpmSolver::Load(const OcpQp& qp) {
-  fixed_x0_ = qp.fix_initial_state;
-  num_sides_ = 0;
-  const int n = static_cast<int>(stages_.size());
-  for (int k = 0; k < n; ++k) {
-    const OcpStage& q = qp.stages[k];
-    Stage& s = stages_[k];
-    const int nu = s.nu, nx = s.nx, nv = s.nv;
-    s.H.block(0, 0, nu, nu) = q.R;
-    s.H.block(nu, 0, nx, nu) = q.S.transpose();
-    s.H.block(0, nu, nu, nx) = q.S;
-    s.H.block(nu, nu, nx, nx) = q.Q;
-    s.g.head(nu) = q.r;
-    s.g.tail(nx) = q.q;
-    if (s.nx1 > 0) {
-      s.AB.leftCols(nu) = q.B;
-      s.AB.rightCols(nx) = q.A;
-      s.ABt.topRows(nv) = s.AB.transpose();
-      s.b = q.b;
+namespace {
+
+// acc |= (p[i]·0 != 0) for i < n, four entries at a time (the tail into lane 0): x·0 is 0
+// for a finite x and NaN for ±Inf or NaN, so acc stays 0 while every entry is finite. A
+// vector of comparison masks: a floating-point sum would not vectorise without
+// -ffast-math, and an accumulated sum is a chain of additions.
+using Mask4 = decltype(Vec4{} != Vec4{});
+inline void OrNonFinite(const double* p, int n, Mask4& acc) {
+  const Vec4 zero = {0.0, 0.0, 0.0, 0.0};
+  int i = 0;
+  for (; i + 4 <= n; i += 4) acc |= (Load4(p + i) * zero != zero);
+  for (; i < n; ++i) acc[0] |= (p[i] * 0.0 != 0.0);
+}
+
+// What LoadBounds gathers over the rows it loads.
+struct BoundScan {
+  int nan = 0;          // an input bound is NaN
+  int crossed = 0;      // an input lower bound > its upper bound
+  int sides = 0;        // present sides
+  double norm = 0.0;    // max |bound| over present sides (0 on absent ones)
+};
+
+// Loads n rows with input bounds lo_in, up_in into (lo, up, ml, mu): a side is present
+// unless `off` or beyond ±kInfinity; an absent side gets mask 0 and bound 0 (keeps the
+// arithmetic finite); a row with both sides closer than 2·margin (an equality) is widened
+// to its midpoint ± margin. The checks look at the input values (a NaN bound would
+// otherwise just become an absent side).
+inline void LoadBounds(const double* __restrict lo_in, const double* __restrict up_in, int n,
+                       bool off, double margin, double* __restrict lo, double* __restrict up,
+                       double* __restrict ml, double* __restrict mu, BoundScan* scan) {
+  int nan = 0, crossed = 0, sides = 0;
+  double norm = scan->norm;
+  for (int i = 0; i < n; ++i) {
+    const double a = lo_in[i], b = up_in[i];
+    nan |= (a != a) | (b != b);
+    crossed |= a > b;
+    const bool has_l = !off && a > -kInfinity;
+    const bool has_u = !off && b < kInfinity;
+    double l = has_l ? a : 0.0, u = has_u ? b : 0.0;
+    if (has_l && has_u && u - l < 2.0 * margin) {
+      const double mid = 0.5 * (l + u);
+      l = mid - margin;
+      u = mid + margin;
     }
-    // General rows [D C] by row, columns ascending.
-    // Branch-free, the count in a register: a zero is written, then overwritten.
-    for (int r = 0; r < s.ng; ++r) {
-      int* __restrict gc = &s.g_col[static_cast<size_t>(r) * nv];
-      double* __restrict gv = &s.g_val[static_cast<size_t>(r) * nv];
-      const double* __restrict d = q.D.data() + r;
-      const double* __restrict c = q.C.data() + r;
-      int cnt = 0;
-      for (int j = 0; j < nu; ++j) {
-        const double x = d[static_cast<Eigen::Index>(j) * s.ng];
-        gc[cnt] = j;
-        gv[cnt] = x;
-        cnt += x != 0.0;
-      }
+    lo[i] = l;
+    up[i] = u;
+    ml[i] = has_l ? 1.0 : 0.0;
+    mu[i] = has_u ? 1.0 : 0.0;
+    sides += static_cast<int>(has_l) + static_cast<int>(has_u);
+    norm = std::max(norm, std::max(std::abs(l), std::abs(u)));
+  }
+  scan->nan |= nan;
+  scan->crossed |= crossed;
+  scan->sides += sides;
+  scan->norm = norm;
+}
+
+}  // namespace
+
+template <int NX, int NU>
+int RiccatiIpmSolver::LoadStageData(const OcpStage& q, Stage& s) {
+  constexpr bool kFixed = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
+  const int nx = kFixed ? NX : s.nx, nu = kFixed ? NU : s.nu;
+  const int nv = nx + nu, ld = kFixed ? RoundUp4(NX + NU) : s.ldv, ng = s.ng;
+  // The fixed-size kernels serve stages with nx_{k+1} = nx only (or none).
+  const int nx1 = s.nx1 == 0 ? 0 : (kFixed ? NX : s.nx1);
+  const double *__restrict R = q.R.data(), *__restrict S = q.S.data(), *__restrict Q = q.Q.data();
+  const double *__restrict B = q.B.data(), *__restrict A = q.A.data(), *__restrict b = q.b.data();
+  const double *__restrict r = q.r.data(), *__restrict qv = q.q.data();
+  const double *__restrict C = q.C.data(), *__restrict D = q.D.data();
+  // Finiteness of every entry read (S once): Σ x·0 over them all.
+  Mask4 non_finite = {0, 0, 0, 0};
+  for (const auto& [p, size] : {std::pair{R, nu * nu}, {S, nu * nx}, {Q, nx * nx}, {r, nu},
+                                {qv, nx}, {B, nx1 * nu}, {A, nx1 * nx}, {b, nx1}, {C, ng * nx},
+                                {D, ng * nu}})
+    OrNonFinite(p, size, non_finite);
+  // H = [R S; S' Q] column by column (rows nv..ld stay zero): column j < nu is
+  // [R(:, j); S(j, :)'], column nu + c is [S(:, c); Q(:, c)].
+  double* __restrict H = s.H.data();
+  for (int j = 0; j < nu; ++j) {
+    double* __restrict h = H + j * ld;
+    for (int i = 0; i < nu; ++i) h[i] = R[i + j * nu];
+    for (int c = 0; c < nx; ++c) h[nu + c] = S[j + c * nu];
+  }
+  for (int c = 0; c < nx; ++c) {
+    double* __restrict h = H + (nu + c) * ld;
+    for (int i = 0; i < nu; ++i) h[i] = S[i + c * nu];
+    for (int i = 0; i < nx; ++i) h[nu + i] = Q[i + c * nx];
+  }
+  double* __restrict g = s.g.data();
+  for (int i = 0; i < nu; ++i) g[i] = r[i];
+  for (int i = 0; i < nx; ++i) g[nu + i] = qv[i];
+  if (nx1 > 0) {
+    // AB = [B A] (nx1×nv, column-major: B's columns, then A's), and its transpose.
+    double* __restrict AB = s.AB.data();
+    for (int i = 0; i < nx1 * nu; ++i) AB[i] = B[i];
+    for (int i = 0; i < nx1 * nx; ++i) AB[nx1 * nu + i] = A[i];
+    double* __restrict bs = s.b.data();
+    for (int i = 0; i < nx1; ++i) bs[i] = b[i];
+    double* __restrict ABt = s.ABt.data();
+    for (int c = 0; c < nx1; ++c)
+      for (int i = 0; i < nv; ++i) ABt[i + c * ld] = AB[c + i * nx1];
+  }
+  // General rows [D C] by row, columns ascending. Branch-free, the count in a register: a
+  // zero is written, then overwritten. An all-zero C (the MPC's rows act on inputs only)
+  // is found by one contiguous pass and then not scanned by row.
+  int c_nonzero = 0;
+  for (int i = 0; i < ng * nx; ++i) c_nonzero |= (C[i] != 0.0);
+  for (int row = 0; row < ng; ++row) {
+    int* __restrict gc = &s.g_col[static_cast<size_t>(row) * nv];
+    double* __restrict gv = &s.g_val[static_cast<size_t>(row) * nv];
+    int cnt = 0;
+    for (int j = 0; j < nu; ++j) {
+      const double x = D[row + j * ng];
+      gc[cnt] = j;
+      gv[cnt] = x;
+      cnt += x != 0.0;
+    }
+    if (c_nonzero) {
       for (int j = 0; j < nx; ++j) {
-        const double x = c[static_cast<Eigen::Index>(j) * s.ng];
+        const double x = C[row + j * ng];
         gc[cnt] = nu + j;
         gv[cnt] = x;
         cnt += x != 0.0;
       }
-      s.g_cnt[r] = cnt;
     }
-    s.lo.head(nu) = q.lbu;
-    s.up.head(nu) = q.ubu;
-    s.lo.segment(nu, nx) = q.lbx;
-    s.up.segment(nu, nx) = q.ubx;
-    s.lo.tail(s.ng) = q.lg;
-    s.up.tail(s.ng) = q.ug;
-    for (int i = 0; i < s.nr; ++i) {
-      const bool state_row = i >= nu && i < nu + nx;
-      const bool off = (k == 0 && fixed_x0_ && state_row);
-      s.ml[i] = (!off && s.lo[i] > -kInfinity) ? 1.0 : 0.0;
-      s.mu[i] = (!off && s.up[i] < kInfinity) ? 1.0 : 0.0;
-      if (s.ml[i] == 0.0) s.lo[i] = 0.0;  // keep arithmetic finite on absent sides
-      if (s.mu[i] == 0.0) s.up[i] = 0.0;
-      // An equality (lo == up) has no interior: widen it to ±equality_margin_ so the
-      // slacks stay positive; the returned point then satisfies it to that margin.
-      if (s.ml[i] != 0.0 && s.mu[i] != 0.0 && s.up[i] - s.lo[i] < 2.0 * equality_margin_) {
-        const double mid = 0.5 * (s.lo[i] + s.up[i]);
-        s.lo[i] = mid - equality_margin_;
-        s.up[i] = mid + equality_margin_;
-      }
-      num_sides_ += static_cast<int>(s.ml[i] + s.mu[i]);
+    s.g_cnt[row] = cnt;
+  }
+  return ((non_finite[0] | non_finite[1]) | (non_finite[2] | non_finite[3])) != 0;
+}
+
+RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {
+  fixed_x0_ = qp.fix_initial_state;
+  int bad = 0;  // non-finite matrix or vector entry
+  BoundScan bounds;
+  double grad_norm = 0.0, b_norm = 0.0;
+  const int n = static_cast<int>(stages_.size());
+  for (int k = 0; k < n; ++k) {
+    const OcpStage& q = qp.stages[k];
+    Stage& s = stages_[k];
+    const int nu = s.nu, nx = s.nx, nv = s.nv, ng = s.ng;
+    // The sizes the fixed-size kernels serve (see ChooseKernels).
+    const bool fixed = nx == 12 && (s.nx1 == 12 || s.nx1 == 0);
+    switch (fixed ? nu : -1) {
+      case 0: bad |= LoadStageData<12, 0>(q, s); break;
+      case 3: bad |= LoadStageData<12, 3>(q, s); break;
+      case 6: bad |= LoadStageData<12, 6>(q, s); break;
+      case 9: bad |= LoadStageData<12, 9>(q, s); break;
+      case 12: bad |= LoadStageData<12, 12>(q, s); break;
+      default: bad |= LoadStageData<Eigen::Dynamic, Eigen::Dynamic>(q, s); break;
     }
-    bool state_bounds = false;
-    for (int i = nu; i < nu + nx; ++i) state_bounds |= (s.ml[i] != 0.0 || s.mu[i] != 0.0);
+    if (nv > 0) grad_norm = std::max(grad_norm, s.g.lpNorm<Eigen::Infinity>());
+    if (s.nx1 > 0) b_norm = std::max(b_norm, s.b.lpNorm<Eigen::Infinity>());
+    // Rows [u bounds; x bounds; general rows]; a fixed x_0's bounds are ignored.
+    const double m = equality_margin_;
+    double *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
+    double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
+    LoadBounds(q.lbu.data(), q.ubu.data(), nu, false, m, lo, up, ml, mu, &bounds);
+    const int sides_before_x = bounds.sides;
+    LoadBounds(q.lbx.data(), q.ubx.data(), nx, k == 0 && fixed_x0_, m, lo + nu, up + nu,
+               ml + nu, mu + nu, &bounds);
+    const bool state_bounds = bounds.sides != sides_before_x;
+    LoadBounds(q.lg.data(), q.ug.data(), ng, false, m, lo + nv, up + nv, ml + nv, mu + nv,
+               &bounds);
     s.r1 = state_bounds ? nv : nu;
     s.r2 = nv;
     if (state_bounds) {
@@ -811,6 +909,14 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
       s.tu.segment(nu, nx).setOnes();
     }
   }
+  if (fixed_x0_) bad |= !AllFinite(qp.x0);
+  num_sides_ = bounds.sides;
+  grad_norm_ = grad_norm;
+  b_norm_ = b_norm;
+  bound_norm_ = bounds.norm;
+  if (bad || bounds.nan) return LoadResult::kNonFinite;
+  if (bounds.crossed) return LoadResult::kCrossedBounds;
+  return LoadResult::kLoaded;
 }
 
 void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
@@ -841,16 +947,7 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
   }
   const double l0 = settings_.initial_slack;
   double s0 = l0;
-  if (!warm) {
-    double bound_norm = 0.0;
-    for (const Stage& s : stages_) {
-      for (int i = 0; i < s.nr; ++i) {
-        if (s.ml[i]) bound_norm = std::max(bound_norm, std::abs(s.lo[i]));
-        if (s.mu[i]) bound_norm = std::max(bound_norm, std::abs(s.up[i]));
-      }
-    }
-    s0 = std::max(s0, settings_.initial_slack_bound_fraction * bound_norm);
-  }
+  if (!warm) s0 = std::max(s0, settings_.initial_slack_bound_fraction * bound_norm_);
   for (Stage& s : stages_) {
     s.gval.head(s.nv) = s.v;
     for (int r = 0; r < s.ng; ++r) {
@@ -1026,31 +1123,22 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       for (Eigen::VectorXd& v : *vs) v.setZero();
   };
   if (!set_up_ || !SizesMatch(qp)) return finish(SolveStatus::kInvalidInput);
-  if (HasNonFiniteData(qp)) {
-    zero();
-    return finish(SolveStatus::kNonFiniteInput);
-  }
-  for (const OcpStage& q : qp.stages) {
-    if ((q.lg.array() > q.ug.array()).any() || (q.lbx.array() > q.ubx.array()).any() ||
-        (q.lbu.array() > q.ubu.array()).any()) {
+  equality_margin_ = 0.1 * settings_.common.eps_abs;
+  // Non-finite data takes precedence over crossed bounds.
+  switch (Load(qp)) {
+    case LoadResult::kNonFinite:
+      zero();
+      return finish(SolveStatus::kNonFiniteInput);
+    case LoadResult::kCrossedBounds:
       zero();
       return finish(SolveStatus::kInvalidInput);
-    }
+    case LoadResult::kLoaded:
+      break;
   }
-  equality_margin_ = 0.1 * settings_.common.eps_abs;
-  Load(qp);
   Initialise(qp);
 
   // Tolerance scales from the data.
-  double grad_norm = 0, b_norm = 0, bound_norm = 0;
-  for (const Stage& s : stages_) {
-    if (s.nv) grad_norm = std::max(grad_norm, s.g.lpNorm<Eigen::Infinity>());
-    if (s.nx1) b_norm = std::max(b_norm, s.b.lpNorm<Eigen::Infinity>());
-    for (int i = 0; i < s.nr; ++i) {
-      if (s.ml[i]) bound_norm = std::max(bound_norm, std::abs(s.lo[i]));
-      if (s.mu[i]) bound_norm = std::max(bound_norm, std::abs(s.up[i]));
-    }
-  }
+  const double grad_norm = grad_norm_, b_norm = b_norm_, bound_norm = bound_norm_;
   const double eps_abs = settings_.common.eps_abs, eps_rel = settings_.common.eps_rel;
   const double eps_stat = eps_abs + eps_rel * grad_norm;
   const double eps_eq = eps_abs + eps_rel * b_norm;

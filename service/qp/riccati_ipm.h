@@ -120,7 +120,20 @@ class RiccatiIpmSolver {
   };
   void ChooseKernels(Stage& s);
   bool SizesMatch(const OcpQp& qp) const;
-  void Load(const OcpQp& qp);
+  // What Load() found in the data; it checks while it copies, so Solve() reads the QP once.
+  enum class LoadResult {
+    kLoaded,         // all data finite (bounds: not NaN) and every lower <= upper
+    kNonFinite,      // a matrix or vector held NaN/Inf, a bound NaN (as HasNonFiniteData)
+    kCrossedBounds,  // finite data, but some lower bound > its upper bound (input values)
+  };
+  // Copies qp into the stages (H, g, AB, ABt, b, [D C] rows, masks and bounds) and sets
+  // fixed_x0_, num_sides_ and the data norms. On kNonFinite/kCrossedBounds the workspace
+  // holds partly transformed bad data; the next Solve() loads afresh, so nothing carries.
+  [[nodiscard]] LoadResult Load(const OcpQp& qp);
+  // Load()'s copy of one stage's matrices and vectors; nonzero if one held NaN/Inf.
+  // NX, NU: the stage's sizes at compile time (as StageKernels) or Eigen::Dynamic.
+  template <int NX, int NU>
+  static int LoadStageData(const OcpStage& q, Stage& s);
   void Initialise(const OcpQp& qp);
   void Residuals(double* stat, double* eq, double* ineq);
   void ScaleResiduals(double f);  // r ← f r for the linear residuals; μ, max λ, max |v|
@@ -142,6 +155,10 @@ class RiccatiIpmSolver {
   double lam_max_ = 0.0;  // max λ at the last Residuals()
   double v_max_ = 0.0;    // max |v| at the last Residuals()
   double equality_margin_ = 0.0;
+  // Data norms set by Load() (tolerance scales, initial slacks, divergence tests):
+  double grad_norm_ = 0.0;   // max |g| over the stages
+  double b_norm_ = 0.0;      // max |b|
+  double bound_norm_ = 0.0;  // max |bound| over present sides (after equality widening)
 };
 
 }  // namespace quadmpc::qp
