@@ -688,7 +688,8 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.g_cnt.assign(s.ng, 0);
     s.g_col.assign(static_cast<size_t>(s.ng) * s.nv, 0);
     s.g_val.assign(static_cast<size_t>(s.ng) * s.nv, 0.0);
-    for (Eigen::VectorXd* v : {&s.g, &s.v, &s.dv, &s.tmp_nv}) v->setZero(s.nv);
+    for (Eigen::VectorXd* v : {&s.g, &s.v, &s.dv}) v->setZero(s.nv);
+    s.tmp_nv.setZero(s.ldv);  // WriteSolution's H v over whole padded columns
     s.lvec.setZero(s.ldv);
     s.rv.setZero(s.ldv);
     s.dinv.setZero(s.ldv);
@@ -924,42 +925,80 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
   const bool warm = settings_.common.warm_start && have_previous_;
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
+    double* __restrict v = s.v.data();
     if (warm) {
       // Shifted: stage k starts from the previous stage k + 1 where the sizes agree (the
       // last stage, and stages whose input size changed, from their own previous values).
       int j = settings_.warm_start_shift ? std::min(k + 1, n - 1) : k;
       if (solution_.u[j].size() != s.nu || solution_.x[j].size() != s.nx) j = k;
-      s.v.head(s.nu) = solution_.u[j];
-      s.v.tail(s.nx) = solution_.x[j];
+      const double *__restrict u = solution_.u[j].data(), *__restrict x = solution_.x[j].data();
+      for (int i = 0; i < s.nu; ++i) v[i] = u[i];
+      for (int i = 0; i < s.nx; ++i) v[s.nu + i] = x[i];
     } else {
-      s.v.setZero();
+      for (int i = 0; i < s.nv; ++i) v[i] = 0.0;
     }
-    s.pi.setZero();
+    double* __restrict pi = s.pi.data();
+    for (int i = 0; i < s.nx1; ++i) pi[i] = 0.0;
   }
-  if (fixed_x0_) stages_[0].v.tail(stages_[0].nx) = qp.x0;
+  if (fixed_x0_) {
+    Stage& s = stages_[0];
+    const double* __restrict x0 = qp.x0.data();
+    double* __restrict x = s.v.data() + s.nu;
+    for (int i = 0; i < s.nx; ++i) x[i] = x0[i];
+  }
   if (!warm) {
-    // Simulate the dynamics with u = 0 so the start is dynamically feasible.
+    // Simulate the dynamics with u = 0 so the start is dynamically feasible:
+    // x_{k+1} = [B A] [u; x]_k + b_k (the product first, then b, as the residuals).
     for (int k = 0; k + 1 < n; ++k) {
-      Stage& s = stages_[k];
-      stages_[k + 1].v.tail(stages_[k + 1].nx).noalias() = s.AB * s.v;
-      stages_[k + 1].v.tail(stages_[k + 1].nx) += s.b;
+      const Stage& s = stages_[k];
+      Stage& next = stages_[k + 1];
+      const int nx1 = s.nx1;
+      const double *__restrict AB = s.AB.data(), *__restrict v = s.v.data(), *__restrict b = s.b.data();
+      double* __restrict x = next.v.data() + next.nu;
+      (void)AB; (void)v;
+      Eigen::Map<Eigen::VectorXd>(x, nx1).noalias() = s.AB * s.v;
+      for (int i = 0; i < nx1; ++i) x[i] += b[i];
     }
   }
   const double l0 = settings_.initial_slack;
   double s0 = l0;
   if (!warm) s0 = std::max(s0, settings_.initial_slack_bound_fraction * bound_norm_);
   for (Stage& s : stages_) {
-    s.gval.head(s.nv) = s.v;
+    const int nv = s.nv;
+    const double* __restrict v = s.v.data();
+    double* __restrict gv = s.gval.data();
+    for (int i = 0; i < nv; ++i) gv[i] = v[i];
     for (int r = 0; r < s.ng; ++r) {
+      const int* col = &s.g_col[static_cast<size_t>(r) * nv];
+      const double* val = &s.g_val[static_cast<size_t>(r) * nv];
       double acc = 0.0;
-      for (int a = 0; a < s.g_cnt[r]; ++a) acc += s.g_val[r * s.nv + a] * s.v[s.g_col[r * s.nv + a]];
-      s.gval[s.nv + r] = acc;
+      for (int a = 0; a < s.g_cnt[r]; ++a) acc += val[a] * v[col[a]];
+      gv[nv + r] = acc;
     }
-    for (int i = 0; i < s.nr; ++i) {
-      s.tl[i] = s.ml[i] ? std::max(s.gval[i] - s.lo[i], s0) : 1.0;
-      s.tu[i] = s.mu[i] ? std::max(s.up[i] - s.gval[i], s0) : 1.0;
-      s.ll[i] = s.ml[i] ? l0 : 0.0;
-      s.lu[i] = s.mu[i] ? l0 : 0.0;
+    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
+    const double *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
+    double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
+    double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    // Slacks from the rows, at least s0, and multipliers l0 on present sides; the neutral
+    // values (t = 1, λ = 0) on absent ones. Four rows at a time (vector selects: the
+    // compiler branches on scalar ones), then the rest.
+    const Vec4 zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
+    const Vec4 s0v = {s0, s0, s0, s0}, l0v = {l0, l0, l0, l0};
+    int i = 0;
+    for (; i + 4 <= s.nr; i += 4) {
+      const Mask4 has_l = Load4(ml + i) != zero, has_u = Load4(mu + i) != zero;
+      const Vec4 row = Load4(gv + i);
+      const Vec4 dl = row - Load4(lo + i), du = Load4(up + i) - row;
+      Store4(tl + i, has_l ? (dl < s0v ? s0v : dl) : one);  // std::max(dl, s0)
+      Store4(tu + i, has_u ? (du < s0v ? s0v : du) : one);
+      Store4(ll + i, has_l ? l0v : zero);
+      Store4(lu + i, has_u ? l0v : zero);
+    }
+    for (; i < s.nr; ++i) {
+      tl[i] = ml[i] != 0.0 ? std::max(gv[i] - lo[i], s0) : 1.0;
+      tu[i] = mu[i] != 0.0 ? std::max(up[i] - gv[i], s0) : 1.0;
+      ll[i] = ml[i] != 0.0 ? l0 : 0.0;
+      lu[i] = mu[i] != 0.0 ? l0 : 0.0;
     }
   }
 }
@@ -1070,39 +1109,111 @@ double RiccatiIpmSolver::MaxStep() const {
 void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
   const int n = static_cast<int>(stages_.size());
   double obj = 0.0, viol = 0.0;
+  const Vec4 zero = {0.0, 0.0, 0.0, 0.0};
+  Vec4 viol4 = zero;  // four lanes of viol (a max: the order does not matter)
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
-    solution_.x[k] = s.v.tail(s.nx);
-    solution_.u[k] = s.v.head(s.nu);
-    s.wr = s.lu - s.ll;
-    solution_.y_bu[k] = s.wr.head(s.nu);
-    solution_.y_bx[k] = s.wr.segment(s.nu, s.nx);
-    solution_.y_g[k] = s.wr.tail(s.ng);
-    if (s.nx1 > 0) solution_.pi[k] = s.pi;
-    s.tmp_nv.noalias() = s.H.topRows(s.nv) * s.v;
-    obj += 0.5 * s.v.dot(s.tmp_nv) + s.g.dot(s.v);
-    s.gval.head(s.nv) = s.v;
-    for (int r = 0; r < s.ng; ++r) {
-      double acc = 0.0;
-      for (int a = 0; a < s.g_cnt[r]; ++a) acc += s.g_val[r * s.nv + a] * s.v[s.g_col[r * s.nv + a]];
-      s.gval[s.nv + r] = acc;
+    const int nu = s.nu, nx = s.nx, nv = s.nv, ng = s.ng, ld = s.ldv;
+    const double *__restrict v = s.v.data(), *__restrict g = s.g.data();
+    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    double *__restrict x = solution_.x[k].data(), *__restrict u = solution_.u[k].data();
+    double *__restrict y_bu = solution_.y_bu[k].data(), *__restrict y_bx = solution_.y_bx[k].data();
+    double* __restrict y_g = solution_.y_g[k].data();
+    for (int i = 0; i < nu; ++i) {
+      u[i] = v[i];
+      y_bu[i] = lu[i] - ll[i];
     }
-    for (int i = 0; i < s.nr; ++i) {
-      if (s.ml[i]) viol = std::max(viol, s.lo[i] - s.gval[i]);
-      if (s.mu[i]) viol = std::max(viol, s.gval[i] - s.up[i]);
+    for (int i = 0; i < nx; ++i) {
+      x[i] = v[nu + i];
+      y_bx[i] = lu[nu + i] - ll[nu + i];
+    }
+    for (int r = 0; r < ng; ++r) y_g[r] = lu[nv + r] - ll[nv + r];
+    if (s.nx1 > 0) {
+      const double* __restrict pi = s.pi.data();
+      double* __restrict out = solution_.pi[k].data();
+      for (int i = 0; i < s.nx1; ++i) out[i] = pi[i];
+    }
+    // Objective ½ v'Hv + g'v. H v over whole padded columns (H's rows nv..ld are zero; ld
+    // is a multiple of 4) into tmp_nv (ld entries), each row's sum in a register, in order
+    // over the columns; 12 or 8 rows at a time, so that several sums are in flight.
+    const double* __restrict H = s.H.data();
+    double* __restrict hv = s.tmp_nv.data();
+    for (int i = 0; i < ld;) {
+      if (ld - i >= 12) {
+        Vec4 a0 = zero, a1 = zero, a2 = zero;
+        for (int j = 0; j < nv; ++j) {
+          const double* __restrict h = H + j * ld + i;
+          a0 += Load4(h) * v[j];
+          a1 += Load4(h + 4) * v[j];
+          a2 += Load4(h + 8) * v[j];
+        }
+        Store4(hv + i, a0);
+        Store4(hv + i + 4, a1);
+        Store4(hv + i + 8, a2);
+        i += 12;
+      } else if (ld - i >= 8) {
+        Vec4 a0 = zero, a1 = zero;
+        for (int j = 0; j < nv; ++j) {
+          const double* __restrict h = H + j * ld + i;
+          a0 += Load4(h) * v[j];
+          a1 += Load4(h + 4) * v[j];
+        }
+        Store4(hv + i, a0);
+        Store4(hv + i + 4, a1);
+        i += 8;
+      } else {
+        Vec4 a0 = zero;
+        for (int j = 0; j < nv; ++j) a0 += Load4(H + j * ld + i) * v[j];
+        Store4(hv + i, a0);
+        i += 4;
+      }
+    }
+    obj += 0.5 * s.v.dot(s.tmp_nv.head(nv)) + s.g.dot(s.v);
+    (void)g;
+    // Violation of the present sides at the returned point.
+    double* __restrict gv = s.gval.data();
+    for (int i = 0; i < nv; ++i) gv[i] = v[i];
+    for (int r = 0; r < ng; ++r) {
+      const int* col = &s.g_col[static_cast<size_t>(r) * nv];
+      const double* val = &s.g_val[static_cast<size_t>(r) * nv];
+      double acc = 0.0;
+      for (int a = 0; a < s.g_cnt[r]; ++a) acc += val[a] * v[col[a]];
+      gv[nv + r] = acc;
+    }
+    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
+    const double *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
+    int i = 0;
+    for (; i + 4 <= s.nr; i += 4) {  // absent sides give 0, which leaves viol >= 0 unchanged
+      const Vec4 row = Load4(gv + i);
+      const Vec4 dl = Load4(ml + i) != zero ? Load4(lo + i) - row : zero;
+      const Vec4 du = Load4(mu + i) != zero ? row - Load4(up + i) : zero;
+      viol4 = viol4 < dl ? dl : viol4;  // std::max(viol, dl)
+      viol4 = viol4 < du ? du : viol4;
+    }
+    for (; i < s.nr; ++i) {
+      viol = std::max(viol, ml[i] != 0.0 ? lo[i] - gv[i] : 0.0);
+      viol = std::max(viol, mu[i] != 0.0 ? gv[i] - up[i] : 0.0);
     }
   }
+  for (int lane = 0; lane < 4; ++lane) viol = std::max(viol, viol4[lane]);
   if (fixed_x0_) {
     // Multiplier of x_0 = x0 from stationarity in x_0: Q x0 + S'u + q + A'π + C'y_g + y = 0.
+    // Eigen's products here (once a solve), as before: the same bits.
     Stage& s = stages_[0];
-    s.tmp_nv.noalias() = s.H.topRows(s.nv) * s.v;
-    s.tmp_nv += s.g;
+    const int nv = s.nv;
+    s.tmp_nv.head(nv).noalias() = s.H.topRows(nv) * s.v;
+    double* __restrict t = s.tmp_nv.data();
+    const double* __restrict g = s.g.data();
+    for (int i = 0; i < nv; ++i) t[i] += g[i];
+    const double* __restrict y_g = solution_.y_g[0].data();
     for (int r = 0; r < s.ng; ++r) {
-      const double w = s.wr[s.nv + r];
-      for (int a = 0; a < s.g_cnt[r]; ++a) s.tmp_nv[s.g_col[r * s.nv + a]] += s.g_val[r * s.nv + a] * w;
+      const int* col = &s.g_col[static_cast<size_t>(r) * nv];
+      const double* val = &s.g_val[static_cast<size_t>(r) * nv];
+      for (int a = 0; a < s.g_cnt[r]; ++a) t[col[a]] += val[a] * y_g[r];
     }
-    if (s.nx1 > 0) s.tmp_nv.noalias() += s.AB.transpose() * s.pi;
-    solution_.y_bx[0] = -s.tmp_nv.tail(s.nx);
+    if (s.nx1 > 0) s.tmp_nv.head(nv).noalias() += s.AB.transpose() * s.pi;
+    double* __restrict y_bx = solution_.y_bx[0].data();
+    for (int i = 0; i < s.nx; ++i) y_bx[i] = -t[s.nu + i];
   }
   (void)qp;
   info_.objective = obj;
