@@ -733,17 +733,31 @@ bool RiccatiIpmSolver::SizesMatch(const OcpQp& qp) const {
 
 namespace {
 
-// acc |= (p[i]·0 != 0) for i < n, four entries at a time (the tail into lane 0): x·0 is 0
-// for a finite x and NaN for ±Inf or NaN, so acc stays 0 while every entry is finite. A
-// vector of comparison masks: a floating-point sum would not vectorise without
-// -ffast-math, and an accumulated sum is a chain of additions.
-using Mask4 = decltype(Vec4{} != Vec4{});
-inline void OrNonFinite(const double* p, int n, Mask4& acc) {
+// acc |= the bits of p[i]·0 for i < n, four entries at a time (the tail into lane 0). x·0
+// is ±0 for a finite x and NaN for ±Inf or NaN, so an exponent bit of acc is set iff an
+// entry is not finite (NonFinite()). Bit operations on vectors, since a floating-point
+// sum (the x·0 test of AllFinite) would not vectorise here without -ffast-math.
+using Bits4 = unsigned long long __attribute__((vector_size(32)));
+inline void OrTimesZero(const double* p, int n, Bits4& acc) {
   const Vec4 zero = {0.0, 0.0, 0.0, 0.0};
   int i = 0;
-  for (; i + 4 <= n; i += 4) acc |= (Load4(p + i) * zero != zero);
-  for (; i < n; ++i) acc[0] |= (p[i] * 0.0 != 0.0);
+  for (; i + 8 <= n; i += 8) {
+    acc |= reinterpret_cast<Bits4>(Load4(p + i) * zero);
+    acc |= reinterpret_cast<Bits4>(Load4(p + i + 4) * zero);
+  }
+  for (; i + 4 <= n; i += 4) acc |= reinterpret_cast<Bits4>(Load4(p + i) * zero);
+  for (; i < n; ++i) {
+    unsigned long long b;
+    const double z = p[i] * 0.0;
+    __builtin_memcpy(&b, &z, sizeof(b));
+    acc[0] |= b;
+  }
 }
+inline bool NonFinite(const Bits4& acc) {
+  constexpr unsigned long long kExponent = 0x7ff0000000000000ull;
+  return (((acc[0] | acc[1]) | (acc[2] | acc[3])) & kExponent) != 0;
+}
+using Mask4 = decltype(Vec4{} != Vec4{});
 
 // What LoadBounds gathers over the rows it loads.
 struct BoundScan {
@@ -763,7 +777,46 @@ inline void LoadBounds(const double* __restrict lo_in, const double* __restrict 
                        double* __restrict ml, double* __restrict mu, BoundScan* scan) {
   int nan = 0, crossed = 0, sides = 0;
   double norm = scan->norm;
-  for (int i = 0; i < n; ++i) {
+  int i = 0;
+  {  // four rows at a time: the same operations as the scalar loop below, as vector selects
+    const Vec4 zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
+    const Vec4 half = {0.5, 0.5, 0.5, 0.5}, m = {margin, margin, margin, margin};
+    const Vec4 two_m = m + m;
+    const Vec4 lower_inf = {-kInfinity, -kInfinity, -kInfinity, -kInfinity};
+    const Vec4 upper_inf = {kInfinity, kInfinity, kInfinity, kInfinity};
+    const Bits4 no_sign = ~Bits4{} >> 1;
+    const Mask4 on = off ? Mask4{0, 0, 0, 0} : Mask4{-1, -1, -1, -1};
+    Mask4 nan4 = {0, 0, 0, 0}, crossed4 = nan4, sides4 = nan4;
+    Vec4 norm4 = {norm, norm, norm, norm};
+    for (; i + 4 <= n; i += 4) {
+      const Vec4 a = Load4(lo_in + i), b = Load4(up_in + i);
+      nan4 |= (a != a) | (b != b);
+      crossed4 |= a > b;
+      const Mask4 has_l = (a > lower_inf) & on, has_u = (b < upper_inf) & on;
+      Vec4 l = has_l ? a : zero, u = has_u ? b : zero;
+      const Mask4 widen = has_l & has_u & (u - l < two_m);
+      const Vec4 mid = half * (l + u);
+      l = widen ? mid - m : l;
+      u = widen ? mid + m : u;
+      Store4(lo + i, l);
+      Store4(up + i, u);
+      Store4(ml + i, has_l ? one : zero);
+      Store4(mu + i, has_u ? one : zero);
+      sides4 -= has_l;  // masks are -1 where true
+      sides4 -= has_u;
+      const Vec4 abs_l = reinterpret_cast<Vec4>(reinterpret_cast<Bits4>(l) & no_sign);
+      const Vec4 abs_u = reinterpret_cast<Vec4>(reinterpret_cast<Bits4>(u) & no_sign);
+      norm4 = norm4 < abs_l ? abs_l : norm4;  // std::max(norm, |l|)
+      norm4 = norm4 < abs_u ? abs_u : norm4;
+    }
+    for (int lane = 0; lane < 4; ++lane) {
+      nan |= nan4[lane] != 0;
+      crossed |= crossed4[lane] != 0;
+      sides += static_cast<int>(sides4[lane]);
+      norm = std::max(norm, norm4[lane]);
+    }
+  }
+  for (; i < n; ++i) {
     const double a = lo_in[i], b = up_in[i];
     nan |= (a != a) | (b != b);
     crossed |= a > b;
@@ -802,11 +855,11 @@ int RiccatiIpmSolver::LoadStageData(const OcpStage& q, Stage& s) {
   const double *__restrict r = q.r.data(), *__restrict qv = q.q.data();
   const double *__restrict C = q.C.data(), *__restrict D = q.D.data();
   // Finiteness of every entry read (S once): Σ x·0 over them all.
-  Mask4 non_finite = {0, 0, 0, 0};
+  Bits4 times_zero = {0, 0, 0, 0};
   for (const auto& [p, size] : {std::pair{R, nu * nu}, {S, nu * nx}, {Q, nx * nx}, {r, nu},
                                 {qv, nx}, {B, nx1 * nu}, {A, nx1 * nx}, {b, nx1}, {C, ng * nx},
                                 {D, ng * nu}})
-    OrNonFinite(p, size, non_finite);
+    OrTimesZero(p, size, times_zero);
   // H = [R S; S' Q] column by column (rows nv..ld stay zero): column j < nu is
   // [R(:, j); S(j, :)'], column nu + c is [S(:, c); Q(:, c)].
   double* __restrict H = s.H.data();
@@ -859,7 +912,7 @@ int RiccatiIpmSolver::LoadStageData(const OcpStage& q, Stage& s) {
     }
     s.g_cnt[row] = cnt;
   }
-  return ((non_finite[0] | non_finite[1]) | (non_finite[2] | non_finite[3])) != 0;
+  return NonFinite(times_zero);
 }
 
 RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {

@@ -277,6 +277,93 @@ TEST(RiccatiIpmTest, NonFiniteAndInconsistentInputsGiveStatusesNotNaN) {
   EXPECT_EQ(ipm.Solve(good), SolveStatus::kSolved);
 }
 
+// Solve() checks the data while loading it: every matrix and vector, every bound side,
+// each stage kind (first, middle, last), with the documented precedence and zeroed output.
+TEST(RiccatiIpmTest, EveryFieldIsCheckedAndABadSolveLeavesNothingBehind) {
+  const OcpQp good = MakeRandom({4, 3, 1, 1, true}, 9);
+  RiccatiIpmSolver reference;
+  reference.Setup(good, RiccatiIpmSettings{});
+  ASSERT_EQ(reference.Solve(good), SolveStatus::kSolved);
+  RiccatiIpmSolver ipm;
+  ipm.Setup(good, RiccatiIpmSettings{});
+  auto expect_zeroed = [&](const std::string& what) {
+    const OcpSolution& s = ipm.solution();
+    for (const auto* vs : {&s.x, &s.u, &s.pi, &s.y_g, &s.y_bx, &s.y_bu})
+      for (const Eigen::VectorXd& v : *vs) EXPECT_TRUE((v.array() == 0.0).all()) << what;
+  };
+  auto expect_recovers = [&](const std::string& what) {
+    ASSERT_EQ(ipm.Solve(good), SolveStatus::kSolved) << what;
+    EXPECT_EQ(ipm.info().iterations, reference.info().iterations) << what;
+    for (size_t k = 0; k < good.stages.size(); ++k) {
+      EXPECT_EQ(ipm.solution().x[k], reference.solution().x[k]) << what;
+      EXPECT_EQ(ipm.solution().u[k], reference.solution().u[k]) << what;
+    }
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  using Field = Eigen::MatrixXd OcpStage::*;
+  using VectorField = Eigen::VectorXd OcpStage::*;
+  const std::pair<const char*, Field> matrices[] = {
+      {"A", &OcpStage::A}, {"B", &OcpStage::B}, {"Q", &OcpStage::Q}, {"S", &OcpStage::S},
+      {"R", &OcpStage::R}, {"C", &OcpStage::C}, {"D", &OcpStage::D}};
+  const std::pair<const char*, VectorField> vectors[] = {
+      {"b", &OcpStage::b}, {"q", &OcpStage::q}, {"r", &OcpStage::r}};
+  const std::pair<const char*, VectorField> bounds[] = {
+      {"lg", &OcpStage::lg},   {"ug", &OcpStage::ug},   {"lbx", &OcpStage::lbx},
+      {"ubx", &OcpStage::ubx}, {"lbu", &OcpStage::lbu}, {"ubu", &OcpStage::ubu}};
+  for (int k : {0, 2, 4}) {
+    for (double bad : {nan, inf, -inf}) {
+      for (const auto& [name, field] : matrices) {
+        OcpQp qp = good;
+        Eigen::MatrixXd& m = qp.stages[k].*field;
+        if (m.size() == 0) continue;
+        m(m.rows() - 1, m.cols() - 1) = bad;
+        const std::string what = std::string(name) + " at stage " + std::to_string(k);
+        EXPECT_EQ(ipm.Solve(qp), SolveStatus::kNonFiniteInput) << what;
+        expect_zeroed(what);
+      }
+      for (const auto& [name, field] : vectors) {
+        OcpQp qp = good;
+        Eigen::VectorXd& v = qp.stages[k].*field;
+        if (v.size() == 0) continue;
+        v[v.size() - 1] = bad;
+        const std::string what = std::string(name) + " at stage " + std::to_string(k);
+        EXPECT_EQ(ipm.Solve(qp), SolveStatus::kNonFiniteInput) << what;
+        expect_zeroed(what);
+      }
+    }
+    for (const auto& [name, field] : bounds) {
+      OcpQp qp = good;
+      Eigen::VectorXd& v = qp.stages[k].*field;
+      if (v.size() == 0) continue;
+      v[v.size() - 1] = nan;
+      const std::string what = std::string(name) + " NaN at stage " + std::to_string(k);
+      EXPECT_EQ(ipm.Solve(qp), SolveStatus::kNonFiniteInput) << what;
+      expect_zeroed(what);
+      // ±Inf on the side it belongs to is an absent side, not an error.
+      v[v.size() - 1] = name[0] == 'l' ? -inf : inf;
+      EXPECT_TRUE(IsSolved(ipm.Solve(qp))) << name << " infinite at stage " << k;
+    }
+    // Crossed bounds, including stage 0's x bounds (ignored with a fixed x_0, still checked).
+    for (int pair = 0; pair < 3; ++pair) {
+      OcpQp qp = good;
+      OcpStage& st = qp.stages[k];
+      Eigen::VectorXd& lo = pair == 0 ? st.lg : pair == 1 ? st.lbx : st.lbu;
+      Eigen::VectorXd& hi = pair == 0 ? st.ug : pair == 1 ? st.ubx : st.ubu;
+      if (lo.size() == 0) continue;
+      lo[lo.size() - 1] = 1.0;
+      hi[hi.size() - 1] = 0.5;
+      const std::string what = "crossed pair " + std::to_string(pair) + " at stage " + std::to_string(k);
+      EXPECT_EQ(ipm.Solve(qp), SolveStatus::kInvalidInput) << what;
+      expect_zeroed(what);
+      // Non-finite data anywhere takes precedence over crossed bounds.
+      qp.stages[(k + 3) % 5].q[0] = nan;
+      EXPECT_EQ(ipm.Solve(qp), SolveStatus::kNonFiniteInput) << what << " with a NaN";
+    }
+  }
+  expect_recovers("after the bad inputs");
+}
+
 TEST(RiccatiIpmTest, EveryInvalidSettingHasItsOwnMessage) {
   struct Case {
     void (*mutate)(RiccatiIpmSettings&);
