@@ -18,9 +18,11 @@ constexpr int RoundUp4(int n) { return (n + 3) & ~3; }
 // Raw-loop kernels on column-major storage for the run-time sizes (the fixed-size
 // kernels below serve the 12-state model). Only the lower triangle of a factor is read or
 // written; the strict upper triangle of the storage holds garbage.
-// inv_diag receives 1 / L(j, j).
-bool CholeskyInPlace(double* a, int n, int ld, double* inv_diag) {
-  for (int j = 0; j < n; ++j) {
+// inv_diag receives 1 / L(j, j). With k < n only the first k pivots are taken: columns
+// 0..k-1 become the first k columns of the factor and the trailing block (rows and
+// columns k..n-1, lower triangle) becomes the Schur complement A22 − A21 A11⁻¹ A12.
+bool CholeskyInPlace(double* a, int n, int ld, double* inv_diag, int k) {
+  for (int j = 0; j < k; ++j) {
     double* cj = a + j * ld;
     const double d = cj[j];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
@@ -40,10 +42,11 @@ bool CholeskyInPlace(double* a, int n, int ld, double* inv_diag) {
 }
 
 // x ← L⁻¹ x (L lower, n×n, leading dimension ld; inv_diag[j] = 1 / L(j, j), so that no
-// division lies on the dependency chain).
+// division lies on the dependency chain). With k < n, only the first k columns of L are
+// applied (the forward substitution of a factor whose first k pivots were taken).
 void LowerSolve(const double* __restrict L, const double* __restrict inv_diag, int n, int ld,
-                double* __restrict x) {
-  for (int j = 0; j < n; ++j) {
+                double* __restrict x, int k) {
+  for (int j = 0; j < k; ++j) {
     const double* cj = L + j * ld;
     const double xj = x[j] * inv_diag[j];
     x[j] = xj;
@@ -73,6 +76,19 @@ inline Vec4 Load4(const double* p) {
 }
 inline void Store4(double* p, Vec4 v) { __builtin_memcpy(p, &v, sizeof(v)); }
 
+// In-register 4×4 transpose: on entry r_c holds column c of a 4×4 block, on exit row c.
+using Vec4i = long long __attribute__((vector_size(32)));
+inline void Transpose4(Vec4& r0, Vec4& r1, Vec4& r2, Vec4& r3) {
+  const Vec4 t0 = __builtin_shuffle(r0, r1, Vec4i{0, 4, 2, 6});  // r0[0] r1[0] r0[2] r1[2]
+  const Vec4 t1 = __builtin_shuffle(r0, r1, Vec4i{1, 5, 3, 7});  // r0[1] r1[1] r0[3] r1[3]
+  const Vec4 t2 = __builtin_shuffle(r2, r3, Vec4i{0, 4, 2, 6});
+  const Vec4 t3 = __builtin_shuffle(r2, r3, Vec4i{1, 5, 3, 7});
+  r0 = __builtin_shuffle(t0, t2, Vec4i{0, 1, 4, 5});
+  r1 = __builtin_shuffle(t1, t3, Vec4i{0, 1, 4, 5});
+  r2 = __builtin_shuffle(t0, t2, Vec4i{2, 3, 6, 7});
+  r3 = __builtin_shuffle(t1, t3, Vec4i{2, 3, 6, 7});
+}
+
 // Calls f(std::integral_constant<int, I>{}) for I = B..E-1, unrolled at compile time.
 template <int B, int E, typename F>
 inline __attribute__((always_inline)) void Unroll(F&& f) {
@@ -88,15 +104,18 @@ inline __attribute__((always_inline)) void Unroll(F&& f) {
 // made the factorisation latency-bound); the square roots are taken afterwards, all
 // independent. Whole 4-row blocks are updated, so a few entries above the diagonal are
 // written too (never read). Rows LD > i >= N must be zero; they stay zero.
-template <int N, int LD>
+// K < N: only the first K pivots (see CholeskyInPlace: the trailing block becomes the
+// Schur complement, unscaled).
+template <int N, int LD, int K = N>
 __attribute__((flatten)) bool CholeskyFixed(double* a, double* inv_diag) {
   static_assert(LD % 4 == 0 && LD >= N, "LD must be a multiple of 4, >= N");
+  static_assert(K >= 0 && K <= N, "K pivots of N");
   constexpr int kBlocks = LD / 4;
-  double dinv[N > 0 ? N : 1];
+  double dinv[K > 0 ? K : 1];
   bool ok = true;
   // Fully unrolled (every loop bound is a compile-time constant), so the column updates
   // are straight-line code and the pivots' dependency chain is all that remains.
-  Unroll<0, N>([&](auto jc) {
+  Unroll<0, K>([&](auto jc) {
     constexpr int j = decltype(jc)::value;
     if (!ok) return;
     double* __restrict cj = a + j * LD;
@@ -119,7 +138,7 @@ __attribute__((flatten)) bool CholeskyFixed(double* a, double* inv_diag) {
     });
   });
   if (!ok) return false;
-  Unroll<0, N>([&](auto jc) {
+  Unroll<0, K>([&](auto jc) {
     constexpr int j = decltype(jc)::value;
     double* __restrict cj = a + j * LD;
     const double is = std::sqrt(dinv[j]);  // 1/sqrt(d_j)
@@ -135,14 +154,50 @@ __attribute__((flatten)) bool CholeskyFixed(double* a, double* inv_diag) {
   return true;
 }
 
+// The first NU pivots of the (NU + NX)-square matrix a (leading dimension LD), compile-time
+// sizes, NX a multiple of 4: CholeskyFixed<NU> factors the input block and, since it
+// updates whole columns, also yields L_xu below it; the trailing block then gets the
+// Schur complement Z_xx − L_xu L_xu' (lower triangle; 4×4 blocks accumulated in
+// registers, so each entry is loaded and stored once).
+template <int NU, int NX, int LD>
+__attribute__((flatten)) bool InputPivotsFixed(double* a, double* inv_diag) {
+  static_assert(NX % 4 == 0, "NX must be a multiple of 4");
+  if (!CholeskyFixed<NU, LD>(a, inv_diag)) return false;
+  double* __restrict X = a + NU * (LD + 1);  // the trailing block
+  const double* __restrict Lxu = a + NU;      // column p of L_xu at Lxu + p·LD
+  Unroll<0, NX / 4>([&](auto jc) {
+    constexpr int j0 = 4 * decltype(jc)::value;  // panel: columns j0..j0+3, rows j0..NX-1
+    constexpr int kRb = (NX - j0) / 4;
+    Vec4 acc[kRb][4];
+    for (auto& r : acc)
+      for (Vec4& v : r) v = Vec4{0.0, 0.0, 0.0, 0.0};
+    Unroll<0, NU>([&](auto pc) {
+      const double* col = Lxu + decltype(pc)::value * LD;
+      Vec4 x[kRb];
+      Unroll<0, kRb>([&](auto bc) { x[bc] = Load4(col + j0 + 4 * bc); });
+      Unroll<0, 4>([&](auto cc) {
+        const double f = col[j0 + cc];
+        const Vec4 fv = {f, f, f, f};
+        Unroll<0, kRb>([&](auto bc) { acc[bc][cc] += x[bc] * fv; });
+      });
+    });
+    Unroll<0, 4>([&](auto cc) {
+      double* xc = X + (j0 + cc) * LD + j0;
+      Unroll<0, kRb>([&](auto bc) { Store4(xc + 4 * bc, Load4(xc + 4 * bc) - acc[bc][cc]); });
+    });
+  });
+  return true;
+}
+
 // x ← L⁻¹ x for a compile-time size N with leading dimension LD, fully unrolled: each
 // column's update runs on whole 4-row blocks once past the diagonal's block (rows of x
 // at or beyond N are never written, so a leading sub-block of a larger factor works).
-template <int N, int LD>
+// K < N: only the first K columns of L are applied (see LowerSolve).
+template <int N, int LD, int K = N>
 __attribute__((flatten)) inline void LowerSolveFixed(const double* __restrict L,
                                                      const double* __restrict inv_diag,
                                                      double* __restrict x) {
-  Unroll<0, N>([&](auto jc) {
+  Unroll<0, K>([&](auto jc) {
     constexpr int j = decltype(jc)::value;
     const double* cj = L + j * LD;
     const double xj = x[j] * inv_diag[j];
@@ -328,9 +383,11 @@ void ThrowIfInvalid(const RiccatiIpmSettings& s) {
 }  // namespace
 
 struct RiccatiIpmSolver::KernelTable {
-  bool (*factor)(Stage& s, const Stage* next, double reg, bool u_only);
-  void (*backward)(Stage& s, const Stage* next, bool u_only);
-  void (*forward)(Stage& s, Stage* next, bool u_only);
+  // scratch: room for nx1·ldv doubles.
+  bool (*factor)(Stage& s, const Stage* next, double reg, FactorMode mode, double* scratch);
+  void (*backward)(Stage& s, const Stage* next, FactorMode mode);
+  // u_only: Δx_k = 0 (fixed x_0); need_dpi: compute Δπ_k.
+  void (*forward)(Stage& s, Stage* next, bool u_only, bool need_dpi);
   // prev_pi: π_{k-1} (nullptr at k = 0); x_next: x_{k+1} (nullptr on the last stage);
   // u_only: the stationarity norm covers u only (fixed x_0).
   void (*residual)(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
@@ -393,17 +450,135 @@ struct RiccatiIpmSolver::StageKernels {
     ForRowRanges(s, f);
   }
 
-  template <int N>
-  static bool Cholesky(double* L, int n, int ld, double* inv_diag) {
+  // Cholesky with K of N pivots taken (K = N: all), compile-time sizes where fixed.
+  template <int N, int K>
+  static bool Cholesky(double* L, int n, int k, int ld, double* inv_diag) {
     if constexpr (kFixed) {
-      return CholeskyFixed<N, kLd>(L, inv_diag);
+      if constexpr (K == NU && N == NX + NU && NX % 4 == 0) {
+        return InputPivotsFixed<NU, NX, kLd>(L, inv_diag);
+      } else {
+        return CholeskyFixed<N, kLd, K>(L, inv_diag);
+      }
     } else {
-      return CholeskyInPlace(L, n, ld, inv_diag);
+      return CholeskyInPlace(L, n, ld, inv_diag, k);
     }
   }
 
-  static bool Factor(Stage& s, const Stage* next, double reg, bool u_only) {
-    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s);
+  // Lower triangle of L(:, 0:ncol) += [B A]' P [B A], P = P_{k+1} (n1×n1, both triangles,
+  // leading dimension ldp). W (scratch) = [B A]' P, ld×n1.
+  static void AddCostToGo(const Stage& s, const double* __restrict P, int ldp, int ncol,
+                          double* __restrict W, double* __restrict L) {
+    const int nv = Nv(s), ld = Ld(s), n1 = Nx1(s);
+    const double* __restrict ABt = s.ABt.data();
+    if (s.ab_sparse) {
+      // Row i of W is Σ_p AB(p, i) P(p, :), P symmetric: a combination of the columns of
+      // P over the nonzeros of column i of [B A] (stored as row i of W).
+      if constexpr (kFixed && NX % 4 == 0) {
+        // Four rows of W at a time, computed as columns in registers and transposed in
+        // 4×4 blocks, so that W is written (and read below) in whole vectors; rows
+        // nv..ld-1 (padding) come out zero.
+        for (int i0 = 0; i0 < kLd; i0 += 4) {
+          Vec4 acc[4][NX / 4];
+          Unroll<0, 4>([&](auto cc) {
+            constexpr int c = decltype(cc)::value;
+            for (Vec4& v : acc[c]) v = Vec4{0.0, 0.0, 0.0, 0.0};
+            const int i = i0 + c;
+            if (i >= nv) return;
+            const int cnt = s.ab_cnt[i];
+            const int* row = &s.ab_row[i * n1];
+            const double* val = &s.ab_val[i * n1];
+            for (int a = 0; a < cnt; ++a) {
+              const double f = val[a];
+              const Vec4 fv = {f, f, f, f};
+              const double* pc = P + row[a] * ldp;
+              Unroll<0, NX / 4>([&](auto bc) {
+                constexpr int b = decltype(bc)::value;
+                acc[c][b] += Load4(pc + 4 * b) * fv;
+              });
+            }
+          });
+          Unroll<0, NX / 4>([&](auto bc) {
+            constexpr int b = decltype(bc)::value;
+            Transpose4(acc[0][b], acc[1][b], acc[2][b], acc[3][b]);
+            Unroll<0, 4>([&](auto mc) {
+              constexpr int m = decltype(mc)::value;
+              Store4(W + i0 + (4 * b + m) * ld, acc[m][b]);
+            });
+          });
+        }
+      } else {
+        for (int i = 0; i < nv; ++i) {
+          const int cnt = s.ab_cnt[i];
+          const int* row = &s.ab_row[i * n1];
+          const double* val = &s.ab_val[i * n1];
+          for (int q = 0; q < n1; ++q) W[i + q * ld] = 0.0;
+          for (int a = 0; a < cnt; ++a) {
+            const double f = val[a];
+            const double* pc = P + row[a] * ldp;
+            for (int q = 0; q < n1; ++q) W[i + q * ld] += f * pc[q];
+          }
+        }
+      }
+      // Column j of [B A]'P[B A] is Σ_q AB(q, j) W(:, q); rows from j's 4-block down.
+      for (int j = 0; j < ncol; ++j) {
+        const int cnt = s.ab_cnt[j];
+        const int* row = &s.ab_row[j * n1];
+        const double* val = &s.ab_val[j * n1];
+        double* __restrict lj = L + j * ld;
+        if constexpr (kFixed) {  // the whole column in registers (upper part: never read)
+          constexpr int kBlocks = kLd / 4;
+          Vec4 acc[kBlocks];
+          Unroll<0, kBlocks>([&](auto bc) { acc[bc] = Load4(lj + 4 * bc); });
+          for (int a = 0; a < cnt; ++a) {
+            const double f = val[a];
+            const Vec4 fv = {f, f, f, f};
+            const double* __restrict wq = W + row[a] * ld;
+            Unroll<0, kBlocks>([&](auto bc) { acc[bc] += Load4(wq + 4 * bc) * fv; });
+          }
+          Unroll<0, kBlocks>([&](auto bc) { Store4(lj + 4 * bc, acc[bc]); });
+        } else {
+          for (int a = 0; a < cnt; ++a) {
+            const double f = val[a];
+            const double* __restrict wq = W + row[a] * ld;
+            for (int r = j; r < nv; ++r) lj[r] += f * wq[r];
+          }
+        }
+      }
+      return;
+    }
+    if constexpr (kFixed && NX % 4 == 0) {
+      // W = [B A]' P in 4-column panels (padding rows of ABt are zero, so are W's).
+      constexpr int kBlocks = kLd / 4;
+      for (int c0 = 0; c0 < n1; c0 += 4)
+        GemmPanel<kBlocks, true>(ABt, ld, P + c0 * ldp, 1, ldp, 0, n1, 4, W + c0 * ld, ld);
+      // Lower triangle of L += W [B A], 4-column panels from the diagonal block down (a
+      // few entries above the diagonal inside those blocks are written too, never read).
+      for (int j0 = 0; j0 < ncol; j0 += 4) {
+        GemmPanelDispatch(kBlocks - j0 / 4, W + j0, ld, ABt + j0, ld, 1, 0, n1,
+                          std::min(4, ncol - j0), L + j0 * (ld + 1), ld);
+      }
+    } else {
+      for (int c = 0; c < n1; ++c) {
+        double* wc = W + c * ld;
+        for (int r = 0; r < ld; ++r) wc[r] = 0.0;
+        Gemv<kLd, Eigen::Dynamic>(ld, n1, ABt, ld, P + c * ldp, 1, wc);
+      }
+      // L(:, j) += W [B A](:, j) (whole columns; only the lower triangle is read later).
+      for (int j = 0; j < ncol; ++j) Gemv<kLd, kNx>(ld, n1, W, ld, ABt + j, ld, L + j * ld);
+    }
+  }
+
+  // P_k = L(nu:, nu:): the pivots left its lower triangle; copy it to the upper one, so
+  // that P's columns can be used whole.
+  static void MirrorSchur(Stage& s) {
+    const int nu = Nu(s), nx = Nx(s), ld = Ld(s);
+    double* __restrict P = s.L.data() + nu * (ld + 1);
+    for (int c = 0; c < nx; ++c)
+      for (int i = c + 1; i < nx; ++i) P[c + i * ld] = P[i + c * ld];
+  }
+
+  static bool Factor(Stage& s, const Stage* next, double reg, FactorMode mode, double* scratch) {
+    const int nv = Nv(s), nu = Nu(s), ld = Ld(s);
     const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data(), *__restrict sigma = s.sigma.data();
@@ -434,50 +609,23 @@ struct RiccatiIpmSolver::StageKernels {
         for (int b = 0; b <= a; ++b) la[col[b] * ld] += wa * val[b];
       }
     }
+    const bool inputs_only = mode == FactorMode::kInputsOnly;
     if (next != nullptr && s.nx1 > 0) {
-      const int n1 = Nx1(s), ld1 = next->ldv;
-      const double* Lx = next->L.data() + next->nu * (ld1 + 1);  // L_{k+1,xx}, lower
-      const double* __restrict ABt = s.ABt.data();
-      double* __restrict Mt = s.Mt.data();
-      const int ncol = u_only ? nu : nv;
-      if constexpr (kFixed && NX % 4 == 0) {
-        // Mt = [B A]' L_{k+1,xx}, four columns at a time: L_xx is lower triangular with
-        // explicit zeros above the diagonal, so columns c0..c0+3 need rows p >= c0 only.
-        constexpr int kBlocks = kLd / 4;
-        for (int c0 = 0; c0 < n1; c0 += 4)  // every entry of Mt (padding rows: 0) is written
-          GemmPanel<kBlocks, true>(ABt, ld, Lx + c0 * ld1, 1, ld1, c0, n1, 4, Mt + c0 * ld, ld);
-        // Lower triangle of L += Mt Mt', in 4-column panels from the diagonal block down
-        // (a few entries above the diagonal inside those blocks are written too, never
-        // read): panel j0 is rows j0.. of Mt times (rows j0..j0+3 of Mt)'.
-        for (int j0 = 0; j0 < ncol; j0 += 4) {
-          GemmPanelDispatch(kBlocks - j0 / 4, Mt + j0, ld, Mt + j0, ld, 1, 0, n1,
-                            std::min(4, ncol - j0), L + j0 * (ld + 1), ld);
-        }
-      } else {
-        // Mt = [B A]' L_{k+1,xx} (ld×n1; padding rows stay zero).
-        for (int c = 0; c < n1; ++c) {
-          double* mc = Mt + c * ld;
-          for (int r = 0; r < ld; ++r) mc[r] = 0.0;
-          Gemv<kLd, Eigen::Dynamic>(ld, n1 - c, ABt + c * ld, ld, Lx + c * (ld1 + 1), 1, mc);
-        }
-        // L(:, j) += Mt Mt(j, :)' (whole columns; only the lower triangle is read later).
-        for (int j = 0; j < ncol; ++j) Gemv<kLd, kNx>(ld, n1, Mt, ld, Mt + j, ld, L + j * ld);
-      }
+      const int ld1 = next->ldv;
+      AddCostToGo(s, next->L.data() + next->nu * (ld1 + 1), ld1, inputs_only ? nu : nv, scratch, L);
     }
-    if (u_only) return Cholesky<kNu>(L, nu, ld, s.dinv.data());
-    if (!Cholesky<kNv>(L, nv, ld, s.dinv.data())) return false;
-    // Zero the strict upper triangle of L_xx and store U = L_xx', so that the solves
-    // can use both in whole-column (vectorised) products.
-    double* __restrict U = s.U.data();
-    double* __restrict Lx = L + nu * (ld + 1);
-    for (int c = 0; c < nx; ++c) {
-      for (int i = 0; i < c; ++i) Lx[i + c * ld] = 0.0;
-      for (int i = 0; i < nx; ++i) U[c + i * nx] = Lx[i + c * ld];
+    double* dinv = s.dinv.data();
+    switch (mode) {
+      case FactorMode::kInputsOnly: return Cholesky<kNu, kNu>(L, nu, nu, ld, dinv);
+      case FactorMode::kAll: return Cholesky<kNv, kNv>(L, nv, nv, ld, dinv);
+      case FactorMode::kInputsAndSchur: break;
     }
+    if (!Cholesky<kNv, kNu>(L, nv, nu, ld, dinv)) return false;
+    MirrorSchur(s);
     return true;
   }
 
-  static void Backward(Stage& s, const Stage* next, bool u_only) {
+  static void Backward(Stage& s, const Stage* next, FactorMode mode) {
     const int nv = Nv(s), nu = Nu(s), ld = Ld(s);
     const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     const double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data(), *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
@@ -492,28 +640,34 @@ struct RiccatiIpmSolver::StageKernels {
     for (int i = 0; i < nv; ++i) l[i] = rv[i] + wr[i];
     RowsTransposeTimes(s, wr + nv, l);
     if (next != nullptr && s.nx1 > 0) {
-      const int n1 = Nx1(s);
+      const int n1 = Nx1(s), ld1 = next->ldv;
       double* __restrict t = s.tmp_nx1.data();
-      // t = L_{k+1,xx}' b̃ + l_{k+1,x};  l += [B A]' L_{k+1,xx} t = Mt t.
+      // t = P_{k+1} b̃ + p_{k+1};  l += [B A]' t.
       const double* ln = next->lvec.data() + next->nu;
       for (int c = 0; c < n1; ++c) t[c] = ln[c];
-      Gemv<kNx, kNx>(n1, n1, next->U.data(), n1, s.rb.data(), 1, t);
-      Gemv<kLd, kNx>(ld, n1, s.Mt.data(), ld, t, 1, l);
+      Gemv<kNx, kNx>(n1, n1, next->L.data() + next->nu * (ld1 + 1), ld1, s.rb.data(), 1, t);
+      Gemv<kLd, kNx>(ld, n1, s.ABt.data(), ld, t, 1, l);
     }
+    // l ← [L_uu⁻¹ l_u; p_k = l_x − L_xu L_uu⁻¹ l_u] (kAll: l ← L⁻¹ l; kInputsOnly: l_u only).
+    const double* L = s.L.data();
+    const double* dinv = s.dinv.data();
     if constexpr (kFixed) {
-      if (u_only) {
-        LowerSolveFixed<NU, kLd>(s.L.data(), s.dinv.data(), l);
-      } else {
-        LowerSolveFixed<NX + NU, kLd>(s.L.data(), s.dinv.data(), l);
+      switch (mode) {
+        case FactorMode::kInputsOnly: LowerSolveFixed<NU, kLd>(L, dinv, l); break;
+        case FactorMode::kAll: LowerSolveFixed<NX + NU, kLd>(L, dinv, l); break;
+        case FactorMode::kInputsAndSchur: LowerSolveFixed<NX + NU, kLd, NU>(L, dinv, l); break;
       }
-    } else if (u_only) {
-      LowerSolve(s.L.data(), s.dinv.data(), nu, ld, l);
     } else {
-      LowerSolve(s.L.data(), s.dinv.data(), nv, ld, l);
+      switch (mode) {
+        case FactorMode::kInputsOnly: LowerSolve(L, dinv, nu, ld, l, nu); break;
+        case FactorMode::kAll: LowerSolve(L, dinv, nv, ld, l, nv); break;
+        case FactorMode::kInputsAndSchur: LowerSolve(L, dinv, nv, ld, l, nu); break;
+      }
     }
   }
 
-  static void Forward(Stage& s, Stage* next, bool u_only) {
+  // need_dpi: compute Δπ (the predictor's is never used).
+  static void Forward(Stage& s, Stage* next, bool u_only, bool need_dpi) {
     const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s);
     double* __restrict dv = s.dv.data();
     const double* __restrict l = s.lvec.data();
@@ -549,16 +703,12 @@ struct RiccatiIpmSolver::StageKernels {
       const double* __restrict rb = s.rb.data();
       for (int i = 0; i < n1; ++i) dx1[i] = rb[i];
       Gemv<kNx, kNv>(n1, nv, s.AB.data(), n1, dv, 1, dx1);
-      // Δπ = L_{k+1,xx}(L_{k+1,xx}' Δx_{k+1} + l_{k+1,x}).
-      const double* ln = next->lvec.data() + next->nu;
-      double* __restrict t = s.tmp_nx1.data();
-      double* __restrict dpi = s.dpi.data();
-      for (int c = 0; c < n1; ++c) {
-        t[c] = ln[c];
-        dpi[c] = 0.0;
+      if (need_dpi) {  // Δπ = P_{k+1} Δx_{k+1} + p_{k+1}
+        const double* ln = next->lvec.data() + next->nu;
+        double* __restrict dpi = s.dpi.data();
+        for (int c = 0; c < n1; ++c) dpi[c] = ln[c];
+        Gemv<kNx, kNx>(n1, n1, next->L.data() + next->nu * (ld1 + 1), ld1, dx1, 1, dpi);
       }
-      Gemv<kNx, kNx>(n1, n1, next->U.data(), n1, dx1, 1, t);
-      Gemv<kNx, kNx>(n1, n1, next->L.data() + next->nu * (ld1 + 1), ld1, t, 1, dpi);
     }
     // Slack and multiplier steps.
     double* __restrict gv = s.gval.data();
@@ -669,6 +819,7 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
   settings_ = settings;
   const int n = static_cast<int>(qp.stages.size());
   stages_.assign(n, Stage{});
+  Eigen::Index scratch_size = 0;
   for (int k = 0; k < n; ++k) {
     const OcpStage& q = qp.stages[k];
     Stage& s = stages_[k];
@@ -683,8 +834,10 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.AB.setZero(s.nx1, s.nv);
     s.ABt.setZero(s.ldv, s.nx1);
     s.L.setZero(s.ldv, s.nv);
-    s.Mt.setZero(s.ldv, s.nx1);
-    s.U.setZero(s.nx, s.nx);
+    s.ab_cnt.assign(s.nv, 0);
+    s.ab_row.assign(static_cast<size_t>(s.nv) * s.nx1, 0);
+    s.ab_val.assign(static_cast<size_t>(s.nv) * s.nx1, 0.0);
+    scratch_size = std::max(scratch_size, static_cast<Eigen::Index>(s.ldv) * s.nx1);
     s.g_cnt.assign(s.ng, 0);
     s.g_col.assign(static_cast<size_t>(s.ng) * s.nv, 0);
     s.g_val.assign(static_cast<size_t>(s.ng) * s.nv, 0.0);
@@ -699,6 +852,7 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
       v->setZero(s.nr);
     ChooseKernels(s);
   }
+  scratch_.setZero(scratch_size);
   solution_.Resize(qp);
   have_previous_ = false;
   info_ = SolveInfo{};
@@ -749,6 +903,7 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
       s.AB.rightCols(nx) = q.A;
       s.ABt.topRows(nv) = s.AB.transpose();
       s.b = q.b;
+      CompressDynamics(s);
     }
     // General rows [D C] by row, columns ascending.
     // Branch-free, the count in a register: a zero is written, then overwritten.
@@ -811,6 +966,26 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
       s.tu.segment(nu, nx).setOnes();
     }
   }
+}
+
+void RiccatiIpmSolver::CompressDynamics(Stage& s) {
+  // Branch-free, as the general rows in Load(): a zero is written, then overwritten.
+  const int nx1 = s.nx1;
+  int nnz = 0;
+  for (int j = 0; j < s.nv; ++j) {
+    const double* __restrict a = s.AB.data() + static_cast<Eigen::Index>(j) * nx1;
+    int* __restrict row = &s.ab_row[static_cast<size_t>(j) * nx1];
+    double* __restrict val = &s.ab_val[static_cast<size_t>(j) * nx1];
+    int cnt = 0;
+    for (int p = 0; p < nx1; ++p) {
+      row[cnt] = p;
+      val[cnt] = a[p];
+      cnt += a[p] != 0.0;
+    }
+    s.ab_cnt[j] = cnt;
+    nnz += cnt;
+  }
+  s.ab_sparse = 2 * nnz <= s.nv * nx1;
 }
 
 void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
@@ -923,19 +1098,25 @@ bool RiccatiIpmSolver::Factorise() {
   for (int k = n - 1; k >= 0; --k) {
     Stage& s = stages_[k];
     const Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    if (!s.kernels->factor(s, next, reg, k == 0 && fixed_x0_)) return false;
+    const FactorMode mode = k > 0       ? FactorMode::kInputsAndSchur
+                            : fixed_x0_ ? FactorMode::kInputsOnly
+                                        : FactorMode::kAll;
+    if (!s.kernels->factor(s, next, reg, mode, scratch_.data())) return false;
   }
   return true;
 }
 
 // Solves the Newton system for the current rcl/rcu (complementarity right-hand sides),
-// writing dv, dpi, dt, dλ.
-void RiccatiIpmSolver::SolveNewton() {
+// writing dv, dt, dλ and, with need_dpi, dpi.
+void RiccatiIpmSolver::SolveNewton(bool need_dpi) {
   const int n = static_cast<int>(stages_.size());
   for (int k = n - 1; k >= 0; --k) {
     Stage& s = stages_[k];
     const Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    s.kernels->backward(s, next, k == 0 && fixed_x0_);
+    const FactorMode mode = k > 0       ? FactorMode::kInputsAndSchur
+                            : fixed_x0_ ? FactorMode::kInputsOnly
+                                        : FactorMode::kAll;
+    s.kernels->backward(s, next, mode);
   }
   Stage& first = stages_[0];
   if (fixed_x0_) {
@@ -948,7 +1129,7 @@ void RiccatiIpmSolver::SolveNewton() {
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
     Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    s.kernels->forward(s, next, k == 0 && fixed_x0_);
+    s.kernels->forward(s, next, k == 0 && fixed_x0_, need_dpi);
   }
 }
 
@@ -1128,7 +1309,7 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
         ComplementarityRhs(n, nullptr, s.tu.data() + b, s.lu.data() + b, nullptr, nullptr, 0.0, s.rcu.data() + b);
       });
     }
-    SolveNewton();
+    SolveNewton(/*need_dpi=*/num_sides_ == 0);  // without sides it is the step
     double alpha = MaxStep();
     if (num_sides_ > 0) {
       double mu_aff = 0;
@@ -1154,7 +1335,7 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
                              s.dlu.data() + b, sigma_mu, s.rcu.data() + b);
         });
       }
-      SolveNewton();
+      SolveNewton(/*need_dpi=*/true);
       alpha = std::min(1.0, tau * MaxStep());
     }
     for (Stage& s : stages_) {

@@ -4,13 +4,15 @@
 //   - every finite side of a box bound or general row gets a slack t >= 0 and a
 //     multiplier λ >= 0; slacks and multipliers are eliminated, leaving the stage Hessians
 //     H̃_k = [R S; S' Q] + Gᵀ diag(λ/t) G (G: box selections and [D C]);
-//   - square-root Riccati backward pass: with L_{k+1} the Cholesky factor of the cost-to-go
-//     Hessian P_{k+1}, the stage matrix [R̃ + BᵀPB, ·; Aᵀ P B + S̃ᵀ, Q̃ + AᵀPA] is formed
-//     as H̃ + MᵀM, M = L_{k+1}ᵀ[B A], and one Cholesky of size nu_k + nx_k yields both
-//     the feedback and L_k; the forward pass recovers Δu, Δx, Δπ;
+//   - classical Riccati backward pass: with P_{k+1} the cost-to-go Hessian, the stage
+//     matrix Z_k = H̃_k + [B A]ᵀ P_{k+1} [B A] = [R̃ + BᵀPB, ·; AᵀPB + S̃ᵀ, Q̃ + AᵀPA] is
+//     formed (from the nonzeros of [B A] when they are few, as in the MPC's forward-Euler
+//     dynamics, else by dense products), its first nu_k pivots are taken (Cholesky of
+//     the input block, the feedback), and the trailing Schur complement is P_k, so no
+//     factorisation of a state block is needed; the forward pass recovers Δu, Δx, Δπ;
 //   - the factorisation is shared by the predictor and the corrector solve.
 // A fixed x_0 stays at x0 (Δx_0 = 0; only the u_0 block of stage 0 is factored); a free
-// x_0 is solved from P_0. Stages may have nu_k = 0. A row or bound with lower == upper
+// x_0 is solved from P_0 (stage 0's whole Z_0 is factored). Stages may have nu_k = 0. A row or bound with lower == upper
 // (an equality, which has no interior) is widened to ±0.1·eps_abs around its value.
 //
 // Termination: ‖stationarity‖∞, ‖dynamics‖∞ and ‖row − bound − slack‖∞ below
@@ -105,12 +107,18 @@ class RiccatiIpmSolver {
     Eigen::MatrixXd H;    // ldv×nv stage Hessian [R S; S' Q] (rows >= nv zero).
     Eigen::MatrixXd AB;   // nx1×nv [B A].
     Eigen::MatrixXd ABt;  // ldv×nx1 [B A]'.
-    Eigen::MatrixXd L;    // ldv×nv Cholesky factor of the stage Riccati matrix (lower).
-    Eigen::MatrixXd Mt;   // ldv×nx1 [B A]' L_{k+1,xx}.
-    Eigen::MatrixXd U;    // nx×nx L_xx' (upper triangular, explicit zeros below).
+    // ldv×nv: the stage matrix Z after its first nu pivots: columns [0, nu) hold the
+    // factor [L_uu; L_xu] (lower), the block [nu, nv)² holds P_k (both triangles). On
+    // stage 0 with a free x_0, all nv pivots (the block holds chol(P_0), lower).
+    Eigen::MatrixXd L;
     // General rows [D C] by row, sparse: row r holds g_cnt[r] entries at r*nv.
     std::vector<int> g_cnt, g_col;
     std::vector<double> g_val;
+    // [B A] by column, sparse: column j holds ab_cnt[j] entries at j*nx1 (used when
+    // ab_sparse: at most half of its entries are nonzero).
+    std::vector<int> ab_cnt, ab_row;
+    std::vector<double> ab_val;
+    bool ab_sparse = false;
     Eigen::VectorXd g, b, lo, up, ml, mu;
     Eigen::VectorXd v, dv, pi, dpi, rv, rb, lvec, tmp_nx1, tmp_nv;
     Eigen::VectorXd gval, tl, tu, ll, lu, rl, ru, dtl, dtu, dll, dlu, rcl, rcu, sigma, wr;
@@ -118,19 +126,24 @@ class RiccatiIpmSolver {
     Eigen::VectorXd dinv;      // 1 / L(j, j)
     const KernelTable* kernels = nullptr;
   };
+  // What Factor() does with a stage's pivots: the inputs only (stage 0 with a fixed x_0),
+  // the inputs with the Schur complement P_k (every other stage), or all (free x_0).
+  enum class FactorMode { kInputsOnly, kInputsAndSchur, kAll };
   void ChooseKernels(Stage& s);
+  static void CompressDynamics(Stage& s);
   bool SizesMatch(const OcpQp& qp) const;
   void Load(const OcpQp& qp);
   void Initialise(const OcpQp& qp);
   void Residuals(double* stat, double* eq, double* ineq);
   void ScaleResiduals(double f);  // r ← f r for the linear residuals; μ, max λ, max |v|
   bool Factorise();
-  void SolveNewton();
+  void SolveNewton(bool need_dpi);
   double MaxStep() const;
   void WriteSolution(const OcpQp& qp);
 
   RiccatiIpmSettings settings_;
   std::vector<Stage> stages_;
+  Eigen::VectorXd scratch_;  // Factor()'s product of P_{k+1} and [B A] (max nx1·ldv)
   OcpSolution solution_;
   SolveInfo info_;
   bool set_up_ = false;

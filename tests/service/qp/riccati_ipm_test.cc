@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -67,6 +69,35 @@ OcpQp MakeRandom(const Shape& sh, unsigned seed, double bound_fraction = 0.5) {
   return RandomOcpQp(sh.nx, nu, ng, seed, sh.fix_x0, bound_fraction);
 }
 
+// Solves `ocp` tightly and checks the KKT conditions on its OSQP form and agreement with
+// ADMM (objective to 1e-6 relative, x to 1e-5). False if either solver failed.
+bool KktHoldsAndAdmmAgrees(const OcpQp& ocp, const std::string& what) {
+  RiccatiIpmSolver ipm;
+  ipm.Setup(ocp, TightIpm());
+  const SolveStatus status = ipm.Solve(ocp);
+  EXPECT_EQ(status, SolveStatus::kSolved) << what;
+  if (status != SolveStatus::kSolved) return false;
+  OcpSparseLayout layout;
+  const SparseQp sparse = OcpToSparse(ocp, &layout);
+  Eigen::VectorXd x, y;
+  ToSparse(ocp, layout, ipm.solution(), &x, &y);
+  const KktResiduals r = ComputeKktResiduals(sparse, x, y);
+  EXPECT_LE(r.primal, 1e-6) << what;
+  EXPECT_LE(r.dual, 1e-6) << what;
+  EXPECT_LE(r.complementarity, 1e-6) << what;
+  EXPECT_NEAR(ipm.info().objective, OcpObjective(ocp, ipm.solution()), 1e-9) << what;
+
+  AdmmSolver admm;
+  admm.Setup(sparse, TightAdmm());
+  const SolveStatus admm_status = admm.Solve();
+  EXPECT_EQ(admm_status, SolveStatus::kSolved) << what;
+  if (admm_status != SolveStatus::kSolved) return false;
+  const double f_ipm = ipm.info().objective, f_admm = admm.info().objective;
+  EXPECT_LE(std::abs(f_ipm - f_admm), 1e-6 * std::max(1.0, std::abs(f_admm))) << what;
+  EXPECT_LE((x - admm.x()).lpNorm<Eigen::Infinity>(), 1e-5) << what;
+  return true;
+}
+
 TEST(RiccatiIpmTest, KktHoldsAndAdmmAgreesOnRandomOcpProblems) {
   const Shape shapes[] = {{0, 3, 1, 1, true},  {0, 2, 2, 0, false}, {1, 2, 0, 1, true},
                           {3, 4, 1, 2, false}, {5, 5, 2, 3, true},  {8, 3, 3, 0, true},
@@ -78,29 +109,45 @@ TEST(RiccatiIpmTest, KktHoldsAndAdmmAgreesOnRandomOcpProblems) {
       const OcpQp ocp = MakeRandom(sh, 1000 * sh.N + 10 * sh.nx + seed);
       const std::string what = "N=" + std::to_string(sh.N) + " nx=" + std::to_string(sh.nx) +
                                " fix=" + std::to_string(sh.fix_x0) + " seed=" + std::to_string(seed);
-      RiccatiIpmSolver ipm;
-      ipm.Setup(ocp, TightIpm());
-      ASSERT_EQ(ipm.Solve(ocp), SolveStatus::kSolved) << what;
-      OcpSparseLayout layout;
-      const SparseQp sparse = OcpToSparse(ocp, &layout);
-      Eigen::VectorXd x, y;
-      ToSparse(ocp, layout, ipm.solution(), &x, &y);
-      const KktResiduals r = ComputeKktResiduals(sparse, x, y);
-      EXPECT_LE(r.primal, 1e-6) << what;
-      EXPECT_LE(r.dual, 1e-6) << what;
-      EXPECT_LE(r.complementarity, 1e-6) << what;
-      EXPECT_NEAR(ipm.info().objective, OcpObjective(ocp, ipm.solution()), 1e-9) << what;
-
-      AdmmSolver admm;
-      admm.Setup(sparse, TightAdmm());
-      ASSERT_EQ(admm.Solve(), SolveStatus::kSolved) << what;
-      const double f_ipm = ipm.info().objective, f_admm = admm.info().objective;
-      EXPECT_LE(std::abs(f_ipm - f_admm), 1e-6 * std::max(1.0, std::abs(f_admm))) << what;
-      EXPECT_LE((x - admm.x()).lpNorm<Eigen::Infinity>(), 1e-5) << what;
-      ++solved;
+      solved += KktHoldsAndAdmmAgrees(ocp, what);
     }
   }
   EXPECT_EQ(solved, 20);
+}
+
+TEST(RiccatiIpmTest, TwelveStateKernelsOnDenseAndSparseDynamics) {
+  // 12 states with 0, 3, ..., 12 inputs a stage run the compile-time-size kernels. Dense
+  // dynamics take the dense products of P_{k+1} and [B A]; forward-Euler-like sparse
+  // dynamics (A = I + a few entries, B zero in its first six rows, as the MPC's) take
+  // the ones over the nonzeros.
+  constexpr int kN = 9, kNx = 12;
+  std::vector<int> nu(kN + 1), ng(kN + 1), no_rows(kN + 1, 0);
+  for (int k = 0; k <= kN; ++k) {
+    nu[k] = 3 * (k % 5);
+    ng[k] = k % 3;
+  }
+  int solved = 0;
+  for (const bool fix_x0 : {true, false}) {
+    for (unsigned seed = 0; seed < 2; ++seed) {
+      const std::string what = "fix=" + std::to_string(fix_x0) + " seed=" + std::to_string(seed);
+      solved += KktHoldsAndAdmmAgrees(RandomOcpQp(kNx, nu, ng, 60 + seed, fix_x0, 0.5), "dense " + what);
+      // Sparse: no state bounds or general rows (their bounds were set around the dense
+      // trajectory), input bounds kept.
+      OcpQp sparse = RandomOcpQp(kNx, nu, no_rows, 70 + seed, fix_x0, 0.5);
+      for (int k = 0; k <= kN; ++k) {
+        OcpStage& s = sparse.stages[k];
+        s.lbx.setConstant(-kInfinity);
+        s.ubx.setConstant(kInfinity);
+        if (k == kN) continue;
+        const Eigen::MatrixXd A = s.A;
+        s.A.setIdentity();
+        for (int i = 0; i < 6; ++i) s.A(i, i + 6) = A(i, i + 6);
+        s.B.topRows(6).setZero();
+      }
+      solved += KktHoldsAndAdmmAgrees(sparse, "sparse " + what);
+    }
+  }
+  EXPECT_EQ(solved, 8);
 }
 
 TEST(RiccatiIpmTest, UnconstrainedProblemMatchesADenseKktSolve) {
