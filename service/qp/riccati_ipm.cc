@@ -293,16 +293,30 @@ inline void Gemv(int m_rt, int n_rt, const double* __restrict A, int lda,
                  const double* __restrict x, int incx, double* __restrict y) {
   const int n = (N == Eigen::Dynamic) ? n_rt : N;
   if constexpr (M != Eigen::Dynamic && M % 4 == 0) {
+    // Two accumulator sets (even and odd columns) halve the chain of dependent FMAs.
     constexpr int kBlocks = M / 4;
-    Vec4 acc[kBlocks];
-    for (int b = 0; b < kBlocks; ++b) acc[b] = Load4(y + 4 * b);
-    for (int j = 0; j < n; ++j) {
+    Vec4 acc[kBlocks], acc2[kBlocks];
+    for (int b = 0; b < kBlocks; ++b) {
+      acc[b] = Load4(y + 4 * b);
+      acc2[b] = Vec4{0.0, 0.0, 0.0, 0.0};
+    }
+    int j = 0;
+    for (; j + 1 < n; j += 2) {
+      const double f = x[j * incx], f2 = x[(j + 1) * incx];
+      const Vec4 fv = {f, f, f, f}, fv2 = {f2, f2, f2, f2};
+      const double* __restrict a = A + j * lda;
+      for (int b = 0; b < kBlocks; ++b) {
+        acc[b] += Load4(a + 4 * b) * fv;
+        acc2[b] += Load4(a + lda + 4 * b) * fv2;
+      }
+    }
+    if (j < n) {
       const double f = x[j * incx];
       const Vec4 fv = {f, f, f, f};
       const double* __restrict a = A + j * lda;
       for (int b = 0; b < kBlocks; ++b) acc[b] += Load4(a + 4 * b) * fv;
     }
-    for (int b = 0; b < kBlocks; ++b) Store4(y + 4 * b, acc[b]);
+    for (int b = 0; b < kBlocks; ++b) Store4(y + 4 * b, acc[b] + acc2[b]);
   } else {
     const int m = (M == Eigen::Dynamic) ? m_rt : M;
     for (int j = 0; j < n; ++j) {
@@ -317,25 +331,6 @@ inline void Gemv(int m_rt, int n_rt, const double* __restrict A, int lda,
 void Axpy(int n, double alpha, const double* __restrict dx, double* __restrict x) {
   for (int i = 0; i < n; ++i) x[i] += alpha * dx[i];
 }
-// rc = t λ (predictor) or m (t λ + Δt Δλ − σμ) (corrector, with dt, dl and m).
-void ComplementarityRhs(int n, const double* __restrict m, const double* __restrict t,
-                        const double* __restrict l, const double* __restrict dt,
-                        const double* __restrict dl, double sigma_mu, double* __restrict rc) {
-  if (dt == nullptr) {
-    for (int i = 0; i < n; ++i) rc[i] = t[i] * l[i];
-  } else {
-    for (int i = 0; i < n; ++i) rc[i] = m[i] * (t[i] * l[i] + dt[i] * dl[i] - sigma_mu);
-  }
-}
-// Σ (t + α Δt)(λ + α Δλ).
-double StepComplementarity(int n, double alpha, const double* __restrict t,
-                           const double* __restrict l, const double* __restrict dt,
-                           const double* __restrict dl) {
-  double sum = 0.0;
-  for (int i = 0; i < n; ++i) sum += (t[i] + alpha * dt[i]) * (l[i] + alpha * dl[i]);
-  return sum;
-}
-
 // Calls f(b, e) for the row ranges of stage s that the iteration visits, [0, r1) and
 // [r2, nr) (the state-bound rows between are skipped when the stage has none).
 template <typename Stage, typename F>
@@ -382,12 +377,20 @@ void ThrowIfInvalid(const RiccatiIpmSettings& s) {
 }
 }  // namespace
 
+// Gathered by the forward pass of a Newton step (Δt, Δλ): the longest step α <= 1 that
+// keeps t, λ >= 0, and the sums that give Σ (t + αΔt)(λ + αΔλ) = Σtλ + α s1 + α² s2
+// for any α without another pass.
+struct RiccatiIpmSolver::StepSums {
+  double alpha = 1.0, s1 = 0.0, s2 = 0.0;
+};
+
 struct RiccatiIpmSolver::KernelTable {
   // scratch: room for nx1·ldv doubles.
   bool (*factor)(Stage& s, const Stage* next, double reg, FactorMode mode, double* scratch);
-  void (*backward)(Stage& s, const Stage* next, FactorMode mode);
+  // sigma_mu < 0: predictor (rc = tλ); else corrector, rc = tλ + Δt_aff Δλ_aff − σμ.
+  void (*backward)(Stage& s, const Stage* next, FactorMode mode, double sigma_mu);
   // u_only: Δx_k = 0 (fixed x_0); need_dpi: compute Δπ_k.
-  void (*forward)(Stage& s, Stage* next, bool u_only, bool need_dpi);
+  void (*forward)(Stage& s, Stage* next, bool u_only, bool need_dpi, StepSums* sums);
   // prev_pi: π_{k-1} (nullptr at k = 0); x_next: x_{k+1} (nullptr on the last stage);
   // u_only: the stationarity norm covers u only (fixed x_0).
   void (*residual)(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
@@ -625,16 +628,34 @@ struct RiccatiIpmSolver::StageKernels {
     return true;
   }
 
-  static void Backward(Stage& s, const Stage* next, FactorMode mode) {
+  static void Backward(Stage& s, const Stage* next, FactorMode mode, double sigma_mu) {
     const int nv = Nv(s), nu = Nu(s), ld = Ld(s);
-    const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data(), *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     const double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data(), *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
-    double* __restrict wr = s.wr.data();
-    // r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
-    ForRows(s, [&](auto b, auto e) {
-      for (int i = b; i < e; ++i)
-        wr[i] = (rcl[i] + ll[i] * rl[i]) * itl[i] - (rcu[i] + lu[i] * ru[i]) * itu[i];
-    });
+    double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict wr = s.wr.data();
+    // Complementarity right-hand sides rc, then r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
+    if (sigma_mu < 0.0) {
+      ForRows(s, [&](auto b, auto e) {
+        for (int i = b; i < e; ++i) {
+          const double cl = tl[i] * ll[i], cu = tu[i] * lu[i];
+          rcl[i] = cl;
+          rcu[i] = cu;
+          wr[i] = (cl + ll[i] * rl[i]) * itl[i] - (cu + lu[i] * ru[i]) * itu[i];
+        }
+      });
+    } else {
+      const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
+      const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
+      ForRows(s, [&](auto b, auto e) {
+        for (int i = b; i < e; ++i) {
+          const double cl = ml[i] * (tl[i] * ll[i] + dtl[i] * dll[i] - sigma_mu);
+          const double cu = mu[i] * (tu[i] * lu[i] + dtu[i] * dlu[i] - sigma_mu);
+          rcl[i] = cl;
+          rcu[i] = cu;
+          wr[i] = (cl + ll[i] * rl[i]) * itl[i] - (cu + lu[i] * ru[i]) * itu[i];
+        }
+      });
+    }
     double* __restrict l = s.lvec.data();
     const double* __restrict rv = s.rv.data();
     for (int i = 0; i < nv; ++i) l[i] = rv[i] + wr[i];
@@ -667,7 +688,7 @@ struct RiccatiIpmSolver::StageKernels {
   }
 
   // need_dpi: compute Δπ (the predictor's is never used).
-  static void Forward(Stage& s, Stage* next, bool u_only, bool need_dpi) {
+  static void Forward(Stage& s, Stage* next, bool u_only, bool need_dpi, StepSums* sums) {
     const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s);
     double* __restrict dv = s.dv.data();
     const double* __restrict l = s.lvec.data();
@@ -717,17 +738,31 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
     const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     const double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
+    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
+    double alpha = sums->alpha, s1 = 0.0, s2 = 0.0;
     ForRows(s, [&](auto b, auto e) {
       for (int i = b; i < e; ++i) {
         const double a = ml[i] * (gv[i] + rl[i]);
-        const double b = mu[i] * (ru[i] - gv[i]);
+        const double c = mu[i] * (ru[i] - gv[i]);
+        const double da = -(rcl[i] + ll[i] * a) * itl[i];
+        const double dc = -(rcu[i] + lu[i] * c) * itu[i];
         dtl[i] = a;
-        dtu[i] = b;
-        dll[i] = -(rcl[i] + ll[i] * a) * itl[i];
-        dlu[i] = -(rcu[i] + lu[i] * b) * itu[i];
+        dtu[i] = c;
+        dll[i] = da;
+        dlu[i] = dc;
+        // Absent sides have Δt = Δλ = 0 (and λ = 0): they add nothing.
+        s1 += (tl[i] * da + ll[i] * a) + (tu[i] * dc + lu[i] * c);
+        s2 += a * da + c * dc;
+        if (a < 0) alpha = std::min(alpha, -tl[i] / a);
+        if (da < 0) alpha = std::min(alpha, -ll[i] / da);
+        if (c < 0) alpha = std::min(alpha, -tu[i] / c);
+        if (dc < 0) alpha = std::min(alpha, -lu[i] / dc);
       }
     });
+    sums->alpha = alpha;
+    sums->s1 += s1;
+    sums->s2 += s2;
   }
 
   static void Residual(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
@@ -1060,23 +1095,31 @@ void RiccatiIpmSolver::Residuals(double* stat, double* eq, double* ineq) {
   *ineq = norms.ineq;
 }
 
-void RiccatiIpmSolver::ScaleResiduals(double f) {
+void RiccatiIpmSolver::Step(double alpha, double f) {
   double comp = 0.0, cmax = 0.0, lmax = 0.0, vmax = 0.0;
   for (Stage& s : stages_) {
+    Axpy(s.nx1, alpha, s.dpi.data(), s.pi.data());
+    double* __restrict v = s.v.data();
     double* __restrict rv = s.rv.data();
     double* __restrict rb = s.rb.data();
-    double* __restrict rl = s.rl.data();
-    double* __restrict ru = s.ru.data();
-    const double* __restrict v = s.v.data();
-    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
-    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    const double* __restrict dv = s.dv.data();
     for (int i = 0; i < s.nv; ++i) {
+      v[i] += alpha * dv[i];
       rv[i] *= f;
       vmax = std::max(vmax, std::abs(v[i]));
     }
     for (int i = 0; i < s.nx1; ++i) rb[i] *= f;
+    double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
+    double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
+    const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data();
+    const double *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
     ForRowRanges(s, [&](int b, int e) {
       for (int i = b; i < e; ++i) {
+        tl[i] += alpha * dtl[i];
+        tu[i] += alpha * dtu[i];
+        ll[i] += alpha * dll[i];
+        lu[i] += alpha * dlu[i];
         rl[i] *= f;
         ru[i] *= f;
         const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
@@ -1106,9 +1149,10 @@ bool RiccatiIpmSolver::Factorise() {
   return true;
 }
 
-// Solves the Newton system for the current rcl/rcu (complementarity right-hand sides),
-// writing dv, dt, dλ and, with need_dpi, dpi.
-void RiccatiIpmSolver::SolveNewton(bool need_dpi) {
+// Solves the Newton system with the predictor's (sigma_mu < 0) or the corrector's
+// complementarity right-hand sides, writing dv, dt, dλ and, with need_dpi, dpi; returns
+// the step-length sums (StepSums).
+RiccatiIpmSolver::StepSums RiccatiIpmSolver::SolveNewton(bool need_dpi, double sigma_mu) {
   const int n = static_cast<int>(stages_.size());
   for (int k = n - 1; k >= 0; --k) {
     Stage& s = stages_[k];
@@ -1116,7 +1160,7 @@ void RiccatiIpmSolver::SolveNewton(bool need_dpi) {
     const FactorMode mode = k > 0       ? FactorMode::kInputsAndSchur
                             : fixed_x0_ ? FactorMode::kInputsOnly
                                         : FactorMode::kAll;
-    s.kernels->backward(s, next, mode);
+    s.kernels->backward(s, next, mode, sigma_mu);
   }
   Stage& first = stages_[0];
   if (fixed_x0_) {
@@ -1126,29 +1170,13 @@ void RiccatiIpmSolver::SolveNewton(bool need_dpi) {
     LowerTransposeSolve(first.L.data() + first.nu * (first.ldv + 1), first.dinv.data() + first.nu,
                         first.nx, first.ldv, first.dv.data() + first.nu);
   }
+  StepSums sums;
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
     Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    s.kernels->forward(s, next, k == 0 && fixed_x0_, need_dpi);
+    s.kernels->forward(s, next, k == 0 && fixed_x0_, need_dpi, &sums);
   }
-}
-
-double RiccatiIpmSolver::MaxStep() const {
-  // Absent sides have Δt = Δλ = 0, so no masks are needed.
-  double alpha = 1.0;
-  for (const Stage& s : stages_) {
-    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
-    const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
-    ForRowRanges(s, [&](int b, int e) {
-      for (int i = b; i < e; ++i) {
-        if (dtl[i] < 0) alpha = std::min(alpha, -tl[i] / dtl[i]);
-        if (dll[i] < 0) alpha = std::min(alpha, -ll[i] / dll[i]);
-        if (dtu[i] < 0) alpha = std::min(alpha, -tu[i] / dtu[i]);
-        if (dlu[i] < 0) alpha = std::min(alpha, -lu[i] / dlu[i]);
-      }
-    });
-  }
-  return alpha;
+  return sums;
 }
 
 void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
@@ -1256,8 +1284,7 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
     if (residual_scale < 0.0 || since_refresh >= kResidualRefresh) {
       Residuals(&stat, &eq, &ineq);
       since_refresh = 0;
-    } else {
-      ScaleResiduals(residual_scale);
+    } else {  // Step() has scaled the residuals and gathered μ, max tλ, max λ, max |v|
       stat *= residual_scale;
       eq *= residual_scale;
       ineq *= residual_scale;
@@ -1301,55 +1328,21 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
         break;
       }
     }
-    // Predictor (affine scaling) step.
-    for (Stage& s : stages_) {
-      ForRowRanges(s, [&](int b, int e) {
-        const int n = e - b;
-        ComplementarityRhs(n, nullptr, s.tl.data() + b, s.ll.data() + b, nullptr, nullptr, 0.0, s.rcl.data() + b);
-        ComplementarityRhs(n, nullptr, s.tu.data() + b, s.lu.data() + b, nullptr, nullptr, 0.0, s.rcu.data() + b);
-      });
-    }
-    SolveNewton(/*need_dpi=*/num_sides_ == 0);  // without sides it is the step
-    double alpha = MaxStep();
+    // Predictor (affine scaling) step; without any side it is the step.
+    const StepSums predictor = SolveNewton(/*need_dpi=*/num_sides_ == 0, /*sigma_mu=*/-1.0);
+    double alpha = predictor.alpha;
     if (num_sides_ > 0) {
-      double mu_aff = 0;
-      for (const Stage& s : stages_) {
-        ForRowRanges(s, [&](int b, int e) {
-          const int n = e - b;
-          mu_aff += StepComplementarity(n, alpha, s.tl.data() + b, s.ll.data() + b, s.dtl.data() + b, s.dll.data() + b) +
-                    StepComplementarity(n, alpha, s.tu.data() + b, s.lu.data() + b, s.dtu.data() + b, s.dlu.data() + b);
-        });
-      }
-      mu_aff /= num_sides_;
+      // μ after the predictor's longest step: Σ (t + αΔt)(λ + αΔλ) / sides.
+      const double mu_aff = mu_ + alpha * (predictor.s1 + alpha * predictor.s2) / num_sides_;
       const double ratio = std::clamp(mu_aff / std::max(mu_, 1e-300), 0.0, 1.0);
       // Centring target σμ, floored at a tenth of the μ tolerance so that λ/t does not
       // grow far past what the termination test needs.
       const double sigma_mu = std::max(ratio * ratio * ratio * mu_, 0.1 * eps_mu);
       // Corrector: rc = tλ + Δt_aff Δλ_aff − σμ (the factorisation is reused).
-      for (Stage& s : stages_) {
-        ForRowRanges(s, [&](int b, int e) {
-          const int n = e - b;
-          ComplementarityRhs(n, s.ml.data() + b, s.tl.data() + b, s.ll.data() + b, s.dtl.data() + b,
-                             s.dll.data() + b, sigma_mu, s.rcl.data() + b);
-          ComplementarityRhs(n, s.mu.data() + b, s.tu.data() + b, s.lu.data() + b, s.dtu.data() + b,
-                             s.dlu.data() + b, sigma_mu, s.rcu.data() + b);
-        });
-      }
-      SolveNewton(/*need_dpi=*/true);
-      alpha = std::min(1.0, tau * MaxStep());
-    }
-    for (Stage& s : stages_) {
-      Axpy(s.nv, alpha, s.dv.data(), s.v.data());
-      Axpy(s.nx1, alpha, s.dpi.data(), s.pi.data());
-      ForRowRanges(s, [&](int b, int e) {
-        const int n = e - b;
-        Axpy(n, alpha, s.dtl.data() + b, s.tl.data() + b);
-        Axpy(n, alpha, s.dtu.data() + b, s.tu.data() + b);
-        Axpy(n, alpha, s.dll.data() + b, s.ll.data() + b);
-        Axpy(n, alpha, s.dlu.data() + b, s.lu.data() + b);
-      });
+      alpha = std::min(1.0, tau * SolveNewton(/*need_dpi=*/true, sigma_mu).alpha);
     }
     if (residual_scale >= 0.0) residual_scale = 1.0 - alpha;
+    Step(alpha, residual_scale >= 0.0 ? residual_scale : 1.0);
     if (alpha < settings_.min_step) {
       if (++stall >= settings_.max_stall_iterations) {
         Residuals(&stat, &eq, &ineq);

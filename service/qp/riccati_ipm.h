@@ -90,6 +90,7 @@ class RiccatiIpmSolver {
 
  private:
   struct KernelTable;  // per-stage kernel entry points (fixed-size or dynamic), in the .cc
+  struct StepSums;     // step length and complementarity sums of a Newton step, in the .cc
   template <int NX, int NU>
   struct StageKernels;
   // Per-stage data and workspace. Stage variables v = [u; x] (nv = nu + nx); rows
@@ -135,10 +136,11 @@ class RiccatiIpmSolver {
   void Load(const OcpQp& qp);
   void Initialise(const OcpQp& qp);
   void Residuals(double* stat, double* eq, double* ineq);
-  void ScaleResiduals(double f);  // r ← f r for the linear residuals; μ, max λ, max |v|
+  // Takes the step α and scales the linear residuals by f (their value after an exact
+  // Newton step of that length); gathers μ, max tλ, max λ and max |v| at the new point.
+  void Step(double alpha, double f);
   bool Factorise();
-  void SolveNewton(bool need_dpi);
-  double MaxStep() const;
+  StepSums SolveNewton(bool need_dpi, double sigma_mu);
   void WriteSolution(const OcpQp& qp);
 
   RiccatiIpmSettings settings_;
