@@ -89,6 +89,34 @@ inline void Transpose4(Vec4& r0, Vec4& r1, Vec4& r2, Vec4& r3) {
   r3 = __builtin_shuffle(t1, t3, Vec4i{2, 3, 6, 7});
 }
 
+// Row-loop bodies are written once for T = double (one row) and T = Vec4 (four rows).
+template <typename T>
+inline T LoadAs(const double* p) {
+  if constexpr (std::is_same_v<T, double>) {
+    return *p;
+  } else {
+    return Load4(p);
+  }
+}
+inline void StoreAs(double* p, double v) { *p = v; }
+inline void StoreAs(double* p, Vec4 v) { Store4(p, v); }
+inline double Max(double a, double b) { return std::max(a, b); }
+inline Vec4 Max(Vec4 a, Vec4 b) { return a > b ? a : b; }
+inline double Min(double a, double b) { return std::min(a, b); }
+inline Vec4 Min(Vec4 a, Vec4 b) { return a < b ? a : b; }
+inline double Abs(double a) { return std::abs(a); }
+inline Vec4 Abs(Vec4 a) { return a < 0.0 ? -a : a; }
+inline double Sum(double a) { return a; }
+inline double Sum(Vec4 a) { return (a[0] + a[1]) + (a[2] + a[3]); }
+inline double MaxOf(double a) { return a; }
+inline double MaxOf(Vec4 a) { return std::max(std::max(a[0], a[1]), std::max(a[2], a[3])); }
+inline double MinOf(double a) { return a; }
+inline double MinOf(Vec4 a) { return std::min(std::min(a[0], a[1]), std::min(a[2], a[3])); }
+// α ← min(α, −t/Δt) where Δt < 0 (the longest step keeping t + αΔt >= 0).
+inline void LimitStep(double t, double dt, double* alpha) {
+  if (dt < 0) *alpha = std::min(*alpha, -t / dt);
+}
+
 // Calls f(std::integral_constant<int, I>{}) for I = B..E-1, unrolled at compile time.
 template <int B, int E, typename F>
 inline __attribute__((always_inline)) void Unroll(F&& f) {
@@ -395,6 +423,8 @@ struct RiccatiIpmSolver::KernelTable {
   // u_only: the stationarity norm covers u only (fixed x_0).
   void (*residual)(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
                    ResidualNorms* out);
+  // The step α along the Newton direction, linear residuals scaled by f (see Step()).
+  void (*step)(Stage& s, double alpha, double f, ResidualNorms* out);
 };
 
 // The per-stage kernels. With NX, NU fixed every size but ng is a compile-time constant
@@ -451,6 +481,27 @@ struct RiccatiIpmSolver::StageKernels {
       }
     }
     ForRowRanges(s, f);
+  }
+
+  // Calls f(T{}, i) for the rows the iteration visits: with the MPC's rows (as ForRows)
+  // in blocks of four (T = Vec4, rows i..i+3), the first range rounded up to a multiple
+  // of four (the extra rows are state rows with the neutral values of absent sides,
+  // which every row loop leaves as they are and which add nothing to its sums); else
+  // one row at a time (T = double).
+  template <typename F>
+  static void ForRowBlocks(const Stage& s, F&& f) {
+    if constexpr (kFixed) {
+      constexpr int kNg = 4 * NU / 3;
+      if (s.r1 == NU && s.r2 == NX + NU && s.ng == kNg && s.state_rows_neutral) {
+        static_assert(RoundUp4(NU) <= NX + NU && kNg % 4 == 0, "MPC row layout");
+        Unroll<0, RoundUp4(NU) / 4>([&](auto b) { f(Vec4{}, 4 * decltype(b)::value); });
+        Unroll<0, kNg / 4>([&](auto b) { f(Vec4{}, NX + NU + 4 * decltype(b)::value); });
+        return;
+      }
+    }
+    ForRowRanges(s, [&](int b, int e) {
+      for (int i = b; i < e; ++i) f(0.0, i);
+    });
   }
 
   // Cholesky with K of N pivots taken (K = N: all), compile-time sizes where fixed.
@@ -585,13 +636,12 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data(), *__restrict sigma = s.sigma.data();
-    ForRows(s, [&](auto b, auto e) {
-      for (int i = b; i < e; ++i) {
-        const double a = ml[i] / tl[i], c = mu[i] / tu[i];
-        itl[i] = a;
-        itu[i] = c;
-        sigma[i] = ll[i] * a + lu[i] * c;
-      }
+    ForRowBlocks(s, [&](auto tag, int i) {
+      using T = decltype(tag);
+      const T a = LoadAs<T>(ml + i) / LoadAs<T>(tl + i), c = LoadAs<T>(mu + i) / LoadAs<T>(tu + i);
+      StoreAs(itl + i, a);
+      StoreAs(itu + i, c);
+      StoreAs(sigma + i, LoadAs<T>(ll + i) * a + LoadAs<T>(lu + i) * c);
     });
     double* __restrict L = s.L.data();
     const double* __restrict H = s.H.data();
@@ -634,28 +684,22 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data(), *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
     double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict wr = s.wr.data();
     // Complementarity right-hand sides rc, then r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
-    if (sigma_mu < 0.0) {
-      ForRows(s, [&](auto b, auto e) {
-        for (int i = b; i < e; ++i) {
-          const double cl = tl[i] * ll[i], cu = tu[i] * lu[i];
-          rcl[i] = cl;
-          rcu[i] = cu;
-          wr[i] = (cl + ll[i] * rl[i]) * itl[i] - (cu + lu[i] * ru[i]) * itu[i];
-        }
-      });
-    } else {
-      const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
-      const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
-      ForRows(s, [&](auto b, auto e) {
-        for (int i = b; i < e; ++i) {
-          const double cl = ml[i] * (tl[i] * ll[i] + dtl[i] * dll[i] - sigma_mu);
-          const double cu = mu[i] * (tu[i] * lu[i] + dtu[i] * dlu[i] - sigma_mu);
-          rcl[i] = cl;
-          rcu[i] = cu;
-          wr[i] = (cl + ll[i] * rl[i]) * itl[i] - (cu + lu[i] * ru[i]) * itu[i];
-        }
-      });
-    }
+    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
+    const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
+    const bool corrector = sigma_mu >= 0.0;
+    ForRowBlocks(s, [&](auto tag, int i) {
+      using T = decltype(tag);
+      const T l_l = LoadAs<T>(ll + i), l_u = LoadAs<T>(lu + i);
+      T cl = LoadAs<T>(tl + i) * l_l, cu = LoadAs<T>(tu + i) * l_u;
+      if (corrector) {
+        cl = LoadAs<T>(ml + i) * (cl + LoadAs<T>(dtl + i) * LoadAs<T>(dll + i) - sigma_mu);
+        cu = LoadAs<T>(mu + i) * (cu + LoadAs<T>(dtu + i) * LoadAs<T>(dlu + i) - sigma_mu);
+      }
+      StoreAs(rcl + i, cl);
+      StoreAs(rcu + i, cu);
+      StoreAs(wr + i, (cl + l_l * LoadAs<T>(rl + i)) * LoadAs<T>(itl + i) -
+                          (cu + l_u * LoadAs<T>(ru + i)) * LoadAs<T>(itu + i));
+    });
     double* __restrict l = s.lvec.data();
     const double* __restrict rv = s.rv.data();
     for (int i = 0; i < nv; ++i) l[i] = rv[i] + wr[i];
@@ -741,28 +785,47 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
     double alpha = sums->alpha, s1 = 0.0, s2 = 0.0;
-    ForRows(s, [&](auto b, auto e) {
-      for (int i = b; i < e; ++i) {
-        const double a = ml[i] * (gv[i] + rl[i]);
-        const double c = mu[i] * (ru[i] - gv[i]);
-        const double da = -(rcl[i] + ll[i] * a) * itl[i];
-        const double dc = -(rcu[i] + lu[i] * c) * itu[i];
-        dtl[i] = a;
-        dtu[i] = c;
-        dll[i] = da;
-        dlu[i] = dc;
-        // Absent sides have Δt = Δλ = 0 (and λ = 0): they add nothing.
-        s1 += (tl[i] * da + ll[i] * a) + (tu[i] * dc + lu[i] * c);
-        s2 += a * da + c * dc;
-        if (a < 0) alpha = std::min(alpha, -tl[i] / a);
-        if (da < 0) alpha = std::min(alpha, -ll[i] / da);
-        if (c < 0) alpha = std::min(alpha, -tu[i] / c);
-        if (dc < 0) alpha = std::min(alpha, -lu[i] / dc);
+    Vec4 s1v = {0.0, 0.0, 0.0, 0.0}, s2v = s1v;
+    ForRowBlocks(s, [&](auto tag, int i) {
+      using T = decltype(tag);
+      const T g = LoadAs<T>(gv + i), t_l = LoadAs<T>(tl + i), t_u = LoadAs<T>(tu + i);
+      const T l_l = LoadAs<T>(ll + i), l_u = LoadAs<T>(lu + i);
+      const T a = LoadAs<T>(ml + i) * (g + LoadAs<T>(rl + i));
+      const T c = LoadAs<T>(mu + i) * (LoadAs<T>(ru + i) - g);
+      const T da = -(LoadAs<T>(rcl + i) + l_l * a) * LoadAs<T>(itl + i);
+      const T dc = -(LoadAs<T>(rcu + i) + l_u * c) * LoadAs<T>(itu + i);
+      StoreAs(dtl + i, a);
+      StoreAs(dtu + i, c);
+      StoreAs(dll + i, da);
+      StoreAs(dlu + i, dc);
+      // Absent sides have Δt = Δλ = 0 (and λ = 0): they add nothing.
+      const T p1 = (t_l * da + l_l * a) + (t_u * dc + l_u * c), p2 = a * da + c * dc;
+      if constexpr (std::is_same_v<T, double>) {
+        s1 += p1;
+        s2 += p2;
+        LimitStep(t_l, a, &alpha);
+        LimitStep(l_l, da, &alpha);
+        LimitStep(t_u, c, &alpha);
+        LimitStep(l_u, dc, &alpha);
+      } else {
+        s1v += p1;
+        s2v += p2;
+        // Divisions only where the current α would cross a bound (rare past the first
+        // rows): t + αΔt < 0 in some lane.
+        const T av = {alpha, alpha, alpha, alpha};
+        if (MinOf(Min(Min(t_l + av * a, l_l + av * da), Min(t_u + av * c, l_u + av * dc))) < 0.0) {
+          for (int m = 0; m < 4; ++m) {
+            LimitStep(t_l[m], a[m], &alpha);
+            LimitStep(l_l[m], da[m], &alpha);
+            LimitStep(t_u[m], c[m], &alpha);
+            LimitStep(l_u[m], dc[m], &alpha);
+          }
+        }
       }
     });
     sums->alpha = alpha;
-    sums->s1 += s1;
-    sums->s2 += s2;
+    sums->s1 += s1 + Sum(s1v);
+    sums->s2 += s2 + Sum(s2v);
   }
 
   static void Residual(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
@@ -803,27 +866,89 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
     double ineq = out->ineq, comp = 0.0, cmax = out->comp_max, lmax = out->lam_max;
-    ForRows(s, [&](auto b, auto e) {
-      for (int i = b; i < e; ++i) {
-        const double a = ml[i] * (gv[i] - lo[i] - tl[i]);
-        const double b = mu[i] * (up[i] - gv[i] - tu[i]);
-        rl[i] = a;
-        ru[i] = b;
-        ineq = std::max(ineq, std::max(std::abs(a), std::abs(b)));
-        // Absent sides have λ = 0, so their products vanish.
-        const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
+    Vec4 ineqv = {0.0, 0.0, 0.0, 0.0}, compv = ineqv, cmaxv = ineqv, lmaxv = ineqv;
+    ForRowBlocks(s, [&](auto tag, int i) {
+      using T = decltype(tag);
+      const T g = LoadAs<T>(gv + i), t_l = LoadAs<T>(tl + i), t_u = LoadAs<T>(tu + i);
+      const T l_l = LoadAs<T>(ll + i), l_u = LoadAs<T>(lu + i);
+      const T a = LoadAs<T>(ml + i) * (g - LoadAs<T>(lo + i) - t_l);
+      const T b = LoadAs<T>(mu + i) * (LoadAs<T>(up + i) - g - t_u);
+      StoreAs(rl + i, a);
+      StoreAs(ru + i, b);
+      // Absent sides have λ = 0, so their products vanish.
+      const T pl = t_l * l_l, pu = t_u * l_u;
+      const T in = Max(Abs(a), Abs(b)), cm = Max(pl, pu), lm = Max(Abs(l_l), Abs(l_u));
+      if constexpr (std::is_same_v<T, double>) {
+        ineq = std::max(ineq, in);
         comp += pl + pu;
-        cmax = std::max(cmax, std::max(pl, pu));
-        lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
+        cmax = std::max(cmax, cm);
+        lmax = std::max(lmax, lm);
+      } else {
+        ineqv = Max(ineqv, in);
+        compv += pl + pu;
+        cmaxv = Max(cmaxv, cm);
+        lmaxv = Max(lmaxv, lm);
       }
     });
-    out->ineq = ineq;
-    out->comp += comp;
-    out->comp_max = cmax;
-    out->lam_max = lmax;
+    out->ineq = std::max(ineq, MaxOf(ineqv));
+    out->comp += comp + Sum(compv);
+    out->comp_max = std::max(cmax, MaxOf(cmaxv));
+    out->lam_max = std::max(lmax, MaxOf(lmaxv));
   }
 
-  static constexpr KernelTable kTable{&Factor, &Backward, &Forward, &Residual};
+  // The step of length α from the Newton direction; residuals scaled by f; gathers the
+  // comp, comp_max, lam_max and v_max of `out` at the new point.
+  static void TakeStep(Stage& s, double alpha, double f, ResidualNorms* out) {
+    Axpy(s.nx1, alpha, s.dpi.data(), s.pi.data());
+    double* __restrict v = s.v.data();
+    double* __restrict rv = s.rv.data();
+    double* __restrict rb = s.rb.data();
+    const double* __restrict dv = s.dv.data();
+    double vmax = out->v_max;
+    for (int i = 0; i < Nv(s); ++i) {
+      v[i] += alpha * dv[i];
+      rv[i] *= f;
+      vmax = std::max(vmax, std::abs(v[i]));
+    }
+    for (int i = 0; i < s.nx1; ++i) rb[i] *= f;
+    out->v_max = vmax;
+    double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
+    double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
+    const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data();
+    const double *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
+    double comp = 0.0, cmax = out->comp_max, lmax = out->lam_max;
+    Vec4 compv = {0.0, 0.0, 0.0, 0.0}, cmaxv = compv, lmaxv = compv;
+    ForRowBlocks(s, [&](auto tag, int i) {
+      using T = decltype(tag);
+      const T t_l = LoadAs<T>(tl + i) + alpha * LoadAs<T>(dtl + i);
+      const T t_u = LoadAs<T>(tu + i) + alpha * LoadAs<T>(dtu + i);
+      const T l_l = LoadAs<T>(ll + i) + alpha * LoadAs<T>(dll + i);
+      const T l_u = LoadAs<T>(lu + i) + alpha * LoadAs<T>(dlu + i);
+      StoreAs(tl + i, t_l);
+      StoreAs(tu + i, t_u);
+      StoreAs(ll + i, l_l);
+      StoreAs(lu + i, l_u);
+      StoreAs(rl + i, f * LoadAs<T>(rl + i));
+      StoreAs(ru + i, f * LoadAs<T>(ru + i));
+      const T pl = t_l * l_l, pu = t_u * l_u;
+      const T cm = Max(pl, pu), lm = Max(Abs(l_l), Abs(l_u));
+      if constexpr (std::is_same_v<T, double>) {
+        comp += pl + pu;
+        cmax = std::max(cmax, cm);
+        lmax = std::max(lmax, lm);
+      } else {
+        compv += pl + pu;
+        cmaxv = Max(cmaxv, cm);
+        lmaxv = Max(lmaxv, lm);
+      }
+    });
+    out->comp += comp + Sum(compv);
+    out->comp_max = std::max(cmax, MaxOf(cmaxv));
+    out->lam_max = std::max(lmax, MaxOf(lmaxv));
+  }
+
+  static constexpr KernelTable kTable{&Factor, &Backward, &Forward, &Residual, &TakeStep};
 };
 
 template <int NX, int NU>
@@ -1096,43 +1221,12 @@ void RiccatiIpmSolver::Residuals(double* stat, double* eq, double* ineq) {
 }
 
 void RiccatiIpmSolver::Step(double alpha, double f) {
-  double comp = 0.0, cmax = 0.0, lmax = 0.0, vmax = 0.0;
-  for (Stage& s : stages_) {
-    Axpy(s.nx1, alpha, s.dpi.data(), s.pi.data());
-    double* __restrict v = s.v.data();
-    double* __restrict rv = s.rv.data();
-    double* __restrict rb = s.rb.data();
-    const double* __restrict dv = s.dv.data();
-    for (int i = 0; i < s.nv; ++i) {
-      v[i] += alpha * dv[i];
-      rv[i] *= f;
-      vmax = std::max(vmax, std::abs(v[i]));
-    }
-    for (int i = 0; i < s.nx1; ++i) rb[i] *= f;
-    double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
-    double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
-    double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
-    const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data();
-    const double *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
-    ForRowRanges(s, [&](int b, int e) {
-      for (int i = b; i < e; ++i) {
-        tl[i] += alpha * dtl[i];
-        tu[i] += alpha * dtu[i];
-        ll[i] += alpha * dll[i];
-        lu[i] += alpha * dlu[i];
-        rl[i] *= f;
-        ru[i] *= f;
-        const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
-        comp += pl + pu;
-        cmax = std::max(cmax, std::max(pl, pu));
-        lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
-      }
-    });
-  }
-  comp_max_ = cmax;
-  lam_max_ = lmax;
-  v_max_ = vmax;
-  mu_ = num_sides_ ? comp / num_sides_ : 0.0;
+  ResidualNorms norms;
+  for (Stage& s : stages_) s.kernels->step(s, alpha, f, &norms);
+  comp_max_ = norms.comp_max;
+  lam_max_ = norms.lam_max;
+  v_max_ = norms.v_max;
+  mu_ = num_sides_ ? norms.comp / num_sides_ : 0.0;
 }
 
 bool RiccatiIpmSolver::Factorise() {
