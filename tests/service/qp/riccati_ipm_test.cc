@@ -119,25 +119,32 @@ TEST(RiccatiIpmTest, TwelveStateKernelsOnDenseAndSparseDynamics) {
   // 12 states with 0, 3, ..., 12 inputs a stage run the compile-time-size kernels. Dense
   // dynamics take the dense products of P_{k+1} and [B A]; forward-Euler-like sparse
   // dynamics (A = I + a few entries, B zero in its first six rows, as the MPC's) take
-  // the ones over the nonzeros.
+  // the ones over the nonzeros. Every other stage has the MPC's row count (4 per 3
+  // inputs), which takes dense row products: over [D C] in the dense problems, over D
+  // only in the sparse ones (C = 0, as the MPC's friction rows).
   constexpr int kN = 9, kNx = 12;
-  std::vector<int> nu(kN + 1), ng(kN + 1), no_rows(kN + 1, 0);
+  std::vector<int> nu(kN + 1), ng(kN + 1);
   for (int k = 0; k <= kN; ++k) {
     nu[k] = 3 * (k % 5);
-    ng[k] = k % 3;
+    ng[k] = k % 2 == 0 ? 4 * nu[k] / 3 : k % 3;
   }
   int solved = 0;
   for (const bool fix_x0 : {true, false}) {
     for (unsigned seed = 0; seed < 2; ++seed) {
       const std::string what = "fix=" + std::to_string(fix_x0) + " seed=" + std::to_string(seed);
       solved += KktHoldsAndAdmmAgrees(RandomOcpQp(kNx, nu, ng, 60 + seed, fix_x0, 0.5), "dense " + what);
-      // Sparse: no state bounds or general rows (their bounds were set around the dense
-      // trajectory), input bounds kept.
-      OcpQp sparse = RandomOcpQp(kNx, nu, no_rows, 70 + seed, fix_x0, 0.5);
+      // Sparse: no state or input bounds (set around the dense trajectory), rows on the
+      // inputs only, |D u| <= 0.3 (feasible at u = 0).
+      OcpQp sparse = RandomOcpQp(kNx, nu, ng, 70 + seed, fix_x0, 0.5);
       for (int k = 0; k <= kN; ++k) {
         OcpStage& s = sparse.stages[k];
         s.lbx.setConstant(-kInfinity);
         s.ubx.setConstant(kInfinity);
+        s.lbu.setConstant(-kInfinity);
+        s.ubu.setConstant(kInfinity);
+        s.C.setZero();
+        s.lg.setConstant(-0.3);
+        s.ug.setConstant(0.3);
         if (k == kN) continue;
         const Eigen::MatrixXd A = s.A;
         s.A.setIdentity();
