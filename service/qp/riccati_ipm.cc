@@ -520,8 +520,10 @@ struct RiccatiIpmSolver::StageKernels {
 
   // Lower triangle of L(:, 0:ncol) += [B A]' P [B A], P = P_{k+1} (n1×n1, both triangles,
   // leading dimension ldp). W (scratch) = [B A]' P, ld×n1.
+  // from_h (fixed sizes, sparse [B A] only): L(:, 0:ncol) = H(:, 0:ncol) + ..., so that L
+  // need not be copied from H first.
   static void AddCostToGo(const Stage& s, const double* __restrict P, int ldp, int ncol,
-                          double* __restrict W, double* __restrict L) {
+                          double* __restrict W, double* __restrict L, bool from_h) {
     const int nv = Nv(s), ld = Ld(s), n1 = Nx1(s);
     const double* __restrict ABt = s.ABt.data();
     if (s.ab_sparse) {
@@ -582,7 +584,8 @@ struct RiccatiIpmSolver::StageKernels {
         if constexpr (kFixed) {  // the whole column in registers (upper part: never read)
           constexpr int kBlocks = kLd / 4;
           Vec4 acc[kBlocks];
-          Unroll<0, kBlocks>([&](auto bc) { acc[bc] = Load4(lj + 4 * bc); });
+          const double* __restrict init = (from_h ? s.H.data() : L) + j * ld;
+          Unroll<0, kBlocks>([&](auto bc) { acc[bc] = Load4(init + 4 * bc); });
           for (int a = 0; a < cnt; ++a) {
             const double f = val[a];
             const Vec4 fv = {f, f, f, f};
@@ -644,11 +647,22 @@ struct RiccatiIpmSolver::StageKernels {
       StoreAs(sigma + i, LoadAs<T>(ll + i) * a + LoadAs<T>(lu + i) * c);
     });
     double* __restrict L = s.L.data();
-    const double* __restrict H = s.H.data();
-    for (int j = 0; j < nv; ++j) {
-      for (int i = 0; i < nv; ++i) L[i + j * ld] = H[i + j * ld];
-      L[j + j * ld] += reg + sigma[j];
+    const bool inputs_only = mode == FactorMode::kInputsOnly;
+    const bool has_next = next != nullptr && s.nx1 > 0;
+    // Z = H + [B A]'P[B A] + diag(reg + σ) + Σ σ_r g_r g_r'. The sparse fixed-size product
+    // writes its columns of L from H itself (the columns a mode reads).
+    const bool from_h = kFixed && NX % 4 == 0 && has_next && s.ab_sparse;
+    if (!from_h) {
+      const double* __restrict H = s.H.data();
+      for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nv; ++i) L[i + j * ld] = H[i + j * ld];
     }
+    if (has_next) {
+      const int ld1 = next->ldv;
+      AddCostToGo(s, next->L.data() + next->nu * (ld1 + 1), ld1, inputs_only ? nu : nv, scratch,
+                  L, from_h);
+    }
+    for (int j = 0; j < nv; ++j) L[j + j * ld] += reg + sigma[j];
     // General rows: Σ σ_r g_r g_r' (lower triangle; columns ascend within a row).
     for (int r = 0; r < s.ng; ++r) {
       const double w = sigma[nv + r];
@@ -661,11 +675,6 @@ struct RiccatiIpmSolver::StageKernels {
         double* la = L + col[a];
         for (int b = 0; b <= a; ++b) la[col[b] * ld] += wa * val[b];
       }
-    }
-    const bool inputs_only = mode == FactorMode::kInputsOnly;
-    if (next != nullptr && s.nx1 > 0) {
-      const int ld1 = next->ldv;
-      AddCostToGo(s, next->L.data() + next->nu * (ld1 + 1), ld1, inputs_only ? nu : nv, scratch, L);
     }
     double* dinv = s.dinv.data();
     switch (mode) {
