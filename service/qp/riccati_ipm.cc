@@ -185,8 +185,8 @@ __attribute__((flatten)) bool CholeskyFixed(double* a, double* inv_diag) {
 // The first NU pivots of the (NU + NX)-square matrix a (leading dimension LD), compile-time
 // sizes, NX a multiple of 4: CholeskyFixed<NU> factors the input block and, since it
 // updates whole columns, also yields L_xu below it; the trailing block then gets the
-// Schur complement Z_xx − L_xu L_xu' (lower triangle; 4×4 blocks accumulated in
-// registers, so each entry is loaded and stored once).
+// Schur complement P = Z_xx − L_xu L_xu' (4×4 blocks accumulated in registers, so each
+// entry is loaded and stored once), written to both triangles.
 template <int NU, int NX, int LD>
 __attribute__((flatten)) bool InputPivotsFixed(double* a, double* inv_diag) {
   static_assert(NX % 4 == 0, "NX must be a multiple of 4");
@@ -211,7 +211,19 @@ __attribute__((flatten)) bool InputPivotsFixed(double* a, double* inv_diag) {
     });
     Unroll<0, 4>([&](auto cc) {
       double* xc = X + (j0 + cc) * LD + j0;
-      Unroll<0, kRb>([&](auto bc) { Store4(xc + 4 * bc, Load4(xc + 4 * bc) - acc[bc][cc]); });
+      Unroll<0, kRb>([&](auto bc) {
+        acc[bc][cc] = Load4(xc + 4 * bc) - acc[bc][cc];
+        Store4(xc + 4 * bc, acc[bc][cc]);
+      });
+    });
+    // The upper triangle too (P is used by whole columns): the blocks below the diagonal
+    // block transposed, and the diagonal block's own lower triangle.
+    Unroll<1, kRb>([&](auto bc) {
+      Transpose4(acc[bc][0], acc[bc][1], acc[bc][2], acc[bc][3]);
+      Unroll<0, 4>([&](auto mc) { Store4(X + (j0 + 4 * bc + mc) * LD + j0, acc[bc][mc]); });
+    });
+    Unroll<1, 4>([&](auto cc) {
+      Unroll<0, cc>([&](auto ic) { X[(j0 + ic) + (j0 + cc) * LD] = X[(j0 + cc) + (j0 + ic) * LD]; });
     });
   });
   return true;
@@ -505,10 +517,11 @@ struct RiccatiIpmSolver::StageKernels {
   }
 
   // Cholesky with K of N pivots taken (K = N: all), compile-time sizes where fixed.
+  static constexpr bool kUsesInputPivots = kFixed && NX % 4 == 0;  // (K, N) = (NU, NX + NU)
   template <int N, int K>
   static bool Cholesky(double* L, int n, int k, int ld, double* inv_diag) {
     if constexpr (kFixed) {
-      if constexpr (K == NU && N == NX + NU && NX % 4 == 0) {
+      if constexpr (K == NU && N == NX + NU && kUsesInputPivots) {
         return InputPivotsFixed<NU, NX, kLd>(L, inv_diag);
       } else {
         return CholeskyFixed<N, kLd, K>(L, inv_diag);
@@ -683,7 +696,7 @@ struct RiccatiIpmSolver::StageKernels {
       case FactorMode::kInputsAndSchur: break;
     }
     if (!Cholesky<kNv, kNu>(L, nv, nu, ld, dinv)) return false;
-    MirrorSchur(s);
+    if constexpr (!kUsesInputPivots) MirrorSchur(s);  // InputPivotsFixed writes both triangles
     return true;
   }
 
