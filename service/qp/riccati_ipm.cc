@@ -553,9 +553,9 @@ struct RiccatiIpmSolver::StageKernels {
             for (Vec4& v : acc[c]) v = Vec4{0.0, 0.0, 0.0, 0.0};
             const int i = i0 + c;
             if (i >= nv) return;
-            const int cnt = s.ab_cnt[i];
-            const int* row = &s.ab_row[i * n1];
-            const double* val = &s.ab_val[i * n1];
+            const int cnt = s.ab_start[i + 1] - s.ab_start[i];
+            const int* row = &s.ab_row[s.ab_start[i]];
+            const double* val = &s.ab_val[s.ab_start[i]];
             for (int a = 0; a < cnt; ++a) {
               const double f = val[a];
               const Vec4 fv = {f, f, f, f};
@@ -577,9 +577,9 @@ struct RiccatiIpmSolver::StageKernels {
         }
       } else {
         for (int i = 0; i < nv; ++i) {
-          const int cnt = s.ab_cnt[i];
-          const int* row = &s.ab_row[i * n1];
-          const double* val = &s.ab_val[i * n1];
+          const int cnt = s.ab_start[i + 1] - s.ab_start[i];
+          const int* row = &s.ab_row[s.ab_start[i]];
+          const double* val = &s.ab_val[s.ab_start[i]];
           for (int q = 0; q < n1; ++q) W[i + q * ld] = 0.0;
           for (int a = 0; a < cnt; ++a) {
             const double f = val[a];
@@ -590,9 +590,9 @@ struct RiccatiIpmSolver::StageKernels {
       }
       // Column j of [B A]'P[B A] is Σ_q AB(q, j) W(:, q); rows from j's 4-block down.
       for (int j = 0; j < ncol; ++j) {
-        const int cnt = s.ab_cnt[j];
-        const int* row = &s.ab_row[j * n1];
-        const double* val = &s.ab_val[j * n1];
+        const int cnt = s.ab_start[j + 1] - s.ab_start[j];
+        const int* row = &s.ab_row[s.ab_start[j]];
+        const double* val = &s.ab_val[s.ab_start[j]];
         double* __restrict lj = L + j * ld;
         if constexpr (kFixed) {  // the whole column in registers (upper part: never read)
           constexpr int kBlocks = kLd / 4;
@@ -1016,7 +1016,7 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.AB.setZero(s.nx1, s.nv);
     s.ABt.setZero(s.ldv, s.nx1);
     s.L.setZero(s.ldv, s.nv);
-    s.ab_cnt.assign(s.nv, 0);
+    s.ab_start.assign(s.nv + 1, 0);
     s.ab_row.assign(static_cast<size_t>(s.nv) * s.nx1, 0);
     s.ab_val.assign(static_cast<size_t>(s.nv) * s.nx1, 0.0);
     scratch_size = std::max(scratch_size, static_cast<Eigen::Index>(s.ldv) * s.nx1);
@@ -1153,20 +1153,19 @@ void RiccatiIpmSolver::Load(const OcpQp& qp) {
 void RiccatiIpmSolver::CompressDynamics(Stage& s) {
   // Branch-free, as the general rows in Load(): a zero is written, then overwritten.
   const int nx1 = s.nx1;
+  int* __restrict row = s.ab_row.data();
+  double* __restrict val = s.ab_val.data();
   int nnz = 0;
   for (int j = 0; j < s.nv; ++j) {
+    s.ab_start[j] = nnz;
     const double* __restrict a = s.AB.data() + static_cast<Eigen::Index>(j) * nx1;
-    int* __restrict row = &s.ab_row[static_cast<size_t>(j) * nx1];
-    double* __restrict val = &s.ab_val[static_cast<size_t>(j) * nx1];
-    int cnt = 0;
     for (int p = 0; p < nx1; ++p) {
-      row[cnt] = p;
-      val[cnt] = a[p];
-      cnt += a[p] != 0.0;
+      row[nnz] = p;
+      val[nnz] = a[p];
+      nnz += a[p] != 0.0;
     }
-    s.ab_cnt[j] = cnt;
-    nnz += cnt;
   }
+  s.ab_start[s.nv] = nnz;
   s.ab_sparse = 2 * nnz <= s.nv * nx1;
 }
 

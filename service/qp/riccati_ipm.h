@@ -115,9 +115,9 @@ class RiccatiIpmSolver {
     // General rows [D C] by row, sparse: row r holds g_cnt[r] entries at r*nv.
     std::vector<int> g_cnt, g_col;
     std::vector<double> g_val;
-    // [B A] by column, sparse: column j holds ab_cnt[j] entries at j*nx1 (used when
-    // ab_sparse: at most half of its entries are nonzero).
-    std::vector<int> ab_cnt, ab_row;
+    // [B A] by column, compressed: column j's nonzeros are entries ab_start[j] to
+    // ab_start[j + 1] - 1 (used when ab_sparse: at most half of [B A] is nonzero).
+    std::vector<int> ab_start, ab_row;
     std::vector<double> ab_val;
     bool ab_sparse = false;
     Eigen::VectorXd g, b, lo, up, ml, mu;
