@@ -18,9 +18,11 @@ constexpr int RoundUp4(int n) { return (n + 3) & ~3; }
 // Raw-loop kernels on column-major storage for the run-time sizes (the fixed-size
 // kernels below serve the 12-state model). Only the lower triangle of a factor is read or
 // written; the strict upper triangle of the storage holds garbage.
-// inv_diag receives 1 / L(j, j).
-bool CholeskyInPlace(double* a, int n, int ld, double* inv_diag) {
-  for (int j = 0; j < n; ++j) {
+// inv_diag receives 1 / L(j, j). With k < n only the first k pivots are taken: columns
+// 0..k-1 become the first k columns of the factor and the trailing block (rows and
+// columns k..n-1, lower triangle) becomes the Schur complement A22 − A21 A11⁻¹ A12.
+bool CholeskyInPlace(double* a, int n, int ld, double* inv_diag, int k) {
+  for (int j = 0; j < k; ++j) {
     double* cj = a + j * ld;
     const double d = cj[j];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
@@ -40,10 +42,11 @@ bool CholeskyInPlace(double* a, int n, int ld, double* inv_diag) {
 }
 
 // x ← L⁻¹ x (L lower, n×n, leading dimension ld; inv_diag[j] = 1 / L(j, j), so that no
-// division lies on the dependency chain).
+// division lies on the dependency chain). With k < n, only the first k columns of L are
+// applied (the forward substitution of a factor whose first k pivots were taken).
 void LowerSolve(const double* __restrict L, const double* __restrict inv_diag, int n, int ld,
-                double* __restrict x) {
-  for (int j = 0; j < n; ++j) {
+                double* __restrict x, int k) {
+  for (int j = 0; j < k; ++j) {
     const double* cj = L + j * ld;
     const double xj = x[j] * inv_diag[j];
     x[j] = xj;
@@ -73,6 +76,47 @@ inline Vec4 Load4(const double* p) {
 }
 inline void Store4(double* p, Vec4 v) { __builtin_memcpy(p, &v, sizeof(v)); }
 
+// In-register 4×4 transpose: on entry r_c holds column c of a 4×4 block, on exit row c.
+using Vec4i = long long __attribute__((vector_size(32)));
+inline void Transpose4(Vec4& r0, Vec4& r1, Vec4& r2, Vec4& r3) {
+  const Vec4 t0 = __builtin_shuffle(r0, r1, Vec4i{0, 4, 2, 6});  // r0[0] r1[0] r0[2] r1[2]
+  const Vec4 t1 = __builtin_shuffle(r0, r1, Vec4i{1, 5, 3, 7});  // r0[1] r1[1] r0[3] r1[3]
+  const Vec4 t2 = __builtin_shuffle(r2, r3, Vec4i{0, 4, 2, 6});
+  const Vec4 t3 = __builtin_shuffle(r2, r3, Vec4i{1, 5, 3, 7});
+  r0 = __builtin_shuffle(t0, t2, Vec4i{0, 1, 4, 5});
+  r1 = __builtin_shuffle(t1, t3, Vec4i{0, 1, 4, 5});
+  r2 = __builtin_shuffle(t0, t2, Vec4i{2, 3, 6, 7});
+  r3 = __builtin_shuffle(t1, t3, Vec4i{2, 3, 6, 7});
+}
+
+// Row-loop bodies are written once for T = double (one row) and T = Vec4 (four rows).
+template <typename T>
+inline T LoadAs(const double* p) {
+  if constexpr (std::is_same_v<T, double>) {
+    return *p;
+  } else {
+    return Load4(p);
+  }
+}
+inline void StoreAs(double* p, double v) { *p = v; }
+inline void StoreAs(double* p, Vec4 v) { Store4(p, v); }
+inline double Max(double a, double b) { return std::max(a, b); }
+inline Vec4 Max(Vec4 a, Vec4 b) { return a > b ? a : b; }
+inline double Min(double a, double b) { return std::min(a, b); }
+inline Vec4 Min(Vec4 a, Vec4 b) { return a < b ? a : b; }
+inline double Abs(double a) { return std::abs(a); }
+inline Vec4 Abs(Vec4 a) { return a < 0.0 ? -a : a; }
+inline double Sum(double a) { return a; }
+inline double Sum(Vec4 a) { return (a[0] + a[1]) + (a[2] + a[3]); }
+inline double MaxOf(double a) { return a; }
+inline double MaxOf(Vec4 a) { return std::max(std::max(a[0], a[1]), std::max(a[2], a[3])); }
+inline double MinOf(double a) { return a; }
+inline double MinOf(Vec4 a) { return std::min(std::min(a[0], a[1]), std::min(a[2], a[3])); }
+// α ← min(α, −t/Δt) where Δt < 0 (the longest step keeping t + αΔt >= 0).
+inline void LimitStep(double t, double dt, double* alpha) {
+  if (dt < 0) *alpha = std::min(*alpha, -t / dt);
+}
+
 // Calls f(std::integral_constant<int, I>{}) for I = B..E-1, unrolled at compile time.
 template <int B, int E, typename F>
 inline __attribute__((always_inline)) void Unroll(F&& f) {
@@ -88,15 +132,18 @@ inline __attribute__((always_inline)) void Unroll(F&& f) {
 // made the factorisation latency-bound); the square roots are taken afterwards, all
 // independent. Whole 4-row blocks are updated, so a few entries above the diagonal are
 // written too (never read). Rows LD > i >= N must be zero; they stay zero.
-template <int N, int LD>
+// K < N: only the first K pivots (see CholeskyInPlace: the trailing block becomes the
+// Schur complement, unscaled).
+template <int N, int LD, int K = N>
 __attribute__((flatten)) bool CholeskyFixed(double* a, double* inv_diag) {
   static_assert(LD % 4 == 0 && LD >= N, "LD must be a multiple of 4, >= N");
+  static_assert(K >= 0 && K <= N, "K pivots of N");
   constexpr int kBlocks = LD / 4;
-  double dinv[N > 0 ? N : 1];
+  double dinv[K > 0 ? K : 1];
   bool ok = true;
   // Fully unrolled (every loop bound is a compile-time constant), so the column updates
   // are straight-line code and the pivots' dependency chain is all that remains.
-  Unroll<0, N>([&](auto jc) {
+  Unroll<0, K>([&](auto jc) {
     constexpr int j = decltype(jc)::value;
     if (!ok) return;
     double* __restrict cj = a + j * LD;
@@ -119,7 +166,7 @@ __attribute__((flatten)) bool CholeskyFixed(double* a, double* inv_diag) {
     });
   });
   if (!ok) return false;
-  Unroll<0, N>([&](auto jc) {
+  Unroll<0, K>([&](auto jc) {
     constexpr int j = decltype(jc)::value;
     double* __restrict cj = a + j * LD;
     const double is = std::sqrt(dinv[j]);  // 1/sqrt(d_j)
@@ -135,14 +182,62 @@ __attribute__((flatten)) bool CholeskyFixed(double* a, double* inv_diag) {
   return true;
 }
 
+// The first NU pivots of the (NU + NX)-square matrix a (leading dimension LD), compile-time
+// sizes, NX a multiple of 4: CholeskyFixed<NU> factors the input block and, since it
+// updates whole columns, also yields L_xu below it; the trailing block then gets the
+// Schur complement P = Z_xx − L_xu L_xu' (4×4 blocks accumulated in registers, so each
+// entry is loaded and stored once), written to both triangles.
+template <int NU, int NX, int LD>
+__attribute__((flatten)) bool InputPivotsFixed(double* a, double* inv_diag) {
+  static_assert(NX % 4 == 0, "NX must be a multiple of 4");
+  if (!CholeskyFixed<NU, LD>(a, inv_diag)) return false;
+  double* __restrict X = a + NU * (LD + 1);  // the trailing block
+  const double* __restrict Lxu = a + NU;      // column p of L_xu at Lxu + p·LD
+  Unroll<0, NX / 4>([&](auto jc) {
+    constexpr int j0 = 4 * decltype(jc)::value;  // panel: columns j0..j0+3, rows j0..NX-1
+    constexpr int kRb = (NX - j0) / 4;
+    Vec4 acc[kRb][4];
+    for (auto& r : acc)
+      for (Vec4& v : r) v = Vec4{0.0, 0.0, 0.0, 0.0};
+    Unroll<0, NU>([&](auto pc) {
+      const double* col = Lxu + decltype(pc)::value * LD;
+      Vec4 x[kRb];
+      Unroll<0, kRb>([&](auto bc) { x[bc] = Load4(col + j0 + 4 * bc); });
+      Unroll<0, 4>([&](auto cc) {
+        const double f = col[j0 + cc];
+        const Vec4 fv = {f, f, f, f};
+        Unroll<0, kRb>([&](auto bc) { acc[bc][cc] += x[bc] * fv; });
+      });
+    });
+    Unroll<0, 4>([&](auto cc) {
+      double* xc = X + (j0 + cc) * LD + j0;
+      Unroll<0, kRb>([&](auto bc) {
+        acc[bc][cc] = Load4(xc + 4 * bc) - acc[bc][cc];
+        Store4(xc + 4 * bc, acc[bc][cc]);
+      });
+    });
+    // The upper triangle too (P is used by whole columns): the blocks below the diagonal
+    // block transposed, and the diagonal block's own lower triangle.
+    Unroll<1, kRb>([&](auto bc) {
+      Transpose4(acc[bc][0], acc[bc][1], acc[bc][2], acc[bc][3]);
+      Unroll<0, 4>([&](auto mc) { Store4(X + (j0 + 4 * bc + mc) * LD + j0, acc[bc][mc]); });
+    });
+    Unroll<1, 4>([&](auto cc) {
+      Unroll<0, cc>([&](auto ic) { X[(j0 + ic) + (j0 + cc) * LD] = X[(j0 + cc) + (j0 + ic) * LD]; });
+    });
+  });
+  return true;
+}
+
 // x ← L⁻¹ x for a compile-time size N with leading dimension LD, fully unrolled: each
 // column's update runs on whole 4-row blocks once past the diagonal's block (rows of x
 // at or beyond N are never written, so a leading sub-block of a larger factor works).
-template <int N, int LD>
+// K < N: only the first K columns of L are applied (see LowerSolve).
+template <int N, int LD, int K = N>
 __attribute__((flatten)) inline void LowerSolveFixed(const double* __restrict L,
                                                      const double* __restrict inv_diag,
                                                      double* __restrict x) {
-  Unroll<0, N>([&](auto jc) {
+  Unroll<0, K>([&](auto jc) {
     constexpr int j = decltype(jc)::value;
     const double* cj = L + j * LD;
     const double xj = x[j] * inv_diag[j];
@@ -238,16 +333,30 @@ inline void Gemv(int m_rt, int n_rt, const double* __restrict A, int lda,
                  const double* __restrict x, int incx, double* __restrict y) {
   const int n = (N == Eigen::Dynamic) ? n_rt : N;
   if constexpr (M != Eigen::Dynamic && M % 4 == 0) {
+    // Two accumulator sets (even and odd columns) halve the chain of dependent FMAs.
     constexpr int kBlocks = M / 4;
-    Vec4 acc[kBlocks];
-    for (int b = 0; b < kBlocks; ++b) acc[b] = Load4(y + 4 * b);
-    for (int j = 0; j < n; ++j) {
+    Vec4 acc[kBlocks], acc2[kBlocks];
+    for (int b = 0; b < kBlocks; ++b) {
+      acc[b] = Load4(y + 4 * b);
+      acc2[b] = Vec4{0.0, 0.0, 0.0, 0.0};
+    }
+    int j = 0;
+    for (; j + 1 < n; j += 2) {
+      const double f = x[j * incx], f2 = x[(j + 1) * incx];
+      const Vec4 fv = {f, f, f, f}, fv2 = {f2, f2, f2, f2};
+      const double* __restrict a = A + j * lda;
+      for (int b = 0; b < kBlocks; ++b) {
+        acc[b] += Load4(a + 4 * b) * fv;
+        acc2[b] += Load4(a + lda + 4 * b) * fv2;
+      }
+    }
+    if (j < n) {
       const double f = x[j * incx];
       const Vec4 fv = {f, f, f, f};
       const double* __restrict a = A + j * lda;
       for (int b = 0; b < kBlocks; ++b) acc[b] += Load4(a + 4 * b) * fv;
     }
-    for (int b = 0; b < kBlocks; ++b) Store4(y + 4 * b, acc[b]);
+    for (int b = 0; b < kBlocks; ++b) Store4(y + 4 * b, acc[b] + acc2[b]);
   } else {
     const int m = (M == Eigen::Dynamic) ? m_rt : M;
     for (int j = 0; j < n; ++j) {
@@ -262,25 +371,6 @@ inline void Gemv(int m_rt, int n_rt, const double* __restrict A, int lda,
 void Axpy(int n, double alpha, const double* __restrict dx, double* __restrict x) {
   for (int i = 0; i < n; ++i) x[i] += alpha * dx[i];
 }
-// rc = t λ (predictor) or m (t λ + Δt Δλ − σμ) (corrector, with dt, dl and m).
-void ComplementarityRhs(int n, const double* __restrict m, const double* __restrict t,
-                        const double* __restrict l, const double* __restrict dt,
-                        const double* __restrict dl, double sigma_mu, double* __restrict rc) {
-  if (dt == nullptr) {
-    for (int i = 0; i < n; ++i) rc[i] = t[i] * l[i];
-  } else {
-    for (int i = 0; i < n; ++i) rc[i] = m[i] * (t[i] * l[i] + dt[i] * dl[i] - sigma_mu);
-  }
-}
-// Σ (t + α Δt)(λ + α Δλ).
-double StepComplementarity(int n, double alpha, const double* __restrict t,
-                           const double* __restrict l, const double* __restrict dt,
-                           const double* __restrict dl) {
-  double sum = 0.0;
-  for (int i = 0; i < n; ++i) sum += (t[i] + alpha * dt[i]) * (l[i] + alpha * dl[i]);
-  return sum;
-}
-
 // Calls f(b, e) for the row ranges of stage s that the iteration visits, [0, r1) and
 // [r2, nr) (the state-bound rows between are skipped when the stage has none).
 template <typename Stage, typename F>
@@ -327,14 +417,26 @@ void ThrowIfInvalid(const RiccatiIpmSettings& s) {
 }
 }  // namespace
 
+// Gathered by the forward pass of a Newton step (Δt, Δλ): the longest step α <= 1 that
+// keeps t, λ >= 0, and the sums that give Σ (t + αΔt)(λ + αΔλ) = Σtλ + α s1 + α² s2
+// for any α without another pass.
+struct RiccatiIpmSolver::StepSums {
+  double alpha = 1.0, s1 = 0.0, s2 = 0.0;
+};
+
 struct RiccatiIpmSolver::KernelTable {
-  bool (*factor)(Stage& s, const Stage* next, double reg, bool u_only);
-  void (*backward)(Stage& s, const Stage* next, bool u_only);
-  void (*forward)(Stage& s, Stage* next, bool u_only);
+  // scratch: room for nx1·ldv doubles.
+  bool (*factor)(Stage& s, const Stage* next, double reg, FactorMode mode, double* scratch);
+  // sigma_mu < 0: predictor (rc = tλ); else corrector, rc = tλ + Δt_aff Δλ_aff − σμ.
+  void (*backward)(Stage& s, const Stage* next, FactorMode mode, double sigma_mu);
+  // u_only: Δx_k = 0 (fixed x_0); need_dpi: compute Δπ_k.
+  void (*forward)(Stage& s, Stage* next, bool u_only, bool need_dpi, StepSums* sums);
   // prev_pi: π_{k-1} (nullptr at k = 0); x_next: x_{k+1} (nullptr on the last stage);
   // u_only: the stationarity norm covers u only (fixed x_0).
   void (*residual)(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
                    ResidualNorms* out);
+  // The step α along the Newton direction, linear residuals scaled by f (see Step()).
+  void (*step)(Stage& s, double alpha, double f, ResidualNorms* out);
 };
 
 // The per-stage kernels. With NX, NU fixed every size but ng is a compile-time constant
@@ -393,34 +495,187 @@ struct RiccatiIpmSolver::StageKernels {
     ForRowRanges(s, f);
   }
 
-  template <int N>
-  static bool Cholesky(double* L, int n, int ld, double* inv_diag) {
+  // Calls f(T{}, i) for the rows the iteration visits: with the MPC's rows (as ForRows)
+  // in blocks of four (T = Vec4, rows i..i+3), the first range rounded up to a multiple
+  // of four (the extra rows are state rows with the neutral values of absent sides,
+  // which every row loop leaves as they are and which add nothing to its sums); else
+  // one row at a time (T = double).
+  template <typename F>
+  static void ForRowBlocks(const Stage& s, F&& f) {
     if constexpr (kFixed) {
-      return CholeskyFixed<N, kLd>(L, inv_diag);
+      constexpr int kNg = 4 * NU / 3;
+      if (s.r1 == NU && s.r2 == NX + NU && s.ng == kNg && s.state_rows_neutral) {
+        static_assert(RoundUp4(NU) <= NX + NU && kNg % 4 == 0, "MPC row layout");
+        Unroll<0, RoundUp4(NU) / 4>([&](auto b) { f(Vec4{}, 4 * decltype(b)::value); });
+        Unroll<0, kNg / 4>([&](auto b) { f(Vec4{}, NX + NU + 4 * decltype(b)::value); });
+        return;
+      }
+    }
+    ForRowRanges(s, [&](int b, int e) {
+      for (int i = b; i < e; ++i) f(0.0, i);
+    });
+  }
+
+  // Cholesky with K of N pivots taken (K = N: all), compile-time sizes where fixed.
+  static constexpr bool kUsesInputPivots = kFixed && NX % 4 == 0;  // (K, N) = (NU, NX + NU)
+  template <int N, int K>
+  static bool Cholesky(double* L, int n, int k, int ld, double* inv_diag) {
+    if constexpr (kFixed) {
+      if constexpr (K == NU && N == NX + NU && kUsesInputPivots) {
+        return InputPivotsFixed<NU, NX, kLd>(L, inv_diag);
+      } else {
+        return CholeskyFixed<N, kLd, K>(L, inv_diag);
+      }
     } else {
-      return CholeskyInPlace(L, n, ld, inv_diag);
+      return CholeskyInPlace(L, n, ld, inv_diag, k);
     }
   }
 
-  static bool Factor(Stage& s, const Stage* next, double reg, bool u_only) {
-    const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s);
+  // Lower triangle of L(:, 0:ncol) += [B A]' P [B A], P = P_{k+1} (n1×n1, both triangles,
+  // leading dimension ldp). W (scratch) = [B A]' P, ld×n1.
+  // from_h (fixed sizes, sparse [B A] only): L(:, 0:ncol) = H(:, 0:ncol) + ..., so that L
+  // need not be copied from H first.
+  static void AddCostToGo(const Stage& s, const double* __restrict P, int ldp, int ncol,
+                          double* __restrict W, double* __restrict L, bool from_h) {
+    const int nv = Nv(s), ld = Ld(s), n1 = Nx1(s);
+    const double* __restrict ABt = s.ABt.data();
+    if (s.ab_sparse) {
+      // Row i of W is Σ_p AB(p, i) P(p, :), P symmetric: a combination of the columns of
+      // P over the nonzeros of column i of [B A] (stored as row i of W).
+      if constexpr (kFixed && NX % 4 == 0) {
+        // Four rows of W at a time, computed as columns in registers and transposed in
+        // 4×4 blocks, so that W is written (and read below) in whole vectors; rows
+        // nv..ld-1 (padding) come out zero.
+        for (int i0 = 0; i0 < kLd; i0 += 4) {
+          Vec4 acc[4][NX / 4];
+          Unroll<0, 4>([&](auto cc) {
+            constexpr int c = decltype(cc)::value;
+            for (Vec4& v : acc[c]) v = Vec4{0.0, 0.0, 0.0, 0.0};
+            const int i = i0 + c;
+            if (i >= nv) return;
+            const int cnt = s.ab_start[i + 1] - s.ab_start[i];
+            const int* row = &s.ab_row[s.ab_start[i]];
+            const double* val = &s.ab_val[s.ab_start[i]];
+            for (int a = 0; a < cnt; ++a) {
+              const double f = val[a];
+              const Vec4 fv = {f, f, f, f};
+              const double* pc = P + row[a] * ldp;
+              Unroll<0, NX / 4>([&](auto bc) {
+                constexpr int b = decltype(bc)::value;
+                acc[c][b] += Load4(pc + 4 * b) * fv;
+              });
+            }
+          });
+          Unroll<0, NX / 4>([&](auto bc) {
+            constexpr int b = decltype(bc)::value;
+            Transpose4(acc[0][b], acc[1][b], acc[2][b], acc[3][b]);
+            Unroll<0, 4>([&](auto mc) {
+              constexpr int m = decltype(mc)::value;
+              Store4(W + i0 + (4 * b + m) * ld, acc[m][b]);
+            });
+          });
+        }
+      } else {
+        for (int i = 0; i < nv; ++i) {
+          const int cnt = s.ab_start[i + 1] - s.ab_start[i];
+          const int* row = &s.ab_row[s.ab_start[i]];
+          const double* val = &s.ab_val[s.ab_start[i]];
+          for (int q = 0; q < n1; ++q) W[i + q * ld] = 0.0;
+          for (int a = 0; a < cnt; ++a) {
+            const double f = val[a];
+            const double* pc = P + row[a] * ldp;
+            for (int q = 0; q < n1; ++q) W[i + q * ld] += f * pc[q];
+          }
+        }
+      }
+      // Column j of [B A]'P[B A] is Σ_q AB(q, j) W(:, q); rows from j's 4-block down.
+      for (int j = 0; j < ncol; ++j) {
+        const int cnt = s.ab_start[j + 1] - s.ab_start[j];
+        const int* row = &s.ab_row[s.ab_start[j]];
+        const double* val = &s.ab_val[s.ab_start[j]];
+        double* __restrict lj = L + j * ld;
+        if constexpr (kFixed) {  // the whole column in registers (upper part: never read)
+          constexpr int kBlocks = kLd / 4;
+          Vec4 acc[kBlocks];
+          const double* __restrict init = (from_h ? s.H.data() : L) + j * ld;
+          Unroll<0, kBlocks>([&](auto bc) { acc[bc] = Load4(init + 4 * bc); });
+          for (int a = 0; a < cnt; ++a) {
+            const double f = val[a];
+            const Vec4 fv = {f, f, f, f};
+            const double* __restrict wq = W + row[a] * ld;
+            Unroll<0, kBlocks>([&](auto bc) { acc[bc] += Load4(wq + 4 * bc) * fv; });
+          }
+          Unroll<0, kBlocks>([&](auto bc) { Store4(lj + 4 * bc, acc[bc]); });
+        } else {
+          for (int a = 0; a < cnt; ++a) {
+            const double f = val[a];
+            const double* __restrict wq = W + row[a] * ld;
+            for (int r = j; r < nv; ++r) lj[r] += f * wq[r];
+          }
+        }
+      }
+      return;
+    }
+    if constexpr (kFixed && NX % 4 == 0) {
+      // W = [B A]' P in 4-column panels (padding rows of ABt are zero, so are W's).
+      constexpr int kBlocks = kLd / 4;
+      for (int c0 = 0; c0 < n1; c0 += 4)
+        GemmPanel<kBlocks, true>(ABt, ld, P + c0 * ldp, 1, ldp, 0, n1, 4, W + c0 * ld, ld);
+      // Lower triangle of L += W [B A], 4-column panels from the diagonal block down (a
+      // few entries above the diagonal inside those blocks are written too, never read).
+      for (int j0 = 0; j0 < ncol; j0 += 4) {
+        GemmPanelDispatch(kBlocks - j0 / 4, W + j0, ld, ABt + j0, ld, 1, 0, n1,
+                          std::min(4, ncol - j0), L + j0 * (ld + 1), ld);
+      }
+    } else {
+      for (int c = 0; c < n1; ++c) {
+        double* wc = W + c * ld;
+        for (int r = 0; r < ld; ++r) wc[r] = 0.0;
+        Gemv<kLd, Eigen::Dynamic>(ld, n1, ABt, ld, P + c * ldp, 1, wc);
+      }
+      // L(:, j) += W [B A](:, j) (whole columns; only the lower triangle is read later).
+      for (int j = 0; j < ncol; ++j) Gemv<kLd, kNx>(ld, n1, W, ld, ABt + j, ld, L + j * ld);
+    }
+  }
+
+  // P_k = L(nu:, nu:): the pivots left its lower triangle; copy it to the upper one, so
+  // that P's columns can be used whole.
+  static void MirrorSchur(Stage& s) {
+    const int nu = Nu(s), nx = Nx(s), ld = Ld(s);
+    double* __restrict P = s.L.data() + nu * (ld + 1);
+    for (int c = 0; c < nx; ++c)
+      for (int i = c + 1; i < nx; ++i) P[c + i * ld] = P[i + c * ld];
+  }
+
+  static bool Factor(Stage& s, const Stage* next, double reg, FactorMode mode, double* scratch) {
+    const int nv = Nv(s), nu = Nu(s), ld = Ld(s);
     const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data(), *__restrict sigma = s.sigma.data();
-    ForRows(s, [&](auto b, auto e) {
-      for (int i = b; i < e; ++i) {
-        const double a = ml[i] / tl[i], c = mu[i] / tu[i];
-        itl[i] = a;
-        itu[i] = c;
-        sigma[i] = ll[i] * a + lu[i] * c;
-      }
+    ForRowBlocks(s, [&](auto tag, int i) {
+      using T = decltype(tag);
+      const T a = LoadAs<T>(ml + i) / LoadAs<T>(tl + i), c = LoadAs<T>(mu + i) / LoadAs<T>(tu + i);
+      StoreAs(itl + i, a);
+      StoreAs(itu + i, c);
+      StoreAs(sigma + i, LoadAs<T>(ll + i) * a + LoadAs<T>(lu + i) * c);
     });
     double* __restrict L = s.L.data();
-    const double* __restrict H = s.H.data();
-    for (int j = 0; j < nv; ++j) {
-      for (int i = 0; i < nv; ++i) L[i + j * ld] = H[i + j * ld];
-      L[j + j * ld] += reg + sigma[j];
+    const bool inputs_only = mode == FactorMode::kInputsOnly;
+    const bool has_next = next != nullptr && s.nx1 > 0;
+    // Z = H + [B A]'P[B A] + diag(reg + σ) + Σ σ_r g_r g_r'. The sparse fixed-size product
+    // writes its columns of L from H itself (the columns a mode reads).
+    const bool from_h = kFixed && NX % 4 == 0 && has_next && s.ab_sparse;
+    if (!from_h) {
+      const double* __restrict H = s.H.data();
+      for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nv; ++i) L[i + j * ld] = H[i + j * ld];
     }
+    if (has_next) {
+      const int ld1 = next->ldv;
+      AddCostToGo(s, next->L.data() + next->nu * (ld1 + 1), ld1, inputs_only ? nu : nv, scratch,
+                  L, from_h);
+    }
+    for (int j = 0; j < nv; ++j) L[j + j * ld] += reg + sigma[j];
     // General rows: Σ σ_r g_r g_r' (lower triangle; columns ascend within a row).
     for (int r = 0; r < s.ng; ++r) {
       const double w = sigma[nv + r];
@@ -434,86 +689,72 @@ struct RiccatiIpmSolver::StageKernels {
         for (int b = 0; b <= a; ++b) la[col[b] * ld] += wa * val[b];
       }
     }
-    if (next != nullptr && s.nx1 > 0) {
-      const int n1 = Nx1(s), ld1 = next->ldv;
-      const double* Lx = next->L.data() + next->nu * (ld1 + 1);  // L_{k+1,xx}, lower
-      const double* __restrict ABt = s.ABt.data();
-      double* __restrict Mt = s.Mt.data();
-      const int ncol = u_only ? nu : nv;
-      if constexpr (kFixed && NX % 4 == 0) {
-        // Mt = [B A]' L_{k+1,xx}, four columns at a time: L_xx is lower triangular with
-        // explicit zeros above the diagonal, so columns c0..c0+3 need rows p >= c0 only.
-        constexpr int kBlocks = kLd / 4;
-        for (int c0 = 0; c0 < n1; c0 += 4)  // every entry of Mt (padding rows: 0) is written
-          GemmPanel<kBlocks, true>(ABt, ld, Lx + c0 * ld1, 1, ld1, c0, n1, 4, Mt + c0 * ld, ld);
-        // Lower triangle of L += Mt Mt', in 4-column panels from the diagonal block down
-        // (a few entries above the diagonal inside those blocks are written too, never
-        // read): panel j0 is rows j0.. of Mt times (rows j0..j0+3 of Mt)'.
-        for (int j0 = 0; j0 < ncol; j0 += 4) {
-          GemmPanelDispatch(kBlocks - j0 / 4, Mt + j0, ld, Mt + j0, ld, 1, 0, n1,
-                            std::min(4, ncol - j0), L + j0 * (ld + 1), ld);
-        }
-      } else {
-        // Mt = [B A]' L_{k+1,xx} (ld×n1; padding rows stay zero).
-        for (int c = 0; c < n1; ++c) {
-          double* mc = Mt + c * ld;
-          for (int r = 0; r < ld; ++r) mc[r] = 0.0;
-          Gemv<kLd, Eigen::Dynamic>(ld, n1 - c, ABt + c * ld, ld, Lx + c * (ld1 + 1), 1, mc);
-        }
-        // L(:, j) += Mt Mt(j, :)' (whole columns; only the lower triangle is read later).
-        for (int j = 0; j < ncol; ++j) Gemv<kLd, kNx>(ld, n1, Mt, ld, Mt + j, ld, L + j * ld);
-      }
+    double* dinv = s.dinv.data();
+    switch (mode) {
+      case FactorMode::kInputsOnly: return Cholesky<kNu, kNu>(L, nu, nu, ld, dinv);
+      case FactorMode::kAll: return Cholesky<kNv, kNv>(L, nv, nv, ld, dinv);
+      case FactorMode::kInputsAndSchur: break;
     }
-    if (u_only) return Cholesky<kNu>(L, nu, ld, s.dinv.data());
-    if (!Cholesky<kNv>(L, nv, ld, s.dinv.data())) return false;
-    // Zero the strict upper triangle of L_xx and store U = L_xx', so that the solves
-    // can use both in whole-column (vectorised) products.
-    double* __restrict U = s.U.data();
-    double* __restrict Lx = L + nu * (ld + 1);
-    for (int c = 0; c < nx; ++c) {
-      for (int i = 0; i < c; ++i) Lx[i + c * ld] = 0.0;
-      for (int i = 0; i < nx; ++i) U[c + i * nx] = Lx[i + c * ld];
-    }
+    if (!Cholesky<kNv, kNu>(L, nv, nu, ld, dinv)) return false;
+    if constexpr (!kUsesInputPivots) MirrorSchur(s);  // InputPivotsFixed writes both triangles
     return true;
   }
 
-  static void Backward(Stage& s, const Stage* next, bool u_only) {
+  static void Backward(Stage& s, const Stage* next, FactorMode mode, double sigma_mu) {
     const int nv = Nv(s), nu = Nu(s), ld = Ld(s);
-    const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data(), *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     const double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data(), *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
-    double* __restrict wr = s.wr.data();
-    // r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
-    ForRows(s, [&](auto b, auto e) {
-      for (int i = b; i < e; ++i)
-        wr[i] = (rcl[i] + ll[i] * rl[i]) * itl[i] - (rcu[i] + lu[i] * ru[i]) * itu[i];
+    double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict wr = s.wr.data();
+    // Complementarity right-hand sides rc, then r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
+    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
+    const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
+    const bool corrector = sigma_mu >= 0.0;
+    ForRowBlocks(s, [&](auto tag, int i) {
+      using T = decltype(tag);
+      const T l_l = LoadAs<T>(ll + i), l_u = LoadAs<T>(lu + i);
+      T cl = LoadAs<T>(tl + i) * l_l, cu = LoadAs<T>(tu + i) * l_u;
+      if (corrector) {
+        cl = LoadAs<T>(ml + i) * (cl + LoadAs<T>(dtl + i) * LoadAs<T>(dll + i) - sigma_mu);
+        cu = LoadAs<T>(mu + i) * (cu + LoadAs<T>(dtu + i) * LoadAs<T>(dlu + i) - sigma_mu);
+      }
+      StoreAs(rcl + i, cl);
+      StoreAs(rcu + i, cu);
+      StoreAs(wr + i, (cl + l_l * LoadAs<T>(rl + i)) * LoadAs<T>(itl + i) -
+                          (cu + l_u * LoadAs<T>(ru + i)) * LoadAs<T>(itu + i));
     });
     double* __restrict l = s.lvec.data();
     const double* __restrict rv = s.rv.data();
     for (int i = 0; i < nv; ++i) l[i] = rv[i] + wr[i];
     RowsTransposeTimes(s, wr + nv, l);
     if (next != nullptr && s.nx1 > 0) {
-      const int n1 = Nx1(s);
+      const int n1 = Nx1(s), ld1 = next->ldv;
       double* __restrict t = s.tmp_nx1.data();
-      // t = L_{k+1,xx}' b̃ + l_{k+1,x};  l += [B A]' L_{k+1,xx} t = Mt t.
+      // t = P_{k+1} b̃ + p_{k+1};  l += [B A]' t.
       const double* ln = next->lvec.data() + next->nu;
       for (int c = 0; c < n1; ++c) t[c] = ln[c];
-      Gemv<kNx, kNx>(n1, n1, next->U.data(), n1, s.rb.data(), 1, t);
-      Gemv<kLd, kNx>(ld, n1, s.Mt.data(), ld, t, 1, l);
+      Gemv<kNx, kNx>(n1, n1, next->L.data() + next->nu * (ld1 + 1), ld1, s.rb.data(), 1, t);
+      Gemv<kLd, kNx>(ld, n1, s.ABt.data(), ld, t, 1, l);
     }
+    // l ← [L_uu⁻¹ l_u; p_k = l_x − L_xu L_uu⁻¹ l_u] (kAll: l ← L⁻¹ l; kInputsOnly: l_u only).
+    const double* L = s.L.data();
+    const double* dinv = s.dinv.data();
     if constexpr (kFixed) {
-      if (u_only) {
-        LowerSolveFixed<NU, kLd>(s.L.data(), s.dinv.data(), l);
-      } else {
-        LowerSolveFixed<NX + NU, kLd>(s.L.data(), s.dinv.data(), l);
+      switch (mode) {
+        case FactorMode::kInputsOnly: LowerSolveFixed<NU, kLd>(L, dinv, l); break;
+        case FactorMode::kAll: LowerSolveFixed<NX + NU, kLd>(L, dinv, l); break;
+        case FactorMode::kInputsAndSchur: LowerSolveFixed<NX + NU, kLd, NU>(L, dinv, l); break;
       }
-    } else if (u_only) {
-      LowerSolve(s.L.data(), s.dinv.data(), nu, ld, l);
     } else {
-      LowerSolve(s.L.data(), s.dinv.data(), nv, ld, l);
+      switch (mode) {
+        case FactorMode::kInputsOnly: LowerSolve(L, dinv, nu, ld, l, nu); break;
+        case FactorMode::kAll: LowerSolve(L, dinv, nv, ld, l, nv); break;
+        case FactorMode::kInputsAndSchur: LowerSolve(L, dinv, nv, ld, l, nu); break;
+      }
     }
   }
 
-  static void Forward(Stage& s, Stage* next, bool u_only) {
+  // need_dpi: compute Δπ (the predictor's is never used).
+  static void Forward(Stage& s, Stage* next, bool u_only, bool need_dpi, StepSums* sums) {
     const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s);
     double* __restrict dv = s.dv.data();
     const double* __restrict l = s.lvec.data();
@@ -549,16 +790,12 @@ struct RiccatiIpmSolver::StageKernels {
       const double* __restrict rb = s.rb.data();
       for (int i = 0; i < n1; ++i) dx1[i] = rb[i];
       Gemv<kNx, kNv>(n1, nv, s.AB.data(), n1, dv, 1, dx1);
-      // Δπ = L_{k+1,xx}(L_{k+1,xx}' Δx_{k+1} + l_{k+1,x}).
-      const double* ln = next->lvec.data() + next->nu;
-      double* __restrict t = s.tmp_nx1.data();
-      double* __restrict dpi = s.dpi.data();
-      for (int c = 0; c < n1; ++c) {
-        t[c] = ln[c];
-        dpi[c] = 0.0;
+      if (need_dpi) {  // Δπ = P_{k+1} Δx_{k+1} + p_{k+1}
+        const double* ln = next->lvec.data() + next->nu;
+        double* __restrict dpi = s.dpi.data();
+        for (int c = 0; c < n1; ++c) dpi[c] = ln[c];
+        Gemv<kNx, kNx>(n1, n1, next->L.data() + next->nu * (ld1 + 1), ld1, dx1, 1, dpi);
       }
-      Gemv<kNx, kNx>(n1, n1, next->U.data(), n1, dx1, 1, t);
-      Gemv<kNx, kNx>(n1, n1, next->L.data() + next->nu * (ld1 + 1), ld1, t, 1, dpi);
     }
     // Slack and multiplier steps.
     double* __restrict gv = s.gval.data();
@@ -567,17 +804,50 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
     const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     const double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
+    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
-    ForRows(s, [&](auto b, auto e) {
-      for (int i = b; i < e; ++i) {
-        const double a = ml[i] * (gv[i] + rl[i]);
-        const double b = mu[i] * (ru[i] - gv[i]);
-        dtl[i] = a;
-        dtu[i] = b;
-        dll[i] = -(rcl[i] + ll[i] * a) * itl[i];
-        dlu[i] = -(rcu[i] + lu[i] * b) * itu[i];
+    double alpha = sums->alpha, s1 = 0.0, s2 = 0.0;
+    Vec4 s1v = {0.0, 0.0, 0.0, 0.0}, s2v = s1v;
+    ForRowBlocks(s, [&](auto tag, int i) {
+      using T = decltype(tag);
+      const T g = LoadAs<T>(gv + i), t_l = LoadAs<T>(tl + i), t_u = LoadAs<T>(tu + i);
+      const T l_l = LoadAs<T>(ll + i), l_u = LoadAs<T>(lu + i);
+      const T a = LoadAs<T>(ml + i) * (g + LoadAs<T>(rl + i));
+      const T c = LoadAs<T>(mu + i) * (LoadAs<T>(ru + i) - g);
+      const T da = -(LoadAs<T>(rcl + i) + l_l * a) * LoadAs<T>(itl + i);
+      const T dc = -(LoadAs<T>(rcu + i) + l_u * c) * LoadAs<T>(itu + i);
+      StoreAs(dtl + i, a);
+      StoreAs(dtu + i, c);
+      StoreAs(dll + i, da);
+      StoreAs(dlu + i, dc);
+      // Absent sides have Δt = Δλ = 0 (and λ = 0): they add nothing.
+      const T p1 = (t_l * da + l_l * a) + (t_u * dc + l_u * c), p2 = a * da + c * dc;
+      if constexpr (std::is_same_v<T, double>) {
+        s1 += p1;
+        s2 += p2;
+        LimitStep(t_l, a, &alpha);
+        LimitStep(l_l, da, &alpha);
+        LimitStep(t_u, c, &alpha);
+        LimitStep(l_u, dc, &alpha);
+      } else {
+        s1v += p1;
+        s2v += p2;
+        // Divisions only where the current α would cross a bound (rare past the first
+        // rows): t + αΔt < 0 in some lane.
+        const T av = {alpha, alpha, alpha, alpha};
+        if (MinOf(Min(Min(t_l + av * a, l_l + av * da), Min(t_u + av * c, l_u + av * dc))) < 0.0) {
+          for (int m = 0; m < 4; ++m) {
+            LimitStep(t_l[m], a[m], &alpha);
+            LimitStep(l_l[m], da[m], &alpha);
+            LimitStep(t_u[m], c[m], &alpha);
+            LimitStep(l_u[m], dc[m], &alpha);
+          }
+        }
       }
     });
+    sums->alpha = alpha;
+    sums->s1 += s1 + Sum(s1v);
+    sums->s2 += s2 + Sum(s2v);
   }
 
   static void Residual(Stage& s, const double* prev_pi, const double* x_next, bool u_only,
@@ -618,27 +888,89 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
     double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
     double ineq = out->ineq, comp = 0.0, cmax = out->comp_max, lmax = out->lam_max;
-    ForRows(s, [&](auto b, auto e) {
-      for (int i = b; i < e; ++i) {
-        const double a = ml[i] * (gv[i] - lo[i] - tl[i]);
-        const double b = mu[i] * (up[i] - gv[i] - tu[i]);
-        rl[i] = a;
-        ru[i] = b;
-        ineq = std::max(ineq, std::max(std::abs(a), std::abs(b)));
-        // Absent sides have λ = 0, so their products vanish.
-        const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
+    Vec4 ineqv = {0.0, 0.0, 0.0, 0.0}, compv = ineqv, cmaxv = ineqv, lmaxv = ineqv;
+    ForRowBlocks(s, [&](auto tag, int i) {
+      using T = decltype(tag);
+      const T g = LoadAs<T>(gv + i), t_l = LoadAs<T>(tl + i), t_u = LoadAs<T>(tu + i);
+      const T l_l = LoadAs<T>(ll + i), l_u = LoadAs<T>(lu + i);
+      const T a = LoadAs<T>(ml + i) * (g - LoadAs<T>(lo + i) - t_l);
+      const T b = LoadAs<T>(mu + i) * (LoadAs<T>(up + i) - g - t_u);
+      StoreAs(rl + i, a);
+      StoreAs(ru + i, b);
+      // Absent sides have λ = 0, so their products vanish.
+      const T pl = t_l * l_l, pu = t_u * l_u;
+      const T in = Max(Abs(a), Abs(b)), cm = Max(pl, pu), lm = Max(Abs(l_l), Abs(l_u));
+      if constexpr (std::is_same_v<T, double>) {
+        ineq = std::max(ineq, in);
         comp += pl + pu;
-        cmax = std::max(cmax, std::max(pl, pu));
-        lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
+        cmax = std::max(cmax, cm);
+        lmax = std::max(lmax, lm);
+      } else {
+        ineqv = Max(ineqv, in);
+        compv += pl + pu;
+        cmaxv = Max(cmaxv, cm);
+        lmaxv = Max(lmaxv, lm);
       }
     });
-    out->ineq = ineq;
-    out->comp += comp;
-    out->comp_max = cmax;
-    out->lam_max = lmax;
+    out->ineq = std::max(ineq, MaxOf(ineqv));
+    out->comp += comp + Sum(compv);
+    out->comp_max = std::max(cmax, MaxOf(cmaxv));
+    out->lam_max = std::max(lmax, MaxOf(lmaxv));
   }
 
-  static constexpr KernelTable kTable{&Factor, &Backward, &Forward, &Residual};
+  // The step of length α from the Newton direction; residuals scaled by f; gathers the
+  // comp, comp_max, lam_max and v_max of `out` at the new point.
+  static void TakeStep(Stage& s, double alpha, double f, ResidualNorms* out) {
+    Axpy(s.nx1, alpha, s.dpi.data(), s.pi.data());
+    double* __restrict v = s.v.data();
+    double* __restrict rv = s.rv.data();
+    double* __restrict rb = s.rb.data();
+    const double* __restrict dv = s.dv.data();
+    double vmax = out->v_max;
+    for (int i = 0; i < Nv(s); ++i) {
+      v[i] += alpha * dv[i];
+      rv[i] *= f;
+      vmax = std::max(vmax, std::abs(v[i]));
+    }
+    for (int i = 0; i < s.nx1; ++i) rb[i] *= f;
+    out->v_max = vmax;
+    double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
+    double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
+    const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data();
+    const double *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
+    double comp = 0.0, cmax = out->comp_max, lmax = out->lam_max;
+    Vec4 compv = {0.0, 0.0, 0.0, 0.0}, cmaxv = compv, lmaxv = compv;
+    ForRowBlocks(s, [&](auto tag, int i) {
+      using T = decltype(tag);
+      const T t_l = LoadAs<T>(tl + i) + alpha * LoadAs<T>(dtl + i);
+      const T t_u = LoadAs<T>(tu + i) + alpha * LoadAs<T>(dtu + i);
+      const T l_l = LoadAs<T>(ll + i) + alpha * LoadAs<T>(dll + i);
+      const T l_u = LoadAs<T>(lu + i) + alpha * LoadAs<T>(dlu + i);
+      StoreAs(tl + i, t_l);
+      StoreAs(tu + i, t_u);
+      StoreAs(ll + i, l_l);
+      StoreAs(lu + i, l_u);
+      StoreAs(rl + i, f * LoadAs<T>(rl + i));
+      StoreAs(ru + i, f * LoadAs<T>(ru + i));
+      const T pl = t_l * l_l, pu = t_u * l_u;
+      const T cm = Max(pl, pu), lm = Max(Abs(l_l), Abs(l_u));
+      if constexpr (std::is_same_v<T, double>) {
+        comp += pl + pu;
+        cmax = std::max(cmax, cm);
+        lmax = std::max(lmax, lm);
+      } else {
+        compv += pl + pu;
+        cmaxv = Max(cmaxv, cm);
+        lmaxv = Max(lmaxv, lm);
+      }
+    });
+    out->comp += comp + Sum(compv);
+    out->comp_max = std::max(cmax, MaxOf(cmaxv));
+    out->lam_max = std::max(lmax, MaxOf(lmaxv));
+  }
+
+  static constexpr KernelTable kTable{&Factor, &Backward, &Forward, &Residual, &TakeStep};
 };
 
 template <int NX, int NU>
@@ -669,6 +1001,7 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
   settings_ = settings;
   const int n = static_cast<int>(qp.stages.size());
   stages_.assign(n, Stage{});
+  Eigen::Index scratch_size = 0;
   for (int k = 0; k < n; ++k) {
     const OcpStage& q = qp.stages[k];
     Stage& s = stages_[k];
@@ -683,8 +1016,10 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.AB.setZero(s.nx1, s.nv);
     s.ABt.setZero(s.ldv, s.nx1);
     s.L.setZero(s.ldv, s.nv);
-    s.Mt.setZero(s.ldv, s.nx1);
-    s.U.setZero(s.nx, s.nx);
+    s.ab_start.assign(s.nv + 1, 0);
+    s.ab_row.assign(static_cast<size_t>(s.nv) * s.nx1, 0);
+    s.ab_val.assign(static_cast<size_t>(s.nv) * s.nx1, 0.0);
+    scratch_size = std::max(scratch_size, static_cast<Eigen::Index>(s.ldv) * s.nx1);
     s.g_cnt.assign(s.ng, 0);
     s.g_col.assign(static_cast<size_t>(s.ng) * s.nv, 0);
     s.g_val.assign(static_cast<size_t>(s.ng) * s.nv, 0.0);
@@ -700,6 +1035,7 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
       v->setZero(s.nr);
     ChooseKernels(s);
   }
+  scratch_.setZero(scratch_size);
   solution_.Resize(qp);
   have_previous_ = false;
   info_ = SolveInfo{};
@@ -936,7 +1272,10 @@ RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {
       default: bad |= LoadStageData<Eigen::Dynamic, Eigen::Dynamic>(q, s); break;
     }
     if (nv > 0) grad_norm = std::max(grad_norm, s.g.lpNorm<Eigen::Infinity>());
-    if (s.nx1 > 0) b_norm = std::max(b_norm, s.b.lpNorm<Eigen::Infinity>());
+    if (s.nx1 > 0) {
+      b_norm = std::max(b_norm, s.b.lpNorm<Eigen::Infinity>());
+      CompressDynamics(s);
+    }
     // Rows [u bounds; x bounds; general rows]; a fixed x_0's bounds are ignored.
     const double m = equality_margin_;
     double *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
@@ -971,6 +1310,25 @@ RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {
   if (bad || bounds.nan) return LoadResult::kNonFinite;
   if (bounds.crossed) return LoadResult::kCrossedBounds;
   return LoadResult::kLoaded;
+}
+
+void RiccatiIpmSolver::CompressDynamics(Stage& s) {
+  // Branch-free, as the general rows in Load(): a zero is written, then overwritten.
+  const int nx1 = s.nx1;
+  int* __restrict row = s.ab_row.data();
+  double* __restrict val = s.ab_val.data();
+  int nnz = 0;
+  for (int j = 0; j < s.nv; ++j) {
+    s.ab_start[j] = nnz;
+    const double* __restrict a = s.AB.data() + static_cast<Eigen::Index>(j) * nx1;
+    for (int p = 0; p < nx1; ++p) {
+      row[nnz] = p;
+      val[nnz] = a[p];
+      nnz += a[p] != 0.0;
+    }
+  }
+  s.ab_start[s.nv] = nnz;
+  s.ab_sparse = 2 * nnz <= s.nv * nx1;
 }
 
 void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
@@ -1074,36 +1432,13 @@ void RiccatiIpmSolver::Residuals(double* stat, double* eq, double* ineq) {
   *ineq = norms.ineq;
 }
 
-void RiccatiIpmSolver::ScaleResiduals(double f) {
-  double comp = 0.0, cmax = 0.0, lmax = 0.0, vmax = 0.0;
-  for (Stage& s : stages_) {
-    double* __restrict rv = s.rv.data();
-    double* __restrict rb = s.rb.data();
-    double* __restrict rl = s.rl.data();
-    double* __restrict ru = s.ru.data();
-    const double* __restrict v = s.v.data();
-    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
-    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
-    for (int i = 0; i < s.nv; ++i) {
-      rv[i] *= f;
-      vmax = std::max(vmax, std::abs(v[i]));
-    }
-    for (int i = 0; i < s.nx1; ++i) rb[i] *= f;
-    ForRowRanges(s, [&](int b, int e) {
-      for (int i = b; i < e; ++i) {
-        rl[i] *= f;
-        ru[i] *= f;
-        const double pl = tl[i] * ll[i], pu = tu[i] * lu[i];
-        comp += pl + pu;
-        cmax = std::max(cmax, std::max(pl, pu));
-        lmax = std::max(lmax, std::max(std::abs(ll[i]), std::abs(lu[i])));
-      }
-    });
-  }
-  comp_max_ = cmax;
-  lam_max_ = lmax;
-  v_max_ = vmax;
-  mu_ = num_sides_ ? comp / num_sides_ : 0.0;
+void RiccatiIpmSolver::Step(double alpha, double f) {
+  ResidualNorms norms;
+  for (Stage& s : stages_) s.kernels->step(s, alpha, f, &norms);
+  comp_max_ = norms.comp_max;
+  lam_max_ = norms.lam_max;
+  v_max_ = norms.v_max;
+  mu_ = num_sides_ ? norms.comp / num_sides_ : 0.0;
 }
 
 bool RiccatiIpmSolver::Factorise() {
@@ -1112,19 +1447,26 @@ bool RiccatiIpmSolver::Factorise() {
   for (int k = n - 1; k >= 0; --k) {
     Stage& s = stages_[k];
     const Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    if (!s.kernels->factor(s, next, reg, k == 0 && fixed_x0_)) return false;
+    const FactorMode mode = k > 0       ? FactorMode::kInputsAndSchur
+                            : fixed_x0_ ? FactorMode::kInputsOnly
+                                        : FactorMode::kAll;
+    if (!s.kernels->factor(s, next, reg, mode, scratch_.data())) return false;
   }
   return true;
 }
 
-// Solves the Newton system for the current rcl/rcu (complementarity right-hand sides),
-// writing dv, dpi, dt, dλ.
-void RiccatiIpmSolver::SolveNewton() {
+// Solves the Newton system with the predictor's (sigma_mu < 0) or the corrector's
+// complementarity right-hand sides, writing dv, dt, dλ and, with need_dpi, dpi; returns
+// the step-length sums (StepSums).
+RiccatiIpmSolver::StepSums RiccatiIpmSolver::SolveNewton(bool need_dpi, double sigma_mu) {
   const int n = static_cast<int>(stages_.size());
   for (int k = n - 1; k >= 0; --k) {
     Stage& s = stages_[k];
     const Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    s.kernels->backward(s, next, k == 0 && fixed_x0_);
+    const FactorMode mode = k > 0       ? FactorMode::kInputsAndSchur
+                            : fixed_x0_ ? FactorMode::kInputsOnly
+                                        : FactorMode::kAll;
+    s.kernels->backward(s, next, mode, sigma_mu);
   }
   Stage& first = stages_[0];
   if (fixed_x0_) {
@@ -1134,29 +1476,13 @@ void RiccatiIpmSolver::SolveNewton() {
     LowerTransposeSolve(first.L.data() + first.nu * (first.ldv + 1), first.dinv.data() + first.nu,
                         first.nx, first.ldv, first.dv.data() + first.nu);
   }
+  StepSums sums;
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
     Stage* next = (k + 1 < n) ? &stages_[k + 1] : nullptr;
-    s.kernels->forward(s, next, k == 0 && fixed_x0_);
+    s.kernels->forward(s, next, k == 0 && fixed_x0_, need_dpi, &sums);
   }
-}
-
-double RiccatiIpmSolver::MaxStep() const {
-  // Absent sides have Δt = Δλ = 0, so no masks are needed.
-  double alpha = 1.0;
-  for (const Stage& s : stages_) {
-    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
-    const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
-    ForRowRanges(s, [&](int b, int e) {
-      for (int i = b; i < e; ++i) {
-        if (dtl[i] < 0) alpha = std::min(alpha, -tl[i] / dtl[i]);
-        if (dll[i] < 0) alpha = std::min(alpha, -ll[i] / dll[i]);
-        if (dtu[i] < 0) alpha = std::min(alpha, -tu[i] / dtu[i]);
-        if (dlu[i] < 0) alpha = std::min(alpha, -lu[i] / dlu[i]);
-      }
-    });
-  }
-  return alpha;
+  return sums;
 }
 
 void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
@@ -1327,8 +1653,7 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
     if (residual_scale < 0.0 || since_refresh >= kResidualRefresh) {
       Residuals(&stat, &eq, &ineq);
       since_refresh = 0;
-    } else {
-      ScaleResiduals(residual_scale);
+    } else {  // Step() has scaled the residuals and gathered μ, max tλ, max λ, max |v|
       stat *= residual_scale;
       eq *= residual_scale;
       ineq *= residual_scale;
@@ -1372,55 +1697,21 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
         break;
       }
     }
-    // Predictor (affine scaling) step.
-    for (Stage& s : stages_) {
-      ForRowRanges(s, [&](int b, int e) {
-        const int n = e - b;
-        ComplementarityRhs(n, nullptr, s.tl.data() + b, s.ll.data() + b, nullptr, nullptr, 0.0, s.rcl.data() + b);
-        ComplementarityRhs(n, nullptr, s.tu.data() + b, s.lu.data() + b, nullptr, nullptr, 0.0, s.rcu.data() + b);
-      });
-    }
-    SolveNewton();
-    double alpha = MaxStep();
+    // Predictor (affine scaling) step; without any side it is the step.
+    const StepSums predictor = SolveNewton(/*need_dpi=*/num_sides_ == 0, /*sigma_mu=*/-1.0);
+    double alpha = predictor.alpha;
     if (num_sides_ > 0) {
-      double mu_aff = 0;
-      for (const Stage& s : stages_) {
-        ForRowRanges(s, [&](int b, int e) {
-          const int n = e - b;
-          mu_aff += StepComplementarity(n, alpha, s.tl.data() + b, s.ll.data() + b, s.dtl.data() + b, s.dll.data() + b) +
-                    StepComplementarity(n, alpha, s.tu.data() + b, s.lu.data() + b, s.dtu.data() + b, s.dlu.data() + b);
-        });
-      }
-      mu_aff /= num_sides_;
+      // μ after the predictor's longest step: Σ (t + αΔt)(λ + αΔλ) / sides.
+      const double mu_aff = mu_ + alpha * (predictor.s1 + alpha * predictor.s2) / num_sides_;
       const double ratio = std::clamp(mu_aff / std::max(mu_, 1e-300), 0.0, 1.0);
       // Centring target σμ, floored at a tenth of the μ tolerance so that λ/t does not
       // grow far past what the termination test needs.
       const double sigma_mu = std::max(ratio * ratio * ratio * mu_, 0.1 * eps_mu);
       // Corrector: rc = tλ + Δt_aff Δλ_aff − σμ (the factorisation is reused).
-      for (Stage& s : stages_) {
-        ForRowRanges(s, [&](int b, int e) {
-          const int n = e - b;
-          ComplementarityRhs(n, s.ml.data() + b, s.tl.data() + b, s.ll.data() + b, s.dtl.data() + b,
-                             s.dll.data() + b, sigma_mu, s.rcl.data() + b);
-          ComplementarityRhs(n, s.mu.data() + b, s.tu.data() + b, s.lu.data() + b, s.dtu.data() + b,
-                             s.dlu.data() + b, sigma_mu, s.rcu.data() + b);
-        });
-      }
-      SolveNewton();
-      alpha = std::min(1.0, tau * MaxStep());
-    }
-    for (Stage& s : stages_) {
-      Axpy(s.nv, alpha, s.dv.data(), s.v.data());
-      Axpy(s.nx1, alpha, s.dpi.data(), s.pi.data());
-      ForRowRanges(s, [&](int b, int e) {
-        const int n = e - b;
-        Axpy(n, alpha, s.dtl.data() + b, s.tl.data() + b);
-        Axpy(n, alpha, s.dtu.data() + b, s.tu.data() + b);
-        Axpy(n, alpha, s.dll.data() + b, s.ll.data() + b);
-        Axpy(n, alpha, s.dlu.data() + b, s.lu.data() + b);
-      });
+      alpha = std::min(1.0, tau * SolveNewton(/*need_dpi=*/true, sigma_mu).alpha);
     }
     if (residual_scale >= 0.0) residual_scale = 1.0 - alpha;
+    Step(alpha, residual_scale >= 0.0 ? residual_scale : 1.0);
     if (alpha < settings_.min_step) {
       if (++stall >= settings_.max_stall_iterations) {
         Residuals(&stat, &eq, &ineq);
