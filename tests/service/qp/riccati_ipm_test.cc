@@ -345,6 +345,11 @@ TEST(RiccatiIpmTest, EveryFieldIsCheckedAndABadSolveLeavesNothingBehind) {
     for (const auto* vs : {&s.x, &s.u, &s.pi, &s.y_g, &s.y_bx, &s.y_bu})
       for (const Eigen::VectorXd& v : *vs) EXPECT_TRUE((v.array() == 0.0).all()) << what;
   };
+  // `qp` (good with one bad entry) is refused as non-finite, and nothing is left behind.
+  auto expect_non_finite = [&](const OcpQp& qp, const std::string& what) {
+    EXPECT_EQ(ipm.Solve(qp), SolveStatus::kNonFiniteInput) << what;
+    expect_zeroed(what);
+  };
   auto expect_recovers = [&](const std::string& what) {
     ASSERT_EQ(ipm.Solve(good), SolveStatus::kSolved) << what;
     EXPECT_EQ(ipm.info().iterations, reference.info().iterations) << what;
@@ -372,18 +377,14 @@ TEST(RiccatiIpmTest, EveryFieldIsCheckedAndABadSolveLeavesNothingBehind) {
         Eigen::MatrixXd& m = qp.stages[k].*field;
         if (m.size() == 0) continue;
         m(m.rows() - 1, m.cols() - 1) = bad;
-        const std::string what = std::string(name) + " at stage " + std::to_string(k);
-        EXPECT_EQ(ipm.Solve(qp), SolveStatus::kNonFiniteInput) << what;
-        expect_zeroed(what);
+        expect_non_finite(qp, std::string(name) + " at stage " + std::to_string(k));
       }
       for (const auto& [name, field] : vectors) {
         OcpQp qp = good;
         Eigen::VectorXd& v = qp.stages[k].*field;
         if (v.size() == 0) continue;
         v[v.size() - 1] = bad;
-        const std::string what = std::string(name) + " at stage " + std::to_string(k);
-        EXPECT_EQ(ipm.Solve(qp), SolveStatus::kNonFiniteInput) << what;
-        expect_zeroed(what);
+        expect_non_finite(qp, std::string(name) + " at stage " + std::to_string(k));
       }
     }
     for (const auto& [name, field] : bounds) {
@@ -391,9 +392,7 @@ TEST(RiccatiIpmTest, EveryFieldIsCheckedAndABadSolveLeavesNothingBehind) {
       Eigen::VectorXd& v = qp.stages[k].*field;
       if (v.size() == 0) continue;
       v[v.size() - 1] = nan;
-      const std::string what = std::string(name) + " NaN at stage " + std::to_string(k);
-      EXPECT_EQ(ipm.Solve(qp), SolveStatus::kNonFiniteInput) << what;
-      expect_zeroed(what);
+      expect_non_finite(qp, std::string(name) + " NaN at stage " + std::to_string(k));
       // ±Inf on the side it belongs to is an absent side, not an error.
       v[v.size() - 1] = name[0] == 'l' ? -inf : inf;
       EXPECT_TRUE(IsSolved(ipm.Solve(qp))) << name << " infinite at stage " << k;
