@@ -533,10 +533,12 @@ struct RiccatiIpmSolver::StageKernels {
 
   // Lower triangle of L(:, 0:ncol) += [B A]' P [B A], P = P_{k+1} (n1×n1, both triangles,
   // leading dimension ldp). W (scratch) = [B A]' P, ld×n1.
-  // from_h (fixed sizes, sparse [B A] only): L(:, 0:ncol) = H(:, 0:ncol) + ..., so that L
-  // need not be copied from H first.
+  // What the cost-to-go product starts from: L itself (+=), or, with fixed sizes and
+  // sparse [B A] only, H or zero (L(:, 0:ncol) = H(:, 0:ncol) + ..., or = ...), so that L
+  // need not be initialised first.
+  enum class Start { kL, kH, kZero };
   static void AddCostToGo(const Stage& s, const double* __restrict P, int ldp, int ncol,
-                          double* __restrict W, double* __restrict L, bool from_h) {
+                          double* __restrict W, double* __restrict L, Start start) {
     const int nv = Nv(s), ld = Ld(s), n1 = Nx1(s);
     const double* __restrict ABt = s.ABt.data();
     if (s.ab_sparse) {
@@ -597,8 +599,10 @@ struct RiccatiIpmSolver::StageKernels {
         if constexpr (kFixed) {  // the whole column in registers (upper part: never read)
           constexpr int kBlocks = kLd / 4;
           Vec4 acc[kBlocks];
-          const double* __restrict init = (from_h ? s.H.data() : L) + j * ld;
-          Unroll<0, kBlocks>([&](auto bc) { acc[bc] = Load4(init + 4 * bc); });
+          const double* __restrict init = (start == Start::kH ? s.H.data() : L) + j * ld;
+          Unroll<0, kBlocks>([&](auto bc) {
+            acc[bc] = start == Start::kZero ? Vec4{0.0, 0.0, 0.0, 0.0} : Load4(init + 4 * bc);
+          });
           for (int a = 0; a < cnt; ++a) {
             const double f = val[a];
             const Vec4 fv = {f, f, f, f};
@@ -663,9 +667,11 @@ struct RiccatiIpmSolver::StageKernels {
     const bool inputs_only = mode == FactorMode::kInputsOnly;
     const bool has_next = next != nullptr && s.nx1 > 0;
     // Z = H + [B A]'P[B A] + diag(reg + σ) + Σ σ_r g_r g_r'. The sparse fixed-size product
-    // writes its columns of L from H itself (the columns a mode reads).
-    const bool from_h = kFixed && NX % 4 == 0 && has_next && s.ab_sparse;
-    if (!from_h) {
+    // writes its columns of L (those the mode reads) from H itself, or, with a diagonal H,
+    // from zero, the diagonal of H being added below (then H is not read at all).
+    const bool fused = kFixed && NX % 4 == 0 && has_next && s.ab_sparse;
+    const bool add_hdiag = fused && s.h_diagonal;
+    if (!fused) {
       const double* __restrict H = s.H.data();
       for (int j = 0; j < nv; ++j)
         for (int i = 0; i < nv; ++i) L[i + j * ld] = H[i + j * ld];
@@ -673,9 +679,10 @@ struct RiccatiIpmSolver::StageKernels {
     if (has_next) {
       const int ld1 = next->ldv;
       AddCostToGo(s, next->L.data() + next->nu * (ld1 + 1), ld1, inputs_only ? nu : nv, scratch,
-                  L, from_h);
+                  L, !fused ? Start::kL : add_hdiag ? Start::kZero : Start::kH);
     }
-    for (int j = 0; j < nv; ++j) L[j + j * ld] += reg + sigma[j];
+    const double* __restrict hdiag = s.hdiag.data();
+    for (int j = 0; j < nv; ++j) L[j + j * ld] += reg + sigma[j] + (add_hdiag ? hdiag[j] : 0.0);
     // General rows: Σ σ_r g_r g_r' (lower triangle; columns ascend within a row).
     for (int r = 0; r < s.ng; ++r) {
       const double w = sigma[nv + r];
@@ -863,7 +870,12 @@ struct RiccatiIpmSolver::StageKernels {
     });
     for (int i = 0; i < nv; ++i) rv[i] = g[i] + y[i];
     RowsTransposeTimes(s, y + nv, rv);
-    Gemv<kLd, kNv>(ld, nv, H, ld, v, 1, rv);
+    if (s.h_diagonal) {
+      const double* __restrict hdiag = s.hdiag.data();
+      for (int i = 0; i < nv; ++i) rv[i] += hdiag[i] * v[i];
+    } else {
+      Gemv<kLd, kNv>(ld, nv, H, ld, v, 1, rv);
+    }
     if (s.nx1 > 0) {
       const int n1 = Nx1(s);
       Gemv<kLd, kNx>(ld, n1, s.ABt.data(), ld, s.pi.data(), 1, rv);
@@ -1013,6 +1025,7 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.nr = s.nv + s.ng;
     s.ldv = RoundUp4(s.nv);
     s.H.setZero(s.ldv, s.nv);
+    s.hdiag.setZero(s.nv);
     s.AB.setZero(s.nx1, s.nv);
     s.ABt.setZero(s.ldv, s.nx1);
     s.L.setZero(s.ldv, s.nv);
@@ -1209,6 +1222,16 @@ int RiccatiIpmSolver::LoadStageData(const OcpStage& q, Stage& s) {
     for (int i = 0; i < nu; ++i) h[i] = S[i + c * nu];
     for (int i = 0; i < nx; ++i) h[nu + i] = Q[i + c * nx];
   }
+  // A diagonal H (the usual MPC weights: diagonal Q and R, S = 0) is also kept as its
+  // diagonal, which the iteration then uses instead of H.
+  double* __restrict hdiag = s.hdiag.data();
+  int off_diagonal = 0;
+  for (int j = 0; j < nv; ++j) {
+    const double* __restrict h = H + j * ld;
+    for (int i = 0; i < nv; ++i) off_diagonal |= (i != j) & (h[i] != 0.0);
+    hdiag[j] = h[j];
+  }
+  s.h_diagonal = off_diagonal == 0;
   double* __restrict g = s.g.data();
   for (int i = 0; i < nu; ++i) g[i] = r[i];
   for (int i = 0; i < nx; ++i) g[nu + i] = qv[i];

@@ -106,6 +106,8 @@ class RiccatiIpmSolver {
     int r1 = 0, r2 = 0;
     bool state_rows_neutral = false;  // rows [nu, nv) hold the neutral values (see Load())
     Eigen::MatrixXd H;    // ldv×nv stage Hessian [R S; S' Q] (rows >= nv zero).
+    Eigen::VectorXd hdiag;     // its diagonal
+    bool h_diagonal = false;   // H has no nonzero off its diagonal (set by Load())
     Eigen::MatrixXd AB;   // nx1×nv [B A].
     Eigen::MatrixXd ABt;  // ldv×nx1 [B A]'.
     // ldv×nv: the stage matrix Z after its first nu pivots: columns [0, nu) hold the
