@@ -12,8 +12,10 @@
 //     factorisation of a state block is needed; the forward pass recovers Δu, Δx, Δπ;
 //   - the factorisation is shared by the predictor and the corrector solve.
 // A fixed x_0 stays at x0 (Δx_0 = 0; only the u_0 block of stage 0 is factored); a free
-// x_0 is solved from P_0 (stage 0's whole Z_0 is factored). Stages may have nu_k = 0. A row or bound with lower == upper
-// (an equality, which has no interior) is widened to ±0.1·eps_abs around its value.
+// x_0 is solved from P_0 (stage 0's whole Z_0 is factored). Stages may have nu_k = 0. A
+// diagonal [R S; S' Q] (the MPC's weights) is used as its diagonal. A row or bound with
+// lower == upper (an equality, which has no interior) is widened to ±0.1·eps_abs around
+// its value.
 //
 // Termination: ‖stationarity‖∞, ‖dynamics‖∞ and ‖row − bound − slack‖∞ below
 // eps_abs + eps_rel·(data norm), and the largest complementarity product t·λ below
