@@ -367,6 +367,20 @@ inline void Gemv(int m_rt, int n_rt, const double* __restrict A, int lda,
   }
 }
 
+// Appends the nonzeros of x[0], x[stride], ..., x[(n − 1)·stride] to (idx, val) at
+// position count, with indices first + j; returns the new count. Branch-free: every
+// entry is written, and the count advances only past a nonzero.
+inline int AppendNonzeros(const double* __restrict x, int n, int stride, int first,
+                          int* __restrict idx, double* __restrict val, int count) {
+  for (int j = 0; j < n; ++j) {
+    const double a = x[j * stride];
+    idx[count] = first + j;
+    val[count] = a;
+    count += a != 0.0;
+  }
+  return count;
+}
+
 // Element-wise loops of the iteration, on restrict pointers so that they vectorise.
 void Axpy(int n, double alpha, const double* __restrict dx, double* __restrict x) {
   for (int i = 0; i < n; ++i) x[i] += alpha * dx[i];
@@ -1246,29 +1260,15 @@ int RiccatiIpmSolver::LoadStageData(const OcpStage& q, Stage& s) {
     for (int c = 0; c < nx1; ++c)
       for (int i = 0; i < nv; ++i) ABt[i + c * ld] = AB[c + i * nx1];
   }
-  // General rows [D C] by row, columns ascending. Branch-free, the count in a register: a
-  // zero is written, then overwritten. An all-zero C (the MPC's rows act on inputs only)
-  // is found by one contiguous pass and then not scanned by row.
+  // General rows [D C] by row, columns ascending. An all-zero C (the MPC's rows act on
+  // inputs only) is found by one contiguous pass and then not scanned by row.
   int c_nonzero = 0;
   for (int i = 0; i < ng * nx; ++i) c_nonzero |= (C[i] != 0.0);
   for (int row = 0; row < ng; ++row) {
     int* __restrict gc = &s.g_col[static_cast<size_t>(row) * nv];
     double* __restrict gv = &s.g_val[static_cast<size_t>(row) * nv];
-    int cnt = 0;
-    for (int j = 0; j < nu; ++j) {
-      const double x = D[row + j * ng];
-      gc[cnt] = j;
-      gv[cnt] = x;
-      cnt += x != 0.0;
-    }
-    if (c_nonzero) {
-      for (int j = 0; j < nx; ++j) {
-        const double x = C[row + j * ng];
-        gc[cnt] = nu + j;
-        gv[cnt] = x;
-        cnt += x != 0.0;
-      }
-    }
+    int cnt = AppendNonzeros(D + row, nu, ng, 0, gc, gv, 0);
+    if (c_nonzero) cnt = AppendNonzeros(C + row, nx, ng, nu, gc, gv, cnt);
     s.g_cnt[row] = cnt;
   }
   return NonFinite(times_zero);
@@ -1336,19 +1336,12 @@ RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {
 }
 
 void RiccatiIpmSolver::CompressDynamics(Stage& s) {
-  // Branch-free, as the general rows in Load(): a zero is written, then overwritten.
   const int nx1 = s.nx1;
-  int* __restrict row = s.ab_row.data();
-  double* __restrict val = s.ab_val.data();
   int nnz = 0;
   for (int j = 0; j < s.nv; ++j) {
     s.ab_start[j] = nnz;
-    const double* __restrict a = s.AB.data() + static_cast<Eigen::Index>(j) * nx1;
-    for (int p = 0; p < nx1; ++p) {
-      row[nnz] = p;
-      val[nnz] = a[p];
-      nnz += a[p] != 0.0;
-    }
+    nnz = AppendNonzeros(s.AB.data() + static_cast<Eigen::Index>(j) * nx1, nx1, 1, 0,
+                         s.ab_row.data(), s.ab_val.data(), nnz);
   }
   s.ab_start[s.nv] = nnz;
   s.ab_sparse = 2 * nnz <= s.nv * nx1;
