@@ -492,28 +492,12 @@ struct RiccatiIpmSolver::StageKernels {
 
   static constexpr int kLd = kFixed ? RoundUp4(NX + NU) : Eigen::Dynamic;
 
-  // Calls f(b, e) for the row ranges the iteration visits, [0, r1) and [r2, nr). In the
-  // fixed-size kernels with the MPC's rows (no state bound, ng = 4 nu / 3: a friction
-  // pyramid per stance leg) both ranges are compile-time constants, so the row loops
-  // have fixed trip counts.
-  template <typename F>
-  static void ForRows(const Stage& s, F&& f) {
-    if constexpr (kFixed) {
-      constexpr int kNg = 4 * NU / 3;
-      if (s.r1 == NU && s.r2 == NX + NU && s.ng == kNg) {
-        f(std::integral_constant<int, 0>{}, std::integral_constant<int, NU>{});
-        f(std::integral_constant<int, NX + NU>{}, std::integral_constant<int, NX + NU + kNg>{});
-        return;
-      }
-    }
-    ForRowRanges(s, f);
-  }
-
-  // Calls f(T{}, i) for the rows the iteration visits: with the MPC's rows (as ForRows)
-  // in blocks of four (T = Vec4, rows i..i+3), the first range rounded up to a multiple
-  // of four (the extra rows are state rows with the neutral values of absent sides,
-  // which every row loop leaves as they are and which add nothing to its sums); else
-  // one row at a time (T = double).
+  // Calls f(T{}, i) for the rows the iteration visits, [0, r1) and [r2, nr). With the
+  // MPC's rows (no state bound, ng = 4 nu / 3: a friction pyramid per stance leg) both
+  // ranges are compile-time constants, taken in blocks of four (T = Vec4, rows i..i+3),
+  // the first rounded up to a multiple of four (the extra rows are state rows with the
+  // neutral values of absent sides, which every row loop leaves as they are and which
+  // add nothing to its sums); else one row at a time (T = double).
   template <typename F>
   static void ForRowBlocks(const Stage& s, F&& f) {
     if constexpr (kFixed) {
@@ -879,8 +863,9 @@ struct RiccatiIpmSolver::StageKernels {
     const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data(), *__restrict g = s.g.data(), *__restrict H = s.H.data();
     for (int i = 0; i < nv; ++i) gv[i] = v[i];
     RowsTimes(s, v, gv + nv);
-    ForRows(s, [&](auto b, auto e) {  // y = λ_u − λ_l per row
-      for (int i = b; i < e; ++i) y[i] = lu[i] - ll[i];
+    ForRowBlocks(s, [&](auto tag, int i) {  // y = λ_u − λ_l per row
+      using T = decltype(tag);
+      StoreAs(y + i, LoadAs<T>(lu + i) - LoadAs<T>(ll + i));
     });
     for (int i = 0; i < nv; ++i) rv[i] = g[i] + y[i];
     RowsTransposeTimes(s, y + nv, rv);
@@ -1395,13 +1380,7 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
     const double* __restrict v = s.v.data();
     double* __restrict gv = s.gval.data();
     for (int i = 0; i < nv; ++i) gv[i] = v[i];
-    for (int r = 0; r < s.ng; ++r) {
-      const int* col = &s.g_col[static_cast<size_t>(r) * nv];
-      const double* val = &s.g_val[static_cast<size_t>(r) * nv];
-      double acc = 0.0;
-      for (int a = 0; a < s.g_cnt[r]; ++a) acc += val[a] * v[col[a]];
-      gv[nv + r] = acc;
-    }
+    StageKernels<Eigen::Dynamic, Eigen::Dynamic>::RowsTimes(s, v, gv + nv);
     const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
     const double *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
     double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
@@ -1509,7 +1488,7 @@ void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
     const int nu = s.nu, nx = s.nx, nv = s.nv, ng = s.ng, ld = s.ldv;
-    const double *__restrict v = s.v.data(), *__restrict g = s.g.data();
+    const double* __restrict v = s.v.data();
     const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
     double *__restrict x = solution_.x[k].data(), *__restrict u = solution_.u[k].data();
     double *__restrict y_bu = solution_.y_bu[k].data(), *__restrict y_bx = solution_.y_bx[k].data();
@@ -1528,53 +1507,15 @@ void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
       double* __restrict out = solution_.pi[k].data();
       for (int i = 0; i < s.nx1; ++i) out[i] = pi[i];
     }
-    // Objective ½ v'Hv + g'v. H v over whole padded columns (H's rows nv..ld are zero; ld
-    // is a multiple of 4) into tmp_nv (ld entries), each row's sum in a register, in order
-    // over the columns; 12 or 8 rows at a time, so that several sums are in flight.
-    const double* __restrict H = s.H.data();
+    // Objective ½ v'Hv + g'v; H v over whole padded columns (H's rows nv..ld are zero).
     double* __restrict hv = s.tmp_nv.data();
-    for (int i = 0; i < ld;) {
-      if (ld - i >= 12) {
-        Vec4 a0 = zero, a1 = zero, a2 = zero;
-        for (int j = 0; j < nv; ++j) {
-          const double* __restrict h = H + j * ld + i;
-          a0 += Load4(h) * v[j];
-          a1 += Load4(h + 4) * v[j];
-          a2 += Load4(h + 8) * v[j];
-        }
-        Store4(hv + i, a0);
-        Store4(hv + i + 4, a1);
-        Store4(hv + i + 8, a2);
-        i += 12;
-      } else if (ld - i >= 8) {
-        Vec4 a0 = zero, a1 = zero;
-        for (int j = 0; j < nv; ++j) {
-          const double* __restrict h = H + j * ld + i;
-          a0 += Load4(h) * v[j];
-          a1 += Load4(h + 4) * v[j];
-        }
-        Store4(hv + i, a0);
-        Store4(hv + i + 4, a1);
-        i += 8;
-      } else {
-        Vec4 a0 = zero;
-        for (int j = 0; j < nv; ++j) a0 += Load4(H + j * ld + i) * v[j];
-        Store4(hv + i, a0);
-        i += 4;
-      }
-    }
+    for (int i = 0; i < ld; ++i) hv[i] = 0.0;
+    Gemv<Eigen::Dynamic, Eigen::Dynamic>(ld, nv, s.H.data(), ld, v, 1, hv);
     obj += 0.5 * s.v.dot(s.tmp_nv.head(nv)) + s.g.dot(s.v);
-    (void)g;
     // Violation of the present sides at the returned point.
     double* __restrict gv = s.gval.data();
     for (int i = 0; i < nv; ++i) gv[i] = v[i];
-    for (int r = 0; r < ng; ++r) {
-      const int* col = &s.g_col[static_cast<size_t>(r) * nv];
-      const double* val = &s.g_val[static_cast<size_t>(r) * nv];
-      double acc = 0.0;
-      for (int a = 0; a < s.g_cnt[r]; ++a) acc += val[a] * v[col[a]];
-      gv[nv + r] = acc;
-    }
+    StageKernels<Eigen::Dynamic, Eigen::Dynamic>::RowsTimes(s, v, gv + nv);
     const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
     const double *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
     int i = 0;
