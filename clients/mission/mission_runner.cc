@@ -14,6 +14,7 @@
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 
 #include "clients/common/msg_names.h"
+#include "idl/dds/foreign_sessions.h"
 #include "idl/dds/participant.h"
 
 namespace quadmpc::clients {
@@ -266,11 +267,10 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
   const MissionCommand* current = nullptr;
   std::size_t write_failures = 0;
   std::size_t states_received = 0, states_repeated = 0, joint_commands_received = 0;
-  std::size_t status_received = 0, forces_received = 0, sim_restarts = 0, states_foreign = 0;
+  std::size_t status_received = 0, forces_received = 0, sim_restarts = 0;
+  dds::ForeignSessions foreign;  // states of a second simulator while ours is live
   uint64_t last_state_seq = 0;
   uint32_t sim_session = 0;
-  bool have_foreign = false;
-  uint32_t foreign_session = 0;
   bool have_state = false;
   uint32_t missed = 0, rejected = 0, watchdog = 0;
   double sim_t = 0.0;
@@ -356,14 +356,11 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
           Seconds(now - last_state_wall) < kRestartSilence) {
         // As the service does: a restarted sim comes after a silence; a session that
         // publishes while ours is live is a second simulator on the domain.
-        ++states_foreign;
-        if (!have_foreign || foreign_session != state.sim_session()) {
-          have_foreign = true;
-          foreign_session = state.sim_session();
+        if (foreign.Count(state.sim_session())) {
           std::fprintf(stderr,
                        "\nquadmpc-mission: RobotState from another simulator (session %u) while "
                        "session %u is live: ignored (is a second sim on domain %d?)\n",
-                       foreign_session, sim_session, options.dds.domain);
+                       state.sim_session(), sim_session, options.dds.domain);
         }
         continue;
       }
@@ -547,7 +544,7 @@ RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
                 {"commands_sent", commands_sent},
                 {"command_write_failures", write_failures},
                 {"sim_restarts", sim_restarts},
-                {"states_foreign", states_foreign},
+                {"states_foreign", foreign.states()},
                 {"wall_time_s", wall},
                 {"realtime_factor", wall > 0 ? summary.duration_s / wall : 0.0}};
   *summary_out = out;

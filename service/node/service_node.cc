@@ -144,14 +144,11 @@ void ServiceNode::HandleState() {
     if (have_session_ &&
         Seconds(now - last_state_wall_) < std::max(kRestartSilenceS, options_.stale_timeout_s)) {
       // A restarted sim comes after a silence; this one publishes while ours is live.
-      ++foreign_states_;
-      if (!have_foreign_ || foreign_session_ != state_msg_.sim_session()) {
-        have_foreign_ = true;
-        foreign_session_ = state_msg_.sim_session();
+      if (foreign_.Count(state_msg_.sim_session())) {
         std::fprintf(stderr,
                      "[service] RobotState from another simulator (session %u) while session %u "
                      "is live: ignored (is a second sim on domain %d?)\n",
-                     foreign_session_, session_, options_.dds.domain);
+                     state_msg_.sim_session(), session_, options_.dds.domain);
       }
       return;
     }
@@ -231,7 +228,7 @@ void ServiceNode::Report(bool force) {
                elapsed > 0 ? static_cast<double>(states_handled_ - states_at_last_report_) / elapsed : 0.0,
                static_cast<unsigned long long>(states_ignored_),
                static_cast<unsigned long long>(states_repeated_),
-               static_cast<unsigned long long>(foreign_states_),
+               static_cast<unsigned long long>(foreign_.states()),
                std::string(control::ToString(s.mpc_status)).c_str(), s.mpc_solve_time_s * 1e3,
                s.mpc_iterations, static_cast<long long>(s.mpc_solves),
                static_cast<long long>(s.event_replans), static_cast<long long>(s.mpc_failures),

@@ -31,6 +31,7 @@
 #include <string>
 #include <thread>
 
+#include "idl/dds/foreign_sessions.h"
 #include "idl/dds/participant.h"
 #include "service/control/locomotion_controller.h"
 #include "service/model/robot_description.h"
@@ -115,9 +116,7 @@ class ServiceNode {
   /// the domain, and ignored. (A fixed 0.2 s let a second sim take over whenever a loaded
   /// machine held a lock-step sim up for 0.2 s, and the two then took turns.)
   static constexpr double kRestartSilenceS = 0.2;
-  std::uint64_t foreign_states_ = 0;  ///< states of another, concurrent sim session
-  bool have_foreign_ = false;
-  std::uint32_t foreign_session_ = 0;
+  dds::ForeignSessions foreign_;  ///< states of another, concurrent sim session
   std::uint64_t write_failures_ = 0;
   std::uint64_t sim_restarts_ = 0;
   NodeCounters counters_;
