@@ -467,8 +467,25 @@ struct RiccatiIpmSolver::StageKernels {
   static int Ld(const Stage& s) { return kFixed ? RoundUp4(NX + NU) : s.ldv; }
   static int Nx1(const Stage& s) { return kFixed ? NX : s.nx1; }  // when s.nx1 > 0
 
+  static constexpr int kLdu = kFixed ? RoundUp4(NU) : Eigen::Dynamic;  // Dt's rows
+
   // out[r] = row r of [D C] times v.
-  static void RowsTimes(const Stage& s, const double* v, double* out) {
+  static void RowsTimes(const Stage& s, const double* __restrict v, double* __restrict out) {
+    if constexpr (kFixed) {
+      if (s.rows_dense) {  // four rows at a time: Σ_j D(r0:r0+4, j) v_j
+        const int ng = s.ng;
+        const double* __restrict D = s.D.data();
+        for (int r0 = 0; r0 < ng; r0 += 4) {
+          Vec4 acc = {0.0, 0.0, 0.0, 0.0};
+          Unroll<0, NU>([&](auto jc) {
+            constexpr int j = decltype(jc)::value;
+            acc += Load4(D + r0 + j * ng) * v[j];
+          });
+          Store4(out + r0, acc);
+        }
+        return;
+      }
+    }
     const int nv = Nv(s);
     for (int r = 0; r < s.ng; ++r) {
       const int* col = &s.g_col[r * nv];
@@ -479,7 +496,22 @@ struct RiccatiIpmSolver::StageKernels {
     }
   }
   // out += [D C]' w.
-  static void RowsTransposeTimes(const Stage& s, const double* w, double* out) {
+  static void RowsTransposeTimes(const Stage& s, const double* __restrict w,
+                                 double* __restrict out) {
+    if constexpr (kFixed) {
+      if (s.rows_dense) {  // out(0:ldu) += Σ_r Dt(:, r) w_r (Dt's padding rows add zero)
+        constexpr int kBlocks = kLdu / 4;
+        const double* __restrict Dt = s.Dt.data();
+        Vec4 acc[kBlocks > 0 ? kBlocks : 1];
+        Unroll<0, kBlocks>([&](auto b) { acc[b] = Load4(out + 4 * b); });
+        for (int r = 0; r < s.ng; ++r) {
+          const double wr = w[r];
+          Unroll<0, kBlocks>([&](auto b) { acc[b] += Load4(Dt + r * kLdu + 4 * b) * wr; });
+        }
+        Unroll<0, kBlocks>([&](auto b) { Store4(out + 4 * b, acc[b]); });
+        return;
+      }
+    }
     const int nv = Nv(s);
     for (int r = 0; r < s.ng; ++r) {
       const double wr = w[r];
@@ -682,6 +714,30 @@ struct RiccatiIpmSolver::StageKernels {
     const double* __restrict hdiag = s.hdiag.data();
     for (int j = 0; j < nv; ++j) L[j + j * ld] += reg + sigma[j] + (add_hdiag ? hdiag[j] : 0.0);
     // General rows: Σ σ_r g_r g_r' (lower triangle; columns ascend within a row).
+    if constexpr (kFixed) {
+      if (s.rows_dense) {  // the input block's columns in registers: += σ_r D(r, j) Dt(:, r)
+        constexpr int kBlocks = kLdu / 4;
+        const double* __restrict Dt = s.Dt.data();
+        Vec4 acc[NU > 0 ? NU : 1][kBlocks > 0 ? kBlocks : 1];
+        Unroll<0, NU>([&](auto j) {
+          Unroll<0, kBlocks>([&](auto b) { acc[j][b] = Load4(L + j * kLd + 4 * b); });
+        });
+        for (int r = 0; r < s.ng; ++r) {
+          const double w = sigma[nv + r];
+          const double* __restrict d = Dt + r * kLdu;
+          Vec4 dr[kBlocks > 0 ? kBlocks : 1];
+          Unroll<0, kBlocks>([&](auto b) { dr[b] = Load4(d + 4 * b); });
+          Unroll<0, NU>([&](auto j) {
+            const double f = w * d[j];
+            Unroll<0, kBlocks>([&](auto b) { acc[j][b] += dr[b] * f; });
+          });
+        }
+        Unroll<0, NU>([&](auto j) {
+          Unroll<0, kBlocks>([&](auto b) { Store4(L + j * kLd + 4 * b, acc[j][b]); });
+        });
+        return FactorPivots(s, mode);
+      }
+    }
     for (int r = 0; r < s.ng; ++r) {
       const double w = sigma[nv + r];
       if (w == 0.0) continue;
@@ -694,6 +750,13 @@ struct RiccatiIpmSolver::StageKernels {
         for (int b = 0; b <= a; ++b) la[col[b] * ld] += wa * val[b];
       }
     }
+    return FactorPivots(s, mode);
+  }
+
+  // Factor()'s last part: the pivots of Z (in L) that the mode takes.
+  static bool FactorPivots(Stage& s, FactorMode mode) {
+    const int nv = Nv(s), nu = Nu(s), ld = Ld(s);
+    double* L = s.L.data();
     double* dinv = s.dinv.data();
     switch (mode) {
       case FactorMode::kInputsOnly: return Cholesky<kNu, kNu>(L, nu, nu, ld, dinv);
@@ -1035,6 +1098,8 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.g_cnt.assign(s.ng, 0);
     s.g_col.assign(static_cast<size_t>(s.ng) * s.nv, 0);
     s.g_val.assign(static_cast<size_t>(s.ng) * s.nv, 0.0);
+    s.D.setZero(s.ng, s.nu);
+    s.Dt.setZero(RoundUp4(s.nu), s.ng);
     for (Eigen::VectorXd* v : {&s.g, &s.v, &s.dv}) v->setZero(s.nv);
     s.tmp_nv.setZero(s.ldv);  // WriteSolution's H v over whole padded columns
     s.lvec.setZero(s.ldv);
@@ -1255,6 +1320,14 @@ int RiccatiIpmSolver::LoadStageData(const OcpStage& q, Stage& s) {
     int cnt = AppendNonzeros(D + row, nu, ng, 0, gc, gv, 0);
     if (c_nonzero) cnt = AppendNonzeros(C + row, nx, ng, nu, gc, gv, cnt);
     s.g_cnt[row] = cnt;
+  }
+  s.rows_dense = kFixed && !c_nonzero && ng % 4 == 0;
+  if (s.rows_dense) {
+    double *__restrict Dd = s.D.data(), *__restrict Dt = s.Dt.data();
+    constexpr int kLdu = kFixed ? RoundUp4(NU) : 1;
+    for (int i = 0; i < ng * nu; ++i) Dd[i] = D[i];
+    for (int row = 0; row < ng; ++row)
+      for (int j = 0; j < nu; ++j) Dt[j + row * kLdu] = D[row + j * ng];
   }
   return NonFinite(times_zero);
 }

@@ -119,6 +119,11 @@ class RiccatiIpmSolver {
     // General rows [D C] by row, sparse: row r holds g_cnt[r] entries at r*nv.
     std::vector<int> g_cnt, g_col;
     std::vector<double> g_val;
+    // With the fixed-size kernels, C = 0 (the MPC's rows act on the inputs only) and ng a
+    // multiple of 4, the row products run on whole vectors of D instead (rows_dense):
+    // D (ng×nu) and Dt = D' (ldu×ng, ldu = nu rounded up to 4, padding rows zero).
+    bool rows_dense = false;
+    Eigen::MatrixXd D, Dt;
     // [B A] by column, compressed: column j's nonzeros are entries ab_start[j] to
     // ab_start[j + 1] - 1 (used when ab_sparse: at most half of [B A] is nonzero).
     std::vector<int> ab_start, ab_row;
