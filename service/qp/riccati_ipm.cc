@@ -415,6 +415,8 @@ std::vector<std::string> RiccatiIpmSettings::Validate() const {
     add("initial_slack", "> 0", initial_slack);
   if (!(initial_slack_bound_fraction >= 0) || !std::isfinite(initial_slack_bound_fraction))
     add("initial_slack_bound_fraction", ">= 0", initial_slack_bound_fraction);
+  if (!(initial_multiplier_scale >= 0) || !std::isfinite(initial_multiplier_scale))
+    add("initial_multiplier_scale", ">= 0", initial_multiplier_scale);
   if (!(divergence_threshold > 1)) add("divergence_threshold", "> 1", divergence_threshold);
   if (max_stall_iterations < 1) add("max_stall_iterations", ">= 1", max_stall_iterations);
   if (!(min_step > 0 && min_step < 1)) add("min_step", "in (0, 1)", min_step);
@@ -1445,9 +1447,39 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
       for (int i = 0; i < nx1; ++i) x[i] += b[i];
     }
   }
-  const double l0 = settings_.initial_slack;
+  double l0 = settings_.initial_slack;
   double s0 = l0;
   if (!warm) s0 = std::max(s0, settings_.initial_slack_bound_fraction * bound_norm_);
+  if (!warm && settings_.initial_multiplier_scale > 0.0) {
+    // λ ≈ H v at a solution: the mean Hessian diagonal of what the sides act on (a row's
+    // variables weighted by |entry|), times the slack scale s0 (see the setting).
+    double h_sum = 0.0;
+    int h_cnt = 0;
+    for (const Stage& s : stages_) {
+      const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
+      const double* __restrict hdiag = s.hdiag.data();
+      for (int i = 0; i < s.nv; ++i) {
+        const int sides = (ml[i] != 0.0) + (mu[i] != 0.0);
+        h_sum += sides * hdiag[i];
+        h_cnt += sides;
+      }
+      for (int r = 0; r < s.ng; ++r) {
+        const int sides = (ml[s.nv + r] != 0.0) + (mu[s.nv + r] != 0.0);
+        const int* col = &s.g_col[static_cast<size_t>(r) * s.nv];
+        const double* val = &s.g_val[static_cast<size_t>(r) * s.nv];
+        double w = 0.0, a = 0.0;
+        for (int e = 0; e < s.g_cnt[r]; ++e) {
+          w += std::abs(val[e]) * hdiag[col[e]];
+          a += std::abs(val[e]);
+        }
+        if (sides == 0 || a == 0.0) continue;
+        h_sum += sides * (w / a);
+        h_cnt += sides;
+      }
+    }
+    const double lam0 = h_cnt > 0 ? settings_.initial_multiplier_scale * s0 * h_sum / h_cnt : 0.0;
+    if (lam0 > 0.0 && std::isfinite(lam0)) l0 = lam0;
+  }
   for (Stage& s : stages_) {
     const int nv = s.nv;
     const double* __restrict v = s.v.data();

@@ -54,11 +54,22 @@ struct RiccatiIpmSettings {
   bool warm_start_shift = false;
   double fraction_to_boundary = 0.995;  ///< Step back from the boundary, in (0, 1).
   double regularization = 1e-10;        ///< Added to every Hessian diagonal, >= 0.
-  double initial_slack = 1.0;           ///< Lower limit of initial slacks and λ, > 0.
+  /// Lower limit of the initial slacks, > 0; also the initial λ on a warm start and
+  /// with initial_multiplier_scale = 0.
+  double initial_slack = 1.0;
   /// Cold start: slacks are also at least this × the largest finite bound magnitude
   /// (|lbx|, |ubu|, |lg|, ...), so the start scales with the problem (>= 0; 0: off).
   /// On the A1 trot QP (bounds up to 150 N) 1/3 takes 7 iterations instead of 10-13.
   double initial_slack_bound_fraction = 1.0 / 3.0;
+  /// Cold start: every λ starts at this × s0 × h̄, where s0 is the slack floor (the
+  /// larger of the two above) and h̄ the mean Hessian diagonal of the variables the
+  /// bounds and rows act on (a row's variables weighted by |entry|): at a solution λ is of
+  /// the order of H v, and v of the order of the bounds. >= 0; 0 (or h̄ = 0): λ starts at
+  /// initial_slack. Mean iterations over 16 ticks at N = 40, 0 → 2 (1 to 4 are within
+  /// 0.2 of 2): A1 trot 7.06 → 5.00; with f_z boxed in [64, 69] N 12.6 → 10.0; with
+  /// friction μ = 0.02 11.3 → 8.9; random OCPs (sparse_test_problems.h) 15.4 → 15.1.
+  /// The A1 trot's forces have R = 2e-5 and bounds up to 150 N, so λ0 = 2e-3 there.
+  double initial_multiplier_scale = 2.0;
   /// |λ| beyond this × max(1, ‖gradients‖∞): primal infeasible; |x, u| beyond this ×
   /// max(1, ‖bounds‖∞, ‖b‖∞): unbounded. > 1.
   double divergence_threshold = 1e8;

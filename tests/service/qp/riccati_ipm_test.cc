@@ -432,6 +432,8 @@ TEST(RiccatiIpmTest, EveryInvalidSettingHasItsOwnMessage) {
       {[](RiccatiIpmSettings& s) { s.initial_slack = 0; }, "initial_slack must be > 0"},
       {[](RiccatiIpmSettings& s) { s.initial_slack_bound_fraction = -1; },
        "initial_slack_bound_fraction must be >= 0"},
+      {[](RiccatiIpmSettings& s) { s.initial_multiplier_scale = -1; },
+       "initial_multiplier_scale must be >= 0"},
       {[](RiccatiIpmSettings& s) { s.divergence_threshold = 1; }, "divergence_threshold must be > 1"},
       {[](RiccatiIpmSettings& s) { s.max_stall_iterations = 0; }, "max_stall_iterations must be >= 1"},
       {[](RiccatiIpmSettings& s) { s.min_step = 0; }, "min_step must be in (0, 1)"},
@@ -497,6 +499,64 @@ TEST(RiccatiIpmTest, BoundScaledInitialSlacksGiveTheSameSolutionInFewerIteration
   }
 }
 
+TEST(RiccatiIpmTest, HessianScaledInitialMultipliersGiveTheSameSolutionInFewerIterations) {
+  // λ started at 2·s0·h̄ (R = 2e-5 on the forces: λ0 = 2e-3) instead of 1: fewer
+  // iterations on the A1 trot QP (8 → 6 at this tolerance), also with active force boxes
+  // (f_z in [64, 69] N) and active friction rows (μ = 0.02), in total and in all but one
+  // case (f_z boxed at N = 80: 14 → 15), with the same solutions; random OCPs (λ of
+  // order 1) are solved to the same points.
+  int scaled_iterations = 0, unit_iterations = 0;
+  for (int N : {10, 40, 80}) {
+    for (int variant = 0; variant < 3; ++variant) {
+      bench::A1TrotOptions o;
+      o.horizon = N;
+      OcpQp trot = bench::MakeA1TrotOcp(o);
+      for (OcpStage& s : trot.stages) {
+        for (int c = 2; c < s.lbu.size() && variant == 1; c += 3) {
+          s.lbu[c] = 64.0;
+          s.ubu[c] = 69.0;
+        }
+        for (int r = 0; r < s.D.rows() && variant == 2; ++r)
+          for (int c = 2; c < s.D.cols(); c += 3)
+            if (s.D(r, c) != 0.0) s.D(r, c) = -0.02;
+      }
+      RiccatiIpmSettings unit = TightIpm();
+      unit.initial_multiplier_scale = 0.0;
+      RiccatiIpmSolver scaled_ipm, unit_ipm;
+      scaled_ipm.Setup(trot, TightIpm());
+      unit_ipm.Setup(trot, unit);
+      const std::string what = "N=" + std::to_string(N) + " variant=" + std::to_string(variant);
+      ASSERT_EQ(scaled_ipm.Solve(trot), SolveStatus::kSolved) << what;
+      ASSERT_EQ(unit_ipm.Solve(trot), SolveStatus::kSolved) << what;
+      scaled_iterations += scaled_ipm.info().iterations;
+      unit_iterations += unit_ipm.info().iterations;
+      EXPECT_LE(scaled_ipm.info().iterations, unit_ipm.info().iterations + 1) << what;
+      if (variant == 0) EXPECT_LT(scaled_ipm.info().iterations, unit_ipm.info().iterations) << what;
+      for (int k = 0; k < N; ++k) {
+        EXPECT_LT((scaled_ipm.solution().u[k] - unit_ipm.solution().u[k]).lpNorm<Eigen::Infinity>(),
+                  1e-5) << what << " " << k;
+      }
+    }
+  }
+  EXPECT_LT(scaled_iterations, unit_iterations);
+  std::vector<int> nu(41, 6), ng(41, 8);
+  nu[40] = ng[40] = 0;
+  for (unsigned seed = 0; seed < 4; ++seed) {
+    const OcpQp random = RandomOcpQp(12, nu, ng, 100 + seed, true, 0.5);
+    RiccatiIpmSettings unit = TightIpm();
+    unit.initial_multiplier_scale = 0.0;
+    RiccatiIpmSolver scaled_ipm, unit_ipm;
+    scaled_ipm.Setup(random, TightIpm());
+    unit_ipm.Setup(random, unit);
+    ASSERT_EQ(scaled_ipm.Solve(random), SolveStatus::kSolved) << seed;
+    ASSERT_EQ(unit_ipm.Solve(random), SolveStatus::kSolved) << seed;
+    for (int k = 0; k < 40; ++k) {
+      EXPECT_LT((scaled_ipm.solution().u[k] - unit_ipm.solution().u[k]).lpNorm<Eigen::Infinity>(),
+                1e-5) << seed << " " << k;
+    }
+  }
+}
+
 TEST(RiccatiIpmTest, WarmStartGivesTheSameSolution) {
   bench::A1TrotOptions o;
   o.horizon = 20;
@@ -518,6 +578,10 @@ TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
   // Consecutive MPC ticks (one stage, 0.03 s, apart; the gait phase moves with them):
   // the shifted warm start returns each tick's cold solution and, summed over the
   // ticks, needs fewer iterations than cold starts (and than the unshifted warm start).
+  // A warm start sets the primal point only, its multipliers start at initial_slack;
+  // the cold starts it is compared with do the same (initial_multiplier_scale = 0), so
+  // that the comparison measures what the previous solution brings. (The default cold
+  // start, with Hessian-scaled multipliers, takes fewer iterations than this warm start.)
   for (int N : {10, 40}) {
     RiccatiIpmSettings shifted_settings = TightIpm(), unshifted_settings = TightIpm();
     shifted_settings.common.warm_start = unshifted_settings.common.warm_start = true;
@@ -533,7 +597,9 @@ TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
       if (tick == 0) {
         shifted.Setup(trot, shifted_settings);
         unshifted.Setup(trot, unshifted_settings);
-        cold.Setup(trot, TightIpm());
+        RiccatiIpmSettings cold_settings = TightIpm();
+        cold_settings.initial_multiplier_scale = 0.0;
+        cold.Setup(trot, cold_settings);
       }
       ASSERT_EQ(shifted.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
       ASSERT_EQ(unshifted.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
