@@ -1612,10 +1612,16 @@ void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
       double* __restrict out = solution_.pi[k].data();
       for (int i = 0; i < s.nx1; ++i) out[i] = pi[i];
     }
-    // Objective ½ v'Hv + g'v; H v over whole padded columns (H's rows nv..ld are zero).
+    // Objective ½ v'Hv + g'v; H v over whole padded columns (H's rows nv..ld are zero),
+    // or from the diagonal (the same value: the other terms are exact zeros).
     double* __restrict hv = s.tmp_nv.data();
-    for (int i = 0; i < ld; ++i) hv[i] = 0.0;
-    Gemv<Eigen::Dynamic, Eigen::Dynamic>(ld, nv, s.H.data(), ld, v, 1, hv);
+    if (s.h_diagonal) {
+      const double* __restrict hdiag = s.hdiag.data();
+      for (int i = 0; i < nv; ++i) hv[i] = hdiag[i] * v[i];
+    } else {
+      for (int i = 0; i < ld; ++i) hv[i] = 0.0;
+      Gemv<Eigen::Dynamic, Eigen::Dynamic>(ld, nv, s.H.data(), ld, v, 1, hv);
+    }
     obj += 0.5 * s.v.dot(s.tmp_nv.head(nv)) + s.g.dot(s.v);
     // Violation of the present sides at the returned point.
     double* __restrict gv = s.gval.data();
