@@ -62,12 +62,16 @@ struct MpcSettings {
   double eps_abs = 1e-6;     ///< QP absolute tolerance, > 0.
   double eps_rel = 1e-6;     ///< QP relative tolerance, >= 0.
   int max_iterations = 0;    ///< QP iteration cap, >= 0; 0: the solver's default.
-  bool warm_start = true;    ///< Start the QP from the previous solve.
+  /// Start the QP from the previous solve (dual active set, ADMM). The Riccati IPM always
+  /// starts cold: its warm start sets only the primal point, and its cold start, with
+  /// multipliers scaled to the Hessian, takes fewer iterations (interleaved A/B over the
+  /// bench's 10 consecutive problems: trot N = 40 5.1 vs 6.3 iterations, 889 vs 1044 µs
+  /// median; stand N = 40 11.2 vs 13.5).
+  bool warm_start = true;
   /// With warm_start: assume each Solve() is one step (dt) later than the previous one and
   /// shift the previous solution by a stage (the receding horizon) instead of reusing it
   /// index for index — the dual active set shifts its working set by the first step's
-  /// variables, the Riccati IPM starts stage k from the previous stage k + 1. (ADMM
-  /// warm-starts unshifted.)
+  /// variables. (ADMM warm-starts unshifted.)
   bool warm_start_shift = true;
 
   /// One message per bad field (empty when valid), e.g.
