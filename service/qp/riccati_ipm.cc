@@ -261,20 +261,21 @@ __attribute__((flatten)) inline void LowerSolveFixed(const double* __restrict L,
   });
 }
 
-// x ← L⁻ᵀ x for a compile-time size N, fully unrolled.
+// x ← L⁻ᵀ x for a compile-time size N, fully unrolled. Each x_j, once known, is taken
+// out of all x_i, i < j (L's row j), so the dependency chain from one unknown to the next
+// is one multiply-add and one multiply (a dot product per unknown chained N − 1 − j).
 template <int N, int LD>
 __attribute__((flatten)) inline void LowerTransposeSolveFixed(const double* __restrict L,
                                                               const double* __restrict inv_diag,
                                                               double* __restrict x) {
   Unroll<0, N>([&](auto jr) {
     constexpr int j = N - 1 - decltype(jr)::value;
-    const double* cj = L + j * LD;
-    double acc = x[j];
-    Unroll<j + 1, N>([&](auto ic) {
+    const double xj = x[j] * inv_diag[j];
+    x[j] = xj;
+    Unroll<0, j>([&](auto ic) {
       constexpr int i = decltype(ic)::value;
-      acc -= cj[i] * x[i];
+      x[i] -= L[j + i * LD] * xj;
     });
-    x[j] = acc * inv_diag[j];
   });
 }
 
