@@ -27,6 +27,23 @@ RiccatiIpmSettings TightIpm() {
   return s;
 }
 
+// Solves qp with TightIpm() and with `other` (both must succeed) and expects the same
+// inputs to 1e-5; iterations[0], iterations[1] get the two iteration counts.
+void SolveBothWays(const OcpQp& qp, const RiccatiIpmSettings& other, const std::string& what,
+                   int iterations[2]) {
+  RiccatiIpmSolver tight, second;
+  tight.Setup(qp, TightIpm());
+  second.Setup(qp, other);
+  ASSERT_EQ(tight.Solve(qp), SolveStatus::kSolved) << what;
+  ASSERT_EQ(second.Solve(qp), SolveStatus::kSolved) << what;
+  iterations[0] = tight.info().iterations;
+  iterations[1] = second.info().iterations;
+  for (size_t k = 0; k < qp.stages.size(); ++k) {
+    EXPECT_LT((tight.solution().u[k] - second.solution().u[k]).lpNorm<Eigen::Infinity>(), 1e-5)
+        << what << " stage " << k;
+  }
+}
+
 AdmmSettings TightAdmm() {
   AdmmSettings s;
   s.common.eps_abs = 1e-9;
@@ -484,18 +501,10 @@ TEST(RiccatiIpmTest, BoundScaledInitialSlacksGiveTheSameSolutionInFewerIteration
     const OcpQp trot = bench::MakeA1TrotOcp(o);
     RiccatiIpmSettings unit = TightIpm();
     unit.initial_slack_bound_fraction = 0.0;
-    RiccatiIpmSolver scaled_ipm, unit_ipm;
-    scaled_ipm.Setup(trot, TightIpm());
-    unit_ipm.Setup(trot, unit);
-    ASSERT_EQ(scaled_ipm.Solve(trot), SolveStatus::kSolved) << N;
-    ASSERT_EQ(unit_ipm.Solve(trot), SolveStatus::kSolved) << N;
-    EXPECT_LT(scaled_ipm.info().iterations, unit_ipm.info().iterations) << N;
-    EXPECT_LE(scaled_ipm.info().iterations, 9) << N;
-    for (int k = 0; k < N; ++k) {
-      EXPECT_LT((scaled_ipm.solution().u[k] - unit_ipm.solution().u[k]).lpNorm<Eigen::Infinity>(),
-                1e-5)
-          << N << " " << k;
-    }
+    int iterations[2] = {0, 0};  // scaled, unit
+    SolveBothWays(trot, unit, "N=" + std::to_string(N), iterations);
+    EXPECT_LT(iterations[0], iterations[1]) << N;
+    EXPECT_LE(iterations[0], 9) << N;
   }
 }
 
@@ -505,6 +514,8 @@ TEST(RiccatiIpmTest, HessianScaledInitialMultipliersGiveTheSameSolutionInFewerIt
   // (f_z in [64, 69] N) and active friction rows (μ = 0.02), in total and in all but one
   // case (f_z boxed at N = 80: 14 → 15), with the same solutions; random OCPs (λ of
   // order 1) are solved to the same points.
+  RiccatiIpmSettings unit = TightIpm();
+  unit.initial_multiplier_scale = 0.0;
   int scaled_iterations = 0, unit_iterations = 0;
   for (int N : {10, 40, 80}) {
     for (int variant = 0; variant < 3; ++variant) {
@@ -520,40 +531,22 @@ TEST(RiccatiIpmTest, HessianScaledInitialMultipliersGiveTheSameSolutionInFewerIt
           for (int c = 2; c < s.D.cols(); c += 3)
             if (s.D(r, c) != 0.0) s.D(r, c) = -0.02;
       }
-      RiccatiIpmSettings unit = TightIpm();
-      unit.initial_multiplier_scale = 0.0;
-      RiccatiIpmSolver scaled_ipm, unit_ipm;
-      scaled_ipm.Setup(trot, TightIpm());
-      unit_ipm.Setup(trot, unit);
       const std::string what = "N=" + std::to_string(N) + " variant=" + std::to_string(variant);
-      ASSERT_EQ(scaled_ipm.Solve(trot), SolveStatus::kSolved) << what;
-      ASSERT_EQ(unit_ipm.Solve(trot), SolveStatus::kSolved) << what;
-      scaled_iterations += scaled_ipm.info().iterations;
-      unit_iterations += unit_ipm.info().iterations;
-      EXPECT_LE(scaled_ipm.info().iterations, unit_ipm.info().iterations + 1) << what;
-      if (variant == 0) EXPECT_LT(scaled_ipm.info().iterations, unit_ipm.info().iterations) << what;
-      for (int k = 0; k < N; ++k) {
-        EXPECT_LT((scaled_ipm.solution().u[k] - unit_ipm.solution().u[k]).lpNorm<Eigen::Infinity>(),
-                  1e-5) << what << " " << k;
-      }
+      int iterations[2] = {0, 0};  // scaled, unit
+      SolveBothWays(trot, unit, what, iterations);
+      scaled_iterations += iterations[0];
+      unit_iterations += iterations[1];
+      EXPECT_LE(iterations[0], iterations[1] + 1) << what;
+      if (variant == 0) EXPECT_LT(iterations[0], iterations[1]) << what;
     }
   }
   EXPECT_LT(scaled_iterations, unit_iterations);
   std::vector<int> nu(41, 6), ng(41, 8);
   nu[40] = ng[40] = 0;
   for (unsigned seed = 0; seed < 4; ++seed) {
-    const OcpQp random = RandomOcpQp(12, nu, ng, 100 + seed, true, 0.5);
-    RiccatiIpmSettings unit = TightIpm();
-    unit.initial_multiplier_scale = 0.0;
-    RiccatiIpmSolver scaled_ipm, unit_ipm;
-    scaled_ipm.Setup(random, TightIpm());
-    unit_ipm.Setup(random, unit);
-    ASSERT_EQ(scaled_ipm.Solve(random), SolveStatus::kSolved) << seed;
-    ASSERT_EQ(unit_ipm.Solve(random), SolveStatus::kSolved) << seed;
-    for (int k = 0; k < 40; ++k) {
-      EXPECT_LT((scaled_ipm.solution().u[k] - unit_ipm.solution().u[k]).lpNorm<Eigen::Infinity>(),
-                1e-5) << seed << " " << k;
-    }
+    int iterations[2] = {0, 0};
+    SolveBothWays(RandomOcpQp(12, nu, ng, 100 + seed, true, 0.5), unit, "random " + std::to_string(seed),
+                  iterations);
   }
 }
 
