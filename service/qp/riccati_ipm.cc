@@ -1339,7 +1339,8 @@ RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {
   fixed_x0_ = qp.fix_initial_state;
   int bad = 0;  // non-finite matrix or vector entry
   BoundScan bounds;
-  double grad_norm = 0.0, b_norm = 0.0;
+  double grad_norm = 0.0, b_norm = 0.0, h_sum = 0.0;
+  int h_cnt = 0;
   const int n = static_cast<int>(stages_.size());
   for (int k = 0; k < n; ++k) {
     const OcpStage& q = qp.stages[k];
@@ -1371,6 +1372,27 @@ RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {
     const bool state_bounds = bounds.sides != sides_before_x;
     LoadBounds(q.lg.data(), q.ug.data(), ng, false, m, lo + nv, up + nv, ml + nv, mu + nv,
                &bounds);
+    // The Hessian diagonal of what each present side acts on (a row's variables weighted
+    // by |entry|), for the mean hessian_scale_.
+    const double* __restrict hdiag = s.hdiag.data();
+    for (int i = 0; i < nv; ++i) {
+      const int sides = (ml[i] != 0.0) + (mu[i] != 0.0);
+      h_sum += sides * hdiag[i];
+      h_cnt += sides;
+    }
+    for (int r = 0; r < ng; ++r) {
+      const int sides = (ml[nv + r] != 0.0) + (mu[nv + r] != 0.0);
+      const int* col = &s.g_col[static_cast<size_t>(r) * nv];
+      const double* val = &s.g_val[static_cast<size_t>(r) * nv];
+      double w = 0.0, a = 0.0;
+      for (int e = 0; e < s.g_cnt[r]; ++e) {
+        w += std::abs(val[e]) * hdiag[col[e]];
+        a += std::abs(val[e]);
+      }
+      if (sides == 0 || a == 0.0) continue;
+      h_sum += sides * (w / a);
+      h_cnt += sides;
+    }
     s.r1 = state_bounds ? nv : nu;
     s.r2 = nv;
     if (state_bounds) {
@@ -1391,6 +1413,7 @@ RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {
   grad_norm_ = grad_norm;
   b_norm_ = b_norm;
   bound_norm_ = bounds.norm;
+  hessian_scale_ = h_cnt > 0 ? h_sum / h_cnt : 0.0;
   if (bad || bounds.nan) return LoadResult::kNonFinite;
   if (bounds.crossed) return LoadResult::kCrossedBounds;
   return LoadResult::kLoaded;
@@ -1441,9 +1464,8 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
       const Stage& s = stages_[k];
       Stage& next = stages_[k + 1];
       const int nx1 = s.nx1;
-      const double *__restrict AB = s.AB.data(), *__restrict v = s.v.data(), *__restrict b = s.b.data();
+      const double* __restrict b = s.b.data();
       double* __restrict x = next.v.data() + next.nu;
-      (void)AB; (void)v;
       Eigen::Map<Eigen::VectorXd>(x, nx1).noalias() = s.AB * s.v;
       for (int i = 0; i < nx1; ++i) x[i] += b[i];
     }
@@ -1452,33 +1474,8 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
   double s0 = l0;
   if (!warm) s0 = std::max(s0, settings_.initial_slack_bound_fraction * bound_norm_);
   if (!warm && settings_.initial_multiplier_scale > 0.0) {
-    // λ ≈ H v at a solution: the mean Hessian diagonal of what the sides act on (a row's
-    // variables weighted by |entry|), times the slack scale s0 (see the setting).
-    double h_sum = 0.0;
-    int h_cnt = 0;
-    for (const Stage& s : stages_) {
-      const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
-      const double* __restrict hdiag = s.hdiag.data();
-      for (int i = 0; i < s.nv; ++i) {
-        const int sides = (ml[i] != 0.0) + (mu[i] != 0.0);
-        h_sum += sides * hdiag[i];
-        h_cnt += sides;
-      }
-      for (int r = 0; r < s.ng; ++r) {
-        const int sides = (ml[s.nv + r] != 0.0) + (mu[s.nv + r] != 0.0);
-        const int* col = &s.g_col[static_cast<size_t>(r) * s.nv];
-        const double* val = &s.g_val[static_cast<size_t>(r) * s.nv];
-        double w = 0.0, a = 0.0;
-        for (int e = 0; e < s.g_cnt[r]; ++e) {
-          w += std::abs(val[e]) * hdiag[col[e]];
-          a += std::abs(val[e]);
-        }
-        if (sides == 0 || a == 0.0) continue;
-        h_sum += sides * (w / a);
-        h_cnt += sides;
-      }
-    }
-    const double lam0 = h_cnt > 0 ? settings_.initial_multiplier_scale * s0 * h_sum / h_cnt : 0.0;
+    // λ ≈ H v at a solution, v of the order of the slack scale s0 (see the setting).
+    const double lam0 = settings_.initial_multiplier_scale * s0 * hessian_scale_;
     if (lam0 > 0.0 && std::isfinite(lam0)) l0 = lam0;
   }
   for (Stage& s : stages_) {

@@ -190,10 +190,11 @@ class RiccatiIpmSolver {
   double lam_max_ = 0.0;  // max λ at the last Residuals()
   double v_max_ = 0.0;    // max |v| at the last Residuals()
   double equality_margin_ = 0.0;
-  // Data norms set by Load() (tolerance scales, initial slacks, divergence tests):
+  // Data scales set by Load() (tolerances, initial slacks and multipliers, divergence):
   double grad_norm_ = 0.0;   // max |g| over the stages
   double b_norm_ = 0.0;      // max |b|
   double bound_norm_ = 0.0;  // max |bound| over present sides (after equality widening)
+  double hessian_scale_ = 0.0;  // mean Hessian diagonal of what present sides act on (h̄)
 };
 
 }  // namespace quadmpc::qp
