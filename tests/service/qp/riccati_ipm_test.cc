@@ -27,12 +27,20 @@ RiccatiIpmSettings TightIpm() {
   return s;
 }
 
-// Solves qp with TightIpm() and with `other` (both must succeed) and expects the same
+// TightIpm() for the A1 trot QP, whose forces have R = 2e-5: a stationarity residual r
+// leaves the inputs up to about r / R from the optimum, so inputs to 1e-5 need r ≲ 2e-10.
+RiccatiIpmSettings TightTrotIpm() {
+  RiccatiIpmSettings s = TightIpm();
+  s.common.eps_abs = 1e-10;
+  return s;
+}
+
+// Solves qp with `first` and with `other` (both must succeed) and expects the same
 // inputs to 1e-5; iterations[0], iterations[1] get the two iteration counts.
-void SolveBothWays(const OcpQp& qp, const RiccatiIpmSettings& other, const std::string& what,
-                   int iterations[2]) {
+void SolveBothWays(const OcpQp& qp, const RiccatiIpmSettings& first,
+                   const RiccatiIpmSettings& other, const std::string& what, int iterations[2]) {
   RiccatiIpmSolver tight, second;
-  tight.Setup(qp, TightIpm());
+  tight.Setup(qp, first);
   second.Setup(qp, other);
   ASSERT_EQ(tight.Solve(qp), SolveStatus::kSolved) << what;
   ASSERT_EQ(second.Solve(qp), SolveStatus::kSolved) << what;
@@ -499,10 +507,10 @@ TEST(RiccatiIpmTest, BoundScaledInitialSlacksGiveTheSameSolutionInFewerIteration
     bench::A1TrotOptions o;
     o.horizon = N;
     const OcpQp trot = bench::MakeA1TrotOcp(o);
-    RiccatiIpmSettings unit = TightIpm();
+    RiccatiIpmSettings unit = TightTrotIpm();
     unit.initial_slack_bound_fraction = 0.0;
     int iterations[2] = {0, 0};  // scaled, unit
-    SolveBothWays(trot, unit, "N=" + std::to_string(N), iterations);
+    SolveBothWays(trot, TightTrotIpm(), unit, "N=" + std::to_string(N), iterations);
     EXPECT_LT(iterations[0], iterations[1]) << N;
     EXPECT_LE(iterations[0], 9) << N;
   }
@@ -510,11 +518,11 @@ TEST(RiccatiIpmTest, BoundScaledInitialSlacksGiveTheSameSolutionInFewerIteration
 
 TEST(RiccatiIpmTest, HessianScaledInitialMultipliersGiveTheSameSolutionInFewerIterations) {
   // λ started at 2·s0·h̄ (R = 2e-5 on the forces: λ0 = 2e-3) instead of 1: fewer
-  // iterations on the A1 trot QP (8 → 6 at this tolerance), also with active force boxes
+  // iterations on the A1 trot QP (8 → 6 or 7 at this tolerance), also with active force boxes
   // (f_z in [64, 69] N) and active friction rows (μ = 0.02), in total and in all but one
   // case (f_z boxed at N = 80: 14 → 15), with the same solutions; random OCPs (λ of
   // order 1) are solved to the same points.
-  RiccatiIpmSettings unit = TightIpm();
+  RiccatiIpmSettings unit = TightTrotIpm();
   unit.initial_multiplier_scale = 0.0;
   int scaled_iterations = 0, unit_iterations = 0;
   for (int N : {10, 40, 80}) {
@@ -533,7 +541,7 @@ TEST(RiccatiIpmTest, HessianScaledInitialMultipliersGiveTheSameSolutionInFewerIt
       }
       const std::string what = "N=" + std::to_string(N) + " variant=" + std::to_string(variant);
       int iterations[2] = {0, 0};  // scaled, unit
-      SolveBothWays(trot, unit, what, iterations);
+      SolveBothWays(trot, TightTrotIpm(), unit, what, iterations);
       scaled_iterations += iterations[0];
       unit_iterations += iterations[1];
       EXPECT_LE(iterations[0], iterations[1] + 1) << what;
@@ -545,8 +553,10 @@ TEST(RiccatiIpmTest, HessianScaledInitialMultipliersGiveTheSameSolutionInFewerIt
   nu[40] = ng[40] = 0;
   for (unsigned seed = 0; seed < 4; ++seed) {
     int iterations[2] = {0, 0};
-    SolveBothWays(RandomOcpQp(12, nu, ng, 100 + seed, true, 0.5), unit, "random " + std::to_string(seed),
-                  iterations);
+    RiccatiIpmSettings random_unit = TightIpm();
+    random_unit.initial_multiplier_scale = 0.0;
+    SolveBothWays(RandomOcpQp(12, nu, ng, 100 + seed, true, 0.5), TightIpm(), random_unit,
+                  "random " + std::to_string(seed), iterations);
   }
 }
 
@@ -554,14 +564,14 @@ TEST(RiccatiIpmTest, WarmStartGivesTheSameSolution) {
   bench::A1TrotOptions o;
   o.horizon = 20;
   OcpQp trot = bench::MakeA1TrotOcp(o);
-  RiccatiIpmSettings s = TightIpm();
+  RiccatiIpmSettings s = TightTrotIpm();
   s.common.warm_start = true;
   RiccatiIpmSolver warm, cold;
   warm.Setup(trot, s);
   ASSERT_EQ(warm.Solve(trot), SolveStatus::kSolved);
   trot.x0[9] += 0.02;
   ASSERT_EQ(warm.Solve(trot), SolveStatus::kSolved);
-  cold.Setup(trot, TightIpm());
+  cold.Setup(trot, TightTrotIpm());
   ASSERT_EQ(cold.Solve(trot), SolveStatus::kSolved);
   for (int k = 0; k < 20; ++k)
     EXPECT_LT((warm.solution().u[k] - cold.solution().u[k]).lpNorm<Eigen::Infinity>(), 1e-5);
@@ -576,7 +586,7 @@ TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
   // that the comparison measures what the previous solution brings. (The default cold
   // start, with Hessian-scaled multipliers, takes fewer iterations than this warm start.)
   for (int N : {10, 40}) {
-    RiccatiIpmSettings shifted_settings = TightIpm(), unshifted_settings = TightIpm();
+    RiccatiIpmSettings shifted_settings = TightTrotIpm(), unshifted_settings = TightTrotIpm();
     shifted_settings.common.warm_start = unshifted_settings.common.warm_start = true;
     shifted_settings.warm_start_shift = true;
     RiccatiIpmSolver shifted, unshifted, cold;
@@ -590,7 +600,7 @@ TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
       if (tick == 0) {
         shifted.Setup(trot, shifted_settings);
         unshifted.Setup(trot, unshifted_settings);
-        RiccatiIpmSettings cold_settings = TightIpm();
+        RiccatiIpmSettings cold_settings = TightTrotIpm();
         cold_settings.initial_multiplier_scale = 0.0;
         cold.Setup(trot, cold_settings);
       }
