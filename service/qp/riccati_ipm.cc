@@ -1473,7 +1473,7 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
   double l0 = settings_.initial_slack;
   double s0 = l0;
   if (!warm) s0 = std::max(s0, settings_.initial_slack_bound_fraction * bound_norm_);
-  if (!warm && settings_.initial_multiplier_scale > 0.0) {
+  if (settings_.initial_multiplier_scale > 0.0) {
     // λ ≈ H v at a solution, v of the order of the slack scale s0 (see the setting).
     const double lam0 = settings_.initial_multiplier_scale * s0 * hessian_scale_;
     if (lam0 > 0.0 && std::isfinite(lam0)) l0 = lam0;
@@ -1701,6 +1701,8 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
   const double eps_ineq = eps_abs + eps_rel * bound_norm;
   const double eps_mu = settings_.eps_complementarity;
   const double tau = settings_.fraction_to_boundary;
+  const bool adaptive_tau = settings_.adaptive_fraction_to_boundary;
+  double mu_start = 1.0;  // μ at the start point
   const double big = settings_.divergence_threshold;
 
   SolveStatus status = SolveStatus::kMaxIterations;
@@ -1739,6 +1741,7 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
         break;
       }
     }
+    if (iter == 0) mu_start = std::max(mu_, 1e-300);
     if (iter >= settings_.common.max_iterations) break;
     if (lam_max_ > big * std::max(1.0, grad_norm)) {
       status = SolveStatus::kPrimalInfeasible;
@@ -1774,7 +1777,8 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
       // grow far past what the termination test needs.
       const double sigma_mu = std::max(ratio * ratio * ratio * mu_, 0.1 * eps_mu);
       // Corrector: rc = tλ + Δt_aff Δλ_aff − σμ (the factorisation is reused).
-      alpha = std::min(1.0, tau * SolveNewton(/*need_dpi=*/true, sigma_mu).alpha);
+      const double tau_k = adaptive_tau ? std::max(tau, 1.0 - mu_ / mu_start) : tau;
+      alpha = std::min(1.0, tau_k * SolveNewton(/*need_dpi=*/true, sigma_mu).alpha);
     }
     if (residual_scale >= 0.0) residual_scale = 1.0 - alpha;
     Step(alpha, residual_scale >= 0.0 ? residual_scale : 1.0);

@@ -53,22 +53,34 @@ struct RiccatiIpmSettings {
   /// shift); stages whose sizes differ from their successor's keep their own values.
   bool warm_start_shift = false;
   double fraction_to_boundary = 0.995;  ///< Step back from the boundary, in (0, 1).
+  /// The step back from the boundary shrinks as μ falls: each step is τ = max(
+  /// fraction_to_boundary, 1 − μ/μ0) of the longest feasible one (μ0: μ at the start),
+  /// so the last iterations take nearly full steps, as superlinear convergence needs
+  /// (Ipopt's τ = max(τ_min, 1 − μ), made independent of the problem's scale).
+  /// false: fraction_to_boundary throughout. Mean iterations over 16 ticks at N = 40,
+  /// cold, false → true: A1 trot 5.00 → 4.18; f_z boxed 10.0 → 9.9; friction μ = 0.02
+  /// 8.94 → 8.94; random OCPs 15.06 → 15.00 (N = 80: trot 5.31 → 4.38). 150
+  /// ill-conditioned OCPs: all solved, 11.33 → 10.96 iterations.
+  bool adaptive_fraction_to_boundary = true;
   double regularization = 1e-10;        ///< Added to every Hessian diagonal, >= 0.
-  /// Lower limit of the initial slacks, > 0; also the initial λ on a warm start and
-  /// with initial_multiplier_scale = 0.
+  /// Lower limit of the initial slacks, > 0; also the initial λ with
+  /// initial_multiplier_scale = 0.
   double initial_slack = 1.0;
   /// Cold start: slacks are also at least this × the largest finite bound magnitude
   /// (|lbx|, |ubu|, |lg|, ...), so the start scales with the problem (>= 0; 0: off).
   /// On the A1 trot QP (bounds up to 150 N) 1/3 takes 7 iterations instead of 10-13.
   double initial_slack_bound_fraction = 1.0 / 3.0;
-  /// Cold start: every λ starts at this × s0 × h̄, where s0 is the slack floor (the
-  /// larger of the two above) and h̄ the mean Hessian diagonal of the variables the
+  /// Every λ starts at this × s0 × h̄, where s0 is the slack floor (cold start: the
+  /// larger of the two above; warm start: initial_slack) and h̄ the mean Hessian diagonal of the variables the
   /// bounds and rows act on (a row's variables weighted by |entry|): at a solution λ is of
   /// the order of H v, and v of the order of the bounds. >= 0; 0 (or h̄ = 0): λ starts at
   /// initial_slack. Mean iterations over 16 ticks at N = 40, 0 → 2 (1 to 4 are within
   /// 0.2 of 2): A1 trot 7.06 → 5.00; with f_z boxed in [64, 69] N 12.6 → 10.0; with
   /// friction μ = 0.02 11.3 → 8.9; random OCPs (sparse_test_problems.h) 15.4 → 15.1.
   /// The A1 trot's forces have R = 2e-5 and bounds up to 150 N, so λ0 = 2e-3 there.
+  /// (These figures are without adaptive_fraction_to_boundary.) With it, a shifted warm
+  /// start on 7 consecutive trot ticks (the shifted-warm-start test's, default
+  /// tolerances) takes 3.0 iterations a tick (λ0 = initial_slack: 5.0; cold: 4.0).
   double initial_multiplier_scale = 2.0;
   /// |λ| beyond this × max(1, ‖gradients‖∞): primal infeasible; |x, u| beyond this ×
   /// max(1, ‖bounds‖∞, ‖b‖∞): unbounded. > 1.
