@@ -316,10 +316,7 @@ MpcStatus ConvexMpc::Solve(const MpcProblem& problem) {
         if (!same) {  // new stage sizes: set up once for them
           qp::RiccatiIpmSettings s;
           s.common = Common(settings_, s.common.max_iterations);
-          // Cold starts: the IPM's warm start sets only the primal point, and its cold
-          // start (multipliers scaled to the Hessian) takes fewer iterations (see
-          // MpcSettings::warm_start).
-          s.common.warm_start = false;
+          s.warm_start_shift = settings_.warm_start_shift;
           m.ipm.Setup(ocp, s);
           m.ipm_inputs.resize(N + 1);
           for (int k = 0; k <= N; ++k) m.ipm_inputs[k] = ocp.stages[k].num_inputs();
