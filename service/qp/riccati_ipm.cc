@@ -1097,6 +1097,8 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.ab_start.assign(s.nv + 1, 0);
     s.ab_row.assign(static_cast<size_t>(s.nv) * s.nx1, 0);
     s.ab_val.assign(static_cast<size_t>(s.nv) * s.nx1, 0.0);
+    s.ab_pos.assign(static_cast<size_t>(s.nv) * s.nx1, 0);
+    s.ab_nnz = -1;  // no pattern yet
     scratch_size = std::max(scratch_size, static_cast<Eigen::Index>(s.ldv) * s.nx1);
     s.g_cnt.assign(s.ng, 0);
     s.g_col.assign(static_cast<size_t>(s.ng) * s.nv, 0);
@@ -1420,15 +1422,35 @@ RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {
 }
 
 void RiccatiIpmSolver::CompressDynamics(Stage& s) {
-  const int nx1 = s.nx1;
+  const int nx1 = s.nx1, size = nx1 * s.nv;
+  const double* __restrict AB = s.AB.data();
+  // The MPC's dynamics keep their sparsity pattern from solve to solve: if the count of
+  // nonzeros is the previous one and every previous nonzero position is still nonzero,
+  // the pattern is the same and only the values are gathered (the compressing loop below
+  // carries its count from entry to entry, ~4 cycles an entry).
+  int count = 0;
+  for (int i = 0; i < size; ++i) count += AB[i] != 0.0;
+  if (count == s.ab_nnz) {
+    const int* __restrict pos = s.ab_pos.data();
+    double* __restrict val = s.ab_val.data();
+    int still = 0;
+    for (int a = 0; a < count; ++a) {
+      val[a] = AB[pos[a]];
+      still += val[a] != 0.0;
+    }
+    if (still == count) return;  // ab_start, ab_row and ab_sparse stand
+  }
   int nnz = 0;
   for (int j = 0; j < s.nv; ++j) {
     s.ab_start[j] = nnz;
-    nnz = AppendNonzeros(s.AB.data() + static_cast<Eigen::Index>(j) * nx1, nx1, 1, 0,
-                         s.ab_row.data(), s.ab_val.data(), nnz);
+    nnz = AppendNonzeros(AB + static_cast<Eigen::Index>(j) * nx1, nx1, 1, 0, s.ab_row.data(),
+                         s.ab_val.data(), nnz);
   }
   s.ab_start[s.nv] = nnz;
-  s.ab_sparse = 2 * nnz <= s.nv * nx1;
+  for (int j = 0; j < s.nv; ++j)
+    for (int a = s.ab_start[j]; a < s.ab_start[j + 1]; ++a) s.ab_pos[a] = s.ab_row[a] + j * nx1;
+  s.ab_nnz = nnz;
+  s.ab_sparse = 2 * nnz <= size;
 }
 
 void RiccatiIpmSolver::Initialise(const OcpQp& qp) {

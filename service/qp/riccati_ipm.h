@@ -151,6 +151,8 @@ class RiccatiIpmSolver {
     // ab_start[j + 1] - 1 (used when ab_sparse: at most half of [B A] is nonzero).
     std::vector<int> ab_start, ab_row;
     std::vector<double> ab_val;
+    std::vector<int> ab_pos;  // entry a's index in AB (column-major), for the pattern test
+    int ab_nnz = -1;          // nonzeros of the last compressed AB (-1: none yet)
     bool ab_sparse = false;
     Eigen::VectorXd g, b, lo, up, ml, mu;
     Eigen::VectorXd v, dv, pi, dpi, rv, rb, lvec, tmp_nx1, tmp_nv;

@@ -599,6 +599,40 @@ TEST(RiccatiIpmTest, AdaptiveFractionToBoundaryGivesTheSameSolutionInFewerIterat
   }
 }
 
+TEST(RiccatiIpmTest, DynamicsWhosePatternChangesBetweenSolvesAreReadAfresh) {
+  // The solver keeps the sparsity pattern of [B A] from the previous solve while it holds;
+  // a nonzero moved within a stage's B (same count), one added, and the original again
+  // must give what a new solver gives, bit for bit.
+  bench::A1TrotOptions o;
+  o.horizon = 10;
+  const OcpQp trot = bench::MakeA1TrotOcp(o);
+  OcpQp moved = trot, added = trot;
+  Eigen::MatrixXd& B = moved.stages[3].B;
+  int zr = -1, zc = -1, nr = -1, nc = -1;  // a zero and a nonzero entry of B
+  for (int c = 0; c < B.cols(); ++c)
+    for (int r = 0; r < B.rows(); ++r) {
+      if (B(r, c) == 0.0 && zr < 0) zr = r, zc = c;
+      if (B(r, c) != 0.0 && nr < 0) nr = r, nc = c;
+    }
+  ASSERT_GE(zr, 0);
+  ASSERT_GE(nr, 0);
+  B(zr, zc) = 0.01;
+  B(nr, nc) = 0.0;
+  added.stages[5].A(0, 11) = 0.02;
+  RiccatiIpmSolver reused;
+  reused.Setup(trot, TightTrotIpm());
+  for (const OcpQp* qp : std::vector<const OcpQp*>{&trot, &moved, &added, &trot}) {
+    RiccatiIpmSolver fresh;
+    fresh.Setup(*qp, TightTrotIpm());
+    ASSERT_EQ(reused.Solve(*qp), SolveStatus::kSolved);
+    ASSERT_EQ(fresh.Solve(*qp), SolveStatus::kSolved);
+    EXPECT_EQ(reused.info().iterations, fresh.info().iterations);
+    EXPECT_EQ(reused.info().objective, fresh.info().objective);
+    for (size_t k = 0; k < qp->stages.size(); ++k)
+      EXPECT_EQ((reused.solution().u[k] - fresh.solution().u[k]).lpNorm<Eigen::Infinity>(), 0.0) << k;
+  }
+}
+
 TEST(RiccatiIpmTest, WarmStartGivesTheSameSolution) {
   bench::A1TrotOptions o;
   o.horizon = 20;
