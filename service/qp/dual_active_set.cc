@@ -195,6 +195,8 @@ void DualActiveSetSolver::Setup(int max_variables, int max_constraints) {
   row_fill_.assign(static_cast<std::size_t>(max_m_), 0);
   row_col_.assign(static_cast<std::size_t>(nnz_capacity_), 0);
   row_value_.setZero(nnz_capacity_);
+  row_pos_.assign(static_cast<std::size_t>(nnz_capacity_), 0);
+  pattern_nnz_ = -1;
   inv_norm_.setOnes(static_cast<Eigen::Index>(nc));
   lower_.setZero(static_cast<Eigen::Index>(nc));
   upper_.setZero(static_cast<Eigen::Index>(nc));
@@ -402,6 +404,15 @@ bool DualActiveSetSolver::CompressRows() {
   // nonzeros per row; the entries go to scratch (a_row_, a_value_) in column order.
   double* norm2 = inv_norm_.data() + n;
   int* count = row_fill_.data();
+  if (pattern_nnz_ >= 0 && pattern_m_ == m && pattern_n_ == n && ReusePattern()) {
+    for (int i = 0; i < m; ++i) {  // ascending columns, as the column pass adds them
+      double sum = 0.0;
+      for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) sum += row_value_[k] * row_value_[k];
+      norm2[i] = sum > 0.0 ? 1.0 / std::sqrt(sum) : 1.0;
+    }
+    return AllFinite(row_value_.head(pattern_nnz_));
+  }
+  pattern_nnz_ = -1;
   std::fill_n(norm2, m, 0.0);
   std::fill_n(count, m, 0);
   int nnz = 0;
@@ -461,9 +472,33 @@ bool DualActiveSetSolver::CompressRows() {
       const int slot = count[a_row_[k]]++;
       row_col_[slot] = j;
       row_value_[slot] = a_value_[k];
+      row_pos_[slot] = a_row_[k] + j * m;
     }
   }
+  pattern_nnz_ = nnz;
+  pattern_m_ = m;
+  pattern_n_ = n;
   return true;
+}
+
+bool DualActiveSetSolver::ReusePattern() {
+  // The same pattern: as many nonzeros as before (NaN and ±inf count as nonzero) and all
+  // of them at the previous positions; then only the values are gathered.
+  const double* A = qp_->A.data();
+  const std::ptrdiff_t size = static_cast<std::ptrdiff_t>(m_) * n_;
+  int count = 0;
+  for (std::ptrdiff_t i = 0; i < size; ++i) count += A[i] != 0.0;
+  if (count != pattern_nnz_) return false;
+  const int* __restrict pos = row_pos_.data();
+  double* __restrict value = row_value_.data();
+  int still = 0;
+  for (int k = 0; k < count; ++k) {
+    value[k] = A[pos[k]];
+    still += value[k] != 0.0;
+  }
+  if (still == count) return true;
+  pattern_nnz_ = -1;  // row_value_ holds a mix now; CompressRows() starts afresh
+  return false;
 }
 
 void DualActiveSetSolver::WarmStart() {

@@ -145,6 +145,9 @@ class DualActiveSetSolver {
   // Compresses A by rows, computes the inverse row norms, picks dense_rows_.
   // Returns false if A holds a NaN or ±inf.
   bool CompressRows();
+  // CompressRows()'s shortcut: true if A has the last compression's pattern (then
+  // row_value_ holds A's values); false, with the pattern dropped, otherwise.
+  bool ReusePattern();
   // Dual iteration from the current working set. Returns the status.
   SolveStatus Iterate(int* iterations);
   void WarmStart();
@@ -174,6 +177,10 @@ class DualActiveSetSolver {
   std::vector<int> row_fill_;
   std::vector<int> row_col_;
   Eigen::VectorXd row_value_;
+  // The sparsity pattern of the last compression, kept while the MPC's A keeps it:
+  // row_pos_[k] = index in A (column-major) of row entry k; pattern_nnz_ < 0: none.
+  std::vector<int> row_pos_;
+  int pattern_nnz_ = -1, pattern_m_ = 0, pattern_n_ = 0;
   bool dense_rows_ = false;
   int nnz_capacity_ = 0;
   Eigen::VectorXd inv_norm_;   // 1 / ‖c_i‖ per constraint (n + m); 1 for a zero row.

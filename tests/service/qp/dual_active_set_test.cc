@@ -268,6 +268,40 @@ TEST(DualActiveSetTest, RejectsNonFiniteEntriesOfASparseA) {
   ExpectKkt(signed_zeros, solver, 1e-6);
 }
 
+TEST(DualActiveSetTest, APatternThatChangesBetweenSolvesIsReadAfresh) {
+  // The solver keeps the sparsity pattern of A from the previous solve while it holds; a
+  // nonzero moved (same count), one added, and the original again must give what a new
+  // solver gives, bit for bit.
+  bench::TrotQpOptions o;
+  o.horizon = 4;
+  const DenseQp base = bench::CondensedTrotQp(o);
+  DenseQp moved = base, added = base;
+  int zr = -1, zc = -1, nr = -1, nc = -1;  // a zero and a nonzero entry of A
+  for (int j = 0; j < base.num_variables(); ++j)
+    for (int i = 0; i < base.num_constraints(); ++i) {
+      if (base.A(i, j) == 0.0 && zr < 0) zr = i, zc = j;
+      if (base.A(i, j) != 0.0 && nr < 0) nr = i, nc = j;
+    }
+  ASSERT_GE(zr, 0);
+  ASSERT_GE(nr, 0);
+  // A large entry: its row binds at the solution, so a stale pattern would show in x.
+  moved.A(zr, zc) = 50.0;
+  moved.A(nr, nc) = 0.0;
+  added.A(zr, zc) = 50.0;
+  DualActiveSetSettings cold;
+  cold.common.warm_start = false;
+  DualActiveSetSolver reused = MakeSolver(base, cold);
+  for (const DenseQp* qp : std::vector<const DenseQp*>{&base, &moved, &added, &base}) {
+    DualActiveSetSolver fresh = MakeSolver(*qp, cold);
+    ASSERT_EQ(reused.Solve(*qp), SolveStatus::kSolved);
+    ASSERT_EQ(fresh.Solve(*qp), SolveStatus::kSolved);
+    EXPECT_EQ(reused.info().iterations, fresh.info().iterations);
+    EXPECT_EQ(reused.info().objective, fresh.info().objective);
+    EXPECT_EQ((reused.x() - fresh.x()).cwiseAbs().maxCoeff(), 0.0);
+    ExpectKkt(*qp, reused, 1e-6);
+  }
+}
+
 TEST(DualActiveSetTest, RejectsInvalidInput) {
   DenseQp qp(3, 2);
   qp.H.setIdentity();
