@@ -63,11 +63,10 @@ struct MpcSettings {
   double eps_rel = 1e-6;     ///< QP relative tolerance, >= 0.
   int max_iterations = 0;    ///< QP iteration cap, >= 0; 0: the solver's default.
   /// Start the QP from the previous solve (dual active set: its working set; ADMM: x, y;
-  /// Riccati IPM: the primal point, multipliers by its cold-start rule). Riccati IPM,
-  /// interleaved A/B over the bench's 10 consecutive problems (40 rounds), warm (shifted)
-  /// vs cold: trot N = 10 3.1 vs 4.1 iterations, median 141 vs 170 µs; N = 40 3.4 vs 4.2,
-  /// 639 vs 727 µs; stand N = 10 3.6 vs 5.3, 251 vs 332 µs; but stand N = 40 13.7 vs 11.1,
-  /// 2886 vs 2485 µs (active constraints: their slacks and multipliers start far off).
+  /// Riccati IPM: the primal point and multipliers). Riccati IPM, interleaved A/B over the
+  /// bench's 10 consecutive problems (40 rounds), warm (shifted) vs cold: trot N = 10 3.1
+  /// vs 4.1 iterations, median 137 vs 165 µs; N = 40 3.4 vs 4.2, 641 vs 725 µs; stand
+  /// N = 10 3.6 vs 5.3, 158 vs 210 µs; stand N = 40 9.0 vs 11.1, 1467 vs 1801 µs.
   bool warm_start = true;
   /// With warm_start: assume each Solve() is one step (dt) later than the previous one and
   /// shift the previous solution by a stage (the receding horizon) instead of reusing it

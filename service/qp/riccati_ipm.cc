@@ -1532,6 +1532,30 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
       lu[i] = mu[i] != 0.0 ? l0 : 0.0;
     }
   }
+  if (warm) {
+    // The previous solution's multipliers (the same stage as the primal start) where they
+    // are larger: constraints active before start with their λ instead of l0.
+    for (int k = 0; k < n; ++k) {
+      Stage& s = stages_[k];
+      int j = settings_.warm_start_shift ? std::min(k + 1, n - 1) : k;
+      if (solution_.u[j].size() != s.nu || solution_.x[j].size() != s.nx) j = k;
+      if (solution_.y_g[j].size() != s.ng) continue;
+      const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
+      double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+      auto take = [&](int row, double y) {  // y > 0: upper side active (OSQP signs)
+        if (ml[row] != 0.0) ll[row] = std::max(ll[row], -y);
+        if (mu[row] != 0.0) lu[row] = std::max(lu[row], y);
+      };
+      const double* __restrict y_bu = solution_.y_bu[j].data();
+      for (int i = 0; i < s.nu; ++i) take(i, y_bu[i]);
+      if (!(j == 0 && fixed_x0_)) {  // (then y_bx[0] is the multiplier of x_0 = x0)
+        const double* __restrict y_bx = solution_.y_bx[j].data();
+        for (int i = 0; i < s.nx; ++i) take(s.nu + i, y_bx[i]);
+      }
+      const double* __restrict y_g = solution_.y_g[j].data();
+      for (int r = 0; r < s.ng; ++r) take(s.nv + r, y_g[r]);
+    }
+  }
 }
 
 void RiccatiIpmSolver::Residuals(double* stat, double* eq, double* ineq) {

@@ -41,7 +41,8 @@ namespace quadmpc::qp {
 
 struct RiccatiIpmSettings {
   /// Tolerances on stationarity/feasibility, iteration cap, warm start (start from the
-  /// previous primal solution, slacks pushed back into the interior).
+  /// previous primal solution, slacks pushed back into the interior, each λ the larger of
+  /// the rule below and the previous solution's).
   CommonSettings common{1e-6, 1e-6, 100, false};
   /// Tolerance on max(t·λ) over all pairs, > 0. 1e-6 (the KKT tolerance of the QP
   /// tests) would save one iteration of seven on the A1 trot QP, but the MPC's forces
@@ -79,8 +80,8 @@ struct RiccatiIpmSettings {
   /// friction μ = 0.02 11.3 → 8.9; random OCPs (sparse_test_problems.h) 15.4 → 15.1.
   /// The A1 trot's forces have R = 2e-5 and bounds up to 150 N, so λ0 = 2e-3 there.
   /// (These figures are without adaptive_fraction_to_boundary.) With it, a shifted warm
-  /// start on 7 consecutive trot ticks (the shifted-warm-start test's, default
-  /// tolerances) takes 3.0 iterations a tick (λ0 = initial_slack: 5.0; cold: 4.0).
+  /// start on 15 consecutive trot ticks (seed 7, default tolerances) takes 3.0 iterations
+  /// a tick; with f_z boxed 6.4, with μ = 0.02 7.5 (λ from this rule alone: 8.7 and 9.1).
   double initial_multiplier_scale = 2.0;
   /// |λ| beyond this × max(1, ‖gradients‖∞): primal infeasible; |x, u| beyond this ×
   /// max(1, ‖bounds‖∞, ‖b‖∞): unbounded. > 1.

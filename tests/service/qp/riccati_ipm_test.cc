@@ -519,9 +519,7 @@ TEST(RiccatiIpmTest, BoundScaledInitialSlacksGiveTheSameSolutionInFewerIteration
 // The A1 trot QP at horizon N: variant 0 as built (no constraint active at the
 // solution), 1 with f_z boxed in [64, 69] N (active boxes), 2 with friction μ = 0.02
 // (active friction rows).
-OcpQp TrotVariant(int N, int variant) {
-  bench::A1TrotOptions o;
-  o.horizon = N;
+OcpQp TrotVariant(const bench::A1TrotOptions& o, int variant) {
   OcpQp trot = bench::MakeA1TrotOcp(o);
   for (OcpStage& s : trot.stages) {
     for (int c = 2; c < s.lbu.size() && variant == 1; c += 3) {
@@ -533,6 +531,11 @@ OcpQp TrotVariant(int N, int variant) {
         if (s.D(r, c) != 0.0) s.D(r, c) = -0.02;
   }
   return trot;
+}
+OcpQp TrotVariant(int N, int variant) {
+  bench::A1TrotOptions o;
+  o.horizon = N;
+  return TrotVariant(o, variant);
 }
 
 TEST(RiccatiIpmTest, HessianScaledInitialMultipliersGiveTheSameSolutionInFewerIterations) {
@@ -653,11 +656,17 @@ TEST(RiccatiIpmTest, WarmStartGivesTheSameSolution) {
 TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
   // Consecutive MPC ticks (one stage, 0.03 s, apart; the gait phase moves with them):
   // the shifted warm start returns each tick's cold solution and, summed over the
-  // ticks, needs fewer iterations than cold starts (and than the unshifted warm start).
-  // Both start their multipliers by the same (Hessian-scaled) rule, so the comparison
-  // measures what the previous primal solution brings.
+  // ticks, needs fewer iterations than cold starts, also with active force boxes and
+  // friction rows (TrotVariant 1, 2), whose multipliers start from the previous
+  // solution's; on the plain trot also no more than the unshifted warm start (with active
+  // constraints the two are within one iteration of each other, either way).
+  for (int variant = 0; variant < 3; ++variant)
   for (int N : {10, 40}) {
-    RiccatiIpmSettings shifted_settings = TightTrotIpm(), unshifted_settings = TightTrotIpm();
+    // Active rows with small λ: t·λ <= eps_complementarity leaves t up to eps / λ, so
+    // the inputs' 1e-5 agreement needs a tighter complementarity than TightTrotIpm's.
+    RiccatiIpmSettings tight = TightTrotIpm();
+    tight.eps_complementarity = 1e-13;
+    RiccatiIpmSettings shifted_settings = tight, unshifted_settings = tight;
     shifted_settings.common.warm_start = unshifted_settings.common.warm_start = true;
     shifted_settings.warm_start_shift = true;
     RiccatiIpmSolver shifted, unshifted, cold;
@@ -667,11 +676,11 @@ TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
       o.horizon = N;
       o.start_time = 0.03 * tick;
       o.seed = 7;  // the same state noise every tick: the plan moves on smoothly
-      const OcpQp trot = bench::MakeA1TrotOcp(o);
+      const OcpQp trot = TrotVariant(o, variant);
       if (tick == 0) {
         shifted.Setup(trot, shifted_settings);
         unshifted.Setup(trot, unshifted_settings);
-        cold.Setup(trot, TightTrotIpm());
+        cold.Setup(trot, tight);
       }
       ASSERT_EQ(shifted.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
       ASSERT_EQ(unshifted.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
@@ -687,8 +696,8 @@ TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
             << N << " " << tick << " " << k;
       }
     }
-    EXPECT_LT(shifted_iterations, cold_iterations) << N;
-    EXPECT_LE(shifted_iterations, unshifted_iterations) << N;
+    EXPECT_LT(shifted_iterations, cold_iterations) << N << " " << variant;
+    if (variant == 0) EXPECT_LE(shifted_iterations, unshifted_iterations) << N;
   }
 }
 
