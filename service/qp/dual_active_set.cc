@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "service/qp/dense_cholesky.h"
+#include "service/qp/sparsity_pattern.h"
 
 namespace quadmpc::qp {
 namespace {
@@ -400,11 +401,13 @@ bool DualActiveSetSolver::CompressRows() {
   const DenseQp& qp = *qp_;
   const int n = n_;
   const int m = m_;
-  // By columns first (one contiguous pass over A), with the squared row norms and the
-  // nonzeros per row; the entries go to scratch (a_row_, a_value_) in column order.
   double* norm2 = inv_norm_.data() + n;
   int* count = row_fill_.data();
-  if (pattern_nnz_ >= 0 && pattern_m_ == m && pattern_n_ == n && ReusePattern()) {
+  // The previous pattern still holding (the MPC's A keeps it from tick to tick), only the
+  // values are gathered.
+  if (pattern_m_ == m && pattern_n_ == n &&
+      GatherIfSamePattern(qp.A.data(), static_cast<std::ptrdiff_t>(m) * n, row_pos_.data(),
+                          pattern_nnz_, row_value_.data())) {
     for (int i = 0; i < m; ++i) {  // ascending columns, as the column pass adds them
       double sum = 0.0;
       for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) sum += row_value_[k] * row_value_[k];
@@ -413,6 +416,8 @@ bool DualActiveSetSolver::CompressRows() {
     return AllFinite(row_value_.head(pattern_nnz_));
   }
   pattern_nnz_ = -1;
+  // By columns first (one contiguous pass over A), with the squared row norms and the
+  // nonzeros per row; the entries go to scratch (a_row_, a_value_) in column order.
   std::fill_n(norm2, m, 0.0);
   std::fill_n(count, m, 0);
   int nnz = 0;
@@ -479,26 +484,6 @@ bool DualActiveSetSolver::CompressRows() {
   pattern_m_ = m;
   pattern_n_ = n;
   return true;
-}
-
-bool DualActiveSetSolver::ReusePattern() {
-  // The same pattern: as many nonzeros as before (NaN and ±inf count as nonzero) and all
-  // of them at the previous positions; then only the values are gathered.
-  const double* A = qp_->A.data();
-  const std::ptrdiff_t size = static_cast<std::ptrdiff_t>(m_) * n_;
-  int count = 0;
-  for (std::ptrdiff_t i = 0; i < size; ++i) count += A[i] != 0.0;
-  if (count != pattern_nnz_) return false;
-  const int* __restrict pos = row_pos_.data();
-  double* __restrict value = row_value_.data();
-  int still = 0;
-  for (int k = 0; k < count; ++k) {
-    value[k] = A[pos[k]];
-    still += value[k] != 0.0;
-  }
-  if (still == count) return true;
-  pattern_nnz_ = -1;  // row_value_ holds a mix now; CompressRows() starts afresh
-  return false;
 }
 
 void DualActiveSetSolver::WarmStart() {

@@ -145,9 +145,6 @@ class DualActiveSetSolver {
   // Compresses A by rows, computes the inverse row norms, picks dense_rows_.
   // Returns false if A holds a NaN or ±inf.
   bool CompressRows();
-  // CompressRows()'s shortcut: true if A has the last compression's pattern (then
-  // row_value_ holds A's values); false, with the pattern dropped, otherwise.
-  bool ReusePattern();
   // Dual iteration from the current working set. Returns the status.
   SolveStatus Iterate(int* iterations);
   void WarmStart();

@@ -1,6 +1,7 @@
 #include "service/qp/riccati_ipm.h"
 
 #include "service/qp/settings_check.h"
+#include "service/qp/sparsity_pattern.h"
 
 #include <algorithm>
 #include <chrono>
@@ -1424,22 +1425,10 @@ RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {
 void RiccatiIpmSolver::CompressDynamics(Stage& s) {
   const int nx1 = s.nx1, size = nx1 * s.nv;
   const double* __restrict AB = s.AB.data();
-  // The MPC's dynamics keep their sparsity pattern from solve to solve: if the count of
-  // nonzeros is the previous one and every previous nonzero position is still nonzero,
-  // the pattern is the same and only the values are gathered (the compressing loop below
-  // carries its count from entry to entry, ~4 cycles an entry).
-  int count = 0;
-  for (int i = 0; i < size; ++i) count += AB[i] != 0.0;
-  if (count == s.ab_nnz) {
-    const int* __restrict pos = s.ab_pos.data();
-    double* __restrict val = s.ab_val.data();
-    int still = 0;
-    for (int a = 0; a < count; ++a) {
-      val[a] = AB[pos[a]];
-      still += val[a] != 0.0;
-    }
-    if (still == count) return;  // ab_start, ab_row and ab_sparse stand
-  }
+  // The previous pattern still holding, only the values are gathered (the compressing
+  // loop below carries its count from entry to entry, ~4 cycles an entry); ab_start,
+  // ab_row and ab_sparse stand.
+  if (GatherIfSamePattern(AB, size, s.ab_pos.data(), s.ab_nnz, s.ab_val.data())) return;
   int nnz = 0;
   for (int j = 0; j < s.nv; ++j) {
     s.ab_start[j] = nnz;
