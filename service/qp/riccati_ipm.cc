@@ -1445,14 +1445,18 @@ void RiccatiIpmSolver::CompressDynamics(Stage& s) {
 void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
   const int n = static_cast<int>(stages_.size());
   const bool warm = settings_.common.warm_start && have_previous_;
+  // The previous solution's stage that stage k starts from. Shifted: stage k + 1 where the
+  // sizes agree (the last stage, and stages whose input size changed, their own).
+  auto source = [&](int k) {
+    const int j = settings_.warm_start_shift ? std::min(k + 1, n - 1) : k;
+    const Stage& s = stages_[k];
+    return solution_.u[j].size() == s.nu && solution_.x[j].size() == s.nx ? j : k;
+  };
   for (int k = 0; k < n; ++k) {
     Stage& s = stages_[k];
     double* __restrict v = s.v.data();
     if (warm) {
-      // Shifted: stage k starts from the previous stage k + 1 where the sizes agree (the
-      // last stage, and stages whose input size changed, from their own previous values).
-      int j = settings_.warm_start_shift ? std::min(k + 1, n - 1) : k;
-      if (solution_.u[j].size() != s.nu || solution_.x[j].size() != s.nx) j = k;
+      const int j = source(k);
       const double *__restrict u = solution_.u[j].data(), *__restrict x = solution_.x[j].data();
       for (int i = 0; i < s.nu; ++i) v[i] = u[i];
       for (int i = 0; i < s.nx; ++i) v[s.nu + i] = x[i];
@@ -1526,8 +1530,7 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
     // are larger: constraints active before start with their λ instead of l0.
     for (int k = 0; k < n; ++k) {
       Stage& s = stages_[k];
-      int j = settings_.warm_start_shift ? std::min(k + 1, n - 1) : k;
-      if (solution_.u[j].size() != s.nu || solution_.x[j].size() != s.nx) j = k;
+      const int j = source(k);
       if (solution_.y_g[j].size() != s.ng) continue;
       const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
       double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
