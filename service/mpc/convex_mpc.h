@@ -71,7 +71,8 @@ struct MpcSettings {
   /// With warm_start: assume each Solve() is one step (dt) later than the previous one and
   /// shift the previous solution by a stage (the receding horizon) instead of reusing it
   /// index for index — the dual active set shifts its working set by the first step's
-  /// variables. (ADMM warm-starts unshifted.)
+  /// variables, the Riccati IPM starts stage k from the previous stage k + 1. (ADMM
+  /// warm-starts unshifted.)
   bool warm_start_shift = true;
 
   /// One message per bad field (empty when valid), e.g.

@@ -72,9 +72,9 @@ struct RiccatiIpmSettings {
   /// On the A1 trot QP (bounds up to 150 N) 1/3 takes 7 iterations instead of 10-13.
   double initial_slack_bound_fraction = 1.0 / 3.0;
   /// Every λ starts at this × s0 × h̄, where s0 is the slack floor (cold start: the
-  /// larger of the two above; warm start: initial_slack) and h̄ the mean Hessian diagonal of the variables the
-  /// bounds and rows act on (a row's variables weighted by |entry|): at a solution λ is of
-  /// the order of H v, and v of the order of the bounds. >= 0; 0 (or h̄ = 0): λ starts at
+  /// larger of the two above; warm start: initial_slack) and h̄ the mean Hessian diagonal
+  /// of the variables the bounds and rows act on (a row's variables weighted by |entry|):
+  /// at a solution λ is of the order of H v, and v of the order of the bounds. >= 0; 0 (or h̄ = 0): λ starts at
   /// initial_slack. Mean iterations over 16 ticks at N = 40, 0 → 2 (1 to 4 are within
   /// 0.2 of 2): A1 trot 7.06 → 5.00; with f_z boxed in [64, 69] N 12.6 → 10.0; with
   /// friction μ = 0.02 11.3 → 8.9; random OCPs (sparse_test_problems.h) 15.4 → 15.1.
