@@ -538,6 +538,37 @@ OcpQp TrotVariant(int N, int variant) {
   return TrotVariant(o, variant);
 }
 
+// SolveBothWays on every trot variant at N = 10, 40, 80: each case's iteration counts.
+struct VariantIterations {
+  std::string what;
+  int variant, first, other;
+};
+std::vector<VariantIterations> TrotVariantsBothWays(const RiccatiIpmSettings& first,
+                                                    const RiccatiIpmSettings& other) {
+  std::vector<VariantIterations> cases;
+  for (int N : {10, 40, 80}) {
+    for (int variant = 0; variant < 3; ++variant) {
+      const std::string what = "N=" + std::to_string(N) + " variant=" + std::to_string(variant);
+      int iterations[2] = {0, 0};
+      SolveBothWays(TrotVariant(N, variant), first, other, what, iterations);
+      cases.push_back({what, variant, iterations[0], iterations[1]});
+    }
+  }
+  return cases;
+}
+
+// SolveBothWays on four random OCPs (12 states, 6 inputs, 8 rows, N = 40), seeds from seed0.
+void RandomOcpsBothWays(const RiccatiIpmSettings& first, const RiccatiIpmSettings& other,
+                        unsigned seed0) {
+  std::vector<int> nu(41, 6), ng(41, 8);
+  nu[40] = ng[40] = 0;
+  for (unsigned seed = seed0; seed < seed0 + 4; ++seed) {
+    int iterations[2] = {0, 0};
+    SolveBothWays(RandomOcpQp(12, nu, ng, seed, true, 0.5), first, other,
+                  "random " + std::to_string(seed), iterations);
+  }
+}
+
 TEST(RiccatiIpmTest, HessianScaledInitialMultipliersGiveTheSameSolutionInFewerIterations) {
   // λ started at 2·s0·h̄ (R = 2e-5 on the forces: λ0 = 2e-3) instead of 1: fewer
   // iterations on the A1 trot QP (7 → 6 at this tolerance), also with active force boxes
@@ -548,28 +579,16 @@ TEST(RiccatiIpmTest, HessianScaledInitialMultipliersGiveTheSameSolutionInFewerIt
   RiccatiIpmSettings unit = TightTrotIpm();
   unit.initial_multiplier_scale = 0.0;
   int scaled_iterations = 0, unit_iterations = 0;
-  for (int N : {10, 40, 80}) {
-    for (int variant = 0; variant < 3; ++variant) {
-      const OcpQp trot = TrotVariant(N, variant);
-      const std::string what = "N=" + std::to_string(N) + " variant=" + std::to_string(variant);
-      int iterations[2] = {0, 0};  // scaled, unit
-      SolveBothWays(trot, TightTrotIpm(), unit, what, iterations);
-      scaled_iterations += iterations[0];
-      unit_iterations += iterations[1];
-      EXPECT_LE(iterations[0], iterations[1] + 2) << what;
-      if (variant == 0) EXPECT_LT(iterations[0], iterations[1]) << what;
-    }
+  for (const VariantIterations& c : TrotVariantsBothWays(TightTrotIpm(), unit)) {  // scaled, unit
+    scaled_iterations += c.first;
+    unit_iterations += c.other;
+    EXPECT_LE(c.first, c.other + 2) << c.what;
+    if (c.variant == 0) EXPECT_LT(c.first, c.other) << c.what;
   }
   EXPECT_LT(scaled_iterations, unit_iterations);
-  std::vector<int> nu(41, 6), ng(41, 8);
-  nu[40] = ng[40] = 0;
-  for (unsigned seed = 0; seed < 4; ++seed) {
-    int iterations[2] = {0, 0};
-    RiccatiIpmSettings random_unit = TightIpm();
-    random_unit.initial_multiplier_scale = 0.0;
-    SolveBothWays(RandomOcpQp(12, nu, ng, 100 + seed, true, 0.5), TightIpm(), random_unit,
-                  "random " + std::to_string(seed), iterations);
-  }
+  RiccatiIpmSettings random_unit = TightIpm();
+  random_unit.initial_multiplier_scale = 0.0;
+  RandomOcpsBothWays(TightIpm(), random_unit, 100);
 }
 
 TEST(RiccatiIpmTest, AdaptiveFractionToBoundaryGivesTheSameSolutionInFewerIterations) {
@@ -580,26 +599,15 @@ TEST(RiccatiIpmTest, AdaptiveFractionToBoundaryGivesTheSameSolutionInFewerIterat
   RiccatiIpmSettings fixed = TightTrotIpm();
   fixed.adaptive_fraction_to_boundary = false;
   int adaptive_iterations = 0, fixed_iterations = 0;
-  for (int N : {10, 40, 80}) {
-    for (int variant = 0; variant < 3; ++variant) {
-      const std::string what = "N=" + std::to_string(N) + " variant=" + std::to_string(variant);
-      int iterations[2] = {0, 0};  // adaptive, fixed
-      SolveBothWays(TrotVariant(N, variant), TightTrotIpm(), fixed, what, iterations);
-      adaptive_iterations += iterations[0];
-      fixed_iterations += iterations[1];
-      EXPECT_LE(iterations[0], iterations[1]) << what;
-    }
+  for (const VariantIterations& c : TrotVariantsBothWays(TightTrotIpm(), fixed)) {  // adaptive, fixed
+    adaptive_iterations += c.first;
+    fixed_iterations += c.other;
+    EXPECT_LE(c.first, c.other) << c.what;
   }
   EXPECT_LT(adaptive_iterations, fixed_iterations);
   RiccatiIpmSettings random_fixed = TightIpm();
   random_fixed.adaptive_fraction_to_boundary = false;
-  std::vector<int> nu(41, 6), ng(41, 8);
-  nu[40] = ng[40] = 0;
-  for (unsigned seed = 0; seed < 4; ++seed) {
-    int iterations[2] = {0, 0};
-    SolveBothWays(RandomOcpQp(12, nu, ng, 200 + seed, true, 0.5), TightIpm(), random_fixed,
-                  "random " + std::to_string(seed), iterations);
-  }
+  RandomOcpsBothWays(TightIpm(), random_fixed, 200);
 }
 
 TEST(RiccatiIpmTest, DynamicsWhosePatternChangesBetweenSolvesAreReadAfresh) {
@@ -660,44 +668,46 @@ TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
   // friction rows (TrotVariant 1, 2), whose multipliers start from the previous
   // solution's; on the plain trot also no more than the unshifted warm start (with active
   // constraints the two are within one iteration of each other, either way).
-  for (int variant = 0; variant < 3; ++variant)
-  for (int N : {10, 40}) {
-    // Active rows with small λ: t·λ <= eps_complementarity leaves t up to eps / λ, so
-    // the inputs' 1e-5 agreement needs a tighter complementarity than TightTrotIpm's.
-    RiccatiIpmSettings tight = TightTrotIpm();
-    tight.eps_complementarity = 1e-13;
-    RiccatiIpmSettings shifted_settings = tight, unshifted_settings = tight;
-    shifted_settings.common.warm_start = unshifted_settings.common.warm_start = true;
-    shifted_settings.warm_start_shift = true;
-    RiccatiIpmSolver shifted, unshifted, cold;
-    int shifted_iterations = 0, unshifted_iterations = 0, cold_iterations = 0;
-    for (int tick = 0; tick < 8; ++tick) {
-      bench::A1TrotOptions o;
-      o.horizon = N;
-      o.start_time = 0.03 * tick;
-      o.seed = 7;  // the same state noise every tick: the plan moves on smoothly
-      const OcpQp trot = TrotVariant(o, variant);
-      if (tick == 0) {
-        shifted.Setup(trot, shifted_settings);
-        unshifted.Setup(trot, unshifted_settings);
-        cold.Setup(trot, tight);
+  for (int variant = 0; variant < 3; ++variant) {
+    for (int N : {10, 40}) {
+      // Active rows with small λ: t·λ <= eps_complementarity leaves t up to eps / λ, so
+      // the inputs' 1e-5 agreement needs a tighter complementarity than TightTrotIpm's.
+      RiccatiIpmSettings tight = TightTrotIpm();
+      tight.eps_complementarity = 1e-13;
+      RiccatiIpmSettings shifted_settings = tight, unshifted_settings = tight;
+      shifted_settings.common.warm_start = unshifted_settings.common.warm_start = true;
+      shifted_settings.warm_start_shift = true;
+      RiccatiIpmSolver shifted, unshifted, cold;
+      int shifted_iterations = 0, unshifted_iterations = 0, cold_iterations = 0;
+      for (int tick = 0; tick < 8; ++tick) {
+        bench::A1TrotOptions o;
+        o.horizon = N;
+        o.start_time = 0.03 * tick;
+        o.seed = 7;  // the same state noise every tick: the plan moves on smoothly
+        const OcpQp trot = TrotVariant(o, variant);
+        if (tick == 0) {
+          shifted.Setup(trot, shifted_settings);
+          unshifted.Setup(trot, unshifted_settings);
+          cold.Setup(trot, tight);
+        }
+        ASSERT_EQ(shifted.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
+        ASSERT_EQ(unshifted.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
+        ASSERT_EQ(cold.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
+        if (tick == 0) continue;  // the first solve is cold for all three
+        shifted_iterations += shifted.info().iterations;
+        unshifted_iterations += unshifted.info().iterations;
+        cold_iterations += cold.info().iterations;
+        EXPECT_LE(std::abs(shifted.info().objective - cold.info().objective),
+                  1e-6 * std::abs(cold.info().objective)) << N << " " << tick;
+        for (int k = 0; k < N; ++k) {
+          EXPECT_LT((shifted.solution().u[k] - cold.solution().u[k]).lpNorm<Eigen::Infinity>(),
+                    1e-5)
+              << N << " " << tick << " " << k;
+        }
       }
-      ASSERT_EQ(shifted.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
-      ASSERT_EQ(unshifted.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
-      ASSERT_EQ(cold.Solve(trot), SolveStatus::kSolved) << N << " " << tick;
-      if (tick == 0) continue;  // the first solve is cold for all three
-      shifted_iterations += shifted.info().iterations;
-      unshifted_iterations += unshifted.info().iterations;
-      cold_iterations += cold.info().iterations;
-      EXPECT_LE(std::abs(shifted.info().objective - cold.info().objective),
-                1e-6 * std::abs(cold.info().objective)) << N << " " << tick;
-      for (int k = 0; k < N; ++k) {
-        EXPECT_LT((shifted.solution().u[k] - cold.solution().u[k]).lpNorm<Eigen::Infinity>(), 1e-5)
-            << N << " " << tick << " " << k;
-      }
+      EXPECT_LT(shifted_iterations, cold_iterations) << N << " " << variant;
+      if (variant == 0) EXPECT_LE(shifted_iterations, unshifted_iterations) << N;
     }
-    EXPECT_LT(shifted_iterations, cold_iterations) << N << " " << variant;
-    if (variant == 0) EXPECT_LE(shifted_iterations, unshifted_iterations) << N;
   }
 }
 
