@@ -255,9 +255,9 @@ static void DumpControllerStatus(const quadmpc_msg_ControllerStatus* s) {
          "%s.measured_height=%.17g\n",
          p, s->measured_vx, p, s->measured_vy, p, s->measured_yaw_rate, p, s->measured_height);
   printf("%s.mpc_status=%d\n%s.mpc_solve_time=%.17g\n%s.mpc_iterations=%" PRIu32
-         "\n%s.horizon_steps=%" PRIu32 "\n%s.mpc_dt=%.17g\n",
+         "\n%s.horizon_steps=%" PRIu32 "\n%s.mpc_dt=%.17g\n%s.mpc_solves=%" PRIu64 "\n",
          p, (int)s->mpc_status, p, s->mpc_solve_time, p, s->mpc_iterations, p,
-         s->horizon_steps, p, s->mpc_dt);
+         s->horizon_steps, p, s->mpc_dt, p, s->mpc_solves);
   printf("%s.fault=%d\n%s.rejected_states=%" PRIu32 "\n%s.stale_state_events=%" PRIu32
          "\n%s.clamped_commands=%" PRIu32 "\n%s.mpc_failures=%" PRIu32 "\n%s.mpc_late=%" PRIu32
          "\n%s.early_contacts=%" PRIu32 "\n%s.late_contacts=%" PRIu32 "\n",

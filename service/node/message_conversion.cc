@@ -1,5 +1,6 @@
 #include "service/node/message_conversion.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace quadmpc::node {
@@ -178,6 +179,7 @@ void ToMessage(const control::ControllerOutput& out, const control::LocomotionCo
   status->mpc_iterations(Saturate(s.mpc_iterations));
   status->horizon_steps(Saturate(s.horizon_steps));
   status->mpc_dt(0.0);
+  status->mpc_solves(static_cast<std::uint64_t>(std::max<std::int64_t>(s.mpc_solves, 0)));
 
   status->fault(counters.stale ? msg::FAULT_STALE_STATE : ToMessage(s.last_fault));
   std::int64_t rejected = 0;

@@ -228,6 +228,7 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
   f.Number("mpc_iterations", c.mpc_iterations());
   f.Number("horizon_steps", c.horizon_steps());
   f.Number("mpc_dt", c.mpc_dt());
+  f.Number("mpc_solves", static_cast<double>(c.mpc_solves()));
   f.Number("fault", c.fault());
   f.Number("rejected_states", c.rejected_states());
   f.Number("stale_state_events", c.stale_state_events());
@@ -242,6 +243,7 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
   const msg::ControllerStatus other =
       testing::MakeSample(static_cast<msg::ControllerStatus*>(nullptr), 4);
   EXPECT_NE(c.mpc_dt(), other.mpc_dt());
+  EXPECT_NE(c.mpc_solves(), other.mpc_solves());
 }
 
 TEST(CycloneClient, ItsGaitCommandsReachFastDds) {

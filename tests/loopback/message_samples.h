@@ -183,6 +183,7 @@ inline msg::ControllerStatus MakeSample(msg::ControllerStatus*, int seed) {
   s.mpc_iterations(static_cast<uint32_t>(v.NextInt()));
   s.horizon_steps(static_cast<uint32_t>(v.NextInt()));
   s.mpc_dt(v.Next());
+  s.mpc_solves(v.NextInt());
   s.fault(seed % 2 ? msg::FAULT_FALLEN : msg::FAULT_STALE_STATE);
   s.rejected_states(static_cast<uint32_t>(v.NextInt()));
   s.stale_state_events(static_cast<uint32_t>(v.NextInt()));
@@ -220,6 +221,7 @@ inline void ExpectFieldsEqual(const msg::ControllerStatus& a, const msg::Control
   EXPECT_EQ(a.mpc_iterations(), b.mpc_iterations());
   EXPECT_EQ(a.horizon_steps(), b.horizon_steps());
   EXPECT_EQ(a.mpc_dt(), b.mpc_dt());
+  EXPECT_EQ(a.mpc_solves(), b.mpc_solves());
   EXPECT_EQ(a.fault(), b.fault());
   EXPECT_EQ(a.rejected_states(), b.rejected_states());
   EXPECT_EQ(a.stale_state_events(), b.stale_state_events());
