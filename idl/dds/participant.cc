@@ -1,5 +1,6 @@
 #include "idl/dds/participant.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <iostream>
 #include <memory>
@@ -99,14 +100,26 @@ fdds::Topic* Participant::CreateTopic(const char* name, fdds::TypeSupport type) 
 
 namespace {
 template <class Qos>
-void ApplyContractQos(const TopicQos& topic_qos, const EndpointOptions& options, Qos* qos) {
-  const bool reliable = topic_qos.reliable && !options.best_effort;
+void ApplyQos(bool reliable, bool transient_local, bool keep_all, int depth, Qos* qos) {
   qos->reliability().kind =
       reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  qos->durability().kind = topic_qos.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                     : fdds::VOLATILE_DURABILITY_QOS;
-  qos->history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  qos->history().depth = options.depth > 0 ? options.depth : topic_qos.depth;
+  qos->durability().kind = transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                           : fdds::VOLATILE_DURABILITY_QOS;
+  if (keep_all) {
+    qos->history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    // Keep all is bounded by the resource limits: room for kKeepAllSamples, then the
+    // reader refuses more (and a keep-last writer drops its oldest for that reader).
+    qos->resource_limits().max_samples = kKeepAllSamples;
+    qos->resource_limits().max_samples_per_instance = kKeepAllSamples;
+    qos->resource_limits().allocated_samples = 256;
+  } else {
+    qos->history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    qos->history().depth = depth;
+    // The depth must fit the resource limits (Fast DDS's default: 400 per instance).
+    auto& limits = qos->resource_limits();
+    limits.max_samples_per_instance = std::max(limits.max_samples_per_instance, depth);
+    limits.max_samples = std::max(limits.max_samples, depth);
+  }
   qos->data_sharing().off();
 }
 }  // namespace
@@ -114,7 +127,8 @@ void ApplyContractQos(const TopicQos& topic_qos, const EndpointOptions& options,
 fdds::DataWriter* Participant::CreateWriter(fdds::Topic* topic, const TopicQos& topic_qos,
                                             const EndpointOptions& options) {
   fdds::DataWriterQos qos = publisher_->get_default_datawriter_qos();
-  ApplyContractQos(topic_qos, EndpointOptions{false, options.depth}, &qos);
+  ApplyQos(topic_qos.reliable, topic_qos.transient_local, false,
+           options.depth > 0 ? options.depth : topic_qos.writer_depth, &qos);
   if (topic_qos.reliable) {
     // A lost sample is repaired after the next heartbeat; Fast DDS's default period (3 s)
     // would stall a lock-step sim that waits for each answer far longer than a tick.
@@ -131,7 +145,8 @@ fdds::DataWriter* Participant::CreateWriter(fdds::Topic* topic, const TopicQos& 
 fdds::DataReader* Participant::CreateReader(fdds::Topic* topic, const TopicQos& topic_qos,
                                             const EndpointOptions& options) {
   fdds::DataReaderQos qos = subscriber_->get_default_datareader_qos();
-  ApplyContractQos(topic_qos, options, &qos);
+  ApplyQos(topic_qos.reliable && !options.best_effort, topic_qos.transient_local,
+           options.keep_all, options.depth > 0 ? options.depth : topic_qos.reader_depth, &qos);
   if (qos.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS) {
     qos.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
   }

@@ -102,10 +102,15 @@ class Reader {
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
 };
 
-/// Options of one endpoint beyond the contract's QoS.
+/// Samples a keep-all reader holds before it refuses more (10 s of states at 500 Hz).
+constexpr int kKeepAllSamples = 5000;
+
+/// Options of one endpoint beyond the contract's QoS (idl/dds/topics.h).
 struct EndpointOptions {
   bool best_effort = false;  ///< Readers only: ask for best effort (matches reliable writers).
-  int depth = 0;             ///< History depth; 0 = the topic's (1).
+  int depth = 0;             ///< Keep-last history depth; 0 = the topic's.
+  bool keep_all = false;     ///< Readers only: keep every sample until taken (a recorder),
+                             ///< up to kKeepAllSamples; `depth` is then ignored.
 };
 
 /// A DomainParticipant joined with a quadmpc profile, plus one publisher and one

@@ -88,15 +88,12 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
   if (options_.realtime) worker_ = std::thread([this] { WorkerLoop(); });
   last_state_wall_ = last_report_wall_ = Clock::now();
   while (!stop) {
-    if (command_reader_.TakeLatest(&incoming_command_)) {
-      if (pending_count_ == kPendingCommands) {  // full: drop the oldest
-        pending_head_ = (pending_head_ + 1) % kPendingCommands;
-        --pending_count_;
-      }
-      pending_[(pending_head_ + pending_count_) % kPendingCommands] = incoming_command_;
-      ++pending_count_;
-      ApplyDueCommand(last_stamp_);  // immediate commands take effect at once
+    bool commands_arrived = false;
+    while (command_reader_.Take(&incoming_command_)) {
+      pending_.Push(incoming_command_);
+      commands_arrived = true;
     }
+    if (commands_arrived) ApplyDueCommand(last_stamp_);  // immediate ones take effect at once
     if (state_reader_.WaitForData(std::chrono::milliseconds(2))) {
       // Lock-step: one sample at a time. Real-time: only the newest matters.
       const bool got = options_.realtime ? state_reader_.TakeLatest(&state_msg_)
@@ -123,17 +120,7 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
 void ServiceNode::ApplyDueCommand(double stamp) {
   // apply_at is simulator time: a command scheduled ahead waits for the state sample that
   // reaches it, so in lock-step it takes effect on a defined tick whatever the DDS timing.
-  bool applied = false;
-  while (pending_count_ > 0) {
-    const msg::GaitCommand& next = pending_[pending_head_];
-    const double at = next.apply_at();
-    if (std::isfinite(at) && at > 0.0 && at > stamp + 1e-9) break;
-    command_msg_ = next;
-    pending_head_ = (pending_head_ + 1) % kPendingCommands;
-    --pending_count_;
-    applied = true;
-  }
-  if (!applied) return;
+  if (!pending_.PopDue(stamp, &command_msg_)) return;
   commanded_mode_ = command_msg_.mode();
   ToCore(command_msg_, settings_.posture.stand_height, &command_);
 }

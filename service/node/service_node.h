@@ -35,6 +35,7 @@
 #include "idl/dds/participant.h"
 #include "service/control/locomotion_controller.h"
 #include "service/model/robot_description.h"
+#include "service/node/command_queue.h"
 #include "service/node/message_conversion.h"
 
 namespace quadmpc::node {
@@ -64,7 +65,7 @@ class ServiceNode {
   int Run(const std::atomic<bool>& stop);
 
  private:
-  /// Makes the pending GaitCommand the current one once `stamp` (sim time) reaches its apply_at.
+  /// Makes the latest pending GaitCommand due at `stamp` (sim time) the current one.
   void ApplyDueCommand(double stamp);
   void HandleState();
   void HandleStale();
@@ -88,11 +89,7 @@ class ServiceNode {
   // Reused samples (no allocation per tick).
   msg::RobotState state_msg_;
   msg::GaitCommand command_msg_;
-  // Received commands waiting for their apply_at, in arrival order (a ring; the oldest is
-  // dropped when full). A scripted sender keeps one or two in flight.
-  static constexpr int kPendingCommands = 4;
-  std::array<msg::GaitCommand, kPendingCommands> pending_{};
-  int pending_head_ = 0, pending_count_ = 0;
+  CommandQueue pending_;  ///< received commands waiting for their apply_at
   msg::GaitCommand incoming_command_;
   msg::JointCommand joint_msg_;
   msg::FootForces forces_msg_;

@@ -1,6 +1,7 @@
 # The service's DDS node: message conversions.
 if(TARGET quadmpc_node)
-  quadmpc_add_test(node_test SOURCES message_conversion_test.cc LIBS quadmpc_node)
+  quadmpc_add_test(node_test SOURCES command_queue_test.cc message_conversion_test.cc
+    LIBS quadmpc_node)
 endif()
 
 # The service as a process over DDS loopback, this test playing the lock-step sim.

@@ -1,0 +1,37 @@
+#include "service/node/command_queue.h"
+
+#include <cmath>
+#include <limits>
+
+namespace quadmpc::node {
+
+double CommandQueue::DueTime(const msg::GaitCommand& command) {
+  const double at = command.apply_at();
+  return std::isfinite(at) && at > 0.0 ? at : -std::numeric_limits<double>::infinity();
+}
+
+void CommandQueue::Push(const msg::GaitCommand& command) {
+  const double due = DueTime(command);
+  int slot = size_;  // after every command due no later than this one
+  while (slot > 0 && DueTime(commands_[slot - 1]) > due) --slot;
+  if (size_ == kCapacity) {
+    ++dropped_;
+    if (slot == kCapacity) return;  // due after everything queued: this one goes
+    --size_;                        // the command due last goes
+  }
+  for (int i = size_; i > slot; --i) commands_[i] = commands_[i - 1];
+  commands_[slot] = command;
+  ++size_;
+}
+
+bool CommandQueue::PopDue(double stamp, msg::GaitCommand* out) {
+  int due = 0;
+  while (due < size_ && DueTime(commands_[due]) <= stamp + 1e-9) ++due;
+  if (due == 0) return false;
+  *out = commands_[due - 1];
+  for (int i = due; i < size_; ++i) commands_[i - due] = commands_[i];
+  size_ -= due;
+  return true;
+}
+
+}  // namespace quadmpc::node
