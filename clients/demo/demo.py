@@ -152,6 +152,20 @@ def fmt(value, spec="{:.3f}", unit=""):
     return spec.format(value) + (f" {unit}" if unit else "")
 
 
+def states_recorded(run):
+    """'N of M published (L lost ...)': what the log holds of the sim's states."""
+    if "states_published" not in run:
+        return "-"
+    text = f"{run.get('states_received', 0)} of {run['states_published']} published"
+    lost = run.get("states_lost", 0)
+    text += f" ({lost} lost in {run.get('state_gaps', 0)} gaps, longest {run.get('longest_state_gap', 0)})" \
+        if lost else " (none lost)"
+    unanswered = run.get("states_unanswered_in_log", 0)
+    if unanswered:
+        text += f"; {unanswered} rows without the controller's answer"
+    return text
+
+
 def summary_table(s):
     """Rows (label, value) of the summary, for the terminal."""
     solve = s.get("mpc_solve_ms", {})
@@ -172,6 +186,7 @@ def summary_table(s):
          f" / {fmt(solve.get('max'), '{:.2f}')} ms  ({solve.get('count', 0)} solves)"),
         ("control latency p50 / p99", f"{fmt(lat.get('p50'), '{:.2f}')} / {fmt(lat.get('p99'), '{:.2f}')} ms"),
         ("missed commands (sim)", str(s.get("missed_commands", "-"))),
+        ("states recorded", states_recorded(s.get("run", {}))),
         ("faults", ", ".join(f"{f['fault']} at {f['t']:.2f} s" for f in s.get("faults", [])) or "none"),
     ]
     run = s.get("run", {})

@@ -288,15 +288,24 @@ def plot_forces_gait(log, summary, out):
     return path
 
 
-def plot_solve_time(log, summary, out):
-    values, last = [], None
+def solve_times(log):
+    """The solve time of each MPC solve in the log: the rows where the service's solve
+    counter (mpc_solves) moves, as the mission summary counts them."""
+    values, last = [], 0
     status = log.get("mpc_status", [])
+    solves = log.get("mpc_solves", [])
     for i, v in enumerate(log.get("mpc_solve_ms", [])):
-        if v is None or (status and status[i] in ("not_run", None, "")):
+        n = solves[i] if i < len(solves) else None
+        if v is None or n is None:
             continue
-        if v != last:
+        if n > last and status[i] not in ("not_run", None, ""):
             values.append(v)
-        last = v
+        last = max(last, n)
+    return values
+
+
+def plot_solve_time(log, summary, out):
+    values = solve_times(log)
     fig, ax = plt.subplots(figsize=(9, 5))
     solve = summary.get("mpc_solve_ms", {})
     if values:

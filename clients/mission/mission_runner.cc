@@ -6,14 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <deque>
-#include <memory>
 #include <stdexcept>
-#include <vector>
+#include <string>
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 
 #include "clients/common/msg_names.h"
+#include "clients/mission/state_records.h"
 #include "idl/dds/foreign_sessions.h"
 #include "idl/dds/participant.h"
 
@@ -27,76 +26,30 @@ std::atomic<bool> g_stop{false};
 
 constexpr const char* kLegs[4] = {"FR", "FL", "RR", "RL"};
 
-/// Wall-clock receipt time of a sample in s: the middleware's reception timestamp, or
-/// now when it has none.
-double ReceiptTime(const fdds::SampleInfo& info) {
-  const auto& ts = info.reception_timestamp;
+/// Wall-clock time in s at which a sample was written (the middleware's source
+/// timestamp), or now when it has none.
+double WriteTime(const fdds::SampleInfo& info) {
+  const auto& ts = info.source_timestamp;
   if (ts.seconds() > 0) return ts.seconds() + ts.nanosec() * 1e-9;
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   return std::chrono::duration<double>(now).count();
 }
 
-/// Takes the next valid sample with its receipt time; false when none is left.
+/// Takes the next valid sample with its write time; false when none is left.
 template <class T>
-bool TakeTimed(dds::Reader<T>& reader, T* sample, double* receipt) {
+bool TakeTimed(dds::Reader<T>& reader, T* sample, double* written) {
   fdds::SampleInfo info;
   while (reader.get()->take_next_sample(sample, &info) ==
          eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     if (info.valid_data) {
-      *receipt = ReceiptTime(info);
+      *written = WriteTime(info);
       return true;
     }
   }
   return false;
 }
 
-/// Receipt times of recent RobotStates and JointCommands by (state) seq. The two may be
-/// taken in either order (separate readers), so each side keeps its receipt time until
-/// the other arrives; the latency uses the middleware's reception timestamps, not the
-/// time of the take.
-class LatencyTracker {
- public:
-  /// Latency in ms when the JointCommand for `seq` was already received, else negative.
-  double StateReceived(uint64_t seq, double time) {
-    Put(&states_, seq, time);
-    return Match(&commands_, seq, time, +1.0);
-  }
-  /// Latency in ms when the RobotState `state_seq` was already received, else negative.
-  double CommandReceived(uint64_t state_seq, double time) {
-    Put(&commands_, state_seq, time);
-    return Match(&states_, state_seq, time, -1.0);
-  }
-  /// JointCommands whose state was never seen (within the ring).
-  std::size_t unmatched_commands() const { return unmatched_; }
-
- private:
-  struct Entry {
-    uint64_t seq = ~0ull;
-    double time = 0.0;
-    bool used = false;
-  };
-  using Ring = std::vector<Entry>;
-  void Put(Ring* ring, uint64_t seq, double time) {
-    Entry& e = (*ring)[seq % ring->size()];
-    if (e.seq != ~0ull && !e.used && ring == &commands_) ++unmatched_;
-    e = Entry{seq, time, false};
-  }
-  /// sign +1: `time` is the state's, the other the command's; -1: the reverse.
-  double Match(Ring* other, uint64_t seq, double time, double sign) {
-    Entry& e = (*other)[seq % other->size()];
-    if (e.seq != seq || e.used) return -1.0;
-    e.used = true;
-    Entry& mine = (sign > 0 ? states_ : commands_)[seq % states_.size()];
-    mine.used = true;
-    return sign * (e.time - time) * 1e3;
-  }
-  Ring states_ = Ring(4096);
-  Ring commands_ = Ring(4096);
-  std::size_t unmatched_ = 0;
-};
-
-/// The CSV log: one row per RobotState; a row waits (briefly) for its JointCommand's
-/// latency before it is written.
+/// The CSV log: a header, then one row per StateRecord.
 class CsvLog {
  public:
   explicit CsvLog(const std::string& path) {
@@ -108,7 +61,8 @@ class CsvLog {
         "cmd_mode,cmd_gait,cmd_vx,cmd_vy,cmd_yaw_rate,cmd_height,target_height,active";
     for (const char* leg : kLegs) header += std::string(",contact_") + leg;
     for (const char* leg : kLegs) header += std::string(",normal_force_") + leg;
-    header += ",ctrl_state,ctrl_gait,phase,mpc_status,mpc_solve_ms,mpc_iterations,fault,ctrl_height";
+    header += ",answer_seq,ctrl_state,ctrl_gait,phase,mpc_status,mpc_solve_ms,mpc_iterations,"
+              "mpc_solves,fault,ctrl_height";
     for (const char* leg : kLegs) {
       for (const char* axis : {"x", "y", "z"}) header += std::string(",force_") + leg + "_" + axis;
     }
@@ -122,42 +76,18 @@ class CsvLog {
     std::fputs(header.c_str(), file_);
   }
   ~CsvLog() {
-    Flush(0);
     if (file_ != nullptr) std::fclose(file_);
   }
+  CsvLog(const CsvLog&) = delete;
+  CsvLog& operator=(const CsvLog&) = delete;
   bool enabled() const { return file_ != nullptr; }
-  void Add(uint64_t seq, std::string row) { pending_.push_back({seq, std::move(row), -1.0}); }
-  void SetLatency(uint64_t seq, double ms) {
-    for (auto it = pending_.rbegin(); it != pending_.rend(); ++it) {
-      if (it->seq == seq) {
-        it->latency_ms = ms;
-        break;
-      }
-    }
-    Flush(kMaxPending);
-  }
-  /// Writes rows from the front until at most `keep` rows without latency remain.
-  void Flush(std::size_t keep) {
-    while (!pending_.empty() && (pending_.front().latency_ms >= 0.0 || pending_.size() > keep)) {
-      const Row& row = pending_.front();
-      if (file_ != nullptr) {
-        std::fputs(row.text.c_str(), file_);
-        if (row.latency_ms >= 0.0) std::fprintf(file_, "%.4f", row.latency_ms);
-        std::fputc('\n', file_);
-      }
-      pending_.pop_front();
-    }
+  void Write(const std::string& row) {
+    std::fputs(row.c_str(), file_);
+    std::fputc('\n', file_);
   }
 
  private:
-  static constexpr std::size_t kMaxPending = 50;
-  struct Row {
-    uint64_t seq;
-    std::string text;
-    double latency_ms;
-  };
   std::FILE* file_ = nullptr;
-  std::deque<Row> pending_;
 };
 
 void AppendF(std::string* out, const char* format, double value) {
@@ -166,8 +96,12 @@ void AppendF(std::string* out, const char* format, double value) {
   *out += buffer;
 }
 
-// How far ahead of its time a command is published (s of sim time); see apply_at.
+/// The earliest apply_at of a command (s of sim time): commands at the very start wait
+/// for it, since the first state samples race the command's delivery.
 constexpr double kCommandLead = 0.1;
+/// Commands published ahead of their time: the service queues them by apply_at, so each
+/// takes effect on its tick however far this process lags (half the service's queue).
+constexpr std::size_t kCommandsAhead = dds::kCommandQueueDepth / 2;
 /// A new sim_session counts as a sim restart only after this long (s, wall) without a
 /// state of ours; before that it is a second simulator, ignored and counted. (The service
 /// waits for its stale timeout, 5 s in lock-step; 1 s here rides out a loaded machine.)
@@ -177,8 +111,6 @@ msg::GaitCommand ToMessage(const MissionCommand& c, uint64_t seq) {
   msg::GaitCommand m;
   m.seq(seq);
   m.stamp(c.t);
-  // Commands at the very start wait for kCommandLead: the first state samples race the
-  // command's delivery, and a defined tick is the point.
   m.apply_at(std::max(c.t, kCommandLead));
   m.mode(c.mode);
   m.gait(c.gait);
@@ -192,6 +124,453 @@ msg::GaitCommand ToMessage(const MissionCommand& c, uint64_t seq) {
 }
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+/// One mission run: the DDS endpoints, the record of what arrives and the metrics.
+/// Run() takes what the readers hold, publishes commands ahead of their time, and turns
+/// each completed StateRecord into metrics and a CSV row.
+class MissionRun {
+ public:
+  MissionRun(const Mission& mission, const RunnerOptions& options);
+  /// Runs the mission to its end (or a timeout, or RequestStop()); every state received
+  /// is recorded before it returns.
+  RunOutcome Run();
+  nlohmann::json Summary(RunOutcome outcome) const;
+
+ private:
+  RunOutcome Loop();
+  void PublishFirstCommands();
+  void PublishDueCommands(double sim_t);
+  /// Takes every sample the readers hold; sets done_ when the mission's time has come.
+  void TakeSamples(Clock::time_point now);
+  /// A state of ours (or of a restarted sim); false when it is another sim's or a repeat.
+  bool AcceptState(const msg::RobotState& state, Clock::time_point now);
+  /// Hands every ready record to Record(); all of them when `flush`.
+  void DrainRecords(bool flush);
+  void Record(const StateRecord& record);
+  std::string CsvRow(const StateRecord& record, const StateSample& sample,
+                     const msg::ControllerStatus* status) const;
+  void WaitForLastAnswers();
+  void Progress(bool final_line) const;
+
+  const Mission& mission_;
+  const RunnerOptions& options_;
+  dds::Participant participant_;
+  dds::Writer<msg::GaitCommand> command_writer_;
+  dds::Reader<msg::RobotState> state_reader_;
+  dds::Reader<msg::JointCommand> joint_reader_;
+  dds::Reader<msg::FootForces> forces_reader_;
+  dds::Reader<msg::ControllerStatus> status_reader_;
+  fdds::WaitSet waitset_;
+
+  CsvLog csv_;
+  MissionMetrics metrics_;
+  StateRecords records_;
+
+  // Commands.
+  std::size_t next_published_ = 0;
+  uint64_t command_seq_ = 0;
+  std::size_t commands_sent_ = 0, write_failures_ = 0;
+  std::size_t next_command_ = 0;             // in record (sim time) order
+  const MissionCommand* current_ = nullptr;  // in force at the latest record
+
+  // The raw streams, as they arrive.
+  msg::RobotState state_;
+  msg::JointCommand joint_;
+  msg::FootForces forces_;
+  msg::ControllerStatus status_;
+  bool have_state_ = false;
+  uint32_t sim_session_ = 0;
+  uint64_t last_state_seq_ = 0;
+  double sim_t_ = 0.0;
+  std::size_t states_received_ = 0, states_repeated_ = 0, joint_commands_received_ = 0;
+  std::size_t status_received_ = 0, forces_received_ = 0, sim_restarts_ = 0;
+  uint64_t states_published_ = 0;  // the sim's seqs seen, over every session
+  // The record's counters of earlier sim sessions (a restart starts a new record).
+  uint64_t states_lost_before_ = 0, gaps_before_ = 0, incomplete_before_ = 0;
+  uint64_t longest_gap_before_ = 0;
+  dds::ForeignSessions foreign_;  // states of a second simulator while ours is live
+  Clock::time_point start_, last_state_wall_, first_state_wall_;
+  bool done_ = false;
+
+  // What the records said, in record order.
+  bool have_record_status_ = false;
+  msg::ControllerStatus record_status_;  // the latest answer recorded
+  uint64_t last_solves_ = 0;
+  msg::Fault last_fault_ = msg::FAULT_NONE;
+  nlohmann::json faults_ = nlohmann::json::array();
+  uint32_t missed_ = 0, rejected_ = 0, watchdog_ = 0;
+};
+
+dds::EndpointOptions KeepAll() {
+  dds::EndpointOptions options;
+  options.keep_all = true;
+  return options;
+}
+
+dds::EndpointOptions CommandQueueDepth() {
+  dds::EndpointOptions options;
+  options.depth = dds::kCommandQueueDepth;
+  return options;
+}
+
+MissionRun::MissionRun(const Mission& mission, const RunnerOptions& options)
+    : mission_(mission),
+      options_(options),
+      participant_(options.dds, "quadmpc-mission"),
+      command_writer_(participant_.MakeWriter<msg::GaitCommand>(CommandQueueDepth())),
+      csv_(options.csv_path),
+      metrics_(options.metrics) {
+  PublishFirstCommands();
+  // Every sample recorded, however far this process lags (idl/dds/topics.h). The
+  // service's streams are matched before the state reader exists, so the sim (which
+  // waits for that reader) starts only when the answers to its first states reach us.
+  joint_reader_ = participant_.MakeReader<msg::JointCommand>(KeepAll());
+  forces_reader_ = participant_.MakeReader<msg::FootForces>(KeepAll());
+  status_reader_ = participant_.MakeReader<msg::ControllerStatus>(KeepAll());
+  const auto match_wait = std::chrono::milliseconds(
+      static_cast<int>(std::min(options_.first_state_timeout, 10.0) * 1000));
+  if (!joint_reader_.WaitForMatch(match_wait) || !forces_reader_.WaitForMatch(match_wait) ||
+      !status_reader_.WaitForMatch(match_wait)) {
+    std::fprintf(stderr, "quadmpc-mission: the service's JointCommand, FootForces or "
+                         "ControllerStatus writer not matched; going on\n");
+  }
+  state_reader_ = participant_.MakeReader<msg::RobotState>(KeepAll());
+  for (fdds::DataReader* r : {state_reader_.get(), joint_reader_.get(), forces_reader_.get(),
+                              status_reader_.get()}) {
+    r->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
+    waitset_.attach_condition(r->get_statuscondition());
+  }
+}
+
+void MissionRun::PublishFirstCommands() {
+  // Match the service's command reader before subscribing the state: a lock-step sim that
+  // waits for our state reader then starts only once our commands can reach the service,
+  // so even the first command is applied on its tick (apply_at). Bounded: without a
+  // service the run goes on (and the first-state timeout reports what is missing).
+  const double match_wait = std::min(options_.first_state_timeout, 10.0);
+  if (!command_writer_.WaitForMatch(std::chrono::milliseconds(static_cast<int>(match_wait * 1000)))) {
+    std::fprintf(stderr, "quadmpc-mission: no GaitCommand reader (service) matched within %.0f s; going on\n",
+                 match_wait);
+  }
+  // The first commands go out now, before the state reader exists (so before a waiting
+  // lock-step sim can start). Matched is not delivered: wait until the service's reader
+  // has acknowledged them.
+  PublishDueCommands(0.0);
+  if (commands_sent_ > 0) {
+    command_writer_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  }
+}
+
+void MissionRun::PublishDueCommands(double sim_t) {
+  // Command i goes out once command i - kCommandsAhead has taken effect: the service's
+  // queue never holds more than it can, and each command is there long before its tick.
+  const auto& commands = mission_.commands;
+  while (next_published_ < commands.size() &&
+         (next_published_ < kCommandsAhead || commands[next_published_ - kCommandsAhead].t <= sim_t)) {
+    if (command_writer_.Write(ToMessage(commands[next_published_], ++command_seq_))) {
+      ++commands_sent_;
+    } else {
+      ++write_failures_;
+    }
+    ++next_published_;
+  }
+}
+
+bool MissionRun::AcceptState(const msg::RobotState& state, Clock::time_point now) {
+  if (have_state_ && state.sim_session() == sim_session_ && state.seq() <= last_state_seq_) {
+    ++states_repeated_;  // a lock-step sim's resend of an unanswered state
+    return false;
+  }
+  if (have_state_ && state.sim_session() != sim_session_) {
+    if (Seconds(now - last_state_wall_) < kRestartSilence) {
+      // As the service does: a restarted sim comes after a silence; a session that
+      // publishes while ours is live is a second simulator on the domain.
+      if (foreign_.Count(state.sim_session())) {
+        std::fprintf(stderr,
+                     "\nquadmpc-mission: RobotState from another simulator (session %u) while "
+                     "session %u is live: ignored (is a second sim on domain %d?)\n",
+                     state.sim_session(), sim_session_, options_.dds.domain);
+      }
+      return false;
+    }
+    ++sim_restarts_;
+    DrainRecords(true);  // the old session's records out first
+    states_lost_before_ += records_.states_lost();
+    gaps_before_ += records_.gaps();
+    incomplete_before_ += records_.incomplete();
+    longest_gap_before_ = std::max(longest_gap_before_, records_.longest_gap());
+    records_ = StateRecords();
+    last_state_seq_ = 0;
+  }
+  if (!have_state_) first_state_wall_ = now;
+  have_state_ = true;
+  sim_session_ = state.sim_session();
+  states_published_ += state.seq() - last_state_seq_;
+  last_state_seq_ = state.seq();
+  last_state_wall_ = now;
+  return true;
+}
+
+void MissionRun::TakeSamples(Clock::time_point now) {
+  double written = 0.0;
+  while (status_reader_.Take(&status_)) {
+    ++status_received_;
+    records_.AddStatus(status_);
+  }
+  while (forces_reader_.Take(&forces_)) {
+    ++forces_received_;
+    records_.AddForces(forces_);
+  }
+  while (TakeTimed(joint_reader_, &joint_, &written)) {
+    ++joint_commands_received_;
+    records_.AddCommand(joint_.state_seq(), joint_.stamp(), written);
+  }
+  while (!done_ && TakeTimed(state_reader_, &state_, &written)) {
+    if (!AcceptState(state_, now)) continue;
+    ++states_received_;
+    records_.AddState(state_, written);
+    sim_t_ = state_.stamp();
+    PublishDueCommands(sim_t_);
+    done_ = sim_t_ >= mission_.duration;
+  }
+}
+
+void MissionRun::DrainRecords(bool flush) {
+  StateRecord record;
+  while (records_.Next(&record, flush)) Record(record);
+}
+
+void MissionRun::Record(const StateRecord& record) {
+  const msg::RobotState& state = record.state;
+  const double t = state.stamp();
+  while (next_command_ < mission_.commands.size() && mission_.commands[next_command_].t <= t) {
+    current_ = &mission_.commands[next_command_++];
+  }
+  if (record.has_status) {
+    const msg::ControllerStatus& status = record.status;
+    // One solve: the service's counter moved (every solve answers exactly one state).
+    if (status.mpc_solves() > last_solves_ && status.mpc_status() != msg::MPC_NOT_RUN) {
+      metrics_.AddSolveTime(status.mpc_solve_time() * 1e3);
+    }
+    last_solves_ = std::max(last_solves_, static_cast<uint64_t>(status.mpc_solves()));
+    if (status.fault() != last_fault_ && status.fault() != msg::FAULT_NONE) {
+      faults_.push_back({{"t", status.stamp()},
+                         {"fault", ToString(status.fault())},
+                         {"state", ToString(status.state())}});
+    }
+    last_fault_ = status.fault();
+    record_status_ = status;
+    have_record_status_ = true;
+  }
+  if (record.has_command) metrics_.AddLatency(record.latency_ms);
+  missed_ = state.missed_commands();
+  rejected_ = state.rejected_commands();
+  watchdog_ = state.watchdog_trips();
+
+  StateSample sample;
+  sample.t = t;
+  for (int i = 0; i < 3; ++i) {
+    sample.position[i] = state.position()[i];
+    sample.velocity_world[i] = state.linear_velocity()[i];
+  }
+  for (int i = 0; i < 4; ++i) sample.orientation[i] = state.orientation()[i];
+  sample.yaw_rate = state.angular_velocity_world()[2];
+  // The controller's answer to this state, or (none seen) the latest answer before it.
+  const msg::ControllerStatus* status = have_record_status_ ? &record_status_ : nullptr;
+  ControllerSnapshot snapshot;
+  if (status != nullptr) {
+    snapshot.state = status->state();
+    snapshot.body_height = status->body_height();
+  }
+  metrics_.AddState(sample, current_, status ? &snapshot : nullptr);
+  if (csv_.enabled()) csv_.Write(CsvRow(record, sample, status));
+}
+
+std::string MissionRun::CsvRow(const StateRecord& record, const StateSample& sample,
+                               const msg::ControllerStatus* status) const {
+  const msg::RobotState& state = record.state;
+  const auto rpy = RollPitchYaw(sample.orientation);
+  const double c = std::cos(rpy[2]), s = std::sin(rpy[2]);
+  const double vx = c * sample.velocity_world[0] + s * sample.velocity_world[1];
+  const double vy = -s * sample.velocity_world[0] + c * sample.velocity_world[1];
+  std::string row;
+  row.reserve(1024);
+  AppendF(&row, "%.4f", sample.t);
+  row += "," + std::to_string(state.seq());
+  for (double v : sample.position) AppendF(&row, ",%.5f", v);
+  for (double v : rpy) AppendF(&row, ",%.4f", v * 180.0 / M_PI);
+  AppendF(&row, ",%.5f", vx);
+  AppendF(&row, ",%.5f", vy);
+  AppendF(&row, ",%.5f", sample.velocity_world[2]);
+  AppendF(&row, ",%.5f", sample.yaw_rate);
+  row += std::string(",") + (current_ ? ToString(current_->mode) : "") + "," +
+         (current_ ? ToString(current_->gait) : "");
+  for (double v : {current_ ? current_->vx : 0.0, current_ ? current_->vy : 0.0,
+                   current_ ? current_->yaw_rate : 0.0, current_ ? current_->height : 0.0}) {
+    AppendF(&row, ",%.4f", v);
+  }
+  ControllerSnapshot snapshot;
+  if (status) snapshot = {status->state(), status->body_height()};
+  AppendF(&row, ",%.4f", metrics_.TargetHeight(current_, status ? &snapshot : nullptr));
+  row += metrics_.active() ? ",1" : ",0";
+  for (int i = 0; i < 4; ++i) row += state.foot_contact()[i] ? ",1" : ",0";
+  for (int i = 0; i < 4; ++i) AppendF(&row, ",%.2f", state.foot_normal_force()[i]);
+  if (status != nullptr) {
+    row += "," + std::to_string(status->state_seq());
+    row += std::string(",") + ToString(status->state()) + "," + ToString(status->gait());
+    AppendF(&row, ",%.4f", status->phase());
+    row += std::string(",") + ToString(status->mpc_status());
+    AppendF(&row, ",%.4f", status->mpc_solve_time() * 1e3);
+    row += "," + std::to_string(status->mpc_iterations()) + "," +
+           std::to_string(status->mpc_solves()) + "," + ToString(status->fault());
+    AppendF(&row, ",%.4f", status->measured_height());
+  } else {
+    row += std::string(10, ',');
+  }
+  if (record.has_forces) {
+    const msg::FootForces& forces = record.forces;
+    for (int i = 0; i < 4; ++i) {
+      for (int k = 0; k < 3; ++k) AppendF(&row, ",%.2f", forces.force()[i][k]);
+    }
+    for (int i = 0; i < 4; ++i) row += forces.stance()[i] ? ",1" : ",0";
+    for (int i = 0; i < 4; ++i) {
+      for (int k = 0; k < 3; ++k) AppendF(&row, ",%.4f", forces.foothold()[i][k]);
+    }
+  } else {
+    row += std::string(12 + 4 + 12, ',');
+  }
+  row += "," + std::to_string(state.missed_commands()) + ",";
+  if (record.has_command) AppendF(&row, "%.4f", record.latency_ms);
+  return row;
+}
+
+void MissionRun::Progress(bool final_line) const {
+  if (options_.progress == RunnerOptions::Progress::kNone) return;
+  const MissionCommand* current = nullptr;
+  for (const MissionCommand& c : mission_.commands) {
+    if (c.t <= sim_t_) current = &c;
+  }
+  const msg::Mode mode = current ? current->mode : msg::MODE_PASSIVE;
+  const msg::Gait gait = current ? current->gait : msg::GAIT_STAND;
+  const bool have_status = status_received_ > 0;
+  const double speed =
+      have_state_ ? std::hypot(state_.linear_velocity()[0], state_.linear_velocity()[1]) : 0.0;
+  if (options_.progress == RunnerOptions::Progress::kJson) {
+    nlohmann::json line = {{"event", "progress"},
+                           {"t", sim_t_},
+                           {"duration", mission_.duration},
+                           {"mode", ToString(mode)},
+                           {"gait", ToString(gait)},
+                           {"cmd_vx", current ? current->vx : 0.0},
+                           {"cmd_vy", current ? current->vy : 0.0},
+                           {"cmd_yaw_rate", current ? current->yaw_rate : 0.0},
+                           {"speed", speed},
+                           {"height", have_state_ ? state_.position()[2] : 0.0},
+                           {"state", have_status ? ToString(status_.state()) : "none"},
+                           {"fault", have_status ? ToString(status_.fault()) : "none"},
+                           {"fell", metrics_.fell()},
+                           {"wall", Seconds(Clock::now() - start_)}};
+    std::printf("%s\n", line.dump().c_str());
+    std::fflush(stdout);
+  } else {
+    std::fprintf(stderr, "\r[mission] t %6.2f / %.1f s  mode %-10s gait %-6s speed %4.2f m/s  %s",
+                 sim_t_, mission_.duration, ToString(mode), ToString(gait), speed,
+                 have_status ? ToString(status_.state()) : "(no controller status)");
+    if (final_line) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+}
+
+RunOutcome MissionRun::Run() {
+  const RunOutcome outcome = Loop();
+  if (outcome == RunOutcome::kCompleted) WaitForLastAnswers();
+  DrainRecords(true);  // whatever the outcome, everything received is recorded
+  return outcome;
+}
+
+RunOutcome MissionRun::Loop() {
+  start_ = last_state_wall_ = first_state_wall_ = Clock::now();
+  Clock::time_point last_progress = start_ - std::chrono::seconds(1);
+  while (!done_) {
+    if (g_stop.load()) return RunOutcome::kInterrupted;
+    fdds::ConditionSeq active;
+    (void)waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
+    const Clock::time_point now = Clock::now();
+    TakeSamples(now);
+    DrainRecords(false);
+    if (!have_state_ && Seconds(now - start_) > options_.first_state_timeout) {
+      return RunOutcome::kNoState;
+    }
+    if (have_state_ && !done_ && Seconds(now - last_state_wall_) > options_.state_timeout) {
+      return RunOutcome::kStateStopped;
+    }
+    if (Seconds(now - last_progress) >= 0.2 || done_) {
+      last_progress = now;
+      Progress(done_);
+    }
+  }
+  return RunOutcome::kCompleted;
+}
+
+void MissionRun::WaitForLastAnswers() {
+  // The answers to the last states may still be in flight, or being repaired after a
+  // loss on a loaded machine: wait (bounded) until every record is complete.
+  const Clock::time_point until = Clock::now() + std::chrono::seconds(3);
+  while (Clock::now() < until) {
+    TakeSamples(Clock::now());
+    DrainRecords(false);
+    if (records_.pending() == 0) break;
+    fdds::ConditionSeq active;
+    (void)waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 10'000'000));
+  }
+}
+
+nlohmann::json MissionRun::Summary(RunOutcome outcome) const {
+  const MissionSummary summary = metrics_.Summarize();
+  nlohmann::json out = ToJson(summary);
+  out["mission"] = mission_.name;
+  out["start_pose"] = mission_.start_pose;
+  out["mission_duration_s"] = mission_.duration;
+  out["outcome"] = ToString(outcome);
+  out["missed_commands"] = missed_;
+  out["rejected_commands"] = rejected_;
+  out["watchdog_trips"] = watchdog_;
+  out["faults"] = faults_;
+  out["fault_counters"] = nlohmann::json::object();
+  if (have_record_status_) {
+    const msg::ControllerStatus& status = record_status_;
+    out["fault_counters"] = {{"rejected_states", status.rejected_states()},
+                             {"stale_state_events", status.stale_state_events()},
+                             {"clamped_commands", status.clamped_commands()},
+                             {"mpc_failures", status.mpc_failures()},
+                             {"mpc_late", status.mpc_late()},
+                             {"early_contacts", status.early_contacts()},
+                             {"late_contacts", status.late_contacts()}};
+    out["formulation_horizon_steps"] = status.horizon_steps();
+    out["mpc_dt"] = status.mpc_dt();
+  }
+  const double wall = have_state_ ? Seconds(last_state_wall_ - first_state_wall_) : 0.0;
+  out["run"] = {{"domain", options_.dds.domain},
+                {"profile", options_.dds.profile},
+                {"states_published", states_published_},
+                {"states_received", states_received_},
+                {"states_lost", states_lost_before_ + records_.states_lost()},
+                {"state_gaps", gaps_before_ + records_.gaps()},
+                {"longest_state_gap", std::max(longest_gap_before_, records_.longest_gap())},
+                {"states_unanswered_in_log", incomplete_before_ + records_.incomplete()},
+                {"states_repeated", states_repeated_},
+                {"joint_commands_received", joint_commands_received_},
+                {"status_received", status_received_},
+                {"foot_forces_received", forces_received_},
+                {"mpc_solves", last_solves_},
+                {"commands_sent", commands_sent_},
+                {"command_write_failures", write_failures_},
+                {"sim_restarts", sim_restarts_},
+                {"states_foreign", foreign_.states()},
+                {"wall_time_s", wall},
+                {"realtime_factor", wall > 0 ? summary.duration_s / wall : 0.0}};
+  return out;
+}
 
 }  // namespace
 
@@ -208,346 +587,13 @@ const char* ToString(RunOutcome outcome) {
 void RequestStop() { g_stop.store(true); }
 
 RunOutcome RunMission(const Mission& mission, const RunnerOptions& options,
-                      nlohmann::json* summary_out) {
-  dds::Participant participant(options.dds, "quadmpc-mission");
-  auto command_writer = participant.MakeWriter<msg::GaitCommand>();
-  // Match the service's command reader before subscribing the state: a lock-step sim that
-  // waits for our state reader then starts only once our commands can reach the service,
-  // so even the first command is applied on its tick (apply_at). Bounded: without a
-  // service the run goes on (and the first-state timeout reports what is missing).
-  const double match_wait = std::min(options.first_state_timeout, 10.0);
-  if (!command_writer.WaitForMatch(std::chrono::milliseconds(static_cast<int>(match_wait * 1000)))) {
-    std::fprintf(stderr, "quadmpc-mission: no GaitCommand reader (service) matched within %.0f s; going on\n",
-                 match_wait);
-  }
-  // A first command due before kCommandLead goes out now, before the state reader exists
-  // (so before a waiting lock-step sim can start): it is at the service in time for its tick.
-  std::size_t next_published = 0;
-  uint64_t command_seq = 0;
-  std::size_t commands_sent = 0;
-  if (!mission.commands.empty() && mission.commands[0].t < kCommandLead &&
-      command_writer.Write(ToMessage(mission.commands[0], ++command_seq))) {
-    ++commands_sent;
-    next_published = 1;
-    // Matched is not delivered: wait until the service's reader has acknowledged it.
-    command_writer.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-  }
-  dds::EndpointOptions deep;
-  deep.depth = 256;   // record every state sample even when this process lags briefly
-  auto state_reader = participant.MakeReader<msg::RobotState>(deep);
-  auto joint_reader = participant.MakeReader<msg::JointCommand>(deep);
-  auto forces_reader = participant.MakeReader<msg::FootForces>();
-  dds::EndpointOptions status_depth;
-  status_depth.depth = 64;
-  auto status_reader = participant.MakeReader<msg::ControllerStatus>(status_depth);
-
-  fdds::WaitSet waitset;
-  for (fdds::DataReader* r : {state_reader.get(), joint_reader.get(), forces_reader.get(),
-                              status_reader.get()}) {
-    r->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
-    waitset.attach_condition(r->get_statuscondition());
-  }
-
-  CsvLog csv(options.csv_path);
-  MissionMetrics metrics(options.metrics);
-  LatencyTracker latency;
-
-  msg::RobotState state;
-  msg::JointCommand joint;
-  msg::FootForces forces;
-  msg::ControllerStatus status;
-  bool have_forces = false, have_status = false;
-  ControllerSnapshot snapshot;
-  double last_solve_time = -1.0;
-  uint32_t last_iterations = 0;
-  msg::Fault last_fault = msg::FAULT_NONE;
-  nlohmann::json faults = nlohmann::json::array();
-
-  std::size_t next_command = 0;
-  const MissionCommand* current = nullptr;
-  std::size_t write_failures = 0;
-  std::size_t states_received = 0, states_repeated = 0, joint_commands_received = 0;
-  std::size_t status_received = 0, forces_received = 0, sim_restarts = 0;
-  dds::ForeignSessions foreign;  // states of a second simulator while ours is live
-  uint64_t last_state_seq = 0;
-  uint32_t sim_session = 0;
-  bool have_state = false;
-  uint32_t missed = 0, rejected = 0, watchdog = 0;
-  double sim_t = 0.0;
-
-  const Clock::time_point start = Clock::now();
-  Clock::time_point last_state_wall = start, first_state_wall = start;
-  Clock::time_point last_progress = start - std::chrono::seconds(1);
-  RunOutcome outcome = RunOutcome::kCompleted;
-  bool done = false;
-
-  auto progress = [&](bool final_line) {
-    if (options.progress == RunnerOptions::Progress::kNone) return;
-    const msg::Mode mode = current ? current->mode : msg::MODE_PASSIVE;
-    const msg::Gait gait = current ? current->gait : msg::GAIT_STAND;
-    const double speed = have_state ? std::hypot(state.linear_velocity()[0],
-                                                 state.linear_velocity()[1])
-                                    : 0.0;
-    if (options.progress == RunnerOptions::Progress::kJson) {
-      nlohmann::json line = {{"event", "progress"},
-                             {"t", sim_t},
-                             {"duration", mission.duration},
-                             {"mode", ToString(mode)},
-                             {"gait", ToString(gait)},
-                             {"cmd_vx", current ? current->vx : 0.0},
-                             {"cmd_vy", current ? current->vy : 0.0},
-                             {"cmd_yaw_rate", current ? current->yaw_rate : 0.0},
-                             {"speed", speed},
-                             {"height", have_state ? state.position()[2] : 0.0},
-                             {"state", have_status ? ToString(status.state()) : "none"},
-                             {"fault", have_status ? ToString(status.fault()) : "none"},
-                             {"fell", metrics.fell()},
-                             {"wall", Seconds(Clock::now() - start)}};
-      std::printf("%s\n", line.dump().c_str());
-      std::fflush(stdout);
-    } else {
-      std::fprintf(stderr, "\r[mission] t %6.2f / %.1f s  mode %-10s gait %-6s speed %4.2f m/s  %s",
-                   sim_t, mission.duration, ToString(mode), ToString(gait), speed,
-                   have_status ? ToString(status.state()) : "(no controller status)");
-      if (final_line) std::fputc('\n', stderr);
-      std::fflush(stderr);
-    }
-  };
-
-  while (!done) {
-    if (g_stop.load()) {
-      outcome = RunOutcome::kInterrupted;
-      break;
-    }
-    fdds::ConditionSeq active;
-    (void)waitset.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
-    const Clock::time_point now = Clock::now();
-
-    double receipt = 0.0;
-    while (status_reader.Take(&status)) {
-      have_status = true;
-      ++status_received;
-      snapshot.state = status.state();
-      snapshot.body_height = status.body_height();
-      if (status.mpc_status() != msg::MPC_NOT_RUN &&
-          (status.mpc_solve_time() != last_solve_time ||
-           status.mpc_iterations() != last_iterations)) {
-        last_solve_time = status.mpc_solve_time();
-        last_iterations = status.mpc_iterations();
-        metrics.AddSolveTime(status.mpc_solve_time() * 1e3);
-      }
-      if (status.fault() != last_fault && status.fault() != msg::FAULT_NONE) {
-        faults.push_back({{"t", status.stamp()},
-                          {"fault", ToString(status.fault())},
-                          {"state", ToString(status.state())}});
-      }
-      last_fault = status.fault();
-    }
-    while (forces_reader.Take(&forces)) {
-      have_forces = true;
-      ++forces_received;
-    }
-    while (TakeTimed(state_reader, &state, &receipt)) {
-      if (have_state && state.sim_session() == sim_session && state.seq() <= last_state_seq) {
-        ++states_repeated;  // a lock-step sim's resend of an unanswered state
-        continue;
-      }
-      if (have_state && state.sim_session() != sim_session &&
-          Seconds(now - last_state_wall) < kRestartSilence) {
-        // As the service does: a restarted sim comes after a silence; a session that
-        // publishes while ours is live is a second simulator on the domain.
-        if (foreign.Count(state.sim_session())) {
-          std::fprintf(stderr,
-                       "\nquadmpc-mission: RobotState from another simulator (session %u) while "
-                       "session %u is live: ignored (is a second sim on domain %d?)\n",
-                       state.sim_session(), sim_session, options.dds.domain);
-        }
-        continue;
-      }
-      ++states_received;
-      const double state_latency_ms = latency.StateReceived(state.seq(), receipt);
-      if (state_latency_ms >= 0.0) metrics.AddLatency(state_latency_ms);
-      if (!have_state) {
-        have_state = true;
-        first_state_wall = now;
-        sim_session = state.sim_session();
-      } else if (state.sim_session() != sim_session) {
-        ++sim_restarts;
-        sim_session = state.sim_session();
-      }
-      last_state_wall = now;
-      last_state_seq = state.seq();
-      sim_t = state.stamp();
-      missed = state.missed_commands();
-      rejected = state.rejected_commands();
-      watchdog = state.watchdog_trips();
-
-      // Publish each command kCommandLead s of sim time ahead of its t, with apply_at = t:
-      // the service applies it on the tick that reaches t (reproducible in lock-step). At
-      // most one is in flight: the next goes out once the previous one's time has come.
-      while (next_published < mission.commands.size() &&
-             mission.commands[next_published].t - kCommandLead <= sim_t &&
-             (next_published == 0 || mission.commands[next_published - 1].t <= sim_t)) {
-        if (command_writer.Write(ToMessage(mission.commands[next_published], ++command_seq))) {
-          ++commands_sent;
-        } else {
-          ++write_failures;
-        }
-        ++next_published;
-      }
-      while (next_command < mission.commands.size() && mission.commands[next_command].t <= sim_t) {
-        current = &mission.commands[next_command++];
-      }
-
-      StateSample sample;
-      sample.t = sim_t;
-      for (int i = 0; i < 3; ++i) {
-        sample.position[i] = state.position()[i];
-        sample.velocity_world[i] = state.linear_velocity()[i];
-      }
-      for (int i = 0; i < 4; ++i) sample.orientation[i] = state.orientation()[i];
-      sample.yaw_rate = state.angular_velocity_world()[2];
-      metrics.AddState(sample, current, have_status ? &snapshot : nullptr);
-
-      if (csv.enabled()) {
-        const auto rpy = RollPitchYaw(sample.orientation);
-        const double c = std::cos(rpy[2]), s = std::sin(rpy[2]);
-        const double vx = c * sample.velocity_world[0] + s * sample.velocity_world[1];
-        const double vy = -s * sample.velocity_world[0] + c * sample.velocity_world[1];
-        std::string row;
-        row.reserve(1024);
-        AppendF(&row, "%.4f", sim_t);
-        row += "," + std::to_string(state.seq());
-        for (double v : {sample.position[0], sample.position[1], sample.position[2]}) {
-          AppendF(&row, ",%.5f", v);
-        }
-        for (double v : rpy) AppendF(&row, ",%.4f", v * 180.0 / M_PI);
-        AppendF(&row, ",%.5f", vx);
-        AppendF(&row, ",%.5f", vy);
-        AppendF(&row, ",%.5f", sample.velocity_world[2]);
-        AppendF(&row, ",%.5f", sample.yaw_rate);
-        row += std::string(",") + (current ? ToString(current->mode) : "") + "," +
-               (current ? ToString(current->gait) : "");
-        for (double v : {current ? current->vx : 0.0, current ? current->vy : 0.0,
-                         current ? current->yaw_rate : 0.0, current ? current->height : 0.0}) {
-          AppendF(&row, ",%.4f", v);
-        }
-        AppendF(&row, ",%.4f", metrics.TargetHeight(current, have_status ? &snapshot : nullptr));
-        row += metrics.active() ? ",1" : ",0";
-        for (int i = 0; i < 4; ++i) row += state.foot_contact()[i] ? ",1" : ",0";
-        for (int i = 0; i < 4; ++i) AppendF(&row, ",%.2f", state.foot_normal_force()[i]);
-        if (have_status) {
-          row += std::string(",") + ToString(status.state()) + "," + ToString(status.gait());
-          AppendF(&row, ",%.4f", status.phase());
-          row += std::string(",") + ToString(status.mpc_status());
-          AppendF(&row, ",%.4f", status.mpc_solve_time() * 1e3);
-          row += "," + std::to_string(status.mpc_iterations()) + "," + ToString(status.fault());
-          AppendF(&row, ",%.4f", status.measured_height());
-        } else {
-          row += ",,,,,,,,";
-        }
-        if (have_forces) {
-          for (int i = 0; i < 4; ++i) {
-            for (int k = 0; k < 3; ++k) AppendF(&row, ",%.2f", forces.force()[i][k]);
-          }
-          for (int i = 0; i < 4; ++i) row += forces.stance()[i] ? ",1" : ",0";
-          for (int i = 0; i < 4; ++i) {
-            for (int k = 0; k < 3; ++k) AppendF(&row, ",%.4f", forces.foothold()[i][k]);
-          }
-        } else {
-          row += std::string(12 + 4 + 12, ',');
-        }
-        row += "," + std::to_string(missed) + ",";
-        csv.Add(state.seq(), std::move(row));
-        if (state_latency_ms >= 0.0) csv.SetLatency(state.seq(), state_latency_ms);
-      }
-      if (sim_t >= mission.duration) {
-        done = true;
-        break;
-      }
-    }
-    while (TakeTimed(joint_reader, &joint, &receipt)) {
-      ++joint_commands_received;
-      const double ms = latency.CommandReceived(joint.state_seq(), receipt);
-      if (ms >= 0.0) {
-        metrics.AddLatency(ms);
-        csv.SetLatency(joint.state_seq(), ms);
-      }
-    }
-
-    if (!have_state && Seconds(now - start) > options.first_state_timeout) {
-      outcome = RunOutcome::kNoState;
-      break;
-    }
-    if (have_state && !done && Seconds(now - last_state_wall) > options.state_timeout) {
-      outcome = RunOutcome::kStateStopped;
-      break;
-    }
-    if (Seconds(now - last_progress) >= 0.2 || done) {
-      last_progress = now;
-      progress(done);
-    }
-  }
+                      nlohmann::json* summary) {
+  MissionRun run(mission, options);
+  const RunOutcome outcome = run.Run();
   if (outcome != RunOutcome::kCompleted && options.progress == RunnerOptions::Progress::kLine) {
     std::fputc('\n', stderr);
   }
-  // The JointCommand answering the last state may still be in flight: give it 50 ms.
-  {
-    double receipt = 0.0;
-    const Clock::time_point until = Clock::now() + std::chrono::milliseconds(50);
-    while (Clock::now() < until && outcome == RunOutcome::kCompleted) {
-      if (joint_reader.WaitForData(std::chrono::milliseconds(10)) &&
-          TakeTimed(joint_reader, &joint, &receipt)) {
-        ++joint_commands_received;
-        const double ms = latency.CommandReceived(joint.state_seq(), receipt);
-        if (ms >= 0.0) {
-          metrics.AddLatency(ms);
-          csv.SetLatency(joint.state_seq(), ms);
-        }
-        if (joint.state_seq() >= last_state_seq) break;
-      }
-    }
-  }
-  csv.Flush(0);
-
-  const MissionSummary summary = metrics.Summarize();
-  nlohmann::json out = ToJson(summary);
-  out["mission"] = mission.name;
-  out["start_pose"] = mission.start_pose;
-  out["mission_duration_s"] = mission.duration;
-  out["outcome"] = ToString(outcome);
-  out["missed_commands"] = missed;
-  out["rejected_commands"] = rejected;
-  out["watchdog_trips"] = watchdog;
-  out["faults"] = faults;
-  out["fault_counters"] = nlohmann::json::object();
-  if (have_status) {
-    out["fault_counters"] = {{"rejected_states", status.rejected_states()},
-                             {"stale_state_events", status.stale_state_events()},
-                             {"clamped_commands", status.clamped_commands()},
-                             {"mpc_failures", status.mpc_failures()},
-                             {"mpc_late", status.mpc_late()},
-                             {"early_contacts", status.early_contacts()},
-                             {"late_contacts", status.late_contacts()}};
-    out["formulation_horizon_steps"] = status.horizon_steps();
-    out["mpc_dt"] = status.mpc_dt();
-  }
-  const double wall = have_state ? Seconds(last_state_wall - first_state_wall) : 0.0;
-  out["run"] = {{"domain", options.dds.domain},
-                {"profile", options.dds.profile},
-                {"states_received", states_received},
-                {"states_repeated", states_repeated},
-                {"joint_commands_received", joint_commands_received},
-                {"joint_commands_unmatched", latency.unmatched_commands()},
-                {"status_received", status_received},
-                {"foot_forces_received", forces_received},
-                {"commands_sent", commands_sent},
-                {"command_write_failures", write_failures},
-                {"sim_restarts", sim_restarts},
-                {"states_foreign", foreign.states()},
-                {"wall_time_s", wall},
-                {"realtime_factor", wall > 0 ? summary.duration_s / wall : 0.0}};
-  *summary_out = out;
+  *summary = run.Summary(outcome);
   return outcome;
 }
 

@@ -2,8 +2,10 @@
 // from RobotState.stamp), records what it receives (RobotState, FootForces,
 // ControllerStatus, JointCommand latency) to CSV, and feeds MissionMetrics.
 //
-// Control latency is measured on this process's wall clock: the reception timestamp
-// of RobotState seq k -> that of the JointCommand with state_seq k.
+// Control latency: the sim writing RobotState seq k -> the service writing the
+// JointCommand with state_seq k, from the middleware's source timestamps (the machine's
+// wall clock), so this process's own lag does not enter it. Every state is recorded with
+// the answer to it (clients/mission/state_records.h).
 // Single-threaded: Run() blocks until the mission's duration of sim time has passed,
 // the state stream stops, or RequestStop() (async-signal-safe) is called.
 #pragma once

@@ -91,12 +91,12 @@ int main(int argc, char** argv) {
   uint64_t seq = 0;
   msg::ControllerState controller = msg::STATE_PASSIVE;
   const double stand_rate = 0.2;  // m/s: lying 0.08 m -> 0.28 m in 1 s
-  // Like the service: a command with apply_at (sim time) waits until t reaches it; a few
-  // can be in flight (the mission runner publishes 0.1 s ahead).
+  // Like the service: a command with apply_at (sim time) waits until t reaches it; the
+  // mission runner publishes its schedule ahead, in t order.
   std::deque<msg::GaitCommand> pending;
   msg::GaitCommand incoming;
   while (!g_stop) {
-    if (command_reader.TakeLatest(&incoming)) pending.push_back(incoming);
+    while (command_reader.Take(&incoming)) pending.push_back(incoming);  // published in t order
     while (!pending.empty() && !(pending.front().apply_at() > t + 1e-9)) {
       command = pending.front();
       pending.pop_front();
@@ -198,6 +198,7 @@ int main(int argc, char** argv) {
       status.mpc_status(msg::MPC_SOLVED);
       status.mpc_solve_time(0.001 * (1 + solves % 3));
       status.mpc_iterations(10 + solves % 7);
+      status.mpc_solves(solves);
       status.horizon_steps(16);
       status.mpc_dt(0.03);
       (void)status_writer.Write(status);

@@ -1,0 +1,121 @@
+#include "clients/mission/state_records.h"
+
+#include <gtest/gtest.h>
+
+namespace quadmpc::clients {
+namespace {
+
+msg::RobotState State(std::uint64_t seq) {
+  msg::RobotState s;
+  s.seq(seq);
+  s.stamp(0.002 * seq);
+  return s;
+}
+msg::ControllerStatus Status(std::uint64_t state_seq, double stamp, std::uint64_t solves = 0) {
+  msg::ControllerStatus s;
+  s.state_seq(state_seq);
+  s.stamp(stamp);
+  s.mpc_solves(solves);
+  return s;
+}
+msg::FootForces Forces(std::uint64_t state_seq, double stamp) {
+  msg::FootForces f;
+  f.state_seq(state_seq);
+  f.stamp(stamp);
+  return f;
+}
+void Answer(StateRecords* records, std::uint64_t seq, double written, std::uint64_t solves = 0) {
+  records->AddStatus(Status(seq, 0.002 * seq, solves));
+  records->AddForces(Forces(seq, 0.002 * seq));
+  records->AddCommand(seq, 0.002 * seq, written);
+}
+
+TEST(StateRecords, EachStateIsJoinedWithTheAnswerToItWhateverTheOrderOfArrival) {
+  StateRecords records;
+  // State 1 first, its answer after; state 2's answer before the state.
+  records.AddState(State(1), 10.0);
+  Answer(&records, 2, 10.010, 2);
+  StateRecord r;
+  EXPECT_FALSE(records.Next(&r)) << "state 1 has no answer yet";
+  Answer(&records, 1, 10.001, 1);
+  records.AddState(State(2), 10.004);
+  ASSERT_TRUE(records.Next(&r));
+  EXPECT_EQ(r.state.seq(), 1u);
+  EXPECT_TRUE(r.complete());
+  EXPECT_EQ(r.status.mpc_solves(), 1u);
+  EXPECT_NEAR(r.latency_ms, 1.0, 1e-6);
+  ASSERT_TRUE(records.Next(&r));
+  EXPECT_EQ(r.state.seq(), 2u);
+  EXPECT_EQ(r.status.mpc_solves(), 2u) << "the answer that came first is state 2's";
+  EXPECT_NEAR(r.latency_ms, 6.0, 1e-6);
+  EXPECT_FALSE(records.Next(&r));
+  EXPECT_EQ(records.incomplete(), 0u);
+  EXPECT_EQ(records.states_lost(), 0u);
+}
+
+TEST(StateRecords, AnAnswerWithAnotherStampIsNotThisStatesAnswer) {
+  StateRecords records;
+  records.AddStatus(Status(5, 99.0));  // e.g. an earlier sim session's state 5
+  records.AddState(State(5), 1.0);
+  records.AddStatus(Status(5, 0.010 + 1.0));  // neither
+  StateRecord r;
+  EXPECT_FALSE(records.Next(&r));
+  ASSERT_TRUE(records.Next(&r, /*flush=*/true));
+  EXPECT_FALSE(r.has_status);
+  EXPECT_EQ(records.incomplete(), 1u);
+}
+
+TEST(StateRecords, ARecordGoesOutWithoutTheAnswersThatALaterStateGotInstead) {
+  StateRecords records;
+  records.AddState(State(1), 0.0);
+  records.AddState(State(2), 0.0);
+  StateRecord r;
+  records.AddStatus(Status(2, 0.004));
+  records.AddForces(Forces(2, 0.004));
+  EXPECT_FALSE(records.Next(&r)) << "state 1's JointCommand may still come";
+  records.AddCommand(1, 0.002, 0.0005);
+  ASSERT_TRUE(records.Next(&r)) << "state 2's status and forces came: state 1's will not";
+  EXPECT_EQ(r.state.seq(), 1u);
+  EXPECT_TRUE(r.has_command);
+  EXPECT_FALSE(r.has_status);
+  EXPECT_EQ(records.incomplete(), 1u);
+  EXPECT_FALSE(records.Next(&r)) << "state 2 waits for its command";
+}
+
+TEST(StateRecords, ARecordWithoutAnswerGoesOutAfterMaxWaitNewerStates) {
+  StateRecords records(3);
+  records.AddState(State(1), 0.0);
+  StateRecord r;
+  for (std::uint64_t seq = 2; seq <= 3; ++seq) {
+    records.AddState(State(seq), 0.0);
+    EXPECT_FALSE(records.Next(&r));
+  }
+  records.AddState(State(4), 0.0);
+  ASSERT_TRUE(records.Next(&r));
+  EXPECT_EQ(r.state.seq(), 1u);
+  EXPECT_FALSE(r.complete());
+  EXPECT_EQ(records.incomplete(), 1u);
+}
+
+TEST(StateRecords, MissingSeqsAreCountedAsLostAndRepeatsIgnored) {
+  StateRecords records;
+  records.AddState(State(1), 0.0);
+  records.AddState(State(1), 0.0);  // a lock-step resend
+  records.AddState(State(4), 0.0);  // 2, 3 lost
+  records.AddState(State(5), 0.0);
+  records.AddState(State(10), 0.0);  // 6..9 lost
+  Answer(&records, 4, 1.0);
+  EXPECT_EQ(records.states_added(), 4u);
+  EXPECT_EQ(records.states_lost(), 6u);
+  EXPECT_EQ(records.gaps(), 2u);
+  EXPECT_EQ(records.longest_gap(), 4u);
+  StateRecord r;
+  ASSERT_TRUE(records.Next(&r, true));
+  EXPECT_EQ(r.state.seq(), 1u);
+  ASSERT_TRUE(records.Next(&r, true));
+  EXPECT_EQ(r.state.seq(), 4u);
+  EXPECT_TRUE(r.complete()) << "found behind a hole in the seqs";
+}
+
+}  // namespace
+}  // namespace quadmpc::clients
