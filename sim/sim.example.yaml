@@ -6,7 +6,7 @@ step: 0.0005            # s, physics step (fixed-step semi-explicit Euler), <= 0
 start_pose: standing    # standing | lying (the A1's power-on pose)
 friction: 0.8           # ground friction coefficient
 duration: 0             # s of sim time; 0 = until SIGINT/SIGTERM
-command_timeout: 1.0    # s wall, lock-step wait per state before counting a miss
+command_timeout: 5.0    # s wall, lock-step wait per state before counting a miss
 resend_period: 0.05     # s wall, lock-step: an unanswered state is published again after this
 status_period: 1.0      # s wall between status lines; 0 = none
 watchdog_timeout: 0.05  # s sim time without a command before the motors only damp

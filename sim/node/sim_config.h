@@ -34,8 +34,10 @@ struct SimConfig {
   double rate = 500.0;
   /// Sim time to run [s]; 0 runs until SIGINT/SIGTERM.
   double duration = 0.0;
-  /// Lock-step: wall time to wait for the JointCommand answering a state [s], > 0.
-  double command_timeout = 1.0;
+  /// Lock-step: wall time to wait for the JointCommand answering a state [s], > 0. Long,
+  /// like the service's lock-step stale timeout: a miss changes the run, and a loaded
+  /// machine can hold the controller up for a second.
+  double command_timeout = 5.0;
   /// Lock-step: wall time after which an unanswered state is published again (same seq,
   /// same content) [s], > 0. The controller answers a repeated state with its answer
   /// again, so a sample lost on the way (or written before discovery finished) costs

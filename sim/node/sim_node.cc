@@ -157,16 +157,9 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
       const Clock::time_point deadline = published + timeout;
       Clock::time_point resend_at = published + resend;
       bool answered = false;
-      while (!answered && !stop.load()) {
-        const Clock::time_point now = Clock::now();
-        if (now >= deadline) break;
-        if (now >= resend_at) {
-          Resend();
-          resend_at = now + resend;
-        }
-        const auto slice = std::min<Clock::duration>(std::min(deadline, resend_at) - now,
-                                                     std::chrono::milliseconds(50));
-        if (!command_reader_.WaitForData(slice)) continue;
+      while (!stop.load()) {
+        // The reader first: after a stall of this process the answer may be waiting, and
+        // that is no miss.
         while (command_reader_.Take(&command_msg_)) {
           if (command_msg_.state_seq() == seq_) {
             Apply(command_msg_);
@@ -175,6 +168,15 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
             ++summary_.stale_commands;
           }
         }
+        const Clock::time_point now = Clock::now();
+        if (answered || now >= deadline) break;
+        if (now >= resend_at) {
+          Resend();
+          resend_at = now + resend;
+        }
+        const auto slice = std::min<Clock::duration>(std::min(deadline, resend_at) - now,
+                                                     std::chrono::milliseconds(50));
+        (void)command_reader_.WaitForData(slice);
       }
       if (!answered && !stop.load()) {
         ++summary_.missed_commands;
