@@ -36,11 +36,15 @@ add_test(NAME closed_loop.sim_restart
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(closed_loop.sim_restart PROPERTIES LABELS "closed_loop;loopback" TIMEOUT 600)
 
-# Lock-step reproducibility: the same mission twice gives the same trajectory, row by row.
+# Lock-step reproducibility: the same mission twice gives the same log, row by row, with
+# no state lost, while two CPU hogs keep the machine busier than its cores. Serial: the
+# hogs must not slow the other tests.
 add_test(NAME closed_loop.reproducibility
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reproducibility_test.py --build ${PROJECT_BINARY_DIR}
+          --hogs 2
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(closed_loop.reproducibility PROPERTIES LABELS "closed_loop;loopback" TIMEOUT 600)
+set_tests_properties(closed_loop.reproducibility PROPERTIES LABELS "closed_loop;loopback" TIMEOUT 900
+  RUN_SERIAL TRUE)
 
 # Lossy transport: every participant drops 5 % of the DATA messages it sends. DDS repairs
 # them (10 ms heartbeats) and the sim republishes an unanswered state, so the lock-step
