@@ -213,6 +213,9 @@ static double WallNow(void) {
 static void DumpArray(const char* prefix, const char* name, const double* v, int n) {
   for (int i = 0; i < n; ++i) printf("%s.%s[%d]=%.17g\n", prefix, name, i, v[i]);
 }
+static void DumpCounts(const char* prefix, const char* name, const uint32_t* v, int n) {
+  for (int i = 0; i < n; ++i) printf("%s.%s[%d]=%" PRIu32 "\n", prefix, name, i, v[i]);
+}
 static void DumpBools(const char* prefix, const char* name, const bool* v, int n) {
   for (int i = 0; i < n; ++i) printf("%s.%s[%d]=%d\n", prefix, name, i, v[i] ? 1 : 0);
 }
@@ -264,6 +267,9 @@ static void DumpControllerStatus(const quadmpc_msg_ControllerStatus* s) {
          p, (int)s->fault, p, s->rejected_states, p, s->stale_state_events, p,
          s->clamped_commands, p, s->mpc_failures, p, s->mpc_late, p, s->early_contacts, p,
          s->late_contacts);
+  printf("%s.rejection=%d\n", p, (int)s->rejection);
+  DumpCounts(p, "rejections", s->rejections, 13);
+  printf("%s.commands_refused=%" PRIu32 "\n", p, s->commands_refused);
 }
 
 /* ------------------------------------------------------------------ DDS */

@@ -13,8 +13,12 @@ constexpr std::array<const char*, 7> kStates = {"passive", "standing_up",  "stan
                                                 "sitting_down", "damp", "fault"};
 constexpr std::array<const char*, 5> kMpcStatuses = {"not_run", "solved", "inaccurate", "failed",
                                                      "late"};
-constexpr std::array<const char*, 5> kFaults = {"none", "stale_state", "invalid_state", "fallen",
-                                                "mpc"};
+constexpr std::array<const char*, 6> kFaults = {"none", "stale_state", "invalid_state", "fallen",
+                                                "mpc", "commands_refused"};
+constexpr std::array<const char*, 13> kRejections = {
+    "none",      "non_finite",  "bad_quaternion", "joint_range",    "joint_speed",
+    "base_speed", "position",   "torque",         "foot_force",     "imu",
+    "time_backwards", "time_jump", "seq_jump"};
 
 template <std::size_t N>
 const char* NameOf(const std::array<const char*, N>& names, unsigned value) {
@@ -57,6 +61,7 @@ const char* ToString(msg::Gait gait) { return NameOf(kGaits, gait); }
 const char* ToString(msg::ControllerState state) { return NameOf(kStates, state); }
 const char* ToString(msg::MpcStatus status) { return NameOf(kMpcStatuses, status); }
 const char* ToString(msg::Fault fault) { return NameOf(kFaults, fault); }
+const char* ToString(msg::StateRejection rejection) { return NameOf(kRejections, rejection); }
 
 std::optional<msg::Mode> ParseMode(std::string_view text) {
   if (auto i = IndexOf(kModes, text)) return static_cast<msg::Mode>(*i);

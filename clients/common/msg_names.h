@@ -21,6 +21,7 @@ const char* ToString(msg::ControllerState state);
 const char* ToString(msg::MpcStatus status);
 /// "none", "stale_state", "invalid_state", "fallen", "mpc".
 const char* ToString(msg::Fault fault);
+const char* ToString(msg::StateRejection rejection);
 
 /// The mode named by `text` (case-insensitive, as ToString prints it); nullopt otherwise.
 std::optional<msg::Mode> ParseMode(std::string_view text);

@@ -189,6 +189,9 @@ const ControllerOutput& LocomotionController::Step(const RobotStateSample& s,
   if (status_.clamp_flags != 0) ++status_.clamped_commands;
 
   UpdateMode(s, clamped_);
+  // A fault lasts as long as the damping it caused: once the controller leaves damp
+  // (stands up again, goes passive), the fault is over.
+  if (mode_ != ControllerMode::kDamp) status_.last_fault = StateFault::kNone;
   out_.foot_force_W.fill(Eigen::Vector3d::Zero());
   switch (mode_) {
     case ControllerMode::kPassive:

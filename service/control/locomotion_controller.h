@@ -95,7 +95,7 @@ struct ControllerStatus {
   std::uint32_t clamp_flags = 0;                 ///< ClampFlag bits of the latest command.
   std::int64_t clamped_commands = 0;             ///< Steps whose command was clamped.
   // Faults
-  StateFault last_fault = StateFault::kNone;
+  StateFault last_fault = StateFault::kNone;  ///< The fault that caused the damping now; kNone otherwise.
   std::array<std::int64_t, kNumStateFaults> fault_counts{};  ///< Indexed by StateFault.
   std::int64_t ignored_samples = 0;              ///< Time not increasing.
   // Contact events (from the gait scheduler)

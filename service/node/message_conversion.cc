@@ -88,6 +88,25 @@ msg::Fault ToMessage(control::StateFault fault) {
   return msg::FAULT_INVALID_STATE;
 }
 
+msg::StateRejection ToMessage(control::Rejection r) {
+  switch (r) {
+    case control::Rejection::kNone: return msg::REJECT_NONE;
+    case control::Rejection::kNonFinite: return msg::REJECT_NON_FINITE;
+    case control::Rejection::kBadQuaternion: return msg::REJECT_BAD_QUATERNION;
+    case control::Rejection::kJointOutOfRange: return msg::REJECT_JOINT_RANGE;
+    case control::Rejection::kJointSpeed: return msg::REJECT_JOINT_SPEED;
+    case control::Rejection::kBaseSpeed: return msg::REJECT_BASE_SPEED;
+    case control::Rejection::kPosition: return msg::REJECT_POSITION;
+    case control::Rejection::kTorque: return msg::REJECT_TORQUE;
+    case control::Rejection::kFootForce: return msg::REJECT_FOOT_FORCE;
+    case control::Rejection::kImu: return msg::REJECT_IMU;
+    case control::Rejection::kTimeBackwards: return msg::REJECT_TIME_BACKWARDS;
+    case control::Rejection::kTimeJump: return msg::REJECT_TIME_JUMP;
+    case control::Rejection::kSeqJump: return msg::REJECT_SEQ_JUMP;
+  }
+  return msg::REJECT_NON_FINITE;
+}
+
 std::uint32_t Saturate(std::int64_t v) {
   return v < 0 ? 0u : v > 0xffffffffLL ? 0xffffffffu : static_cast<std::uint32_t>(v);
 }
@@ -95,6 +114,7 @@ std::uint32_t Saturate(std::int64_t v) {
 }  // namespace
 
 void ToCore(const msg::RobotState& in, control::RobotStateSample* out) {
+  out->seq = in.seq();
   out->time = in.stamp();
   CopyArray(in.position(), &out->p_WB);
   const auto& q = in.orientation();
@@ -104,6 +124,11 @@ void ToCore(const msg::RobotState& in, control::RobotStateSample* out) {
   CopyArray(in.q(), &out->q);
   CopyArray(in.qd(), &out->qd);
   for (int leg = 0; leg < 4; ++leg) out->contact[leg] = in.foot_contact()[leg];
+  CopyArray(in.angular_velocity_body(), &out->w_WB_B);
+  CopyArray(in.tau(), &out->tau);
+  for (int leg = 0; leg < 4; ++leg) out->foot_force[leg] = in.foot_normal_force()[leg];
+  CopyArray(in.imu_gyro(), &out->imu_gyro);
+  CopyArray(in.imu_accel(), &out->imu_accel);
 }
 
 void ToCore(const msg::GaitCommand& in, double default_height, control::LocomotionCommand* out) {
@@ -181,7 +206,12 @@ void ToMessage(const control::ControllerOutput& out, const control::LocomotionCo
   status->mpc_dt(0.0);
   status->mpc_solves(static_cast<std::uint64_t>(std::max<std::int64_t>(s.mpc_solves, 0)));
 
-  status->fault(counters.stale ? msg::FAULT_STALE_STATE : ToMessage(s.last_fault));
+  // The current fault: the input's first, then the controller's own.
+  msg::Fault fault = ToMessage(s.last_fault);
+  if (counters.refusing) fault = msg::FAULT_COMMANDS_REFUSED;
+  if (counters.rejection != control::Rejection::kNone) fault = msg::FAULT_INVALID_STATE;
+  if (counters.stale) fault = msg::FAULT_STALE_STATE;
+  status->fault(fault);
   std::int64_t rejected = 0;
   for (int f = 0; f < control::kNumStateFaults; ++f) {
     const auto fault = static_cast<control::StateFault>(f);
@@ -189,7 +219,7 @@ void ToMessage(const control::ControllerOutput& out, const control::LocomotionCo
       rejected += s.fault_counts[f];
     }
   }
-  status->rejected_states(Saturate(rejected + counters.rejected_states));
+  status->rejected_states(Saturate(rejected + static_cast<std::int64_t>(counters.rejected_states)));
   status->stale_state_events(counters.stale_state_events);
   status->clamped_commands(Saturate(s.clamped_commands));
   status->mpc_failures(Saturate(s.mpc_failures));
@@ -201,6 +231,12 @@ void ToMessage(const control::ControllerOutput& out, const control::LocomotionCo
   }
   status->early_contacts(Saturate(early));
   status->late_contacts(Saturate(late));
+  status->rejection(ToMessage(counters.rejection));
+  static_assert(control::kNumRejections == msg::kNumStateRejections);
+  for (int r = 0; r < control::kNumRejections; ++r) {
+    status->rejections()[r] = Saturate(static_cast<std::int64_t>(counters.rejections[r]));
+  }
+  status->commands_refused(counters.commands_refused);
 }
 
 }  // namespace quadmpc::node

@@ -11,11 +11,13 @@
 #include "service/control/command.h"
 #include "service/control/locomotion_controller.h"
 #include "service/control/robot_state.h"
+#include "service/control/state_gate.h"
 
 namespace quadmpc::node {
 
-/// RobotState → the core sample (time, pose, twist in world, joints, contacts).
-/// Non-finite values are copied as they are: the core's CheckState rejects them.
+/// RobotState → the core sample (seq, time, pose, twist, joints, contacts, and the
+/// fields only checked: body rate, torques, foot forces, IMU). Non-finite values are
+/// copied as they are: the core's StateGate rejects them.
 void ToCore(const msg::RobotState& in, control::RobotStateSample* out);
 
 /// GaitCommand → the core command. body_height <= 0 means `default_height`;
@@ -26,7 +28,12 @@ void ToCore(const msg::GaitCommand& in, double default_height, control::Locomoti
 /// Fields the node adds to the controller's status.
 struct NodeCounters {
   std::uint32_t stale_state_events = 0;  ///< Times the state stream went stale.
-  std::uint32_t rejected_states = 0;     ///< Samples rejected at the border (node-level).
+  /// The border's verdicts (StateGate): the current reason and the counts per reason.
+  control::Rejection rejection = control::Rejection::kNone;
+  std::array<std::uint64_t, control::kNumRejections> rejections{};
+  std::uint64_t rejected_states = 0;     ///< Their total.
+  std::uint32_t commands_refused = 0;    ///< Times the motor layer's rejected count rose.
+  bool refusing = false;                 ///< The motor layer refuses our commands now.
   std::uint32_t mpc_late = 0;            ///< MPC requests overwritten before solved.
   bool stale = false;                    ///< The state stream is stale now.
   bool command_clamped = false;          ///< The last command was clamped.

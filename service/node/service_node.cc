@@ -36,7 +36,8 @@ ServiceNode::ServiceNode(const ServiceOptions& options)
     : options_(options),
       settings_(LoadSettings(options)),
       robot_(model::RobotDescription::FromUrdfFile(options.model_file)),
-      participant_(options.dds, "quadmpc-service") {
+      participant_(options.dds, "quadmpc-service"),
+      gate_(control::StateGateSettings{}, settings_.state_check, robot_) {
   if (options_.stale_timeout_s < 0) options_.stale_timeout_s = options_.realtime ? 0.05 : 5.0;
   const control::MpcExecution execution =
       options_.realtime ? control::MpcExecution::kExternal : control::MpcExecution::kSynchronous;
@@ -50,7 +51,12 @@ ServiceNode::ServiceNode(const ServiceOptions& options)
   command_.height = settings_.posture.stand_height;
   applied_ = command_;
 
-  state_reader_ = participant_.MakeReader<msg::RobotState>();
+  // A few deep, so no sample passes the border unseen (a second writer's sample would
+  // otherwise be replaced by the sim's next one before it is taken); real time takes the
+  // newest of them, lock-step each in turn.
+  dds::EndpointOptions state_depth;
+  state_depth.depth = 8;
+  state_reader_ = participant_.MakeReader<msg::RobotState>(state_depth);
   command_reader_ = participant_.MakeReader<msg::GaitCommand>();
   joint_writer_ = participant_.MakeWriter<msg::JointCommand>();
   forces_writer_ = participant_.MakeWriter<msg::FootForces>();
@@ -148,14 +154,27 @@ void ServiceNode::HandleState() {
     have_session_ = true;
     session_ = state_msg_.sim_session();
     last_state_seq_ = 0;
-  } else if (state_msg_.seq() == last_state_seq_ && joint_msg_.state_seq() == last_state_seq_) {
+    gate_.Reset();
+    have_rejected_count_ = false;
+  } else if (state_msg_.seq() == last_state_seq_ && answer_msg_.state_seq() == last_state_seq_) {
     // A lock-step sim publishes a state again when our answer has not reached it (lost, or
     // written before our writer had discovered its reader): answer again, do not step.
     ++states_repeated_;
-    if (!joint_writer_.Write(joint_msg_)) ++write_failures_;
+    if (!joint_writer_.Write(answer_msg_)) ++write_failures_;
     return;
   } else if (state_msg_.seq() <= last_state_seq_) {
     ++states_ignored_;  // duplicate or out of order within this session
+    return;
+  }
+  ToCore(state_msg_, &incoming_);
+  const control::StateGate::Verdict verdict = gate_.Check(incoming_);
+  NoteRejection();
+  if (verdict != control::StateGate::Verdict::kAccept) {
+    // Skipped, not stepped on: answered (a lock-step sim waits for it) with the last good
+    // command, or with damping once the bad samples have gone on too long.
+    const control::ControllerOutput& out =
+        verdict == control::StateGate::Verdict::kDamp ? controller_->Damp() : controller_->output();
+    Publish(out, state_msg_.seq(), state_msg_.stamp());
     return;
   }
   last_state_wall_ = now;
@@ -165,16 +184,62 @@ void ServiceNode::HandleState() {
   }
   last_state_seq_ = state_msg_.seq();
   last_stamp_ = state_msg_.stamp();
+  sample_ = incoming_;
+  NoteMotorRefusals();
   ApplyDueCommand(last_stamp_);
-  ToCore(state_msg_, &sample_);
-  const control::ControllerOutput& out = controller_->Step(sample_, command_);
+  const control::ControllerOutput& out = refusing_ticks_ >= kRefusedTicksToDamp
+                                             ? controller_->Damp()
+                                             : controller_->Step(sample_, command_);
   counters_.command_clamped = control::ClampCommand(command_, settings_, &applied_) != 0;
   counters_.mpc_late = static_cast<std::uint32_t>(controller_->plan_exchange().requests_overwritten());
   ++states_handled_;
   Publish(out, last_state_seq_, last_stamp_);
+  answer_msg_ = joint_msg_;
+}
+
+void ServiceNode::NoteRejection() {
+  counters_.rejection = gate_.current();
+  counters_.rejections = gate_.counts();
+  counters_.rejected_states = gate_.total();
+  if (counters_.rejection == control::Rejection::kNone) return;
+  // One line per new kind of fault, then one per 1000 of that kind.
+  const std::uint64_t n = gate_.counts()[static_cast<int>(counters_.rejection)];
+  if (n == 1 || n % 1000 == 0) {
+    std::fprintf(stderr,
+                 "[service] RobotState seq %llu (t=%.3f) rejected: %s (%llu of this kind); "
+                 "%s\n",
+                 static_cast<unsigned long long>(state_msg_.seq()), state_msg_.stamp(),
+                 std::string(control::ToString(counters_.rejection)).c_str(),
+                 static_cast<unsigned long long>(n),
+                 gate_.held() >= 1 ? "answered with the last good command" : "");
+  }
+}
+
+void ServiceNode::NoteMotorRefusals() {
+  // The motor layer counts the JointCommands it refused; its count rising means our
+  // commands do not take effect: a fault, and damping if it goes on.
+  const std::uint32_t count = state_msg_.rejected_commands();
+  const bool rose = have_rejected_count_ && count > last_rejected_count_;
+  have_rejected_count_ = true;
+  last_rejected_count_ = count;
+  counters_.refusing = rose;
+  if (!rose) {
+    refusing_ticks_ = 0;
+    return;
+  }
+  ++counters_.commands_refused;
+  ++refusing_ticks_;
+  if (counters_.commands_refused == 1 || counters_.commands_refused % 1000 == 0) {
+    std::fprintf(stderr,
+                 "[service] the motor layer refused our JointCommands (its count %u; %u times "
+                 "so far)%s\n",
+                 count, counters_.commands_refused,
+                 refusing_ticks_ >= kRefusedTicksToDamp ? ": damping" : "");
+  }
 }
 
 void ServiceNode::HandleStale() {
+  gate_.Reset();  // the next plausible sample anchors time and seq again
   if (!counters_.stale) {
     counters_.stale = true;
     ++counters_.stale_state_events;

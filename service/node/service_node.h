@@ -68,6 +68,10 @@ class ServiceNode {
   /// Makes the latest pending GaitCommand due at `stamp` (sim time) the current one.
   void ApplyDueCommand(double stamp);
   void HandleState();
+  /// Copies the border's verdict into the counters and logs a new kind of rejection.
+  void NoteRejection();
+  /// Watches the motor layer's count of refused JointCommands (RobotState).
+  void NoteMotorRefusals();
   void HandleStale();
   void Publish(const control::ControllerOutput& out, std::uint64_t state_seq, double stamp);
   void Report(bool force);
@@ -92,9 +96,17 @@ class ServiceNode {
   CommandQueue pending_;  ///< received commands waiting for their apply_at
   msg::GaitCommand incoming_command_;
   msg::JointCommand joint_msg_;
+  msg::JointCommand answer_msg_;  ///< the answer to the last accepted state (for repeats)
   msg::FootForces forces_msg_;
   msg::ControllerStatus status_msg_;
-  control::RobotStateSample sample_;
+  control::StateGate gate_;
+  control::RobotStateSample incoming_;  ///< the sample being checked
+  control::RobotStateSample sample_;    ///< the last accepted sample
+  bool have_rejected_count_ = false;
+  std::uint32_t last_rejected_count_ = 0;
+  int refusing_ticks_ = 0;  ///< samples in a row on which the motor layer's count rose
+  /// Refusals in a row after which the controller damps (0.05 s at 500 Hz).
+  static constexpr int kRefusedTicksToDamp = 25;
   control::LocomotionCommand command_;
   control::LocomotionCommand applied_;
   msg::Mode commanded_mode_ = msg::MODE_PASSIVE;

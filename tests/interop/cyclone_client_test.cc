@@ -74,6 +74,10 @@ class Expect {
     for (std::size_t i = 0; i < N; ++i) Number(name + "[" + std::to_string(i) + "]", a[i]);
   }
   template <std::size_t N>
+  void Counts(const std::string& name, const std::array<uint32_t, N>& a) {
+    for (std::size_t i = 0; i < N; ++i) Number(name + "[" + std::to_string(i) + "]", a[i]);
+  }
+  template <std::size_t N>
   void Bools(const std::string& name, const std::array<bool, N>& a) {
     for (std::size_t i = 0; i < N; ++i) Number(name + "[" + std::to_string(i) + "]", a[i]);
   }
@@ -237,6 +241,9 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
   f.Number("mpc_late", c.mpc_late());
   f.Number("early_contacts", c.early_contacts());
   f.Number("late_contacts", c.late_contacts());
+  f.Number("rejection", c.rejection());
+  f.Counts("rejections", c.rejections());
+  f.Number("commands_refused", c.commands_refused());
   EXPECT_EQ(f.checked(), static_cast<int>(status.size())) << "fields not compared";
   // The expected sample differs from the sample of another seed in every field, so a
   // misread field cannot pass by accident.
@@ -244,6 +251,9 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
       testing::MakeSample(static_cast<msg::ControllerStatus*>(nullptr), 4);
   EXPECT_NE(c.mpc_dt(), other.mpc_dt());
   EXPECT_NE(c.mpc_solves(), other.mpc_solves());
+  EXPECT_NE(c.rejection(), other.rejection());
+  EXPECT_NE(c.rejections(), other.rejections());
+  EXPECT_NE(c.commands_refused(), other.commands_refused());
 }
 
 TEST(CycloneClient, ItsGaitCommandsReachFastDds) {

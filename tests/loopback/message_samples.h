@@ -192,6 +192,9 @@ inline msg::ControllerStatus MakeSample(msg::ControllerStatus*, int seed) {
   s.mpc_late(static_cast<uint32_t>(v.NextInt()));
   s.early_contacts(static_cast<uint32_t>(v.NextInt()));
   s.late_contacts(static_cast<uint32_t>(v.NextInt()));
+  s.rejection(seed % 2 ? msg::REJECT_SEQ_JUMP : msg::REJECT_TORQUE);
+  for (auto& n : s.rejections()) n = static_cast<uint32_t>(v.NextInt());
+  s.commands_refused(static_cast<uint32_t>(v.NextInt()));
   return s;
 }
 
@@ -230,6 +233,9 @@ inline void ExpectFieldsEqual(const msg::ControllerStatus& a, const msg::Control
   EXPECT_EQ(a.mpc_late(), b.mpc_late());
   EXPECT_EQ(a.early_contacts(), b.early_contacts());
   EXPECT_EQ(a.late_contacts(), b.late_contacts());
+  EXPECT_EQ(a.rejection(), b.rejection());
+  EXPECT_EQ(a.rejections(), b.rejections());
+  EXPECT_EQ(a.commands_refused(), b.commands_refused());
 }
 
 }  // namespace quadmpc::testing
