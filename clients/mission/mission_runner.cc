@@ -99,6 +99,10 @@ void AppendF(std::string* out, const char* format, double value) {
 /// The earliest apply_at of a command (s of sim time): commands at the very start wait
 /// for it, since the first state samples race the command's delivery.
 constexpr double kCommandLead = 0.1;
+/// Bounds on one step of the state stream (as the service's StateGate, more generous):
+/// a sample beyond them is counted as implausible and not recorded.
+constexpr double kMaxStampJump = 1.0;      // s of sim time
+constexpr uint64_t kMaxSeqJump = 1000;     // states (the writers' repair depth)
 /// Commands published ahead of their time: the service queues them by apply_at, so each
 /// takes effect on its tick however far this process lags (half the service's queue).
 constexpr std::size_t kCommandsAhead = dds::kCommandQueueDepth / 2;
@@ -106,6 +110,26 @@ constexpr std::size_t kCommandsAhead = dds::kCommandQueueDepth / 2;
 /// state of ours; before that it is a second simulator, ignored and counted. (The service
 /// waits for its stale timeout, 5 s in lock-step; 1 s here rides out a loaded machine.)
 constexpr double kRestartSilence = 1.0;
+
+/// The fields the metrics use are finite and the trunk is where a robot can be (the
+/// bounds of the service's StateGate): a broken sample is not scored.
+bool Plausible(const msg::RobotState& s) {
+  auto finite = [](const auto& a) {
+    for (double v : a) {
+      if (!std::isfinite(v)) return false;
+    }
+    return true;
+  };
+  if (!std::isfinite(s.stamp()) || !finite(s.position()) || !finite(s.orientation()) ||
+      !finite(s.linear_velocity()) || !finite(s.angular_velocity_world())) {
+    return false;
+  }
+  const auto& p = s.position();
+  const auto& q = s.orientation();
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  return std::abs(p[0]) <= 1e4 && std::abs(p[1]) <= 1e4 && p[2] >= -1.0 && p[2] <= 5.0 &&
+         std::abs(norm - 1.0) <= 0.1;
+}
 
 msg::GaitCommand ToMessage(const MissionCommand& c, uint64_t seq) {
   msg::GaitCommand m;
@@ -144,6 +168,8 @@ class MissionRun {
   void TakeSamples(Clock::time_point now);
   /// A state of ours (or of a restarted sim); false when it is another sim's or a repeat.
   bool AcceptState(const msg::RobotState& state, Clock::time_point now);
+  /// Lists a new fault of the service's (each change to a fault other than none).
+  void NoteFault(const msg::ControllerStatus& status);
   /// Hands every ready record to Record(); all of them when `flush`.
   void DrainRecords(bool flush);
   void Record(const StateRecord& record);
@@ -184,6 +210,10 @@ class MissionRun {
   double sim_t_ = 0.0;
   std::size_t states_received_ = 0, states_repeated_ = 0, joint_commands_received_ = 0;
   std::size_t status_received_ = 0, forces_received_ = 0, sim_restarts_ = 0;
+  std::size_t states_implausible_ = 0;
+  bool have_candidate_ = false;  // the last state was out of order only (a gap, or a lie)
+  uint64_t candidate_seq_ = 0;
+  double candidate_stamp_ = 0.0;
   uint64_t states_published_ = 0;  // the sim's seqs seen, over every session
   // The record's counters of earlier sim sessions (a restart starts a new record).
   uint64_t states_lost_before_ = 0, gaps_before_ = 0, incomplete_before_ = 0;
@@ -195,6 +225,7 @@ class MissionRun {
   // What the records said, in record order.
   bool have_record_status_ = false;
   msg::ControllerStatus record_status_;  // the latest answer recorded
+  msg::ControllerStatus latest_status_;  // the newest status received (by its seq)
   uint64_t last_solves_ = 0;
   msg::Fault last_fault_ = msg::FAULT_NONE;
   nlohmann::json faults_ = nlohmann::json::array();
@@ -281,6 +312,30 @@ bool MissionRun::AcceptState(const msg::RobotState& state, Clock::time_point now
     ++states_repeated_;  // a lock-step sim's resend of an unanswered state
     return false;
   }
+  const bool plausible = Plausible(state);
+  const bool in_order =
+      !have_state_ || state.sim_session() != sim_session_ ||
+      (state.stamp() > sim_t_ && state.stamp() <= sim_t_ + kMaxStampJump &&
+       state.seq() <= last_state_seq_ + kMaxSeqJump);
+  // As the service's border does: one sample from the future (or the past) is not the new
+  // normal and cannot end the mission early; a real gap is told apart by the sample after
+  // it, which continues the one rejected.
+  const bool continues_candidate = have_candidate_ && state.seq() == candidate_seq_ + 1 &&
+                                   state.stamp() > candidate_stamp_ &&
+                                   state.stamp() <= candidate_stamp_ + kMaxStampJump;
+  have_candidate_ = plausible && !in_order && !continues_candidate;
+  candidate_seq_ = state.seq();
+  candidate_stamp_ = state.stamp();
+  if (!plausible || (!in_order && !continues_candidate)) {
+    if (++states_implausible_ <= 5) {
+      std::fprintf(stderr,
+                   "\nquadmpc-mission: RobotState seq %llu stamp %g implausible after seq %llu "
+                   "stamp %g: not recorded\n",
+                   static_cast<unsigned long long>(state.seq()), state.stamp(),
+                   static_cast<unsigned long long>(last_state_seq_), sim_t_);
+    }
+    return false;
+  }
   if (have_state_ && state.sim_session() != sim_session_) {
     if (Seconds(now - last_state_wall_) < kRestartSilence) {
       // As the service does: a restarted sim comes after a silence; a session that
@@ -316,6 +371,7 @@ void MissionRun::TakeSamples(Clock::time_point now) {
   while (status_reader_.Take(&status_)) {
     ++status_received_;
     records_.AddStatus(status_);
+    NoteFault(status_);
   }
   while (forces_reader_.Take(&forces_)) {
     ++forces_received_;
@@ -333,6 +389,20 @@ void MissionRun::TakeSamples(Clock::time_point now) {
     PublishDueCommands(sim_t_);
     done_ = sim_t_ >= mission_.duration;
   }
+}
+
+void MissionRun::NoteFault(const msg::ControllerStatus& status) {
+  // From every status as it arrives, not the joined records: the answer to a state the
+  // service rejected is no row of the log, but its fault is part of the run.
+  if (status.fault() != last_fault_ && status.fault() != msg::FAULT_NONE) {
+    faults_.push_back({{"t", status.stamp()},
+                       {"state_seq", status.state_seq()},
+                       {"fault", ToString(status.fault())},
+                       {"rejection", ToString(status.rejection())},
+                       {"state", ToString(status.state())}});
+  }
+  last_fault_ = status.fault();
+  if (status.seq() > latest_status_.seq()) latest_status_ = status;
 }
 
 void MissionRun::DrainRecords(bool flush) {
@@ -353,12 +423,6 @@ void MissionRun::Record(const StateRecord& record) {
       metrics_.AddSolveTime(status.mpc_solve_time() * 1e3);
     }
     last_solves_ = std::max(last_solves_, static_cast<uint64_t>(status.mpc_solves()));
-    if (status.fault() != last_fault_ && status.fault() != msg::FAULT_NONE) {
-      faults_.push_back({{"t", status.stamp()},
-                         {"fault", ToString(status.fault())},
-                         {"state", ToString(status.state())}});
-    }
-    last_fault_ = status.fault();
     record_status_ = status;
     have_record_status_ = true;
   }
@@ -537,15 +601,21 @@ nlohmann::json MissionRun::Summary(RunOutcome outcome) const {
   out["watchdog_trips"] = watchdog_;
   out["faults"] = faults_;
   out["fault_counters"] = nlohmann::json::object();
-  if (have_record_status_) {
-    const msg::ControllerStatus& status = record_status_;
+  if (status_received_ > 0) {
+    const msg::ControllerStatus& status = latest_status_;
     out["fault_counters"] = {{"rejected_states", status.rejected_states()},
                              {"stale_state_events", status.stale_state_events()},
                              {"clamped_commands", status.clamped_commands()},
                              {"mpc_failures", status.mpc_failures()},
                              {"mpc_late", status.mpc_late()},
                              {"early_contacts", status.early_contacts()},
-                             {"late_contacts", status.late_contacts()}};
+                             {"late_contacts", status.late_contacts()},
+                             {"commands_refused", status.commands_refused()},
+                             {"rejections", nlohmann::json::object()}};
+    for (int r = 1; r < static_cast<int>(msg::kNumStateRejections); ++r) {
+      const auto n = status.rejections()[r];
+      if (n > 0) out["fault_counters"]["rejections"][ToString(static_cast<msg::StateRejection>(r))] = n;
+    }
     out["formulation_horizon_steps"] = status.horizon_steps();
     out["mpc_dt"] = status.mpc_dt();
   }
@@ -559,6 +629,7 @@ nlohmann::json MissionRun::Summary(RunOutcome outcome) const {
                 {"longest_state_gap", std::max(longest_gap_before_, records_.longest_gap())},
                 {"states_unanswered_in_log", incomplete_before_ + records_.incomplete()},
                 {"states_repeated", states_repeated_},
+                {"states_implausible", states_implausible_},
                 {"joint_commands_received", joint_commands_received_},
                 {"status_received", status_received_},
                 {"foot_forces_received", forces_received_},
