@@ -244,6 +244,9 @@ def main():
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("--build", default=os.path.join(ROOT, "build"), help="build directory (./quadmpc passes it)")
     parser.add_argument("--fake-robot", help=argparse.SUPPRESS)  # tests only: a stand-in for sim + service
+    # Tests only: RobotState readers of the test's own (e.g. tests/faults' injector) that
+    # the sim waits for as well before it steps.
+    parser.add_argument("--extra-state-readers", type=int, default=0, help=argparse.SUPPRESS)
     args = parser.parse_args()
 
     if not os.path.isfile(args.mission):
@@ -303,7 +306,7 @@ def main():
         + sim_args + env_dds
     # Step only once the service and the mission runner both read the state, so discovery
     # time never shifts the mission (the run is the same on a loaded machine).
-    sim_argv += ["--wait-readers", "2"]
+    sim_argv += ["--wait-readers", str(2 + args.extra_state_readers)]
     if args.viz:
         if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
             sim_argv.append("--visualize")

@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""Fault test: one bad RobotState (or a few) from a second writer mid-trot, against the
+real sim, service and mission runner (lock-step, DDS loopback).
+
+  fault_test.py --build BUILD --kind KIND [--count N]
+
+tests/faults/state_injector publishes N corrupted samples under the sim's session at
+t = 4 s, each as the sample after the one it just read. Asserted, whatever the kind:
+the mission completes, the robot does not fall and keeps walking, the service names the
+reason (fault_counters.rejections[REASON] >= N, 'invalid_state' in the faults list) and
+keeps answering every real state (the controller is neither frozen nor disabled), and
+the sim missed no command. Prints the figures it checked.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "clients", "demo"))
+import dds_domain  # noqa: E402
+
+# The reason the service's border must give for each kind.
+REASON = {
+    "stamp_jump": "time_jump", "seq_jump": "seq_jump", "stamp_back": "time_backwards",
+    "nan_position": "non_finite", "nan_gyro": "non_finite", "nan_body_rate": "non_finite",
+    "nan_tau": "non_finite", "nan_foot_force": "non_finite", "z_high": "position",
+    "z_low": "position", "x_far": "position", "not_unit": "bad_quaternion",
+}
+INJECT_AT = 4.0
+MISSION = os.path.join(ROOT, "missions", "test_fault_trot.yaml")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--build", required=True)
+    p.add_argument("--kind", required=True, choices=sorted(REASON))
+    p.add_argument("--count", type=int, default=1)
+    a = p.parse_args()
+    build = os.path.abspath(a.build)
+    out = os.path.join(build, "faults", f"{a.kind}_x{a.count}")
+    os.makedirs(out, exist_ok=True)
+    claim = dds_domain.claim_domain()
+    injector = subprocess.Popen(
+        [os.path.join(build, "tests", "faults", "state_injector"), str(claim.domain), a.kind,
+         str(INJECT_AT), str(a.count)],
+        stdout=open(os.path.join(out, "injector.log"), "w"), stderr=subprocess.STDOUT)
+    try:
+        demo = subprocess.run(
+            [sys.executable, os.path.join(ROOT, "clients", "demo", "demo.py"), "--build", build,
+             "--mission", MISSION, "--domain", str(claim.domain), "--no-plots", "--out", out,
+             "--extra-state-readers", "1"],
+            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+    finally:
+        injector.terminate()
+        injector.wait(timeout=10)
+    injected = open(os.path.join(out, "injector.log")).read()
+    summary_path = os.path.join(out, "summary.json")
+    if not os.path.exists(summary_path):
+        print(demo.stdout[-3000:])
+        print(f"FAIL: no summary (demo exit {demo.returncode})")
+        return 1
+    s = json.load(open(summary_path))
+    run, counters = s.get("run", {}), s.get("fault_counters", {})
+    reason = REASON[a.kind]
+    rejected = counters.get("rejections", {}).get(reason, 0)
+    faults = [f["fault"] for f in s.get("faults", [])]
+    print(f"{a.kind} x{a.count}: injector said '{injected.strip().splitlines()[-1] if injected.strip() else ''}'")
+    print(f"outcome {s.get('outcome')}, fell {s.get('fell')}, distance {s.get('distance_m'):.2f} m, "
+          f"rejections {counters.get('rejections')}, faults {faults}, "
+          f"rows without answer {run.get('states_unanswered_in_log')}, "
+          f"implausible states at the runner {run.get('states_implausible')}, "
+          f"missed commands {s.get('missed_commands')}")
+    failures = []
+    if f"sent {a.count} of {a.count}" not in injected:
+        failures.append("the injector did not send its samples")
+    if s.get("outcome") != "completed":
+        failures.append(f"outcome {s.get('outcome')}")
+    if s.get("fell"):
+        failures.append(f"the robot fell: {s.get('fall_reason')}")
+    if (s.get("distance_m") or 0) < 0.8:
+        failures.append(f"walked only {s.get('distance_m')} m: the controller stopped")
+    if rejected < a.count:
+        failures.append(f"rejections[{reason}] = {rejected}, expected >= {a.count}")
+    if "invalid_state" not in faults:
+        failures.append("no invalid_state fault reported")
+    # Each real state is answered; the injected ones may take a real state's row.
+    if run.get("states_unanswered_in_log", 1) > a.count:
+        failures.append(f"{run.get('states_unanswered_in_log')} rows without the controller's answer")
+    if s.get("missed_commands", 1) != 0:
+        failures.append(f"the sim missed {s.get('missed_commands')} commands")
+    for f in failures:
+        print(f"FAIL: {f}")
+    if failures:
+        print(demo.stdout[-2000:])
+        return 1
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

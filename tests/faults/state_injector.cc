@@ -1,0 +1,96 @@
+// A hostile (or broken) second writer of RobotState, for the fault tests: it reads the
+// sim's states and, once their stamp reaches T, publishes COUNT corrupted copies under
+// the sim's session, each as a sample ahead of the one just read (seq + 200, stamp +
+// 0.4 s: within the service's bounds on a step, and still new to the service when this
+// process lags the stream by up to 0.4 s). Then it keeps quiet until killed.
+//
+//   state_injector DOMAIN KIND T [COUNT]
+//
+// KIND: stamp_jump (+1000 s), seq_jump (2^64 - 11), stamp_back (-1 s), nan_position,
+// nan_gyro, nan_body_rate, nan_tau, nan_foot_force, z_high (100 m), z_low (-5 m),
+// x_far (1e12 m), not_unit (quaternion x 2).
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <thread>
+
+#include "idl/dds/participant.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+constexpr unsigned long long kAhead = 200;  // samples
+void OnSignal(int) { g_stop = true; }
+
+bool Corrupt(const std::string& kind, quadmpc::msg::RobotState* s) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (kind == "stamp_jump") s->stamp(s->stamp() + 1000.0);
+  else if (kind == "seq_jump") s->seq(std::numeric_limits<unsigned long long>::max() - 10);
+  else if (kind == "stamp_back") s->stamp(s->stamp() - 1.0);
+  else if (kind == "nan_position") s->position()[2] = nan;
+  else if (kind == "nan_gyro") s->imu_gyro()[0] = nan;
+  else if (kind == "nan_body_rate") s->angular_velocity_body()[1] = nan;
+  else if (kind == "nan_tau") s->tau()[4] = nan;
+  else if (kind == "nan_foot_force") s->foot_normal_force()[2] = nan;
+  else if (kind == "z_high") s->position()[2] = 100.0;
+  else if (kind == "z_low") s->position()[2] = -5.0;
+  else if (kind == "x_far") s->position()[0] = 1e12;
+  else if (kind == "not_unit") for (double& v : s->orientation()) v *= 2.0;
+  else return false;
+  return true;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace dds = quadmpc::dds;
+  namespace msg = quadmpc::msg;
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: state_injector DOMAIN KIND T [COUNT]\n");
+    return 2;
+  }
+  const std::string kind = argv[2];
+  const double at = std::atof(argv[3]);
+  const int count = argc > 4 ? std::atoi(argv[4]) : 1;
+  msg::RobotState probe;
+  if (!Corrupt(kind, &probe)) {
+    std::fprintf(stderr, "state_injector: unknown kind '%s'\n", kind.c_str());
+    return 2;
+  }
+  signal(SIGTERM, OnSignal);
+  signal(SIGINT, OnSignal);
+  dds::DdsOptions options;
+  options.domain = std::atoi(argv[1]);
+  options.profile = "loopback";
+  dds::Participant participant(options, "state_injector");
+  auto reader = participant.MakeReader<msg::RobotState>();
+  auto writer = participant.MakeWriter<msg::RobotState>();
+  msg::RobotState state;
+  int sent = 0;
+  bool seen = false;
+  while (!g_stop) {
+    if (!reader.WaitForData(std::chrono::milliseconds(100)) || !reader.TakeLatest(&state)) continue;
+    if (!seen) {
+      seen = true;
+      std::printf("state_injector: first state seq %llu (t=%.3f); %d readers of ours matched\n",
+                  static_cast<unsigned long long>(state.seq()), state.stamp(), writer.matched());
+      std::fflush(stdout);
+    }
+    if (sent >= count || state.stamp() < at) continue;
+    msg::RobotState bad = state;
+    bad.seq(state.seq() + kAhead);
+    bad.stamp(state.stamp() + 0.002 * kAhead);
+    (void)Corrupt(kind, &bad);
+    if (writer.Write(bad)) ++sent;
+    std::printf("state_injector: %s after seq %llu (t=%.3f), %d readers matched: sent %d of %d\n",
+                kind.c_str(), static_cast<unsigned long long>(state.seq()), state.stamp(),
+                writer.matched(), sent, count);
+    std::fflush(stdout);
+  }
+  return sent == count ? 0 : 1;
+}
