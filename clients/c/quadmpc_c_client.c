@@ -269,7 +269,8 @@ static void DumpControllerStatus(const quadmpc_msg_ControllerStatus* s) {
          s->late_contacts);
   printf("%s.rejection=%d\n", p, (int)s->rejection);
   DumpCounts(p, "rejections", s->rejections, 13);
-  printf("%s.commands_refused=%" PRIu32 "\n", p, s->commands_refused);
+  printf("%s.commands_refused=%" PRIu32 "\n%s.commands_rejected=%" PRIu32 "\n", p,
+         s->commands_refused, p, s->commands_rejected);
 }
 
 /* ------------------------------------------------------------------ DDS */

@@ -5,6 +5,32 @@
 
 namespace quadmpc::node {
 
+std::string_view ToString(CommandRejection rejection) {
+  switch (rejection) {
+    case CommandRejection::kNone: return "none";
+    case CommandRejection::kUnknownMode: return "unknown mode";
+    case CommandRejection::kUnknownGait: return "unknown gait";
+    case CommandRejection::kNonFinite: return "non-finite value";
+    case CommandRejection::kTooFarAhead: return "apply_at too far ahead";
+  }
+  return "unknown";
+}
+
+CommandRejection CheckCommand(const msg::GaitCommand& c, double stamp) {
+  if (static_cast<unsigned>(c.mode()) > static_cast<unsigned>(msg::MODE_DAMP)) {
+    return CommandRejection::kUnknownMode;
+  }
+  if (static_cast<unsigned>(c.gait()) > static_cast<unsigned>(msg::GAIT_GALLOP)) {
+    return CommandRejection::kUnknownGait;
+  }
+  for (double v : {c.vx(), c.vy(), c.yaw_rate(), c.body_height(), c.step_height(),
+                   c.gait_period(), c.apply_at()}) {
+    if (!std::isfinite(v)) return CommandRejection::kNonFinite;
+  }
+  if (c.apply_at() > stamp + kMaxApplyAhead) return CommandRejection::kTooFarAhead;
+  return CommandRejection::kNone;
+}
+
 double CommandQueue::DueTime(const msg::GaitCommand& command) {
   const double at = command.apply_at();
   return std::isfinite(at) && at > 0.0 ? at : -std::numeric_limits<double>::infinity();

@@ -1,4 +1,5 @@
-// The service's queue of GaitCommands waiting for their apply_at (sim time, s).
+// The service's intake of GaitCommands: the check at the border and the queue of
+// commands waiting for their apply_at (sim time, s).
 //
 // A command takes effect on the first state sample whose stamp reaches its apply_at, so a
 // scripted run is the same tick for tick however the middleware delivers it; a command
@@ -11,11 +12,30 @@
 
 #include <array>
 #include <cstdint>
+#include <string_view>
 
 #include "idl/dds/topics.h"
 #include "idl/gait_command.h"
 
 namespace quadmpc::node {
+
+/// Why a GaitCommand is refused at the border (it is then not queued, only counted).
+enum class CommandRejection : std::uint8_t {
+  kNone,         ///< Valid.
+  kUnknownMode,  ///< mode outside the contract's enum.
+  kUnknownGait,  ///< gait outside the contract's enum.
+  kNonFinite,    ///< NaN or Inf in a value or in apply_at.
+  kTooFarAhead,  ///< apply_at more than kMaxApplyAhead after the latest state's stamp.
+};
+std::string_view ToString(CommandRejection rejection);
+
+/// How far ahead of the latest state (s of sim time) a command may be scheduled.
+inline constexpr double kMaxApplyAhead = 600.0;
+
+/// Checks a GaitCommand against the contract; `stamp` is the latest state's (sim time).
+/// Out-of-range velocities and heights are not refused here: the controller clamps them
+/// and reports the clamp.
+CommandRejection CheckCommand(const msg::GaitCommand& command, double stamp);
 
 class CommandQueue {
  public:
@@ -30,6 +50,7 @@ class CommandQueue {
   int size() const { return size_; }
   /// Commands dropped because the queue was full.
   std::uint64_t dropped() const { return dropped_; }
+
 
  private:
   /// The time a command is due: apply_at, or -inf when it applies at once.

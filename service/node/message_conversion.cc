@@ -221,7 +221,7 @@ void ToMessage(const control::ControllerOutput& out, const control::LocomotionCo
   }
   status->rejected_states(Saturate(rejected + static_cast<std::int64_t>(counters.rejected_states)));
   status->stale_state_events(counters.stale_state_events);
-  status->clamped_commands(Saturate(s.clamped_commands));
+  status->clamped_commands(counters.clamped_commands);
   status->mpc_failures(Saturate(s.mpc_failures));
   status->mpc_late(counters.mpc_late + Saturate(s.mpc_requests_dropped));
   std::int64_t early = 0, late = 0;
@@ -237,6 +237,7 @@ void ToMessage(const control::ControllerOutput& out, const control::LocomotionCo
     status->rejections()[r] = Saturate(static_cast<std::int64_t>(counters.rejections[r]));
   }
   status->commands_refused(counters.commands_refused);
+  status->commands_rejected(counters.commands_rejected);
 }
 
 }  // namespace quadmpc::node

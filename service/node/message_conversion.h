@@ -33,6 +33,8 @@ struct NodeCounters {
   std::array<std::uint64_t, control::kNumRejections> rejections{};
   std::uint64_t rejected_states = 0;     ///< Their total.
   std::uint32_t commands_refused = 0;    ///< Times the motor layer's rejected count rose.
+  std::uint32_t commands_rejected = 0;   ///< GaitCommands refused at the border (CheckCommand).
+  std::uint32_t clamped_commands = 0;    ///< GaitCommands clamped to the limits.
   bool refusing = false;                 ///< The motor layer refuses our commands now.
   std::uint32_t mpc_late = 0;            ///< MPC requests overwritten before solved.
   bool stale = false;                    ///< The state stream is stale now.

@@ -94,12 +94,7 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
   if (options_.realtime) worker_ = std::thread([this] { WorkerLoop(); });
   last_state_wall_ = last_report_wall_ = Clock::now();
   while (!stop) {
-    bool commands_arrived = false;
-    while (command_reader_.Take(&incoming_command_)) {
-      pending_.Push(incoming_command_);
-      commands_arrived = true;
-    }
-    if (commands_arrived) ApplyDueCommand(last_stamp_);  // immediate ones take effect at once
+    TakeCommands();
     if (state_reader_.WaitForData(std::chrono::milliseconds(2))) {
       // Lock-step: one sample at a time. Real-time: only the newest matters.
       const bool got = options_.realtime ? state_reader_.TakeLatest(&state_msg_)
@@ -123,12 +118,33 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
   return 0;
 }
 
+void ServiceNode::TakeCommands() {
+  bool queued = false;
+  while (command_reader_.Take(&incoming_command_)) {
+    const CommandRejection why = CheckCommand(incoming_command_, last_stamp_);
+    if (why != CommandRejection::kNone) {
+      ++counters_.commands_rejected;
+      if (counters_.commands_rejected <= 5 || counters_.commands_rejected % 1000 == 0) {
+        std::fprintf(stderr, "[service] GaitCommand seq %llu rejected: %s (%u rejected so far)\n",
+                     static_cast<unsigned long long>(incoming_command_.seq()),
+                     std::string(ToString(why)).c_str(), counters_.commands_rejected);
+      }
+      continue;
+    }
+    pending_.Push(incoming_command_);
+    queued = true;
+  }
+  if (queued) ApplyDueCommand(last_stamp_);  // immediate ones take effect at once
+}
+
 void ServiceNode::ApplyDueCommand(double stamp) {
   // apply_at is simulator time: a command scheduled ahead waits for the state sample that
   // reaches it, so in lock-step it takes effect on a defined tick whatever the DDS timing.
   if (!pending_.PopDue(stamp, &command_msg_)) return;
   commanded_mode_ = command_msg_.mode();
   ToCore(command_msg_, settings_.posture.stand_height, &command_);
+  // Clamped once per command, so clamped_commands counts commands, not ticks.
+  if (counters_.command_clamped) ++counters_.clamped_commands;
 }
 
 void ServiceNode::HandleState() {
@@ -190,7 +206,6 @@ void ServiceNode::HandleState() {
   const control::ControllerOutput& out = refusing_ticks_ >= kRefusedTicksToDamp
                                              ? controller_->Damp()
                                              : controller_->Step(sample_, command_);
-  counters_.command_clamped = control::ClampCommand(command_, settings_, &applied_) != 0;
   counters_.mpc_late = static_cast<std::uint32_t>(controller_->plan_exchange().requests_overwritten());
   ++states_handled_;
   Publish(out, last_state_seq_, last_stamp_);

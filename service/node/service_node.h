@@ -67,6 +67,8 @@ class ServiceNode {
  private:
   /// Makes the latest pending GaitCommand due at `stamp` (sim time) the current one.
   void ApplyDueCommand(double stamp);
+  /// Takes the GaitCommands that arrived: checked at the border, then queued.
+  void TakeCommands();
   void HandleState();
   /// Copies the border's verdict into the counters and logs a new kind of rejection.
   void NoteRejection();

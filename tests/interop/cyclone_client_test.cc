@@ -244,6 +244,7 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
   f.Number("rejection", c.rejection());
   f.Counts("rejections", c.rejections());
   f.Number("commands_refused", c.commands_refused());
+  f.Number("commands_rejected", c.commands_rejected());
   EXPECT_EQ(f.checked(), static_cast<int>(status.size())) << "fields not compared";
   // The expected sample differs from the sample of another seed in every field, so a
   // misread field cannot pass by accident.
@@ -254,6 +255,7 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
   EXPECT_NE(c.rejection(), other.rejection());
   EXPECT_NE(c.rejections(), other.rejections());
   EXPECT_NE(c.commands_refused(), other.commands_refused());
+  EXPECT_NE(c.commands_rejected(), other.commands_rejected());
 }
 
 TEST(CycloneClient, ItsGaitCommandsReachFastDds) {

@@ -195,6 +195,7 @@ inline msg::ControllerStatus MakeSample(msg::ControllerStatus*, int seed) {
   s.rejection(seed % 2 ? msg::REJECT_SEQ_JUMP : msg::REJECT_TORQUE);
   for (auto& n : s.rejections()) n = static_cast<uint32_t>(v.NextInt());
   s.commands_refused(static_cast<uint32_t>(v.NextInt()));
+  s.commands_rejected(static_cast<uint32_t>(v.NextInt()));
   return s;
 }
 
@@ -236,6 +237,7 @@ inline void ExpectFieldsEqual(const msg::ControllerStatus& a, const msg::Control
   EXPECT_EQ(a.rejection(), b.rejection());
   EXPECT_EQ(a.rejections(), b.rejections());
   EXPECT_EQ(a.commands_refused(), b.commands_refused());
+  EXPECT_EQ(a.commands_rejected(), b.commands_rejected());
 }
 
 }  // namespace quadmpc::testing

@@ -68,3 +68,36 @@ TEST(CommandQueue, WhenFullTheCommandDueLastIsDroppedAndCounted) {
 
 }  // namespace
 }  // namespace quadmpc::node
+
+namespace quadmpc::node {
+namespace {
+
+TEST(CheckCommand, UnknownEnumsNonFiniteValuesAndFarFutureAreRefused) {
+  msg::GaitCommand c;
+  c.mode(msg::MODE_LOCOMOTION);
+  c.gait(msg::GAIT_TROT);
+  c.apply_at(12.0);
+  EXPECT_EQ(CheckCommand(c, 10.0), CommandRejection::kNone);
+  msg::GaitCommand bad = c;
+  bad.mode(static_cast<msg::Mode>(99));
+  EXPECT_EQ(CheckCommand(bad, 10.0), CommandRejection::kUnknownMode);
+  bad = c;
+  bad.gait(static_cast<msg::Gait>(99));
+  EXPECT_EQ(CheckCommand(bad, 10.0), CommandRejection::kUnknownGait);
+  for (double* field : {&bad.vx(), &bad.yaw_rate(), &bad.body_height(), &bad.apply_at()}) {
+    bad = c;
+    *field = std::nan("");
+    EXPECT_EQ(CheckCommand(bad, 10.0), CommandRejection::kNonFinite);
+  }
+  bad = c;
+  bad.apply_at(1e300);
+  EXPECT_EQ(CheckCommand(bad, 10.0), CommandRejection::kTooFarAhead);
+  bad.apply_at(10.0 + kMaxApplyAhead);
+  EXPECT_EQ(CheckCommand(bad, 10.0), CommandRejection::kNone) << "the bound itself is allowed";
+  bad = c;
+  bad.vx(1e300);  // out of range but finite: the controller clamps and reports it
+  EXPECT_EQ(CheckCommand(bad, 10.0), CommandRejection::kNone);
+}
+
+}  // namespace
+}  // namespace quadmpc::node
