@@ -68,8 +68,14 @@ int main(int argc, char** argv) {
   options.domain = std::atoi(argv[1]);
   options.profile = "loopback";
   dds::Participant participant(options, "state_injector");
-  auto reader = participant.MakeReader<msg::RobotState>();
+  // The writer first, matched with the service's and the runner's readers (and our own
+  // reader, below) before the sim, which waits for our reader, starts.
   auto writer = participant.MakeWriter<msg::RobotState>();
+  if (!writer.WaitForMatch(std::chrono::seconds(30), 2)) {
+    std::fprintf(stderr, "state_injector: the service's and the runner's readers not matched\n");
+    return 1;
+  }
+  auto reader = participant.MakeReader<msg::RobotState>();
   msg::RobotState state;
   int sent = 0;
   bool seen = false;
