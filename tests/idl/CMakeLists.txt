@@ -1,2 +1,2 @@
-# The DDS helper (idl/dds): options, profiles, participant creation.
-quadmpc_add_test(idl_test SOURCES options_test.cc LIBS quadmpc_dds)
+# The DDS helper (idl/dds): options, profiles, participant creation, real-time scheduling.
+quadmpc_add_test(idl_test SOURCES options_test.cc realtime_test.cc LIBS quadmpc_dds)
