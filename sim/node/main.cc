@@ -4,7 +4,9 @@
 #include <atomic>
 #include <cstdio>
 #include <exception>
+#include <string>
 
+#include "idl/dds/realtime.h"
 #include "sim/node/sim_config.h"
 #include "sim/node/sim_node.h"
 
@@ -24,19 +26,26 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 
+  // Before the participant exists, so that the middleware's threads inherit it.
+  for (const std::string& failure : quadmpc::dds::ApplyRealTime(config.scheduling)) {
+    std::fprintf(stderr, "quadmpc-sim: %s\n", failure.c_str());
+  }
   try {
-    std::printf("quadmpc-sim: %s, %s start, %.0f Hz, step %.6f s, friction %.2f, %zu push(es), "
-                "domain %d, profile %s, urdf %s\n",
+    std::printf("quadmpc-sim: %s, %s start, %.0f Hz, step %.6f s, friction %.2f, watchdog %.3f s, "
+                "%zu push(es), domain %d, profile %s, urdf %s; %s\n",
                 std::string(quadmpc::sim::ToString(config.mode)).c_str(),
                 std::string(quadmpc::sim::ToString(config.start_pose)).c_str(), config.rate,
-                config.plant.step_size, config.plant.friction_coefficient, config.plant.pushes.size(),
-                config.dds.domain, config.dds.profile.c_str(), config.plant.urdf_path.c_str());
+                config.plant.step_size, config.plant.friction_coefficient,
+                config.plant_settings().watchdog_timeout, config.plant.pushes.size(),
+                config.dds.domain, config.dds.profile.c_str(), config.plant.urdf_path.c_str(),
+                quadmpc::dds::DescribeRealTime().c_str());
     std::fflush(stdout);
     quadmpc::sim::SimNode node(config);
     const quadmpc::sim::SimSummary s = node.Run(g_stop);
     std::printf("quadmpc-sim summary: session %08x, sim %.3f s in %.3f s wall (rtf %.2f), states %llu "
                 "(write failures %llu), commands %llu (accepted %llu, rejected %llu, stale %llu), "
-                "missed %llu (states resent %llu), watchdog trips %llu, overruns %llu%s\n",
+                "missed %llu (states resent %llu), watchdog trips %llu, overruns %llu, slips %llu "
+                "(%.3f s)%s\n",
                 s.sim_session, s.sim_time, s.wall_time, s.real_time_factor(),
                 static_cast<unsigned long long>(s.states_published),
                 static_cast<unsigned long long>(s.write_failures),
@@ -47,7 +56,8 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(s.missed_commands),
                 static_cast<unsigned long long>(s.states_resent),
                 static_cast<unsigned long long>(s.plant.watchdog_trips),
-                static_cast<unsigned long long>(s.overruns), s.stopped_by_signal ? " (stopped by signal)" : "");
+                static_cast<unsigned long long>(s.overruns),
+                static_cast<unsigned long long>(s.slips), s.slipped_time, s.stopped_by_signal ? " (stopped by signal)" : "");
     std::fflush(stdout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quadmpc-sim: %s\n", e.what());

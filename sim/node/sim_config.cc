@@ -50,8 +50,19 @@ std::string_view ToString(SteppingMode mode) {
   return "unknown";
 }
 
+PlantSettings SimConfig::plant_settings() const {
+  PlantSettings settings = plant;
+  if (watchdog_timeout) {
+    settings.watchdog_timeout = *watchdog_timeout;
+  } else if (mode == SteppingMode::kRealTime) {
+    settings.watchdog_timeout = kRealTimeWatchdogTimeout;
+  }
+  return settings;
+}
+
 std::vector<std::string> SimConfig::Validate() const {
-  std::vector<std::string> e = plant.Validate();
+  std::vector<std::string> e = plant_settings().Validate();
+  for (const std::string& s : scheduling.Validate()) e.push_back(s);
   std::ostringstream os;
   if (!(std::isfinite(rate) && rate > 0.0 && rate <= 10000.0)) {
     os << "rate must be in (0, 10000] Hz, got " << rate;
@@ -153,7 +164,10 @@ void ApplyYamlFile(const std::string& path, SimConfig* config) {
       else if (key == "friction") config->plant.friction_coefficient = v.as<double>();
       else if (key == "contact_stiffness") config->plant.contact_stiffness = v.as<double>();
       else if (key == "contact_dissipation") config->plant.contact_dissipation = v.as<double>();
-      else if (key == "watchdog_timeout") config->plant.watchdog_timeout = v.as<double>();
+      else if (key == "watchdog_timeout") config->watchdog_timeout = v.as<double>();
+      else if (key == "rt_priority") config->scheduling.priority = v.as<int>();
+      else if (key == "mlockall") config->scheduling.lock_memory = v.as<bool>();
+      else if (key == "cpu") config->scheduling.cpu = v.as<int>();
       else if (key == "duration") config->duration = v.as<double>();
       else if (key == "command_timeout") config->command_timeout = v.as<double>();
       else if (key == "resend_period") config->resend_period = v.as<double>();
@@ -200,9 +214,9 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
   std::string config_file, mode, start_pose, urdf, profile;
   std::vector<std::string> pushes;
   double rate = 0, step = 0, friction = 0, duration = 0, command_timeout = 0, status_period = 0;
-  double resend_period = 0;
-  int domain = 0, wait_readers = 0;
-  bool visualize = false;
+  double resend_period = 0, watchdog_timeout = 0;
+  int domain = 0, wait_readers = 0, rt_priority = 0, cpu = 0;
+  bool visualize = false, mlockall = false;
   app.add_option("--config", config_file, "YAML config file (flags override it)");
   auto* o_rate = app.add_option("--rate", rate, "RobotState / control rate [Hz] (500)");
   auto* o_step = app.add_option("--step", step, "physics step [s] (0.0005)");
@@ -216,6 +230,13 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
                                   "lock-step: publish an unanswered state again after [s wall] (0.05)");
   auto* o_wait = app.add_option("--wait-readers", wait_readers,
                                 "start stepping once this many RobotState readers are matched (1)");
+  auto* o_watchdog = app.add_option("--watchdog-timeout", watchdog_timeout,
+                                    "motor watchdog: damp after this long without a command [s sim time] "
+                                    "(0.05 lock-step, 0.25 real time)");
+  auto* o_priority = app.add_option("--rt-priority", rt_priority,
+                                    "SCHED_FIFO priority 1-99 for the sim's threads (0 = off)");
+  auto* o_mlockall = app.add_flag("--mlockall", mlockall, "lock the sim's memory (mlockall)");
+  auto* o_cpu = app.add_option("--cpu", cpu, "run on this CPU only (affinity); -1 = any");
   auto* o_status = app.add_option("--status-period", status_period, "status line period [s wall]; 0 = off (1)");
   auto* o_push = app.add_option("--push", pushes, "push on the trunk, e.g. t=5.0,fy=60,duration=0.1 (repeatable)");
   auto* o_urdf = app.add_option("--urdf", urdf, "robot URDF (models/a1.urdf)");
@@ -240,6 +261,10 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
     if (o_resend->count()) config->resend_period = resend_period;
     if (o_status->count()) config->status_period = status_period;
     if (o_wait->count()) config->wait_readers = wait_readers;
+    if (o_watchdog->count()) config->watchdog_timeout = watchdog_timeout;
+    if (o_priority->count()) config->scheduling.priority = rt_priority;
+    if (o_mlockall->count()) config->scheduling.lock_memory = mlockall;
+    if (o_cpu->count()) config->scheduling.cpu = cpu;
     for (const std::string& p : pushes) config->plant.pushes.push_back(ParsePush(p));
     (void)o_push;
     if (o_urdf->count()) config->plant.urdf_path = urdf;

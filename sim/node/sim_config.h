@@ -2,17 +2,20 @@
 //
 //   quadmpc-sim [--config sim.yaml] [--rate 500] [--step 0.0005] [--mode lockstep|realtime]
 //               [--start-pose standing|lying] [--friction 0.8] [--duration 10]
+//               [--watchdog-timeout S] [--rt-priority N] [--mlockall] [--cpu N]
 //               [--push t=5.0,fy=60,duration=0.1 ...] [--domain N] [--profile NAME|FILE]
 //
 // Flags override the YAML file, which overrides the defaults. The YAML keys are the flag
-// names with '_' for '-' (see kSimConfigKeys); unknown keys are rejected.
+// names with '_' for '-' (see ApplyYamlFile); unknown keys are rejected.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "idl/dds/options.h"
+#include "idl/dds/realtime.h"
 #include "sim/plant/plant_settings.h"
 #include "sim/plant/plant_types.h"
 
@@ -24,8 +27,18 @@ enum class SteppingMode {
 };
 std::string_view ToString(SteppingMode mode);
 
+/// The motor watchdog's default in real time [s of sim time]. Lock-step keeps the plant's
+/// 0.05 s: there the clock stops while the sim waits for a command, so the watchdog sees
+/// only missed periods. In real time the sim's clock runs on while the controller's
+/// process is held up by the OS; 0.25 s lets the motors hold the last command through a
+/// stall of tens of milliseconds (a trot survives 60 ms on its last command, not on
+/// damping) and still damps a controller that has died well before the robot falls.
+inline constexpr double kRealTimeWatchdogTimeout = 0.25;
+
 struct SimConfig {
-  /// The plant (urdf_path empty = ResolveUrdfPath("")).
+  /// The plant (urdf_path empty = ResolveUrdfPath("")). Its watchdog_timeout is replaced
+  /// by `watchdog_timeout` when that is set, else by the real-time default in real time
+  /// (see plant_settings()).
   PlantSettings plant;
   /// Pose at t = 0.
   StartPose start_pose = StartPose::kStanding;
@@ -46,9 +59,18 @@ struct SimConfig {
   int wait_readers = 1;
   /// Wall time between status lines [s]; 0 = none.
   double status_period = 1.0;
+  /// Motor watchdog: no accepted command for this long (sim time) -> damping [s], > 0.
+  /// Unset = 0.05 s in lock-step (PlantSettings' default), kRealTimeWatchdogTimeout in
+  /// real time.
+  std::optional<double> watchdog_timeout;
+  /// Real-time scheduling of the process (SCHED_FIFO priority, mlockall, CPU), applied
+  /// before the participant is created. Off by default.
+  dds::RealTimeOptions scheduling;
   /// DDS domain and profile.
   dds::DdsOptions dds;
 
+  /// The plant's settings with the watchdog timeout this mode uses.
+  PlantSettings plant_settings() const;
   /// One message per bad field (plant settings included); empty if valid.
   std::vector<std::string> Validate() const;
   /// Physics steps per control period (valid configs only).

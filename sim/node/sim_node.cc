@@ -16,6 +16,10 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
+Clock::duration ToDuration(double seconds) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+}
+
 std::uint32_t NewSession() {
   std::random_device rd;
   std::uint32_t s = 0;
@@ -29,7 +33,11 @@ class SimNode::Impl {
  public:
   explicit Impl(const SimConfig& config)
       : config_(config),
-        plant_(config.plant),
+        plant_(config.plant_settings()),
+        steps_(config.steps_per_period()),
+        period_(ToDuration(1.0 / config.rate)),
+        command_timeout_(ToDuration(config.command_timeout)),
+        resend_period_(ToDuration(config.resend_period)),
         participant_(config.dds, "quadmpc-sim"),
         state_writer_(participant_.MakeWriter<msg::RobotState>()),
         command_reader_(participant_.MakeReader<msg::JointCommand>()) {
@@ -44,10 +52,19 @@ class SimNode::Impl {
   void Resend();  // the last state again (lock-step, unanswered)
   void Apply(const msg::JointCommand& command);
   bool WaitForPeers(const std::atomic<bool>& stop);
+  /// Lock-step: wait for the command answering state seq_ (resending it), then advance.
+  void LockStepPeriod(const std::atomic<bool>& stop);
+  /// Real time: advance, then take commands until the period's end (due_).
+  void RealTimePeriod(const std::atomic<bool>& stop);
   void MaybePrintStatus(bool force);
 
   SimConfig config_;
   A1Plant plant_;
+  int steps_;                         // physics steps per period
+  Clock::duration period_;            // 1 / rate
+  Clock::duration command_timeout_;   // lock-step
+  Clock::duration resend_period_;     // lock-step
+  Clock::time_point due_;             // real time: end of the current period
   dds::Participant participant_;
   dds::Writer<msg::RobotState> state_writer_;
   dds::Reader<msg::JointCommand> command_reader_;
@@ -120,14 +137,82 @@ void SimNode::Impl::MaybePrintStatus(bool force) {
   const PlantSample& s = plant_.sample();
   const double wall = Seconds(now - start_);
   std::printf("quadmpc-sim t=%.3f s rtf=%.2f seq=%llu z=%.3f m motors=%s missed=%llu rejected=%llu "
-              "watchdog=%llu resent=%llu\n",
+              "watchdog=%llu resent=%llu overruns=%llu slips=%llu\n",
               s.time, wall > 0 ? s.time / wall : 0.0, static_cast<unsigned long long>(seq_),
               s.p_WB.z(), std::string(ToString(s.motor_mode)).c_str(),
               static_cast<unsigned long long>(summary_.missed_commands),
               static_cast<unsigned long long>(plant_.counters().commands_rejected),
               static_cast<unsigned long long>(plant_.counters().watchdog_trips),
-              static_cast<unsigned long long>(summary_.states_resent));
+              static_cast<unsigned long long>(summary_.states_resent),
+              static_cast<unsigned long long>(summary_.overruns),
+              static_cast<unsigned long long>(summary_.slips));
   std::fflush(stdout);
+}
+
+void SimNode::Impl::LockStepPeriod(const std::atomic<bool>& stop) {
+  const Clock::time_point published = Clock::now();
+  const Clock::time_point deadline = published + command_timeout_;
+  Clock::time_point resend_at = published + resend_period_;
+  bool answered = false;
+  while (!answered && !stop.load()) {
+    const Clock::time_point now = Clock::now();
+    if (now >= deadline) break;
+    if (now >= resend_at) {
+      Resend();
+      resend_at = now + resend_period_;
+    }
+    const auto slice = std::min<Clock::duration>(std::min(deadline, resend_at) - now,
+                                                 std::chrono::milliseconds(50));
+    if (!command_reader_.WaitForData(slice)) continue;
+    while (command_reader_.Take(&command_msg_)) {
+      if (command_msg_.state_seq() == seq_) {
+        Apply(command_msg_);
+        answered = true;
+      } else {
+        ++summary_.stale_commands;
+      }
+    }
+  }
+  if (!answered && !stop.load()) {
+    ++summary_.missed_commands;
+    std::fprintf(stderr,
+                 "quadmpc-sim: no JointCommand answered state seq %llu (t=%.3f s) within "
+                 "%.3f s: the last command stays in force (miss %llu)\n",
+                 static_cast<unsigned long long>(seq_), plant_.time(), config_.command_timeout,
+                 static_cast<unsigned long long>(summary_.missed_commands));
+  }
+  plant_.Advance(steps_);
+}
+
+void SimNode::Impl::RealTimePeriod(const std::atomic<bool>& stop) {
+  plant_.Advance(steps_);
+  // Until the period's end: apply the newest command as it arrives; state seq_ is answered
+  // by a command with state_seq >= seq_.
+  bool answered = false;
+  bool first = true;
+  while (true) {
+    bool fresh = false;
+    while (command_reader_.Take(&command_msg_)) {
+      fresh = true;
+      answered = answered || command_msg_.state_seq() >= seq_;
+    }
+    if (fresh) Apply(command_msg_);
+    const Clock::time_point now = Clock::now();
+    if (first && now > due_) ++summary_.overruns;
+    first = false;
+    if (now >= due_ || stop.load()) break;
+    command_reader_.WaitForData(due_ - now);
+  }
+  if (!answered && !stop.load()) ++summary_.missed_commands;
+  // The next period ends one period later; more than a period behind, the clock moves on
+  // instead of running the lost periods back to back.
+  const Clock::time_point now = Clock::now();
+  due_ += period_;
+  if (now > due_) {
+    ++summary_.slips;
+    summary_.slipped_time += Seconds(now - (due_ - period_));
+    due_ = now + period_;
+  }
 }
 
 SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
@@ -136,15 +221,8 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
     summary_.stopped_by_signal = true;
     return summary_;
   }
-  const int steps = config_.steps_per_period();
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(1.0 / config_.rate));
-  const auto timeout = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(config_.command_timeout));
-  const auto resend = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(config_.resend_period));
   start_ = last_status_ = Clock::now();
-  std::uint64_t periods = 0;
+  due_ = start_ + period_;
   while (true) {
     if (stop.load()) {
       summary_.stopped_by_signal = true;
@@ -153,52 +231,9 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
     if (config_.duration > 0 && plant_.time() >= config_.duration - 0.5 * config_.plant.step_size) break;
     Publish(++seq_);
     if (lock_step) {
-      const Clock::time_point published = Clock::now();
-      const Clock::time_point deadline = published + timeout;
-      Clock::time_point resend_at = published + resend;
-      bool answered = false;
-      while (!answered && !stop.load()) {
-        const Clock::time_point now = Clock::now();
-        if (now >= deadline) break;
-        if (now >= resend_at) {
-          Resend();
-          resend_at = now + resend;
-        }
-        const auto slice = std::min<Clock::duration>(std::min(deadline, resend_at) - now,
-                                                     std::chrono::milliseconds(50));
-        if (!command_reader_.WaitForData(slice)) continue;
-        while (command_reader_.Take(&command_msg_)) {
-          if (command_msg_.state_seq() == seq_) {
-            Apply(command_msg_);
-            answered = true;
-          } else {
-            ++summary_.stale_commands;
-          }
-        }
-      }
-      if (!answered && !stop.load()) {
-        ++summary_.missed_commands;
-        std::fprintf(stderr,
-                     "quadmpc-sim: no JointCommand answered state seq %llu (t=%.3f s) within "
-                     "%.3f s: the last command stays in force (miss %llu)\n",
-                     static_cast<unsigned long long>(seq_), plant_.time(), config_.command_timeout,
-                     static_cast<unsigned long long>(summary_.missed_commands));
-      }
+      LockStepPeriod(stop);
     } else {
-      bool fresh = false;
-      while (command_reader_.Take(&command_msg_)) fresh = true;
-      if (fresh) Apply(command_msg_);
-    }
-    plant_.Advance(steps);
-    ++periods;
-    if (!lock_step) {
-      const Clock::time_point due = start_ + period * static_cast<long>(periods);
-      const Clock::time_point now = Clock::now();
-      if (now > due + period) {
-        ++summary_.overruns;
-      } else if (now < due) {
-        std::this_thread::sleep_until(due);
-      }
+      RealTimePeriod(stop);
     }
     MaybePrintStatus(false);
   }

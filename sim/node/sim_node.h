@@ -13,7 +13,15 @@
 //   `states_resent`): the controller answers a repeated state with its previous answer,
 //   so a sample lost in transport, or a command written before the controller's writer
 //   had discovered this reader, costs a resend period, not a miss.
-// - Real-time: advance with the wall clock, applying the newest command that arrived.
+// - Real-time: each period: publish state k, advance one period, then wait for the
+//   period's end on the wall clock, applying the newest command as it arrives (it acts
+//   from the next period on). A period that ends without a command answering state k
+//   (state_seq >= k) counts in `missed_commands`, as a lock-step timeout does; the last
+//   command stays in force, and the watchdog (kRealTimeWatchdogTimeout, 0.25 s by
+//   default) damps only after a longer silence. A sim that falls more than a period
+//   behind its clock (the OS held it up) does not run the lost periods back to back,
+//   which the controller could not answer: it moves its clock on (`slips`,
+//   `slipped_time`), so sim time pauses with the process, as the world would for it.
 // Rejected commands (non-finite, negative or out-of-range gains) are counted by the plant
 // and never applied. Counters travel in every RobotState.
 #pragma once
@@ -33,9 +41,11 @@ struct SimSummary {
   std::uint64_t write_failures = 0;
   std::uint64_t commands_received = 0;  ///< answering commands taken (lock-step) or new ones (real time)
   std::uint64_t stale_commands = 0;     ///< lock-step: commands answering an older state, dropped
-  std::uint64_t missed_commands = 0;    ///< lock-step timeouts
+  std::uint64_t missed_commands = 0;    ///< states not answered: lock-step timeouts, real-time periods ending unanswered
   std::uint64_t states_resent = 0;      ///< lock-step: unanswered states published again
-  std::uint64_t overruns = 0;           ///< real time: periods that finished late
+  std::uint64_t overruns = 0;           ///< real time: periods whose physics ended after the period's end
+  std::uint64_t slips = 0;              ///< real time: times the clock moved on after falling > 1 period behind
+  double slipped_time = 0.0;            ///< real time: wall time the clock moved on by, in total [s]
   PlantCounters plant;                  ///< accepted / rejected / watchdog trips
   std::uint32_t sim_session = 0;
   bool stopped_by_signal = false;

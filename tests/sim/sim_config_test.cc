@@ -115,6 +115,39 @@ TEST(SimConfigTest, ValidateNamesEachBadField) {
   EXPECT_EQ(Parse({"--mode", "sometimes"}, &c), 2);
 }
 
+TEST(SimConfigTest, WatchdogDefaultsPerModeAndRealTimeScheduling) {
+  SimConfig lock_step;
+  ASSERT_EQ(Parse({"--urdf", "/x.urdf"}, &lock_step), -1);
+  EXPECT_EQ(lock_step.plant_settings().watchdog_timeout, 0.05) << "lock-step: the plant's default";
+  EXPECT_FALSE(lock_step.scheduling.any());
+  SimConfig real_time;
+  ASSERT_EQ(Parse({"--urdf", "/x.urdf", "--mode", "realtime"}, &real_time), -1);
+  EXPECT_EQ(real_time.plant_settings().watchdog_timeout, kRealTimeWatchdogTimeout);
+  EXPECT_GE(kRealTimeWatchdogTimeout, 0.06) << "rides through a 60 ms stall";
+
+  const std::string yaml = WriteTemp("sim_rt.yaml", "mode: realtime\nwatchdog_timeout: 0.1\nrt_priority: 70\n"
+                                                    "mlockall: true\ncpu: 1\n");
+  SimConfig c;
+  ASSERT_EQ(Parse({"--config", yaml, "--urdf", "/x.urdf"}, &c), -1);
+  EXPECT_EQ(c.plant_settings().watchdog_timeout, 0.1);
+  EXPECT_EQ(c.scheduling.priority, 70);
+  EXPECT_TRUE(c.scheduling.lock_memory);
+  EXPECT_EQ(c.scheduling.cpu, 1);
+  ASSERT_EQ(Parse({"--config", yaml, "--urdf", "/x.urdf", "--watchdog-timeout", "0.3", "--rt-priority", "20",
+                   "--cpu", "0"}, &c), -1);
+  EXPECT_EQ(c.plant_settings().watchdog_timeout, 0.3) << "flags override the file";
+  EXPECT_EQ(c.scheduling.priority, 20);
+  EXPECT_EQ(c.scheduling.cpu, 0);
+
+  SimConfig bad = real_time;
+  bad.watchdog_timeout = 0.0;
+  bad.scheduling.priority = 100;
+  const std::vector<std::string> e = bad.Validate();
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_NE(e[0].find("watchdog_timeout must be > 0, got 0"), std::string::npos) << e[0];
+  EXPECT_NE(e[1].find("rt_priority must be in [0, 99] (0 = off), got 100"), std::string::npos) << e[1];
+}
+
 TEST(SimMessagesTest, RobotStateCarriesEverySampleField) {
   PlantSample s;
   s.time = 1.25;

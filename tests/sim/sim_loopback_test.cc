@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 
 #include "idl/dds/participant.h"
 #include "sim/plant/a1_plant.h"
+#include "tests/support/child_process.h"
 #include "tests/support/test_domain.h"
 
 extern char** environ;
@@ -305,6 +307,93 @@ TEST(SimLoopbackTest, RealTimeModeRunsOnTheWallClock) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_GE(wall, 1.0) << "1 s of sim time takes at least 1 s of wall time";
   EXPECT_NEAR(last->stamp(), 0.998, 1e-9);
+}
+
+TEST(SimLoopbackTest, RealTimeCountsUnansweredStatesAndHoldsThroughAShortSilence) {
+  // Real time: a period that ends without an answer to its state is counted (as a
+  // lock-step timeout is); a silence of 60 ms keeps the last command in force (the
+  // watchdog's real-time default is 0.25 s), a silence of 0.6 s damps.
+  PdClient client;
+  SimProcess sim({"--mode", "realtime", "--duration", "3.0"});
+  ASSERT_TRUE(sim.started());
+  std::optional<msg::RobotState> s;
+  // Answers until `until` (sim time); returns the last state.
+  auto answer_until = [&](double until) {
+    while ((s = client.NextState(milliseconds(20000))).has_value()) {
+      client.Answer(*s);
+      if (s->stamp() >= until) return true;
+    }
+    return false;
+  };
+  // Ignores states for `span` of sim time; returns how many it ignored.
+  auto ignore_for = [&](double span) {
+    int ignored = 0;
+    const double from = s->stamp();
+    while ((s = client.NextState(milliseconds(5000))).has_value()) {
+      if (s->stamp() >= from + span) break;
+      ++ignored;
+    }
+    return ignored;
+  };
+  ASSERT_TRUE(answer_until(0.4));
+  const std::uint32_t missed_before = s->missed_commands();
+  const int ignored = ignore_for(0.06);
+  ASSERT_TRUE(s.has_value());
+  client.Answer(*s);
+  EXPECT_GE(ignored, 10) << "states arrived during 60 ms of sim time";
+  EXPECT_GE(s->missed_commands() - missed_before, static_cast<std::uint32_t>(ignored))
+      << "every state left unanswered is counted";
+  ASSERT_TRUE(answer_until(1.0));
+  EXPECT_EQ(s->watchdog_trips(), 0u) << "60 ms without a command: the last one held";
+  EXPECT_GE(ignore_for(0.6), 10);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->watchdog_trips(), 1u) << "0.6 s without a command: damped";
+  ASSERT_TRUE(answer_until(2.99));
+  EXPECT_EQ(sim.Wait(std::chrono::seconds(10)), std::optional<int>(0));
+}
+
+TEST(SimLoopbackTest, RealTimeSimThatWasHeldUpSlipsItsClockInsteadOfBursting) {
+  // SIGSTOP holds the sim up for 0.3 s, as an OS stall would. It must not run the lost
+  // 150 periods back to back (states nobody could answer in time): its clock moves on,
+  // counted, so 1 s of sim time takes at least the 1.3 s of wall time.
+  PdClient client;
+  testing::ChildProcess sim({QUADMPC_SIM_BINARY, "--domain", std::to_string(testing::TestDomainId()),
+                             "--profile", "loopback", "--urdf", UrdfPath(), "--status-period", "0",
+                             "--mode", "realtime", "--duration", "1.0"},
+                            testing::EnvironmentWith({}, {"QUADMPC_DDS_DROP_PERCENT"}),
+                            ::testing::TempDir() + "sim_loopback_slip.log");
+  ASSERT_TRUE(sim.started());
+  std::optional<msg::RobotState> s;
+  bool stopped = false;
+  while ((s = client.NextState(milliseconds(5000))).has_value()) {
+    client.Answer(*s);
+    if (!stopped && s->stamp() >= 0.3) {
+      stopped = true;
+      kill(sim.pid(), SIGSTOP);
+      std::this_thread::sleep_for(milliseconds(300));
+      kill(sim.pid(), SIGCONT);
+    }
+    if (s->stamp() >= 0.998 - 1e-9) break;
+  }
+  ASSERT_TRUE(stopped) << sim.Output();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!sim.Exited() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(milliseconds(20));
+  ASSERT_TRUE(sim.Exited());
+  EXPECT_EQ(sim.exit_code(), 0) << sim.Output();
+  const std::string out = sim.Output();
+  double sim_time = 0, wall = 0, slipped = 0;
+  unsigned long long slips = 0;
+  const std::size_t at = out.find("quadmpc-sim summary:");
+  ASSERT_NE(at, std::string::npos) << out;
+  ASSERT_EQ(std::sscanf(out.c_str() + at, "quadmpc-sim summary: session %*x, sim %lf s in %lf s wall", &sim_time, &wall), 2)
+      << out;
+  const std::size_t slips_at = out.find("slips ", at);
+  ASSERT_NE(slips_at, std::string::npos) << out;
+  ASSERT_EQ(std::sscanf(out.c_str() + slips_at, "slips %llu (%lf s)", &slips, &slipped), 2) << out;
+  EXPECT_NEAR(sim_time, 1.0, 1e-6);
+  EXPECT_GE(slips, 1u) << out;
+  EXPECT_GE(slipped, 0.25) << out;
+  EXPECT_GE(wall, 1.25) << "the stall was not caught up by a burst\n" << out;
 }
 
 }  // namespace
