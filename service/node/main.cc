@@ -1,9 +1,11 @@
 // quadmpc-service: the MPC locomotion controller as a Fast DDS participant.
 //   quadmpc-service [--domain N] [--profile P] [--config FILE] [--model FILE]
 //                   [--realtime] [--formulation NAME] [--solver NAME] [--stale-timeout S]
+//                   [--rt-priority N] [--mlockall] [--cpu N]
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -38,13 +40,23 @@ int main(int argc, char** argv) {
   app.add_option("--solver", options.solver,
                  "QP solver: dual_active_set, admm, riccati_ipm (overrides the config)");
   app.add_option("--stale-timeout", options.stale_timeout_s,
-                 "wall seconds without RobotState before damping (default 0.05 real-time, 5 lock-step)");
+                 "wall seconds without RobotState before damping (default 0.25 real-time, 5 lock-step)");
+  app.add_option("--rt-priority", options.scheduling.priority,
+                 "SCHED_FIFO priority 1-99 for the service's threads, the MPC worker one lower (0 = off)")
+      ->check(CLI::Range(0, 99));
+  app.add_flag("--mlockall", options.scheduling.lock_memory, "lock the service's memory (mlockall)");
+  app.add_option("--cpu", options.scheduling.cpu, "run on this CPU only (affinity); -1 = any")
+      ->check(CLI::Range(-1, 1023));
   app.add_option("--report-period", options.report_period_s, "console status period, s (0 = off)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+  // Before the participant exists, so that the middleware's threads inherit it.
+  for (const std::string& failure : quadmpc::dds::ApplyRealTime(options.scheduling)) {
+    std::fprintf(stderr, "quadmpc-service: %s\n", failure.c_str());
+  }
   try {
     quadmpc::node::ServiceNode node(options);
     return node.Run(g_stop);

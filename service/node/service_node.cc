@@ -37,7 +37,9 @@ ServiceNode::ServiceNode(const ServiceOptions& options)
       settings_(LoadSettings(options)),
       robot_(model::RobotDescription::FromUrdfFile(options.model_file)),
       participant_(options.dds, "quadmpc-service") {
-  if (options_.stale_timeout_s < 0) options_.stale_timeout_s = options_.realtime ? 0.05 : 5.0;
+  if (options_.stale_timeout_s < 0) {
+    options_.stale_timeout_s = options_.realtime ? kRealTimeStaleTimeoutS : kLockStepStaleTimeoutS;
+  }
   const control::MpcExecution execution =
       options_.realtime ? control::MpcExecution::kExternal : control::MpcExecution::kSynchronous;
   std::unique_ptr<control::ForceSolver> solver = control::MakeMpcForceSolver(settings_.mpc);
@@ -58,12 +60,12 @@ ServiceNode::ServiceNode(const ServiceOptions& options)
 
   std::fprintf(stderr,
                "[service] domain %d, profile %s; model %s; MPC %s/%s, N=%d, dt=%.3f s; %s mode; "
-               "stale after %.3f s\n",
+               "stale after %.3f s; %s\n",
                options_.dds.domain, participant_.profile_file().c_str(),
                options_.model_file.c_str(), settings_.mpc.formulation.c_str(),
                settings_.mpc.solver.c_str(), settings_.mpc.horizon_steps, settings_.mpc.dt,
                options_.realtime ? "real-time (MPC on a worker thread)" : "lock-step (MPC in the loop)",
-               options_.stale_timeout_s);
+               options_.stale_timeout_s, dds::DescribeRealTime().c_str());
 }
 
 ServiceNode::~ServiceNode() {
@@ -77,6 +79,10 @@ void ServiceNode::WorkerLoop() {
   control::PlanResult result;
   request.problem = controller_->last_problem();  // sized like the controller's
   result.Resize(settings_.mpc.horizon_steps);
+  // Under SCHED_FIFO the leg loop must preempt a solve: one priority below it.
+  if (!dds::LowerRealTimePriority(1)) {
+    std::fprintf(stderr, "[service] could not lower the MPC worker's priority: it competes with the leg loop\n");
+  }
   while (!worker_stop_) {
     if (!controller_->plan_exchange().WaitForRequest(&request, 0.1)) continue;
     control::SolvePlan(*worker_solver_, request, &result);

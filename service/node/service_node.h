@@ -22,6 +22,14 @@
 // means the sim restarted: the controller is reset and stands up again when commanded;
 // no state of our session for
 // `stale_timeout_s` of wall time → damp command (kd only), counted, until states return.
+//
+// Stalls shorter than the stale timeout (real time: the OS held up the sim, the network,
+// or us) are ridden through: nothing is sent in between, the motors hold the last command
+// (the sim's motor watchdog, 0.25 s in real time, and a robot's motor layer do that), and the
+// next state is stepped from its own stamp, so the gait schedule, the swing trajectories and
+// the plan (shifted by the gap) carry on where the robot is. Commands are not extrapolated
+// on our own clock: a sim that was held up moves its clock on (it slips), and commands
+// timed ahead of it would be ahead of the robot.
 #pragma once
 
 #include <array>
@@ -33,19 +41,32 @@
 
 #include "idl/dds/foreign_sessions.h"
 #include "idl/dds/participant.h"
+#include "idl/dds/realtime.h"
 #include "service/control/locomotion_controller.h"
 #include "service/model/robot_description.h"
 #include "service/node/message_conversion.h"
 
 namespace quadmpc::node {
 
+/// Real time: wall time without RobotState before damping, by default [s]. Long enough to
+/// ride through an OS stall of tens of milliseconds on the last command (stalls over 50 ms
+/// were common under load, and damping at 50 ms dropped the robot), short enough that a
+/// dead sim or link is damped within one trot period (0.36 s), before a robot holding one
+/// stale command has drifted far.
+inline constexpr double kRealTimeStaleTimeoutS = 0.25;
+/// Lock-step: see ServiceOptions::stale_timeout_s.
+inline constexpr double kLockStepStaleTimeoutS = 5.0;
+
 struct ServiceOptions {
   dds::DdsOptions dds;          ///< Domain and profile.
+  dds::RealTimeOptions scheduling;  ///< SCHED_FIFO, mlockall, CPU (applied by main, before the
+                                    ///< participant); the MPC worker runs one priority lower.
   std::string config_file;      ///< Controller settings (YAML); empty = built-in defaults.
   std::string model_file;       ///< Robot URDF.
   bool realtime = false;        ///< MPC on a worker thread (real-time sims).
   double stale_timeout_s = -1;  ///< Wall time without RobotState before damping, s;
-                                ///< < 0 = default: 0.05 real-time; 5.0 lock-step, where
+                                ///< < 0 = default: kRealTimeStaleTimeoutS (0.25) real-time;
+                                ///< kLockStepStaleTimeoutS (5.0) lock-step, where
                                 ///< the sim's clock stops while it waits for us, so a
                                 ///< gap is a starved or dead sim, never a robot falling
                                 ///< uncontrolled (the plant's own watchdog is sim time).

@@ -1,5 +1,6 @@
 // quadmpc-service as a separate process over DDS (loopback profile, random domain); this
 // test plays the lock-step sim: it publishes RobotStates and reads the JointCommands.
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <string>
@@ -53,6 +54,11 @@ class FakeSim {
     return std::nullopt;
   }
 
+  /// Publishes states seq first.. at 500 Hz (stamps 0.002 s apart, lying, as the real-time
+  /// sim would) for `count` periods, taking the answers as they come; returns the largest
+  /// kd of any answer (0 while the controller is passive, > 0 once it damps).
+  double Stream(std::uint64_t first, int count, double kd_so_far, std::vector<msg::JointCommand>* got);
+
   /// Every JointCommand that arrives within `window`.
   std::vector<msg::JointCommand> Drain(milliseconds window) {
     std::vector<msg::JointCommand> out;
@@ -70,6 +76,23 @@ class FakeSim {
   dds::Writer<msg::RobotState> state_writer_;
   dds::Reader<msg::JointCommand> command_reader_;
 };
+
+msg::RobotState LyingState(std::uint64_t seq, double t);
+
+double FakeSim::Stream(std::uint64_t first, int count, double kd, std::vector<msg::JointCommand>* got) {
+  msg::JointCommand c;
+  auto next = std::chrono::steady_clock::now();
+  for (std::uint64_t seq = first; seq < first + count; ++seq) {
+    EXPECT_TRUE(state_writer_.Write(LyingState(seq, 0.002 * static_cast<double>(seq))));
+    next += milliseconds(2);
+    std::this_thread::sleep_until(next);
+    while (command_reader_.Take(&c)) {
+      for (double k : c.kd()) kd = std::max(kd, k);
+      got->push_back(c);
+    }
+  }
+  return kd;
+}
 
 /// The A1 lying on the ground at rest, at sim time t.
 msg::RobotState LyingState(std::uint64_t seq, double t) {
@@ -117,6 +140,39 @@ TEST(ServiceLoopback, AnswersARepeatedStateAgainWithoutStepping) {
   // A state older than the last one is ignored: no answer for it.
   (void)sim.Drain(milliseconds(200));
   EXPECT_FALSE(sim.Exchange(LyingState(1, 0.0), milliseconds(500)).has_value());
+}
+
+TEST(ServiceLoopback, RealTimeRidesThroughAShortGapAndDampsAfterTheStaleTimeout) {
+  // Real time, default stale timeout (0.25 s): states stop for 0.1 s (the sim held up by
+  // the OS) -> no damp; states stop for 1 s -> damp (kd only), said in the log.
+  FakeSim sim;
+  testing::ChildProcess service(
+      {QUADMPC_SERVICE_BINARY, "--domain", std::to_string(testing::TestDomainId()), "--profile",
+       "loopback", "--report-period", "0", "--realtime"},
+      testing::EnvironmentWith({}, {"QUADMPC_DDS_DROP_PERCENT"}),
+      ::testing::TempDir() + "service_loopback_stale.log");
+  ASSERT_TRUE(service.started());
+  ASSERT_TRUE(sim.WaitForService(milliseconds(20000))) << service.Output();
+  ASSERT_TRUE(sim.Exchange(LyingState(1, 0.002), milliseconds(20000)).has_value()) << service.Output();
+  EXPECT_NE(service.Output().find("stale after 0.250 s"), std::string::npos) << service.Output();
+
+  std::vector<msg::JointCommand> answers;
+  double kd = sim.Stream(2, 150, 0.0, &answers);
+  std::this_thread::sleep_for(milliseconds(100));  // a short gap
+  kd = sim.Stream(152, 150, kd, &answers);
+  EXPECT_GT(answers.size(), 100u) << "the service answered the stream\n" << service.Output();
+  EXPECT_EQ(kd, 0.0) << "a 0.1 s gap is ridden through: passive, never damped\n" << service.Output();
+  EXPECT_EQ(service.Output().find("damping"), std::string::npos) << service.Output();
+
+  std::this_thread::sleep_for(milliseconds(1000));  // a long one
+  const std::vector<msg::JointCommand> during = sim.Drain(milliseconds(200));
+  double damp_kd = 0.0;
+  for (const msg::JointCommand& c : during) {
+    for (double k : c.kd()) damp_kd = std::max(damp_kd, k);
+  }
+  EXPECT_GT(damp_kd, 0.0) << "silence beyond the stale timeout: damp\n" << service.Output();
+  EXPECT_NE(service.Output().find("no RobotState for 0.250 s: damping"), std::string::npos)
+      << service.Output();
 }
 
 }  // namespace
