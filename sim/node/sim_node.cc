@@ -1,6 +1,9 @@
 #include "sim/node/sim_node.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <thread>
@@ -15,6 +18,36 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+/// Latencies in 10 us bins up to 50 ms (the last bin holds the rest); no allocation.
+class LatencyHistogram {
+ public:
+  void Add(double seconds) {
+    const int bin = static_cast<int>(std::min(seconds / kBinS, static_cast<double>(kBins - 1)));
+    ++bins_[std::max(bin, 0)];
+    ++count_;
+    max_ = std::max(max_, seconds);
+  }
+  /// Upper edge of the bin holding quantile q [s]; NaN without samples.
+  double Quantile(double q) const {
+    if (count_ == 0) return std::nan("");
+    const std::uint64_t rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(count_)));
+    std::uint64_t seen = 0;
+    for (int i = 0; i < kBins; ++i) {
+      seen += bins_[i];
+      if (seen >= std::max<std::uint64_t>(rank, 1)) return std::min((i + 1) * kBinS, max_);
+    }
+    return max_;
+  }
+  double max() const { return count_ > 0 ? max_ : std::nan(""); }
+
+ private:
+  static constexpr double kBinS = 10e-6;
+  static constexpr int kBins = 5000;
+  std::array<std::uint64_t, kBins> bins_{};
+  std::uint64_t count_ = 0;
+  double max_ = 0.0;
+};
 
 Clock::duration ToDuration(double seconds) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
@@ -54,8 +87,14 @@ class SimNode::Impl {
   bool WaitForPeers(const std::atomic<bool>& stop);
   /// Lock-step: wait for the command answering state seq_ (resending it), then advance.
   void LockStepPeriod(const std::atomic<bool>& stop);
-  /// Real time: advance, then take commands until the period's end (due_).
+  /// Real time: take commands for up to half a period, advance, take commands until the
+  /// period's end (due_).
   void RealTimePeriod(const std::atomic<bool>& stop);
+  /// Takes commands until `until` (or, with until_answered, until state seq_ is answered),
+  /// applying the newest and recording the answer latency. `answered`: already answered.
+  /// Returns whether seq_ is answered.
+  bool TakeCommands(Clock::time_point until, bool until_answered, bool answered,
+                    const std::atomic<bool>& stop);
   void MaybePrintStatus(bool force);
 
   SimConfig config_;
@@ -65,6 +104,8 @@ class SimNode::Impl {
   Clock::duration command_timeout_;   // lock-step
   Clock::duration resend_period_;     // lock-step
   Clock::time_point due_;             // real time: end of the current period
+  Clock::time_point published_;       // when state seq_ was first published
+  LatencyHistogram answer_latency_;   // state published -> its answer taken
   dds::Participant participant_;
   dds::Writer<msg::RobotState> state_writer_;
   dds::Reader<msg::JointCommand> command_reader_;
@@ -85,6 +126,7 @@ void SimNode::Impl::Publish(std::uint64_t seq) {
   header.rejected_commands = static_cast<std::uint32_t>(plant_.counters().commands_rejected);
   header.watchdog_trips = static_cast<std::uint32_t>(plant_.counters().watchdog_trips);
   ToRobotState(plant_.sample(), header, &state_msg_);
+  published_ = Clock::now();
   if (state_writer_.Write(state_msg_)) {
     ++summary_.states_published;
   } else {
@@ -168,6 +210,7 @@ void SimNode::Impl::LockStepPeriod(const std::atomic<bool>& stop) {
       if (command_msg_.state_seq() == seq_) {
         Apply(command_msg_);
         answered = true;
+        answer_latency_.Add(Seconds(Clock::now() - published_));
       } else {
         ++summary_.stale_commands;
       }
@@ -184,25 +227,31 @@ void SimNode::Impl::LockStepPeriod(const std::atomic<bool>& stop) {
   plant_.Advance(steps_);
 }
 
-void SimNode::Impl::RealTimePeriod(const std::atomic<bool>& stop) {
-  plant_.Advance(steps_);
-  // Until the period's end: apply the newest command as it arrives; state seq_ is answered
-  // by a command with state_seq >= seq_.
-  bool answered = false;
-  bool first = true;
+bool SimNode::Impl::TakeCommands(Clock::time_point until, bool until_answered, bool answered,
+                                 const std::atomic<bool>& stop) {
   while (true) {
     bool fresh = false;
     while (command_reader_.Take(&command_msg_)) {
       fresh = true;
-      answered = answered || command_msg_.state_seq() >= seq_;
+      if (!answered && command_msg_.state_seq() >= seq_) {
+        answered = true;
+        answer_latency_.Add(Seconds(Clock::now() - published_));
+      }
     }
     if (fresh) Apply(command_msg_);
     const Clock::time_point now = Clock::now();
-    if (first && now > due_) ++summary_.overruns;
-    first = false;
-    if (now >= due_ || stop.load()) break;
-    command_reader_.WaitForData(due_ - now);
+    if ((answered && until_answered) || now >= until || stop.load()) return answered;
+    command_reader_.WaitForData(until - now);
   }
+}
+
+void SimNode::Impl::RealTimePeriod(const std::atomic<bool>& stop) {
+  // The answer to state seq_ acts on this period's physics when it comes within half the
+  // period (a motor driver applies a command when it arrives); a later one from the next.
+  bool answered = TakeCommands(std::min(due_, published_ + period_ / 2), true, false, stop);
+  plant_.Advance(steps_);
+  if (Clock::now() > due_) ++summary_.overruns;
+  answered = TakeCommands(due_, false, answered, stop);  // newer commands until the period's end
   if (!answered && !stop.load()) ++summary_.missed_commands;
   // The next period ends one period later; more than a period behind, the clock moves on
   // instead of running the lost periods back to back.
@@ -240,6 +289,9 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
   summary_.sim_time = plant_.time();
   summary_.wall_time = Seconds(Clock::now() - start_);
   summary_.plant = plant_.counters();
+  summary_.answer_latency_p50 = answer_latency_.Quantile(0.50);
+  summary_.answer_latency_p99 = answer_latency_.Quantile(0.99);
+  summary_.answer_latency_max = answer_latency_.max();
   MaybePrintStatus(true);
   return summary_;
 }

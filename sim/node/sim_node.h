@@ -13,9 +13,11 @@
 //   `states_resent`): the controller answers a repeated state with its previous answer,
 //   so a sample lost in transport, or a command written before the controller's writer
 //   had discovered this reader, costs a resend period, not a miss.
-// - Real-time: each period: publish state k, advance one period, then wait for the
-//   period's end on the wall clock, applying the newest command as it arrives (it acts
-//   from the next period on). A period that ends without a command answering state k
+// - Real-time: each period: publish state k, wait up to half a period for the command
+//   answering it (it then acts on this period's physics, as a motor driver applies a
+//   command when it arrives), advance one period, then wait for the period's end on the
+//   wall clock, applying the newest command as it arrives (a late answer acts from the
+//   next period on). A period that ends without a command answering state k
 //   (state_seq >= k) counts in `missed_commands`, as a lock-step timeout does; the last
 //   command stays in force, and the watchdog (kRealTimeWatchdogTimeout, 0.25 s by
 //   default) damps only after a longer silence. A sim that falls more than a period
@@ -46,6 +48,11 @@ struct SimSummary {
   std::uint64_t overruns = 0;           ///< real time: periods whose physics ended after the period's end
   std::uint64_t slips = 0;              ///< real time: times the clock moved on after falling > 1 period behind
   double slipped_time = 0.0;            ///< real time: wall time the clock moved on by, in total [s]
+  /// Wall time from publishing a state to taking the command that answers it [s] (10 us
+  /// bins; NaN when nothing was answered): the control latency as the robot sees it.
+  double answer_latency_p50 = 0.0;
+  double answer_latency_p99 = 0.0;
+  double answer_latency_max = 0.0;
   PlantCounters plant;                  ///< accepted / rejected / watchdog trips
   std::uint32_t sim_session = 0;
   bool stopped_by_signal = false;
