@@ -92,7 +92,7 @@ void ServiceNode::WorkerLoop() {
 
 int ServiceNode::Run(const std::atomic<bool>& stop) {
   if (options_.realtime) worker_ = std::thread([this] { WorkerLoop(); });
-  last_state_wall_ = last_report_wall_ = Clock::now();
+  last_state_wall_ = last_report_wall_ = last_loop_wall_ = Clock::now();
   while (!stop) {
     if (command_reader_.TakeLatest(&incoming_command_)) {
       if (pending_count_ == kPendingCommands) {  // full: drop the oldest
@@ -112,8 +112,13 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
     // Only our sim session's states count: another simulator's do not keep us fresh.
     // While stale the damp is repeated every stale timeout; last_state_wall_ keeps the
     // time of our last state, so a new session after the silence is a restart at once.
+    // The silence counts only while this loop runs: after the OS held us up, the states
+    // that came meanwhile are still to be delivered by the middleware's thread, so one gap
+    // between two passes counts at most kMaxCountedLoopGapS.
     const Clock::time_point now = Clock::now();
-    if (have_session_ && Seconds(now - last_state_wall_) > options_.stale_timeout_s &&
+    silence_s_ += std::min(Seconds(now - last_loop_wall_), kMaxCountedLoopGapS);
+    last_loop_wall_ = now;
+    if (have_session_ && silence_s_ > options_.stale_timeout_s &&
         (!counters_.stale || Seconds(now - last_damp_wall_) > options_.stale_timeout_s)) {
       HandleStale();
     }
@@ -178,6 +183,7 @@ void ServiceNode::HandleState() {
     return;
   }
   last_state_wall_ = now;
+  silence_s_ = 0.0;
   if (counters_.stale) {
     std::fprintf(stderr, "[service] state stream back after a gap\n");
     counters_.stale = false;

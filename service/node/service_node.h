@@ -21,7 +21,9 @@
 // sim_session after our session's stale timeout of silence (kRestartSilenceS at least)
 // means the sim restarted: the controller is reset and stands up again when commanded;
 // no state of our session for
-// `stale_timeout_s` of wall time → damp command (kd only), counted, until states return.
+// `stale_timeout_s` of wall time → damp command (kd only), counted, until states return
+// (time the OS held the service itself up does not count: the states that came meanwhile
+// are delivered when it runs again).
 //
 // Stalls shorter than the stale timeout (real time: the OS held up the sim, the network,
 // or us) are ridden through: nothing is sent in between, the motors hold the last command
@@ -142,6 +144,12 @@ class ServiceNode {
   std::uint64_t sim_restarts_ = 0;
   NodeCounters counters_;
   std::chrono::steady_clock::time_point last_state_wall_;  // our session's last state
+  /// Silence since our session's last state, counted while Run's loop runs [s wall]; the
+  /// stale timeout applies to it. A pass of the loop takes a few ms (a 2 ms wait); a gap
+  /// longer than kMaxCountedLoopGapS between passes was the OS holding us up, not the sim.
+  double silence_s_ = 0.0;
+  static constexpr double kMaxCountedLoopGapS = 0.01;
+  std::chrono::steady_clock::time_point last_loop_wall_;
   std::chrono::steady_clock::time_point last_damp_wall_;   // last damp sent while stale
   std::chrono::steady_clock::time_point last_report_wall_;
   std::uint64_t states_at_last_report_ = 0;

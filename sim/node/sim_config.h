@@ -31,8 +31,8 @@ std::string_view ToString(SteppingMode mode);
 /// 0.05 s: there the clock stops while the sim waits for a command, so the watchdog sees
 /// only missed periods. In real time the sim's clock runs on while the controller's
 /// process is held up by the OS; 0.25 s lets the motors hold the last command through a
-/// stall of tens of milliseconds (a trot survives 60 ms on its last command, not on
-/// damping) and still damps a controller that has died well before the robot falls.
+/// stall of tens of milliseconds, instead of going soft under a trotting robot, and still
+/// damps a controller that has died within one trot period (0.36 s).
 inline constexpr double kRealTimeWatchdogTimeout = 0.25;
 
 struct SimConfig {

@@ -175,5 +175,30 @@ TEST(ServiceLoopback, RealTimeRidesThroughAShortGapAndDampsAfterTheStaleTimeout)
       << service.Output();
 }
 
+TEST(ServiceLoopback, RealTimeServiceHeldUpItselfDoesNotDamp) {
+  // The OS holds the service up for 0.5 s (SIGSTOP), longer than its stale timeout, while
+  // the states keep coming: when it runs again they are there, so it must not damp.
+  FakeSim sim;
+  testing::ChildProcess service(
+      {QUADMPC_SERVICE_BINARY, "--domain", std::to_string(testing::TestDomainId()), "--profile",
+       "loopback", "--report-period", "0", "--realtime"},
+      testing::EnvironmentWith({}, {"QUADMPC_DDS_DROP_PERCENT"}),
+      ::testing::TempDir() + "service_loopback_held_up.log");
+  ASSERT_TRUE(service.started());
+  ASSERT_TRUE(sim.WaitForService(milliseconds(20000))) << service.Output();
+  ASSERT_TRUE(sim.Exchange(LyingState(1, 0.002), milliseconds(20000)).has_value()) << service.Output();
+
+  std::vector<msg::JointCommand> answers;
+  double kd = sim.Stream(2, 150, 0.0, &answers);
+  kill(service.pid(), SIGSTOP);
+  kd = sim.Stream(152, 250, kd, &answers);  // 0.5 s of states the service cannot take yet
+  kill(service.pid(), SIGCONT);
+  const std::size_t before_resume = answers.size();
+  kd = sim.Stream(402, 150, kd, &answers);
+  EXPECT_GT(answers.size(), before_resume) << "answering again after the stall\n" << service.Output();
+  EXPECT_EQ(kd, 0.0) << "held up itself, the service did not damp\n" << service.Output();
+  EXPECT_EQ(service.Output().find("damping"), std::string::npos) << service.Output();
+}
+
 }  // namespace
 }  // namespace quadmpc::node
