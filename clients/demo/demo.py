@@ -12,6 +12,7 @@ import argparse
 import ctypes
 import json
 import os
+import re
 import select
 import shutil
 import signal
@@ -131,6 +132,37 @@ def tail(path, lines=15):
         return ""
 
 
+SIM_SUMMARY = re.compile(
+    r"quadmpc-sim summary: .*?states (\d+) .*?missed (\d+) .*?watchdog trips (\d+), overruns (\d+), "
+    r"slips (\d+) \(([0-9.]+) s\)(?:, answer latency p50 (\S+) p99 (\S+) max (\S+) ms)?")
+
+
+def _number(text):
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        return None
+    return None if value != value else value  # NaN (nothing answered) -> None
+
+
+def sim_counters(log_path):
+    """The sim's own summary line (states published, unanswered, overruns, slips), or None."""
+    try:
+        with open(log_path, errors="replace") as f:
+            matches = SIM_SUMMARY.findall(f.read())
+    except OSError:
+        return None
+    if not matches:
+        return None
+    states, missed, trips, overruns, slips, slipped, p50, p99, worst = matches[-1]
+    states, missed = int(states), int(missed)
+    return {"states_published": states, "unanswered_states": missed,
+            "unanswered_percent": 100.0 * missed / states if states else None,
+            "watchdog_trips": int(trips), "overruns": int(overruns), "slips": int(slips),
+            "slipped_s": float(slipped),
+            "answer_latency_ms": {"p50": _number(p50), "p99": _number(p99), "max": _number(worst)}}
+
+
 def load_mission(path):
     import yaml
 
@@ -156,6 +188,11 @@ def summary_table(s):
     """Rows (label, value) of the summary, for the terminal."""
     solve = s.get("mpc_solve_ms", {})
     lat = s.get("control_latency_ms", {})
+    sim = s.get("sim")  # the sim's own summary line, when its log had one
+    unanswered = str(s.get("missed_commands", "-"))
+    if sim:
+        unanswered = (f"{sim['unanswered_states']} of {sim['states_published']} "
+                      f"({fmt(sim['unanswered_percent'], '{:.2f}')} %)")
     rows = [
         ("mission", f"{s.get('mission')} ({s.get('outcome')})"),
         ("fell", ("YES: " + s.get("fall_reason", "") + f" at {s.get('fell_at', 0):.2f} s")
@@ -171,9 +208,16 @@ def summary_table(s):
         ("MPC solve p50 / p99 / max", f"{fmt(solve.get('p50'), '{:.2f}')} / {fmt(solve.get('p99'), '{:.2f}')}"
          f" / {fmt(solve.get('max'), '{:.2f}')} ms  ({solve.get('count', 0)} solves)"),
         ("control latency p50 / p99", f"{fmt(lat.get('p50'), '{:.2f}')} / {fmt(lat.get('p99'), '{:.2f}')} ms"),
-        ("missed commands (sim)", str(s.get("missed_commands", "-"))),
+        ("unanswered states (sim)", unanswered),
         ("faults", ", ".join(f"{f['fault']} at {f['t']:.2f} s" for f in s.get("faults", [])) or "none"),
     ]
+    if sim:
+        answer = sim.get("answer_latency_ms", {})
+        rows.append(("answer latency at the sim", f"{fmt(answer.get('p50'), '{:.2f}')} / "
+                                                  f"{fmt(answer.get('p99'), '{:.2f}')} / "
+                                                  f"{fmt(answer.get('max'), '{:.2f}')} ms (p50 / p99 / max)"))
+        rows.append(("sim overruns / slips", f"{sim['overruns']} / {sim['slips']} "
+                                             f"({sim['slipped_s']:.3f} s slipped)"))
     run = s.get("run", {})
     if run:
         rows.append(("real-time factor", f"{run.get('realtime_factor', 0):.2f} (wall {run.get('wall_time_s', 0):.1f} s)"))
@@ -221,6 +265,12 @@ def main():
     parser.add_argument("--config", help="controller settings YAML for the service (default deploy/config/a1.yaml)")
     parser.add_argument("--realtime", action="store_true",
                         help="sim on the wall clock and the MPC on a worker thread (default: lock-step)")
+    parser.add_argument("--rt-priority", type=int, default=0,
+                        help="SCHED_FIFO priority 1-99 for the sim and the service (the service's MPC "
+                             "worker one lower); 0 = off (default)")
+    parser.add_argument("--mlockall", action="store_true", help="lock the sim's and the service's memory")
+    parser.add_argument("--sim-cpu", type=int, help="pin the sim to this CPU")
+    parser.add_argument("--service-cpu", type=int, help="pin the service to this CPU")
     parser.add_argument("--viz", action="store_true", help="open the Simbody visualizer (needs a display)")
     parser.add_argument("--out", default=os.path.join(ROOT, "out", "demo"), help="output directory (default out/demo)")
     parser.add_argument("--json", help="also copy the summary JSON here")
@@ -289,6 +339,15 @@ def main():
     # Step only once the service and the mission runner both read the state, so discovery
     # time never shifts the mission (the run is the same on a loaded machine).
     sim_argv += ["--wait-readers", "2"]
+    if not 0 <= args.rt_priority <= 99:
+        parser.error(f"--rt-priority must be in [0, 99], got {args.rt_priority}")
+    for argv, cpu in ((sim_argv, args.sim_cpu), (service_argv, args.service_cpu)):
+        if args.rt_priority:
+            argv += ["--rt-priority", str(args.rt_priority)]
+        if args.mlockall:
+            argv.append("--mlockall")
+        if cpu is not None:
+            argv += ["--cpu", str(cpu)]
     if args.viz:
         if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
             sim_argv.append("--visualize")
@@ -381,6 +440,11 @@ def main():
         return 4
     with open(summary_path) as f:
         summary = json.load(f)
+    sim = sim_counters(os.path.join(logs, "sim.log"))
+    if sim:  # the sim's own counts, next to what the runner recorded
+        summary["sim"] = sim
+        with open(summary_path, "w") as f:
+            json.dump(summary, f, indent=2)
     print_table(summary_table(summary))
     segments_table(summary)
     if args.json:

@@ -29,6 +29,13 @@ quadmpc_closed_loop_test(push missions/test_push.yaml)
 quadmpc_closed_loop_test(trot_fast missions/test_trot_fast.yaml --track vx 1.5 0.10)
 quadmpc_closed_loop_test(push_strong missions/test_push_strong.yaml)
 
+# Real time: the sim on the wall clock, the MPC on a worker thread, SCHED_FIFO where
+# permitted. Asserts what holds on a loaded machine (checked beside two CPU hogs, with and
+# without the priority): no fall, tracking within 20 %, at most 20 % of states unanswered
+# (measured: 0.2 % with SCHED_FIFO, 7 % without, two hogs).
+quadmpc_closed_loop_test(trot_realtime missions/test_trot_realtime.yaml --realtime --rt-priority 10
+  --max-unanswered-percent 20 --track vx 1.0 0.20)
+
 # The service survives a sim restart mid-run: damps on the silence, sees the new sim_session,
 # stands the new robot up.
 add_test(NAME closed_loop.sim_restart

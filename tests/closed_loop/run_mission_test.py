@@ -5,8 +5,12 @@ loopback (lock-step), started by the demo orchestrator, then the mission summary
   run_mission_test.py --build BUILD --mission missions/test_trot_forward.yaml \
       [--formulation F --solver S] [--track vx 0.5 0.10] [--max-tilt-deg 3] [--height 0.28 0.02]
       [--max-touchdown-force 130] [--tag NAME] [--drop-percent P]
+      [--realtime [--rt-priority N] --max-unanswered-percent P]
 
-Always required: the robot stood up and did not fall, and the sim missed no command.
+Always required: the robot stood up and did not fall, and the sim missed no command
+(lock-step) or left at most P % of its states unanswered (--realtime: the sim on the wall
+clock; --rt-priority N asks for SCHED_FIFO, which, where not permitted, is said in the
+logs and skipped, so the bound must hold on the default scheduler too).
 --track KEY VALUE REL: in the locomotion segment(s) commanded KEY=VALUE (after the 1 s
 settling window), the mean measured KEY is within REL*|VALUE| of VALUE.
 --max-touchdown-force N: in locomotion, the largest measured normal force of any foot within
@@ -62,6 +66,9 @@ def main():
     p.add_argument("--max-touchdown-force", type=float, metavar="N")
     p.add_argument("--tag", help="output directory name under BUILD/closed_loop (default from the mission)")
     p.add_argument("--drop-percent", type=int, default=0)
+    p.add_argument("--realtime", action="store_true")
+    p.add_argument("--rt-priority", type=int, default=0)
+    p.add_argument("--max-unanswered-percent", type=float, default=0.0)
     a = p.parse_args()
 
     name = os.path.splitext(os.path.basename(a.mission))[0]
@@ -73,6 +80,10 @@ def main():
         cmd += ["--formulation", a.formulation]
     if a.solver:
         cmd += ["--solver", a.solver]
+    if a.realtime:
+        cmd.append("--realtime")
+    if a.rt_priority:
+        cmd += ["--rt-priority", str(a.rt_priority)]
     env = dict(os.environ)
     if a.drop_percent:
         env["QUADMPC_DDS_DROP_PERCENT"] = str(a.drop_percent)
@@ -103,7 +114,16 @@ def main():
 
     check(s.get("stood_up") is True, f"stood up: {s.get('stood_up')}")
     check(s.get("fell") is False, f"fell: {s.get('fell')} {s.get('fall_reason') or ''}".strip())
-    check(s.get("missed_commands", 1) == 0, f"missed commands: {s.get('missed_commands')}")
+    if a.realtime:
+        sim = s.get("sim") or {}
+        share = sim.get("unanswered_percent")
+        check(share is not None and share <= a.max_unanswered_percent,
+              f"unanswered states {sim.get('unanswered_states')} of {sim.get('states_published')} "
+              f"({share if share is None else round(share, 2)} %) <= {a.max_unanswered_percent} %; "
+              f"sim answer latency ms {sim.get('answer_latency_ms')}, overruns {sim.get('overruns')}, "
+              f"slips {sim.get('slips')}")
+    else:
+        check(s.get("missed_commands", 1) == 0, f"missed commands: {s.get('missed_commands')}")
     check(s.get("outcome") == "completed", f"outcome: {s.get('outcome')}")
     if a.max_tilt_deg is not None:
         tilt = max(s.get("max_roll_deg", 99), s.get("max_pitch_deg", 99))
