@@ -51,9 +51,11 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM HUP
 
 say "domain $QUADMPC_DOMAIN, profile $QUADMPC_PROFILE; logs in $LOGS"
-"$SERVICE" --realtime >"$LOGS/service.log" 2>&1 </dev/null &
+# Real-time scheduling for both, e.g. QUADMPC_RT_ARGS="--rt-priority 80 --mlockall".
+read -r -a rt_args <<<"${QUADMPC_RT_ARGS:-}"
+"$SERVICE" --realtime "${rt_args[@]}" >"$LOGS/service.log" 2>&1 </dev/null &
 pids+=($!)
-"$SIM" --mode realtime --start-pose "$START_POSE" >"$LOGS/sim.log" 2>&1 </dev/null &
+"$SIM" --mode realtime --start-pose "$START_POSE" "${rt_args[@]}" >"$LOGS/sim.log" 2>&1 </dev/null &
 pids+=($!)
 sleep 0.5
 for i in "${!pids[@]}"; do
