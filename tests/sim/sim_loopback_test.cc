@@ -365,7 +365,8 @@ TEST(SimLoopbackTest, RealTimeSimThatWasHeldUpSlipsItsClockInsteadOfBursting) {
   ASSERT_TRUE(sim.started());
   std::optional<msg::RobotState> s;
   bool stopped = false;
-  while ((s = client.NextState(milliseconds(5000))).has_value()) {
+  // The first state waits for the sim to start (seconds on a loaded machine).
+  while ((s = client.NextState(milliseconds(20000))).has_value()) {
     client.Answer(*s);
     if (!stopped && s->stamp() >= 0.3) {
       stopped = true;
