@@ -95,6 +95,8 @@ class SimNode::Impl {
   /// Returns whether seq_ is answered.
   bool TakeCommands(Clock::time_point until, bool until_answered, bool answered,
                     const std::atomic<bool>& stop);
+  /// Adds the latency of the first answer to state `state_seq` (late answers too).
+  void RecordAnswer(std::uint64_t state_seq);
   void MaybePrintStatus(bool force);
 
   SimConfig config_;
@@ -105,7 +107,11 @@ class SimNode::Impl {
   Clock::duration resend_period_;     // lock-step
   Clock::time_point due_;             // real time: end of the current period
   Clock::time_point published_;       // when state seq_ was first published
-  LatencyHistogram answer_latency_;   // state published -> its answer taken
+  LatencyHistogram answer_latency_;   // state published -> its first answer taken
+  static constexpr std::uint64_t kPublishTimes = 256;              // periods an answer is timed back
+  std::array<Clock::time_point, kPublishTimes> publish_times_{};   // by seq % kPublishTimes
+  std::uint64_t last_published_seq_ = 0;
+  std::uint64_t last_answered_seq_ = 0;
   dds::Participant participant_;
   dds::Writer<msg::RobotState> state_writer_;
   dds::Reader<msg::JointCommand> command_reader_;
@@ -127,6 +133,8 @@ void SimNode::Impl::Publish(std::uint64_t seq) {
   header.watchdog_trips = static_cast<std::uint32_t>(plant_.counters().watchdog_trips);
   ToRobotState(plant_.sample(), header, &state_msg_);
   published_ = Clock::now();
+  if (seq != last_published_seq_) publish_times_[seq % kPublishTimes] = published_;
+  last_published_seq_ = seq;
   if (state_writer_.Write(state_msg_)) {
     ++summary_.states_published;
   } else {
@@ -210,7 +218,7 @@ void SimNode::Impl::LockStepPeriod(const std::atomic<bool>& stop) {
       if (command_msg_.state_seq() == seq_) {
         Apply(command_msg_);
         answered = true;
-        answer_latency_.Add(Seconds(Clock::now() - published_));
+        RecordAnswer(seq_);
       } else {
         ++summary_.stale_commands;
       }
@@ -227,16 +235,21 @@ void SimNode::Impl::LockStepPeriod(const std::atomic<bool>& stop) {
   plant_.Advance(steps_);
 }
 
+void SimNode::Impl::RecordAnswer(std::uint64_t state_seq) {
+  // The first answer to each state, late ones included (within kPublishTimes periods).
+  if (state_seq <= last_answered_seq_ || state_seq > seq_ || seq_ - state_seq >= kPublishTimes) return;
+  last_answered_seq_ = state_seq;
+  answer_latency_.Add(Seconds(Clock::now() - publish_times_[state_seq % kPublishTimes]));
+}
+
 bool SimNode::Impl::TakeCommands(Clock::time_point until, bool until_answered, bool answered,
                                  const std::atomic<bool>& stop) {
   while (true) {
     bool fresh = false;
     while (command_reader_.Take(&command_msg_)) {
       fresh = true;
-      if (!answered && command_msg_.state_seq() >= seq_) {
-        answered = true;
-        answer_latency_.Add(Seconds(Clock::now() - published_));
-      }
+      RecordAnswer(command_msg_.state_seq());
+      answered = answered || command_msg_.state_seq() >= seq_;
     }
     if (fresh) Apply(command_msg_);
     const Clock::time_point now = Clock::now();

@@ -48,8 +48,9 @@ struct SimSummary {
   std::uint64_t overruns = 0;           ///< real time: periods whose physics ended after the period's end
   std::uint64_t slips = 0;              ///< real time: times the clock moved on after falling > 1 period behind
   double slipped_time = 0.0;            ///< real time: wall time the clock moved on by, in total [s]
-  /// Wall time from publishing a state to taking the command that answers it [s] (10 us
-  /// bins; NaN when nothing was answered): the control latency as the robot sees it.
+  /// Wall time from publishing a state to taking the first command that answers it [s],
+  /// late answers included (up to 256 periods; 10 us bins; NaN when nothing was answered):
+  /// the control latency as the robot sees it.
   double answer_latency_p50 = 0.0;
   double answer_latency_p99 = 0.0;
   double answer_latency_max = 0.0;
