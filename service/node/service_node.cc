@@ -38,7 +38,9 @@ ServiceNode::ServiceNode(const ServiceOptions& options)
       robot_(model::RobotDescription::FromUrdfFile(options.model_file)),
       participant_(options.dds, "quadmpc-service"),
       gate_(control::StateGateSettings{}, settings_.state_check, robot_) {
-  if (options_.stale_timeout_s < 0) options_.stale_timeout_s = options_.realtime ? 0.05 : 5.0;
+  if (options_.stale_timeout_s < 0) {
+    options_.stale_timeout_s = options_.realtime ? kRealTimeStaleTimeoutS : kLockStepStaleTimeoutS;
+  }
   const control::MpcExecution execution =
       options_.realtime ? control::MpcExecution::kExternal : control::MpcExecution::kSynchronous;
   std::unique_ptr<control::ForceSolver> solver = control::MakeMpcForceSolver(settings_.mpc);
@@ -64,12 +66,12 @@ ServiceNode::ServiceNode(const ServiceOptions& options)
 
   std::fprintf(stderr,
                "[service] domain %d, profile %s; model %s; MPC %s/%s, N=%d, dt=%.3f s; %s mode; "
-               "stale after %.3f s\n",
+               "stale after %.3f s; %s\n",
                options_.dds.domain, participant_.profile_file().c_str(),
                options_.model_file.c_str(), settings_.mpc.formulation.c_str(),
                settings_.mpc.solver.c_str(), settings_.mpc.horizon_steps, settings_.mpc.dt,
                options_.realtime ? "real-time (MPC on a worker thread)" : "lock-step (MPC in the loop)",
-               options_.stale_timeout_s);
+               options_.stale_timeout_s, dds::DescribeRealTime().c_str());
 }
 
 ServiceNode::~ServiceNode() {
@@ -83,6 +85,10 @@ void ServiceNode::WorkerLoop() {
   control::PlanResult result;
   request.problem = controller_->last_problem();  // sized like the controller's
   result.Resize(settings_.mpc.horizon_steps);
+  // Under SCHED_FIFO the leg loop must preempt a solve: one priority below it.
+  if (!dds::LowerRealTimePriority(1)) {
+    std::fprintf(stderr, "[service] could not lower the MPC worker's priority: it competes with the leg loop\n");
+  }
   while (!worker_stop_) {
     if (!controller_->plan_exchange().WaitForRequest(&request, 0.1)) continue;
     control::SolvePlan(*worker_solver_, request, &result);
@@ -92,7 +98,7 @@ void ServiceNode::WorkerLoop() {
 
 int ServiceNode::Run(const std::atomic<bool>& stop) {
   if (options_.realtime) worker_ = std::thread([this] { WorkerLoop(); });
-  last_state_wall_ = last_report_wall_ = Clock::now();
+  last_state_wall_ = last_report_wall_ = last_loop_wall_ = Clock::now();
   while (!stop) {
     TakeCommands();
     if (state_reader_.WaitForData(std::chrono::milliseconds(2))) {
@@ -104,8 +110,13 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
     // Only our sim session's states count: another simulator's do not keep us fresh.
     // While stale the damp is repeated every stale timeout; last_state_wall_ keeps the
     // time of our last state, so a new session after the silence is a restart at once.
+    // The silence counts only while this loop runs: after the OS held us up, the states
+    // that came meanwhile are still to be delivered by the middleware's thread, so one gap
+    // between two passes counts at most kMaxCountedLoopGapS.
     const Clock::time_point now = Clock::now();
-    if (have_session_ && Seconds(now - last_state_wall_) > options_.stale_timeout_s &&
+    silence_s_ += std::min(Seconds(now - last_loop_wall_), kMaxCountedLoopGapS);
+    last_loop_wall_ = now;
+    if (have_session_ && silence_s_ > options_.stale_timeout_s &&
         (!counters_.stale || Seconds(now - last_damp_wall_) > options_.stale_timeout_s)) {
       HandleStale();
     }
@@ -194,6 +205,7 @@ void ServiceNode::HandleState() {
     return;
   }
   last_state_wall_ = now;
+  silence_s_ = 0.0;
   if (counters_.stale) {
     std::fprintf(stderr, "[service] state stream back after a gap\n");
     counters_.stale = false;

@@ -21,7 +21,17 @@
 // sim_session after our session's stale timeout of silence (kRestartSilenceS at least)
 // means the sim restarted: the controller is reset and stands up again when commanded;
 // no state of our session for
-// `stale_timeout_s` of wall time → damp command (kd only), counted, until states return.
+// `stale_timeout_s` of wall time → damp command (kd only), counted, until states return
+// (time the OS held the service itself up does not count: the states that came meanwhile
+// are delivered when it runs again).
+//
+// Stalls shorter than the stale timeout (real time: the OS held up the sim, the network,
+// or us) are ridden through: nothing is sent in between, the motors hold the last command
+// (the sim's motor watchdog, 0.25 s in real time, and a robot's motor layer do that), and the
+// next state is stepped from its own stamp, so the gait schedule, the swing trajectories and
+// the plan (shifted by the gap) carry on where the robot is. Commands are not extrapolated
+// on our own clock: a sim that was held up moves its clock on (it slips), and commands
+// timed ahead of it would be ahead of the robot.
 #pragma once
 
 #include <array>
@@ -33,6 +43,7 @@
 
 #include "idl/dds/foreign_sessions.h"
 #include "idl/dds/participant.h"
+#include "idl/dds/realtime.h"
 #include "service/control/locomotion_controller.h"
 #include "service/model/robot_description.h"
 #include "service/node/command_queue.h"
@@ -40,13 +51,25 @@
 
 namespace quadmpc::node {
 
+/// Real time: wall time without RobotState before damping, by default [s]. Long enough to
+/// ride through an OS stall of tens of milliseconds on the last command (stalls over 50 ms
+/// were common under load, and damping at 50 ms dropped the robot), short enough that a
+/// dead sim or link is damped within one trot period (0.36 s), before a robot holding one
+/// stale command has drifted far.
+inline constexpr double kRealTimeStaleTimeoutS = 0.25;
+/// Lock-step: see ServiceOptions::stale_timeout_s.
+inline constexpr double kLockStepStaleTimeoutS = 5.0;
+
 struct ServiceOptions {
   dds::DdsOptions dds;          ///< Domain and profile.
+  dds::RealTimeOptions scheduling;  ///< SCHED_FIFO, mlockall, CPU (applied by main, before the
+                                    ///< participant); the MPC worker runs one priority lower.
   std::string config_file;      ///< Controller settings (YAML); empty = built-in defaults.
   std::string model_file;       ///< Robot URDF.
   bool realtime = false;        ///< MPC on a worker thread (real-time sims).
   double stale_timeout_s = -1;  ///< Wall time without RobotState before damping, s;
-                                ///< < 0 = default: 0.05 real-time; 5.0 lock-step, where
+                                ///< < 0 = default: kRealTimeStaleTimeoutS (0.25) real-time;
+                                ///< kLockStepStaleTimeoutS (5.0) lock-step, where
                                 ///< the sim's clock stops while it waits for us, so a
                                 ///< gap is a starved or dead sim, never a robot falling
                                 ///< uncontrolled (the plant's own watchdog is sim time).
@@ -132,6 +155,12 @@ class ServiceNode {
   std::uint64_t sim_restarts_ = 0;
   NodeCounters counters_;
   std::chrono::steady_clock::time_point last_state_wall_;  // our session's last state
+  /// Silence since our session's last state, counted while Run's loop runs [s wall]; the
+  /// stale timeout applies to it. A pass of the loop takes a few ms (a 2 ms wait); a gap
+  /// longer than kMaxCountedLoopGapS between passes was the OS holding us up, not the sim.
+  double silence_s_ = 0.0;
+  static constexpr double kMaxCountedLoopGapS = 0.01;
+  std::chrono::steady_clock::time_point last_loop_wall_;
   std::chrono::steady_clock::time_point last_damp_wall_;   // last damp sent while stale
   std::chrono::steady_clock::time_point last_report_wall_;
   std::uint64_t states_at_last_report_ = 0;

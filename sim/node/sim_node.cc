@@ -1,6 +1,9 @@
 #include "sim/node/sim_node.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <thread>
@@ -16,6 +19,40 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
+/// Latencies in 10 us bins up to 50 ms (the last bin holds the rest); no allocation.
+class LatencyHistogram {
+ public:
+  void Add(double seconds) {
+    const int bin = static_cast<int>(std::min(seconds / kBinS, static_cast<double>(kBins - 1)));
+    ++bins_[std::max(bin, 0)];
+    ++count_;
+    max_ = std::max(max_, seconds);
+  }
+  /// Upper edge of the bin holding quantile q [s]; NaN without samples.
+  double Quantile(double q) const {
+    if (count_ == 0) return std::nan("");
+    const std::uint64_t rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(count_)));
+    std::uint64_t seen = 0;
+    for (int i = 0; i < kBins; ++i) {
+      seen += bins_[i];
+      if (seen >= std::max<std::uint64_t>(rank, 1)) return std::min((i + 1) * kBinS, max_);
+    }
+    return max_;
+  }
+  double max() const { return count_ > 0 ? max_ : std::nan(""); }
+
+ private:
+  static constexpr double kBinS = 10e-6;
+  static constexpr int kBins = 5000;
+  std::array<std::uint64_t, kBins> bins_{};
+  std::uint64_t count_ = 0;
+  double max_ = 0.0;
+};
+
+Clock::duration ToDuration(double seconds) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+}
+
 std::uint32_t NewSession() {
   std::random_device rd;
   std::uint32_t s = 0;
@@ -29,7 +66,11 @@ class SimNode::Impl {
  public:
   explicit Impl(const SimConfig& config)
       : config_(config),
-        plant_(config.plant),
+        plant_(config.plant_settings()),
+        steps_(config.steps_per_period()),
+        period_(ToDuration(1.0 / config.rate)),
+        command_timeout_(ToDuration(config.command_timeout)),
+        resend_period_(ToDuration(config.resend_period)),
         participant_(config.dds, "quadmpc-sim"),
         state_writer_(participant_.MakeWriter<msg::RobotState>()),
         command_reader_(participant_.MakeReader<msg::JointCommand>()) {
@@ -44,10 +85,33 @@ class SimNode::Impl {
   void Resend();  // the last state again (lock-step, unanswered)
   void Apply(const msg::JointCommand& command);
   bool WaitForPeers(const std::atomic<bool>& stop);
+  /// Lock-step: wait for the command answering state seq_ (resending it), then advance.
+  void LockStepPeriod(const std::atomic<bool>& stop);
+  /// Real time: take commands for up to half a period, advance, take commands until the
+  /// period's end (due_).
+  void RealTimePeriod(const std::atomic<bool>& stop);
+  /// Takes commands until `until` (or, with until_answered, until state seq_ is answered),
+  /// applying the newest and recording the answer latency. `answered`: already answered.
+  /// Returns whether seq_ is answered.
+  bool TakeCommands(Clock::time_point until, bool until_answered, bool answered,
+                    const std::atomic<bool>& stop);
+  /// Adds the latency of the first answer to state `state_seq` (late answers too).
+  void RecordAnswer(std::uint64_t state_seq);
   void MaybePrintStatus(bool force);
 
   SimConfig config_;
   A1Plant plant_;
+  int steps_;                         // physics steps per period
+  Clock::duration period_;            // 1 / rate
+  Clock::duration command_timeout_;   // lock-step
+  Clock::duration resend_period_;     // lock-step
+  Clock::time_point due_;             // real time: end of the current period
+  Clock::time_point published_;       // when state seq_ was first published
+  LatencyHistogram answer_latency_;   // state published -> its first answer taken
+  static constexpr std::uint64_t kPublishTimes = 256;              // periods an answer is timed back
+  std::array<Clock::time_point, kPublishTimes> publish_times_{};   // by seq % kPublishTimes
+  std::uint64_t last_published_seq_ = 0;
+  std::uint64_t last_answered_seq_ = 0;
   dds::Participant participant_;
   dds::Writer<msg::RobotState> state_writer_;
   dds::Reader<msg::JointCommand> command_reader_;
@@ -68,6 +132,9 @@ void SimNode::Impl::Publish(std::uint64_t seq) {
   header.rejected_commands = static_cast<std::uint32_t>(plant_.counters().commands_rejected);
   header.watchdog_trips = static_cast<std::uint32_t>(plant_.counters().watchdog_trips);
   ToRobotState(plant_.sample(), header, &state_msg_);
+  published_ = Clock::now();
+  if (seq != last_published_seq_) publish_times_[seq % kPublishTimes] = published_;
+  last_published_seq_ = seq;
   if (state_writer_.Write(state_msg_)) {
     ++summary_.states_published;
   } else {
@@ -120,14 +187,96 @@ void SimNode::Impl::MaybePrintStatus(bool force) {
   const PlantSample& s = plant_.sample();
   const double wall = Seconds(now - start_);
   std::printf("quadmpc-sim t=%.3f s rtf=%.2f seq=%llu z=%.3f m motors=%s missed=%llu rejected=%llu "
-              "watchdog=%llu resent=%llu\n",
+              "watchdog=%llu resent=%llu overruns=%llu slips=%llu\n",
               s.time, wall > 0 ? s.time / wall : 0.0, static_cast<unsigned long long>(seq_),
               s.p_WB.z(), std::string(ToString(s.motor_mode)).c_str(),
               static_cast<unsigned long long>(summary_.missed_commands),
               static_cast<unsigned long long>(plant_.counters().commands_rejected),
               static_cast<unsigned long long>(plant_.counters().watchdog_trips),
-              static_cast<unsigned long long>(summary_.states_resent));
+              static_cast<unsigned long long>(summary_.states_resent),
+              static_cast<unsigned long long>(summary_.overruns),
+              static_cast<unsigned long long>(summary_.slips));
   std::fflush(stdout);
+}
+
+void SimNode::Impl::LockStepPeriod(const std::atomic<bool>& stop) {
+  const Clock::time_point published = Clock::now();
+  const Clock::time_point deadline = published + command_timeout_;
+  Clock::time_point resend_at = published + resend_period_;
+  bool answered = false;
+  while (!stop.load()) {
+    // The reader first: after a stall of this process the answer may be waiting, and that
+    // is no miss.
+    while (command_reader_.Take(&command_msg_)) {
+      if (command_msg_.state_seq() == seq_ && !answered) {
+        Apply(command_msg_);
+        answered = true;
+        RecordAnswer(seq_);
+      } else {
+        ++summary_.stale_commands;
+      }
+    }
+    const Clock::time_point now = Clock::now();
+    if (answered || now >= deadline) break;
+    if (now >= resend_at) {
+      Resend();
+      resend_at = now + resend_period_;
+    }
+    const auto slice = std::min<Clock::duration>(std::min(deadline, resend_at) - now,
+                                                 std::chrono::milliseconds(50));
+    (void)command_reader_.WaitForData(slice);
+  }
+  if (!answered && !stop.load()) {
+    ++summary_.missed_commands;
+    std::fprintf(stderr,
+                 "quadmpc-sim: no JointCommand answered state seq %llu (t=%.3f s) within "
+                 "%.3f s: the last command stays in force (miss %llu)\n",
+                 static_cast<unsigned long long>(seq_), plant_.time(), config_.command_timeout,
+                 static_cast<unsigned long long>(summary_.missed_commands));
+  }
+  plant_.Advance(steps_);
+}
+
+void SimNode::Impl::RecordAnswer(std::uint64_t state_seq) {
+  // The first answer to each state, late ones included (within kPublishTimes periods).
+  if (state_seq <= last_answered_seq_ || state_seq > seq_ || seq_ - state_seq >= kPublishTimes) return;
+  last_answered_seq_ = state_seq;
+  answer_latency_.Add(Seconds(Clock::now() - publish_times_[state_seq % kPublishTimes]));
+}
+
+bool SimNode::Impl::TakeCommands(Clock::time_point until, bool until_answered, bool answered,
+                                 const std::atomic<bool>& stop) {
+  while (true) {
+    bool fresh = false;
+    while (command_reader_.Take(&command_msg_)) {
+      fresh = true;
+      RecordAnswer(command_msg_.state_seq());
+      answered = answered || command_msg_.state_seq() >= seq_;
+    }
+    if (fresh) Apply(command_msg_);
+    const Clock::time_point now = Clock::now();
+    if ((answered && until_answered) || now >= until || stop.load()) return answered;
+    command_reader_.WaitForData(until - now);
+  }
+}
+
+void SimNode::Impl::RealTimePeriod(const std::atomic<bool>& stop) {
+  // The answer to state seq_ acts on this period's physics when it comes within half the
+  // period (a motor driver applies a command when it arrives); a later one from the next.
+  bool answered = TakeCommands(std::min(due_, published_ + period_ / 2), true, false, stop);
+  plant_.Advance(steps_);
+  if (Clock::now() > due_) ++summary_.overruns;
+  answered = TakeCommands(due_, false, answered, stop);  // newer commands until the period's end
+  if (!answered && !stop.load()) ++summary_.missed_commands;
+  // The next period ends one period later; more than a period behind, the clock moves on
+  // instead of running the lost periods back to back.
+  const Clock::time_point now = Clock::now();
+  due_ += period_;
+  if (now > due_) {
+    ++summary_.slips;
+    summary_.slipped_time += Seconds(now - (due_ - period_));
+    due_ = now + period_;
+  }
 }
 
 SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
@@ -136,15 +285,8 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
     summary_.stopped_by_signal = true;
     return summary_;
   }
-  const int steps = config_.steps_per_period();
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(1.0 / config_.rate));
-  const auto timeout = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(config_.command_timeout));
-  const auto resend = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(config_.resend_period));
   start_ = last_status_ = Clock::now();
-  std::uint64_t periods = 0;
+  due_ = start_ + period_;
   while (true) {
     if (stop.load()) {
       summary_.stopped_by_signal = true;
@@ -153,60 +295,18 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
     if (config_.duration > 0 && plant_.time() >= config_.duration - 0.5 * config_.plant.step_size) break;
     Publish(++seq_);
     if (lock_step) {
-      const Clock::time_point published = Clock::now();
-      const Clock::time_point deadline = published + timeout;
-      Clock::time_point resend_at = published + resend;
-      bool answered = false;
-      while (!stop.load()) {
-        // The reader first: after a stall of this process the answer may be waiting, and
-        // that is no miss.
-        while (command_reader_.Take(&command_msg_)) {
-          if (command_msg_.state_seq() == seq_) {
-            Apply(command_msg_);
-            answered = true;
-          } else {
-            ++summary_.stale_commands;
-          }
-        }
-        const Clock::time_point now = Clock::now();
-        if (answered || now >= deadline) break;
-        if (now >= resend_at) {
-          Resend();
-          resend_at = now + resend;
-        }
-        const auto slice = std::min<Clock::duration>(std::min(deadline, resend_at) - now,
-                                                     std::chrono::milliseconds(50));
-        (void)command_reader_.WaitForData(slice);
-      }
-      if (!answered && !stop.load()) {
-        ++summary_.missed_commands;
-        std::fprintf(stderr,
-                     "quadmpc-sim: no JointCommand answered state seq %llu (t=%.3f s) within "
-                     "%.3f s: the last command stays in force (miss %llu)\n",
-                     static_cast<unsigned long long>(seq_), plant_.time(), config_.command_timeout,
-                     static_cast<unsigned long long>(summary_.missed_commands));
-      }
+      LockStepPeriod(stop);
     } else {
-      bool fresh = false;
-      while (command_reader_.Take(&command_msg_)) fresh = true;
-      if (fresh) Apply(command_msg_);
-    }
-    plant_.Advance(steps);
-    ++periods;
-    if (!lock_step) {
-      const Clock::time_point due = start_ + period * static_cast<long>(periods);
-      const Clock::time_point now = Clock::now();
-      if (now > due + period) {
-        ++summary_.overruns;
-      } else if (now < due) {
-        std::this_thread::sleep_until(due);
-      }
+      RealTimePeriod(stop);
     }
     MaybePrintStatus(false);
   }
   summary_.sim_time = plant_.time();
   summary_.wall_time = Seconds(Clock::now() - start_);
   summary_.plant = plant_.counters();
+  summary_.answer_latency_p50 = answer_latency_.Quantile(0.50);
+  summary_.answer_latency_p99 = answer_latency_.Quantile(0.99);
+  summary_.answer_latency_max = answer_latency_.max();
   MaybePrintStatus(true);
   return summary_;
 }
