@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
 namespace quadmpc::qp {
@@ -20,6 +21,38 @@ namespace fs = std::filesystem;
 std::string Where(const std::string& file, int line) {
   return line > 0 ? file + ":" + std::to_string(line) : file;
 }
+
+std::string Megabytes(double bytes) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof(buffer), "%.0f MB", bytes / 1e6);
+  return buffer;
+}
+
+// What reading a problem directory (and a sparse solve of it) may allocate, charged
+// before each allocation whose size a file declares.
+class MemoryBudget {
+ public:
+  explicit MemoryBudget(double bytes) : budget_(bytes) {}
+  void Charge(double bytes, const std::string& file, int line, const std::string& what) {
+    used_ += bytes;
+    if (used_ <= budget_) return;
+    throw ProblemFileError(file, line,
+                           what + " needs about " + Megabytes(used_) +
+                               " to read and solve, above the memory budget of " +
+                               Megabytes(budget_) + " (declared sizes are checked before allocating)");
+  }
+
+ private:
+  double budget_;
+  double used_ = 0.0;
+};
+
+// Per variable and per row of A: the reader's vectors and index arrays and a sparse
+// solver's work vectors (ADMM keeps about twenty of length n + m).
+constexpr double kBytesPerVariableOrRow = 200.0;
+
+// Which values a file may hold: P, q, A finite; l, u also +-inf (never NaN).
+enum class Values { kFinite, kBounds };
 
 struct Entry {
   int row;  // 0-based
@@ -79,12 +112,17 @@ bool ParseIndex(const std::string& token, long* value) {
 }
 
 // Reads one Matrix Market file into entries (0-based), checking the header, the size
-// line, indices and counts.
-MatrixFile ReadMatrixMarket(const fs::path& path) {
+// line (against the bytes that follow it and the memory budget, before allocating),
+// indices, values (`values`) and counts.
+MatrixFile ReadMatrixMarket(const fs::path& path, Values values, MemoryBudget* budget) {
   MatrixFile m;
   m.name = path.string();
-  std::ifstream in(path);
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw ProblemFileError(m.name, 0, "is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ProblemFileError(m.name, 0, "cannot open file");
+  const std::uintmax_t file_size = fs::file_size(path, ec);
+  if (ec) throw ProblemFileError(m.name, 0, "cannot read its size: " + ec.message());
   auto fail = [&](int line, const std::string& message) {
     throw ProblemFileError(m.name, line, message);
   };
@@ -132,14 +170,35 @@ MatrixFile ReadMatrixMarket(const fs::path& path) {
   }
   if (m.symmetric && rows != cols) fail(line, "a symmetric matrix must be square, got " +
                                                std::to_string(rows) + "x" + std::to_string(cols));
-  if (rows > 100000000 || cols > 100000000) fail(line, "matrix too large");
+  if (rows > 100000000 || cols > 100000000) {
+    fail(line, "matrix too large: " + std::to_string(rows) + "x" + std::to_string(cols) +
+                   " (at most 100000000 rows and columns)");
+  }
   m.rows = static_cast<int>(rows);
   m.cols = static_cast<int>(cols);
   m.size_line = line;
   if (!coordinate) {
     count = m.symmetric ? rows * (rows + 1) / 2 : rows * cols;
   }
-  m.entries.reserve(static_cast<std::size_t>(std::min<long>(count, 10000000)));
+  // Each entry needs at least "I J V" (5 characters) or "V" (1) and a separator: nothing
+  // is sized by more entries than the rest of the file can hold (a count beyond it ends
+  // in "expected N entries, found K" at the end of the file).
+  const std::streamoff here = in.tellg();
+  const double rest = here < 0 ? 0.0 : static_cast<double>(file_size) - static_cast<double>(here);
+  const double per_entry = coordinate ? 6.0 : 2.0;
+  const long can_hold = static_cast<long>(std::min<double>(static_cast<double>(count), rest / per_entry + 1.0));
+  budget->Charge(100.0 * static_cast<double>(can_hold), m.name, line,
+                 std::to_string(can_hold) + (coordinate ? " entries" : " values"));
+  m.entries.reserve(static_cast<std::size_t>(can_hold));
+  auto check_value = [&](double v, long i, long j, const std::string& token) {
+    if (std::isnan(v) || (values == Values::kFinite && std::isinf(v))) {
+      fail(line, "value '" + token + "' at (" + std::to_string(i) + ", " + std::to_string(j) +
+                     ") is not finite (" +
+                     (values == Values::kFinite ? "P, q and A must be finite"
+                                                : "l and u may be +-inf, never NaN") +
+                     ")");
+    }
+  };
 
   // Entries.
   long found = 0;
@@ -161,6 +220,7 @@ MatrixFile ReadMatrixMarket(const fs::path& path) {
         fail(line, "index (" + std::to_string(i) + ", " + std::to_string(j) + ") outside the " +
                        std::to_string(rows) + "x" + std::to_string(cols) + " matrix");
       }
+      check_value(v, i, j, tokens[2]);
       m.entries.push_back({static_cast<int>(i - 1), static_cast<int>(j - 1), v, line});
       ++found;
     } else {
@@ -177,6 +237,7 @@ MatrixFile ReadMatrixMarket(const fs::path& path) {
           i = static_cast<int>(array_index % std::max<long>(rows, 1));
           j = static_cast<int>(array_index / std::max<long>(rows, 1));
         }
+        check_value(v, i + 1, j + 1, t);
         if (v != 0.0) m.entries.push_back({i, j, v, line});
         ++array_index;
         ++found;
@@ -316,13 +377,21 @@ void WriteArray(const fs::path& path, const Eigen::VectorXd& v, const std::strin
 ProblemFileError::ProblemFileError(std::string file, int line, const std::string& message)
     : std::runtime_error(Where(file, line) + ": " + message), file_(std::move(file)), line_(line) {}
 
-SparseQp ReadProblemDirectory(const std::filesystem::path& directory) {
+SparseQp ReadProblemDirectory(const std::filesystem::path& directory, double memory_budget_bytes) {
+  std::error_code ec;
+  if (!fs::is_directory(directory, ec)) {
+    throw ProblemFileError(directory.string(), 0,
+                           fs::exists(directory, ec) ? "is not a directory (a problem is a directory of P.mtx, q.mtx, ...)"
+                                                     : "no such directory");
+  }
+  MemoryBudget budget(memory_budget_bytes);
   const fs::path p_path = directory / "P.mtx";
-  const MatrixFile p_file = ReadMatrixMarket(p_path);
+  const MatrixFile p_file = ReadMatrixMarket(p_path, Values::kFinite, &budget);
+  const int n = p_file.rows;
+  budget.Charge(kBytesPerVariableOrRow * n, p_file.name, p_file.size_line, "n = " + std::to_string(n));
   SparseQp qp;
   qp.P = ReadHessian(p_file);
-  const int n = p_file.rows;
-  const MatrixFile q_file = ReadMatrixMarket(directory / "q.mtx");
+  const MatrixFile q_file = ReadMatrixMarket(directory / "q.mtx", Values::kFinite, &budget);
   qp.q = ReadVector(q_file, n, "q (n = " + std::to_string(n) + " from " + p_file.name + ")");
 
   const fs::path a_path = directory / "A.mtx";
@@ -334,12 +403,14 @@ SparseQp ReadProblemDirectory(const std::filesystem::path& directory) {
     qp.u.resize(0);
     return qp;
   }
-  const MatrixFile a_file = ReadMatrixMarket(a_path);
+  const MatrixFile a_file = ReadMatrixMarket(a_path, Values::kFinite, &budget);
   if (a_file.cols != n && !(a_file.rows == 0 && a_file.cols == 0)) {
     throw ProblemFileError(a_file.name, a_file.size_line,
                            "A has " + std::to_string(a_file.cols) + " columns, expected n = " +
                                std::to_string(n) + " (from " + p_file.name + ")");
   }
+  const int m = a_file.rows;
+  budget.Charge(kBytesPerVariableOrRow * m, a_file.name, a_file.size_line, "m = " + std::to_string(m));
   if (a_file.symmetric) {  // mirror a symmetric A (unusual but well defined)
     std::vector<Entry> all = a_file.entries;
     for (const Entry& e : a_file.entries) {
@@ -349,11 +420,10 @@ SparseQp ReadProblemDirectory(const std::filesystem::path& directory) {
   } else {
     qp.A = ToSparse(a_file.rows, n, a_file.entries);
   }
-  const int m = a_file.rows;
   const std::string from_a = " (m = " + std::to_string(m) + " from " + a_file.name + ")";
-  const MatrixFile l_file = ReadMatrixMarket(l_path);
+  const MatrixFile l_file = ReadMatrixMarket(l_path, Values::kBounds, &budget);
   qp.l = ReadVector(l_file, m, "l" + from_a);
-  const MatrixFile u_file = ReadMatrixMarket(u_path);
+  const MatrixFile u_file = ReadMatrixMarket(u_path, Values::kBounds, &budget);
   qp.u = ReadVector(u_file, m, "u" + from_a);
   for (int i = 0; i < m; ++i) {
     if (qp.l[i] > qp.u[i]) {
@@ -365,6 +435,40 @@ SparseQp ReadProblemDirectory(const std::filesystem::path& directory) {
     }
   }
   return qp;
+}
+
+std::string FindIndefiniteHessian(const SparseQp& qp) {
+  const Eigen::Index n = qp.P.rows();
+  if (n == 0 || qp.P.nonZeros() == 0) return "";
+  double largest = 0.0;
+  for (int k = 0; k < qp.P.outerSize(); ++k) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(qp.P, k); it; ++it) {
+      largest = std::max(largest, std::abs(it.value()));
+    }
+  }
+  if (!std::isfinite(largest)) return "P holds non-finite values";
+  if (largest == 0.0) return "";
+  // Sylvester: the LDL^T pivots of P + shift I have the signs of its eigenvalues. The
+  // shift (relative to the largest entry) keeps a semidefinite P factorisable.
+  const double shift = kIndefiniteTolerance * largest;
+  Eigen::SparseMatrix<double> identity(n, n);
+  identity.setIdentity();
+  const Eigen::SparseMatrix<double> upper = qp.P.triangularView<Eigen::Upper>();
+  const Eigen::SparseMatrix<double> shifted = upper + shift * identity;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper> ldlt(shifted);
+  std::ostringstream msg;
+  msg.precision(6);
+  if (ldlt.info() != Eigen::Success) {
+    msg << "P is not positive semidefinite: P + " << shift << " I cannot be factorised";
+    return msg.str();
+  }
+  const Eigen::VectorXd d = ldlt.vectorD();
+  const Eigen::Index negative = (d.array() < 0.0).count();
+  if (negative == 0) return "";
+  msg << "P is not positive semidefinite (a nonconvex QP, which no solver here takes): P + "
+      << shift << " I has " << negative << " negative eigenvalue" << (negative == 1 ? "" : "s")
+      << " (LDL^T pivots; smallest " << d.minCoeff() << ")";
+  return msg.str();
 }
 
 void WriteProblemDirectory(const std::filesystem::path& directory, const SparseQp& qp) {

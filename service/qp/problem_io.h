@@ -17,7 +17,11 @@
 // "pattern", "complex", "skew-symmetric" and "hermitian" files are rejected.
 //
 // Errors: a malformed or inconsistent file throws ProblemFileError whose what() reads
-// "FILE:LINE: message" (LINE omitted when the problem is not on one line).
+// "FILE:LINE: message" (LINE omitted when the problem is not on one line). Also errors:
+// a NaN anywhere, ±Inf (or an overflowing number) in P, q or A; declared sizes whose
+// reading and sparse solve would need more than the memory budget (checked before
+// anything is sized by them; entry storage is never sized beyond what the file's bytes
+// can hold).
 //
 // Everything here allocates and does I/O: tools and tests, not control loops.
 #pragma once
@@ -44,9 +48,23 @@ class ProblemFileError : public std::runtime_error {
   int line_;
 };
 
+/// Default memory budget of ReadProblemDirectory (and of the registered solvers), bytes.
+inline constexpr double kDefaultMemoryBudgetBytes = 2e9;
+
+/// Relative shift of FindIndefiniteHessian: P is taken as semidefinite when P + shift I,
+/// shift = this × max |P_ij|, is positive definite.
+inline constexpr double kIndefiniteTolerance = 1e-9;
+
 /// Reads DIR/{P,q,A,l,u}.mtx. P is returned as its upper triangle, compressed.
-/// Throws ProblemFileError (malformed, inconsistent sizes, unreadable file).
-[[nodiscard]] SparseQp ReadProblemDirectory(const std::filesystem::path& directory);
+/// Throws ProblemFileError (malformed, non-finite, inconsistent sizes, sizes beyond
+/// `memory_budget_bytes`, unreadable file, DIR not a directory).
+[[nodiscard]] SparseQp ReadProblemDirectory(const std::filesystem::path& directory,
+                                            double memory_budget_bytes = kDefaultMemoryBudgetBytes);
+
+/// Why P (upper triangle) is not positive semidefinite, "" if it is (to
+/// kIndefiniteTolerance): a sparse LDL^T of the shifted P, whose pivots have the signs of
+/// its eigenvalues. Allocates (fill-in of P's factor).
+[[nodiscard]] std::string FindIndefiniteHessian(const SparseQp& qp);
 
 /// Writes `qp` to DIR/{P,q,A,l,u}.mtx (creating DIR): P as its upper triangle and A in
 /// coordinate format, q, l, u in array format, every value with 17 significant digits,

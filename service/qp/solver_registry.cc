@@ -1,5 +1,6 @@
 #include "service/qp/solver_registry.h"
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -27,6 +28,18 @@ SparseSolveResult SolveDualActiveSet(const SparseQp& qp, const SolveOptions& opt
     return Failed(qp, SolveStatus::kInvalidInput, std::move(msg));
   }
   if (qp.num_variables() < 1) return Failed(qp, SolveStatus::kInvalidInput, "no variables");
+  // The dense H and A of ToDenseQp and the solver's two n x n factors.
+  const double n = qp.num_variables();
+  const double dense_bytes = 8.0 * (3.0 * n * n + 2.0 * n * qp.num_constraints());
+  const double budget = options.memory_budget_bytes.value_or(kDefaultMemoryBudgetBytes);
+  if (dense_bytes > budget) {
+    char text[240];
+    std::snprintf(text, sizeof(text),
+                  "the dense form of this problem (n = %d, m = %d) needs about %.0f MB, above the "
+                  "memory budget of %.0f MB; admm solves it sparse",
+                  qp.num_variables(), qp.num_constraints(), dense_bytes / 1e6, budget / 1e6);
+    return Failed(qp, SolveStatus::kUnsupported, text);
+  }
   DualActiveSetSettings settings;
   if (options.eps) settings.common.eps_abs = settings.common.eps_rel = *options.eps;
   if (options.max_iterations) settings.common.max_iterations = *options.max_iterations;
@@ -54,6 +67,9 @@ SparseSolveResult SolveDualActiveSet(const SparseQp& qp, const SolveOptions& opt
 // ADMM (OSQP algorithm) on the OSQP form as it is; eps sets eps_abs and eps_rel.
 SparseSolveResult SolveAdmm(const SparseQp& qp, const SolveOptions& options) {
   if (std::string msg = CheckSparseQp(qp); !msg.empty()) {
+    return Failed(qp, SolveStatus::kInvalidInput, std::move(msg));
+  }
+  if (std::string msg = FindIndefiniteHessian(qp); !msg.empty()) {
     return Failed(qp, SolveStatus::kInvalidInput, std::move(msg));
   }
   AdmmSettings settings;

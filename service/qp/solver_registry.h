@@ -5,6 +5,7 @@
 // description, adapter). An adapter converts the problem to its solver's form, applies
 // the options that are set, solves, and returns x, y in OSQP's convention (y > 0 at an
 // active upper bound). A solver that cannot take the problem returns kUnsupported.
+// ADMM answers kInvalidInput for an indefinite P (FindIndefiniteHessian, problem_io.h).
 //
 // Allocates (conversion and set-up on every call): tools and tests, not control loops.
 #pragma once
@@ -26,6 +27,10 @@ namespace quadmpc::qp {
 struct SolveOptions {
   std::optional<double> eps;             ///< Sets both eps_abs and eps_rel, > 0.
   std::optional<int> max_iterations;     ///< >= 1.
+  /// Bytes a solver may allocate (default kDefaultMemoryBudgetBytes, problem_io.h): the
+  /// dense dual active set answers kUnsupported, with the size in `message`, for a
+  /// problem whose dense form would need more.
+  std::optional<double> memory_budget_bytes;
 };
 
 /// Result of a registered solver, in the OSQP form of the problem.
@@ -34,7 +39,7 @@ struct SparseSolveResult {
   Eigen::VectorXd x;  ///< n (zeros when nothing was solved).
   Eigen::VectorXd y;  ///< m, multipliers of l <= Ax <= u.
   /// Why the input is invalid (status kInvalidInput), e.g. "P is not positive definite
-  /// ..."; empty otherwise.
+  /// ...", or why the solver cannot take it (kUnsupported, when it says); empty otherwise.
   std::string message;
 };
 

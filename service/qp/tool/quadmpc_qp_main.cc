@@ -1,6 +1,6 @@
 // quadmpc-qp — solve a QP problem directory with a registered solver.
 //
-//   quadmpc-qp solve DIR [--solver NAME] [--eps TOL] [--max-iter K] [--json]
+//   quadmpc-qp solve DIR [--solver NAME] [--eps TOL] [--max-iter K] [--memory-budget MB] [--json]
 //   quadmpc-qp list-solvers
 //
 // DIR holds P.mtx q.mtx A.mtx l.mtx u.mtx (service/qp/problem_io.h). --json prints one
@@ -10,11 +10,18 @@
 // P for the dual active set; the reason also goes to stderr).
 //
 // Exit codes: 0 solved or solved_inaccurate; 1 any other solver outcome (infeasible,
-// iteration cap, non-finite or invalid input); 2 malformed problem files or command line;
-// 3 the solver does not support the problem (status "unsupported").
+// iteration cap, invalid input such as a semidefinite P for the dual active set);
+// 2 bad problem files (malformed, non-finite values with file and line, sizes beyond the
+// file or the memory budget, an indefinite P) or command line, and any unexpected error
+// (never an abort); 3 the solver does not support the problem (status "unsupported",
+// e.g. riccati_ipm, or a dense form beyond the memory budget).
+//
+// JSON output replaces bytes that are not UTF-8 (e.g. quoted from a bad file) with U+FFFD.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <new>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -32,6 +39,11 @@ constexpr int kExitNotSolved = 1;
 constexpr int kExitMalformed = 2;
 constexpr int kExitUnsupported = 3;
 
+// dump() throws on invalid UTF-8 (an error message quoting a bad file); replace instead.
+std::string Dump(const nlohmann::ordered_json& j) {
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
 nlohmann::ordered_json Array(const Eigen::VectorXd& v) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);  // NaN/inf print as null
@@ -44,6 +56,15 @@ void PrintVector(const char* name, const Eigen::VectorXd& v) {
   std::printf("\n");
 }
 
+void PrintError(bool json, const std::string& solver, const std::string& status,
+                const std::string& message) {
+  std::cerr << "quadmpc-qp: " << message << "\n";
+  if (json) {
+    nlohmann::ordered_json out = {{"status", status}, {"solver", solver}, {"error", message}};
+    std::cout << Dump(out) << "\n";
+  }
+}
+
 int Solve(const std::string& directory, const std::string& solver_name,
           const quadmpc::qp::SolveOptions& options, bool json) {
   const quadmpc::qp::RegisteredSolver* solver = quadmpc::qp::FindSolver(solver_name);
@@ -54,19 +75,24 @@ int Solve(const std::string& directory, const std::string& solver_name,
   }
   quadmpc::qp::SparseQp qp;
   try {
-    qp = quadmpc::qp::ReadProblemDirectory(directory);
+    qp = quadmpc::qp::ReadProblemDirectory(
+        directory, options.memory_budget_bytes.value_or(quadmpc::qp::kDefaultMemoryBudgetBytes));
   } catch (const quadmpc::qp::ProblemFileError& e) {
-    std::cerr << "quadmpc-qp: " << e.what() << "\n";
-    if (json) {
-      nlohmann::ordered_json out = {{"status", "invalid_input"}, {"solver", solver->name}, {"error", e.what()}};
-      std::cout << out.dump() << "\n";
-    }
+    PrintError(json, solver->name, "invalid_input", e.what());
+    return kExitMalformed;
+  }
+  // A nonconvex QP is a bad problem file for every solver here.
+  if (const std::string why = quadmpc::qp::FindIndefiniteHessian(qp); !why.empty()) {
+    PrintError(json, solver->name, "invalid_input",
+               (std::filesystem::path(directory) / "P.mtx").string() + ": " + why);
     return kExitMalformed;
   }
   const quadmpc::qp::SparseSolveResult result = solver->solve(qp, options);
   const SolveStatus status = result.info.status;
   if (!result.message.empty()) {
-    std::cerr << "quadmpc-qp: " << solver->name << ": invalid input: " << result.message << "\n";
+    std::cerr << "quadmpc-qp: " << solver->name << ": "
+              << (status == SolveStatus::kUnsupported ? "unsupported: " : "invalid input: ")
+              << result.message << "\n";
   }
   if (json) {
     nlohmann::ordered_json out;
@@ -80,7 +106,7 @@ int Solve(const std::string& directory, const std::string& solver_name,
     out["x"] = Array(result.x);
     out["y"] = Array(result.y);
     if (!result.message.empty()) out["error"] = result.message;
-    std::cout << out.dump() << "\n";
+    std::cout << Dump(out) << "\n";
   } else {
     std::printf("%-12s %s\n", "status", std::string(quadmpc::qp::ToString(status)).c_str());
     std::printf("%-12s %s\n", "solver", solver->name.c_str());
@@ -97,9 +123,7 @@ int Solve(const std::string& directory, const std::string& solver_name,
   return kExitNotSolved;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   CLI::App app{"quadmpc-qp: solve OSQP-form QP problem directories (Matrix Market files "
                "P.mtx q.mtx A.mtx l.mtx u.mtx)"};
   app.require_subcommand(1);
@@ -118,6 +142,11 @@ int main(int argc, char** argv) {
   CLI::Option* iter_option =
       solve->add_option("--max-iter", max_iterations, "iteration cap (>= 1)")
           ->check(CLI::PositiveNumber);
+  double memory_budget_mb = quadmpc::qp::kDefaultMemoryBudgetBytes / 1e6;
+  solve->add_option("--memory-budget", memory_budget_mb,
+                    "MB the reader and solver may allocate; larger declared sizes are refused")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   solve->add_flag("--json", json, "print one JSON object");
 
   CLI::App* list = app.add_subcommand("list-solvers", "print the solvers, one a line");
@@ -138,5 +167,24 @@ int main(int argc, char** argv) {
   quadmpc::qp::SolveOptions options;
   if (*eps_option) options.eps = eps;
   if (*iter_option) options.max_iterations = max_iterations;
+  options.memory_budget_bytes = memory_budget_mb * 1e6;
   return Solve(directory, solver_name, options, json);
+}
+
+}  // namespace
+
+// Nothing escapes as an abort: an allocation beyond the machine or any other exception is
+// reported and exits 2.
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fputs("quadmpc-qp: out of memory (lower --memory-budget to refuse such problems up front)\n",
+               stderr);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quadmpc-qp: unexpected error: %s\n", e.what());
+  } catch (...) {
+    std::fputs("quadmpc-qp: unexpected error\n", stderr);
+  }
+  return kExitMalformed;
 }

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "service/qp/dual_active_set.h"
+#include "service/qp/solver_registry.h"
 #include "tests/service/qp/random_qp.h"
 
 namespace quadmpc::qp {
@@ -185,6 +187,115 @@ TEST_F(ProblemIoTest, InconsistentSizesNameTheFile) {
   WriteValid();
   fs::remove(dir_ / "u.mtx");
   ExpectError("u.mtx", 0, "cannot open file");
+}
+
+TEST_F(ProblemIoTest, NonFiniteValuesNameFileLineAndEntry) {
+  WriteValid();
+  Write("P.mtx", "%%MatrixMarket matrix coordinate real general\n2 2 3\n1 1 2\n1 2 nan\n2 2 1\n");
+  ExpectError("P.mtx", 4, "value 'nan' at (1, 2) is not finite (P, q and A must be finite)");
+  WriteValid();
+  Write("q.mtx", "%%MatrixMarket matrix array real general\n2 1\n1\n-inf\n");
+  ExpectError("q.mtx", 4, "value '-inf' at (2, 1) is not finite");
+  WriteValid();
+  // strtod overflows 1e400 to inf: not a number P, q or A may hold.
+  Write("A.mtx", "%%MatrixMarket matrix coordinate real general\n1 2 2\n1 1 1\n1 2 1e400\n");
+  ExpectError("A.mtx", 4, "value '1e400' at (1, 2) is not finite");
+  WriteValid();
+  Write("l.mtx", "%%MatrixMarket matrix array real general\n1 1\nNaN\n");
+  ExpectError("l.mtx", 3, "value 'NaN' at (1, 1) is not finite (l and u may be +-inf, never NaN)");
+  // Infinite bounds stay allowed.
+  WriteValid();
+  Write("l.mtx", "%%MatrixMarket matrix array real general\n1 1\n-inf\n");
+  EXPECT_EQ(ReadProblemDirectory(dir_).l[0], -std::numeric_limits<double>::infinity());
+}
+
+TEST_F(ProblemIoTest, DeclaredSizesBeyondTheMemoryBudgetAreRefusedBeforeAllocating) {
+  // 1e8 variables in a 90-byte file: every entry absent, so only the budget can refuse it
+  // (before: 3.9-4.7 GB allocated, then std::bad_alloc).
+  Write("P.mtx", "%%MatrixMarket matrix coordinate real general\n100000000 100000000 0\n");
+  Write("q.mtx", "%%MatrixMarket matrix coordinate real general\n100000000 1 0\n");
+  ExpectError("P.mtx", 2, "n = 100000000 needs about 20000 MB to read and solve, above the memory "
+                          "budget of 2000 MB");
+  WriteValid();
+  Write("A.mtx", "%%MatrixMarket matrix coordinate real general\n50000000 2 0\n");
+  ExpectError("A.mtx", 2, "m = 50000000 needs about");
+  // The budget is a parameter: the valid 2-variable problem fits 10 kB, not 1 kB.
+  WriteValid();
+  EXPECT_EQ(ReadProblemDirectory(dir_, 1e4).num_variables(), 2);
+  try {
+    (void)ReadProblemDirectory(dir_, 1e3);
+    FAIL() << "expected ProblemFileError";
+  } catch (const ProblemFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("above the memory budget of 0 MB"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ProblemIoTest, EntryCountsBeyondTheFileEndAtTheEndOfTheFile) {
+  WriteValid();
+  Write("P.mtx", "%%MatrixMarket matrix coordinate real general\n2 2 50000000\n1 1 2\n2 2 1\n");
+  ExpectError("P.mtx", 4, "expected 50000000 entries, found 2 (end of file)");
+  WriteValid();
+  Write("q.mtx", "%%MatrixMarket matrix array real general\n100000000 1\n1\n-1\n");
+  ExpectError("q.mtx", 4, "expected 100000000 values, found 2 (end of file)");
+}
+
+TEST_F(ProblemIoTest, DirectoryAndFileMixUpsAreNamed) {
+  auto message = [](const fs::path& dir) -> std::string {
+    try {
+      (void)ReadProblemDirectory(dir);
+    } catch (const ProblemFileError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_EQ(message(dir_ / "absent"), (dir_ / "absent").string() + ": no such directory");
+  WriteValid();
+  EXPECT_NE(message(dir_ / "q.mtx").find("q.mtx: is not a directory"), std::string::npos);
+  fs::remove(dir_ / "P.mtx");
+  fs::create_directory(dir_ / "P.mtx");
+  EXPECT_EQ(message(dir_), (dir_ / "P.mtx").string() + ": is a directory, not a file");
+}
+
+TEST(IndefiniteHessianTest, SylvesterPivotsFindTheNegativeEigenvalue) {
+  SparseQp qp;
+  qp.P.resize(3, 3);
+  auto set = [&](std::initializer_list<Eigen::Triplet<double>> entries) {
+    qp.P.setFromTriplets(entries.begin(), entries.end());
+  };
+  set({{0, 0, 4.0}, {0, 1, 1.0}, {1, 1, 2.0}, {2, 2, 1.0}});  // positive definite
+  EXPECT_EQ(FindIndefiniteHessian(qp), "");
+  set({{0, 0, 1.0}, {0, 1, 1.0}, {1, 1, 1.0}});  // [1 1; 1 1] ⊕ 0: semidefinite
+  EXPECT_EQ(FindIndefiniteHessian(qp), "");
+  set({{0, 0, 1.0}, {0, 1, 2.0}, {1, 1, 1.0}, {2, 2, 1.0}});  // eigenvalues 3, -1, 1
+  EXPECT_NE(FindIndefiniteHessian(qp).find("has 1 negative eigenvalue"), std::string::npos)
+      << FindIndefiniteHessian(qp);
+  set({{0, 0, 1.0}, {1, 1, -0.01}, {2, 2, -1.0}});
+  EXPECT_NE(FindIndefiniteHessian(qp).find("P is not positive semidefinite"), std::string::npos);
+  EXPECT_NE(FindIndefiniteHessian(qp).find("has 2 negative eigenvalues"), std::string::npos);
+  set({});  // an LP
+  EXPECT_EQ(FindIndefiniteHessian(qp), "");
+}
+
+// The registry's ADMM refuses a nonconvex QP (before: diag(1, -0.01) in a box "solved").
+TEST_F(ProblemIoTest, AdmmRefusesAnIndefiniteHessian) {
+  const SparseQp qp = ReadProblemDirectory(fs::path(QUADMPC_SOURCE_DIR) / "tests" / "data" /
+                                           "bad_files" / "qp" / "indefinite_P");
+  const SparseSolveResult r = FindSolver("admm")->solve(qp, {});
+  EXPECT_EQ(r.info.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("P is not positive semidefinite"), std::string::npos) << r.message;
+}
+
+// The dense solver refuses a dense form beyond the budget instead of allocating it.
+TEST_F(ProblemIoTest, DenseSolverAnswersUnsupportedBeyondTheMemoryBudget) {
+  const SparseQp qp = ReadProblemDirectory(kData / "small");
+  SolveOptions options;
+  options.memory_budget_bytes = 100.0;  // the 3 x 3 dense form needs 8 (27 + 24) bytes
+  const SparseSolveResult r = FindSolver("dual_active_set")->solve(qp, options);
+  EXPECT_EQ(r.info.status, SolveStatus::kUnsupported);
+  EXPECT_NE(r.message.find("the dense form of this problem (n = 3, m = 4) needs about"),
+            std::string::npos) << r.message;
+  options.memory_budget_bytes = 1000.0;
+  EXPECT_EQ(FindSolver("dual_active_set")->solve(qp, options).info.status, SolveStatus::kSolved);
 }
 
 TEST_F(ProblemIoTest, DenseExportRoundTripsAndSolvesTheSame) {
