@@ -14,10 +14,15 @@
 //   per leg hip, thigh and calf (the calf carrying its foot).
 // - Visuals, meshes, materials, <gazebo> and <transmission> tags are ignored.
 // Errors (missing file, malformed XML, a missing joint or foot, a leg joint of the wrong
-// type or on the wrong body, bad limits, a massless trunk, joint axes/frames the
-// analytic kinematics cannot handle) throw std::runtime_error at load time with a
-// message naming what is wrong and the source, e.g.
+// type or on the wrong body, bad limits, a massless trunk or leg body, joint axes/frames
+// the analytic kinematics cannot handle, any error urdfdom reports while still returning
+// a model, e.g. a number it cannot read in <inertia>) throw std::runtime_error at load
+// time with a message naming what is wrong and the source, e.g.
 // "joint 'RL_calf_joint' not found in models/x.urdf".
+// Every <inertial>: mass finite and >= 0; inertia finite; mass > 0: inertia positive
+// definite with principal moments obeying the triangle inequality; mass 0: inertia 0.
+// The simulator (sim/plant) loads its URDF through this loader first, so both accept
+// the same files and refuse the others with the same message.
 //
 // Frames: B trunk, H/T/C the hip, thigh and calf link frames (= their joint frames, per
 // URDF). Units SI. Thread-safety: a loaded description is immutable and may be shared

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
@@ -82,12 +83,53 @@ class LogCapture : public console_bridge::OutputHandler {
       if (!text_.empty()) text_ += "; ";
       text_ += text;
     }
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      if (!errors_.empty()) errors_ += "; ";
+      errors_ += text;
+    }
   }
+  /// Warnings and errors.
   const std::string& text() const { return text_; }
+  /// Errors only: urdfdom reports some (a bad number in <inertia>) and still returns a
+  /// model, with the element dropped.
+  const std::string& errors() const { return errors_; }
 
  private:
   std::string text_;
+  std::string errors_;
 };
+
+// The inertia rules for one link's <inertial> (mass m, inertia I about its centre of
+// mass): m finite and >= 0; I finite and symmetric by construction; m > 0: I positive
+// definite with principal moments obeying the triangle inequality (a physical body:
+// each moment at most the sum of the other two); m = 0: I = 0. Returns "" or why not.
+std::string CheckInertial(double mass, const Eigen::Matrix3d& I) {
+  if (!std::isfinite(mass) || mass < 0.0) return "has mass " + Num(mass) + " (must be finite and >= 0)";
+  std::ostringstream tensor;
+  tensor << "(ixx " << I(0, 0) << ", iyy " << I(1, 1) << ", izz " << I(2, 2) << ", ixy " << I(0, 1)
+         << ", ixz " << I(0, 2) << ", iyz " << I(1, 2) << ")";
+  if (!I.allFinite()) return "has a non-finite inertia " + tensor.str();
+  if (mass == 0.0) {
+    if (!I.isZero(0.0)) return "has mass 0 but inertia " + tensor.str() + " (a massless link has none)";
+    return "";
+  }
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+  std::ostringstream principal;
+  principal << "principal moments " << moments[0] << ", " << moments[1] << ", " << moments[2];
+  if (!(moments[0] > 0.0)) {
+    return "has inertia " + tensor.str() + " that is not positive definite (" + principal.str() +
+           "; each must be > 0)";
+  }
+  // Sorted ascending: only the largest can exceed the sum of the other two. The slack
+  // covers the eigenvalue rounding only.
+  const double slack = 8.0 * std::numeric_limits<double>::epsilon() * moments.sum();
+  if (moments[2] > moments[0] + moments[1] + slack) {
+    return "has inertia " + tensor.str() + " that violates the triangle inequality (" +
+           principal.str() + ": " + Num(moments[2]) + " > " + Num(moments[0]) + " + " +
+           Num(moments[1]) + "; no rigid body has that)";
+  }
+  return "";
+}
 
 // A link of a body cluster and its pose in the cluster's frame.
 struct ClusterLink {
@@ -173,15 +215,13 @@ BodyInertia UrdfLoader::Lump(const std::vector<ClusterLink>& cluster) const {
   for (const ClusterLink& cl : cluster) {
     const auto& in = cl.link->inertial;
     if (!in) continue;
-    if (!std::isfinite(in->mass) || in->mass < 0.0) {
-      Fail("link '" + cl.link->name + "' has mass " + Num(in->mass) +
-           " (must be finite and >= 0)");
-    }
     Eigen::Matrix3d I_I;
     I_I << in->ixx, in->ixy, in->ixz,  //
         in->ixy, in->iyy, in->iyz,     //
         in->ixz, in->iyz, in->izz;
-    if (!I_I.allFinite()) Fail("link '" + cl.link->name + "' has a non-finite inertia");
+    if (const std::string why = CheckInertial(in->mass, I_I); !why.empty()) {
+      Fail("link '" + cl.link->name + "' " + why);
+    }
     const Transform X_BI = cl.X_BL * FromUrdf(in->origin);
     parts.push_back({in->mass, X_BI.p, X_BI.R * I_I * X_BI.R.transpose()});
     body.mass += in->mass;
@@ -299,6 +339,12 @@ RobotDescription UrdfLoader::Load() {
       jd.limits = ReadLimits(joint);
 
       out.bodies[role] = Lump(clusters[role]);
+      if (!(out.bodies[role].mass > 0.0)) {
+        // A massless moving body makes the articulated inertia singular (the simulator
+        // cannot integrate it).
+        Fail("leg body '" + child->name + "' of joint '" + joint.name +
+             "' has no mass (no <inertial> with mass > 0 on it or its fixed links)");
+      }
       total_mass += out.bodies[role].mass;
 
       // Analytic form: unrotated joint frames, axes +-x (hip) and +-y (thigh, calf).
@@ -390,15 +436,18 @@ namespace {
 RobotDescription Parse(const std::string& xml, const std::string& source) {
   urdf::ModelInterfaceSharedPtr model;
   std::string log;
+  std::string errors;
   {
     LogCapture capture;
     model = urdf::parseURDF(xml);
     log = capture.text();
+    errors = capture.errors();
   }
   if (!model) {
     throw std::runtime_error("failed to parse URDF " + source +
                              (log.empty() ? std::string() : ": " + log));
   }
+  if (!errors.empty()) throw std::runtime_error("failed to parse URDF " + source + ": " + errors);
   return UrdfLoader(*model, source).Load();
 }
 

@@ -1,10 +1,12 @@
 // quadmpc-sim: the Simbody A1 as a DDS participant. `quadmpc-sim --help` lists the flags.
+// Exit: 0 done, 2 a bad command line, config file or URDF, 1 any later failure.
 #include <signal.h>
 
 #include <atomic>
 #include <cstdio>
 #include <exception>
 
+#include "service/model/robot_description.h"
 #include "sim/node/sim_config.h"
 #include "sim/node/sim_node.h"
 
@@ -17,6 +19,14 @@ int main(int argc, char** argv) {
   quadmpc::sim::SimConfig config;
   const int parsed = quadmpc::sim::ParseCommandLine(argc, argv, &config);
   if (parsed >= 0) return parsed;
+  // A URDF the shared loader refuses is a configuration error (exit 2, as a bad flag),
+  // reported with the service's message for the same file.
+  try {
+    quadmpc::model::RobotDescription::FromUrdfFile(config.plant.urdf_path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quadmpc-sim: %s\n", e.what());
+    return 2;
+  }
 
   struct sigaction action {};
   action.sa_handler = OnSignal;

@@ -15,6 +15,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "service/model/robot_description.h"
+
 namespace quadmpc::sim {
 namespace {
 
@@ -156,6 +158,10 @@ A1Plant::Impl::Impl(const PlantSettings& settings)
   if (!std::ifstream(settings_.urdf_path).good()) {
     throw std::runtime_error("urdf_path '" + settings_.urdf_path + "' cannot be opened");
   }
+  // The shared loader first: it checks what the controller relies on and every link's
+  // mass and inertia (service/model/robot_description.h), so the service and the sim
+  // accept the same files and refuse the others with the same message.
+  model::RobotDescription::FromUrdfFile(settings_.urdf_path);  // throws; result not needed
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(settings_.urdf_path);
   if (!model) {
     throw std::runtime_error("urdf_path '" + settings_.urdf_path + "' is not a valid URDF");

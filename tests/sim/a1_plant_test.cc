@@ -11,6 +11,8 @@
 #include <functional>
 #include <string>
 
+#include "service/model/robot_description.h"
+
 namespace quadmpc::sim {
 namespace {
 
@@ -126,6 +128,32 @@ TEST(A1PlantTest, MissingUrdfThrowsNamingThePath) {
     FAIL() << "expected std::runtime_error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("'/nonexistent/a1.urdf' cannot be opened"), std::string::npos);
+  }
+}
+
+// The plant loads its URDF through the shared loader first: a file with mass properties
+// no rigid body has is refused with the service's message, word for word. Before: ixx
+// "nan" / "inf" gave "URDF link 'trunk' has no box/cylinder/sphere collision geometry",
+// -5 a SimTK assertion, a negative leg mass was skipped as massless and simulated.
+TEST(A1PlantTest, BadInertiasAreRefusedWithTheSharedLoadersMessage) {
+  for (const char* file : {"trunk_ixx_nan", "trunk_ixx_inf", "trunk_ixx_negative", "trunk_triangle",
+                           "trunk_products", "calf_mass_negative", "hip_massless"}) {
+    const std::string path = std::string(QUADMPC_SOURCE_DIR "/tests/data/bad_files/urdf/") + file + ".urdf";
+    std::string loader_message;
+    try {
+      (void)model::RobotDescription::FromUrdfFile(path);
+    } catch (const std::runtime_error& e) {
+      loader_message = e.what();
+    }
+    ASSERT_FALSE(loader_message.empty()) << file;
+    PlantSettings s = DefaultSettings();
+    s.urdf_path = path;
+    try {
+      A1Plant plant(s);
+      ADD_FAILURE() << "expected std::runtime_error for " << file;
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()), loader_message) << file;
+    }
   }
 }
 

@@ -229,6 +229,70 @@ INSTANTIATE_TEST_SUITE_P(
       return name;
     });
 
+// Mass properties no rigid body has (tests/data/bad_files/urdf, copies of models/a1.urdf
+// with one value changed). Before: nan / inf loaded as an all-zero trunk inertia (urdfdom
+// logged its error and returned a model without the element), -5 loaded and the robot
+// flipped at 1.72 s in the sim. The simulator loads through this loader first, so these
+// are its messages too (tests/sim/a1_plant_test.cc).
+class UrdfInertiaErrors : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(UrdfInertiaErrors, NamesLinkValueAndRule) {
+  const std::string path = SourcePath(std::string("tests/data/bad_files/urdf/") + GetParam().file);
+  try {
+    (void)RobotDescription::FromUrdfFile(path);
+    FAIL() << "no exception for " << GetParam().file;
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(GetParam().expected), std::string::npos)
+        << "message: " << message << "\nexpected to contain: " << GetParam().expected;
+    EXPECT_NE(message.find(GetParam().file), std::string::npos)
+        << "message does not name the file: " << message;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInertias, UrdfInertiaErrors,
+    ::testing::Values(
+        BadCase{"trunk_ixx_nan.urdf",
+                "Inertial: inertia element ixx is not a valid double; Could not parse inertial "
+                "element for Link [trunk]"},
+        BadCase{"trunk_ixx_inf.urdf", "inertia element ixx is not a valid double"},
+        BadCase{"trunk_mass_nan.urdf", "Inertial: mass [nan] is not a float"},
+        BadCase{"trunk_ixx_negative.urdf",
+                "link 'trunk' has inertia (ixx -5, iyy 0.0377999, izz 0.0456542, ixy -3.66e-05, "
+                "ixz -6.11e-05, iyz -2.75e-05) that is not positive definite (principal moments -5,"},
+        BadCase{"trunk_products.urdf",
+                "link 'trunk' has inertia (ixx 0.0158533, iyy 0.0377999, izz 0.0456542, ixy 0.03, "
+                "ixz 0, iyz 0) that is not positive definite"},
+        BadCase{"trunk_triangle.urdf",
+                "that violates the triangle inequality (principal moments 0.0158533, 0.0177999, "
+                "0.0456542: 0.0456542 > 0.0158533 + 0.0177999"},
+        BadCase{"calf_mass_negative.urdf", "link 'FR_calf' has mass -0.166 (must be finite and >= 0)"},
+        BadCase{"hip_mass_zero_inertia.urdf", "link 'FR_hip' has mass 0 but inertia (ixx 0.000469246"},
+        BadCase{"hip_massless.urdf",
+                "leg body 'FR_hip' of joint 'FR_hip_joint' has no mass (no <inertial> with mass > 0"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) {
+      std::string name = info.param.file;
+      name = name.substr(0, name.find('.'));
+      return name;
+    });
+
+// The triangle inequality holds with equality for a thin disc about its axis
+// (izz = ixx + iyy): allowed, as is a product of inertia that keeps I positive definite.
+TEST(UrdfLoader, BoundaryInertiasLoad) {
+  std::ifstream file(SourcePath("models/a1.urdf"));
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string xml = text.str();
+  const std::string trunk =
+      R"(<inertia ixx="0.0158533" ixy="-3.66e-05" ixz="-6.11e-05" iyy="0.0377999" iyz="-2.75e-05" izz="0.0456542"/>)";
+  ASSERT_NE(xml.find(trunk), std::string::npos);
+  xml.replace(xml.find(trunk), trunk.size(),
+              R"(<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.04"/>)");
+  const RobotDescription d = RobotDescription::FromUrdfString(xml, "disc.urdf");
+  EXPECT_NEAR(d.trunk_inertia().mass, 6.0, 1e-12);
+}
+
 // A non-leg moving joint (here a revolute "lidar" on the trunk) is locked at 0 and its
 // link's mass lumped into the trunk.
 TEST(UrdfLoader, OtherMovingJointsAreLockedAndLumped) {
