@@ -1,7 +1,11 @@
 #include "service/control/controller_settings.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+
+#include "service/model/motor_limits.h"
 
 namespace quadmpc::control {
 namespace {
@@ -43,6 +47,16 @@ class Checker {
     }
   }
   template <int N>
+  void Range(const std::string& name, const Eigen::Matrix<double, N, 1>& v, double lo, double hi) {
+    for (int i = 0; i < v.size(); ++i) {
+      if (!(std::isfinite(v[i]) && v[i] >= lo && v[i] <= hi)) {
+        std::ostringstream m;
+        m << name << "[" << i << "] must be in [" << lo << ", " << hi << "], got " << v[i];
+        out_->push_back(m.str());
+      }
+    }
+  }
+  template <int N>
   void Positive(const std::string& name, const Eigen::Matrix<double, N, 1>& v) {
     for (int i = 0; i < v.size(); ++i) {
       if (!(std::isfinite(v[i]) && v[i] > 0)) {
@@ -74,7 +88,44 @@ class Checker {
   std::vector<std::string>* out_;
 };
 
+// Appends "(bounds from NAMES)" to the last message if it is about `field`, so a range set
+// by other keys names them (and the YAML loader can point at their lines).
+void Coupled(std::vector<std::string>* out, const std::string& field, const std::string& names) {
+  if (!out->empty() && out->back().rfind(field + " ", 0) == 0 &&
+      out->back().find("(bounds from") == std::string::npos) {
+    out->back() += " (bounds from " + names + ")";
+  }
+}
+
 }  // namespace
+
+std::vector<std::string> ControllerSettings::ValidateForRobot(
+    const model::RobotDescription& robot) const {
+  std::vector<std::string> out = Validate();
+  const double effort = robot.effort_limits().minCoeff();
+  if (std::isfinite(gains.torque_limit) && gains.torque_limit > effort) {
+    std::ostringstream m;
+    m << "gains.torque_limit must be in (0, " << effort << "], got " << gains.torque_limit
+      << " (the motor torque limit: the smallest joint effort in " << robot.source() << ")";
+    out.push_back(m.str());
+  }
+  for (int role = 0; role < model::kJointsPerLeg; ++role) {
+    double lower = -std::numeric_limits<double>::infinity();
+    double upper = std::numeric_limits<double>::infinity();
+    for (int leg = 0; leg < model::kNumLegs; ++leg) {
+      lower = std::max(lower, robot.lower_limits()[model::JointIndex(leg, role)]);
+      upper = std::min(upper, robot.upper_limits()[model::JointIndex(leg, role)]);
+    }
+    const double q = posture.sit_joint[role];
+    if (std::isfinite(q) && (q < lower || q > upper)) {
+      std::ostringstream m;
+      m << "posture.sit_joint[" << role << "] must be in [" << lower << ", " << upper << "], got " << q
+        << " (the joint limits of every leg in " << robot.source() << ")";
+      out.push_back(m.str());
+    }
+  }
+  return out;
+}
 
 std::vector<std::string> ControllerSettings::Validate() const {
   std::vector<std::string> out;
@@ -105,9 +156,11 @@ std::vector<std::string> ControllerSettings::Validate() const {
       c.Positive(name, gait.period[i]);
     } else {
       c.Range(name, gait.period[i], limits.period_min, limits.period_max);
+      Coupled(&out, name, "limits.period_min, limits.period_max");
     }
   }
   c.Range("gait.step_height", gait.step_height, limits.step_height_min, limits.step_height_max);
+  Coupled(&out, "gait.step_height", "limits.step_height_min, limits.step_height_max");
   c.Range("gait.liftoff_window", gait.scheduler.liftoff_window, 0.0, 0.5);
   c.Range("gait.early_contact_min_progress", gait.scheduler.early_contact_min_progress, 0.0, 1.0);
   c.Positive("gait.late_timeout", gait.scheduler.late_timeout);
@@ -119,38 +172,42 @@ std::vector<std::string> ControllerSettings::Validate() const {
   c.Range("gait.max_offset", gait.foothold.max_offset, 0.0, 0.5, true);
   c.NonNegative("gait.touchdown_velocity", gait.swing.touchdown_velocity);
   c.Range("gait.max_reach_down", gait.swing.max_reach_down, 0.0, 0.2);
-  // gains
-  c.NonNegative("gains.swing_kp", gains.swing_kp);
-  c.NonNegative("gains.swing_kd", gains.swing_kd);
-  c.NonNegative("gains.stance_kd", gains.stance_kd);
-  c.NonNegative("gains.stand_kp", gains.stand_kp);
-  c.NonNegative("gains.stand_kd", gains.stand_kd);
-  c.NonNegative("gains.damp_kd", gains.damp_kd);
+  // gains: within what the motor layer accepts (model/motor_limits.h); the torque limit
+  // against the robot's motors in ValidateForRobot
+  c.Range("gains.swing_kp", gains.swing_kp, 0.0, model::kMaxJointKp);
+  c.Range("gains.swing_kd", gains.swing_kd, 0.0, model::kMaxJointKd);
+  c.Range("gains.stance_kd", gains.stance_kd, 0.0, model::kMaxJointKd);
+  c.Range("gains.stand_kp", gains.stand_kp, 0.0, model::kMaxJointKp);
+  c.Range("gains.stand_kd", gains.stand_kd, 0.0, model::kMaxJointKd);
+  c.Range("gains.damp_kd", gains.damp_kd, 0.0, model::kMaxJointKd);
   c.Positive("gains.torque_limit", gains.torque_limit);
   c.Range("gains.touchdown_force_ramp", gains.touchdown_force_ramp, 0.0, 0.1);
   // posture
   c.Range("posture.stand_up_duration", posture.stand_up_duration, 0.0, 2.5, true);
   c.Range("posture.sit_down_duration", posture.sit_down_duration, 0.0, 10.0, true);
   c.Range("posture.stand_height", posture.stand_height, limits.height_min, limits.height_max);
+  Coupled(&out, "posture.stand_height", "limits.height_min, limits.height_max");
   if (!posture.sit_joint.allFinite()) out.push_back("posture.sit_joint must be finite");
   // limits
-  c.Positive("limits.vx_max", limits.vx_max);
-  c.Positive("limits.vy_max", limits.vy_max);
-  c.Positive("limits.yaw_rate_max", limits.yaw_rate_max);
+  c.Range("limits.vx_max", limits.vx_max, 0.0, 5.0, true);
+  c.Range("limits.vy_max", limits.vy_max, 0.0, 3.0, true);
+  c.Range("limits.yaw_rate_max", limits.yaw_rate_max, 0.0, 10.0, true);
   c.Positive("limits.height_min", limits.height_min);
+  c.Range("limits.height_max", limits.height_max, 0.0, 0.6, true);
   c.Less("limits.height_min", limits.height_min, "limits.height_max", limits.height_max);
   c.NonNegative("limits.step_height_min", limits.step_height_min);
   c.Less("limits.step_height_min", limits.step_height_min, "limits.step_height_max", limits.step_height_max);
   c.Positive("limits.period_min", limits.period_min);
   c.Less("limits.period_min", limits.period_min, "limits.period_max", limits.period_max);
-  c.Positive("limits.accel_max", limits.accel_max);
-  c.Positive("limits.yaw_accel_max", limits.yaw_accel_max);
-  c.Positive("limits.height_rate_max", limits.height_rate_max);
-  // state check
-  c.Positive("state_check.max_speed", state_check.max_speed);
-  c.Positive("state_check.max_angular_rate", state_check.max_angular_rate);
-  c.Positive("state_check.max_joint_speed", state_check.max_joint_speed);
-  c.NonNegative("state_check.joint_limit_margin", state_check.joint_limit_margin);
+  c.Range("limits.accel_max", limits.accel_max, 0.0, 20.0, true);
+  c.Range("limits.yaw_accel_max", limits.yaw_accel_max, 0.0, 50.0, true);
+  c.Range("limits.height_rate_max", limits.height_rate_max, 0.0, 2.0, true);
+  // state check: plausibility bounds, so at most what no A1 state reaches (top speed
+  // about 3.3 m/s); a bound beyond these checks nothing
+  c.Range("state_check.max_speed", state_check.max_speed, 0.0, 20.0, true);
+  c.Range("state_check.max_angular_rate", state_check.max_angular_rate, 0.0, 100.0, true);
+  c.Range("state_check.max_joint_speed", state_check.max_joint_speed, 0.0, 100.0, true);
+  c.Range("state_check.joint_limit_margin", state_check.joint_limit_margin, 0.0, 1.0);
   c.Range("state_check.quaternion_norm_tolerance", state_check.quaternion_norm_tolerance, 0.0, 0.5, true);
   c.Range("state_check.max_tilt", state_check.max_tilt, 0.0, 3.2, true);
   return out;

@@ -3,8 +3,10 @@
 // (settings_yaml.h, deploy/config/a1.yaml); every field has an A1 default that works.
 //
 // Units SI, angles rad. Leg-joint gain triples are (hip, thigh, calf), applied to all legs.
-// Validate() returns one message per bad field ("mpc.mu must be > 0, got -1"); the
-// controller constructor throws std::invalid_argument with all of them.
+// Validate() returns one message per bad field ("mpc.mu must be > 0, got -1");
+// ValidateForRobot() adds the bounds the robot sets (the motor torque limit, the joint
+// limits); the controller constructor throws std::invalid_argument with all of them.
+// Gains are bounded by what the motor layer accepts (service/model/motor_limits.h).
 #pragma once
 
 #include <array>
@@ -17,6 +19,7 @@
 #include "service/gait/gait_pattern.h"
 #include "service/gait/gait_scheduler.h"
 #include "service/gait/swing_trajectory.h"
+#include "service/model/robot_description.h"
 
 namespace quadmpc::control {
 
@@ -66,13 +69,16 @@ struct GaitSettings {
 
 /// Joint gains (per role hip, thigh, calf).
 struct GainSettings {
-  Eigen::Vector3d swing_kp{40, 40, 40};   ///< Swing-leg joint stiffness, N·m/rad, >= 0.
-  Eigen::Vector3d swing_kd{1.5, 1.5, 1.5};  ///< Swing-leg joint damping, N·m·s/rad, >= 0.
-  Eigen::Vector3d stance_kd{0.5, 0.5, 0.5};  ///< Stance-leg damping about the consistent qd, >= 0.
-  Eigen::Vector3d stand_kp{80, 80, 80};   ///< Stand-up / sit-down stiffness, >= 0.
-  Eigen::Vector3d stand_kd{2.5, 2.5, 2.5};  ///< Stand-up / sit-down damping, >= 0.
-  double damp_kd = 2.0;                   ///< Damp mode (kd only), >= 0.
-  double torque_limit = 33.5;             ///< |τ_ff| clamp per joint, N·m, > 0.
+  // Stiffnesses in [0, kMaxJointKp = 1000] N·m/rad, dampings in [0, kMaxJointKd = 100]
+  // N·m·s/rad (model/motor_limits.h: what the motor layer accepts).
+  Eigen::Vector3d swing_kp{40, 40, 40};   ///< Swing-leg joint stiffness, N·m/rad.
+  Eigen::Vector3d swing_kd{1.5, 1.5, 1.5};  ///< Swing-leg joint damping, N·m·s/rad.
+  Eigen::Vector3d stance_kd{0.5, 0.5, 0.5};  ///< Stance-leg damping about the consistent qd.
+  Eigen::Vector3d stand_kp{80, 80, 80};   ///< Stand-up / sit-down stiffness.
+  Eigen::Vector3d stand_kd{2.5, 2.5, 2.5};  ///< Stand-up / sit-down damping.
+  double damp_kd = 2.0;                   ///< Damp mode (kd only).
+  /// |τ_ff| clamp per joint, N·m, in (0, the robot's smallest joint effort limit] (A1 33.5).
+  double torque_limit = 33.5;
   /// A leg that has just touched down takes its planned force over this long, s, [0, 0.1]
   /// (linear from mpc.f_min; 0 = at once). A step from no force to the full planned force
   /// rings the stiff foot contact: the measured normal force overshoots the plan for a few ms.
@@ -88,32 +94,32 @@ struct PostureSettings {
   double stand_up_duration = 1.5;  ///< Joint interpolation to the standing pose, s, (0, 2.5].
   double sit_down_duration = 1.5;  ///< Interpolation to the sitting pose, s, > 0.
   double stand_height = 0.28;      ///< Body height at the end of stand-up, m.
-  /// Joint angles of the sitting (folded) pose, per role.
+  /// Joint angles of the sitting (folded) pose, per role, within every leg's joint limits.
   Eigen::Vector3d sit_joint{0.0, 1.15, -2.65};
 };
 
 /// Operator command limits (clamped and reported) and shaping rates.
 struct LimitSettings {
-  double vx_max = 2.0;        ///< |vx|, m/s, > 0.
-  double vy_max = 0.8;        ///< |vy|, m/s, > 0.
-  double yaw_rate_max = 2.5;  ///< |yaw rate|, rad/s, > 0.
-  double height_min = 0.18;   ///< Body height range, m, 0 < min < max.
+  double vx_max = 2.0;        ///< |vx|, m/s, (0, 5].
+  double vy_max = 0.8;        ///< |vy|, m/s, (0, 3].
+  double yaw_rate_max = 2.5;  ///< |yaw rate|, rad/s, (0, 10].
+  double height_min = 0.18;   ///< Body height range, m, 0 < min < max <= 0.6.
   double height_max = 0.32;
   double step_height_min = 0.02;  ///< Swing apex range, m, 0 <= min < max.
   double step_height_max = 0.15;
   double period_min = 0.2;    ///< Gait period range, s, 0 < min < max.
   double period_max = 1.0;
-  double accel_max = 3.0;     ///< Shaping: |dv/dt| of the commanded velocity, m/s², > 0.
-  double yaw_accel_max = 6.0;  ///< |d(yaw rate)/dt|, rad/s², > 0.
-  double height_rate_max = 0.2;  ///< |d(height)/dt|, m/s, > 0.
+  double accel_max = 3.0;     ///< Shaping: |dv/dt| of the commanded velocity, m/s², (0, 20].
+  double yaw_accel_max = 6.0;  ///< |d(yaw rate)/dt|, rad/s², (0, 50].
+  double height_rate_max = 0.2;  ///< |d(height)/dt|, m/s, (0, 2].
 };
 
 /// Plausibility bounds of a measured state (beyond: fault → damp).
 struct StateCheckSettings {
-  double max_speed = 10.0;             ///< |v|, m/s.
-  double max_angular_rate = 40.0;      ///< |ω|, rad/s.
-  double max_joint_speed = 60.0;       ///< |qd|, rad/s.
-  double joint_limit_margin = 0.3;     ///< Allowed excursion beyond the URDF limits, rad.
+  double max_speed = 10.0;             ///< |v|, m/s, (0, 20].
+  double max_angular_rate = 40.0;      ///< |ω|, rad/s, (0, 100].
+  double max_joint_speed = 60.0;       ///< |qd|, rad/s, (0, 100].
+  double joint_limit_margin = 0.3;     ///< Allowed excursion beyond the URDF limits, rad, [0, 1].
   double quaternion_norm_tolerance = 0.1;  ///< | |q| − 1 | allowed.
   double max_tilt = 1.2;               ///< Roll/pitch beyond this in locomotion → fault, rad.
 };
@@ -128,6 +134,10 @@ struct ControllerSettings {
 
   /// One message per bad field; empty when valid. Allocates.
   std::vector<std::string> Validate() const;
+  /// Validate() plus the bounds `robot` sets: gains.torque_limit <= its smallest joint
+  /// effort, posture.sit_joint within every leg's joint limits. What the controller and
+  /// the service check before start.
+  std::vector<std::string> ValidateForRobot(const model::RobotDescription& robot) const;
 };
 
 /// The names MpcSettings accepts.

@@ -52,8 +52,8 @@ ControllerSettings WithRobotFeet(ControllerSettings s, const model::RobotDescrip
   return s;
 }
 
-ControllerSettings Validated(const ControllerSettings& s) {
-  const std::vector<std::string> errors = s.Validate();
+ControllerSettings Validated(const ControllerSettings& s, const model::RobotDescription& robot) {
+  const std::vector<std::string> errors = s.ValidateForRobot(robot);
   if (!errors.empty()) {
     std::string all = "invalid controller settings:";
     for (const std::string& e : errors) all += "\n  " + e;
@@ -69,7 +69,7 @@ LocomotionController::LocomotionController(const model::RobotDescription& robot,
                                            std::unique_ptr<ForceSolver> solver,
                                            MpcExecution execution)
     : robot_(robot),
-      settings_(WithRobotFeet(Validated(settings), robot)),
+      settings_(WithRobotFeet(Validated(settings, robot), robot)),
       execution_(execution),
       solver_(std::move(solver)),
       exchange_(settings.mpc.horizon_steps),

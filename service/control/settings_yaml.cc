@@ -1,5 +1,7 @@
 #include "service/control/settings_yaml.h"
 
+#include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -173,20 +175,44 @@ std::map<std::string, Section> Schema(ControllerSettings* s) {
   return schema;
 }
 
+// Line (1-based) of each dotted key the file sets ("gains.stand_kp"), and of each
+// section ("gains"), for the messages of validation.
+using Lines = std::map<std::string, int>;
+
+// "FILE:LINE: duplicate key ..." when `key` was seen in this map already (yaml-cpp
+// keeps both; the last would win).
+bool Duplicate(const YAML::Node& key_node, const std::string& shown, std::map<std::string, int>* seen,
+               const std::string& source, std::vector<std::string>* errors) {
+  const std::string key = key_node.as<std::string>();
+  const int line = key_node.Mark().line + 1;
+  const auto it = seen->find(key);
+  if (it == seen->end()) {
+    (*seen)[key] = line;
+    return false;
+  }
+  errors->push_back(Where(source, key_node) + ": duplicate key '" + shown + "' (first at line " +
+                    std::to_string(it->second) + ")");
+  return true;
+}
+
 // Applies the map `node` to `section`; nested maps extend the key with a dot
 // ("period.trot").
 void ApplyMap(const YAML::Node& node, const std::string& prefix, const std::string& section_name,
-              const Section& section, const std::string& source, std::vector<std::string>* errors) {
+              const Section& section, const std::string& source, std::vector<std::string>* errors,
+              Lines* lines) {
+  std::map<std::string, int> seen;
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
     const std::string full = prefix.empty() ? key : prefix + "." + key;
+    if (Duplicate(kv.first, section_name + "." + full, &seen, source, errors)) continue;
+    (*lines)[section_name + "." + full] = kv.first.Mark().line + 1;
     const auto it = section.find(full);
     if (it == section.end()) {
       if (kv.second.IsMap()) {
         bool any = false;
         for (const auto& entry : section) any = any || entry.first.rfind(full + ".", 0) == 0;
         if (any) {
-          ApplyMap(kv.second, full, section_name, section, source, errors);
+          ApplyMap(kv.second, full, section_name, section, source, errors, lines);
           continue;
         }
       }
@@ -200,11 +226,42 @@ void ApplyMap(const YAML::Node& node, const std::string& prefix, const std::stri
   }
 }
 
+// `message` from Validate() with the line of the field it is about: the field it starts
+// with if the file set it, else another field it names that the file set (a range whose
+// bounds come from other keys), else the field's section; "SOURCE: message (default
+// value)" only when the file sets nothing it concerns.
+std::string WithLine(const std::string& source, const std::string& message, const Lines& lines) {
+  const std::string field = message.substr(0, message.find_first_of(" ["));
+  auto at = [&](int line) { return source + ":" + std::to_string(line) + ": " + message; };
+  if (const auto it = lines.find(field); it != lines.end()) return at(it->second);
+  int best = 0;
+  std::size_t best_position = std::string::npos;
+  for (const auto& [key, line] : lines) {
+    if (key.find('.') == std::string::npos) continue;
+    for (std::size_t p = message.find(key); p != std::string::npos; p = message.find(key, p + 1)) {
+      const std::size_t end = p + key.size();
+      const bool whole = (p == 0 || message[p - 1] == ' ' || message[p - 1] == '(') &&
+                         (end == message.size() || !(std::isalnum(static_cast<unsigned char>(message[end])) ||
+                                                     message[end] == '_' || message[end] == '.'));
+      if (whole && p < best_position) {
+        best_position = p;
+        best = line;
+      }
+    }
+  }
+  if (best > 0) return at(best);
+  if (const auto it = lines.find(field.substr(0, field.find('.'))); it != lines.end()) {
+    return at(it->second);
+  }
+  return source + ": " + message + " (default value)";
+}
+
 }  // namespace
 
 std::vector<std::string> ParseControllerSettings(const std::string& yaml_text,
                                                  ControllerSettings* settings,
-                                                 const std::string& source) {
+                                                 const std::string& source,
+                                                 const model::RobotDescription* robot) {
   std::vector<std::string> errors;
   YAML::Node root;
   try {
@@ -214,6 +271,7 @@ std::vector<std::string> ParseControllerSettings(const std::string& yaml_text,
     return errors;
   }
   ControllerSettings candidate = *settings;
+  Lines lines;
   if (root.IsNull()) {
     // An empty file: all defaults.
   } else if (!root.IsMap()) {
@@ -221,8 +279,11 @@ std::vector<std::string> ParseControllerSettings(const std::string& yaml_text,
     return errors;
   } else {
     const std::map<std::string, Section> schema = Schema(&candidate);
+    std::map<std::string, int> seen;
     for (const auto& kv : root) {
       const std::string name = kv.first.as<std::string>();
+      if (Duplicate(kv.first, name, &seen, source, &errors)) continue;
+      lines[name] = kv.first.Mark().line + 1;
       const auto it = schema.find(name);
       if (it == schema.end()) {
         errors.push_back(Where(source, kv.first) + ": unknown section '" + name + "'");
@@ -233,20 +294,27 @@ std::vector<std::string> ParseControllerSettings(const std::string& yaml_text,
         errors.push_back(Where(source, kv.second) + ": " + name + ": expected a map, got " + Text(kv.second));
         continue;
       }
-      ApplyMap(kv.second, "", name, it->second, source, &errors);
+      ApplyMap(kv.second, "", name, it->second, source, &errors, &lines);
     }
   }
-  for (const std::string& m : candidate.Validate()) errors.push_back(source + ": " + m);
+  const std::vector<std::string> invalid =
+      robot != nullptr ? candidate.ValidateForRobot(*robot) : candidate.Validate();
+  for (const std::string& m : invalid) errors.push_back(WithLine(source, m, lines));
   if (errors.empty()) *settings = candidate;
   return errors;
 }
 
-std::vector<std::string> LoadControllerSettings(const std::string& path, ControllerSettings* settings) {
+std::vector<std::string> LoadControllerSettings(const std::string& path, ControllerSettings* settings,
+                                                const model::RobotDescription* robot) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    return {"settings file '" + path + "' is a directory, not a YAML file"};
+  }
   std::ifstream in(path);
   if (!in) return {"cannot read settings file '" + path + "'"};
   std::stringstream text;
   text << in.rdbuf();
-  return ParseControllerSettings(text.str(), settings, path);
+  return ParseControllerSettings(text.str(), settings, path, robot);
 }
 
 ControllerSettings LoadControllerSettingsOrThrow(const std::string& path) {

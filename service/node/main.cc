@@ -1,17 +1,50 @@
 // quadmpc-service: the MPC locomotion controller as a Fast DDS participant.
 //   quadmpc-service [--domain N] [--profile P] [--config FILE] [--model FILE]
 //                   [--realtime] [--formulation NAME] [--solver NAME] [--stale-timeout S]
+// Exit: 0 stopped by a signal; 2 a bad command line, settings file or URDF (every
+// message printed, each settings error with its file and line), checked before any DDS
+// participant exists; 1 any later failure.
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "service/control/settings_yaml.h"
+#include "service/model/robot_description.h"
 #include "service/node/service_node.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
+
+constexpr int kExitConfigError = 2;
+
+// The configuration the node will load, checked up front: the URDF, the settings file
+// against it (with lines), then the command-line overrides. Returns the messages.
+std::vector<std::string> CheckConfiguration(const quadmpc::node::ServiceOptions& options) {
+  std::optional<quadmpc::model::RobotDescription> robot;
+  try {
+    robot.emplace(quadmpc::model::RobotDescription::FromUrdfFile(options.model_file));
+  } catch (const std::exception& e) {
+    return {e.what()};
+  }
+  quadmpc::control::ControllerSettings settings;
+  if (!options.config_file.empty()) {
+    const std::vector<std::string> errors =
+        quadmpc::control::LoadControllerSettings(options.config_file, &settings, &*robot);
+    if (!errors.empty()) return errors;
+  }
+  if (options.formulation.empty() && options.solver.empty()) return {};
+  if (!options.formulation.empty()) settings.mpc.formulation = options.formulation;
+  if (!options.solver.empty()) settings.mpc.solver = options.solver;
+  std::vector<std::string> errors = settings.ValidateForRobot(*robot);
+  for (std::string& e : errors) e = "with --formulation/--solver: " + e;
+  return errors;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -41,7 +74,15 @@ int main(int argc, char** argv) {
                  "wall seconds without RobotState before damping (default 0.05 real-time, 5 lock-step)");
   app.add_option("--report-period", options.report_period_s, "console status period, s (0 = off)")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kExitConfigError;
+  }
+  if (const std::vector<std::string> errors = CheckConfiguration(options); !errors.empty()) {
+    for (const std::string& e : errors) std::fprintf(stderr, "quadmpc-service: %s\n", e.c_str());
+    return kExitConfigError;
+  }
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "service/model/motor_limits.h"
 #include "sim/plant/plant_types.h"
 
 namespace quadmpc::sim {
@@ -54,10 +55,11 @@ struct PlantSettings {
   double watchdog_timeout = 0.05;
   /// Damping gain used by the watchdog, tau = -kd qd [N m s / rad], in [0, 100].
   double watchdog_damping = 2.0;
-  /// Commands with kp above this are rejected [N m / rad], > 0.
-  double max_kp = 1000.0;
+  /// Commands with kp above this are rejected [N m / rad], > 0. The controller's gains are
+  /// validated against the same bound (service/model/motor_limits.h).
+  double max_kp = model::kMaxJointKp;
   /// Commands with kd above this are rejected [N m s / rad], > 0.
-  double max_kd = 100.0;
+  double max_kd = model::kMaxJointKd;
   /// Commands with |q_des| above this are rejected [rad], > 0.
   double max_abs_q_des = 10.0;
   /// Commands with |qd_des| above this are rejected [rad/s], > 0.

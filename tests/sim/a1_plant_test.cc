@@ -157,6 +157,12 @@ TEST(A1PlantTest, BadInertiasAreRefusedWithTheSharedLoadersMessage) {
   }
 }
 
+// The motor layer refuses exactly what the controller's settings may not hold.
+TEST(PlantSettingsTest, GainBoundsAreTheControllersMotorLimits) {
+  EXPECT_EQ(PlantSettings{}.max_kp, model::kMaxJointKp);
+  EXPECT_EQ(PlantSettings{}.max_kd, model::kMaxJointKd);
+}
+
 TEST(A1PlantTest, ModelMatchesTheUrdf) {
   A1Plant plant(DefaultSettings());
   const PlantInfo& info = plant.info();

@@ -38,11 +38,21 @@ TEST(ControllerSettings, OneMessagePerBadField) {
       {[](ControllerSettings* s) { s->mpc.solver = "qpoases"; }, "mpc.solver must be one of"},
       {[](ControllerSettings* s) { s->gait.period[1] = 5.0; }, "gait.period.trot must be in [0.2, 1], got 5"},
       {[](ControllerSettings* s) { s->gait.scheduler.liftoff_window = 0.9; }, "gait.liftoff_window must be in [0, 0.5], got 0.9"},
-      {[](ControllerSettings* s) { s->gains.swing_kp[1] = -1; }, "gains.swing_kp[1] must be >= 0, got -1"},
+      {[](ControllerSettings* s) { s->gains.swing_kp[1] = -1; }, "gains.swing_kp[1] must be in [0, 1000], got -1"},
+      // Gains the sim's motor layer would refuse (before: stand_kp 5000 accepted, then 751
+      // JointCommands rejected as out of range in the sim, unnoticed).
+      {[](ControllerSettings* s) { s->gains.stand_kp[0] = 5000; }, "gains.stand_kp[0] must be in [0, 1000], got 5000"},
+      {[](ControllerSettings* s) { s->gains.swing_kd[2] = 150; }, "gains.swing_kd[2] must be in [0, 100], got 150"},
+      {[](ControllerSettings* s) { s->gains.damp_kd = 1e9; }, "gains.damp_kd must be in [0, 100], got 1e+09"},
       {[](ControllerSettings* s) { s->gains.touchdown_force_ramp = 0.5; }, "gains.touchdown_force_ramp must be in [0, 0.1], got 0.5"},
       {[](ControllerSettings* s) { s->posture.stand_up_duration = 3.0; }, "posture.stand_up_duration must be in (0, 2.5], got 3"},
       {[](ControllerSettings* s) { s->limits.height_min = 0.4; }, "limits.height_min must be < limits.height_max"},
-      {[](ControllerSettings* s) { s->limits.vx_max = std::nan(""); }, "limits.vx_max must be > 0, got nan"},
+      {[](ControllerSettings* s) { s->limits.vx_max = std::nan(""); }, "limits.vx_max must be in (0, 5], got nan"},
+      {[](ControllerSettings* s) { s->limits.vx_max = 50; }, "limits.vx_max must be in (0, 5], got 50"},
+      // Before: 1e300 accepted (a check that checks nothing).
+      {[](ControllerSettings* s) { s->state_check.max_speed = 1e300; }, "state_check.max_speed must be in (0, 20], got 1e+300"},
+      {[](ControllerSettings* s) { s->state_check.max_joint_speed = 500; }, "state_check.max_joint_speed must be in (0, 100], got 500"},
+      {[](ControllerSettings* s) { s->gait.period[1] = 0.1; }, "gait.period.trot must be in [0.2, 1], got 0.1 (bounds from limits.period_min, limits.period_max)"},
       {[](ControllerSettings* s) { s->state_check.max_tilt = 0; }, "state_check.max_tilt must be in (0, 3.2], got 0"},
   };
   for (const Case& c : cases) {
@@ -57,6 +67,31 @@ TEST(ControllerSettings, OneMessagePerBadField) {
   s.mpc.mu = 0;
   s.gains.damp_kd = -1;
   EXPECT_EQ(s.Validate().size(), 2u) << Joined(s.Validate());
+}
+
+// The bounds the robot sets: the motor torque limit (A1: 33.5 N·m, the URDF effort) and
+// the joint limits. Before: torque_limit 1000 accepted.
+TEST(ControllerSettings, ValidateForRobotChecksTheMotorTorqueAndJointLimits) {
+  const model::RobotDescription a1 =
+      model::RobotDescription::FromUrdfFile(QUADMPC_SOURCE_DIR "/models/a1.urdf");
+  EXPECT_TRUE(ControllerSettings{}.ValidateForRobot(a1).empty())
+      << Joined(ControllerSettings{}.ValidateForRobot(a1));
+  ControllerSettings s;
+  s.gains.torque_limit = 1000;
+  EXPECT_TRUE(s.Validate().empty());  // no robot, no bound
+  std::vector<std::string> m = s.ValidateForRobot(a1);
+  ASSERT_EQ(m.size(), 1u) << Joined(m);
+  EXPECT_TRUE(Contains(m, "gains.torque_limit must be in (0, 33.5], got 1000 (the motor torque limit: "
+                          "the smallest joint effort in"))
+      << Joined(m);
+  s.gains.torque_limit = 33.5;
+  EXPECT_TRUE(s.ValidateForRobot(a1).empty());
+  s.posture.sit_joint[2] = -3.0;  // A1 calf: [-2.6965, -0.9163]
+  m = s.ValidateForRobot(a1);
+  EXPECT_TRUE(Contains(m, "posture.sit_joint[2] must be in [-2.69653, -0.916298], got -3")) << Joined(m);
+  // Validate()'s messages come first.
+  s.mpc.mu = -1;
+  EXPECT_EQ(s.ValidateForRobot(a1).front(), "mpc.mu must be in (0, 2], got -1");
 }
 
 TEST(SettingsYaml, ShippedA1FileLoadsAndMatchesDefaults) {
@@ -111,11 +146,67 @@ TEST(SettingsYaml, ErrorsNameLineAndField) {
   EXPECT_TRUE(Contains(errors, "x.yaml:4: mpc.state_weight: expected a sequence of 12 numbers, got 2 elements")) << Joined(errors);
   EXPECT_TRUE(Contains(errors, "x.yaml:7: unknown key 'gait.period.canter'")) << Joined(errors);
   EXPECT_TRUE(Contains(errors, "x.yaml:9: unknown section 'wheels'")) << Joined(errors);
-  // A well-formed but out-of-range value is reported by validation.
-  EXPECT_TRUE(Contains(errors, "x.yaml: gait.step_height must be in [0.02, 0.15], got 0.5")) << Joined(errors);
+  // A well-formed but out-of-range value is reported by validation, at its line.
+  EXPECT_TRUE(Contains(errors, "x.yaml:8: gait.step_height must be in [0.02, 0.15], got 0.5")) << Joined(errors);
   EXPECT_EQ(errors.size(), 6u) << Joined(errors);
   // Nothing applied on error.
   EXPECT_EQ(s.mpc.mu, ControllerSettings{}.mpc.mu);
+}
+
+// Every error carries a line (before: range errors had none): the field's own, else that
+// of a key its bound comes from, else its section's.
+TEST(SettingsYaml, RangeErrorsNameTheLineOfTheKey) {
+  const model::RobotDescription a1 =
+      model::RobotDescription::FromUrdfFile(QUADMPC_SOURCE_DIR "/models/a1.urdf");
+  ControllerSettings s;
+  const std::string text =
+      "gains:\n"                           // 1
+      "  stand_kp: [80, 5000, 80]\n"       // 2
+      "  torque_limit: 1000\n"             // 3
+      "limits:\n"                          // 4
+      "  period_max: 0.3\n"                // 5  trot's default 0.36 now beyond it
+      "  height_min: 0.5\n"                // 6  above height_max
+      "state_check:\n"                     // 7
+      "  max_speed: 1.0e300\n";            // 8
+  const auto errors = ParseControllerSettings(text, &s, "x.yaml", &a1);
+  EXPECT_TRUE(Contains(errors, "x.yaml:2: gains.stand_kp[1] must be in [0, 1000], got 5000")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:3: gains.torque_limit must be in (0, 33.5], got 1000")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:5: gait.period.trot must be in [0.2, 0.3], got 0.36 (bounds from "
+                               "limits.period_min, limits.period_max)")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:6: limits.height_min must be < limits.height_max")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:8: state_check.max_speed must be in (0, 20], got 1e+300")) << Joined(errors);
+  for (const std::string& e : errors) EXPECT_EQ(e.rfind("x.yaml:", 0), 0u) << e;
+  for (const std::string& e : errors) EXPECT_NE(e.substr(0, 8), "x.yaml: ") << e;
+  // Without the robot the torque limit has no bound.
+  EXPECT_FALSE(Contains(ParseControllerSettings(text, &s, "x.yaml"), "torque_limit"));
+}
+
+// Before: duplicate keys were accepted, the last one winning.
+TEST(SettingsYaml, DuplicateKeysAreRefused) {
+  ControllerSettings s;
+  const std::string text =
+      "gains:\n"                 // 1
+      "  damp_kd: 2\n"           // 2
+      "  damp_kd: 3\n"           // 3
+      "gait:\n"                  // 4
+      "  period:\n"              // 5
+      "    trot: 0.3\n"          // 6
+      "    trot: 0.4\n"          // 7
+      "gains: {}\n";             // 8
+  const auto errors = ParseControllerSettings(text, &s, "d.yaml");
+  EXPECT_TRUE(Contains(errors, "d.yaml:3: duplicate key 'gains.damp_kd' (first at line 2)")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "d.yaml:7: duplicate key 'gait.period.trot' (first at line 6)")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "d.yaml:8: duplicate key 'gains' (first at line 1)")) << Joined(errors);
+  EXPECT_EQ(errors.size(), 3u) << Joined(errors);
+  EXPECT_EQ(s.gains.damp_kd, ControllerSettings{}.gains.damp_kd);
+}
+
+// Before: a directory read as an empty file, i.e. all defaults.
+TEST(SettingsYaml, ADirectoryIsRefused) {
+  ControllerSettings s;
+  const auto errors = LoadControllerSettings(QUADMPC_SOURCE_DIR "/deploy/config", &s);
+  ASSERT_EQ(errors.size(), 1u) << Joined(errors);
+  EXPECT_NE(errors[0].find("is a directory, not a YAML file"), std::string::npos) << errors[0];
 }
 
 TEST(SettingsYaml, SyntaxErrorAndMissingFile) {

@@ -1,0 +1,3 @@
+mpc:
+  mu: 0.6
+  horizon_steps: 0
