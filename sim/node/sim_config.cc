@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 
@@ -52,6 +54,17 @@ std::string_view ToString(SteppingMode mode) {
 
 std::vector<std::string> SimConfig::Validate() const {
   std::vector<std::string> e = plant.Validate();
+  for (std::size_t i = 0; i < plant.pushes.size(); ++i) {
+    const Push& p = plant.pushes[i];
+    std::ostringstream push;
+    if (p.force_W.allFinite() && p.force_W.norm() > kMaxPushForce) {
+      push << "pushes[" << i << "] force |(" << p.force_W.x() << ", " << p.force_W.y() << ", "
+           << p.force_W.z() << ")| = " << p.force_W.norm() << " N must be <= " << kMaxPushForce << " N";
+    } else if (std::isfinite(p.duration) && p.duration > kMaxPushDuration) {
+      push << "pushes[" << i << "].duration must be <= " << kMaxPushDuration << " s, got " << p.duration;
+    }
+    if (!push.str().empty()) e.push_back(push.str());
+  }
   std::ostringstream os;
   if (!(std::isfinite(rate) && rate > 0.0 && rate <= 10000.0)) {
     os << "rate must be in (0, 10000] Hz, got " << rate;
@@ -135,16 +148,34 @@ Push ParsePush(std::string_view text) {
 }
 
 void ApplyYamlFile(const std::string& path, SimConfig* config) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw std::runtime_error(path + ": is a directory, not a sim config file");
+  }
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
-  } catch (const std::exception& e) {
-    throw std::runtime_error("sim config '" + path + "': " + e.what());
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(path + ": cannot read the sim config file");
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
-  if (!root.IsMap() && !root.IsNull()) throw std::runtime_error("sim config '" + path + "': not a map");
+  if (!root.IsMap() && !root.IsNull()) {
+    throw std::runtime_error(path + ":" + std::to_string(root.Mark().line + 1) + ": not a map of keys");
+  }
+  config->source = path;
+  std::map<std::string, int> seen;
   for (const auto& item : root) {
     const std::string key = item.first.as<std::string>();
     const YAML::Node& v = item.second;
+    const int line = item.first.Mark().line + 1;
+    const std::string where = path + ":" + std::to_string(line) + ": ";
+    if (const auto first = seen.find(key); first != seen.end()) {
+      throw std::runtime_error(where + "duplicate key '" + key + "' (first at line " +
+                               std::to_string(first->second) + ")");
+    }
+    seen[key] = line;
+    config->source_lines[key] = line;
     try {
       if (key == "rate") config->rate = v.as<double>();
       else if (key == "step") config->plant.step_size = v.as<double>();
@@ -177,14 +208,52 @@ void ApplyYamlFile(const std::string& path, SimConfig* config) {
           }
         }
       } else {
-        throw std::runtime_error("sim config '" + path + "': unknown key '" + key + "'");
+        throw std::runtime_error(where + "unknown key '" + key + "'");
       }
+    } catch (const YAML::Exception& e) {
+      const YAML::Mark mark = e.mark.line >= 0 ? e.mark : v.Mark();
+      const char* expected = key == "wait_readers" || key == "domain" ? "an integer"
+                             : key == "visualize"                      ? "true or false"
+                             : key == "mode" || key == "start_pose" || key == "urdf" ||
+                                     key == "profile"
+                                 ? "a word"
+                                 : "a number";
+      throw std::runtime_error(path + ":" + std::to_string(mark.line + 1) + ": key '" + key +
+                               "': expected " + expected +
+                               (v.IsScalar() ? ", got '" + v.Scalar() + "'" : ", got a " + std::string(v.IsMap() ? "map" : "list")));
     } catch (const std::runtime_error&) {
-      throw;
+      throw;  // ours, already "FILE:LINE: ..."
     } catch (const std::exception& e) {
-      throw std::runtime_error("sim config '" + path + "': key '" + key + "': " + e.what());
+      throw std::runtime_error(where + "key '" + key + "': " + e.what());
     }
   }
+}
+
+std::string WithSourceLine(const SimConfig& config, const std::string& error) {
+  // Validate()'s field names and the YAML keys that set them.
+  static const std::pair<const char*, const char*> kFieldKeys[] = {
+      {"rate", "rate"},
+      {"step_size", "step"},
+      {"friction_coefficient", "friction"},
+      {"contact_stiffness", "contact_stiffness"},
+      {"contact_dissipation", "contact_dissipation"},
+      {"watchdog_timeout", "watchdog_timeout"},
+      {"duration", "duration"},
+      {"command_timeout", "command_timeout"},
+      {"resend_period", "resend_period"},
+      {"status_period", "status_period"},
+      {"wait_readers", "wait_readers"},
+      {"urdf_path", "urdf"},
+      {"domain", "domain"},
+      {"pushes[", "pushes"},
+  };
+  for (const auto& [field, key] : kFieldKeys) {
+    if (error.rfind(field, 0) != 0) continue;
+    const auto it = config.source_lines.find(key);
+    if (it == config.source_lines.end()) break;
+    return config.source + ":" + std::to_string(it->second) + ": " + error;
+  }
+  return error;
 }
 
 std::string ResolveUrdfPath(const std::string& path) {
@@ -230,6 +299,15 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
   try {
     config->dds = dds::DdsOptions::FromEnvironment();
     if (!config_file.empty()) ApplyYamlFile(config_file, config);
+    // A flag replaces the file's value, so an error about it is not the file's.
+    const std::pair<CLI::Option*, const char*> overrides[] = {
+        {o_rate, "rate"},         {o_step, "step"},         {o_friction, "friction"},
+        {o_duration, "duration"}, {o_timeout, "command_timeout"}, {o_resend, "resend_period"},
+        {o_status, "status_period"}, {o_wait, "wait_readers"}, {o_urdf, "urdf"},
+        {o_domain, "domain"}};
+    for (const auto& [option, key] : overrides) {
+      if (option->count()) config->source_lines.erase(key);
+    }
     if (o_rate->count()) config->rate = rate;
     if (o_step->count()) config->plant.step_size = step;
     if (o_mode->count()) config->mode = ParseMode(mode);
@@ -249,7 +327,7 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
     config->plant.urdf_path = ResolveUrdfPath(config->plant.urdf_path);
     const std::vector<std::string> errors = config->Validate();
     if (!errors.empty()) {
-      for (const std::string& e : errors) std::cerr << "quadmpc-sim: " << e << "\n";
+      for (const std::string& e : errors) std::cerr << "quadmpc-sim: " << WithSourceLine(*config, e) << "\n";
       return 2;
     }
   } catch (const std::exception& e) {

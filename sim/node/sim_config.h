@@ -8,6 +8,7 @@
 // names with '_' for '-' (see kSimConfigKeys); unknown keys are rejected.
 #pragma once
 
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,6 +49,10 @@ struct SimConfig {
   double status_period = 1.0;
   /// DDS domain and profile.
   dds::DdsOptions dds;
+  /// The YAML file applied (ApplyYamlFile) and the line of each key it set, so that
+  /// Validate()'s messages can name them (WithSourceLine).
+  std::string source;
+  std::map<std::string, int> source_lines;
 
   /// One message per bad field (plant settings included); empty if valid.
   std::vector<std::string> Validate() const;
@@ -55,13 +60,23 @@ struct SimConfig {
   int steps_per_period() const;
 };
 
+/// Bounds of a push (SimConfig::Validate): |force| in N (7 times the A1's weight; the
+/// strongest test mission pushes 150 N) and duration in s. Mission files use the same.
+inline constexpr double kMaxPushForce = 1000.0;
+inline constexpr double kMaxPushDuration = 10.0;
+
 /// Parses "t=5.0,fy=60,duration=0.1" (keys t, fx, fy, fz, duration; force in world frame,
 /// N; duration defaults to 0.1 s). Throws std::invalid_argument naming the bad part.
 Push ParsePush(std::string_view text);
 
-/// Applies a YAML file onto `config`. Throws std::runtime_error naming the file and the
-/// key for unknown keys, bad values or an unreadable file.
+/// Applies a YAML file onto `config`. Throws std::runtime_error "FILE:LINE: ..." naming
+/// the key for unknown or duplicate keys and bad values, "FILE: ..." for an unreadable
+/// file or a directory. Records the file and its keys' lines in config->source*.
 void ApplyYamlFile(const std::string& path, SimConfig* config);
+
+/// `error` (from Validate()) prefixed with "FILE:LINE: " when the field it names was set
+/// by the YAML file (and not replaced by a flag); otherwise `error` itself.
+std::string WithSourceLine(const SimConfig& config, const std::string& error);
 
 /// The A1 URDF: `path` if nonempty, else $QUADMPC_URDF, else
 /// <executable dir>/../share/quadmpc/models/a1.urdf, else the source tree's models/a1.urdf.

@@ -81,6 +81,66 @@ TEST(SimConfigTest, UnknownYamlKeysAreRejected) {
   EXPECT_EQ(Parse({"--config", yaml}, &c), 2);
 }
 
+std::string YamlError(const std::string& name, const std::string& text) {
+  SimConfig c;
+  try {
+    ApplyYamlFile(WriteTemp(name, text), &c);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// Before: duplicate keys accepted (the last won), "bad conversion" without the key's
+// value, a directory reported as "basic_filebuf::underflow error".
+TEST(SimConfigTest, YamlErrorsNameFileLineAndKey) {
+  EXPECT_NE(YamlError("dup.yaml", "rate: 500\nfriction: 0.8\nrate: 250\n")
+                .find("dup.yaml:3: duplicate key 'rate' (first at line 1)"),
+            std::string::npos);
+  EXPECT_NE(YamlError("type.yaml", "step: 0.0005\nrate: fast\n")
+                .find("type.yaml:2: key 'rate': expected a number, got 'fast'"),
+            std::string::npos)
+      << YamlError("type.yaml", "step: 0.0005\nrate: fast\n");
+  EXPECT_NE(YamlError("unknown.yaml", "\nfriktion: 0.5\n").find("unknown.yaml:2: unknown key 'friktion'"),
+            std::string::npos);
+  SimConfig c;
+  try {
+    ApplyYamlFile(::testing::TempDir(), &c);
+    FAIL() << "a directory was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory, not a sim config file"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(Parse({"--config", ::testing::TempDir()}, &c), 2);
+}
+
+// Validation errors about a key the file set carry its line (not when a flag replaced it).
+TEST(SimConfigTest, RangeErrorsCarryTheLineOfTheirKey) {
+  const std::string yaml = WriteTemp("range.yaml", "step: 0.0005\n\nrate: -5\n");
+  SimConfig c;
+  ApplyYamlFile(yaml, &c);
+  c.plant.urdf_path = "/x.urdf";
+  const std::vector<std::string> errors = c.Validate();
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(WithSourceLine(c, errors[0]), yaml + ":3: rate must be in (0, 10000] Hz, got -5");
+  c.source_lines.erase("rate");  // as when --rate replaces it
+  EXPECT_EQ(WithSourceLine(c, errors[0]), "rate must be in (0, 10000] Hz, got -5");
+  EXPECT_EQ(Parse({"--config", yaml, "--urdf", "/x.urdf"}, &c), 2);
+}
+
+// Before: a 1e9 N push was passed on to the plant.
+TEST(SimConfigTest, PushesAreBounded) {
+  SimConfig c;
+  c.plant.urdf_path = "/x.urdf";
+  c.plant.pushes.push_back(ParsePush("t=1,fy=1e9"));
+  ASSERT_EQ(c.Validate().size(), 1u);
+  EXPECT_EQ(c.Validate()[0], "pushes[0] force |(0, 1e+09, 0)| = 1e+09 N must be <= 1000 N");
+  c.plant.pushes[0] = ParsePush("t=1,fx=600,fy=800");  // |f| = 1000 N: the bound itself
+  EXPECT_TRUE(c.Validate().empty());
+  c.plant.pushes[0] = ParsePush("t=1,fy=50,duration=60");
+  EXPECT_EQ(c.Validate()[0], "pushes[0].duration must be <= 10 s, got 60");
+  EXPECT_EQ(Parse({"--push", "t=1,fx=1e9", "--urdf", "/x.urdf"}, &c), 2);
+}
+
 TEST(SimConfigTest, ValidateNamesEachBadField) {
   SimConfig c;
   c.plant.urdf_path = "/x.urdf";
