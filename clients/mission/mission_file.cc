@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -14,6 +15,12 @@ namespace quadmpc::clients {
 namespace {
 
 int LineOf(const YAML::Node& node) { return node.Mark().line + 1; }
+
+std::string Number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
 
 [[noreturn]] void Fail(const std::string& source, int line, const std::string& field,
                        const std::string& message) {
@@ -51,19 +58,27 @@ void RequireNonNegative(const std::string& source, const std::string& field,
   }
 }
 
-/// Reads the key/value pairs of one map, rejecting keys outside `allowed`.
+/// Reads the key/value pairs of one map, rejecting keys outside `allowed` and keys given
+/// twice (yaml-cpp keeps both; the last would win). `handler(key, value, key_line)`.
 template <class Handler>
 void ForEachField(const std::string& source, const YAML::Node& map, const std::string& what,
                   const std::set<std::string>& allowed, Handler handler) {
   if (!map.IsMap()) Fail(source, LineOf(map), "", what + " must be a map of key: value");
+  std::map<std::string, int> seen;
   for (const auto& pair : map) {
     const std::string key = pair.first.Scalar();
+    const int line = LineOf(pair.first);
     if (allowed.count(key) == 0) {
       std::string choices;
       for (const auto& a : allowed) choices += (choices.empty() ? "" : ", ") + a;
-      Fail(source, LineOf(pair.first), key, "unknown key in " + what + " (known: " + choices + ")");
+      Fail(source, line, key, "unknown key in " + what + " (known: " + choices + ")");
     }
-    handler(key, pair.second);
+    if (const auto first = seen.find(key); first != seen.end()) {
+      Fail(source, line, key,
+           "duplicate key in " + what + " (first at line " + std::to_string(first->second) + ")");
+    }
+    seen[key] = line;
+    handler(key, pair.second, line);
   }
 }
 
@@ -75,7 +90,7 @@ MissionCommand ParseCommand(const std::string& source, const YAML::Node& node,
   MissionCommand command = previous;
   command.line = LineOf(node);
   bool has_t = false;
-  ForEachField(source, node, "a command", kKeys, [&](const std::string& key, const YAML::Node& v) {
+  ForEachField(source, node, "a command", kKeys, [&](const std::string& key, const YAML::Node& v, int) {
     if (key == "t") {
       command.t = ReadNumber(source, key, v);
       has_t = true;
@@ -115,7 +130,7 @@ MissionPush ParsePush(const std::string& source, const YAML::Node& node) {
   MissionPush push;
   push.line = LineOf(node);
   bool has_t = false;
-  ForEachField(source, node, "a push", kKeys, [&](const std::string& key, const YAML::Node& v) {
+  ForEachField(source, node, "a push", kKeys, [&](const std::string& key, const YAML::Node& v, int) {
     const double value = ReadNumber(source, key, v);
     if (key == "t") {
       push.t = value;
@@ -128,10 +143,20 @@ MissionPush ParsePush(const std::string& source, const YAML::Node& node) {
       push.fz = value;
     } else if (key == "duration") {
       if (value <= 0.0) Fail(source, LineOf(v), key, "must be > 0 s, got " + v.Scalar());
+      if (value > kMaxPushDuration) {
+        Fail(source, LineOf(v), key,
+             "must be <= " + Number(kMaxPushDuration) + " s, got " + v.Scalar());
+      }
       push.duration = value;
     }
   });
   if (!has_t) Fail(source, push.line, "t", "every push needs a time t (s)");
+  const double force = std::sqrt(push.fx * push.fx + push.fy * push.fy + push.fz * push.fz);
+  if (force > kMaxPushForce) {
+    Fail(source, push.line, "fx, fy, fz",
+         "|force| = " + Number(force) + " N must be <= " + Number(kMaxPushForce) +
+             " N (the simulator's bound)");
+  }
   return push;
 }
 
@@ -162,8 +187,9 @@ Mission ParseMission(const std::string& text, const std::string& source) {
   YAML::Node commands;
   YAML::Node pushes;
   bool has_duration = false;
+  int commands_line = 1;  // of the key; line 1 (the mission's map) when it is missing
   ForEachField(source, root, "the mission", kKeys, [&](const std::string& key,
-                                                        const YAML::Node& v) {
+                                                        const YAML::Node& v, int key_line) {
     if (key == "name") {
       mission.name = ReadString(source, key, v);
     } else if (key == "start_pose") {
@@ -177,16 +203,17 @@ Mission ParseMission(const std::string& text, const std::string& source) {
       has_duration = true;
     } else if (key == "commands") {
       commands = v;
+      commands_line = key_line;
     } else if (key == "pushes") {
       pushes = v;
     }
   });
   if (!has_duration) Fail(source, 1, "duration", "missing: the mission's length in s of sim time");
   if (!commands || commands.IsNull() || (commands.IsSequence() && commands.size() == 0)) {
-    Fail(source, commands ? LineOf(commands) : 1, "commands", "missing: at least one command");
+    Fail(source, commands_line, "commands", "missing: at least one command");
   }
   if (!commands.IsSequence()) {
-    Fail(source, LineOf(commands), "commands", "must be a list of {t: ..., ...} maps");
+    Fail(source, commands_line, "commands", "must be a list of {t: ..., ...} maps");
   }
   MissionCommand previous;
   for (const auto& node : commands) {
@@ -227,6 +254,10 @@ Mission ParseMission(const std::string& text, const std::string& source) {
 }
 
 Mission LoadMission(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw MissionError(path + ": is a directory, not a mission file");
+  }
   std::ifstream in(path);
   if (!in) throw MissionError(path + ": cannot read the mission file");
   std::stringstream text;

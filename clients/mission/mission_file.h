@@ -14,8 +14,10 @@
 //     - {t: 12.0, fx: 0, fy: 50, fz: 0, duration: 0.1}
 //
 // Command keys: t, mode, gait, vx, vy, yaw_rate (m/s, m/s, rad/s, heading frame),
-// height, step_height (m), gait_period (s). Unknown keys, wrong types, bad names and
-// out-of-order times are errors whose message starts with "FILE:LINE: field 'KEY': ".
+// height, step_height (m), gait_period (s). A push's |force| is at most kMaxPushForce N
+// and its duration at most kMaxPushDuration s (the simulator's bounds). Unknown or
+// duplicate keys, wrong types, bad names, values out of bounds and out-of-order times are
+// errors whose message starts with "FILE:LINE: field 'KEY': " (LINE >= 1).
 #pragma once
 
 #include <stdexcept>
@@ -25,6 +27,11 @@
 #include "idl/common.h"
 
 namespace quadmpc::clients {
+
+/// Bounds of a push, as quadmpc-sim's (sim/node/sim_config.h: kMaxPushForce,
+/// kMaxPushDuration), so a mission never hands the sim a push it refuses.
+inline constexpr double kMaxPushForce = 1000.0;   ///< N, |(fx, fy, fz)|
+inline constexpr double kMaxPushDuration = 10.0;  ///< s
 
 /// One command with every field resolved (carried over from the previous command).
 struct MissionCommand {

@@ -142,6 +142,51 @@ TEST(MissionFile, TimesMustIncreaseAndStayInsideTheMission) {
             std::string::npos);
 }
 
+// Before: duplicate keys were accepted, the last one winning.
+TEST(MissionFile, DuplicateKeysAreRefused) {
+  EXPECT_NE(ErrorOf("duration: 5\ncommands:\n  - {t: 0, vx: 0.2, vx: 0.5}\n")
+                .find("m.yaml:3: field 'vx': duplicate key in a command (first at line 3)"),
+            std::string::npos)
+      << ErrorOf("duration: 5\ncommands:\n  - {t: 0, vx: 0.2, vx: 0.5}\n");
+  EXPECT_NE(ErrorOf("duration: 5\nduration: 20\ncommands:\n  - {t: 0}\n")
+                .find("m.yaml:2: field 'duration': duplicate key in the mission (first at line 1)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("duration: 5\ncommands:\n  - {t: 0}\npushes:\n  - t: 1\n    fy: 5\n    fy: 50\n")
+                .find("m.yaml:7: field 'fy': duplicate key in a push (first at line 6)"),
+            std::string::npos);
+}
+
+// Before: a 1e9 N push was passed on to the sim (--print-sim-args).
+TEST(MissionFile, PushesAreBounded) {
+  const std::string huge = "duration: 10\ncommands:\n  - {t: 0}\npushes:\n  - {t: 5, fy: 1.0e9}\n";
+  EXPECT_NE(ErrorOf(huge).find("m.yaml:5: field 'fx, fy, fz': |force| = 1e+09 N must be <= 1000 N"),
+            std::string::npos)
+      << ErrorOf(huge);
+  EXPECT_EQ(ErrorOf("duration: 10\ncommands:\n  - {t: 0}\npushes:\n  - {t: 5, fx: 600, fy: 800}\n"), "");
+  EXPECT_NE(ErrorOf("duration: 10\ncommands:\n  - {t: 0}\npushes:\n  - {t: 5, fy: 5, duration: 60}\n")
+                .find("m.yaml:5: field 'duration': must be <= 10 s, got 60"),
+            std::string::npos);
+}
+
+// Before: a file without "commands" reported line 0.
+TEST(MissionFile, EveryErrorHasALine) {
+  EXPECT_EQ(ErrorOf("name: x\nduration: 3\n"), "m.yaml:1: field 'commands': missing: at least one command");
+  EXPECT_EQ(ErrorOf("name: x\nduration: 3\ncommands:\n"),
+            "m.yaml:3: field 'commands': missing: at least one command");
+  EXPECT_EQ(ErrorOf("duration: 3\ncommands: 5\n"),
+            "m.yaml:2: field 'commands': must be a list of {t: ..., ...} maps");
+}
+
+TEST(MissionFile, ADirectoryIsRefused) {
+  try {
+    LoadMission(QUADMPC_SOURCE_DIR "/missions");
+    FAIL() << "a directory was accepted";
+  } catch (const MissionError& e) {
+    EXPECT_NE(std::string(e.what()).find("missions: is a directory, not a mission file"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(MissionFile, InvalidYamlNamesTheLine) {
   const std::string e = ErrorOf("duration: 5\ncommands:\n  - {t: 0, mode: stand\n");
   EXPECT_NE(e.find("m.yaml:"), std::string::npos) << e;

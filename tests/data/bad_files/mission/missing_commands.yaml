@@ -1,0 +1,3 @@
+name: missing_commands
+duration: 10.0
+commands:
