@@ -18,3 +18,5 @@ if(QUADMPC_WITH_DDS)
   quadmpc_add_subdirectory_if_present(interop)
   quadmpc_add_subdirectory_if_present(closed_loop)
 endif()
+# After the programs' folders: it runs whichever of them are built.
+quadmpc_add_subdirectory_if_present(faults)
