@@ -42,14 +42,14 @@ gait:
   touchdown_velocity: 0.25    # downward foot speed at touchdown, m/s
   max_reach_down: 0.08        # a late foot reaches at most this below its foothold, m
 
-gains:
+gains:                        # kp in [0, 1000], kd in [0, 100]: what the motors accept
   swing_kp: [40, 40, 40]      # N m/rad
   swing_kd: [1.5, 1.5, 1.5]   # N m s/rad
   stance_kd: [0.5, 0.5, 0.5]
   stand_kp: [80, 80, 80]
   stand_kd: [2.5, 2.5, 2.5]
   damp_kd: 2.0
-  torque_limit: 33.5          # N m, |tau_ff| clamp
+  torque_limit: 33.5          # N m, |tau_ff| clamp, at most the URDF's smallest joint effort
   touchdown_force_ramp: 0.01  # s, a foot that touches down takes its planned force over this long
   leg_gravity_compensation: true   # legs carry their own weight (tau_ff += g(q))
 

@@ -188,7 +188,7 @@ MatrixFile ReadMatrixMarket(const fs::path& path, Values values, MemoryBudget* b
   const double per_entry = coordinate ? 6.0 : 2.0;
   const long can_hold = static_cast<long>(std::min<double>(static_cast<double>(count), rest / per_entry + 1.0));
   budget->Charge(100.0 * static_cast<double>(can_hold), m.name, line,
-                 std::to_string(can_hold) + (coordinate ? " entries" : " values"));
+                 "reading " + std::to_string(can_hold) + (coordinate ? " entries" : " values"));
   m.entries.reserve(static_cast<std::size_t>(can_hold));
   auto check_value = [&](double v, long i, long j, const std::string& token) {
     if (std::isnan(v) || (values == Values::kFinite && std::isinf(v))) {
