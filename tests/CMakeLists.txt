@@ -17,5 +17,6 @@ if(QUADMPC_WITH_DDS)
   quadmpc_add_subdirectory_if_present(clients)
   quadmpc_add_subdirectory_if_present(interop)
   quadmpc_add_subdirectory_if_present(closed_loop)
-  add_subdirectory(faults)
 endif()
+# After the programs' folders: it runs whichever of them are built.
+add_subdirectory(faults)

@@ -1,5 +1,26 @@
-# Fault tests (label faults): the real sim, service and mission runner with a hostile or
-# broken input, each asserting the safe outcome and the counter that shows it.
+# Fault tests (label faults): bad files, and the real sim, service and mission runner
+# with a hostile or broken input, each asserting the safe outcome and the counter that
+# shows it.
+
+# Bad files (tests/data/bad_files): each file-reading program refuses each one with exit
+# code 2 and a message naming file, line and field; none aborts or runs on.
+find_program(QUADMPC_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(QUADMPC_DEBIAN_PYTHON AND TARGET quadmpc-qp)
+  set(bad_files_args --data ${PROJECT_SOURCE_DIR}/tests/data/bad_files --qp $<TARGET_FILE:quadmpc-qp>)
+  set(bad_files_programs quadmpc-qp)
+  foreach(program service sim mission)
+    if(TARGET quadmpc-${program})
+      list(APPEND bad_files_args --${program} $<TARGET_FILE:quadmpc-${program}>)
+      list(APPEND bad_files_programs quadmpc-${program})
+    endif()
+  endforeach()
+  add_test(NAME faults.bad_files
+    COMMAND ${QUADMPC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_files_test.py ${bad_files_args}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(faults.bad_files PROPERTIES LABELS "faults;unit" TIMEOUT 300)
+endif()
+
+# Corrupted states from a second writer mid-trot (needs the three programs).
 if(NOT TARGET quadmpc-service OR NOT TARGET quadmpc-sim OR NOT TARGET quadmpc-mission)
   message(STATUS "fault tests skipped: need quadmpc-service, quadmpc-sim and quadmpc-mission")
   return()
