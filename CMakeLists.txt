@@ -20,6 +20,14 @@ option(QUADMPC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 include(cmake/QuadmpcCompiler.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# GCC 12 warns inside its own AVX-512 intrinsics wherever Eigen inlines its packet math
+# (GCC bugs 105593 and 106247): cmake/gcc12_intrinsics_warnings.h turns those warnings
+# off for the intrinsics headers only, in every translation unit that uses Eigen.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set_property(TARGET Eigen3::Eigen APPEND PROPERTY INTERFACE_COMPILE_OPTIONS
+    "$<$<COMPILE_LANGUAGE:CXX>:SHELL:-include ${PROJECT_SOURCE_DIR}/cmake/gcc12_intrinsics_warnings.h>")
+endif()
 
 if(QUADMPC_BUILD_TESTS)
   enable_testing()

@@ -583,7 +583,9 @@ TEST(RiccatiIpmTest, HessianScaledInitialMultipliersGiveTheSameSolutionInFewerIt
     scaled_iterations += c.first;
     unit_iterations += c.other;
     EXPECT_LE(c.first, c.other + 2) << c.what;
-    if (c.variant == 0) EXPECT_LT(c.first, c.other) << c.what;
+    if (c.variant == 0) {
+      EXPECT_LT(c.first, c.other) << c.what;
+    }
   }
   EXPECT_LT(scaled_iterations, unit_iterations);
   RiccatiIpmSettings random_unit = TightIpm();
@@ -706,7 +708,9 @@ TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
         }
       }
       EXPECT_LT(shifted_iterations, cold_iterations) << N << " " << variant;
-      if (variant == 0) EXPECT_LE(shifted_iterations, unshifted_iterations) << N;
+      if (variant == 0) {
+        EXPECT_LE(shifted_iterations, unshifted_iterations) << N;
+      }
     }
   }
 }
