@@ -11,8 +11,11 @@ function(quadmpc_add_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  # NO_PRETTY_VALUES: a parameterised test is named by its suite's name generator
+  # (INSTANTIATE_TEST_SUITE_P's 4th argument, or the index), not by the parameter's bytes.
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    NO_PRETTY_VALUES
     PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
     DISCOVERY_TIMEOUT 60)
   # gtest_discover_tests splits a list in PROPERTIES, so only the first of several labels

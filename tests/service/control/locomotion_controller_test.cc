@@ -250,7 +250,10 @@ TEST_P(StanceTorque, MatchesVirtualWorkPlusLegGravity) {
   EXPECT_NEAR(fz, c.mass() * 9.81, 0.15 * c.mass() * 9.81);
 }
 
-INSTANTIATE_TEST_SUITE_P(LocomotionController, StanceTorque, ::testing::Bool());
+INSTANTIATE_TEST_SUITE_P(LocomotionController, StanceTorque, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& info) {
+                           return info.param ? "WithLegGravity" : "WithoutLegGravity";
+                         });
 
 // A foot that touches down takes its planned force over gains.touchdown_force_ramp: the
 // same states through a controller without the ramp give the plan, and the ramped force is

@@ -133,7 +133,10 @@ INSTANTIATE_TEST_SUITE_P(
                       KktCase{40, 40, 1e8, 0.3, 0.0, 8, 1.0},    // ill-conditioned
                       KktCase{60, 100, 1e3, 0.05, 0.05, 0, 1.0}, // MPC-like shape
                       KktCase{120, 200, 1e5, 0.03, 0.05, 10, 0.5},
-                      KktCase{25, 80, 1e2, 1.0, 0.0, 20, 1.0})); // m ≫ n, many duplicates
+                      KktCase{25, 80, 1e2, 1.0, 0.0, 20, 1.0}),  // m ≫ n, many duplicates
+    [](const ::testing::TestParamInfo<KktCase>& info) {  // n and m tell the cases apart
+      return "n" + std::to_string(info.param.n) + "_m" + std::to_string(info.param.m);
+    });
 
 TEST(DualActiveSetTest, DuplicateEqualityRowsAndActiveBounds) {
   // x0 + x1 = 1 twice (dependent but consistent), x0 ≤ 0.1 active; min ½‖x − (1, 1)‖².
