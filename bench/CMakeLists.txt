@@ -15,3 +15,8 @@ foreach(dir ${bench_modules})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Every benchmark program (./quadmpc bench builds this target).
+get_property(benches GLOBAL PROPERTY QUADMPC_BENCHES)
+add_custom_target(quadmpc-benches)
+add_dependencies(quadmpc-benches ${benches})

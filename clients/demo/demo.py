@@ -25,10 +25,12 @@ sys.path.insert(0, HERE)
 
 import dds_domain  # noqa: E402
 
+# The programs the demo runs: their folder in the build tree (build/<subdir>/<name>, as
+# ./quadmpc knows them) and what they are.
 PROGRAMS = {
-    "quadmpc-sim": "the Simbody A1 simulator (sim/node, issue 5)",
-    "quadmpc-service": "the MPC controller service (service/node, issue 6)",
-    "quadmpc-mission": "the mission runner (clients/mission, issue 6)",
+    "quadmpc-sim": ("sim/node", "the Simbody A1 simulator"),
+    "quadmpc-service": ("service/node", "the MPC controller service"),
+    "quadmpc-mission": ("clients/mission", "the mission runner"),
 }
 
 
@@ -36,15 +38,16 @@ def say(text):
     print(f"[demo] {text}", file=sys.stderr, flush=True)
 
 
+def program_path(build, name):
+    """Where `name` is built: build/<subdir>/<name>. Never searched for, since build/ may
+    also hold other trees (the presets' build/debug, build/portable, build/core)."""
+    return os.path.join(build, PROGRAMS[name][0], name)
+
+
 def find_program(build, name):
-    """The built executable `name` under `build` (as ./quadmpc finds it), or None."""
-    for dirpath, dirnames, filenames in os.walk(build):
-        dirnames[:] = [d for d in dirnames if d != "CMakeFiles"]
-        if name in filenames:
-            path = os.path.join(dirpath, name)
-            if os.access(path, os.X_OK) and os.path.isfile(path):
-                return path
-    return None
+    """The built executable `name` in `build`, or None."""
+    path = program_path(build, name)
+    return path if os.path.isfile(path) and os.access(path, os.X_OK) else None
 
 
 _libc = None
@@ -238,9 +241,9 @@ def main():
     needed = ["quadmpc-mission"] if args.fake_robot else list(PROGRAMS)
     missing = [n for n in needed if not found[n]]
     if missing:
-        say("the demo cannot run yet: these programs are not built in " + args.build + ":")
+        say("the demo cannot run: these programs are not built in " + args.build + ":")
         for name in missing:
-            say(f"  {name}: {PROGRAMS[name]}")
+            say(f"  {name} ({PROGRAMS[name][1]}): expected at {program_path(args.build, name)}")
         for name in PROGRAMS:
             if found[name]:
                 say(f"  ({name} is there: {found[name]})")

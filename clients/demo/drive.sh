@@ -13,9 +13,8 @@ START_POSE=lying
 if [ "${1:-}" = "--start-pose" ]; then START_POSE=${2:?--start-pose needs lying or standing}; shift 2; fi
 
 say() { printf '[drive] %s\n' "$*" >&2; }
-find_bin() {
-  find "$BUILD" -type f -name "$1" -perm -u+x -not -path '*/CMakeFiles/*' 2>/dev/null | head -n 1
-}
+# The program's place in the build tree, as ./quadmpc knows it.
+program() { QUADMPC_BUILD_DIR="$BUILD" "$ROOT/quadmpc" path "$1"; }
 
 if [ ! -t 0 ] || [ ! -t 1 ]; then
   say "drive needs a terminal for the keyboard teleop (stdin/stdout are not one)."
@@ -23,12 +22,12 @@ if [ ! -t 0 ] || [ ! -t 1 ]; then
   exit 2
 fi
 missing=()
-SIM=$(find_bin quadmpc-sim); SERVICE=$(find_bin quadmpc-service); TELEOP=$(find_bin quadmpc-teleop)
-[ -n "$SIM" ] || missing+=("quadmpc-sim (the simulator, issue 5)")
-[ -n "$SERVICE" ] || missing+=("quadmpc-service (the controller, issue 6)")
-[ -n "$TELEOP" ] || missing+=("quadmpc-teleop (issue 7)")
+SIM=$(program quadmpc-sim); SERVICE=$(program quadmpc-service); TELEOP=$(program quadmpc-teleop)
+[ -x "$SIM" ] || missing+=("quadmpc-sim (the simulator): $SIM")
+[ -x "$SERVICE" ] || missing+=("quadmpc-service (the controller): $SERVICE")
+[ -x "$TELEOP" ] || missing+=("quadmpc-teleop (the keyboard teleop): $TELEOP")
 if [ ${#missing[@]} -gt 0 ]; then
-  say "cannot drive yet; not built in $BUILD:"
+  say "cannot drive: not built in $BUILD:"
   for m in "${missing[@]}"; do say "  $m"; done
   exit 3
 fi

@@ -36,3 +36,18 @@ if(QUADMPC_DEBIAN_PYTHON)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(demo_front_end PROPERTIES LABELS loopback TIMEOUT 300)
 endif()
+
+# ./quadmpc and demo.py find each program at its place in the build tree.
+if(QUADMPC_DEBIAN_PYTHON)
+  set(program_paths)
+  foreach(program quadmpc-sim quadmpc-service quadmpc-mission quadmpc-teleop quadmpc-qp)
+    if(TARGET ${program})
+      list(APPEND program_paths ${program}=$<TARGET_FILE:${program}>)
+    endif()
+  endforeach()
+  add_test(NAME program_paths
+    COMMAND ${QUADMPC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/program_paths_test.py
+            ${PROJECT_BINARY_DIR} ${program_paths}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(program_paths PROPERTIES LABELS unit TIMEOUT 60)
+endif()

@@ -30,15 +30,15 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "clients", "demo"))
 import dds_domain  # noqa: E402
+import demo  # noqa: E402
 MISSION = os.path.join(ROOT, "missions", "test_stand_hold.yaml")
 
 
 def find(build, name):
-    for dirpath, dirnames, filenames in os.walk(build):
-        dirnames[:] = [d for d in dirnames if d != "CMakeFiles"]
-        if name in filenames:
-            return os.path.join(dirpath, name)
-    sys.exit(f"FAIL: {name} not found under {build}")
+    path = demo.find_program(build, name)  # at its place in the build tree, as the demo runs it
+    if path is None:
+        sys.exit(f"FAIL: {name} is not built (expected at {demo.program_path(build, name)})")
+    return path
 
 
 def start_sim(sim_bin, dds, logs, name):
