@@ -70,6 +70,7 @@ class Children:
     def __init__(self):
         self.procs = []  # (name, Popen, log file)
         self.pgid = None
+        self.log_paths = {}  # name -> its log file's path
 
     def start(self, name, argv, log_path, stdout_pipe=False):
         log = open(log_path, "w")
@@ -91,6 +92,7 @@ class Children:
         if self.pgid is None:
             self.pgid = proc.pid
         self.procs.append((name, proc, log))
+        self.log_paths[name] = log_path
         return proc
 
     def stop(self, timeout=5.0):
@@ -141,10 +143,16 @@ def load_mission(path):
         return yaml.safe_load(f) or {}
 
 
+def shown_gait(mode, gait):
+    """The gait as the tables show it: only locomotion walks a gait (a stand or sit command
+    still carries the last gait sent, which the controller does not use)."""
+    return gait if mode == "locomotion" else "-"
+
+
 def progress_line(p):
     cmd = f"cmd vx {p.get('cmd_vx', 0):+.2f} vy {p.get('cmd_vy', 0):+.2f} yaw {p.get('cmd_yaw_rate', 0):+.2f}"
     return (f"t {p.get('t', 0):6.2f} / {p.get('duration', 0):.1f} s | mode {p.get('mode', '?'):<10} "
-            f"gait {p.get('gait', '?'):<6} | {cmd} | speed {p.get('speed', 0):4.2f} m/s "
+            f"gait {shown_gait(p.get('mode'), p.get('gait', '?')):<6} | {cmd} | speed {p.get('speed', 0):4.2f} m/s "
             f"height {p.get('height', 0):.3f} m | {p.get('state', '?')}"
             + (" | FELL" if p.get("fell") else ""))
 
@@ -205,7 +213,8 @@ def segments_table(s, out=sys.stdout):
             v = g.get(key)
             return "-" if v is None else f"{v:+.2f}"
         h = g.get("mean_height")
-        print(f"  {g['t_start']:5.1f}-{g['t_end']:<5.1f}  {g['mode']:<10} {g['gait']:<6} {g['cmd_vx']:+6.2f} "
+        print(f"  {g['t_start']:5.1f}-{g['t_end']:<5.1f}  {g['mode']:<10} {shown_gait(g['mode'], g['gait']):<6} "
+              f"{g['cmd_vx']:+6.2f} "
               f"{m('mean_vx'):>6} {g['cmd_vy']:+6.2f} {m('mean_vy'):>6} {g['cmd_yaw_rate']:+7.2f} "
               f"{m('mean_yaw_rate'):>6} {('-' if h is None else f'{h:.3f}'):>6}", file=out)
 
@@ -233,6 +242,11 @@ def main():
     parser.add_argument("--build", default=os.path.join(ROOT, "build"), help="build directory (./quadmpc passes it)")
     parser.add_argument("--fake-robot", help=argparse.SUPPRESS)  # tests only: a stand-in for sim + service
     args = parser.parse_args()
+    # The programs run in the repository root, so every path they get is absolute.
+    args.mission = os.path.abspath(args.mission)
+    args.build = os.path.abspath(args.build)
+    if args.fake_robot:
+        args.fake_robot = os.path.abspath(args.fake_robot)
 
     if not os.path.isfile(args.mission):
         say(f"mission file {args.mission} not found")
@@ -361,7 +375,7 @@ def main():
                 if tty:
                     print("", flush=True)
                 say(f"{name} exited early with status {code}; the end of its log:")
-                sys.stderr.write(tail(os.path.join(logs, name + ".log")))
+                sys.stderr.write(tail(children.log_paths[name]))
                 break
             if exited:
                 mission_code = runner.wait()

@@ -57,9 +57,9 @@ def run_point(args, kind, value, text):
     cmd = [sys.executable, os.path.join(HERE, "demo.py"), "--mission", mission, "--out", out, "--no-plots"]
     if args.build:
         cmd += ["--build", args.build]
-    for flag in ("formulation", "solver", "config"):
-        if getattr(args, flag):
-            cmd += [f"--{flag}", getattr(args, flag)]
+    for flag in ("formulation", "solver", "config", "domain", "fake_robot"):
+        if getattr(args, flag) is not None:
+            cmd += ["--" + flag.replace("_", "-"), str(getattr(args, flag))]
     proc = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     summary_path = os.path.join(out, "summary.json")
     if not os.path.isfile(summary_path):
@@ -96,6 +96,9 @@ def main():
     p.add_argument("--formulation")
     p.add_argument("--solver")
     p.add_argument("--config", help="controller settings YAML for the service")
+    p.add_argument("--domain", type=int,
+                   help="DDS domain for every run (default: each run takes a random free one)")
+    p.add_argument("--fake-robot", help=argparse.SUPPRESS)  # tests only: demo.py's stand-in robot
     args = p.parse_args()
     try:
         speeds = [float(x) for x in args.speeds.split(",") if x.strip()]
@@ -104,6 +107,10 @@ def main():
         p.error(f"--speeds/--pushes must be comma-separated numbers: {e}")
     if args.push_duration <= 0:
         p.error("--push-duration must be > 0")
+    # demo.py runs in the repository root: every path it gets is absolute.
+    for path in ("out", "build", "config", "fake_robot"):
+        if getattr(args, path):
+            setattr(args, path, os.path.abspath(getattr(args, path)))
     os.makedirs(args.out, exist_ok=True)
 
     points = [("speed", v, speed_mission(v)) for v in speeds]

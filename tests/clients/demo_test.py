@@ -1,12 +1,16 @@
 #!/usr/bin/python3
 """The demo front end (clients/demo/demo.py) end to end, with the fake robot standing in
 for quadmpc-sim + quadmpc-service: outputs written, every child process gone afterwards
-(also after Ctrl-C), and a plain message when programs are missing.
+(also after Ctrl-C), a plain message when programs are missing, relative paths from
+another directory, the log of a program that dies at start, the per-command table, and
+the sweep (clients/demo/sweep.py) on the domain it is given.
 
     demo_test.py BUILD_DIR FAKE_ROBOT
 """
+import io
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -18,6 +22,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "clients", "demo"))
 import dds_domain  # noqa: E402
+import demo  # noqa: E402
 DEMO = os.path.join(ROOT, "clients", "demo", "demo.py")
 BUILD = FAKE = None
 
@@ -91,6 +96,75 @@ class DemoTest(unittest.TestCase):
                 self.assertIn(name, proc.stderr)
             self.assertIn("nothing was started", proc.stderr)
 
+    def test_relative_paths_from_another_directory(self):
+        # The programs run in the repository root; a mission and an output directory given
+        # relative to where the demo was started must still be found there.
+        claim = dds_domain.claim_domain()  # held until the test ends
+        with tempfile.TemporaryDirectory() as cwd:
+            shutil.copy(os.path.join(ROOT, "missions", "test_trot_forward.yaml"), os.path.join(cwd, "mine.yaml"))
+            proc = subprocess.run(["/usr/bin/python3", DEMO, "--build", BUILD, "--fake-robot", FAKE,
+                                   "--mission", "mine.yaml", "--out", "out", "--duration", "2", "--no-plots",
+                                   "--domain", str(claim.domain)],
+                                  cwd=cwd, capture_output=True, text=True, timeout=120)
+            self.assertEqual(proc.returncode, 0, proc.stdout + proc.stderr)
+            summary = json.load(open(os.path.join(cwd, "out", "summary.json")))
+            self.assertAlmostEqual(summary["mission_duration_s"], 2.0)
+
+    def test_a_program_that_dies_at_start_shows_its_log(self):
+        # A build tree whose service fails at start (and whose sim just waits): the demo
+        # names the program and shows the end of its own log, logs/service.log.
+        claim = dds_domain.claim_domain()  # held until the test ends
+        with tempfile.TemporaryDirectory() as tmp:
+            build, out = os.path.join(tmp, "build"), os.path.join(tmp, "out")
+            stubs = {"quadmpc-service": "echo 'stub service: no settings file' >&2; exit 7",
+                     "quadmpc-sim": f"exec sleep {300 + claim.domain}"}  # a command line of its own
+            for name, body in stubs.items():
+                path = demo.program_path(build, name)
+                os.makedirs(os.path.dirname(path))
+                with open(path, "w") as f:
+                    f.write("#!/bin/sh\n" + body + "\n")
+                os.chmod(path, 0o755)
+            mission_bin = demo.program_path(build, "quadmpc-mission")
+            os.makedirs(os.path.dirname(mission_bin))
+            os.symlink(demo.program_path(BUILD, "quadmpc-mission"), mission_bin)
+            proc = subprocess.run(["/usr/bin/python3", DEMO, "--build", build, "--out", out, "--no-plots",
+                                   "--domain", str(claim.domain)],
+                                  capture_output=True, text=True, timeout=120)
+            self.assertNotEqual(proc.returncode, 0)
+            self.assertIn("quadmpc-service exited early with status 7", proc.stderr)
+            self.assertIn("stub service: no settings file", proc.stderr)
+            self.assertIn("no settings file", open(os.path.join(out, "logs", "service.log")).read())
+            time.sleep(0.2)
+            self.assertEqual(processes_with(f"sleep {300 + claim.domain}"), [], "sim stub left behind")
+
+    def test_gait_shown_only_for_locomotion(self):
+        # A stand or sit command still carries the last gait sent; the tables show "-" there.
+        def segment(mode, gait):
+            return {"t_start": 0.0, "t_end": 1.0, "mode": mode, "gait": gait, "cmd_vx": 0.0, "cmd_vy": 0.0,
+                    "cmd_yaw_rate": 0.0, "mean_vx": 0.0, "mean_vy": 0.0, "mean_yaw_rate": 0.0,
+                    "mean_height": 0.28}
+        text = io.StringIO()
+        demo.segments_table({"segments": [segment("stand", "trot"), segment("locomotion", "bound"),
+                                          segment("sit", "trot")]}, out=text)
+        rows = [line.split() for line in text.getvalue().splitlines() if line.startswith("    0.0")]
+        self.assertEqual([(r[1], r[2]) for r in rows], [("stand", "-"), ("locomotion", "bound"), ("sit", "-")])
+        self.assertIn("gait -", demo.progress_line({"mode": "sit", "gait": "trot"}))
+        self.assertIn("gait trot", demo.progress_line({"mode": "locomotion", "gait": "trot"}))
+
+    def test_sweep_runs_on_the_domain_given(self):
+        claim = dds_domain.claim_domain()  # held until the test ends
+        with tempfile.TemporaryDirectory() as out:
+            proc = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "clients", "demo", "sweep.py"),
+                                   "--build", BUILD, "--fake-robot", FAKE, "--speeds", "0.5", "--pushes", "",
+                                   "--domain", str(claim.domain), "--out", out],
+                                  capture_output=True, text=True, timeout=120)
+            self.assertEqual(proc.returncode, 0, proc.stdout + proc.stderr)
+            self.assertEqual([(r["kind"], r["value"]) for r in json.load(open(os.path.join(out, "sweep.json")))],
+                             [("speed", 0.5)])
+            # The runner's command line, first line of its log.
+            first = open(os.path.join(out, "speed_0.5", "logs", "mission.log")).readline()
+            self.assertIn(f"--domain {claim.domain} ", first)
+
     def test_drive_without_a_terminal_says_so(self):
         proc = subprocess.run([os.path.join(ROOT, "clients", "demo", "drive.sh"), BUILD],
                               stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=30)
@@ -99,5 +173,5 @@ class DemoTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    BUILD, FAKE = sys.argv[1], sys.argv[2]
+    BUILD, FAKE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])  # some tests run elsewhere
     unittest.main(argv=sys.argv[:1], verbosity=2)
