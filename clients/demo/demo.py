@@ -26,10 +26,12 @@ sys.path.insert(0, HERE)
 
 import dds_domain  # noqa: E402
 
+# The programs the demo runs: their folder in the build tree (build/<subdir>/<name>, as
+# ./quadmpc knows them) and what they are.
 PROGRAMS = {
-    "quadmpc-sim": "the Simbody A1 simulator (sim/node, issue 5)",
-    "quadmpc-service": "the MPC controller service (service/node, issue 6)",
-    "quadmpc-mission": "the mission runner (clients/mission, issue 6)",
+    "quadmpc-sim": ("sim/node", "the Simbody A1 simulator"),
+    "quadmpc-service": ("service/node", "the MPC controller service"),
+    "quadmpc-mission": ("clients/mission", "the mission runner"),
 }
 
 
@@ -37,15 +39,16 @@ def say(text):
     print(f"[demo] {text}", file=sys.stderr, flush=True)
 
 
+def program_path(build, name):
+    """Where `name` is built: build/<subdir>/<name>. Never searched for, since build/ may
+    also hold other trees (the presets' build/debug, build/portable, build/core)."""
+    return os.path.join(build, PROGRAMS[name][0], name)
+
+
 def find_program(build, name):
-    """The built executable `name` under `build` (as ./quadmpc finds it), or None."""
-    for dirpath, dirnames, filenames in os.walk(build):
-        dirnames[:] = [d for d in dirnames if d != "CMakeFiles"]
-        if name in filenames:
-            path = os.path.join(dirpath, name)
-            if os.access(path, os.X_OK) and os.path.isfile(path):
-                return path
-    return None
+    """The built executable `name` in `build`, or None."""
+    path = program_path(build, name)
+    return path if os.path.isfile(path) and os.access(path, os.X_OK) else None
 
 
 _libc = None
@@ -68,6 +71,7 @@ class Children:
     def __init__(self):
         self.procs = []  # (name, Popen, log file)
         self.pgid = None
+        self.log_paths = {}  # name -> its log file's path
 
     def start(self, name, argv, log_path, stdout_pipe=False):
         log = open(log_path, "w")
@@ -89,6 +93,7 @@ class Children:
         if self.pgid is None:
             self.pgid = proc.pid
         self.procs.append((name, proc, log))
+        self.log_paths[name] = log_path
         return proc
 
     def stop(self, timeout=5.0):
@@ -170,10 +175,16 @@ def load_mission(path):
         return yaml.safe_load(f) or {}
 
 
+def shown_gait(mode, gait):
+    """The gait as the tables show it: only locomotion walks a gait (a stand or sit command
+    still carries the last gait sent, which the controller does not use)."""
+    return gait if mode == "locomotion" else "-"
+
+
 def progress_line(p):
     cmd = f"cmd vx {p.get('cmd_vx', 0):+.2f} vy {p.get('cmd_vy', 0):+.2f} yaw {p.get('cmd_yaw_rate', 0):+.2f}"
     return (f"t {p.get('t', 0):6.2f} / {p.get('duration', 0):.1f} s | mode {p.get('mode', '?'):<10} "
-            f"gait {p.get('gait', '?'):<6} | {cmd} | speed {p.get('speed', 0):4.2f} m/s "
+            f"gait {shown_gait(p.get('mode'), p.get('gait', '?')):<6} | {cmd} | speed {p.get('speed', 0):4.2f} m/s "
             f"height {p.get('height', 0):.3f} m | {p.get('state', '?')}"
             + (" | FELL" if p.get("fell") else ""))
 
@@ -261,7 +272,8 @@ def segments_table(s, out=sys.stdout):
             v = g.get(key)
             return "-" if v is None else f"{v:+.2f}"
         h = g.get("mean_height")
-        print(f"  {g['t_start']:5.1f}-{g['t_end']:<5.1f}  {g['mode']:<10} {g['gait']:<6} {g['cmd_vx']:+6.2f} "
+        print(f"  {g['t_start']:5.1f}-{g['t_end']:<5.1f}  {g['mode']:<10} {shown_gait(g['mode'], g['gait']):<6} "
+              f"{g['cmd_vx']:+6.2f} "
               f"{m('mean_vx'):>6} {g['cmd_vy']:+6.2f} {m('mean_vy'):>6} {g['cmd_yaw_rate']:+7.2f} "
               f"{m('mean_yaw_rate'):>6} {('-' if h is None else f'{h:.3f}'):>6}", file=out)
 
@@ -298,6 +310,11 @@ def main():
     # the sim waits for as well before it steps.
     parser.add_argument("--extra-state-readers", type=int, default=0, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    # The programs run in the repository root, so every path they get is absolute.
+    args.mission = os.path.abspath(args.mission)
+    args.build = os.path.abspath(args.build)
+    if args.fake_robot:
+        args.fake_robot = os.path.abspath(args.fake_robot)
 
     if not os.path.isfile(args.mission):
         say(f"mission file {args.mission} not found")
@@ -306,9 +323,9 @@ def main():
     needed = ["quadmpc-mission"] if args.fake_robot else list(PROGRAMS)
     missing = [n for n in needed if not found[n]]
     if missing:
-        say("the demo cannot run yet: these programs are not built in " + args.build + ":")
+        say("the demo cannot run: these programs are not built in " + args.build + ":")
         for name in missing:
-            say(f"  {name}: {PROGRAMS[name]}")
+            say(f"  {name} ({PROGRAMS[name][1]}): expected at {program_path(args.build, name)}")
         for name in PROGRAMS:
             if found[name]:
                 say(f"  ({name} is there: {found[name]})")
@@ -435,7 +452,7 @@ def main():
                 if tty:
                     print("", flush=True)
                 say(f"{name} exited early with status {code}; the end of its log:")
-                sys.stderr.write(tail(os.path.join(logs, name + ".log")))
+                sys.stderr.write(tail(children.log_paths[name]))
                 break
             if exited:
                 mission_code = runner.wait()
