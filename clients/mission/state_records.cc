@@ -7,6 +7,13 @@ namespace {
 /// How far ahead of the newest state an answer may be kept (a recorder lags at most the
 /// keep-all history it reads from).
 constexpr std::uint64_t kEarlyWindow = 5000;
+
+/// The first answer wins (a stale-damp status repeats a state_seq later).
+template <class T>
+void KeepFirst(const T& answer, bool* has, T* value) {
+  if (!*has) *value = answer;
+  *has = true;
+}
 }  // namespace
 
 void StateRecords::AddState(const msg::RobotState& state, double written) {
@@ -61,23 +68,19 @@ StateRecords::Early* StateRecords::EarlyFor(std::uint64_t seq, double stamp) {
 
 void StateRecords::AddStatus(const msg::ControllerStatus& status) {
   if (StateRecord* r = Find(status.state_seq(), status.stamp())) {
-    if (!r->has_status) r->status = status;
-    r->has_status = true;
+    KeepFirst(status, &r->has_status, &r->status);
     newest_status_ = std::max(newest_status_, status.state_seq());
   } else if (Early* e = EarlyFor(status.state_seq(), status.stamp())) {
-    if (!e->has_status) e->status = status;
-    e->has_status = true;
+    KeepFirst(status, &e->has_status, &e->status);
   }
 }
 
 void StateRecords::AddForces(const msg::FootForces& forces) {
   if (StateRecord* r = Find(forces.state_seq(), forces.stamp())) {
-    if (!r->has_forces) r->forces = forces;
-    r->has_forces = true;
+    KeepFirst(forces, &r->has_forces, &r->forces);
     newest_forces_ = std::max(newest_forces_, forces.state_seq());
   } else if (Early* e = EarlyFor(forces.state_seq(), forces.stamp())) {
-    if (!e->has_forces) e->forces = forces;
-    e->has_forces = true;
+    KeepFirst(forces, &e->has_forces, &e->forces);
   }
 }
 
@@ -87,8 +90,7 @@ void StateRecords::AddCommand(std::uint64_t state_seq, double stamp, double writ
     r->has_command = true;
     newest_command_ = std::max(newest_command_, state_seq);
   } else if (Early* e = EarlyFor(state_seq, stamp)) {
-    if (!e->has_command) e->command_written = written;
-    e->has_command = true;
+    KeepFirst(written, &e->has_command, &e->command_written);
   }
 }
 
