@@ -142,6 +142,48 @@ TEST(ServiceLoopback, AnswersARepeatedStateAgainWithoutStepping) {
   EXPECT_FALSE(sim.Exchange(LyingState(1, 0.0), milliseconds(500)).has_value());
 }
 
+// The motor layer (sim, bridge) counts the JointCommands it refuses in RobotState: when
+// that count keeps rising our commands do not take effect, which is a fault, and after 25
+// in a row the controller damps.
+TEST(ServiceLoopback, CommandsTheMotorLayerRefusesAreAFaultThenDamp) {
+  FakeSim sim;
+  dds::Participant monitor(FakeSim::Options(), "service_loopback_monitor");
+  auto status_reader = monitor.MakeReader<msg::ControllerStatus>();
+  testing::ChildProcess service(
+      {QUADMPC_SERVICE_BINARY, "--domain", std::to_string(testing::TestDomainId()), "--profile",
+       "loopback", "--report-period", "0"},
+      testing::EnvironmentWith({}, {"QUADMPC_DDS_DROP_PERCENT"}),
+      ::testing::TempDir() + "service_loopback_refused.log");
+  ASSERT_TRUE(service.started());
+  ASSERT_TRUE(sim.WaitForService(milliseconds(20000))) << service.Output();
+  double kd_accepted = 0.0, kd_refused = 0.0;
+  for (std::uint64_t seq = 1; seq <= 60; ++seq) {
+    msg::RobotState state = LyingState(seq, 0.002 * static_cast<double>(seq));
+    state.rejected_commands(seq > 10 ? static_cast<uint32_t>(seq - 10) : 0);
+    const std::optional<msg::JointCommand> c = sim.Exchange(state, milliseconds(20000));
+    ASSERT_TRUE(c.has_value()) << "no answer to state " << seq << "\n" << service.Output();
+    double& kd = seq <= 10 ? kd_accepted : kd_refused;
+    for (double k : c->kd()) kd = std::max(kd, k);
+  }
+  EXPECT_EQ(kd_accepted, 0.0) << "passive while the commands are accepted";
+  EXPECT_GT(kd_refused, 0.0) << "damping once the motor layer kept refusing";
+  msg::ControllerStatus status, latest;
+  bool any = false;
+  const auto deadline = std::chrono::steady_clock::now() + milliseconds(5000);
+  while (std::chrono::steady_clock::now() < deadline && !(any && latest.state_seq() == 60)) {
+    while (status_reader.Take(&status)) {
+      latest = status;
+      any = true;
+    }
+    status_reader.WaitForData(milliseconds(10));
+  }
+  ASSERT_TRUE(any) << service.Output();
+  EXPECT_EQ(latest.fault(), msg::FAULT_COMMANDS_REFUSED);
+  EXPECT_GE(latest.commands_refused(), 49u);
+  EXPECT_NE(service.Output().find("the motor layer refused our JointCommands"), std::string::npos)
+      << service.Output();
+}
+
 TEST(ServiceLoopback, RealTimeRidesThroughAShortGapAndDampsAfterTheStaleTimeout) {
   // Real time, default stale timeout (0.25 s): states stop for 0.1 s (the sim held up by
   // the OS) -> no damp; states stop for 1 s -> damp (kd only), said in the log.
