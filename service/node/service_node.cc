@@ -155,6 +155,7 @@ void ServiceNode::ApplyDueCommand(double stamp) {
   commanded_mode_ = command_msg_.mode();
   ToCore(command_msg_, settings_.posture.stand_height, &command_);
   // Clamped once per command, so clamped_commands counts commands, not ticks.
+  counters_.command_clamped = control::ClampCommand(command_, settings_, &applied_) != 0;
   if (counters_.command_clamped) ++counters_.clamped_commands;
 }
 

@@ -184,6 +184,49 @@ TEST(ServiceLoopback, CommandsTheMotorLayerRefusesAreAFaultThenDamp) {
       << service.Output();
 }
 
+// ControllerStatus reports the command as applied (after clamping), and counts each
+// clamped command once, however many ticks it is in force.
+TEST(ServiceLoopback, StatusShowsTheAppliedCommandAndCountsEachClampOnce) {
+  FakeSim sim;
+  dds::Participant operator_side(FakeSim::Options(), "service_loopback_operator");
+  auto command_writer = operator_side.MakeWriter<msg::GaitCommand>();
+  auto status_reader = operator_side.MakeReader<msg::ControllerStatus>();
+  testing::ChildProcess service(
+      {QUADMPC_SERVICE_BINARY, "--domain", std::to_string(testing::TestDomainId()), "--profile",
+       "loopback", "--report-period", "0"},
+      testing::EnvironmentWith({}, {"QUADMPC_DDS_DROP_PERCENT"}),
+      ::testing::TempDir() + "service_loopback_applied.log");
+  ASSERT_TRUE(service.started());
+  ASSERT_TRUE(sim.WaitForService(milliseconds(20000))) << service.Output();
+  ASSERT_TRUE(command_writer.WaitForMatch(milliseconds(20000))) << service.Output();
+  msg::GaitCommand command;
+  command.seq(1);
+  command.mode(msg::MODE_STAND);
+  command.vx(0.3);
+  command.yaw_rate(100.0);  // beyond the limit (2.5 rad/s): clamped
+  command.body_height(0.27);
+  ASSERT_TRUE(command_writer.Write(command));
+  command_writer.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+  for (std::uint64_t seq = 1; seq <= 20; ++seq) {
+    ASSERT_TRUE(sim.Exchange(LyingState(seq, 0.002 * static_cast<double>(seq)), milliseconds(20000))
+                    .has_value())
+        << service.Output();
+  }
+  msg::ControllerStatus status, latest;
+  const auto deadline = std::chrono::steady_clock::now() + milliseconds(5000);
+  while (std::chrono::steady_clock::now() < deadline && latest.state_seq() != 20) {
+    while (status_reader.Take(&status)) latest = status;
+    status_reader.WaitForData(milliseconds(10));
+  }
+  ASSERT_EQ(latest.state_seq(), 20u) << service.Output();
+  EXPECT_DOUBLE_EQ(latest.vx(), 0.3);
+  EXPECT_DOUBLE_EQ(latest.body_height(), 0.27);
+  EXPECT_GT(latest.yaw_rate(), 0.0);
+  EXPECT_LT(latest.yaw_rate(), 100.0) << "clamped to the limit";
+  EXPECT_TRUE(latest.command_clamped());
+  EXPECT_EQ(latest.clamped_commands(), 1u) << "one command clamped, 20 ticks in force";
+}
+
 TEST(ServiceLoopback, RealTimeRidesThroughAShortGapAndDampsAfterTheStaleTimeout) {
   // Real time, default stale timeout (0.25 s): states stop for 0.1 s (the sim held up by
   // the OS) -> no damp; states stop for 1 s -> damp (kd only), said in the log.
