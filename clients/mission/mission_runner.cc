@@ -215,9 +215,6 @@ class MissionRun {
   uint64_t candidate_seq_ = 0;
   double candidate_stamp_ = 0.0;
   uint64_t states_published_ = 0;  // the sim's seqs seen, over every session
-  // The record's counters of earlier sim sessions (a restart starts a new record).
-  uint64_t states_lost_before_ = 0, gaps_before_ = 0, incomplete_before_ = 0;
-  uint64_t longest_gap_before_ = 0;
   dds::ForeignSessions foreign_;  // states of a second simulator while ours is live
   Clock::time_point start_, last_state_wall_, first_state_wall_;
   bool done_ = false;
@@ -350,11 +347,7 @@ bool MissionRun::AcceptState(const msg::RobotState& state, Clock::time_point now
     }
     ++sim_restarts_;
     DrainRecords(true);  // the old session's records out first
-    states_lost_before_ += records_.states_lost();
-    gaps_before_ += records_.gaps();
-    incomplete_before_ += records_.incomplete();
-    longest_gap_before_ = std::max(longest_gap_before_, records_.longest_gap());
-    records_ = StateRecords();
+    records_.NewSession();
     last_state_seq_ = 0;
   }
   if (!have_state_) first_state_wall_ = now;
@@ -624,10 +617,10 @@ nlohmann::json MissionRun::Summary(RunOutcome outcome) const {
                 {"profile", options_.dds.profile},
                 {"states_published", states_published_},
                 {"states_received", states_received_},
-                {"states_lost", states_lost_before_ + records_.states_lost()},
-                {"state_gaps", gaps_before_ + records_.gaps()},
-                {"longest_state_gap", std::max(longest_gap_before_, records_.longest_gap())},
-                {"states_unanswered_in_log", incomplete_before_ + records_.incomplete()},
+                {"states_lost", records_.states_lost()},
+                {"state_gaps", records_.gaps()},
+                {"longest_state_gap", records_.longest_gap()},
+                {"states_unanswered_in_log", records_.incomplete()},
                 {"states_repeated", states_repeated_},
                 {"states_implausible", states_implausible_},
                 {"joint_commands_received", joint_commands_received_},

@@ -94,6 +94,14 @@ void StateRecords::AddCommand(std::uint64_t state_seq, double stamp, double writ
   }
 }
 
+void StateRecords::NewSession() {
+  pending_.clear();
+  early_.clear();
+  have_state_ = false;
+  last_seq_ = 0;
+  newest_status_ = newest_forces_ = newest_command_ = 0;
+}
+
 bool StateRecords::GivenUp(const StateRecord& r) const {
   const std::uint64_t seq = r.state.seq();
   if (last_seq_ - seq >= max_wait_) return true;

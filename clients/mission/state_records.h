@@ -4,7 +4,7 @@
 // records come out in state order, each either complete or, once `max_wait` newer states
 // have arrived without its answer (real time answers only the newest state; a lost
 // answer), without the missing parts. Nothing is dropped silently: states whose seq
-// skips ahead are counted as lost. One sim session: a restarted sim needs a new one.
+// skips ahead are counted as lost. A restarted sim starts a new session (NewSession).
 //
 // Plain C++ on the generated message types (no DDS entities), single-threaded.
 #pragma once
@@ -52,6 +52,10 @@ class StateRecords {
   bool Next(StateRecord* out, bool flush = false);
   /// Records not yet taken.
   std::size_t pending() const { return pending_.size(); }
+  /// A restarted sim: its seqs start again. Call after every record of the old session
+  /// was taken (Next with flush); answers still waiting for the old session's states are
+  /// dropped. The counters go on over every session.
+  void NewSession();
 
   std::uint64_t states_added() const { return states_added_; }
   /// States missing between consecutive seqs (never received).

@@ -235,11 +235,10 @@ void ServiceNode::NoteRejection() {
   if (n == 1 || n % 1000 == 0) {
     std::fprintf(stderr,
                  "[service] RobotState seq %llu (t=%.3f) rejected: %s (%llu of this kind); "
-                 "%s\n",
+                 "skipped, %d in a row\n",
                  static_cast<unsigned long long>(state_msg_.seq()), state_msg_.stamp(),
                  std::string(control::ToString(counters_.rejection)).c_str(),
-                 static_cast<unsigned long long>(n),
-                 gate_.held() >= 1 ? "answered with the last good command" : "");
+                 static_cast<unsigned long long>(n), gate_.held());
   }
 }
 

@@ -117,5 +117,26 @@ TEST(StateRecords, MissingSeqsAreCountedAsLostAndRepeatsIgnored) {
   EXPECT_TRUE(r.complete()) << "found behind a hole in the seqs";
 }
 
+TEST(StateRecords, ANewSessionStartsItsSeqsAgainAndKeepsTheCounters) {
+  StateRecords records;
+  records.AddState(State(1), 0.0);
+  records.AddState(State(3), 0.0);  // 2 lost
+  records.AddStatus(Status(5, 0.010));  // an answer to a state the old session never sent
+  StateRecord r;
+  while (records.Next(&r, true)) {
+  }
+  records.NewSession();
+  records.AddState(State(1), 1.0);  // not a repeat: the new session's first state
+  EXPECT_EQ(records.states_added(), 3u);
+  EXPECT_EQ(records.states_lost(), 1u) << "counted over both sessions";
+  for (std::uint64_t seq = 2; seq <= 5; ++seq) records.AddState(State(seq), 1.0);
+  ASSERT_TRUE(records.Next(&r, true));
+  EXPECT_EQ(r.state.seq(), 1u);
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(records.Next(&r, true));
+  ASSERT_TRUE(records.Next(&r, true));
+  EXPECT_EQ(r.state.seq(), 5u);
+  EXPECT_FALSE(r.has_status) << "the old session's early answer was dropped";
+}
+
 }  // namespace
 }  // namespace quadmpc::clients
