@@ -9,6 +9,7 @@
 // | quadmpc/joint_command      | reliable    | volatile        | keep last 1000 | keep last 1    |
 // | quadmpc/foot_forces        | reliable    | volatile        | keep last 1000 | keep last 1    |
 // | quadmpc/controller_status  | reliable    | transient local | keep last 1000 | keep last 1    |
+// | quadmpc/estop              | reliable    | transient local | keep last 1    | keep last 8    |
 //
 // Why these depths:
 // - Readers that act on data (the service, the sim, the teleop) want the newest sample:
@@ -23,11 +24,14 @@
 //   it can only lose samples older than that (which the recorder then counts as lost).
 // - The service queues GaitCommands by apply_at, so its reader keeps 32: a mission may
 //   publish its schedule ahead (the mission runner's writer keeps 32 too).
+// - An EStop reader keeps 8 so that an engage and a clear from two operators in one tick
+//   are both seen; each writer keeps its last (a late joiner learns a stop in force).
 // A best-effort reader matches a reliable writer, so a client that does not care about
 // every sample may ask for best effort (EndpointOptions::best_effort).
 #pragma once
 
 #include "idl/controller_statusPubSubTypes.h"
+#include "idl/estopPubSubTypes.h"
 #include "idl/foot_forcesPubSubTypes.h"
 #include "idl/gait_commandPubSubTypes.h"
 #include "idl/joint_commandPubSubTypes.h"
@@ -86,6 +90,12 @@ struct TopicTraits<msg::ControllerStatus> {
   using PubSubType = msg::ControllerStatusPubSubType;
   static constexpr const char* kName = "quadmpc/controller_status";
   static constexpr TopicQos kQos{true, true, kStreamRepairDepth, 1};
+};
+template <>
+struct TopicTraits<msg::EStop> {
+  using PubSubType = msg::EStopPubSubType;
+  static constexpr const char* kName = "quadmpc/estop";
+  static constexpr TopicQos kQos{true, true, 1, 8};
 };
 
 }  // namespace quadmpc::dds
