@@ -20,6 +20,9 @@ inline MpcProblem MakeBenchProblem(Schedule schedule, int N, int phase, unsigned
   p.dt = 0.03;
   p.mass = 13.0;
   p.inertia = Eigen::Vector3d(0.152, 0.369, 0.388).asDiagonal();
+  // The benchmark's own cost (fixed, so that figures compare across versions).
+  p.state_weight << 0.25, 0.25, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1.0;
+  p.force_weight.setConstant(1e-5);
   p.mu = 0.6;
   p.f_min = 1.0;
   p.f_max = 150.0;

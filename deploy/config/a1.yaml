@@ -5,8 +5,13 @@
 mpc:
   formulation: condensed      # condensed | sparse_all_legs | sparse_stance
   solver: dual_active_set     # dual_active_set (condensed) | admm (sparse_*) | riccati_ipm (sparse_stance)
-  horizon_steps: 12           # N; 12 x 0.03 s = 0.36 s = one trot cycle
-  dt: 0.03                    # MPC step and re-plan period, s
+  horizon_steps: 12           # N, [1, 200]; 12 x 0.03 s = 0.36 s = one trot cycle
+  dt: 0.03                    # MPC step and re-plan period, s, [0.005, 0.1]
+  eps_abs: 1.0e-6             # QP absolute tolerance
+  eps_rel: 1.0e-6             # QP relative tolerance
+  max_iterations: 0           # QP iteration cap; 0 = the solver's default
+  warm_start: true            # start each QP from the previous solve
+  warm_start_shift: true      # ... shifted by one step (the receding horizon)
   # roll, pitch, yaw, x, y, z, wx, wy, wz, vx, vy, vz
   state_weight: [1, 1, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1.0]
   force_weight: [1.0e-5, 1.0e-5, 1.0e-5]   # per stance leg (fx, fy, fz)

@@ -72,17 +72,6 @@ class Checker {
     m << a << " must be < " << b << ", got " << va << " >= " << vb;
     out_->push_back(m.str());
   }
-  template <std::size_t N>
-  void OneOf(const std::string& name, const std::string& v, const std::array<const char*, N>& names) {
-    for (const char* n : names) {
-      if (v == n) return;
-    }
-    std::ostringstream m;
-    m << name << " must be one of";
-    for (std::size_t i = 0; i < N; ++i) m << (i ? ", " : " ") << names[i];
-    m << "; got '" << v << "'";
-    out_->push_back(m.str());
-  }
 
  private:
   std::vector<std::string>* out_;
@@ -167,12 +156,7 @@ std::vector<std::string> ControllerSettings::Validate() const {
   std::vector<std::string> out;
   Checker c(&out);
   // mpc
-  c.OneOf("mpc.formulation", mpc.formulation, kFormulationNames);
-  c.OneOf("mpc.solver", mpc.solver, kSolverNames);
-  if (mpc.horizon_steps < 1 || mpc.horizon_steps > 60) {
-    out.push_back("mpc.horizon_steps must be in [1, 60], got " + std::to_string(mpc.horizon_steps));
-  }
-  c.Range("mpc.dt", mpc.dt, 0.005, 0.1);
+  for (std::string& m : mpc.mpc::MpcSettings::Validate("mpc.")) out.push_back(std::move(m));
   c.NonNegative("mpc.state_weight", mpc.state_weight);
   c.Positive("mpc.force_weight", mpc.force_weight);
   c.Range("mpc.mu", mpc.mu, 0.0, 2.0, true);

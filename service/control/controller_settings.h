@@ -21,26 +21,23 @@
 #include "service/gait/gait_scheduler.h"
 #include "service/gait/swing_trajectory.h"
 #include "service/model/robot_description.h"
+#include "service/mpc/mpc_problem.h"
+#include "service/mpc/mpc_settings.h"
 
 namespace quadmpc::control {
 
-/// MPC problem and solver choice (needs a new setup to change horizon / dt / names).
-struct MpcSettings {
-  /// QP formulation: "condensed", "sparse_all_legs" or "sparse_stance" (mpc::Formulation).
-  std::string formulation = "condensed";
-  /// QP solver: "dual_active_set" (condensed), "admm" (either sparse form) or
-  /// "riccati_ipm" (sparse_stance); the MPC's Setup() checks the pairing.
-  std::string solver = "dual_active_set";
-  int horizon_steps = 12;  ///< N, [1, 60]. 12 × 0.03 s = 0.36 s = one trot cycle.
-  double dt = 0.03;        ///< MPC step and re-plan period dt_mpc, s, [0.005, 0.1].
+/// The MPC: the solver's part (mpc::MpcSettings — formulation, solver, horizon_steps, dt,
+/// eps_abs, eps_rel, max_iterations, warm_start, warm_start_shift; defaults and bounds are
+/// there) and what the controller puts into each problem and does with the plan. A new
+/// setup is needed to change the solver's part.
+struct MpcSettings : mpc::MpcSettings {
   /// Diagonal state weight (roll, pitch, yaw, x, y, z, ωx, ωy, ωz, vx, vy, vz), >= 0.
-  Eigen::Matrix<double, 12, 1> state_weight =
-      (Eigen::Matrix<double, 12, 1>() << 1, 1, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1).finished();
+  Eigen::Matrix<double, 12, 1> state_weight = mpc::DefaultStateWeight();
   /// Diagonal force weight per stance leg (x, y, z), > 0.
-  Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(1e-5);
-  double mu = 0.6;        ///< Friction coefficient of the pyramid, (0, 2].
-  double f_min = 5.0;     ///< Minimum normal force of a stance leg, N, > 0.
-  double f_max = 150.0;   ///< Maximum normal force of a stance leg, N, > f_min.
+  Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(mpc::kDefaultForceWeight);
+  double mu = mpc::kDefaultMu;        ///< Friction coefficient of the pyramid, (0, 2].
+  double f_min = mpc::kDefaultFMin;   ///< Minimum normal force of a stance leg, N, > 0.
+  double f_max = mpc::kDefaultFMax;   ///< Maximum normal force of a stance leg, N, > f_min.
   /// A plan older than this many MPC periods is stale: reported, and the controller
   /// falls back to the balance force distribution. >= 1.
   double max_plan_age_periods = 4.0;
@@ -145,9 +142,5 @@ struct ControllerSettings {
   /// the service check before start.
   std::vector<std::string> ValidateForRobot(const model::RobotDescription& robot) const;
 };
-
-/// The names MpcSettings accepts.
-inline constexpr std::array<const char*, 3> kFormulationNames{"condensed", "sparse_all_legs", "sparse_stance"};
-inline constexpr std::array<const char*, 3> kSolverNames{"dual_active_set", "admm", "riccati_ipm"};
 
 }  // namespace quadmpc::control

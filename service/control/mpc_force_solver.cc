@@ -3,29 +3,16 @@
 #include <algorithm>
 #include <stdexcept>
 
-#if __has_include("service/mpc/convex_mpc.h")
 #include "service/mpc/convex_mpc.h"
-#define QUADMPC_HAS_CONVEX_MPC 1
-#else
-#define QUADMPC_HAS_CONVEX_MPC 0
-#endif
 
 namespace quadmpc::control {
 
-#if QUADMPC_HAS_CONVEX_MPC
 namespace {
 
 class ConvexMpcForceSolver final : public ForceSolver {
  public:
   explicit ConvexMpcForceSolver(const MpcSettings& s) {
-    mpc::MpcSettings m;
-    m.horizon_steps = s.horizon_steps;
-    m.dt = s.dt;
-    m.solver = s.solver;
-    if (!mpc::ParseFormulation(s.formulation, &m.formulation)) {
-      throw std::invalid_argument("mpc.formulation '" + s.formulation + "' unknown to ConvexMpc");
-    }
-    mpc_.Setup(m);  // throws std::invalid_argument with ConvexMpc's messages
+    mpc_.Setup(s);  // its mpc::MpcSettings part; throws std::invalid_argument with the messages
   }
 
   ForceSolveInfo Solve(const mpc::MpcProblem& problem, mpc::TrajectoryMatrix* forces) override {
@@ -58,17 +45,8 @@ class ConvexMpcForceSolver final : public ForceSolver {
 
 }  // namespace
 
-bool HasConvexMpc() { return true; }
-
 std::unique_ptr<ForceSolver> MakeMpcForceSolver(const MpcSettings& settings) {
   return std::make_unique<ConvexMpcForceSolver>(settings);
 }
-#else
-bool HasConvexMpc() { return false; }
-
-std::unique_ptr<ForceSolver> MakeMpcForceSolver(const MpcSettings&) {
-  throw std::runtime_error("this build has no ConvexMpc (service/mpc/convex_mpc.h)");
-}
-#endif
 
 }  // namespace quadmpc::control

@@ -107,6 +107,14 @@ Setter Source(estimation::Source* v) {
   };
 }
 
+Setter FormulationName(mpc::Formulation* v) {
+  return [v](const YAML::Node& n, std::string* why) {
+    if (n.IsScalar() && mpc::ParseFormulation(n.Scalar(), v)) return true;
+    *why = "expected condensed, sparse_all_legs or sparse_stance, got " + Text(n);
+    return false;
+  };
+}
+
 using Section = std::map<std::string, Setter>;
 
 Section EstimationSection(estimation::EstimationSettings* e) {
@@ -144,10 +152,15 @@ std::map<std::string, Section> Schema(ControllerSettings* s) {
   std::map<std::string, Section> schema;
   MpcSettings& m = s->mpc;
   schema["mpc"] = {
-      {"formulation", String(&m.formulation)},
+      {"formulation", FormulationName(&m.formulation)},
       {"solver", String(&m.solver)},
       {"horizon_steps", Integer(&m.horizon_steps)},
       {"dt", Number(&m.dt)},
+      {"eps_abs", Number(&m.eps_abs)},
+      {"eps_rel", Number(&m.eps_rel)},
+      {"max_iterations", Integer(&m.max_iterations)},
+      {"warm_start", Boolean(&m.warm_start)},
+      {"warm_start_shift", Boolean(&m.warm_start_shift)},
       {"state_weight", Vector<12>(&m.state_weight)},
       {"force_weight", Vector<3>(&m.force_weight)},
       {"mu", Number(&m.mu)},

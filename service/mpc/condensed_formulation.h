@@ -44,6 +44,8 @@ class CondensedFormulation {
   double constant() const { return constant_; }
   int num_variables() const { return num_variables_; }
   int num_constraints() const { return 4 * num_variables_ / 3; }
+  /// Rows of step i (four friction-pyramid rows per stance leg; f_z bounds are bounds).
+  int constraint_rows_of_step(int i) const { return 4 * layout_[i].count; }
   const std::vector<StepLegs>& layout() const { return layout_; }
 
   /// Writes the N×12 forces (zeros for swing legs) for the QP solution z and the

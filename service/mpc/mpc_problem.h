@@ -46,6 +46,20 @@ using TrajectoryMatrix = Eigen::Matrix<double, Eigen::Dynamic, 12, Eigen::RowMaj
 /// N×4 contact table, true = stance.
 using ContactTable = Eigen::Matrix<bool, Eigen::Dynamic, kNumLegs, Eigen::RowMajor>;
 
+/// The cost and contact defaults quadmpc ships: MpcProblem starts from them and the
+/// controller's settings (control::MpcSettings, deploy/config/a1.yaml) take them as theirs.
+/// State weight: MIT Cheetah's convex-MPC weights with roll/pitch raised from 0.25 to 1 and
+/// the v_z weight from 0.1 to 1: with forward Euler the last force reaches only v_N, and
+/// MIT's pair (v_z 0.1, force 4e-5) makes a 13 kg robot at rest push 12 % more than m·g
+/// in the first step at N = 10 (0.2 % with these).
+inline Vector12d DefaultStateWeight() {
+  return (Vector12d() << 1, 1, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1.0).finished();
+}
+inline constexpr double kDefaultForceWeight = 1e-5;  ///< Per force component.
+inline constexpr double kDefaultMu = 0.6;
+inline constexpr double kDefaultFMin = 5.0;    ///< N.
+inline constexpr double kDefaultFMax = 150.0;  ///< N.
+
 struct MpcProblem {
   int horizon_steps = 10;  ///< N, number of steps, >= 1 (at most the ConvexMpc's horizon).
   double dt = 0.03;        ///< Step length (s), > 0.
@@ -56,17 +70,12 @@ struct MpcProblem {
   double mass = 13.0;                      ///< Robot mass (kg), > 0.
   Eigen::Matrix3d inertia =                ///< COM inertia in the body frame (kg·m²),
       Eigen::Vector3d(0.15, 0.37, 0.39).asDiagonal();  ///< symmetric positive definite.
-  /// Diagonal state weight, >= 0. Default: MIT Cheetah's convex-MPC weights with the v_z
-  /// weight raised from 0.1 to 1: with forward Euler the last force reaches only v_N, and
-  /// MIT's pair (v_z 0.1, force 4e-5) makes a 13 kg robot at rest push 12 % more than m·g
-  /// in the first step at N = 10 (0.2 % with these defaults).
-  Vector12d state_weight =
-      (Vector12d() << 0.25, 0.25, 10, 2, 2, 50, 0, 0, 0.3, 0.2, 0.2, 1.0).finished();
+  Vector12d state_weight = DefaultStateWeight();  ///< Diagonal state weight, >= 0.
   /// Diagonal force weight per stance leg (x, y, z), > 0 (keeps the condensed H definite).
-  Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(1e-5);
-  double mu = 0.6;       ///< Friction coefficient of the pyramid, > 0.
-  double f_min = 1.0;    ///< Minimum normal force of a stance leg (N), > 0.
-  double f_max = 150.0;  ///< Maximum normal force of a stance leg (N), > f_min.
+  Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(kDefaultForceWeight);
+  double mu = kDefaultMu;        ///< Friction coefficient of the pyramid, > 0.
+  double f_min = kDefaultFMin;   ///< Minimum normal force of a stance leg (N), > 0.
+  double f_max = kDefaultFMax;   ///< Maximum normal force of a stance leg (N), > f_min.
   double gravity = 9.81; ///< Gravitational acceleration (m/s²), >= 0, along −z.
 
   /// Sets horizon_steps = N and sizes x_ref, contact, foot_positions to N rows

@@ -40,9 +40,8 @@ std::vector<std::string> CheckConfiguration(const quadmpc::node::ServiceOptions&
     if (!errors.empty()) return errors;
   }
   if (options.formulation.empty() && options.solver.empty()) return {};
-  if (!options.formulation.empty()) settings.mpc.formulation = options.formulation;
-  if (!options.solver.empty()) settings.mpc.solver = options.solver;
-  std::vector<std::string> errors = settings.ValidateForRobot(*robot);
+  std::vector<std::string> errors = quadmpc::node::ApplyOverrides(options, &settings);
+  if (errors.empty()) errors = settings.ValidateForRobot(*robot);
   for (std::string& e : errors) e = "with --formulation/--solver: " + e;
   return errors;
 }

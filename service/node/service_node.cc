@@ -18,14 +18,8 @@ control::ControllerSettings LoadSettings(const ServiceOptions& options) {
   control::ControllerSettings settings =
       options.config_file.empty() ? control::ControllerSettings{}
                                   : control::LoadControllerSettingsOrThrow(options.config_file);
-  if (!options.formulation.empty()) settings.mpc.formulation = options.formulation;
-  if (!options.solver.empty()) settings.mpc.solver = options.solver;
-  if (!options.estimation_source.empty() &&
-      !estimation::ParseSource(options.estimation_source, &settings.estimation.source)) {
-    throw std::invalid_argument("--estimation must be sensors or ground_truth, got '" +
-                                options.estimation_source + "'");
-  }
-  const std::vector<std::string> errors = settings.Validate();
+  std::vector<std::string> errors = ApplyOverrides(options, &settings);
+  if (errors.empty()) errors = settings.Validate();
   if (!errors.empty()) {
     std::string text = "invalid controller settings:";
     for (const std::string& e : errors) text += "\n  " + e;
@@ -47,6 +41,23 @@ control::StateGateSettings GateSettings(const control::ControllerSettings& setti
 }
 
 }  // namespace
+
+std::vector<std::string> ApplyOverrides(const ServiceOptions& options,
+                                        control::ControllerSettings* settings) {
+  std::vector<std::string> errors;
+  if (!options.formulation.empty() &&
+      !mpc::ParseFormulation(options.formulation, &settings->mpc.formulation)) {
+    errors.push_back("--formulation must be condensed, sparse_all_legs or sparse_stance, got '" +
+                     options.formulation + "'");
+  }
+  if (!options.solver.empty()) settings->mpc.solver = options.solver;
+  if (!options.estimation_source.empty() &&
+      !estimation::ParseSource(options.estimation_source, &settings->estimation.source)) {
+    errors.push_back("--estimation must be sensors or ground_truth, got '" +
+                     options.estimation_source + "'");
+  }
+  return errors;
+}
 
 ServiceNode::ServiceNode(const ServiceOptions& options)
     : options_(options),
@@ -96,7 +107,7 @@ ServiceNode::ServiceNode(const ServiceOptions& options)
                options_.model_file.c_str(),
                from_sensors_ ? "sensors (quadmpc/sensor_state, estimator)"
                              : "ground truth (quadmpc/robot_state)",
-               settings_.mpc.formulation.c_str(),
+               std::string(mpc::ToString(settings_.mpc.formulation)).c_str(),
                settings_.mpc.solver.c_str(), settings_.mpc.horizon_steps, settings_.mpc.dt,
                options_.realtime ? "real-time (MPC on a worker thread)" : "lock-step (MPC in the loop)",
                options_.stale_timeout_s, dds::DescribeRealTime().c_str());

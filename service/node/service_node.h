@@ -84,6 +84,11 @@ struct ServiceOptions {
   double report_period_s = 2.0; ///< Console status line period (wall), s; <= 0 = off.
 };
 
+/// Applies the command-line overrides of `options` (formulation, solver, estimation
+/// source) to `settings`; one message per name it does not know.
+std::vector<std::string> ApplyOverrides(const ServiceOptions& options,
+                                        control::ControllerSettings* settings);
+
 class ServiceNode {
  public:
   /// Loads the model and settings, joins DDS. Throws with a clear message on bad files.

@@ -1,17 +1,17 @@
-# QP problem types and solvers (plain C++ + Eigen). Every .cc in this folder is part of
-# the library; the command-line tool lives in tool/.
-file(GLOB qp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-if(qp_sources)
-  add_library(quadmpc_qp STATIC ${qp_sources})
-else()
-  add_library(quadmpc_qp INTERFACE)
-endif()
-get_target_property(qp_type quadmpc_qp TYPE)
-if(qp_type STREQUAL "INTERFACE_LIBRARY")
-  target_include_directories(quadmpc_qp INTERFACE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(quadmpc_qp INTERFACE Eigen3::Eigen)
-else()
-  target_include_directories(quadmpc_qp PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(quadmpc_qp PUBLIC Eigen3::Eigen)
-endif()
-quadmpc_add_subdirectory_if_present(tool)
+# QP problem types and solvers (plain C++ + Eigen); the command-line tool lives in tool/.
+add_library(quadmpc_qp STATIC
+  admm.cc
+  dense_cholesky.cc
+  dense_qp.cc
+  dual_active_set.cc
+  ocp_qp.cc
+  ocp_to_sparse.cc
+  problem_io.cc
+  riccati_ipm.cc
+  settings_check.cc
+  solver_registry.cc
+  sparse_ldl.cc
+  sparse_qp.cc)
+target_include_directories(quadmpc_qp PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(quadmpc_qp PUBLIC Eigen3::Eigen)
+add_subdirectory(tool)

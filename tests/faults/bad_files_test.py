@@ -73,7 +73,7 @@ def service_cases(data):
         ("service duplicate key", ["--config", s("duplicate_key.yaml")], 2,
          ["duplicate_key.yaml:4: duplicate key 'gains.damp_kd' (first at line 3)"]),
         ("service range error has a line", ["--config", s("horizon_zero.yaml")], 2,
-         ["horizon_zero.yaml:3: mpc.horizon_steps must be in [1, 60], got 0"]),
+         ["horizon_zero.yaml:3: mpc.horizon_steps must be in [1, 200], got 0"]),
         ("service unknown solver", ["--solver", "bogus"], 2, ["mpc.solver must be one of"]),
     ] + [("service " + name, ["--model", u(name + ".urdf")], 2, [message])
          for name, message in URDF_MESSAGES]

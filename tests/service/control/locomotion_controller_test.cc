@@ -429,7 +429,7 @@ TEST(LocomotionController, StepDoesNotAllocate) {
 
 // The same with the real MPC on each backend (formulation + solver, gait), warm. The
 // Riccati IPM backend re-sets its solver up whenever the stage input counts change
-// (convex_mpc.h): proven for a constant stance pattern only; in a trot it allocates.
+// (stance_riccati_ipm.h): proven for a constant stance pattern only; in a trot it allocates.
 struct Backend {
   const char* formulation;
   const char* solver;
@@ -439,7 +439,7 @@ class StepWithMpc : public ::testing::TestWithParam<Backend> {};
 
 TEST_P(StepWithMpc, DoesNotAllocate) {
   ControllerSettings settings;
-  settings.mpc.formulation = GetParam().formulation;
+  ASSERT_TRUE(mpc::ParseFormulation(GetParam().formulation, &settings.mpc.formulation));
   settings.mpc.solver = GetParam().solver;
   LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
   SrbPlant plant;

@@ -27,16 +27,14 @@ void StandUp(LocomotionController* c, SrbPlant* plant) {
   for (int k = 0; k < 1000; ++k) plant->Apply(c->Step(plant->state(), stand), kTick);
 }
 
-TEST(MpcForceSolver, ReportsAvailability) {
-  if (HasConvexMpc()) {
-    EXPECT_NE(MakeMpcForceSolver(ControllerSettings{}.mpc), nullptr);
-  } else {
-    EXPECT_THROW(MakeMpcForceSolver(ControllerSettings{}.mpc), std::runtime_error);
-  }
+TEST(MpcForceSolver, RefusesSettingsTheMpcRejects) {
+  EXPECT_NE(MakeMpcForceSolver(ControllerSettings{}.mpc), nullptr);
+  MpcSettings bad = ControllerSettings{}.mpc;
+  bad.solver = "riccati_ipm";  // does not suit the condensed formulation
+  EXPECT_THROW(MakeMpcForceSolver(bad), std::invalid_argument);
 }
 
 TEST(MpcForceSolver, TrotsForwardOnTheSrbPlant) {
-  if (!HasConvexMpc()) GTEST_SKIP() << "no ConvexMpc in this build";
   const ControllerSettings settings = testing::SrbPlantSettings();
   LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
   SrbPlant plant;
@@ -67,7 +65,6 @@ TEST(MpcForceSolver, TrotsForwardOnTheSrbPlant) {
 // is never older than the stance set, and no stance leg goes a tick without force —
 // before, a foot that landed between MPC ticks got zero force until the next one.
 TEST(MpcForceSolver, TouchdownAndLiftoffReplanAtOnce) {
-  if (!HasConvexMpc()) GTEST_SKIP() << "no ConvexMpc in this build";
   const ControllerSettings settings = testing::SrbPlantSettings();
   LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
   SrbPlant plant;
@@ -105,7 +102,6 @@ TEST(MpcForceSolver, TouchdownAndLiftoffReplanAtOnce) {
 // settles below the command; with the integral it reaches it. The correction stays inside
 // its bound.
 TEST(MpcForceSolver, VelocityIntegralRemovesTheLagUnderDrag) {
-  if (!HasConvexMpc()) GTEST_SKIP() << "no ConvexMpc in this build";
   auto mean_vx = [](double gain) {
     ControllerSettings settings = testing::SrbPlantSettings();
     settings.mpc.velocity_integral_gain = gain;
@@ -140,7 +136,6 @@ namespace quadmpc::control {
 namespace {
 
 TEST(MpcForceSolver, GaitSequenceOnTheSrbPlant) {
-  if (!HasConvexMpc()) GTEST_SKIP() << "no ConvexMpc in this build";
   const ControllerSettings settings = testing::SrbPlantSettings();
   LocomotionController c(A1(), settings, MakeMpcForceSolver(settings.mpc));
   SrbPlant plant;

@@ -28,14 +28,16 @@ TEST(ControllerSettings, OneMessagePerBadField) {
   struct Case { void (*mutate)(ControllerSettings*); const char* message; };
   const Case cases[] = {
       {[](ControllerSettings* s) { s->mpc.mu = -1; }, "mpc.mu must be in (0, 2], got -1"},
-      {[](ControllerSettings* s) { s->mpc.horizon_steps = 0; }, "mpc.horizon_steps must be in [1, 60], got 0"},
+      {[](ControllerSettings* s) { s->mpc.horizon_steps = 0; }, "mpc.horizon_steps must be in [1, 200], got 0"},
       {[](ControllerSettings* s) { s->mpc.dt = 0.5; }, "mpc.dt must be in [0.005, 0.1], got 0.5"},
       {[](ControllerSettings* s) { s->mpc.inertia_scale = 0.0; }, "mpc.inertia_scale must be in [0.01, 10], got 0"},
       {[](ControllerSettings* s) { s->mpc.f_min = 200; }, "mpc.f_min must be < mpc.f_max"},
       {[](ControllerSettings* s) { s->mpc.force_weight[2] = 0; }, "mpc.force_weight[2] must be > 0, got 0"},
       {[](ControllerSettings* s) { s->mpc.state_weight[5] = -2; }, "mpc.state_weight[5] must be >= 0, got -2"},
-      {[](ControllerSettings* s) { s->mpc.formulation = "dense"; }, "mpc.formulation must be one of condensed, sparse_all_legs, sparse_stance; got 'dense'"},
-      {[](ControllerSettings* s) { s->mpc.solver = "qpoases"; }, "mpc.solver must be one of"},
+      {[](ControllerSettings* s) { s->mpc.solver = "qpoases"; }, "mpc.solver must be one of dual_active_set, admm, riccati_ipm, got 'qpoases'"},
+      {[](ControllerSettings* s) { s->mpc.solver = "admm"; }, "mpc.solver 'admm' cannot solve formulation 'condensed'"},
+      {[](ControllerSettings* s) { s->mpc.eps_abs = 0; }, "mpc.eps_abs must be > 0, got 0"},
+      {[](ControllerSettings* s) { s->mpc.max_iterations = -1; }, "mpc.max_iterations must be >= 0, got -1"},
       {[](ControllerSettings* s) { s->gait.period[1] = 5.0; }, "gait.period.trot must be in [0.2, 1], got 5"},
       {[](ControllerSettings* s) { s->gait.scheduler.liftoff_window = 0.9; }, "gait.liftoff_window must be in [0, 0.5], got 0.9"},
       {[](ControllerSettings* s) { s->gains.swing_kp[1] = -1; }, "gains.swing_kp[1] must be in [0, 1000], got -1"},
@@ -104,7 +106,16 @@ TEST(SettingsYaml, ShippedA1FileLoadsAndMatchesDefaults) {
   ASSERT_TRUE(errors.empty()) << Joined(errors);
   const ControllerSettings d;
   EXPECT_EQ(s.mpc.formulation, d.mpc.formulation);
+  EXPECT_EQ(s.mpc.solver, d.mpc.solver);
   EXPECT_EQ(s.mpc.horizon_steps, d.mpc.horizon_steps);
+  EXPECT_EQ(s.mpc.dt, d.mpc.dt);
+  EXPECT_EQ(s.mpc.eps_abs, d.mpc.eps_abs);
+  EXPECT_EQ(s.mpc.eps_rel, d.mpc.eps_rel);
+  EXPECT_EQ(s.mpc.max_iterations, d.mpc.max_iterations);
+  EXPECT_EQ(s.mpc.warm_start, d.mpc.warm_start);
+  EXPECT_EQ(s.mpc.warm_start_shift, d.mpc.warm_start_shift);
+  EXPECT_EQ(s.mpc.f_min, d.mpc.f_min);
+  EXPECT_EQ(s.mpc.f_max, d.mpc.f_max);
   EXPECT_EQ(s.mpc.state_weight, d.mpc.state_weight);
   EXPECT_EQ(s.mpc.force_weight, d.mpc.force_weight);
   EXPECT_EQ(s.mpc.mu, d.mpc.mu);
@@ -151,6 +162,28 @@ TEST(SettingsYaml, ValuesAreApplied) {
   EXPECT_EQ(s.mpc.force_weight.z(), 2e-4);
   EXPECT_EQ(s.gait.period[static_cast<int>(gait::GaitType::kBound)], 0.3);
   EXPECT_FALSE(s.gait.scheduler.use_contact_sensing);
+}
+
+// The QP solver's options are part of the one settings tree: set from YAML, they are
+// the ones the MPC is set up with (its mpc::MpcSettings part).
+TEST(SettingsYaml, SolverOptionsReachTheMpc) {
+  ControllerSettings s;
+  auto errors = ParseControllerSettings(
+      "mpc:\n  formulation: sparse_stance\n  solver: riccati_ipm\n  eps_abs: 1.0e-5\n"
+      "  eps_rel: 0\n  max_iterations: 7\n  warm_start: false\n  warm_start_shift: false\n", &s);
+  ASSERT_TRUE(errors.empty()) << Joined(errors);
+  const mpc::MpcSettings& m = s.mpc;
+  EXPECT_EQ(m.formulation, mpc::Formulation::kSparseStance);
+  EXPECT_EQ(m.solver, "riccati_ipm");
+  EXPECT_EQ(m.eps_abs, 1e-5);
+  EXPECT_EQ(m.eps_rel, 0.0);
+  EXPECT_EQ(m.max_iterations, 7);
+  EXPECT_FALSE(m.warm_start);
+  EXPECT_FALSE(m.warm_start_shift);
+  errors = ParseControllerSettings("mpc:\n  formulation: dense\n", &s);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("<yaml>:2: mpc.formulation: expected condensed, sparse_all_legs or "
+                           "sparse_stance, got 'dense'"), std::string::npos) << errors[0];
 }
 
 TEST(SettingsYaml, ErrorsNameLineAndField) {

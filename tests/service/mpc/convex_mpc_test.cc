@@ -12,9 +12,8 @@
 #include "service/mpc/condensed_formulation.h"
 #include "service/mpc/srb_dynamics.h"
 #include "service/qp/sparse_qp.h"
-#if __has_include("service/qp/problem_io.h")
+#include "service/mpc/qp_backend_registry.h"
 #include "service/qp/problem_io.h"
-#endif
 #include "tests/support/alloc_counter.h"
 #include "tests/service/mpc/test_problems.h"
 
@@ -36,11 +35,10 @@ const Pair kPairs[] = {
 
 MpcSettings Settings(const Pair& pair, int N, double eps = 1e-9);
 
-// The pairs whose solver is built in (the sparse solvers may land later than the dense).
+// Every pair of the registry (RegistryHoldsEachPairOnce pins which they are).
 std::vector<Pair> AvailablePairs() {
   std::vector<Pair> pairs;
-  for (const Pair& p : kPairs)
-    if (Settings(p, 10).Validate().empty()) pairs.push_back(p);
+  for (const QpBackendEntry& e : QpBackends()) pairs.push_back({e.formulation, e.solver.data()});
   return pairs;
 }
 
@@ -198,8 +196,6 @@ TEST(ConvexMpcTest, BadProblemsGetStatusesAndZeroForces) {
 
 TEST(ConvexMpcTest, SolverFailureIsReportedWithoutNaN) {
   MpcSettings s = Settings({Formulation::kSparseAllLegs, "admm"}, 10);
-  if (!s.Validate().empty()) GTEST_SKIP() << "admm not built in yet";
-  s.max_iterations = 1;
   s.max_iterations = 1;
   s.eps_abs = s.eps_rel = 1e-12;
   ConvexMpc mpc;
@@ -218,7 +214,7 @@ TEST(ConvexMpcTest, EachBadSettingGetsItsMessage) {
   };
   const Case cases[] = {
       {"horizon_steps must be in [1, 200], got 0", [](MpcSettings* s) { s->horizon_steps = 0; }},
-      {"dt must be in (0, 1], got -1", [](MpcSettings* s) { s->dt = -1; }},
+      {"dt must be in [0.005, 0.1], got -1", [](MpcSettings* s) { s->dt = -1; }},
       {"solver must be one of dual_active_set, admm, riccati_ipm, got 'qpoases'",
        [](MpcSettings* s) { s->solver = "qpoases"; }},
       {"solver 'riccati_ipm' cannot solve formulation 'condensed'",
@@ -297,7 +293,6 @@ TEST(ConvexMpcTest, SolveDoesNotAllocateForAShiftedTrot) {
   }
 }
 
-#if __has_include("service/qp/problem_io.h")
 // The exported problem files hold the QP the MPC solved: read back, its objective at the
 // MPC's own optimum plus constant.txt is the MPC cost.
 TEST(ConvexMpcTest, ExportedQpReadsBackWithTheSameOptimum) {
@@ -327,7 +322,22 @@ TEST(ConvexMpcTest, ExportedQpReadsBackWithTheSameOptimum) {
                 1e-6 * mpc.solution().info.cost) << Name(pair);
   }
 }
-#endif
+
+// One backend per pair, each a distinct implementation that names its pair, and the
+// settings accept exactly the registered pairs.
+TEST(ConvexMpcTest, RegistryHoldsEachPairOnce) {
+  ASSERT_EQ(QpBackends().size(), std::size(kPairs));
+  for (const Pair& pair : kPairs) {
+    const QpBackendEntry* e = FindQpBackend(pair.formulation, pair.solver);
+    ASSERT_NE(e, nullptr) << Name(pair);
+    EXPECT_EQ(e->make()->name(), std::string(ToString(pair.formulation)) + "+" + pair.solver);
+    EXPECT_TRUE(Settings(pair, 10).Validate().empty()) << Name(pair);
+    ConvexMpc mpc;
+    mpc.Setup(Settings(pair, 10));
+    EXPECT_EQ(mpc.backend()->name(), e->make()->name());
+  }
+  EXPECT_EQ(SolverNameList(), "dual_active_set, admm, riccati_ipm");
+}
 
 }  // namespace
 }  // namespace quadmpc::mpc
