@@ -89,11 +89,13 @@ static const char* StateName(quadmpc_msg_ControllerState s) {
   return (unsigned)s < sizeof names / sizeof *names ? names[s] : "?";
 }
 static const char* MpcName(quadmpc_msg_MpcStatus s) {
-  static const char* names[] = {"NOT_RUN", "SOLVED", "INACCURATE", "FAILED", "LATE"};
+  static const char* names[] = {"NOT_RUN", "SOLVED", "INACCURATE", "FAILED", "LATE",
+                                "INVALID_PROBLEM", "NON_FINITE_INPUT", "NON_FINITE_OUTPUT"};
   return (unsigned)s < sizeof names / sizeof *names ? names[s] : "?";
 }
 static const char* FaultName(quadmpc_msg_Fault f) {
-  static const char* names[] = {"NONE", "STALE_STATE", "INVALID_STATE", "FALLEN", "MPC"};
+  static const char* names[] = {"NONE", "STALE_STATE", "INVALID_STATE", "FALLEN", "MPC",
+                                "COMMANDS_REFUSED", "ESTIMATOR"};
   return (unsigned)f < sizeof names / sizeof *names ? names[f] : "?";
 }
 
@@ -283,6 +285,8 @@ static void DumpControllerStatus(const quadmpc_msg_ControllerStatus* s) {
          "\n%s.horizon_steps=%" PRIu32 "\n%s.mpc_dt=%.17g\n%s.mpc_solves=%" PRIu64 "\n",
          p, (int)s->mpc_status, p, s->mpc_solve_time, p, s->mpc_iterations, p,
          s->horizon_steps, p, s->mpc_dt, p, s->mpc_solves);
+  printf("%s.qp_status=%d\n%s.ik_failures=%" PRIu32 "\n", p, (int)s->qp_status, p,
+         s->ik_failures);
   printf("%s.fault=%d\n%s.rejected_states=%" PRIu32 "\n%s.stale_state_events=%" PRIu32
          "\n%s.clamped_commands=%" PRIu32 "\n%s.mpc_failures=%" PRIu32 "\n%s.mpc_late=%" PRIu32
          "\n%s.early_contacts=%" PRIu32 "\n%s.late_contacts=%" PRIu32 "\n",

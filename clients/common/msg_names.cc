@@ -11,8 +11,13 @@ constexpr std::array<const char*, 7> kGaits = {"stand", "trot",  "walk",  "pace"
                                                "bound", "pronk", "gallop"};
 constexpr std::array<const char*, 7> kStates = {"passive", "standing_up",  "standing", "locomotion",
                                                 "sitting_down", "damp", "fault"};
-constexpr std::array<const char*, 5> kMpcStatuses = {"not_run", "solved", "inaccurate", "failed",
-                                                     "late"};
+constexpr std::array<const char*, 8> kMpcStatuses = {
+    "not_run", "solved", "inaccurate", "failed", "late",
+    "invalid_problem", "non_finite_input", "non_finite_output"};
+constexpr std::array<const char*, 11> kQpStatuses = {
+    "not_run", "solved", "solved_inaccurate", "max_iterations", "primal_infeasible",
+    "dual_infeasible", "non_finite_input", "non_finite_solution", "invalid_input",
+    "unsupported", "constraints_violated"};
 constexpr std::array<const char*, 7> kFaults = {"none", "stale_state", "invalid_state", "fallen",
                                                 "mpc", "commands_refused", "estimator"};
 constexpr std::array<const char*, 14> kRejections = {
@@ -60,6 +65,7 @@ const char* ToString(msg::Mode mode) { return NameOf(kModes, mode); }
 const char* ToString(msg::Gait gait) { return NameOf(kGaits, gait); }
 const char* ToString(msg::ControllerState state) { return NameOf(kStates, state); }
 const char* ToString(msg::MpcStatus status) { return NameOf(kMpcStatuses, status); }
+const char* ToString(msg::QpStatus status) { return NameOf(kQpStatuses, status); }
 const char* ToString(msg::Fault fault) { return NameOf(kFaults, fault); }
 const char* ToString(msg::StateRejection rejection) { return NameOf(kRejections, rejection); }
 

@@ -19,6 +19,7 @@ const char* ToString(msg::Gait gait);
 const char* ToString(msg::ControllerState state);
 /// "not_run", "solved", "inaccurate", "failed", "late".
 const char* ToString(msg::MpcStatus status);
+const char* ToString(msg::QpStatus status);
 /// "none", "stale_state", "invalid_state", "fallen", "mpc".
 const char* ToString(msg::Fault fault);
 const char* ToString(msg::StateRejection rejection);

@@ -62,8 +62,8 @@ class CsvLog {
         "cmd_mode,cmd_gait,cmd_vx,cmd_vy,cmd_yaw_rate,cmd_height,target_height,active";
     for (const char* leg : kLegs) header += std::string(",contact_") + leg;
     for (const char* leg : kLegs) header += std::string(",normal_force_") + leg;
-    header += ",answer_seq,ctrl_state,ctrl_gait,phase,mpc_status,mpc_solve_ms,mpc_iterations,"
-              "mpc_solves,fault,ctrl_height";
+    header += ",answer_seq,ctrl_state,ctrl_gait,phase,mpc_status,qp_status,mpc_solve_ms,"
+              "mpc_iterations,mpc_solves,fault,ctrl_height";
     for (const char* leg : kLegs) {
       for (const char* axis : {"x", "y", "z"}) header += std::string(",force_") + leg + "_" + axis;
     }
@@ -512,13 +512,13 @@ std::string MissionRun::CsvRow(const StateRecord& record, const StateSample& sam
     row += "," + std::to_string(status->state_seq());
     row += std::string(",") + ToString(status->state()) + "," + ToString(status->gait());
     AppendF(&row, ",%.4f", status->phase());
-    row += std::string(",") + ToString(status->mpc_status());
+    row += std::string(",") + ToString(status->mpc_status()) + "," + ToString(status->qp_status());
     AppendF(&row, ",%.4f", status->mpc_solve_time() * 1e3);
     row += "," + std::to_string(status->mpc_iterations()) + "," +
            std::to_string(status->mpc_solves()) + "," + ToString(status->fault());
     AppendF(&row, ",%.4f", status->measured_height());
   } else {
-    row += std::string(10, ',');
+    row += std::string(11, ',');
   }
   if (record.has_forces) {
     const msg::FootForces& forces = record.forces;

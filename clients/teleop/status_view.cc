@@ -74,6 +74,8 @@ std::vector<std::string> RenderStatus(const StatusViewInput& in) {
     lines.push_back(Format("MPC        %-10s solve %.2f ms  %u iterations  horizon %u x %.3f s",
                            ToString(s.mpc_status()), s.mpc_solve_time() * 1e3,
                            s.mpc_iterations(), s.horizon_steps(), s.mpc_dt()));
+    lines.push_back(Format("QP         %-20s IK targets out of reach %u",
+                           ToString(s.qp_status()), s.ik_failures()));
     lines.push_back(Format("faults     %-13s rejected states %u  stale %u  clamped %u  "
                            "MPC failed %u late %u",
                            s.fault() == msg::FAULT_NONE ? "none" : ToString(s.fault()),

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "service/mpc/mpc_problem.h"
+#include "service/qp/qp_types.h"
 
 namespace quadmpc::control {
 
@@ -28,6 +29,11 @@ inline bool IsUsable(PlanStatus s) { return s == PlanStatus::kSolved || s == Pla
 
 struct ForceSolveInfo {
   PlanStatus status = PlanStatus::kNone;
+  /// The QP solver's own outcome (qp_ran: a QP was solved; false for a problem refused
+  /// before the solver and for solvers that are not QPs). A failed status with a solved
+  /// qp_status means the solution broke the constraints and was not used.
+  bool qp_ran = false;
+  qp::SolveStatus qp_status = qp::SolveStatus::kInvalidInput;
   int iterations = 0;
   double solve_time_s = 0.0;  ///< Wall time of the solve (steady clock).
 };

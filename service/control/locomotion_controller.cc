@@ -144,7 +144,8 @@ model::JointVector LocomotionController::StandingPose(double height) const {
     model::LegJointVector q_leg;
     const model::IkStatus st =
         model::InverseKinematics(robot_, i, target, model::LegJointVector(0.0, 0.8, -1.6), &q_leg);
-    (void)st;  // out of reach: q_leg is the nearest reachable pose, good enough for a pose
+    // A target out of reach leaves q_leg at the nearest reachable pose: a fine stand pose.
+    static_cast<void>(st);
     q.segment<3>(3 * i) = q_leg;
   }
   return q;
@@ -527,6 +528,8 @@ void LocomotionController::Adopt(PlanResult* candidate) {
   status_.mpc_status = candidate->info.status;
   status_.mpc_solve_time_s = candidate->info.solve_time_s;
   status_.mpc_iterations = candidate->info.iterations;
+  status_.qp_ran = candidate->info.qp_ran;
+  status_.qp_status = candidate->info.qp_status;
   if (IsUsable(candidate->info.status) && candidate->steps > 0) {
     std::swap(plan_, *candidate);  // moves the buffers, no allocation
     plan_is_fallback_ = false;
@@ -591,7 +594,7 @@ void LocomotionController::SwingLeg(int i, const RobotStateSample& s) {
   model::LegJointVector q_leg;
   const model::IkStatus st =
       model::InverseKinematics(robot_, i, p_B, s.q.segment<3>(3 * i), &q_leg);
-  (void)st;  // out of reach / at a limit: q_leg is the nearest pose, which is what we want
+  if (st != model::IkStatus::kOk) ++status_.ik_failures;  // q_leg: the nearest pose
   j.q_des.segment<3>(3 * i) = q_leg;
   j.qd_des.segment<3>(3 * i) = SolveJacobian(J_B_[i], v_B);
   j.kp.segment<3>(3 * i) = g.swing_kp;

@@ -80,6 +80,8 @@ struct ControllerStatus {
   std::array<double, 4> swing_progress{};        ///< [0, 1].
   // MPC
   PlanStatus mpc_status = PlanStatus::kNone;     ///< Of the latest solve adopted or failed.
+  bool qp_ran = false;                           ///< That solve ran a QP (ForceSolveInfo).
+  qp::SolveStatus qp_status = qp::SolveStatus::kInvalidInput;  ///< The QP's own outcome.
   double mpc_solve_time_s = 0.0;                 ///< Of the latest solve.
   int mpc_iterations = 0;
   int horizon_steps = 0;
@@ -92,6 +94,9 @@ struct ControllerStatus {
   std::int64_t fallback_plans = 0;               ///< Balance fallback plans computed.
   std::int64_t event_replans = 0;                ///< MPC runs brought forward by a touchdown / liftoff.
   std::int64_t mpc_requests_dropped = 0;         ///< External: post refused (lock busy).
+  /// Leg ticks whose IK target was out of reach or beyond a joint limit (swing legs and
+  /// the stand-up pose): the nearest pose was commanded instead.
+  std::int64_t ik_failures = 0;
   // Commands
   std::uint32_t clamp_flags = 0;                 ///< ClampFlag bits of the latest command.
   std::int64_t clamped_commands = 0;             ///< Steps whose command was clamped.

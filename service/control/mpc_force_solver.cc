@@ -20,6 +20,9 @@ class ConvexMpcForceSolver final : public ForceSolver {
     const mpc::MpcStatus st = mpc_.Solve(problem);
     const mpc::MpcSolution& sol = mpc_.solution();
     info.iterations = sol.info.iterations;
+    info.qp_ran = st == mpc::MpcStatus::kSolved || st == mpc::MpcStatus::kSolvedInaccurate ||
+                  st == mpc::MpcStatus::kSolverFailed;
+    info.qp_status = sol.info.qp_status;
     info.solve_time_s = sol.info.build_time_s + sol.info.solve_time_s;
     switch (st) {
       case mpc::MpcStatus::kSolved: info.status = PlanStatus::kSolved; break;

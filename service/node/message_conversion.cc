@@ -83,12 +83,33 @@ msg::MpcStatus ToMessage(control::PlanStatus status) {
     case control::PlanStatus::kNone: return msg::MPC_NOT_RUN;
     case control::PlanStatus::kSolved: return msg::MPC_SOLVED;
     case control::PlanStatus::kSolvedInaccurate: return msg::MPC_INACCURATE;
-    case control::PlanStatus::kFailed:
-    case control::PlanStatus::kInvalidInput:
-    case control::PlanStatus::kNonFiniteInput:
-    case control::PlanStatus::kNonFiniteOutput: return msg::MPC_FAILED;
+    case control::PlanStatus::kFailed: return msg::MPC_FAILED;
+    case control::PlanStatus::kInvalidInput: return msg::MPC_INVALID_PROBLEM;
+    case control::PlanStatus::kNonFiniteInput: return msg::MPC_NON_FINITE_INPUT;
+    case control::PlanStatus::kNonFiniteOutput: return msg::MPC_NON_FINITE_OUTPUT;
   }
   return msg::MPC_FAILED;
+}
+
+// The QP's own outcome; a solved QP whose plan was not usable broke the constraints (or
+// returned non-finite forces, which the MPC status says).
+msg::QpStatus ToMessage(bool qp_ran, qp::SolveStatus status, control::PlanStatus plan) {
+  if (!qp_ran) return msg::QP_NOT_RUN;
+  if (qp::IsSolved(status) && !control::IsUsable(plan) && plan != control::PlanStatus::kNonFiniteOutput) {
+    return msg::QP_CONSTRAINTS_VIOLATED;
+  }
+  switch (status) {
+    case qp::SolveStatus::kSolved: return msg::QP_SOLVED;
+    case qp::SolveStatus::kSolvedInaccurate: return msg::QP_SOLVED_INACCURATE;
+    case qp::SolveStatus::kMaxIterations: return msg::QP_MAX_ITERATIONS;
+    case qp::SolveStatus::kPrimalInfeasible: return msg::QP_PRIMAL_INFEASIBLE;
+    case qp::SolveStatus::kDualInfeasible: return msg::QP_DUAL_INFEASIBLE;
+    case qp::SolveStatus::kNonFiniteInput: return msg::QP_NON_FINITE_INPUT;
+    case qp::SolveStatus::kNonFiniteSolution: return msg::QP_NON_FINITE_SOLUTION;
+    case qp::SolveStatus::kInvalidInput: return msg::QP_INVALID_INPUT;
+    case qp::SolveStatus::kUnsupported: return msg::QP_UNSUPPORTED;
+  }
+  return msg::QP_INVALID_INPUT;
 }
 
 msg::Fault ToMessage(control::StateFault fault) {
@@ -254,6 +275,8 @@ void ToMessage(const control::ControllerOutput& out, const control::LocomotionCo
   status->horizon_steps(Saturate(s.horizon_steps));
   status->mpc_dt(0.0);
   status->mpc_solves(static_cast<std::uint64_t>(std::max<std::int64_t>(s.mpc_solves, 0)));
+  status->qp_status(ToMessage(s.qp_ran, s.qp_status, s.mpc_status));
+  status->ik_failures(Saturate(s.ik_failures));
 
   // The current fault: the input's first, then the controller's own.
   msg::Fault fault = ToMessage(s.last_fault);

@@ -273,6 +273,8 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
   f.Number("horizon_steps", c.horizon_steps());
   f.Number("mpc_dt", c.mpc_dt());
   f.Number("mpc_solves", static_cast<double>(c.mpc_solves()));
+  f.Number("qp_status", c.qp_status());
+  f.Number("ik_failures", c.ik_failures());
   f.Number("fault", c.fault());
   f.Number("rejected_states", c.rejected_states());
   f.Number("stale_state_events", c.stale_state_events());

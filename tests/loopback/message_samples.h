@@ -219,6 +219,8 @@ inline msg::ControllerStatus MakeSample(msg::ControllerStatus*, int seed) {
   s.horizon_steps(static_cast<uint32_t>(v.NextInt()));
   s.mpc_dt(v.Next());
   s.mpc_solves(v.NextInt());
+  s.qp_status(seed % 2 ? msg::QP_CONSTRAINTS_VIOLATED : msg::QP_MAX_ITERATIONS);
+  s.ik_failures(static_cast<uint32_t>(v.NextInt()));
   s.fault(seed % 2 ? msg::FAULT_FALLEN : msg::FAULT_STALE_STATE);
   s.rejected_states(static_cast<uint32_t>(v.NextInt()));
   s.stale_state_events(static_cast<uint32_t>(v.NextInt()));
@@ -270,6 +272,8 @@ inline void ExpectFieldsEqual(const msg::ControllerStatus& a, const msg::Control
   EXPECT_EQ(a.horizon_steps(), b.horizon_steps());
   EXPECT_EQ(a.mpc_dt(), b.mpc_dt());
   EXPECT_EQ(a.mpc_solves(), b.mpc_solves());
+  EXPECT_EQ(a.qp_status(), b.qp_status());
+  EXPECT_EQ(a.ik_failures(), b.ik_failures());
   EXPECT_EQ(a.fault(), b.fault());
   EXPECT_EQ(a.rejected_states(), b.rejected_states());
   EXPECT_EQ(a.stale_state_events(), b.stale_state_events());

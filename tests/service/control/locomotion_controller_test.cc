@@ -409,6 +409,28 @@ TEST(LocomotionController, ExternalExecutionThroughPlanExchange) {
   EXPECT_LT(c.output().status.plan_age_s, 2 * settings.mpc.dt + 1e-9);
 }
 
+// A swing target the leg cannot reach is counted (the nearest pose is commanded): none
+// in a normal trot; with the trunk measured 0.3 m too high, every swing tick fails.
+TEST(LocomotionController, CountsSwingTargetsOutOfReach) {
+  LocomotionController c(A1(), ControllerSettings{}, nullptr);
+  SrbPlant plant;
+  const LocomotionCommand cmd = Cmd(RequestedMode::kLocomotion, gait::GaitType::kTrot, 0.3);
+  for (int k = 0; k < 1500; ++k) plant.Apply(c.Step(plant.state(), cmd), kTick);
+  ASSERT_EQ(c.mode(), ControllerMode::kLocomotion);
+  EXPECT_EQ(c.output().status.ik_failures, 0);
+  RobotStateSample lifted = plant.state();
+  int swing_ticks = 0;
+  for (int k = 0; k < 20; ++k) {
+    lifted.time += kTick;
+    lifted.p_WB.z() += 0.3 / 20;  // rising, so that the fall check does not trip
+    const ControllerOutput& out = c.Step(lifted, cmd);
+    for (int leg = 0; leg < 4; ++leg) swing_ticks += out.stance[leg] ? 0 : 1;
+  }
+  EXPECT_GT(swing_ticks, 0);
+  EXPECT_GT(c.output().status.ik_failures, 0);
+  EXPECT_LE(c.output().status.ik_failures, swing_ticks);
+}
+
 TEST(LocomotionController, StepDoesNotAllocate) {
   LocomotionController c(A1(), ControllerSettings{}, nullptr);
   SrbPlant plant;
