@@ -37,12 +37,6 @@ double RateLimit(double current, double target, double max_step) {
 }
 
 // Damped least-squares J⁻¹ v.
-Eigen::Vector3d SolveJacobian(const Eigen::Matrix3d& J, const Eigen::Vector3d& v) {
-  const double lambda2 = 1e-4;
-  const Eigen::Matrix3d JJt = J * J.transpose() + lambda2 * Eigen::Matrix3d::Identity();
-  return J.transpose() * JJt.ldlt().solve(v);
-}
-
 ControllerSettings WithRobotFeet(ControllerSettings s, const model::RobotDescription& robot) {
   for (int i = 0; i < kLegs; ++i) {
     const model::LegDescription& leg = robot.leg(i);
@@ -74,7 +68,8 @@ LocomotionController::LocomotionController(const model::RobotDescription& robot,
       solver_(std::move(solver)),
       exchange_(settings.mpc.horizon_steps),
       scheduler_(settings_.gait.scheduler, settings.mpc.horizon_steps),
-      footholds_(settings_.gait.foothold) {
+      footholds_(settings_.gait.foothold),
+      legs_(robot_, settings_.gains, mpc::MpcProblem{}.gravity) {
   if (!solver_) solver_ = std::make_unique<BalanceForceSolver>();
   for (int i = 0; i < kLegs; ++i) nominal_foot_B_[i] = settings_.gait.foothold.nominal_foot_B[i];
   mass_ = robot_.total_mass();
@@ -152,14 +147,11 @@ model::JointVector LocomotionController::StandingPose(double height) const {
 }
 
 void LocomotionController::ComputeKinematics(const RobotStateSample& s) {
-  R_WB_ = s.q_WB.normalized().toRotationMatrix();
-  rpy_.z() = std::atan2(R_WB_(1, 0), R_WB_(0, 0));
-  rpy_.y() = std::asin(std::clamp(-R_WB_(2, 0), -1.0, 1.0));
-  rpy_.x() = std::atan2(R_WB_(2, 1), R_WB_(2, 2));
-  for (int i = 0; i < kLegs; ++i) {
-    model::FootPositionAndJacobianInBody(robot_, i, s.q.segment<3>(3 * i), &p_BF_[i], &J_B_[i]);
-    p_WF_[i] = s.p_WB + R_WB_ * p_BF_[i];
-  }
+  legs_.Update(s);
+  const Eigen::Matrix3d& R_WB = legs_.R_WB();
+  rpy_.z() = std::atan2(R_WB(1, 0), R_WB(0, 0));
+  rpy_.y() = std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0));
+  rpy_.x() = std::atan2(R_WB(2, 1), R_WB(2, 2));
 }
 
 const ControllerOutput& LocomotionController::Step(const RobotStateSample& s,
@@ -340,7 +332,7 @@ void LocomotionController::EnterLocomotion(const RobotStateSample& s) {
   mode_start_time_ = s.time;
   scheduler_.Reset(s.time, gait::MakeGaitPattern(gait::GaitType::kStand, settings_.gait.period[0]));
   double ground = 0.0;
-  for (int i = 0; i < kLegs; ++i) ground += p_WF_[i].z() - robot_.leg(i).foot_radius;
+  for (int i = 0; i < kLegs; ++i) ground += legs_.foot_W(i).z() - robot_.leg(i).foot_radius;
   ground_z_ = ground / kLegs;
   shaped_vx_ = shaped_vy_ = shaped_yaw_rate_ = 0.0;
   velocity_integral_.setZero();
@@ -362,7 +354,7 @@ void LocomotionController::PosturePhase(const RobotStateSample& s, double durati
     j.kp.segment<3>(3 * i) = g.stand_kp;
     j.kd.segment<3>(3 * i) = g.stand_kd;
     out_.stance[i] = true;
-    out_.foothold_W[i] = p_WF_[i];
+    out_.foothold_W[i] = legs_.foot_W(i);
   }
   j.tau_ff.setZero();
   if (feed_forward) {
@@ -371,7 +363,7 @@ void LocomotionController::PosturePhase(const RobotStateSample& s, double durati
     const double share = (standing_up ? b : 1.0 - b) * mass_ * 9.81 / kLegs;
     for (int i = 0; i < kLegs; ++i) {
       const Eigen::Vector3d f_W(0.0, 0.0, share);
-      j.tau_ff.segment<3>(3 * i) = -J_B_[i].transpose() * (R_WB_.transpose() * f_W);
+      j.tau_ff.segment<3>(3 * i) = legs_.ForceTorque(i, f_W);
       out_.foot_force_W[i] = f_W;
     }
     j.tau_ff = j.tau_ff.cwiseMax(-g.torque_limit).cwiseMin(g.torque_limit);
@@ -394,7 +386,7 @@ void LocomotionController::LocomotionTick(const RobotStateSample& s, const Locom
   int down = 0;
   for (int i = 0; i < kLegs; ++i) {
     if (scheduler_.leg(i).mode == gait::LegMode::kStance && s.contact[i]) {
-      ground += p_WF_[i].z() - robot_.leg(i).foot_radius;
+      ground += legs_.foot_W(i).z() - robot_.leg(i).foot_radius;
       ++down;
     }
   }
@@ -406,7 +398,7 @@ void LocomotionController::LocomotionTick(const RobotStateSample& s, const Locom
   for (int i = 0; i < kLegs; ++i) {
     const gait::LegState& leg = scheduler_.leg(i);
     if (leg.lifted_off) {
-      swing_[i].p0_W = p_WF_[i];
+      swing_[i].p0_W = legs_.foot_W(i);
       swing_[i].liftoff_time = leg.liftoff_time;
       swing_[i].touchdown_time = leg.touchdown_time;
       swing_[i].apex_height = step_height_;
@@ -437,7 +429,7 @@ void LocomotionController::LocomotionTick(const RobotStateSample& s, const Locom
       Eigen::Vector3d f_W = PlannedForce(i, s.time);
       f_W *= TouchdownForceShare(i, s.time, f_W.z());
       StanceLeg(i, s, f_W);
-      out_.foothold_W[i] = p_WF_[i];
+      out_.foothold_W[i] = legs_.foot_W(i);
     } else {
       SwingLeg(i, s);
       out_.foothold_W[i] = swing_[i].p1_W;
@@ -484,7 +476,7 @@ void LocomotionController::BuildProblem(const RobotStateSample& s, bool new_requ
   p.x0.segment<3>(mpc::kOrientation) = rpy_;
   // The single rigid body is the whole robot: its point is the composite COM, not the
   // trunk origin (≈ 1 cm apart on the A1; the difference is a constant pitch torque).
-  const Eigen::Vector3d c_W = R_WB_ * p_BCom_;
+  const Eigen::Vector3d c_W = legs_.R_WB() * p_BCom_;
   p.x0.segment<3>(mpc::kPosition) = s.p_WB + c_W;
   p.x0.segment<3>(mpc::kAngularVelocity) = s.w_WB_W;
   p.x0.segment<3>(mpc::kLinearVelocity) = s.v_WB_W + s.w_WB_W.cross(c_W);
@@ -502,7 +494,7 @@ void LocomotionController::BuildProblem(const RobotStateSample& s, bool new_requ
     for (int i = 0; i < kLegs; ++i) p.contact(k, i) = horizon_.contact(k, i);
   }
   const gait::FootholdInput in = FootholdInputFor(s);
-  footholds_.PredictFootholds(horizon_, p_WF_, in, &p.foot_positions);
+  footholds_.PredictFootholds(horizon_, legs_.feet_W(), in, &p.foot_positions);
   if (new_request) {
     request_.seq = ++request_seq_;
     request_.time = s.time;
@@ -566,54 +558,21 @@ void LocomotionController::AdoptPlans(const RobotStateSample& s) {
 }
 
 void LocomotionController::StanceLeg(int i, const RobotStateSample& s, const Eigen::Vector3d& f_W) {
-  const Eigen::Vector3d q_leg = s.q.segment<3>(3 * i);
-  const Eigen::Vector3d& p_WB = s.p_WB;
-  const Eigen::Vector3d& v_WB_W = s.v_WB_W;
-  const Eigen::Vector3d& w_WB_W = s.w_WB_W;
-  JointCommand& j = out_.joint;
-  const GainSettings& g = settings_.gains;
-  const Eigen::Vector3d tau = -J_B_[i].transpose() * (R_WB_.transpose() * f_W) + LegGravity(i, s);
-  j.tau_ff.segment<3>(3 * i) = tau.cwiseMax(-g.torque_limit).cwiseMin(g.torque_limit);
-  j.kp.segment<3>(3 * i).setZero();
-  j.kd.segment<3>(3 * i) = g.stance_kd;
-  j.q_des.segment<3>(3 * i) = q_leg;
-  // Damp toward the joint velocity that keeps the foot still in the world.
-  const Eigen::Vector3d r_W = p_WF_[i] - p_WB;
-  const Eigen::Vector3d v_B = -(R_WB_.transpose() * (v_WB_W + w_WB_W.cross(r_W)));
-  j.qd_des.segment<3>(3 * i) = SolveJacobian(J_B_[i], v_B);
+  legs_.Stance(i, s, f_W, &out_.joint);
   out_.foot_force_W[i] = f_W;
 }
 
 void LocomotionController::SwingLeg(int i, const RobotStateSample& s) {
-  JointCommand& j = out_.joint;
-  const GainSettings& g = settings_.gains;
   const gait::SwingPoint pt = gait::EvaluateSwing(swing_[i], settings_.gait.swing, s.time);
-  const Eigen::Vector3d r_W = pt.p_W - s.p_WB;
-  const Eigen::Vector3d p_B = R_WB_.transpose() * r_W;
-  const Eigen::Vector3d v_B = R_WB_.transpose() * (pt.v_W - s.v_WB_W - s.w_WB_W.cross(r_W));
-  model::LegJointVector q_leg;
-  const model::IkStatus st =
-      model::InverseKinematics(robot_, i, p_B, s.q.segment<3>(3 * i), &q_leg);
-  if (st != model::IkStatus::kOk) ++status_.ik_failures;  // q_leg: the nearest pose
-  j.q_des.segment<3>(3 * i) = q_leg;
-  j.qd_des.segment<3>(3 * i) = SolveJacobian(J_B_[i], v_B);
-  j.kp.segment<3>(3 * i) = g.swing_kp;
-  j.kd.segment<3>(3 * i) = g.swing_kd;
-  j.tau_ff.segment<3>(3 * i) = LegGravity(i, s).cwiseMax(-g.torque_limit).cwiseMin(g.torque_limit);
+  if (legs_.Swing(i, s, pt, &out_.joint) != model::IkStatus::kOk) ++status_.ik_failures;
   out_.foot_force_W[i].setZero();
-}
-
-Eigen::Vector3d LocomotionController::LegGravity(int i, const RobotStateSample& s) const {
-  if (!settings_.gains.leg_gravity_compensation) return Eigen::Vector3d::Zero();
-  const Eigen::Vector3d g_B = R_WB_.transpose() * Eigen::Vector3d(0.0, 0.0, -request_.problem.gravity);
-  return model::LegGravityTorque(robot_, i, s.q.segment<3>(3 * i), g_B);
 }
 
 void LocomotionController::PassiveCommand() {
   out_.joint = JointCommand{};
   for (int i = 0; i < kLegs; ++i) {
     out_.stance[i] = false;
-    out_.foothold_W[i] = p_WF_[i];
+    out_.foothold_W[i] = legs_.foot_W(i);
     out_.foot_force_W[i].setZero();
   }
 }

@@ -40,6 +40,7 @@
 #include "service/control/command.h"
 #include "service/control/controller_settings.h"
 #include "service/control/force_plan.h"
+#include "service/control/leg_control.h"
 #include "service/control/plan_exchange.h"
 #include "service/control/robot_state.h"
 #include "service/gait/foothold_planner.h"
@@ -61,15 +62,6 @@ std::string_view ToString(ControllerMode mode);
 
 enum class MpcExecution : std::uint8_t { kSynchronous, kExternal };
 
-/// The A1 motor command form, per joint (index 3·leg + role):
-/// τ = τ_ff + kp (q_des − q) + kd (qd_des − qd).
-struct JointCommand {
-  model::JointVector tau_ff = model::JointVector::Zero();  ///< N·m, |.| <= gains.torque_limit.
-  model::JointVector q_des = model::JointVector::Zero();   ///< rad.
-  model::JointVector qd_des = model::JointVector::Zero();  ///< rad/s.
-  model::JointVector kp = model::JointVector::Zero();      ///< N·m/rad, >= 0.
-  model::JointVector kd = model::JointVector::Zero();      ///< N·m·s/rad, >= 0.
-};
 
 /// What the controller reports (ControllerStatus + parts of FootForces).
 struct ControllerStatus {
@@ -182,8 +174,6 @@ class LocomotionController {
   void AdoptPlans(const RobotStateSample& s);
   void StanceLeg(int leg, const RobotStateSample& s, const Eigen::Vector3d& f_W);
   void SwingLeg(int leg, const RobotStateSample& s);
-  /// Torques that hold leg `leg` up against gravity (zero when switched off).
-  Eigen::Vector3d LegGravity(int leg, const RobotStateSample& s) const;
   void PassiveCommand();
   void DampCommand();
   void FillStatus();
@@ -219,11 +209,9 @@ class LocomotionController {
   double step_height_ = 0.08;
   LocomotionCommand clamped_;
 
-  // Per-tick kinematics
-  Eigen::Matrix3d R_WB_ = Eigen::Matrix3d::Identity();
+  // Per-tick kinematics and the legs' joint commands
+  LegControl legs_;
   Eigen::Vector3d rpy_ = Eigen::Vector3d::Zero();
-  std::array<Eigen::Vector3d, 4> p_BF_{}, p_WF_{};
-  std::array<Eigen::Matrix3d, 4> J_B_{};
 
   // Swing
   std::array<gait::SwingSpec, 4> swing_{};
