@@ -6,7 +6,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_program(QUADMPC_FASTDDSGEN fastddsgen REQUIRED)
 
-set(idl_names common robot_state sensor_state gait_command joint_command foot_forces controller_status estop)
+set(idl_names common robot_state sensor_state gait_command joint_command foot_forces controller_status estop bridge_status)
 set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(gen_dir ${gen_root}/idl)
 file(MAKE_DIRECTORY ${gen_dir})   # fastddsgen's -d directory must exist

@@ -10,6 +10,7 @@
 // | quadmpc/foot_forces        | reliable    | volatile        | keep last 1000 | keep last 1    |
 // | quadmpc/controller_status  | reliable    | transient local | keep last 1000 | keep last 1    |
 // | quadmpc/estop              | reliable    | transient local | keep last 1    | keep last 8    |
+// | quadmpc/bridge_status      | reliable    | transient local | keep last 1    | keep last 1    |
 //
 // Why these depths:
 // - Readers that act on data (the service, the sim, the teleop) want the newest sample:
@@ -30,6 +31,7 @@
 // every sample may ask for best effort (EndpointOptions::best_effort).
 #pragma once
 
+#include "idl/bridge_statusPubSubTypes.h"
 #include "idl/controller_statusPubSubTypes.h"
 #include "idl/estopPubSubTypes.h"
 #include "idl/foot_forcesPubSubTypes.h"
@@ -96,6 +98,12 @@ struct TopicTraits<msg::EStop> {
   using PubSubType = msg::EStopPubSubType;
   static constexpr const char* kName = "quadmpc/estop";
   static constexpr TopicQos kQos{true, true, 1, 8};
+};
+template <>
+struct TopicTraits<msg::BridgeStatus> {
+  using PubSubType = msg::BridgeStatusPubSubType;
+  static constexpr const char* kName = "quadmpc/bridge_status";
+  static constexpr TopicQos kQos{true, true, 1, 1};
 };
 
 }  // namespace quadmpc::dds
