@@ -15,3 +15,7 @@ if(QUADMPC_WITH_DDS)
   add_library(quadmpc_robot_dds STATIC dds/unitree_convert.cc)
   target_link_libraries(quadmpc_robot_dds PUBLIC quadmpc_robot quadmpc_unitree_idl)
 endif()
+
+# The A1's UDP transport (POSIX sockets): the bridge and the fake robot use it.
+add_library(quadmpc_robot_udp STATIC udp_socket.cc)
+target_include_directories(quadmpc_robot_udp PUBLIC ${PROJECT_SOURCE_DIR})
