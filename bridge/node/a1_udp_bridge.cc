@@ -1,0 +1,351 @@
+#include "bridge/node/a1_udp_bridge.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <thread>
+
+#include "bridge/core/a1_conversion.h"
+#include "bridge/core/latency_histogram.h"
+#include "bridge/core/safety_layer.h"
+#include "bridge/node/messages.h"
+#include "idl/dds/participant.h"
+#include "robot/udp_socket.h"
+
+namespace quadmpc::bridge {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace a1 = robot::a1;
+
+std::uint32_t NewSession() {
+  std::random_device rd;
+  std::uint32_t s = 0;
+  while (s == 0) s = rd();
+  return s;
+}
+
+/// Every JointCommand is judged, not only the newest: with two writers (a broken one
+/// beside the service) keep-last 1 would let one sample replace another unseen. The
+/// newest accepted of those taken together is the one in force.
+dds::EndpointOptions CommandReaderOptions() {
+  dds::EndpointOptions options;
+  options.depth = 16;
+  return options;
+}
+
+/// What the receiver remembers of each published state, by seq % kSize, for the
+/// commander: the robot's tick (echoed in the command) and when it arrived.
+struct StateRecord {
+  std::atomic<std::uint64_t> seq{0};
+  std::atomic<std::uint32_t> tick{0};
+  std::atomic<double> received{0.0};
+};
+constexpr std::size_t kStateRecords = 256;
+
+/// Counters the receiver thread writes and the commander reads.
+struct PacketCounters {
+  std::atomic<std::uint64_t> states{0};
+  std::atomic<std::uint64_t> wrong_size{0};
+  std::atomic<std::uint64_t> bad_crc{0};
+  std::atomic<std::uint64_t> bad_flag{0};
+};
+
+}  // namespace
+
+class A1UdpBridge::Impl {
+ public:
+  Impl(const BridgeOptions& options, const SafetySettings& safety)
+      : options_(options),
+        safety_(safety),
+        robot_(robot::ParseEndpoint(options.robot_address, options.robot_port)),
+        socket_(options.local_address, options.local_port),
+        participant_(options.dds, "quadmpc-bridge"),
+        sensor_writer_(participant_.MakeWriter<msg::SensorState>()),
+        status_writer_(participant_.MakeWriter<msg::BridgeStatus>()),
+        command_reader_(participant_.MakeReader<msg::JointCommand>(CommandReaderOptions())),
+        estop_reader_(participant_.MakeReader<msg::EStop>()),
+        start_(Clock::now()),
+        session_(NewSession()) {}
+
+  BridgeSummary Run(const std::atomic<bool>& stop);
+
+ private:
+  double Now() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  void ReceiveStates(const std::atomic<bool>& stop);
+  void CountDropped(const robot::WireResult& result, long size);
+  void PublishState(const a1::LowState& state, double received);
+  bool WaitForController(const std::atomic<bool>& stop);
+  void TakeEStops();
+  /// Takes JointCommands into the safety layer; returns the state_seq of the newest one
+  /// accepted (0: none).
+  std::uint64_t TakeCommands();
+  void Send(double now, std::uint64_t answered_seq);
+  void PublishStatus(double now);
+  void PrintStatus();
+  BridgeSummary Summary() const;
+
+  BridgeOptions options_;
+  SafetyLayer safety_;
+  robot::UdpEndpoint robot_;
+  robot::UdpSocket socket_;
+  dds::Participant participant_;
+  dds::Writer<msg::SensorState> sensor_writer_;
+  dds::Writer<msg::BridgeStatus> status_writer_;
+  dds::Reader<msg::JointCommand> command_reader_;
+  dds::Reader<msg::EStop> estop_reader_;
+  Clock::time_point start_;
+  std::uint32_t session_;
+  // Receiver thread only.
+  std::array<std::uint8_t, 2048> packet_{};
+  a1::LowState low_state_;
+  RobotSensors sensors_;
+  msg::SensorState sensor_msg_;
+  std::uint64_t seq_ = 0;
+  // Shared.
+  std::array<StateRecord, kStateRecords> records_;
+  PacketCounters packets_;
+  std::atomic<std::uint32_t> rejected_commands_{0};
+  std::atomic<std::uint32_t> stale_trips_{0};
+  // Commander thread only.
+  msg::JointCommand command_msg_;
+  msg::EStop estop_msg_;
+  msg::BridgeStatus status_msg_;
+  JointTargets targets_;
+  JointTargets output_;
+  a1::LowCmd low_cmd_;
+  a1::LowCmdBytes cmd_bytes_{};
+  LatencyHistogram latency_;
+  std::uint64_t commands_sent_ = 0;
+  std::uint64_t damping_sent_ = 0;
+  std::uint64_t withheld_ = 0;
+  std::uint64_t encode_failures_ = 0;
+  std::uint64_t send_failures_ = 0;
+};
+
+void A1UdpBridge::Impl::CountDropped(const robot::WireResult& result, long size) {
+  std::uint64_t n = 0;
+  switch (result.status) {
+    case robot::WireStatus::kWrongSize: n = ++packets_.wrong_size; break;
+    case robot::WireStatus::kBadCrc: n = ++packets_.bad_crc; break;
+    default: n = ++packets_.bad_flag; break;
+  }
+  if (n <= 3 || n % 1000 == 0) {
+    std::fprintf(stderr, "quadmpc-bridge: dropped a %ld-byte packet: %s (%llu of this kind)\n", size,
+                 robot::Describe(result).c_str(), static_cast<unsigned long long>(n));
+  }
+}
+
+void A1UdpBridge::Impl::PublishState(const a1::LowState& state, double received) {
+  FromA1LowState(state, &sensors_);
+  SensorHeader header;
+  header.seq = ++seq_;
+  header.stamp = received;
+  header.session = session_;
+  header.rejected_commands = rejected_commands_.load();
+  header.stale_trips = stale_trips_.load();
+  StateRecord& record = records_[header.seq % kStateRecords];
+  record.tick.store(state.tick);
+  record.received.store(received);
+  record.seq.store(header.seq);
+  ToSensorState(sensors_, header, &sensor_msg_);
+  ++packets_.states;
+  if (!sensor_writer_.Write(sensor_msg_)) {
+    std::fprintf(stderr, "quadmpc-bridge: SensorState seq %llu not written\n",
+                 static_cast<unsigned long long>(header.seq));
+  }
+}
+
+void A1UdpBridge::Impl::ReceiveStates(const std::atomic<bool>& stop) {
+  robot::UdpEndpoint from;
+  while (!stop.load()) {
+    const long size = socket_.Receive(packet_.data(), packet_.size(), std::chrono::milliseconds(50), &from);
+    if (size < 0) continue;
+    const double received = Now();
+    // A datagram longer than the buffer reports its full size: still the wrong size.
+    const std::size_t length = std::min(static_cast<std::size_t>(size), packet_.size());
+    const robot::WireResult result = a1::DecodeLowState(packet_.data(), length, &low_state_);
+    if (!result.ok()) {
+      CountDropped(result, size);
+      continue;
+    }
+    PublishState(low_state_, received);
+  }
+}
+
+bool A1UdpBridge::Impl::WaitForController(const std::atomic<bool>& stop) {
+  Clock::time_point last_print = Clock::now() - std::chrono::seconds(10);
+  while (sensor_writer_.matched() < 1 || command_reader_.matched() < 1) {
+    if (stop.load()) return false;
+    if (Clock::now() - last_print > std::chrono::seconds(2)) {
+      std::printf("quadmpc-bridge waiting for a controller: SensorState readers %d, JointCommand "
+                  "writers %d (domain %d); nothing is sent to the robot\n",
+                  sensor_writer_.matched(), command_reader_.matched(), options_.dds.domain);
+      std::fflush(stdout);
+      last_print = Clock::now();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+void A1UdpBridge::Impl::TakeEStops() {
+  while (estop_reader_.Take(&estop_msg_)) {
+    const bool was = safety_.mode() == SafetyMode::kEStop;
+    safety_.SetEStop(estop_msg_.engaged());
+    if (was != (safety_.mode() == SafetyMode::kEStop)) {
+      std::printf("quadmpc-bridge: e-stop %s by '%s'\n", estop_msg_.engaged() ? "ENGAGED" : "cleared",
+                  estop_msg_.source().c_str());
+      std::fflush(stdout);
+    }
+  }
+}
+
+std::uint64_t A1UdpBridge::Impl::TakeCommands() {
+  std::uint64_t answered = 0;
+  while (command_reader_.Take(&command_msg_)) {
+    FromJointCommand(command_msg_, &targets_);
+    const CommandVerdict verdict = safety_.Accept(targets_, Now());
+    const SafetyCounters& c = safety_.counters();
+    if (verdict == CommandVerdict::kAccepted || verdict == CommandVerdict::kClamped) {
+      answered = command_msg_.state_seq();
+    }
+    const std::uint64_t n = verdict == CommandVerdict::kClamped ? c.commands_clamped : c.commands_rejected;
+    if (verdict != CommandVerdict::kAccepted && (n <= 3 || n % 1000 == 0)) {
+      std::fprintf(stderr, "quadmpc-bridge: JointCommand seq %llu %s (%llu so far)\n",
+                   static_cast<unsigned long long>(command_msg_.seq()),
+                   std::string(ToString(verdict)).c_str(), static_cast<unsigned long long>(n));
+    }
+  }
+  rejected_commands_.store(static_cast<std::uint32_t>(safety_.counters().commands_rejected));
+  return answered;
+}
+
+void A1UdpBridge::Impl::Send(double now, std::uint64_t answered_seq) {
+  std::uint32_t tick = 0;
+  const StateRecord& record = records_[answered_seq % kStateRecords];
+  const bool known = answered_seq != 0 && record.seq.load() == answered_seq;
+  if (known) tick = record.tick.load();
+  const SafetyMode mode = safety_.Output(now, &output_);
+  stale_trips_.store(safety_.counters().stale_trips);
+  const bool damping = mode != SafetyMode::kActive && mode != SafetyMode::kSoftStart;
+  ToA1LowCmd(output_, tick, &low_cmd_);
+  if (!a1::EncodeLowCmd(low_cmd_, &cmd_bytes_).ok()) {
+    ++encode_failures_;  // cannot happen after the safety layer; damping instead, to be safe
+    ToA1LowCmd(safety_.Damping(), 0, &low_cmd_);
+    if (!a1::EncodeLowCmd(low_cmd_, &cmd_bytes_).ok()) return;
+  }
+  if (options_.dry_run) {
+    withheld_ += !damping;
+    PassiveA1LowCmd(&low_cmd_);
+    if (!a1::EncodeLowCmd(low_cmd_, &cmd_bytes_).ok()) return;
+  }
+  if (!socket_.SendTo(robot_, cmd_bytes_.data(), cmd_bytes_.size())) {
+    ++send_failures_;
+    return;
+  }
+  ++commands_sent_;
+  damping_sent_ += damping;
+  if (known && !damping) latency_.Add(Now() - record.received.load());
+}
+
+void A1UdpBridge::Impl::PublishStatus(double now) {
+  status_msg_.seq(status_msg_.seq() + 1);
+  status_msg_.stamp(now);
+  status_msg_.session(session_);
+  status_msg_.dry_run(options_.dry_run);
+  FillSafetyStatus(safety_, &status_msg_);
+  status_msg_.states_received(packets_.states.load());
+  status_msg_.packets_wrong_size(packets_.wrong_size.load());
+  status_msg_.packets_bad_crc(packets_.bad_crc.load());
+  status_msg_.packets_bad_flag(packets_.bad_flag.load());
+  status_msg_.commands_sent(commands_sent_);
+  status_msg_.damping_sent(damping_sent_);
+  status_msg_.dry_run_withheld(withheld_);
+  status_msg_.latency_p50(latency_.Quantile(0.50));
+  status_msg_.latency_p99(latency_.Quantile(0.99));
+  if (!status_writer_.Write(status_msg_)) {
+    std::fprintf(stderr, "quadmpc-bridge: BridgeStatus seq %llu not written\n",
+                 static_cast<unsigned long long>(status_msg_.seq()));
+  }
+}
+
+void A1UdpBridge::Impl::PrintStatus() {
+  const msg::BridgeStatus& s = status_msg_;
+  const SafetyCounters& c = safety_.counters();
+  std::printf("quadmpc-bridge%s mode=%s states=%llu dropped(size/crc/flag)=%llu/%llu/%llu commands=%llu "
+              "(rejected %llu, clamped %llu) clamps(q/qd/tau/gain)=%llu/%llu/%llu/%llu sent=%llu (damping %llu, withheld %llu) stale_trips=%u "
+              "estops=%u soft_starts=%u latency p50 %.3f p99 %.3f ms\n",
+              options_.dry_run ? " DRY RUN" : "", std::string(ToString(safety_.mode())).c_str(),
+              static_cast<unsigned long long>(s.states_received()),
+              static_cast<unsigned long long>(s.packets_wrong_size()),
+              static_cast<unsigned long long>(s.packets_bad_crc()),
+              static_cast<unsigned long long>(s.packets_bad_flag()),
+              static_cast<unsigned long long>(c.commands_received),
+              static_cast<unsigned long long>(c.commands_rejected),
+              static_cast<unsigned long long>(c.commands_clamped),
+              static_cast<unsigned long long>(c.position_clamps),
+              static_cast<unsigned long long>(c.velocity_clamps),
+              static_cast<unsigned long long>(c.torque_clamps),
+              static_cast<unsigned long long>(c.gain_clamps),
+              static_cast<unsigned long long>(commands_sent_),
+              static_cast<unsigned long long>(damping_sent_), static_cast<unsigned long long>(withheld_),
+              c.stale_trips, c.estop_engagements, c.soft_starts, s.latency_p50() * 1e3,
+              s.latency_p99() * 1e3);
+  std::fflush(stdout);
+}
+
+BridgeSummary A1UdpBridge::Impl::Summary() const {
+  BridgeSummary s;
+  s.states_received = packets_.states.load();
+  s.packets_dropped = packets_.wrong_size.load() + packets_.bad_crc.load() + packets_.bad_flag.load();
+  s.commands_received = safety_.counters().commands_received;
+  s.commands_sent = commands_sent_;
+  s.damping_sent = damping_sent_;
+  s.latency_p50 = latency_.Quantile(0.50);
+  s.latency_p99 = latency_.Quantile(0.99);
+  return s;
+}
+
+BridgeSummary A1UdpBridge::Impl::Run(const std::atomic<bool>& stop) {
+  std::atomic<bool> stop_receiver{false};
+  std::thread receiver([this, &stop_receiver] { ReceiveStates(stop_receiver); });
+  const double keepalive = 1.25 / options_.rate;
+  double next_send = 0.0, next_status = 0.0, next_print = options_.print_period;
+  const bool ready = WaitForController(stop);
+  while (ready && !stop.load() && (options_.duration <= 0 || Now() < options_.duration)) {
+    const double wait = std::clamp(next_send - Now(), 0.0, keepalive);
+    (void)command_reader_.WaitForData(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(wait)));  // false on timeout: the keep-alive is due
+    TakeEStops();
+    const std::uint64_t answered = TakeCommands();
+    const double now = Now();
+    if (answered != 0 || now >= next_send) {
+      Send(now, answered);
+      next_send = now + keepalive;
+    }
+    if (now >= next_status) {
+      PublishStatus(now);
+      next_status = now + options_.status_period;
+    }
+    if (options_.print_period > 0 && now >= next_print) {
+      PrintStatus();
+      next_print = now + options_.print_period;
+    }
+  }
+  stop_receiver.store(true);
+  receiver.join();
+  PublishStatus(Now());
+  PrintStatus();
+  return Summary();
+}
+
+A1UdpBridge::A1UdpBridge(const BridgeOptions& options, const SafetySettings& safety)
+    : impl_(std::make_unique<Impl>(options, safety)) {}
+A1UdpBridge::~A1UdpBridge() = default;
+BridgeSummary A1UdpBridge::Run(const std::atomic<bool>& stop) { return impl_->Run(stop); }
+
+}  // namespace quadmpc::bridge
