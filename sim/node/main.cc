@@ -48,12 +48,12 @@ int main(int argc, char** argv) {
                     platform.x_min, platform.x_max, platform.height);
     }
     std::printf("quadmpc-sim: %s, %s start, %.0f Hz, step %.6f s, friction %.2f, watchdog %.3f s, "
-                "%zu push(es)%s, domain %d, profile %s, urdf %s; %s\n",
+                "%zu push(es)%s, robot interface %s, domain %d, profile %s, urdf %s; %s\n",
                 std::string(quadmpc::sim::ToString(config.mode)).c_str(),
                 std::string(quadmpc::sim::ToString(config.start_pose)).c_str(), config.rate,
                 config.plant.step_size, config.plant.friction_coefficient,
                 config.plant_settings().watchdog_timeout, config.plant.pushes.size(), platform_text,
-                config.dds.domain, config.dds.profile.c_str(), config.plant.urdf_path.c_str(),
+                std::string(quadmpc::sim::ToString(config.robot_interface)).c_str(), config.dds.domain, config.dds.profile.c_str(), config.plant.urdf_path.c_str(),
                 quadmpc::dds::DescribeRealTime().c_str());
     std::printf("quadmpc-sim: sensors %s\n", config.sensors.Describe().c_str());
     std::fflush(stdout);
@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(s.slips), s.slipped_time, s.answer_latency_p50 * 1e3,
                 s.answer_latency_p99 * 1e3, s.answer_latency_max * 1e3,
                 static_cast<unsigned long long>(s.sensor_states_published), s.stopped_by_signal ? " (stopped by signal)" : "");
+    if (!s.robot_port.empty()) std::printf("quadmpc-sim robot port: %s\n", s.robot_port.c_str());
     std::fflush(stdout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quadmpc-sim: %s\n", e.what());

@@ -94,6 +94,14 @@ std::string_view ToString(SteppingMode mode) {
   return "unknown";
 }
 
+std::string_view ToString(RobotInterface robot_interface) {
+  switch (robot_interface) {
+    case RobotInterface::kDds: return "dds";
+    case RobotInterface::kA1Udp: return "a1-udp";
+  }
+  return "unknown";
+}
+
 PlantSettings SimConfig::plant_settings() const {
   PlantSettings settings = plant;
   if (watchdog_timeout) {
@@ -133,6 +141,9 @@ std::vector<std::string> SimConfig::Validate() const {
   }
   if (!(std::isfinite(duration) && duration >= 0.0)) {
     e.push_back("duration must be >= 0 s, got " + std::to_string(duration));
+  }
+  if (robot_interface == RobotInterface::kA1Udp && mode != SteppingMode::kRealTime) {
+    e.push_back("robot_interface a1-udp needs mode realtime (UDP cannot run lock-step)");
   }
   if (wait_readers < 1) {
     e.push_back("wait_readers must be >= 1, got " + std::to_string(wait_readers));
@@ -420,6 +431,12 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
   auto* o_domain = app.add_option("--domain", domain, "DDS domain id (QUADMPC_DOMAIN, 0)");
   auto* o_profile = app.add_option("--profile", profile, "DDS profile: default, loopback or FILE.xml (QUADMPC_PROFILE)");
   auto* o_viz = app.add_flag("--visualize", visualize, "open the Simbody visualizer (needs a display)");
+  std::string robot_interface;
+  app.add_option("--robot-interface", robot_interface,
+                 "dds (default: SensorState/JointCommand) or a1-udp (a fake A1 on UDP, real time only)")
+      ->check(CLI::IsMember({"dds", "a1-udp"}));
+  app.add_option("--a1-address", config->a1_address, "a1-udp: IPv4 address to bind (127.0.0.1)");
+  app.add_option("--a1-port", config->a1_port, "a1-udp: UDP port to bind (8007)")->check(CLI::Range(1, 65535));
   std::string sensor_noise, along_calf;
   int sensor_delay = 0;
   std::uint64_t sensor_seed = 0;
@@ -493,6 +510,7 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
     if (o_domain->count()) config->dds.domain = domain;
     if (o_profile->count()) config->dds.profile = profile;
     if (o_viz->count()) config->plant.visualize = visualize;
+    if (robot_interface == "a1-udp") config->robot_interface = RobotInterface::kA1Udp;
     config->plant.urdf_path = ResolveUrdfPath(config->plant.urdf_path);
     const std::vector<std::string> errors = config->Validate();
     if (!errors.empty()) {

@@ -5,6 +5,7 @@
 //               [--watchdog-timeout S] [--rt-priority N] [--mlockall] [--cpu N]
 //               [--push t=5.0,fy=60,duration=0.1 ...] [--platform x_min=1,x_max=3,height=0.02]
 //               [--domain N] [--profile NAME|FILE]
+//               [--robot-interface dds|a1-udp] [--a1-address 127.0.0.1] [--a1-port 8007]
 //               [--sensor-noise on|off] [--sensor-delay N] [--sensor-seed N]
 //               [--gyro-noise-density X ... one flag per SensorSettings field]
 //
@@ -31,6 +32,13 @@ enum class SteppingMode {
   kRealTime,  ///< step with the wall clock, holding the latest command
 };
 std::string_view ToString(SteppingMode mode);
+
+/// Where the sim's sensors go and its motor commands come from (sim/node/robot_port.h).
+enum class RobotInterface {
+  kDds,    ///< SensorState out, JointCommand in, over DDS (the default)
+  kA1Udp,  ///< the A1's legged_sdk 3.3 low-level UDP (a fake A1 for quadmpc-bridge); real time only
+};
+std::string_view ToString(RobotInterface robot_interface);
 
 /// The motor watchdog's default in real time [s of sim time]. Lock-step keeps the plant's
 /// 0.05 s: there the clock stops while the sim waits for a command, so the watchdog sees
@@ -80,6 +88,13 @@ struct SimConfig {
   SensorSettings sensors;
   /// DDS domain and profile.
   dds::DdsOptions dds;
+  /// The controller's side of the robot: DDS SensorState/JointCommand, or a fake A1 on UDP
+  /// (flags --robot-interface, --a1-address, --a1-port). RobotState stays on DDS always.
+  RobotInterface robot_interface = RobotInterface::kDds;
+  /// a1-udp: the address and port the fake A1 binds (a real A1: 192.168.123.10:8007);
+  /// it answers whoever sends it LowCmds.
+  std::string a1_address = "127.0.0.1";
+  int a1_port = 8007;
   /// The YAML file applied (ApplyYamlFile) and the line of each key it set, so that
   /// Validate()'s messages can name them (WithSourceLine).
   std::string source;

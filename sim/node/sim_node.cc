@@ -9,6 +9,8 @@
 #include <thread>
 
 #include "idl/dds/participant.h"
+#include "sim/node/a1_udp_robot_port.h"
+#include "sim/node/dds_robot_port.h"
 #include "sim/node/messages.h"
 #include "sim/plant/a1_plant.h"
 #include "sim/sensors/sensor_model.h"
@@ -54,6 +56,13 @@ Clock::duration ToDuration(double seconds) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
 }
 
+std::unique_ptr<RobotPort> MakeRobotPort(const SimConfig& config, dds::Participant& participant) {
+  if (config.robot_interface == RobotInterface::kA1Udp) {
+    return std::make_unique<A1UdpRobotPort>(config.a1_address, config.a1_port, config.rate);
+  }
+  return std::make_unique<DdsRobotPort>(participant);
+}
+
 std::uint32_t NewSession() {
   std::random_device rd;
   std::uint32_t s = 0;
@@ -75,8 +84,7 @@ class SimNode::Impl {
         resend_period_(ToDuration(config.resend_period)),
         participant_(config.dds, "quadmpc-sim"),
         state_writer_(participant_.MakeWriter<msg::RobotState>()),
-        sensor_writer_(participant_.MakeWriter<msg::SensorState>()),
-        command_reader_(participant_.MakeReader<msg::JointCommand>()) {
+        port_(MakeRobotPort(config, participant_)) {
     plant_.Reset(config_.start_pose);
     summary_.sim_session = NewSession();
   }
@@ -93,7 +101,8 @@ class SimNode::Impl {
     ++summary_.write_failures;
     return false;
   }
-  void Apply(const msg::JointCommand& command);
+  /// Applies motor_command_ (answering state `state_seq`, for the log).
+  void Apply(std::uint64_t state_seq);
   bool WaitForPeers(const std::atomic<bool>& stop);
   /// Lock-step: wait for the command answering state seq_ (resending it), then advance.
   void LockStepPeriod(const std::atomic<bool>& stop);
@@ -125,11 +134,8 @@ class SimNode::Impl {
   std::uint64_t last_answered_seq_ = 0;
   dds::Participant participant_;
   dds::Writer<msg::RobotState> state_writer_;
-  dds::Writer<msg::SensorState> sensor_writer_;
-  dds::Reader<msg::JointCommand> command_reader_;
+  std::unique_ptr<RobotPort> port_;   // SensorState out, commands in (DDS or a fake A1)
   msg::RobotState state_msg_;
-  msg::SensorState sensor_msg_;
-  msg::JointCommand command_msg_;
   MotorCommand motor_command_;
   SimSummary summary_;
   Clock::time_point start_;
@@ -145,32 +151,35 @@ void SimNode::Impl::Publish(std::uint64_t seq) {
   header.rejected_commands = static_cast<std::uint32_t>(plant_.counters().commands_rejected);
   header.watchdog_trips = static_cast<std::uint32_t>(plant_.counters().watchdog_trips);
   ToRobotState(plant_.sample(), header, &state_msg_);
-  ToSensorState(sensors_.Measure(plant_.sample()), plant_.sample().time, header, &sensor_msg_);
   published_ = Clock::now();
   if (seq != last_published_seq_) publish_times_[seq % kPublishTimes] = published_;
   last_published_seq_ = seq;
   // RobotState first: a program reading both and answering SensorState has the truth of
   // the period already.
   if (WriteCounted(state_writer_, state_msg_)) ++summary_.states_published;
-  if (WriteCounted(sensor_writer_, sensor_msg_)) ++summary_.sensor_states_published;
+  if (port_->SendSensors(sensors_.Measure(plant_.sample()), plant_.sample().time, header)) {
+    ++summary_.sensor_states_published;
+  } else {
+    ++summary_.write_failures;
+  }
 }
 
 void SimNode::Impl::Resend() {
   // Same seq, same content: the SensorState is not measured again.
   const bool state_written = WriteCounted(state_writer_, state_msg_);
-  const bool sensors_written = WriteCounted(sensor_writer_, sensor_msg_);
+  const bool sensors_written = port_->ResendSensors();
+  summary_.write_failures += !sensors_written;
   if (state_written && sensors_written) ++summary_.states_resent;
 }
 
-void SimNode::Impl::Apply(const msg::JointCommand& command) {
+void SimNode::Impl::Apply(std::uint64_t state_seq) {
   ++summary_.commands_received;
-  FromJointCommand(command, &motor_command_);
   const CommandStatus status = plant_.SetCommand(motor_command_);
   if (status != CommandStatus::kAccepted) {
     const std::uint64_t n = plant_.counters().commands_rejected;
     if (n <= 5 || n % 1000 == 0) {
-      std::fprintf(stderr, "quadmpc-sim: JointCommand seq %llu %s (%llu rejected so far)\n",
-                   static_cast<unsigned long long>(command.seq()),
+      std::fprintf(stderr, "quadmpc-sim: command answering state %llu %s (%llu rejected so far)\n",
+                   static_cast<unsigned long long>(state_seq),
                    std::string(ToString(status)).c_str(), static_cast<unsigned long long>(n));
     }
   }
@@ -179,14 +188,15 @@ void SimNode::Impl::Apply(const msg::JointCommand& command) {
 bool SimNode::Impl::WaitForPeers(const std::atomic<bool>& stop) {
   Clock::time_point last_print = Clock::now();
   // RobotState and SensorState readers count together (SimConfig::wait_readers).
-  while (state_writer_.matched() + sensor_writer_.matched() < config_.wait_readers ||
-         command_reader_.matched() < 1) {
+  while (state_writer_.matched() + port_->state_readers() < config_.wait_readers ||
+         !port_->commander_ready()) {
     if (stop.load()) return false;
     if (config_.status_period > 0 && Seconds(Clock::now() - last_print) >= config_.status_period) {
       std::printf("quadmpc-sim waiting for a controller: state readers %d + sensor state readers %d "
-                  "of %d, command writers %d (domain %d)\n",
-                  state_writer_.matched(), sensor_writer_.matched(), config_.wait_readers,
-                  command_reader_.matched(), config_.dds.domain);
+                  "of %d, commander %s (%s, domain %d)\n",
+                  state_writer_.matched(), port_->state_readers(), config_.wait_readers,
+                  port_->commander_ready() ? "ready" : "not yet",
+                  std::string(ToString(config_.robot_interface)).c_str(), config_.dds.domain);
       std::fflush(stdout);
       last_print = Clock::now();
     }
@@ -223,9 +233,10 @@ void SimNode::Impl::LockStepPeriod(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     // The reader first: after a stall of this process the answer may be waiting, and that
     // is no miss.
-    while (command_reader_.Take(&command_msg_)) {
-      if (command_msg_.state_seq() == seq_ && !answered) {
-        Apply(command_msg_);
+    std::uint64_t state_seq = 0;
+    while (port_->TakeCommand(&motor_command_, &state_seq)) {
+      if (state_seq == seq_ && !answered) {
+        Apply(state_seq);
         answered = true;
         RecordAnswer(seq_);
       } else {
@@ -240,7 +251,7 @@ void SimNode::Impl::LockStepPeriod(const std::atomic<bool>& stop) {
     }
     const auto slice = std::min<Clock::duration>(std::min(deadline, resend_at) - now,
                                                  std::chrono::milliseconds(50));
-    (void)command_reader_.WaitForData(slice);
+    port_->WaitForCommand(slice);
   }
   if (!answered && !stop.load()) {
     ++summary_.missed_commands;
@@ -264,15 +275,17 @@ bool SimNode::Impl::TakeCommands(Clock::time_point until, bool until_answered, b
                                  const std::atomic<bool>& stop) {
   while (true) {
     bool fresh = false;
-    while (command_reader_.Take(&command_msg_)) {
+    std::uint64_t state_seq = 0, newest_seq = 0;
+    while (port_->TakeCommand(&motor_command_, &state_seq)) {
       fresh = true;
-      RecordAnswer(command_msg_.state_seq());
-      answered = answered || command_msg_.state_seq() >= seq_;
+      newest_seq = state_seq;
+      RecordAnswer(state_seq);
+      answered = answered || state_seq >= seq_;
     }
-    if (fresh) Apply(command_msg_);
+    if (fresh) Apply(newest_seq);
     const Clock::time_point now = Clock::now();
     if ((answered && until_answered) || now >= until || stop.load()) return answered;
-    command_reader_.WaitForData(until - now);
+    port_->WaitForCommand(until - now);
   }
 }
 
@@ -323,6 +336,7 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
   summary_.answer_latency_p50 = answer_latency_.Quantile(0.50);
   summary_.answer_latency_p99 = answer_latency_.Quantile(0.99);
   summary_.answer_latency_max = answer_latency_.max();
+  summary_.robot_port = port_->Describe();
   MaybePrintStatus(true);
   return summary_;
 }

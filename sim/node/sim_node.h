@@ -35,6 +35,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "sim/node/sim_config.h"
 
@@ -62,6 +63,7 @@ struct SimSummary {
   PlantCounters plant;                  ///< accepted / rejected / watchdog trips
   std::uint32_t sim_session = 0;
   bool stopped_by_signal = false;
+  std::string robot_port;               ///< the robot port's own counters (a1-udp), or empty
 
   double real_time_factor() const { return wall_time > 0 ? sim_time / wall_time : 0.0; }
 };
