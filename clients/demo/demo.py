@@ -32,7 +32,33 @@ PROGRAMS = {
     "quadmpc-sim": ("sim/node", "the Simbody A1 simulator"),
     "quadmpc-service": ("service/node", "the MPC controller service"),
     "quadmpc-mission": ("clients/mission", "the mission runner"),
+    "quadmpc-bridge": ("bridge", "the robot bridge (only with --via)"),
 }
+# Programs every run needs (the bridge only with --via).
+DIRECT_PROGRAMS = ("quadmpc-sim", "quadmpc-service", "quadmpc-mission")
+BRIDGE_SUMMARY = re.compile(r"quadmpc-bridge summary: states (\d+), packets dropped (\d+), commands (\d+), "
+                            r"sent (\d+) \(damping (\d+)\), latency state received -> command sent "
+                            r"p50 (\S+) p99 (\S+) ms")
+
+
+def bridge_ports(domain):
+    """UDP ports of a run through a1-udp: (fake robot, bridge), distinct per DDS domain."""
+    return 20000 + 4 * domain, 20001 + 4 * domain
+
+
+def bridge_counters(log_path):
+    """The bridge's own summary line, or None."""
+    try:
+        with open(log_path, errors="replace") as f:
+            matches = BRIDGE_SUMMARY.findall(f.read())
+    except OSError:
+        return None
+    if not matches:
+        return None
+    states, dropped, commands, sent, damping, p50, p99 = matches[-1]
+    return {"states": int(states), "packets_dropped": int(dropped), "commands": int(commands),
+            "sent": int(sent), "damping_sent": int(damping),
+            "latency_ms": {"p50": _number(p50), "p99": _number(p99)}}
 
 
 def say(text):
@@ -331,6 +357,12 @@ def main():
                         help="DDS domain (default: a random one in 1..232 that no other quadmpc run here holds)")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("--build", default=os.path.join(ROOT, "build"), help="build directory (./quadmpc passes it)")
+    parser.add_argument("--via", choices=["a1-udp"],
+                        help="run through quadmpc-bridge: the sim plays a real A1 on loopback UDP "
+                             "(legged_sdk 3.3 low level), the bridge with its safety layer between it "
+                             "and the service; real time (implies --realtime)")
+    # Tests only: extra flags for the bridge (e.g. --staleness-timeout 0.05).
+    parser.add_argument("--bridge-arg", action="append", default=[], help=argparse.SUPPRESS)
     parser.add_argument("--fake-robot", help=argparse.SUPPRESS)  # tests only: a stand-in for sim + service
     # Tests only: RobotState readers of the test's own (e.g. tests/faults' injector) that
     # the sim waits for as well before it steps.
@@ -346,13 +378,17 @@ def main():
         say(f"mission file {args.mission} not found")
         return 2
     found = {name: find_program(args.build, name) for name in PROGRAMS}
-    needed = ["quadmpc-mission"] if args.fake_robot else list(PROGRAMS)
+    if args.via:
+        args.realtime = True
+    needed = ["quadmpc-mission"] if args.fake_robot else list(DIRECT_PROGRAMS)
+    if args.via and not args.fake_robot:
+        needed.append("quadmpc-bridge")
     missing = [n for n in needed if not found[n]]
     if missing:
         say("the demo cannot run: these programs are not built in " + args.build + ":")
         for name in missing:
             say(f"  {name} ({PROGRAMS[name][1]}): expected at {program_path(args.build, name)}")
-        for name in PROGRAMS:
+        for name in needed:
             if found[name]:
                 say(f"  ({name} is there: {found[name]})")
         say("nothing was started.")
@@ -405,10 +441,21 @@ def main():
     sim_argv += sim_args + env_dds
     # Step only once the service and the mission runner both read the state, so discovery
     # time never shifts the mission (the run is the same on a loaded machine).
-    sim_argv += ["--wait-readers", str(2 + args.extra_state_readers)]
+    # Through a bridge the service reads the bridge's SensorState, not the sim's.
+    sim_argv += ["--wait-readers", str((1 if args.via else 2) + args.extra_state_readers)]
+    bridge_argv = None
+    if args.via == "a1-udp":
+        robot_port, bridge_port = bridge_ports(domain)
+        sim_argv += ["--robot-interface", "a1-udp", "--a1-address", "127.0.0.1", "--a1-port", str(robot_port)]
+        bridge_argv = [found.get("quadmpc-bridge") or "", "--robot-interface", "a1-udp",
+                       "--robot-address", "127.0.0.1", "--robot-port", str(robot_port),
+                       "--local-address", "127.0.0.1", "--local-port", str(bridge_port)] + env_dds
+        bridge_argv += args.bridge_arg
     if not 0 <= args.rt_priority <= 99:
         parser.error(f"--rt-priority must be in [0, 99], got {args.rt_priority}")
-    for argv, cpu in ((sim_argv, args.sim_cpu), (service_argv, args.service_cpu)):
+    for argv, cpu in ((sim_argv, args.sim_cpu), (service_argv, args.service_cpu), (bridge_argv, None)):
+        if argv is None:
+            continue
         if args.rt_priority:
             argv += ["--rt-priority", str(args.rt_priority)]
         if args.mlockall:
@@ -447,6 +494,8 @@ def main():
             children.start("fake_robot", [args.fake_robot, str(domain)], os.path.join(logs, "fake_robot.log"))
         else:
             children.start("quadmpc-service", service_argv, os.path.join(logs, "service.log"))
+            if bridge_argv:
+                children.start("quadmpc-bridge", bridge_argv, os.path.join(logs, "bridge.log"))
             children.start("quadmpc-sim", sim_argv, os.path.join(logs, "sim.log"))
         buffer = b""
         last_print = 0.0
@@ -508,8 +557,12 @@ def main():
     with open(summary_path) as f:
         summary = json.load(f)
     sim = sim_counters(os.path.join(logs, "sim.log"))
-    if sim:  # the sim's own counts, next to what the runner recorded
+    if sim:  # the sim's (and the bridge's) own counts, next to what the runner recorded
         summary["sim"] = sim
+    bridge = bridge_counters(os.path.join(logs, "bridge.log")) if args.via else None
+    if bridge:
+        summary["bridge"] = bridge
+    if sim or bridge:
         with open(summary_path, "w") as f:
             json.dump(summary, f, indent=2)
     print_table(summary_table(summary))

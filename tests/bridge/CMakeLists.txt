@@ -4,3 +4,7 @@ quadmpc_add_test(bridge_test
   LIBS quadmpc_bridge_core quadmpc_test_support)
 target_compile_definitions(bridge_test PRIVATE QUADMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+if(TARGET quadmpc-bridge AND TARGET quadmpc-sim AND TARGET quadmpc-service AND TARGET quadmpc-mission)
+  add_executable(bridge_command_injector command_injector.cc)
+  target_link_libraries(bridge_command_injector PRIVATE quadmpc_dds)
+endif()

@@ -46,6 +46,15 @@ quadmpc_closed_loop_test(push_strong missions/test_push_strong.yaml)
 quadmpc_closed_loop_test(trot_realtime missions/test_trot_realtime.yaml --realtime --rt-priority 10
   --max-unanswered-percent 20 --track vx 1.0 0.20)
 
+# Through the robot bridge: the sim plays an A1 on loopback UDP (legged_sdk 3.3 low level),
+# quadmpc-bridge (safety layer, default 20 ms staleness) between it and the service, in
+# real time. The same mission and bounds as trot_realtime, tracking within 25 %; prints
+# the latency at the robot (LowState sent -> the LowCmd answering it) and in the bridge.
+if(TARGET quadmpc-bridge)
+  quadmpc_closed_loop_test(trot_via_a1_udp missions/test_trot_realtime.yaml --via a1-udp
+    --tag test_trot_via_a1_udp --rt-priority 10 --max-unanswered-percent 20 --track vx 1.0 0.25)
+endif()
+
 # The service survives a sim restart mid-run: damps on the silence, sees the new sim_session,
 # stands the new robot up.
 add_test(NAME closed_loop.sim_restart
@@ -68,3 +77,12 @@ set_tests_properties(closed_loop.reproducibility PROPERTIES LABELS "closed_loop;
 # run still misses no command and walks as commanded.
 quadmpc_closed_loop_test(trot_forward_lossy missions/test_trot_forward.yaml
   --tag test_trot_forward-lossy --drop-percent 5 --track vx 0.5 0.10)
+
+# The bridge's faults mid-trot (corrupt UDP both ways, out-of-range commands, the service
+# killed, the bridge killed), each with its counter or its timing.
+if(TARGET quadmpc-bridge AND TARGET bridge_command_injector)
+  add_test(NAME closed_loop.bridge_faults
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_faults_test.py --build ${PROJECT_BINARY_DIR}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(closed_loop.bridge_faults PROPERTIES LABELS "closed_loop;loopback;faults" TIMEOUT 300)
+endif()

@@ -119,6 +119,8 @@ def main():
     p.add_argument("--tag", help="output directory name under BUILD/closed_loop (default from the mission)")
     p.add_argument("--drop-percent", type=int, default=0)
     p.add_argument("--realtime", action="store_true")
+    p.add_argument("--via", choices=["a1-udp"], help="through quadmpc-bridge (implies --realtime)")
+    p.add_argument("--bridge-arg", action="append", default=[], help="a flag for the bridge (--bridge-arg=--x=1)")
     p.add_argument("--rt-priority", type=int, default=0)
     p.add_argument("--max-unanswered-percent", type=float, default=0.0)
     p.add_argument("--sim-config", help="the sim's YAML (e.g. a platform), passed to the demo")
@@ -141,6 +143,9 @@ def main():
         cmd += ["--estimation", a.estimation]
     if a.sim_config:
         cmd += ["--sim-config", os.path.join(ROOT, a.sim_config)]
+    if a.via:
+        a.realtime = True
+        cmd += ["--via", a.via] + [f"--bridge-arg={x}" for x in a.bridge_arg]
     if a.realtime:
         cmd.append("--realtime")
     if a.rt_priority:
@@ -155,7 +160,7 @@ def main():
     print(run.stdout[-4000:])
 
     def print_logs():
-        for log in ("sim.log", "service.log", "mission.log"):
+        for log in ("sim.log", "service.log", "mission.log", "bridge.log"):
             path = os.path.join(out, "logs", log)
             if os.path.exists(path):
                 print(f"--- {log} (tail)\n" + "".join(open(path, errors="replace").readlines()[-15:]))
@@ -186,6 +191,16 @@ def main():
     else:
         check(s.get("missed_commands", 1) == 0, f"missed commands: {s.get('missed_commands')}")
     check(s.get("outcome") == "completed", f"outcome: {s.get('outcome')}")
+    if a.via:
+        b = s.get("bridge") or {}
+        check(b.get("states", 0) > 0 and b.get("packets_dropped") == 0,
+              f"bridge: {b.get('states')} states, {b.get('packets_dropped')} packets dropped, "
+              f"{b.get('commands')} commands, {b.get('sent')} sent ({b.get('damping_sent')} damping)")
+        robot = (s.get("sim") or {}).get("answer_latency_ms") or {}
+        bridge = b.get("latency_ms") or {}
+        print(f"latency at the robot (LowState sent -> its LowCmd received): p50 {robot.get('p50')} "
+              f"p99 {robot.get('p99')} max {robot.get('max')} ms; in the bridge (state received -> "
+              f"command sent): p50 {bridge.get('p50')} p99 {bridge.get('p99')} ms")
     if a.max_tilt_deg is not None:
         tilt = max(s.get("max_roll_deg", 99), s.get("max_pitch_deg", 99))
         check(tilt <= a.max_tilt_deg, f"max tilt {tilt:.2f} deg <= {a.max_tilt_deg}")
@@ -201,7 +216,12 @@ def main():
             check(top <= a.max_touchdown_force,
                   f"{leg} touchdown peak force {top:.1f} N <= {a.max_touchdown_force:.0f} "
                   f"(median {median:.1f} N, {len(ordered)} touchdowns)")
-    check_estimation(s.get("estimation"), check, a.estimation_bound)
+    if a.via:
+        # The bridge numbers its own states (a robot has no RobotState seq to follow), so the
+        # runner cannot pair the service's estimates with the sim's truth: not scored here.
+        print("estimation not scored through a bridge (its SensorState seq is its own)")
+    else:
+        check_estimation(s.get("estimation"), check, a.estimation_bound)
     for kind, n in a.min_contacts:
         got = (s.get("fault_counters") or {}).get(f"{kind}_contacts", 0)
         check(got >= int(n), f"{kind} touchdowns handled: {got} >= {n}")
