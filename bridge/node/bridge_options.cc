@@ -28,8 +28,13 @@ int ParseBridgeCommandLine(int argc, char** argv, BridgeOptions* o) {
   o->local_port = robot::a1::kLocalPort;
   CLI::App app{"quadmpc-bridge: SensorState/JointCommand over DDS <-> a robot's low-level interface, "
                "with a safety layer before the motors"};
-  app.add_option("--robot-interface", o->robot_interface, "a1-udp (legged_sdk 3.3 low level)")
-      ->check(CLI::IsMember({"a1-udp"}))->capture_default_str();
+  app.add_option("--robot-interface", o->robot_interface,
+                 "a1-udp (legged_sdk 3.3 low-level UDP) or unitree-dds (rt/lowstate, rt/lowcmd)")
+      ->check(CLI::IsMember({"a1-udp", "unitree-dds"}))->capture_default_str();
+  app.add_option("--robot-domain", o->robot_domain, "unitree-dds: the robot's DDS domain")
+      ->check(CLI::Range(0, dds::kMaxDomainId))->capture_default_str();
+  app.add_option("--network-interface", o->network_interface,
+                 "unitree-dds: IPv4 address of the robot's network to bind (\"any\": all)");
   app.add_option("--robot-address", o->robot_address, "robot's IPv4 address")->capture_default_str();
   app.add_option("--robot-port", o->robot_port, "robot's UDP port")->check(CLI::Range(1, 65535))
       ->capture_default_str();

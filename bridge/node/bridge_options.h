@@ -2,6 +2,7 @@
 //
 //   quadmpc-bridge --robot-interface a1-udp [--robot-address 192.168.123.10]
 //       [--robot-port 8007] [--local-address 0.0.0.0] [--local-port 8080]
+//   quadmpc-bridge --robot-interface unitree-dds [--robot-domain 0] [--network-interface IP]
 //       [--staleness-timeout 0.02] [--soft-start 1.0] [--damping-kd 2.0] [--dry-run]
 //       [--rate 500] [--duration S] [--domain N] [--profile NAME|FILE] [--model a1.urdf]
 //
@@ -18,11 +19,13 @@
 namespace quadmpc::bridge {
 
 struct BridgeOptions {
-  std::string robot_interface = "a1-udp";    ///< a1-udp (the only one built so far)
+  std::string robot_interface = "a1-udp";    ///< a1-udp or unitree-dds
   std::string robot_address = "192.168.123.10";  ///< the A1's low-level board
   int robot_port = 8007;                     ///< its low-level UDP port
   std::string local_address = "0.0.0.0";     ///< where we bind
   int local_port = 8080;                     ///< the SDK's local port
+  int robot_domain = 0;                      ///< unitree-dds: the robot's DDS domain (Go2: 0)
+  std::string network_interface;             ///< unitree-dds: IPv4 address(es) to bind, "any"; empty = the profile's
   double staleness_timeout = 0.020;          ///< s, SafetySettings::staleness_timeout
   double soft_start_time = 1.0;              ///< s, SafetySettings::soft_start_time
   double damping_kd = 2.0;                   ///< N·m·s/rad, SafetySettings::damping_kd

@@ -6,9 +6,11 @@
 #include <atomic>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <string>
+#include <utility>
 
-#include "bridge/node/a1_udp_bridge.h"
+#include "bridge/node/bridge_node.h"
 #include "bridge/node/bridge_options.h"
 #include "service/model/robot_description.h"
 
@@ -41,14 +43,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "quadmpc-bridge: %s\n", failure.c_str());
   }
   try {
-    std::printf("quadmpc-bridge: %s%s, robot %s:%d, local %s:%d, staleness %.3f s, soft start %.2f s, "
-                "damping kd %.2f, domain %d, profile %s\n",
-                options.robot_interface.c_str(), options.dry_run ? " DRY RUN (motors off)" : "",
-                options.robot_address.c_str(), options.robot_port, options.local_address.c_str(),
-                options.local_port, safety.staleness_timeout, safety.soft_start_time, safety.damping_kd,
-                options.dds.domain, options.dds.profile.c_str());
+    std::unique_ptr<quadmpc::bridge::RobotLink> link = quadmpc::bridge::MakeRobotLink(options);
+    std::printf("quadmpc-bridge: %s%s, staleness %.3f s, soft start %.2f s, damping kd %.2f, "
+                "domain %d, profile %s\n",
+                link->Describe().c_str(), options.dry_run ? ", DRY RUN (motors off)" : "",
+                safety.staleness_timeout, safety.soft_start_time, safety.damping_kd, options.dds.domain,
+                options.dds.profile.c_str());
     std::fflush(stdout);
-    quadmpc::bridge::A1UdpBridge bridge(options, safety);
+    quadmpc::bridge::BridgeNode bridge(options, safety, std::move(link));
     const quadmpc::bridge::BridgeSummary s = bridge.Run(g_stop);
     std::printf("quadmpc-bridge summary: states %llu, packets dropped %llu, commands %llu, sent %llu "
                 "(damping %llu), latency state received -> command sent p50 %.3f p99 %.3f ms\n",

@@ -1,5 +1,7 @@
 #include "bridge/node/messages.h"
 
+#include "robot/joint_map.h"
+
 namespace quadmpc::bridge {
 namespace {
 
@@ -32,6 +34,19 @@ void FromJointCommand(const msg::JointCommand& in, JointTargets* out) {
   Copy(in.qd_des(), out->qd_des);
   Copy(in.kp(), out->kp);
   Copy(in.kd(), out->kd);
+}
+
+void FromUnitreeLowState(const unitree_go::msg::dds_::LowState_& in, RobotSensors* out) {
+  Copy(in.imu_state().quaternion(), out->imu_orientation);
+  Copy(in.imu_state().gyroscope(), out->imu_gyro);
+  Copy(in.imu_state().accelerometer(), out->imu_accel);
+  for (int j = 0; j < kNumJoints; ++j) {
+    const auto& motor = in.motor_state()[robot::MotorOfJoint(robot::RobotModel::kGo2, j)];
+    out->q[j] = motor.q();
+    out->qd[j] = motor.dq();
+    out->tau_est[j] = motor.tau_est();
+  }
+  Copy(in.foot_force(), out->foot_force_raw);
 }
 
 msg::BridgeMode ToBridgeMode(SafetyMode mode) {

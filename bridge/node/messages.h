@@ -8,6 +8,7 @@
 #include "idl/bridge_status.h"
 #include "idl/joint_command.h"
 #include "idl/sensor_state.h"
+#include "unitree/LowState_.h"
 
 namespace quadmpc::bridge {
 
@@ -22,6 +23,9 @@ struct SensorHeader {
 
 void ToSensorState(const RobotSensors& sensors, const SensorHeader& header, msg::SensorState* out);
 void FromJointCommand(const msg::JointCommand& in, JointTargets* out);
+/// Unitree's LowState_ (rt/lowstate) → RobotSensors: IMU as is (w, x, y, z), motor q / dq /
+/// tau_est of our joint JointOfMotor(kGo2, m), foot_force as raw counts.
+void FromUnitreeLowState(const unitree_go::msg::dds_::LowState_& in, RobotSensors* out);
 msg::BridgeMode ToBridgeMode(SafetyMode mode);
 /// The safety layer's counters and mode into *out (the transport fills the rest).
 void FillSafetyStatus(const SafetyLayer& safety, msg::BridgeStatus* out);

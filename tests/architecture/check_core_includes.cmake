@@ -1,8 +1,9 @@
-# Fails if any file of the controller core, or of the robot wire formats (robot/ minus
-# robot/dds/), includes a DDS or Simbody header.
+# Fails if any file of the controller core, of the robot wire formats (robot/ minus
+# robot/dds/) or of the bridge's core (bridge/core/) includes a DDS or Simbody header.
 file(GLOB_RECURSE core_files ${ROOT}/service/*.h ${ROOT}/service/*.cc)
 file(GLOB robot_files ${ROOT}/robot/*.h ${ROOT}/robot/*.cc)
-list(APPEND core_files ${robot_files})
+file(GLOB bridge_core_files ${ROOT}/bridge/core/*.h ${ROOT}/bridge/core/*.cc)
+list(APPEND core_files ${robot_files} ${bridge_core_files})
 set(bad "")
 foreach(f ${core_files})
   if(f MATCHES "/service/node/")

@@ -1,4 +1,4 @@
-#include "bridge/node/a1_udp_bridge.h"
+#include "bridge/node/bridge_node.h"
 
 #include <algorithm>
 #include <array>
@@ -8,18 +8,17 @@
 #include <random>
 #include <thread>
 
-#include "bridge/core/a1_conversion.h"
 #include "bridge/core/latency_histogram.h"
 #include "bridge/core/safety_layer.h"
+#include "bridge/node/a1_udp_link.h"
 #include "bridge/node/messages.h"
+#include "bridge/node/unitree_dds_link.h"
 #include "idl/dds/participant.h"
-#include "robot/udp_socket.h"
 
 namespace quadmpc::bridge {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-namespace a1 = robot::a1;
 
 std::uint32_t NewSession() {
   std::random_device rd;
@@ -33,7 +32,7 @@ std::uint32_t NewSession() {
 /// newest accepted of those taken together is the one in force.
 dds::EndpointOptions CommandReaderOptions() {
   dds::EndpointOptions options;
-  options.depth = 16;
+  options.depth = 64;  // 128 ms of commands at 500 Hz: a stalled bridge still judges each
   return options;
 }
 
@@ -46,23 +45,15 @@ struct StateRecord {
 };
 constexpr std::size_t kStateRecords = 256;
 
-/// Counters the receiver thread writes and the commander reads.
-struct PacketCounters {
-  std::atomic<std::uint64_t> states{0};
-  std::atomic<std::uint64_t> wrong_size{0};
-  std::atomic<std::uint64_t> bad_crc{0};
-  std::atomic<std::uint64_t> bad_flag{0};
-};
 
 }  // namespace
 
-class A1UdpBridge::Impl {
+class BridgeNode::Impl {
  public:
-  Impl(const BridgeOptions& options, const SafetySettings& safety)
+  Impl(const BridgeOptions& options, const SafetySettings& safety, std::unique_ptr<RobotLink> link)
       : options_(options),
         safety_(safety),
-        robot_(robot::ParseEndpoint(options.robot_address, options.robot_port)),
-        socket_(options.local_address, options.local_port),
+        link_(std::move(link)),
         participant_(options.dds, "quadmpc-bridge"),
         sensor_writer_(participant_.MakeWriter<msg::SensorState>()),
         status_writer_(participant_.MakeWriter<msg::BridgeStatus>()),
@@ -76,8 +67,7 @@ class A1UdpBridge::Impl {
  private:
   double Now() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   void ReceiveStates(const std::atomic<bool>& stop);
-  void CountDropped(const robot::WireResult& result, long size);
-  void PublishState(const a1::LowState& state, double received);
+  void PublishState(std::uint32_t tick, double received);
   bool WaitForController(const std::atomic<bool>& stop);
   void TakeEStops();
   /// Takes JointCommands into the safety layer; returns the state_seq of the newest one
@@ -90,8 +80,7 @@ class A1UdpBridge::Impl {
 
   BridgeOptions options_;
   SafetyLayer safety_;
-  robot::UdpEndpoint robot_;
-  robot::UdpSocket socket_;
+  std::unique_ptr<RobotLink> link_;
   dds::Participant participant_;
   dds::Writer<msg::SensorState> sensor_writer_;
   dds::Writer<msg::BridgeStatus> status_writer_;
@@ -100,14 +89,12 @@ class A1UdpBridge::Impl {
   Clock::time_point start_;
   std::uint32_t session_;
   // Receiver thread only.
-  std::array<std::uint8_t, 2048> packet_{};
-  a1::LowState low_state_;
   RobotSensors sensors_;
   msg::SensorState sensor_msg_;
   std::uint64_t seq_ = 0;
   // Shared.
   std::array<StateRecord, kStateRecords> records_;
-  PacketCounters packets_;
+  std::atomic<std::uint64_t> states_{0};
   std::atomic<std::uint32_t> rejected_commands_{0};
   std::atomic<std::uint32_t> stale_trips_{0};
   // Commander thread only.
@@ -116,31 +103,14 @@ class A1UdpBridge::Impl {
   msg::BridgeStatus status_msg_;
   JointTargets targets_;
   JointTargets output_;
-  a1::LowCmd low_cmd_;
-  a1::LowCmdBytes cmd_bytes_{};
   LatencyHistogram latency_;
   std::uint64_t commands_sent_ = 0;
   std::uint64_t damping_sent_ = 0;
   std::uint64_t withheld_ = 0;
-  std::uint64_t encode_failures_ = 0;
-  std::uint64_t send_failures_ = 0;
+  std::uint64_t unsent_ = 0;  // commands the link could not send (damping sent instead)
 };
 
-void A1UdpBridge::Impl::CountDropped(const robot::WireResult& result, long size) {
-  std::uint64_t n = 0;
-  switch (result.status) {
-    case robot::WireStatus::kWrongSize: n = ++packets_.wrong_size; break;
-    case robot::WireStatus::kBadCrc: n = ++packets_.bad_crc; break;
-    default: n = ++packets_.bad_flag; break;
-  }
-  if (n <= 3 || n % 1000 == 0) {
-    std::fprintf(stderr, "quadmpc-bridge: dropped a %ld-byte packet: %s (%llu of this kind)\n", size,
-                 robot::Describe(result).c_str(), static_cast<unsigned long long>(n));
-  }
-}
-
-void A1UdpBridge::Impl::PublishState(const a1::LowState& state, double received) {
-  FromA1LowState(state, &sensors_);
+void BridgeNode::Impl::PublishState(std::uint32_t tick, double received) {
   SensorHeader header;
   header.seq = ++seq_;
   header.stamp = received;
@@ -148,35 +118,25 @@ void A1UdpBridge::Impl::PublishState(const a1::LowState& state, double received)
   header.rejected_commands = rejected_commands_.load();
   header.stale_trips = stale_trips_.load();
   StateRecord& record = records_[header.seq % kStateRecords];
-  record.tick.store(state.tick);
+  record.tick.store(tick);
   record.received.store(received);
   record.seq.store(header.seq);
   ToSensorState(sensors_, header, &sensor_msg_);
-  ++packets_.states;
+  ++states_;
   if (!sensor_writer_.Write(sensor_msg_)) {
     std::fprintf(stderr, "quadmpc-bridge: SensorState seq %llu not written\n",
                  static_cast<unsigned long long>(header.seq));
   }
 }
 
-void A1UdpBridge::Impl::ReceiveStates(const std::atomic<bool>& stop) {
-  robot::UdpEndpoint from;
+void BridgeNode::Impl::ReceiveStates(const std::atomic<bool>& stop) {
+  std::uint32_t tick = 0;
   while (!stop.load()) {
-    const long size = socket_.Receive(packet_.data(), packet_.size(), std::chrono::milliseconds(50), &from);
-    if (size < 0) continue;
-    const double received = Now();
-    // A datagram longer than the buffer reports its full size: still the wrong size.
-    const std::size_t length = std::min(static_cast<std::size_t>(size), packet_.size());
-    const robot::WireResult result = a1::DecodeLowState(packet_.data(), length, &low_state_);
-    if (!result.ok()) {
-      CountDropped(result, size);
-      continue;
-    }
-    PublishState(low_state_, received);
+    if (link_->ReceiveState(std::chrono::milliseconds(50), &sensors_, &tick)) PublishState(tick, Now());
   }
 }
 
-bool A1UdpBridge::Impl::WaitForController(const std::atomic<bool>& stop) {
+bool BridgeNode::Impl::WaitForController(const std::atomic<bool>& stop) {
   Clock::time_point last_print = Clock::now() - std::chrono::seconds(10);
   while (sensor_writer_.matched() < 1 || command_reader_.matched() < 1) {
     if (stop.load()) return false;
@@ -192,7 +152,7 @@ bool A1UdpBridge::Impl::WaitForController(const std::atomic<bool>& stop) {
   return true;
 }
 
-void A1UdpBridge::Impl::TakeEStops() {
+void BridgeNode::Impl::TakeEStops() {
   while (estop_reader_.Take(&estop_msg_)) {
     const bool was = safety_.mode() == SafetyMode::kEStop;
     safety_.SetEStop(estop_msg_.engaged());
@@ -204,7 +164,7 @@ void A1UdpBridge::Impl::TakeEStops() {
   }
 }
 
-std::uint64_t A1UdpBridge::Impl::TakeCommands() {
+std::uint64_t BridgeNode::Impl::TakeCommands() {
   std::uint64_t answered = 0;
   while (command_reader_.Take(&command_msg_)) {
     FromJointCommand(command_msg_, &targets_);
@@ -224,7 +184,7 @@ std::uint64_t A1UdpBridge::Impl::TakeCommands() {
   return answered;
 }
 
-void A1UdpBridge::Impl::Send(double now, std::uint64_t answered_seq) {
+void BridgeNode::Impl::Send(double now, std::uint64_t answered_seq) {
   std::uint32_t tick = 0;
   const StateRecord& record = records_[answered_seq % kStateRecords];
   const bool known = answered_seq != 0 && record.seq.load() == answered_seq;
@@ -232,36 +192,34 @@ void A1UdpBridge::Impl::Send(double now, std::uint64_t answered_seq) {
   const SafetyMode mode = safety_.Output(now, &output_);
   stale_trips_.store(safety_.counters().stale_trips);
   const bool damping = mode != SafetyMode::kActive && mode != SafetyMode::kSoftStart;
-  ToA1LowCmd(output_, tick, &low_cmd_);
-  if (!a1::EncodeLowCmd(low_cmd_, &cmd_bytes_).ok()) {
-    ++encode_failures_;  // cannot happen after the safety layer; damping instead, to be safe
-    ToA1LowCmd(safety_.Damping(), 0, &low_cmd_);
-    if (!a1::EncodeLowCmd(low_cmd_, &cmd_bytes_).ok()) return;
-  }
+  bool sent = false;
   if (options_.dry_run) {
-    withheld_ += !damping;
-    PassiveA1LowCmd(&low_cmd_);
-    if (!a1::EncodeLowCmd(low_cmd_, &cmd_bytes_).ok()) return;
+    withheld_ += !damping;  // checked by the safety layer, never sent
+    sent = link_->SendPassive();
+  } else {
+    sent = link_->SendCommand(output_, tick);
+    if (!sent) {
+      ++unsent_;  // not encodable (cannot happen after the safety layer) or refused
+      sent = link_->SendCommand(safety_.Damping(), 0);  // damping instead, to be safe
+    }
   }
-  if (!socket_.SendTo(robot_, cmd_bytes_.data(), cmd_bytes_.size())) {
-    ++send_failures_;
-    return;
-  }
+  if (!sent) return;
   ++commands_sent_;
-  damping_sent_ += damping;
+  damping_sent_ += damping && !options_.dry_run;  // a dry run sends the passive command
   if (known && !damping) latency_.Add(Now() - record.received.load());
 }
 
-void A1UdpBridge::Impl::PublishStatus(double now) {
+void BridgeNode::Impl::PublishStatus(double now) {
   status_msg_.seq(status_msg_.seq() + 1);
   status_msg_.stamp(now);
   status_msg_.session(session_);
   status_msg_.dry_run(options_.dry_run);
   FillSafetyStatus(safety_, &status_msg_);
-  status_msg_.states_received(packets_.states.load());
-  status_msg_.packets_wrong_size(packets_.wrong_size.load());
-  status_msg_.packets_bad_crc(packets_.bad_crc.load());
-  status_msg_.packets_bad_flag(packets_.bad_flag.load());
+  const LinkCounters dropped = link_->counters();
+  status_msg_.states_received(states_.load());
+  status_msg_.packets_wrong_size(dropped.wrong_size);
+  status_msg_.packets_bad_crc(dropped.bad_crc);
+  status_msg_.packets_bad_flag(dropped.bad_flag);
   status_msg_.commands_sent(commands_sent_);
   status_msg_.damping_sent(damping_sent_);
   status_msg_.dry_run_withheld(withheld_);
@@ -273,7 +231,7 @@ void A1UdpBridge::Impl::PublishStatus(double now) {
   }
 }
 
-void A1UdpBridge::Impl::PrintStatus() {
+void BridgeNode::Impl::PrintStatus() {
   const msg::BridgeStatus& s = status_msg_;
   const SafetyCounters& c = safety_.counters();
   std::printf("quadmpc-bridge%s mode=%s states=%llu dropped(size/crc/flag)=%llu/%llu/%llu commands=%llu "
@@ -298,10 +256,11 @@ void A1UdpBridge::Impl::PrintStatus() {
   std::fflush(stdout);
 }
 
-BridgeSummary A1UdpBridge::Impl::Summary() const {
+BridgeSummary BridgeNode::Impl::Summary() const {
   BridgeSummary s;
-  s.states_received = packets_.states.load();
-  s.packets_dropped = packets_.wrong_size.load() + packets_.bad_crc.load() + packets_.bad_flag.load();
+  const LinkCounters dropped = link_->counters();
+  s.states_received = states_.load();
+  s.packets_dropped = dropped.wrong_size + dropped.bad_crc + dropped.bad_flag;
   s.commands_received = safety_.counters().commands_received;
   s.commands_sent = commands_sent_;
   s.damping_sent = damping_sent_;
@@ -310,7 +269,7 @@ BridgeSummary A1UdpBridge::Impl::Summary() const {
   return s;
 }
 
-BridgeSummary A1UdpBridge::Impl::Run(const std::atomic<bool>& stop) {
+BridgeSummary BridgeNode::Impl::Run(const std::atomic<bool>& stop) {
   std::atomic<bool> stop_receiver{false};
   std::thread receiver([this, &stop_receiver] { ReceiveStates(stop_receiver); });
   const double keepalive = 1.25 / options_.rate;
@@ -343,9 +302,21 @@ BridgeSummary A1UdpBridge::Impl::Run(const std::atomic<bool>& stop) {
   return Summary();
 }
 
-A1UdpBridge::A1UdpBridge(const BridgeOptions& options, const SafetySettings& safety)
-    : impl_(std::make_unique<Impl>(options, safety)) {}
-A1UdpBridge::~A1UdpBridge() = default;
-BridgeSummary A1UdpBridge::Run(const std::atomic<bool>& stop) { return impl_->Run(stop); }
+BridgeNode::BridgeNode(const BridgeOptions& options, const SafetySettings& safety,
+                       std::unique_ptr<RobotLink> link)
+    : impl_(std::make_unique<Impl>(options, safety, std::move(link))) {}
+BridgeNode::~BridgeNode() = default;
+BridgeSummary BridgeNode::Run(const std::atomic<bool>& stop) { return impl_->Run(stop); }
+
+std::unique_ptr<RobotLink> MakeRobotLink(const BridgeOptions& options) {
+  if (options.robot_interface == "unitree-dds") {
+    dds::DdsOptions robot = options.dds;
+    robot.domain = options.robot_domain;
+    if (!options.network_interface.empty()) robot.interfaces = options.network_interface;
+    return std::make_unique<UnitreeDdsLink>(robot);
+  }
+  return std::make_unique<A1UdpLink>(options.robot_address, options.robot_port, options.local_address,
+                                     options.local_port);
+}
 
 }  // namespace quadmpc::bridge
