@@ -98,6 +98,7 @@ std::string_view ToString(RobotInterface robot_interface) {
   switch (robot_interface) {
     case RobotInterface::kDds: return "dds";
     case RobotInterface::kA1Udp: return "a1-udp";
+    case RobotInterface::kUnitreeDds: return "unitree-dds";
   }
   return "unknown";
 }
@@ -142,8 +143,9 @@ std::vector<std::string> SimConfig::Validate() const {
   if (!(std::isfinite(duration) && duration >= 0.0)) {
     e.push_back("duration must be >= 0 s, got " + std::to_string(duration));
   }
-  if (robot_interface == RobotInterface::kA1Udp && mode != SteppingMode::kRealTime) {
-    e.push_back("robot_interface a1-udp needs mode realtime (UDP cannot run lock-step)");
+  if (robot_interface != RobotInterface::kDds && mode != SteppingMode::kRealTime) {
+    e.push_back("robot_interface " + std::string(ToString(robot_interface)) +
+                " needs mode realtime (a robot bridge runs on the wall clock)");
   }
   if (wait_readers < 1) {
     e.push_back("wait_readers must be >= 1, got " + std::to_string(wait_readers));
@@ -433,8 +435,12 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
   auto* o_viz = app.add_flag("--visualize", visualize, "open the Simbody visualizer (needs a display)");
   std::string robot_interface;
   app.add_option("--robot-interface", robot_interface,
-                 "dds (default: SensorState/JointCommand) or a1-udp (a fake A1 on UDP, real time only)")
-      ->check(CLI::IsMember({"dds", "a1-udp"}));
+                 "dds (default: SensorState/JointCommand), a1-udp (a fake A1 on UDP) or unitree-dds "
+                 "(rt/lowstate + rt/lowcmd); the last two real time only")
+      ->check(CLI::IsMember({"dds", "a1-udp", "unitree-dds"}));
+  app.add_option("--unitree-domain", config->unitree_domain,
+                 "unitree-dds: DDS domain of rt/lowstate and rt/lowcmd (default: --domain)")
+      ->check(CLI::Range(-1, dds::kMaxDomainId));
   app.add_option("--a1-address", config->a1_address, "a1-udp: IPv4 address to bind (127.0.0.1)");
   app.add_option("--a1-port", config->a1_port, "a1-udp: UDP port to bind (8007)")->check(CLI::Range(1, 65535));
   std::string sensor_noise, along_calf;
@@ -511,6 +517,7 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
     if (o_profile->count()) config->dds.profile = profile;
     if (o_viz->count()) config->plant.visualize = visualize;
     if (robot_interface == "a1-udp") config->robot_interface = RobotInterface::kA1Udp;
+    if (robot_interface == "unitree-dds") config->robot_interface = RobotInterface::kUnitreeDds;
     config->plant.urdf_path = ResolveUrdfPath(config->plant.urdf_path);
     const std::vector<std::string> errors = config->Validate();
     if (!errors.empty()) {

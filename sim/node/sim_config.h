@@ -5,7 +5,8 @@
 //               [--watchdog-timeout S] [--rt-priority N] [--mlockall] [--cpu N]
 //               [--push t=5.0,fy=60,duration=0.1 ...] [--platform x_min=1,x_max=3,height=0.02]
 //               [--domain N] [--profile NAME|FILE]
-//               [--robot-interface dds|a1-udp] [--a1-address 127.0.0.1] [--a1-port 8007]
+//               [--robot-interface dds|a1-udp|unitree-dds] [--a1-address 127.0.0.1] [--a1-port 8007]
+//               [--unitree-domain N]
 //               [--sensor-noise on|off] [--sensor-delay N] [--sensor-seed N]
 //               [--gyro-noise-density X ... one flag per SensorSettings field]
 //
@@ -37,6 +38,7 @@ std::string_view ToString(SteppingMode mode);
 enum class RobotInterface {
   kDds,    ///< SensorState out, JointCommand in, over DDS (the default)
   kA1Udp,  ///< the A1's legged_sdk 3.3 low-level UDP (a fake A1 for quadmpc-bridge); real time only
+  kUnitreeDds,  ///< Unitree's rt/lowstate + rt/lowcmd (a fake Go2-class robot); real time only
 };
 std::string_view ToString(RobotInterface robot_interface);
 
@@ -95,6 +97,8 @@ struct SimConfig {
   /// it answers whoever sends it LowCmds.
   std::string a1_address = "127.0.0.1";
   int a1_port = 8007;
+  /// unitree-dds: the DDS domain of rt/lowstate and rt/lowcmd; -1 = the sim's own.
+  int unitree_domain = -1;
   /// The YAML file applied (ApplyYamlFile) and the line of each key it set, so that
   /// Validate()'s messages can name them (WithSourceLine).
   std::string source;

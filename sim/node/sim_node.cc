@@ -11,6 +11,7 @@
 #include "idl/dds/participant.h"
 #include "sim/node/a1_udp_robot_port.h"
 #include "sim/node/dds_robot_port.h"
+#include "sim/node/unitree_dds_robot_port.h"
 #include "sim/node/messages.h"
 #include "sim/plant/a1_plant.h"
 #include "sim/sensors/sensor_model.h"
@@ -59,6 +60,11 @@ Clock::duration ToDuration(double seconds) {
 std::unique_ptr<RobotPort> MakeRobotPort(const SimConfig& config, dds::Participant& participant) {
   if (config.robot_interface == RobotInterface::kA1Udp) {
     return std::make_unique<A1UdpRobotPort>(config.a1_address, config.a1_port, config.rate);
+  }
+  if (config.robot_interface == RobotInterface::kUnitreeDds) {
+    dds::DdsOptions robot = config.dds;
+    if (config.unitree_domain >= 0) robot.domain = config.unitree_domain;
+    return std::make_unique<UnitreeDdsRobotPort>(robot, config.rate);
   }
   return std::make_unique<DdsRobotPort>(participant);
 }
