@@ -357,10 +357,11 @@ def main():
                         help="DDS domain (default: a random one in 1..232 that no other quadmpc run here holds)")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("--build", default=os.path.join(ROOT, "build"), help="build directory (./quadmpc passes it)")
-    parser.add_argument("--via", choices=["a1-udp"],
-                        help="run through quadmpc-bridge: the sim plays a real A1 on loopback UDP "
-                             "(legged_sdk 3.3 low level), the bridge with its safety layer between it "
-                             "and the service; real time (implies --realtime)")
+    parser.add_argument("--via", choices=["a1-udp", "unitree-dds"],
+                        help="run through quadmpc-bridge: the sim plays a real robot, an A1 on loopback "
+                             "UDP (legged_sdk 3.3 low level) or a Go2-class robot on rt/lowstate + "
+                             "rt/lowcmd, with the bridge and its safety layer between it and the service; "
+                             "real time (implies --realtime)")
     # Tests only: extra flags for the bridge (e.g. --staleness-timeout 0.05).
     parser.add_argument("--bridge-arg", action="append", default=[], help=argparse.SUPPRESS)
     parser.add_argument("--fake-robot", help=argparse.SUPPRESS)  # tests only: a stand-in for sim + service
@@ -450,6 +451,11 @@ def main():
         bridge_argv = [found.get("quadmpc-bridge") or "", "--robot-interface", "a1-udp",
                        "--robot-address", "127.0.0.1", "--robot-port", str(robot_port),
                        "--local-address", "127.0.0.1", "--local-port", str(bridge_port)] + env_dds
+    elif args.via == "unitree-dds":
+        sim_argv += ["--robot-interface", "unitree-dds"]
+        bridge_argv = [found.get("quadmpc-bridge") or "", "--robot-interface", "unitree-dds",
+                       "--robot-domain", str(domain)] + env_dds
+    if bridge_argv:
         bridge_argv += args.bridge_arg
     if not 0 <= args.rt_priority <= 99:
         parser.error(f"--rt-priority must be in [0, 99], got {args.rt_priority}")

@@ -8,3 +8,7 @@ if(TARGET quadmpc-bridge AND TARGET quadmpc-sim AND TARGET quadmpc-service AND T
   add_executable(bridge_command_injector command_injector.cc)
   target_link_libraries(bridge_command_injector PRIVATE quadmpc_dds)
 endif()
+if(TARGET quadmpc-bridge)
+  add_executable(bridge_estop_publisher estop_publisher.cc)
+  target_link_libraries(bridge_estop_publisher PRIVATE quadmpc_dds)
+endif()

@@ -53,6 +53,10 @@ quadmpc_closed_loop_test(trot_realtime missions/test_trot_realtime.yaml --realti
 if(TARGET quadmpc-bridge)
   quadmpc_closed_loop_test(trot_via_a1_udp missions/test_trot_realtime.yaml --via a1-udp
     --tag test_trot_via_a1_udp --rt-priority 10 --max-unanswered-percent 20 --track vx 1.0 0.25)
+  # The same through Unitree's low-level DDS contract (rt/lowstate, rt/lowcmd, CRC checked
+  # by the fake robot as unitree_sdk2 computes it).
+  quadmpc_closed_loop_test(trot_via_unitree_dds missions/test_trot_realtime.yaml --via unitree-dds
+    --tag test_trot_via_unitree_dds --rt-priority 10 --max-unanswered-percent 20 --track vx 1.0 0.25)
 endif()
 
 # The service survives a sim restart mid-run: damps on the silence, sees the new sim_session,
@@ -80,7 +84,7 @@ quadmpc_closed_loop_test(trot_forward_lossy missions/test_trot_forward.yaml
 
 # The bridge's faults mid-trot (corrupt UDP both ways, out-of-range commands, the service
 # killed, the bridge killed), each with its counter or its timing.
-if(TARGET quadmpc-bridge AND TARGET bridge_command_injector)
+if(TARGET quadmpc-bridge AND TARGET bridge_command_injector AND TARGET bridge_estop_publisher)
   add_test(NAME closed_loop.bridge_faults
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_faults_test.py --build ${PROJECT_BINARY_DIR}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -11,7 +11,9 @@ UDP, quadmpc-bridge, quadmpc-service and quadmpc-mission, in real time, trotting
    clamped (counted);
 3. the service killed (SIGKILL): the fake robot receives the bridge's damping command
    within the staleness timeout (20 ms) plus MARGIN_S (scheduling on a loaded machine);
-4. the bridge killed: the fake robot's own motor watchdog damps (a watchdog trip).
+4. an EStop (tests/bridge/estop_publisher.cc) latches the bridge's e-stop mode until an
+   EStop clears it (counted);
+5. the bridge killed: the fake robot's own motor watchdog damps (a watchdog trip).
 
   bridge_faults_test.py --build BUILD [--margin-ms 30]
 Prints every figure it checks; on a failure, the end of each process log.
@@ -37,6 +39,7 @@ STALENESS_S = 0.020
 SIM_STATUS = re.compile(r"quadmpc-sim t=(\S+) s .* watchdog=(\d+)")
 BRIDGE_STATUS = re.compile(r"quadmpc-bridge mode=(\S+) states=(\d+) dropped\(size/crc/flag\)=(\d+)/(\d+)/(\d+) "
                            r"commands=(\d+) \(rejected (\d+), clamped (\d+)\) clamps\(q/qd/tau/gain\)=(\d+)/(\d+)/(\d+)/(\d+)")
+BRIDGE_ESTOP = re.compile(r"quadmpc-bridge mode=(\S+) .* estops=(\d+)")
 DAMPING = re.compile(r"damping command received at wall ([0-9.]+)")
 ROBOT_PORT = re.compile(r"a1-udp: LowCmds (\d+), dropped (\d+) \(size (\d+), crc (\d+), flag (\d+), range (\d+)\)")
 
@@ -151,7 +154,7 @@ def main():
     robot = last_match(os.path.join(logs, "sim.log"), ROBOT_PORT)
     check(robot is not None and int(robot[2]) >= 10 and int(robot[3]) >= 10 and int(robot[5]) == 10,
           f"fake robot dropped LowCmds (size {robot and robot[2]} >= 10, crc {robot and robot[3]} >= 10, "
-          f"range {robot and robot[5]} == 10)")
+          f"range {robot and robot[5]} == 10: the injected ones, none from the bridge)")
     trips = last_match(os.path.join(logs, "sim.log"), re.compile(r"watchdog trips (\d+)"))
     check(trips is not None and int(trips) >= 1, f"bridge killed: the fake robot's watchdog tripped ({trips})")
     if failures:
@@ -201,8 +204,23 @@ def run_faults(a, procs, logs, domain, robot_port, bridge_port, check):
           f"service killed: damping arrived at the fake robot "
           f"{'%.1f' % (after[0] * 1e3) if after else None} ms after the kill <= {bound * 1e3:.0f} ms "
           f"(staleness 20 ms + margin)")
+    check_estop(a, domain, bridge_log, check)
     os.kill(procs["bridge"].pid, signal.SIGKILL)
     time.sleep(0.8)
+
+
+def check_estop(a, domain, bridge_log, check):
+    """An EStop latches the bridge's e-stop mode (damping) until an EStop clears it."""
+    publisher = os.path.join(a.build, "tests", "bridge", "bridge_estop_publisher")
+    for action, modes in (("engage", ("e-stop",)), ("clear", ("waiting",))):
+        run = subprocess.run([publisher, str(domain), action], capture_output=True, text=True, timeout=60)
+        time.sleep(0.5)
+        status = last_match(bridge_log, BRIDGE_ESTOP)
+        check(run.returncode == 0 and status is not None and status[0] in modes,
+              f"EStop {action}: bridge mode {status and status[0]} in {modes}, e-stops "
+              f"{status and status[1]} ({run.stdout.strip()}{run.stderr.strip()})")
+    status = last_match(bridge_log, BRIDGE_ESTOP)
+    check(status is not None and status[1] == "1", f"e-stop engagements counted: {status and status[1]} == 1")
 
 
 if __name__ == "__main__":

@@ -119,7 +119,7 @@ def main():
     p.add_argument("--tag", help="output directory name under BUILD/closed_loop (default from the mission)")
     p.add_argument("--drop-percent", type=int, default=0)
     p.add_argument("--realtime", action="store_true")
-    p.add_argument("--via", choices=["a1-udp"], help="through quadmpc-bridge (implies --realtime)")
+    p.add_argument("--via", choices=["a1-udp", "unitree-dds"], help="through quadmpc-bridge (implies --realtime)")
     p.add_argument("--bridge-arg", action="append", default=[], help="a flag for the bridge (--bridge-arg=--x=1)")
     p.add_argument("--rt-priority", type=int, default=0)
     p.add_argument("--max-unanswered-percent", type=float, default=0.0)
@@ -197,6 +197,7 @@ def main():
               f"bridge: {b.get('states')} states, {b.get('packets_dropped')} packets dropped, "
               f"{b.get('commands')} commands, {b.get('sent')} sent ({b.get('damping_sent')} damping)")
         robot = (s.get("sim") or {}).get("answer_latency_ms") or {}
+        # (unitree-dds: state written on rt/lowstate -> its LowCmd_ taken from rt/lowcmd)
         bridge = b.get("latency_ms") or {}
         print(f"latency at the robot (LowState sent -> its LowCmd received): p50 {robot.get('p50')} "
               f"p99 {robot.get('p99')} max {robot.get('max')} ms; in the bridge (state received -> "
