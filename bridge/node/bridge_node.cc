@@ -264,6 +264,7 @@ BridgeSummary BridgeNode::Impl::Summary() const {
   s.commands_received = safety_.counters().commands_received;
   s.commands_sent = commands_sent_;
   s.damping_sent = damping_sent_;
+  s.stale_trips = safety_.counters().stale_trips;
   s.latency_p50 = latency_.Quantile(0.50);
   s.latency_p99 = latency_.Quantile(0.99);
   return s;

@@ -32,6 +32,7 @@ struct BridgeSummary {
   std::uint64_t commands_received = 0;
   std::uint64_t commands_sent = 0;
   std::uint64_t damping_sent = 0;
+  std::uint32_t stale_trips = 0;
   double latency_p50 = 0.0;  ///< s, NaN without answered states
   double latency_p99 = 0.0;
 };

@@ -53,12 +53,12 @@ int main(int argc, char** argv) {
     quadmpc::bridge::BridgeNode bridge(options, safety, std::move(link));
     const quadmpc::bridge::BridgeSummary s = bridge.Run(g_stop);
     std::printf("quadmpc-bridge summary: states %llu, packets dropped %llu, commands %llu, sent %llu "
-                "(damping %llu), latency state received -> command sent p50 %.3f p99 %.3f ms\n",
+                "(damping %llu), stale trips %u, latency state received -> command sent p50 %.3f p99 %.3f ms\n",
                 static_cast<unsigned long long>(s.states_received),
                 static_cast<unsigned long long>(s.packets_dropped),
                 static_cast<unsigned long long>(s.commands_received),
                 static_cast<unsigned long long>(s.commands_sent),
-                static_cast<unsigned long long>(s.damping_sent), s.latency_p50 * 1e3, s.latency_p99 * 1e3);
+                static_cast<unsigned long long>(s.damping_sent), s.stale_trips, s.latency_p50 * 1e3, s.latency_p99 * 1e3);
     std::fflush(stdout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quadmpc-bridge: %s\n", e.what());

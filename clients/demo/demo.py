@@ -37,7 +37,7 @@ PROGRAMS = {
 # Programs every run needs (the bridge only with --via).
 DIRECT_PROGRAMS = ("quadmpc-sim", "quadmpc-service", "quadmpc-mission")
 BRIDGE_SUMMARY = re.compile(r"quadmpc-bridge summary: states (\d+), packets dropped (\d+), commands (\d+), "
-                            r"sent (\d+) \(damping (\d+)\), latency state received -> command sent "
+                            r"sent (\d+) \(damping (\d+)\), stale trips (\d+), latency state received -> command sent "
                             r"p50 (\S+) p99 (\S+) ms")
 
 
@@ -55,9 +55,9 @@ def bridge_counters(log_path):
         return None
     if not matches:
         return None
-    states, dropped, commands, sent, damping, p50, p99 = matches[-1]
+    states, dropped, commands, sent, damping, stale, p50, p99 = matches[-1]
     return {"states": int(states), "packets_dropped": int(dropped), "commands": int(commands),
-            "sent": int(sent), "damping_sent": int(damping),
+            "sent": int(sent), "damping_sent": int(damping), "stale_trips": int(stale),
             "latency_ms": {"p50": _number(p50), "p99": _number(p99)}}
 
 

@@ -7,6 +7,7 @@
 //   command_injector DOMAIN COUNT
 // Exit: 0 sent, 1 no service command or no reader within 10 s, 2 bad arguments.
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,8 @@
 namespace {
 
 using quadmpc::msg::JointCommand;
+/// seq of our commands, far above any service's: how we tell our own samples apart.
+constexpr std::uint64_t kOwnSeq = 1'000'000'000'000ULL;
 
 void Corrupt(int kind, JointCommand* c) {
   switch (kind) {
@@ -53,10 +56,15 @@ int main(int argc, char** argv) {
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   int sent = 0;
+  JointCommand taken;
   for (int kind = 0; kind < 4; ++kind) {
     for (int i = 0; i < count; ++i) {
-      (void)reader.TakeLatest(&newest);  // false: no newer one, the last is reused
+      // Our own writes come back to our reader: copy only the service's commands.
+      while (reader.Take(&taken)) {
+        if (taken.seq() < kOwnSeq) newest = taken;
+      }
       JointCommand bad = newest;
+      bad.seq(kOwnSeq + static_cast<std::uint64_t>(sent));
       Corrupt(kind, &bad);
       sent += writer.Write(bad);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -47,16 +47,21 @@ quadmpc_closed_loop_test(trot_realtime missions/test_trot_realtime.yaml --realti
   --max-unanswered-percent 20 --track vx 1.0 0.20)
 
 # Through the robot bridge: the sim plays an A1 on loopback UDP (legged_sdk 3.3 low level),
-# quadmpc-bridge (safety layer, default 20 ms staleness) between it and the service, in
-# real time. The same mission and bounds as trot_realtime, tracking within 25 %; prints
-# the latency at the robot (LowState sent -> the LowCmd answering it) and in the bridge.
+# quadmpc-bridge (safety layer) between it and the service, in real time. The same mission
+# and bounds as trot_realtime, tracking within 25 %; prints the latency at the robot
+# (LowState sent -> the LowCmd answering it) and in the bridge. Staleness 0.1 s, not the
+# 20 ms default: beside two CPU hogs the service stalls for up to 100 ms, and 20 ms then
+# damps the trotting robot until it falls (seen: height < 0.15 m at 173 damping commands).
+# closed_loop.bridge_faults keeps the default and times it.
 if(TARGET quadmpc-bridge)
   quadmpc_closed_loop_test(trot_via_a1_udp missions/test_trot_realtime.yaml --via a1-udp
-    --tag test_trot_via_a1_udp --rt-priority 10 --max-unanswered-percent 20 --track vx 1.0 0.25)
+    --tag test_trot_via_a1_udp --rt-priority 10 --max-unanswered-percent 20 --track vx 1.0 0.25
+    --bridge-arg=--staleness-timeout=0.1)
   # The same through Unitree's low-level DDS contract (rt/lowstate, rt/lowcmd, CRC checked
   # by the fake robot as unitree_sdk2 computes it).
   quadmpc_closed_loop_test(trot_via_unitree_dds missions/test_trot_realtime.yaml --via unitree-dds
-    --tag test_trot_via_unitree_dds --rt-priority 10 --max-unanswered-percent 20 --track vx 1.0 0.25)
+    --tag test_trot_via_unitree_dds --rt-priority 10 --max-unanswered-percent 20 --track vx 1.0 0.25
+    --bridge-arg=--staleness-timeout=0.1)
 endif()
 
 # The service survives a sim restart mid-run: damps on the silence, sees the new sim_session,

@@ -195,7 +195,8 @@ def main():
         b = s.get("bridge") or {}
         check(b.get("states", 0) > 0 and b.get("packets_dropped") == 0,
               f"bridge: {b.get('states')} states, {b.get('packets_dropped')} packets dropped, "
-              f"{b.get('commands')} commands, {b.get('sent')} sent ({b.get('damping_sent')} damping)")
+              f"{b.get('commands')} commands, {b.get('sent')} sent ({b.get('damping_sent')} damping, "
+              f"{b.get('stale_trips')} stale trips)")
         robot = (s.get("sim") or {}).get("answer_latency_ms") or {}
         # (unitree-dds: state written on rt/lowstate -> its LowCmd_ taken from rt/lowcmd)
         bridge = b.get("latency_ms") or {}

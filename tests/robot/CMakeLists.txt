@@ -7,3 +7,5 @@ if(QUADMPC_WITH_DDS)
   quadmpc_add_test(robot_unitree_dds_test SOURCES unitree_dds_test.cc
     LIBS quadmpc_robot_dds quadmpc_dds LABELS loopback TIMEOUT 60)
 endif()
+# The A1's UDP transport on loopback (robot/udp_socket.h).
+quadmpc_add_test(robot_udp_test SOURCES udp_socket_test.cc LIBS quadmpc_robot_udp LABELS loopback)
