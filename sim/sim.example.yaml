@@ -42,3 +42,4 @@ foot_force_gain_spread: 0.1    # relative std of each foot's gain
 foot_force_offset: 20.0        # counts, std of each foot's unloaded reading
 foot_force_noise: 3.0          # counts per sample
 foot_force_along_calf: on      # the sensor reads the ground force along the calf axis
+imu_stuck_at: -1               # fault: from this sim time [s] the IMU repeats its reading; < 0 = never

@@ -70,6 +70,7 @@ constexpr SensorKey kSensorKeys[] = {
     {"foot_force_gain_spread", &SensorSettings::foot_force_gain_spread, "relative std of each foot's gain"},
     {"foot_force_offset", &SensorSettings::foot_force_offset, "std of each foot's offset [counts]"},
     {"foot_force_noise", &SensorSettings::foot_force_noise, "foot force noise std [counts]"},
+    {"imu_stuck_at", &SensorSettings::imu_stuck_at, "fault: the IMU repeats its reading from this sim time [s] on; < 0 = never"},
 };
 
 std::string FlagName(const char* key) {

@@ -137,7 +137,14 @@ void SensorModel::MeasureNow(const PlantSample& truth, SensorMeasurement* out) {
 
 const SensorMeasurement& SensorModel::Measure(const PlantSample& truth) {
   constexpr std::uint64_t kLine = kMaxSensorDelayPeriods + 1;
-  MeasureNow(truth, &line_[count_ % kLine]);
+  SensorMeasurement& now = line_[count_ % kLine];
+  MeasureNow(truth, &now);  // the draws go on, stuck or not: the stream stays the seed's
+  if (settings_.imu_stuck_at >= 0.0 && truth.time >= settings_.imu_stuck_at && count_ > 0) {
+    const SensorMeasurement& last = line_[(count_ - 1) % kLine];
+    now.imu_quat_WI = last.imu_quat_WI;
+    now.imu_gyro_B = last.imu_gyro_B;
+    now.imu_accel_B = last.imu_accel_B;
+  }
   ++count_;
   const std::uint64_t delay =
       std::min<std::uint64_t>(static_cast<std::uint64_t>(settings_.delay_periods), count_ - 1);

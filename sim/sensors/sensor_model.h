@@ -22,6 +22,8 @@
 // Without noise (s.noise false) every value is the true one, foot_force_raw = N_i [N].
 // The output is delayed by s.delay_periods periods: Measure() number k returns the
 // measurement of period k - delay (the first ones the oldest there is).
+// A stuck IMU (s.imu_stuck_at >= 0): from truth.time >= imu_stuck_at on, a measurement
+// repeats the previous one's IMU fields (before the delay); the random draws go on.
 //
 // Random numbers: a std::mt19937_64 seeded with s.seed and our own Box-Muller transform,
 // drawn in a fixed order, so a seed gives the same stream on every standard library.
@@ -63,7 +65,7 @@ class SensorModel {
 
   /// Measures `truth` (this period's plant sample) and returns the measurement the
   /// sensors deliver now (delay_periods old). The reference stays valid until the next
-  /// call. Uses truth's imu_*, q, qd, tau, foot_normal_force, p_WF and p_WK.
+  /// call. Uses truth's time, imu_*, q, qd, tau, foot_normal_force, p_WF and p_WK.
   const SensorMeasurement& Measure(const PlantSample& truth);
 
   const SensorSettings& settings() const { return settings_; }

@@ -38,6 +38,7 @@ std::vector<std::string> SensorSettings::Validate() const {
   CheckRange(e, "torque_noise", torque_noise, 0.0, 10.0);
   CheckRange(e, "foot_force_gain", foot_force_gain, 0.0, 1000.0, /*lo_open=*/true);
   CheckRange(e, "foot_force_gain_spread", foot_force_gain_spread, 0.0, 0.5);
+  CheckRange(e, "imu_stuck_at", imu_stuck_at, -1.0, 1e6);
   CheckRange(e, "foot_force_offset", foot_force_offset, 0.0, 1000.0);
   CheckRange(e, "foot_force_noise", foot_force_noise, 0.0, 1000.0);
   return e;
@@ -46,7 +47,8 @@ std::vector<std::string> SensorSettings::Validate() const {
 std::string SensorSettings::Describe() const {
   char line[400];
   if (!noise) {
-    std::snprintf(line, sizeof line, "noise off (perfect sensors), delay %d period(s)", delay_periods);
+    std::snprintf(line, sizeof line, "noise off (perfect sensors), delay %d period(s)%s", delay_periods,
+                  imu_stuck_at >= 0.0 ? ", IMU stuck (imu_stuck_at)" : "");
     return line;
   }
   std::snprintf(line, sizeof line,
@@ -59,7 +61,12 @@ std::string SensorSettings::Describe() const {
                 yaw_drift_rate * 180.0 / M_PI * 60.0, encoder_resolution, torque_noise,
                 foot_force_gain, foot_force_gain_spread * 100.0, foot_force_offset,
                 foot_force_noise, foot_force_along_calf ? " along the calf" : "");
-  return line;
+  std::string text = line;
+  if (imu_stuck_at >= 0.0) {
+    std::snprintf(line, sizeof line, ", IMU stuck from t=%.3f s", imu_stuck_at);
+    text += line;
+  }
+  return text;
 }
 
 }  // namespace quadmpc::sim

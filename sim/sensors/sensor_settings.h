@@ -81,6 +81,11 @@ struct SensorSettings {
   /// false: it reads the normal force itself.
   bool foot_force_along_calf = true;
 
+  /// A fault to inject: from this sim time on [s] the IMU (AHRS quaternion, gyro,
+  /// accelerometer) repeats its last reading bit for bit, as a hung IMU bus does; the
+  /// other sensors go on. In [-1, 1e6]; < 0 = never (the default).
+  double imu_stuck_at = -1.0;
+
   /// One message per bad field ("tilt_noise must be in [0, 0.1], got -1"); empty if valid.
   std::vector<std::string> Validate() const;
   /// One short line: "noise on, delay 1, seed 1, gyro 2.44e-04 rad/s/rtHz ...".

@@ -415,6 +415,32 @@ TEST(SensorModelTest, MeasureDoesNotAllocate) {
   EXPECT_TRUE(std::isfinite(sum));
 }
 
+TEST(SensorModelTest, AStuckImuRepeatsItsReadingBitForBitTheRestGoesOn) {
+  SensorSettings settings = Settings();
+  settings.imu_stuck_at = 10 * kPeriod;
+  SensorModel model(settings, kPeriod);
+  SensorModel healthy(Settings(), kPeriod);
+  SensorMeasurement frozen;
+  for (int k = 0; k < 40; ++k) {
+    PlantSample t = Truth(k);
+    t.imu_gyro_B.x() += 0.1 * k;  // the truth moves on
+    const SensorMeasurement m = model.Measure(t);
+    const SensorMeasurement& h = healthy.Measure(t);
+    EXPECT_EQ(m.q, h.q) << "the encoders are not affected, the random stream neither";
+    EXPECT_EQ(m.foot_force_raw, h.foot_force_raw);
+    // Delay 1: sample k carries the measurement of period k - 1.
+    if (k - 1 < 10) {
+      EXPECT_EQ(m.imu_gyro_B, h.imu_gyro_B) << k;
+      frozen = m;
+    } else {
+      EXPECT_EQ(m.imu_gyro_B, frozen.imu_gyro_B) << k;
+      EXPECT_EQ(m.imu_accel_B, frozen.imu_accel_B) << k;
+      EXPECT_EQ(m.imu_quat_WI.coeffs(), frozen.imu_quat_WI.coeffs()) << k;
+    }
+  }
+  EXPECT_NE(settings.Describe().find("IMU stuck from t=0.020 s"), std::string::npos) << settings.Describe();
+}
+
 TEST(SensorModelTest, EveryBadSettingHasItsMessage) {
   struct Case {
     void (*spoil)(SensorSettings&);
@@ -438,6 +464,7 @@ TEST(SensorModelTest, EveryBadSettingHasItsMessage) {
       {[](SensorSettings& s) { s.foot_force_gain_spread = 0.6; }, "foot_force_gain_spread must be in [0, 0.5], got 0.6"},
       {[](SensorSettings& s) { s.foot_force_offset = -3; }, "foot_force_offset must be in [0, 1000], got -3"},
       {[](SensorSettings& s) { s.foot_force_noise = 2000; }, "foot_force_noise must be in [0, 1000], got 2000"},
+      {[](SensorSettings& s) { s.imu_stuck_at = -2; }, "imu_stuck_at must be in [-1, 1e+06], got -2"},
   };
   EXPECT_TRUE(Settings().Validate().empty());
   for (const Case& c : cases) {

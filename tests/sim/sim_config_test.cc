@@ -262,7 +262,8 @@ TEST(SimConfigTest, SensorSettingsFromYamlAndFlags) {
   SimConfig f;
   ASSERT_EQ(Parse({"--config", yaml, "--urdf", "/x.urdf", "--sensor-noise", "on", "--sensor-delay", "2",
                    "--sensor-seed", "9", "--tilt-noise", "0.004", "--foot-force-along-calf", "on",
-                   "--gyro-noise-density", "3e-4", "--foot-force-gain-spread", "0.2"}, &f), -1);
+                   "--gyro-noise-density", "3e-4", "--foot-force-gain-spread", "0.2",
+                   "--imu-stuck-at", "4.5"}, &f), -1);
   EXPECT_TRUE(f.sensors.noise) << "flags override the file";
   EXPECT_EQ(f.sensors.delay_periods, 2);
   EXPECT_EQ(f.sensors.seed, 9u);
@@ -270,12 +271,14 @@ TEST(SimConfigTest, SensorSettingsFromYamlAndFlags) {
   EXPECT_TRUE(f.sensors.foot_force_along_calf);
   EXPECT_EQ(f.sensors.gyro_noise_density, 3e-4);
   EXPECT_EQ(f.sensors.foot_force_gain_spread, 0.2);
+  EXPECT_EQ(f.sensors.imu_stuck_at, 4.5);
   EXPECT_EQ(f.sensors.foot_force_gain, 7.0) << "from the file";
   SimConfig d;
   ASSERT_EQ(Parse({"--urdf", "/x.urdf"}, &d), -1);
   EXPECT_TRUE(d.sensors.noise) << "noise on by default";
   EXPECT_EQ(d.sensors.delay_periods, 1) << "one period late by default";
   EXPECT_EQ(d.sensors.seed, 1u) << "a fixed seed by default: runs repeat";
+  EXPECT_LT(d.sensors.imu_stuck_at, 0.0) << "no stuck IMU by default";
   EXPECT_EQ(Parse({"--sensor-noise", "loud", "--urdf", "/x.urdf"}, &d), 2);
   EXPECT_EQ(Parse({"--sensor-delay", "11", "--urdf", "/x.urdf"}, &d), 2);
   EXPECT_EQ(Parse({"--torque-noise", "-1", "--urdf", "/x.urdf"}, &d), 2);
@@ -435,6 +438,7 @@ TEST(SimConfigTest, TheExampleConfigIsValid) {
   EXPECT_EQ(c.sensors.foot_force_offset, d.foot_force_offset);
   EXPECT_EQ(c.sensors.foot_force_noise, d.foot_force_noise);
   EXPECT_EQ(c.sensors.foot_force_along_calf, d.foot_force_along_calf);
+  EXPECT_EQ(c.sensors.imu_stuck_at, d.imu_stuck_at);
 }
 
 }  // namespace
