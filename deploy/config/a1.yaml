@@ -87,6 +87,8 @@ state_check:
 # simulator's RobotState as it is (oracle mode, for comparison). Flag: --estimation.
 estimation:
   source: sensors
+  filter: kf                  # kf: p, v, four feet (18 states, MIT Cheetah 3 style);
+                              # bias_kf: the same + the accelerometer's bias (21 states)
   noise:                      # standard deviations of the Kalman filter
     accel: 0.5                # process: acceleration, m/s^2 per step
     position: 0.001           # process: trunk position, m per step
@@ -95,6 +97,8 @@ estimation:
     kinematics_velocity: 0.08 # measurement: trunk velocity from a stance foot, m/s
     foot_height: 0.005        # measurement: stance foot on the ground plane, m
     zero_velocity: 0.02       # measurement while stationary with < 2 feet down, m/s
+    accel_bias_walk: 3.0e-3   # bias_kf: accelerometer bias random walk, m/s^2/sqrt(s) (the sim's)
+    accel_bias_initial: 0.1   # bias_kf: bias std at a start, m/s^2 (the sim draws 0.05)
   contact:
     force_offset: [0.0, 0.0, 0.0, 0.0]  # raw reading of an unloaded foot (counts)
     force_gain: [0.2, 0.2, 0.2, 0.2]    # N per count (the sim's nominal 5 counts/N)
@@ -112,3 +116,7 @@ estimation:
   stationary_gyro: 0.1        # rad/s: below this and
   stationary_accel: 0.5       # m/s^2 from g: stationary (zero velocity with < 2 feet down)
   stuck_imu_samples: 50       # identical IMU readings in a row: stuck sensor (0 = off)
+  sensor_delay: 0.002         # s the sensors lag the command's start: the estimate is
+                              # extrapolated by it (the sim's 1 period; 0 = off)
+  foot_contact_modulus: 5.0e6 # Pa, Hertz E* of a loaded foot: it sinks (3F/(4E*sqrt r))^(2/3)
+                              # (the sim's default contact; calibrate a robot's; 0 = rigid)

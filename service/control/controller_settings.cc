@@ -108,6 +108,8 @@ void ValidateEstimation(const estimation::EstimationSettings& e, Checker* c) {
   c->Range("estimation.noise.kinematics_velocity", n.kinematics_velocity, 0.0, 10.0, true);
   c->Range("estimation.noise.foot_height", n.foot_height, 0.0, 1.0, true);
   c->Range("estimation.noise.zero_velocity", n.zero_velocity, 0.0, 10.0, true);
+  c->Range("estimation.noise.accel_bias_walk", n.accel_bias_walk, 0.0, 1.0);
+  c->Range("estimation.noise.accel_bias_initial", n.accel_bias_initial, 0.0, 10.0);
   const estimation::ContactSettings& k = e.contact;
   for (int leg = 0; leg < 4; ++leg) {
     const std::string i = "[" + std::to_string(leg) + "]";
@@ -130,6 +132,8 @@ void ValidateEstimation(const estimation::EstimationSettings& e, Checker* c) {
   c->Range("estimation.stationary_gyro", e.stationary_gyro, 0.0, 10.0);
   c->Range("estimation.stationary_accel", e.stationary_accel, 0.0, 10.0);
   c->Range("estimation.stuck_imu_samples", e.stuck_imu_samples, 0.0, 1e6);
+  c->Range("estimation.sensor_delay", e.sensor_delay, 0.0, 0.05);
+  c->Range("estimation.foot_contact_modulus", e.foot_contact_modulus, 0.0, 1e12);
 }
 
 }  // namespace

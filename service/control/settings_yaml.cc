@@ -107,6 +107,14 @@ Setter Source(estimation::Source* v) {
   };
 }
 
+Setter Filter(estimation::Filter* v) {
+  return [v](const YAML::Node& n, std::string* why) {
+    if (n.IsScalar() && estimation::ParseFilter(n.Scalar(), v)) return true;
+    *why = "expected kf or bias_kf, got " + Text(n);
+    return false;
+  };
+}
+
 using Section = std::map<std::string, Setter>;
 
 Section EstimationSection(estimation::EstimationSettings* e) {
@@ -115,6 +123,7 @@ Section EstimationSection(estimation::EstimationSettings* e) {
   estimation::DivergenceSettings& d = e->divergence;
   return {
       {"source", Source(&e->source)},
+      {"filter", Filter(&e->filter)},
       {"noise.accel", Number(&n.accel)},
       {"noise.position", Number(&n.position)},
       {"noise.foot", Number(&n.foot)},
@@ -122,6 +131,8 @@ Section EstimationSection(estimation::EstimationSettings* e) {
       {"noise.kinematics_velocity", Number(&n.kinematics_velocity)},
       {"noise.foot_height", Number(&n.foot_height)},
       {"noise.zero_velocity", Number(&n.zero_velocity)},
+      {"noise.accel_bias_walk", Number(&n.accel_bias_walk)},
+      {"noise.accel_bias_initial", Number(&n.accel_bias_initial)},
       {"contact.force_offset", Array<4>(&c.force_offset)},
       {"contact.force_gain", Array<4>(&c.force_gain)},
       {"contact.force_on_stance", Number(&c.force_on_stance)},
@@ -137,6 +148,8 @@ Section EstimationSection(estimation::EstimationSettings* e) {
       {"stationary_gyro", Number(&e->stationary_gyro)},
       {"stationary_accel", Number(&e->stationary_accel)},
       {"stuck_imu_samples", Integer(&e->stuck_imu_samples)},
+      {"sensor_delay", Number(&e->sensor_delay)},
+      {"foot_contact_modulus", Number(&e->foot_contact_modulus)},
   };
 }
 

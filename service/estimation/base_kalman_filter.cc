@@ -30,8 +30,11 @@ Eigen::Vector3d Median(std::array<Eigen::Vector3d, 4> v, int n) {
 }  // namespace
 
 BaseKalmanFilter::BaseKalmanFilter(const KalmanNoise& noise, double slip_velocity,
-                                   double foot_radius)
-    : noise_(noise), slip_velocity_(slip_velocity), foot_radius_(foot_radius) {}
+                                   double foot_radius, bool estimate_accel_bias)
+    : noise_(noise),
+      slip_velocity_(slip_velocity),
+      foot_radius_(foot_radius),
+      estimate_accel_bias_(estimate_accel_bias) {}
 
 void BaseKalmanFilter::Reset(const Eigen::Vector3d& p, const Eigen::Matrix3d& R_WB,
                              const LegMeasurement& legs) {
@@ -40,6 +43,7 @@ void BaseKalmanFilter::Reset(const Eigen::Vector3d& p, const Eigen::Matrix3d& R_
   P_.setZero();
   P_.diagonal().segment<3>(0).setConstant(Square(0.01));
   P_.diagonal().segment<3>(3).setConstant(Square(0.1));
+  if (estimate_accel_bias_) P_.diagonal().segment<3>(kBias).setConstant(Square(noise_.accel_bias_initial));
   for (int leg = 0; leg < 4; ++leg) Unanchor(leg, p + R_WB * legs.p_BF[leg]);
   slips_ = 0;
   innovation_ = Innovation{};
@@ -53,18 +57,27 @@ void BaseKalmanFilter::Unanchor(int leg, const Eigen::Vector3d& p_foot_W) {
   P_.block<3, 3>(i, i).diagonal().setConstant(Square(kUnanchoredFootStd));
 }
 
-void BaseKalmanFilter::Predict(const Eigen::Vector3d& a_W, const LegMeasurement& legs, double dt) {
+void BaseKalmanFilter::Predict(const Eigen::Vector3d& a_W, const Eigen::Matrix3d& R_WB,
+                               const LegMeasurement& legs, double dt) {
   x_.segment<3>(0) += dt * x_.segment<3>(3) + 0.5 * dt * dt * a_W;
   x_.segment<3>(3) += dt * a_W;
   for (int leg = 0; leg < 4; ++leg) {
     if (legs.contact[leg]) x_.segment<3>(6 + 3 * leg) += dt * legs.v_roll_W[leg];
   }
-  // P = A P Aᵀ + Q with A = [I dt·I 0; 0 I 0; 0 0 I], done blockwise.
-  P_.middleRows<3>(0) += dt * P_.middleRows<3>(3);
-  P_.middleCols<3>(0) += dt * P_.middleCols<3>(3);
+  // P = F P Fᵀ + Q, F = [I dt·I 0 −R dt²/2; 0 I 0 −R dt; 0 0 I 0; 0 0 0 I] (the bias
+  // columns only when it is estimated; else its covariance is 0 and stays 0).
+  F_.setIdentity();
+  F_.block<3, 3>(0, 3).diagonal().setConstant(dt);
+  if (estimate_accel_bias_) {
+    F_.block<3, 3>(0, kBias) = -0.5 * dt * dt * R_WB;
+    F_.block<3, 3>(3, kBias) = -dt * R_WB;
+  }
+  FP_.noalias() = F_ * P_;
+  P_.noalias() = FP_ * F_.transpose();
   P_.diagonal().segment<3>(0).array() += Square(noise_.position);
   P_.diagonal().segment<3>(3).array() += Square(noise_.accel * dt);
   P_.diagonal().segment<12>(6).array() += Square(noise_.foot);
+  if (estimate_accel_bias_) P_.diagonal().segment<3>(kBias).array() += Square(noise_.accel_bias_walk) * dt;
 }
 
 const Innovation& BaseKalmanFilter::Update(const Eigen::Matrix3d& R_WB, const LegMeasurement& legs,
@@ -108,7 +121,7 @@ const Innovation& BaseKalmanFilter::Update(const Eigen::Matrix3d& R_WB, const Le
     y_.segment<3>(row + 3) = v_meas;
     r_.segment<3>(row + 3).setConstant(Square(noise_.kinematics_velocity) * distrust);
     H_(row + 6, col + 2) = 1.0;
-    y_(row + 6) = foot_radius_;
+    y_(row + 6) = foot_radius_ - legs.compression[leg];
     r_(row + 6) = Square(noise_.foot_height) * distrust;
     sum_p += (rel_W - (foot(leg) - position())).squaredNorm();
     sum_v += (v_meas - v).squaredNorm();

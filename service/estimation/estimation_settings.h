@@ -18,6 +18,15 @@ std::string_view ToString(Source source);
 /// "sensors" / "ground_truth"; false for anything else.
 bool ParseSource(std::string_view text, Source* out);
 
+/// Which filter estimates the trunk's position and velocity (BaseKalmanFilter).
+enum class Filter : std::uint8_t {
+  kKalman,      ///< "kf": p, v and four feet (18 states), MIT Cheetah 3 style.
+  kBiasKalman,  ///< "bias_kf": the same plus the accelerometer's bias, body frame (21 states).
+};
+std::string_view ToString(Filter filter);
+/// "kf" / "bias_kf"; false for anything else.
+bool ParseFilter(std::string_view text, Filter* out);
+
 /// Standard deviations of the linear Kalman filter (trunk position and velocity, four foot
 /// positions; the IMU's acceleration drives it, leg kinematics measure it).
 struct KalmanNoise {
@@ -28,6 +37,11 @@ struct KalmanNoise {
   double kinematics_velocity = 0.08;  ///< Measurement: trunk velocity from a stance foot, m/s.
   double foot_height = 0.005;         ///< Measurement: stance foot on the ground plane, m.
   double zero_velocity = 0.02;        ///< Measurement while stationary with < 2 feet down, m/s.
+  /// bias_kf only. Process: the accelerometer bias' random walk, m/s²/√s (the sim's 3e-3,
+  /// EuRoC's ADIS16448: sim/README.md).
+  double accel_bias_walk = 3e-3;
+  /// bias_kf only. The bias' std at a start, m/s² (the sim draws 0.05 per axis).
+  double accel_bias_initial = 0.1;
 };
 
 /// Foot contact from the raw foot force and the gait schedule.
@@ -65,6 +79,7 @@ struct DivergenceSettings {
 
 struct EstimationSettings {
   Source source = Source::kSensors;
+  Filter filter = Filter::kKalman;
   KalmanNoise noise;
   ContactSettings contact;
   DivergenceSettings divergence;
@@ -75,6 +90,18 @@ struct EstimationSettings {
   /// The IMU repeating bit-identical readings this many samples in a row is a stuck
   /// sensor (rejected at the border); 0 = not checked.
   int stuck_imu_samples = 50;
+  /// How old the sensors' data is when the command answering it takes effect (s, in
+  /// [0, 0.05]): the estimate handed to the controller is extrapolated by it (attitude by
+  /// the gyro, position and velocity by the velocity and the IMU's acceleration); the
+  /// filter itself stays at the measurement's time. 0.002 = the sim's one control period
+  /// of delay (sim/README.md, `sensor_delay`); 0 = not compensated.
+  double sensor_delay = 0.002;
+  /// Effective Hertz modulus E* of a loaded foot on the ground (Pa, 0 = rigid): a foot
+  /// pressed with force F sits δ = (3F / (4 E* √r))^(2/3) deeper than its radius r, and the
+  /// foot-height measurement says so. 5e6 = the sim's default contact (1e7 Pa on both
+  /// surfaces, in series); a robot's rubber feet are calibrated (the trunk's height at
+  /// stand against a tape). Uncompensated, the sim's trot was estimated 2.1 mm high.
+  double foot_contact_modulus = 5e6;
 };
 
 }  // namespace quadmpc::estimation

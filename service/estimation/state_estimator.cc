@@ -13,10 +13,31 @@ constexpr double kGravity = 9.81;
 /// bounds time jumps; this keeps one long gap from throwing the velocity off.
 constexpr double kMaxStep = 0.02;
 
+/// Hertz: a sphere of radius r pressed on a flat with force F sinks δ = (3F/(4 E* √r))^(2/3).
+double FootCompression(double force, double radius, double modulus) {
+  if (modulus <= 0.0 || force <= 0.0) return 0.0;
+  return std::pow(3.0 * force / (4.0 * modulus * std::sqrt(radius)), 2.0 / 3.0);
+}
+
 }  // namespace
 
 std::string_view ToString(Source source) {
   return source == Source::kSensors ? "sensors" : "ground_truth";
+}
+
+std::string_view ToString(Filter filter) {
+  return filter == Filter::kKalman ? "kf" : "bias_kf";
+}
+
+bool ParseFilter(std::string_view text, Filter* out) {
+  if (text == "kf") {
+    *out = Filter::kKalman;
+  } else if (text == "bias_kf") {
+    *out = Filter::kBiasKalman;
+  } else {
+    return false;
+  }
+  return true;
 }
 
 bool ParseSource(std::string_view text, Source* out) {
@@ -35,7 +56,8 @@ StateEstimator::StateEstimator(const model::RobotDescription& robot,
     : robot_(robot),
       settings_(settings),
       contacts_(settings.contact),
-      filter_(settings.noise, settings.divergence.slip_velocity, robot.leg(0).foot_radius) {
+      filter_(settings.noise, settings.divergence.slip_velocity, robot.leg(0).foot_radius,
+              settings.filter == Filter::kBiasKalman) {
   report_.from_sensors = true;
   report_.health = Health::kConverging;
 }
@@ -94,25 +116,43 @@ const StateEstimate& StateEstimator::Step(const SensorSample& s, const ContactPr
   contacts_.Update(s.foot_force_raw, calf_vertical_, prior, dt);
   legs_.contact = contacts_.contact();
   legs_.trust = prior.trust;
-  const Eigen::Vector3d a_W = R_WB * s.imu_accel - Eigen::Vector3d(0.0, 0.0, kGravity);
-  filter_.Predict(a_W, legs_, dt);
+  for (int leg = 0; leg < 4; ++leg) {
+    legs_.compression[leg] = FootCompression(contacts_.force()[leg], robot_.leg(leg).foot_radius,
+                                             settings_.foot_contact_modulus);
+  }
+  const Eigen::Vector3d a_W =
+      R_WB * (s.imu_accel - filter_.accel_bias()) - Eigen::Vector3d(0.0, 0.0, kGravity);
+  filter_.Predict(a_W, R_WB, legs_, dt);
   const bool stationary = s.imu_gyro.norm() < settings_.stationary_gyro &&
                           std::abs(s.imu_accel.norm() - kGravity) < settings_.stationary_accel;
   const Innovation& innovation = filter_.Update(R_WB, legs_, stationary);
   UpdateHealth(s.time, dt, innovation);
 
-  estimate_.time = s.time;
-  estimate_.p_WB = filter_.position();
-  estimate_.v_WB_W = filter_.velocity();
-  estimate_.q_WB = q_WB;
-  estimate_.w_WB_B = s.imu_gyro;
-  estimate_.w_WB_W = R_WB * s.imu_gyro;
+  Extrapolate(s, q_WB, a_W);
   estimate_.contact = contacts_.contact();
   estimate_.foot_force = contacts_.force();
   report_.contact = estimate_.contact;
   report_.innovation_position = innovation.position_rms;
   report_.innovation_velocity = innovation.velocity_rms;
   return estimate_;
+}
+
+void StateEstimator::Extrapolate(const SensorSample& s, const Eigen::Quaterniond& q_WB,
+                                 const Eigen::Vector3d& a_W) {
+  // To the time the command answering `s` takes effect, sensor_delay later: constant
+  // body rate and acceleration over so short a time.
+  const double tau = settings_.sensor_delay;
+  const Eigen::Vector3d v = filter_.velocity();
+  const double angle = s.imu_gyro.norm() * tau;
+  const Eigen::Quaterniond turn =
+      angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, s.imu_gyro.normalized()))
+                  : Eigen::Quaterniond::Identity();
+  estimate_.time = s.time;
+  estimate_.q_WB = (q_WB * turn).normalized();
+  estimate_.p_WB = filter_.position() + tau * v + 0.5 * tau * tau * a_W;
+  estimate_.v_WB_W = v + tau * a_W;
+  estimate_.w_WB_B = s.imu_gyro;
+  estimate_.w_WB_W = estimate_.q_WB * s.imu_gyro;
 }
 
 void StateEstimator::UpdateHealth(double time, double dt, const Innovation& innovation) {

@@ -7,6 +7,9 @@
 //   contacts                  ContactEstimator: foot force + the gait schedule's prior
 //   position, velocity        BaseKalmanFilter: IMU acceleration in, leg kinematics of the
 //                             feet in contact as measurement
+//   delay                     the estimate handed out is extrapolated by sensor_delay
+//                             (gyro for the attitude, v and the IMU's acceleration for
+//                             position and velocity), to when the command applies
 //   health                    converging for divergence.converge_time after a (re)start;
 //                             diverged when the RMS innovations stay beyond their bounds
 //                             for divergence.max_time (the controller then damps and the
@@ -70,6 +73,8 @@ class StateEstimator {
  private:
   void Kinematics(const SensorSample& s, const Eigen::Matrix3d& R_WB);
   void Start(const SensorSample& s, const Eigen::Matrix3d& R_WB);
+  /// The estimate handed out: the filter's, carried sensor_delay ahead.
+  void Extrapolate(const SensorSample& s, const Eigen::Quaterniond& q_WB, const Eigen::Vector3d& a_W);
   void UpdateHealth(double time, double dt, const Innovation& innovation);
 
   const model::RobotDescription& robot_;

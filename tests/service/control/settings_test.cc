@@ -58,6 +58,9 @@ TEST(ControllerSettings, OneMessagePerBadField) {
       {[](ControllerSettings* s) { s->estimation.contact.force_gain[2] = -1; }, "estimation.contact.force_gain[2] must be in (0, 1000], got -1"},
       {[](ControllerSettings* s) { s->estimation.contact.force_off = 50; }, "estimation.contact.force_off must be < estimation.contact.force_on_stance"},
       {[](ControllerSettings* s) { s->estimation.divergence.max_time = std::nan(""); }, "estimation.divergence.max_time must be in (0, 10], got nan"},
+      {[](ControllerSettings* s) { s->estimation.noise.accel_bias_walk = -1; }, "estimation.noise.accel_bias_walk must be in [0, 1], got -1"},
+      {[](ControllerSettings* s) { s->estimation.sensor_delay = 0.1; }, "estimation.sensor_delay must be in [0, 0.05], got 0.1"},
+      {[](ControllerSettings* s) { s->estimation.foot_contact_modulus = -1; }, "estimation.foot_contact_modulus must be in [0, 1e+12], got -1"},
   };
   for (const Case& c : cases) {
     ControllerSettings s;
@@ -123,20 +126,29 @@ TEST(SettingsYaml, ShippedA1FileLoadsAndMatchesDefaults) {
   EXPECT_EQ(s.estimation.contact.force_gain, d.estimation.contact.force_gain);
   EXPECT_EQ(s.estimation.divergence.max_velocity_innovation,
             d.estimation.divergence.max_velocity_innovation);
+  EXPECT_EQ(s.estimation.filter, d.estimation.filter);
+  EXPECT_EQ(s.estimation.noise.accel_bias_walk, d.estimation.noise.accel_bias_walk);
+  EXPECT_EQ(s.estimation.sensor_delay, d.estimation.sensor_delay);
+  EXPECT_EQ(s.estimation.foot_contact_modulus, d.estimation.foot_contact_modulus);
 }
 
 TEST(SettingsYaml, EstimationSection) {
   ControllerSettings s;
   auto errors = ParseControllerSettings(
-      "estimation:\n  source: ground_truth\n  noise:\n    accel: 0.7\n"
+      "estimation:\n  source: ground_truth\n  filter: bias_kf\n  noise:\n    accel: 0.7\n"
       "  contact:\n    force_gain: [0.5, 0.5, 0.6, 0.6]\n", &s);
   ASSERT_TRUE(errors.empty()) << Joined(errors);
   EXPECT_EQ(s.estimation.source, estimation::Source::kGroundTruth);
+  EXPECT_EQ(s.estimation.filter, estimation::Filter::kBiasKalman);
   EXPECT_EQ(s.estimation.noise.accel, 0.7);
   EXPECT_EQ(s.estimation.contact.force_gain[2], 0.6);
   errors = ParseControllerSettings("estimation:\n  source: truth\n", &s);
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_NE(errors[0].find("<yaml>:2: estimation.source: expected sensors or ground_truth, got 'truth'"),
+            std::string::npos) << errors[0];
+  errors = ParseControllerSettings("estimation:\n  filter: inekf\n", &s);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("estimation.filter: expected kf or bias_kf, got 'inekf'"),
             std::string::npos) << errors[0];
 }
 
