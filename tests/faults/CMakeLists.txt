@@ -40,6 +40,12 @@ function(quadmpc_fault_test kind)
   set_tests_properties(faults.state_${kind} PROPERTIES LABELS "faults;loopback" TIMEOUT 300)
 endfunction()
 
+# The IMU hangs mid-trot (the sim's imu_stuck_at): detected at the border, the service damps.
+add_test(NAME faults.stuck_imu
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stuck_imu_test.py --build ${PROJECT_BINARY_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(faults.stuck_imu PROPERTIES LABELS "faults;loopback" TIMEOUT 300)
+
 foreach(kind stamp_jump seq_jump stamp_back nan_position nan_gyro nan_body_rate nan_tau
              nan_foot_force z_high z_low x_far not_unit
              sensor_stamp_jump sensor_seq_jump sensor_stamp_back sensor_nan_accel sensor_nan_gyro
