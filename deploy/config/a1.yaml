@@ -87,7 +87,7 @@ state_check:
 # simulator's RobotState as it is (oracle mode, for comparison). Flag: --estimation.
 estimation:
   source: sensors
-  filter: kf                  # kf: p, v, four feet (18 states, MIT Cheetah 3 style);
+  filter: bias_kf             # kf: p, v, four feet (18 states, MIT Cheetah 3 style);
                               # bias_kf: the same + the accelerometer's bias (21 states)
   noise:                      # standard deviations of the Kalman filter
     accel: 0.5                # process: acceleration, m/s^2 per step

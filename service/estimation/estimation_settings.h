@@ -79,7 +79,9 @@ struct DivergenceSettings {
 
 struct EstimationSettings {
   Source source = Source::kSensors;
-  Filter filter = Filter::kKalman;
+  /// bias_kf: the accelerometer's bias estimated too (bench/estimation/accuracy.py, 3
+  /// seeds: velocity RMS 0.010 vs 0.017 m/s at 0.5 m/s, 0.015 vs 0.022 at 1.0 m/s).
+  Filter filter = Filter::kBiasKalman;
   KalmanNoise noise;
   ContactSettings contact;
   DivergenceSettings divergence;

@@ -195,6 +195,7 @@ TEST(StateEstimator, BiasKalmanFilterEstimatesTheAccelerometerBias) {
   // 18-state KF lag its measurements, the 21-state one learns the bias instead.
   const Eigen::Vector3d bias(0.3, -0.2, 0.25);
   EstimationSettings settings = Synthetic();
+  settings.filter = Filter::kKalman;
   StateEstimator kf(A1(), settings);
   settings.filter = Filter::kBiasKalman;
   StateEstimator bias_kf(A1(), settings);
@@ -210,7 +211,9 @@ TEST(StateEstimator, StepDoesNotAllocate) {
   TrunkState start;
   start.v = Eigen::Vector3d(0.3, 0.0, 0.0);
   SyntheticRobot robot(start);
-  StateEstimator est(A1(), EstimationSettings{});  // the shipped path
+  EstimationSettings kf = EstimationSettings{};  // the shipped path, with the other filter
+  kf.filter = Filter::kKalman;
+  StateEstimator est(A1(), kf);
   std::uint64_t seq = 0;
   std::vector<SensorSample> samples;
   for (int k = 0; k < 200; ++k) {
