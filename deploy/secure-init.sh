@@ -97,19 +97,21 @@ EOF
 
 # ---------------------------------------------------------------- permissions
 # What each role's job needs (DESIGN.md §4); anything else is denied.
+# Operators (teleop, mission) may publish the e-stop; the service and the robot bridge (the
+# sim role) subscribe to it; a monitor only reads.
 declare -A PUBLISH=(
   [sim]="robot_state sensor_state"
   [service]="joint_command foot_forces controller_status"
-  [teleop]="gait_command"
-  [mission]="gait_command"
+  [teleop]="gait_command estop"
+  [mission]="gait_command estop"
   [monitor]=""
 )
 declare -A SUBSCRIBE=(
-  [sim]="joint_command"
-  [service]="robot_state sensor_state gait_command"
+  [sim]="joint_command estop"
+  [service]="robot_state sensor_state gait_command estop"
   [teleop]="robot_state controller_status foot_forces gait_command"
   [mission]="robot_state sensor_state joint_command foot_forces controller_status"
-  [monitor]="robot_state sensor_state gait_command joint_command foot_forces controller_status"
+  [monitor]="robot_state sensor_state gait_command joint_command foot_forces controller_status estop"
 )
 topics_xml() {  # topics_xml publish|subscribe "name name ..."
   local kind=$1 t

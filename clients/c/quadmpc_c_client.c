@@ -40,6 +40,7 @@
 #include "dds/dds.h"
 
 #include "controller_status.h"
+#include "estop.h"
 #include "gait_command.h"
 #include "robot_state.h"
 #include "sensor_state.h"
@@ -49,6 +50,7 @@
 #define TOPIC_SENSOR_STATE "quadmpc/sensor_state"
 #define TOPIC_GAIT_COMMAND "quadmpc/gait_command"
 #define TOPIC_CONTROLLER_STATUS "quadmpc/controller_status"
+#define TOPIC_ESTOP "quadmpc/estop"
 
 /* CYCLONEDDS_URI used for the loopback profile when the user has not set one. */
 #define LOOPBACK_URI                                                        \
@@ -69,6 +71,7 @@ typedef struct {
   double print_hz;     /* wall Hz of the status line */
   bool dump;           /* print every field of the first RobotState / SensorState / ControllerStatus */
   bool probe;          /* only wait for a ControllerStatus (a health check), publish nothing */
+  const char* estop;   /* "engage" or "clear": publish one EStop and exit; NULL = the script */
 } Options;
 
 static volatile sig_atomic_t g_interrupted = 0;
@@ -118,6 +121,9 @@ static void Usage(FILE* out) {
           "                     ControllerStatus\n"
           "  --probe            health check: wait (--wait s) for a ControllerStatus, print\n"
           "                     it, exit 0; exit 1 when none comes; publishes nothing\n"
+          "  --estop engage|clear  publish one quadmpc/estop (engaged: the service damps at\n"
+          "                     once and latches; clear: it stays damped until the next\n"
+          "                     command) and exit: 0 acknowledged, 1 no reader or no ack\n"
           "  --help\n");
 }
 
@@ -143,7 +149,7 @@ static bool ParseDomain(const char* text, int* out) {
 static int ParseOptions(int argc, char** argv, Options* o) {
   *o = (Options){.domain = 0, .profile = "default", .stand_s = 3, .trot_s = 4, .stop_s = 2,
                  .vx = 0.3, .vy = 0, .yaw_rate = 0, .body_height = 0, .wait_s = 20,
-                 .print_hz = 2, .dump = false, .probe = false};
+                 .print_hz = 2, .dump = false, .probe = false, .estop = NULL};
   const char* env_domain = getenv("QUADMPC_DOMAIN");
   if (env_domain != NULL && *env_domain && !ParseDomain(env_domain, &o->domain)) {
     fprintf(stderr, "QUADMPC_DOMAIN must be an integer in [0, %d], got '%s'\n", kMaxDomainId,
@@ -175,6 +181,10 @@ static int ParseOptions(int argc, char** argv, Options* o) {
     else if (strcmp(a, "--body-height") == 0) ok = ParseDouble(v, 0, 1, &o->body_height);
     else if (strcmp(a, "--wait") == 0) ok = ParseDouble(v, 0.1, 3600, &o->wait_s);
     else if (strcmp(a, "--print-hz") == 0) ok = ParseDouble(v, 0, 1000, &o->print_hz);
+    else if (strcmp(a, "--estop") == 0) {
+      ok = strcmp(v, "engage") == 0 || strcmp(v, "clear") == 0;
+      o->estop = v;
+    }
     else {
       fprintf(stderr, "unknown option '%s'\n", a);
       Usage(stderr);
@@ -302,6 +312,14 @@ static void DumpControllerStatus(const quadmpc_msg_ControllerStatus* s) {
   printf("%s.innovation_position=%.17g\n%s.innovation_velocity=%.17g\n%s.estimator_resets=%" PRIu32
          "\n",
          p, s->innovation_position, p, s->innovation_velocity, p, s->estimator_resets);
+  printf("%s.authority_held=%d\n%s.authority_source=%d\n%s.authority_id=%" PRIu32
+         "\n%s.authority_changes=%" PRIu32 "\n%s.commands_ignored=%" PRIu32 "\n",
+         p, s->authority_held ? 1 : 0, p, (int)s->authority_source, p, s->authority_id, p,
+         s->authority_changes, p, s->commands_ignored);
+  printf("%s.lease_expired=%d\n%s.lease_expirations=%" PRIu32 "\n%s.estop_latched=%d\n"
+         "%s.estops_engaged=%" PRIu32 "\n%s.estops_cleared=%" PRIu32 "\n",
+         p, s->lease_expired ? 1 : 0, p, s->lease_expirations, p, s->estop_latched ? 1 : 0, p,
+         s->estops_engaged, p, s->estops_cleared);
 }
 
 /* ------------------------------------------------------------------ DDS */
@@ -311,6 +329,7 @@ typedef struct {
   dds_entity_t sensor_reader;
   dds_entity_t status_reader;
   dds_entity_t command_writer;
+  dds_entity_t estop_writer;
   dds_entity_t waitset;
 } Dds;
 
@@ -348,10 +367,13 @@ static bool DdsOpen(int domain, Dds* d) {
       d->participant, &quadmpc_msg_ControllerStatus_desc, TOPIC_CONTROLLER_STATUS, NULL, NULL);
   const dds_entity_t command_topic = dds_create_topic(
       d->participant, &quadmpc_msg_GaitCommand_desc, TOPIC_GAIT_COMMAND, NULL, NULL);
+  const dds_entity_t estop_topic =
+      dds_create_topic(d->participant, &quadmpc_msg_EStop_desc, TOPIC_ESTOP, NULL, NULL);
   if (!Check(state_topic, "topic " TOPIC_ROBOT_STATE) ||
       !Check(sensor_topic, "topic " TOPIC_SENSOR_STATE) ||
       !Check(status_topic, "topic " TOPIC_CONTROLLER_STATUS) ||
-      !Check(command_topic, "topic " TOPIC_GAIT_COMMAND)) {
+      !Check(command_topic, "topic " TOPIC_GAIT_COMMAND) ||
+      !Check(estop_topic, "topic " TOPIC_ESTOP)) {
     return false;
   }
 
@@ -362,11 +384,13 @@ static bool DdsOpen(int domain, Dds* d) {
   qos = MakeQos(true, true);
   d->status_reader = dds_create_reader(d->participant, status_topic, qos, NULL);
   d->command_writer = dds_create_writer(d->participant, command_topic, qos, NULL);
+  d->estop_writer = dds_create_writer(d->participant, estop_topic, qos, NULL);
   dds_delete_qos(qos);
   if (!Check(d->state_reader, "robot_state reader") ||
       !Check(d->sensor_reader, "sensor_state reader") ||
       !Check(d->status_reader, "controller_status reader") ||
-      !Check(d->command_writer, "gait_command writer")) {
+      !Check(d->command_writer, "gait_command writer") ||
+      !Check(d->estop_writer, "estop writer")) {
     return false;
   }
 
@@ -427,6 +451,34 @@ static int Probe(Dds* d, double wait_s) {
   return 1;
 }
 
+/* ------------------------------------------------------------------ the e-stop */
+/* SendEStop: publishes one EStop (engaged or cleared) once a reader is matched, and
+ * waits for its acknowledgement. The call a C program makes to stop the robot. */
+static bool SendEStop(Dds* d, bool engaged, double wait_s) {
+  const double deadline = WallNow() + wait_s;
+  while (MatchedReaders(d->estop_writer) == 0 && WallNow() < deadline && !g_interrupted) {
+    dds_sleepfor(DDS_MSECS(10));
+  }
+  if (MatchedReaders(d->estop_writer) == 0) {
+    fprintf(stderr, "quadmpc-c-client: no %s reader within %.1f s\n", TOPIC_ESTOP, wait_s);
+    return false;
+  }
+  quadmpc_msg_EStop e;
+  memset(&e, 0, sizeof e);
+  e.seq = (uint64_t)(WallNow() * 1e6);
+  e.stamp = WallNow();
+  snprintf(e.source, sizeof e.source, "%s", "c-client");
+  e.engaged = engaged;
+  const dds_return_t rc = dds_write(d->estop_writer, &e);
+  if (rc != DDS_RETCODE_OK) {
+    fprintf(stderr, "estop write failed: %s\n", dds_strretcode(rc));
+    return false;
+  }
+  const bool acked = dds_wait_for_acks(d->estop_writer, DDS_SECS(2)) == DDS_RETCODE_OK;
+  printf("estop: %s%s\n", engaged ? "engaged" : "cleared", acked ? "" : " (not acknowledged)");
+  return acked;
+}
+
 /* ------------------------------------------------------------------ the script */
 typedef enum { kPhaseWaiting, kPhaseStand, kPhaseTrot, kPhaseStop, kPhaseDone } Phase;
 
@@ -438,6 +490,10 @@ static const char* PhaseName(Phase p) {
 static void FillCommand(const Options* o, Phase phase, double stamp, uint64_t seq,
                         quadmpc_msg_GaitCommand* c) {
   memset(c, 0, sizeof *c);
+  /* source SOURCE_OTHER (the weakest operator) and lease 0 (the service's default,
+   * 0.5 s of sim time): re-sent at 10 Hz, the lease never runs out while we live. */
+  c->source = quadmpc_msg_SOURCE_OTHER;
+  c->lease = 0.0;
   c->seq = seq;
   c->stamp = stamp;
   c->body_height = o->body_height;
@@ -488,6 +544,11 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  if (o.estop != NULL) {
+    const bool ok = SendEStop(&d, strcmp(o.estop, "engage") == 0, o.wait_s);
+    dds_delete(d.participant);
+    return ok ? 0 : 1;
+  }
   if (o.probe) {
     const int rc = Probe(&d, o.wait_s);
     dds_delete(d.participant);

@@ -15,6 +15,7 @@ constexpr std::array<const char*, 5> kMpcStatuses = {"not_run", "solved", "inacc
                                                      "late"};
 constexpr std::array<const char*, 7> kFaults = {"none", "stale_state", "invalid_state", "fallen",
                                                 "mpc", "commands_refused", "estimator"};
+constexpr std::array<const char*, 3> kSources = {"other", "mission", "teleop"};
 constexpr std::array<const char*, 14> kRejections = {
     "none",      "non_finite",  "bad_quaternion", "joint_range",    "joint_speed",
     "base_speed", "position",   "torque",         "foot_force",     "imu",
@@ -62,6 +63,7 @@ const char* ToString(msg::ControllerState state) { return NameOf(kStates, state)
 const char* ToString(msg::MpcStatus status) { return NameOf(kMpcStatuses, status); }
 const char* ToString(msg::Fault fault) { return NameOf(kFaults, fault); }
 const char* ToString(msg::StateRejection rejection) { return NameOf(kRejections, rejection); }
+const char* ToString(msg::CommandSource source) { return NameOf(kSources, source); }
 
 std::optional<msg::Mode> ParseMode(std::string_view text) {
   if (auto i = IndexOf(kModes, text)) return static_cast<msg::Mode>(*i);

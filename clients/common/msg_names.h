@@ -22,6 +22,7 @@ const char* ToString(msg::MpcStatus status);
 /// "none", "stale_state", "invalid_state", "fallen", "mpc".
 const char* ToString(msg::Fault fault);
 const char* ToString(msg::StateRejection rejection);
+const char* ToString(msg::CommandSource source);
 
 /// The mode named by `text` (case-insensitive, as ToString prints it); nullopt otherwise.
 std::optional<msg::Mode> ParseMode(std::string_view text);

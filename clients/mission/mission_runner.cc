@@ -111,6 +111,13 @@ constexpr uint64_t kMaxSeqJump = 1000;     // states (the writers' repair depth)
 /// Commands published ahead of their time: the service queues them by apply_at, so each
 /// takes effect on its tick however far this process lags (half the service's queue).
 constexpr std::size_t kCommandsAhead = dds::kCommandQueueDepth / 2;
+/// The lease our commands carry (s of sim time, the service's time base) and how often we
+/// refresh it: the service slows to a stand when we fall silent longer (a killed runner
+/// leaves no robot trotting). Refreshes are the latest published command again, same seq:
+/// the service only renews the lease with them, so the schedule (apply_at) stays exact
+/// and a lock-step run stays reproducible.
+constexpr double kCommandLease = 2.0;
+constexpr double kLeaseRefresh = 0.1;
 /// A new sim_session counts as a sim restart only after this long (s, wall) without a
 /// state of ours; before that it is a second simulator, ignored and counted. (The service
 /// waits for its stale timeout, 5 s in lock-step; 1 s here rides out a loaded machine.)
@@ -149,6 +156,8 @@ msg::GaitCommand ToMessage(const MissionCommand& c, uint64_t seq) {
   m.body_height(c.height);
   m.step_height(c.step_height);
   m.gait_period(c.gait_period);
+  m.source(msg::SOURCE_MISSION);
+  m.lease(kCommandLease);
   return m;
 }
 
@@ -228,6 +237,9 @@ class MissionRun {
   std::size_t next_published_ = 0;
   uint64_t command_seq_ = 0;
   std::size_t commands_sent_ = 0, write_failures_ = 0;
+  msg::GaitCommand last_published_;  // sent again to keep the lease
+  double last_refresh_t_ = 0.0;      // sim time of the latest command or refresh
+  std::size_t lease_refreshes_ = 0;
   std::size_t next_command_ = 0;             // in record (sim time) order
   const MissionCommand* current_ = nullptr;  // in force at the latest record
 
@@ -328,12 +340,20 @@ void MissionRun::PublishDueCommands(double sim_t) {
   const auto& commands = mission_.commands;
   while (next_published_ < commands.size() &&
          (next_published_ < kCommandsAhead || commands[next_published_ - kCommandsAhead].t <= sim_t)) {
-    if (command_writer_.Write(ToMessage(commands[next_published_], ++command_seq_))) {
+    last_published_ = ToMessage(commands[next_published_], ++command_seq_);
+    if (command_writer_.Write(last_published_)) {
       ++commands_sent_;
     } else {
       ++write_failures_;
     }
     ++next_published_;
+    last_refresh_t_ = sim_t;
+  }
+  // Keep the lease: the latest command again (the service renews the lease, applies nothing).
+  if (next_published_ > 0 && (sim_t - last_refresh_t_ >= kLeaseRefresh || sim_t < last_refresh_t_)) {
+    if (!command_writer_.Write(last_published_)) ++write_failures_;
+    ++lease_refreshes_;
+    last_refresh_t_ = sim_t;
   }
 }
 
@@ -661,6 +681,11 @@ nlohmann::json MissionRun::Summary(RunOutcome outcome) const {
                              {"early_contacts", status.early_contacts()},
                              {"late_contacts", status.late_contacts()},
                              {"commands_refused", status.commands_refused()},
+                             {"commands_rejected", status.commands_rejected()},
+                             {"commands_ignored", status.commands_ignored()},
+                             {"authority_changes", status.authority_changes()},
+                             {"lease_expirations", status.lease_expirations()},
+                             {"estops_engaged", status.estops_engaged()},
                              {"rejections", nlohmann::json::object()}};
     for (int r = 1; r < static_cast<int>(msg::kNumStateRejections); ++r) {
       const auto n = status.rejections()[r];
@@ -686,6 +711,7 @@ nlohmann::json MissionRun::Summary(RunOutcome outcome) const {
                 {"foot_forces_received", forces_received_},
                 {"mpc_solves", last_solves_},
                 {"commands_sent", commands_sent_},
+                {"lease_refreshes", lease_refreshes_},
                 {"command_write_failures", write_failures_},
                 {"sim_restarts", sim_restarts_},
                 {"states_foreign", foreign_.states()},

@@ -1,7 +1,13 @@
 // quadmpc-teleop: keyboard teleop of the quadmpc service over DDS, or, with
-// `--send key=value ...`, one GaitCommand for scripts.
-// Exit status: 0 ok, 2 usage error or not a terminal, 3 (--send) nobody subscribed.
+// `--send key=value ...`, one GaitCommand for scripts (kept alive with --keep), or, with
+// `--estop engage|clear`, one EStop.
+// Commands declare source teleop (the strongest operator) and carry a lease: the keyboard
+// teleop refreshes it every 0.1 s (the latest command again, same seq), so when this
+// process dies the service slows the robot to a stand within the lease.
+// Exit status: 0 ok, 2 usage error or not a terminal, 3 (--send, --estop) nobody subscribed.
 #include <unistd.h>
+
+#include <csignal>
 
 #include <chrono>
 #include <cstdio>
@@ -24,10 +30,21 @@ namespace msg = quadmpc::msg;
 using namespace quadmpc::clients;
 using Clock = std::chrono::steady_clock;
 
-msg::GaitCommand ToMessage(const TeleopCommand& c, uint64_t seq) {
+/// Lease of our commands (s of sim time) and how often we refresh it (s of wall time).
+constexpr double kDefaultLease = 1.0;
+constexpr auto kRefreshPeriod = std::chrono::milliseconds(100);
+
+volatile std::sig_atomic_t g_stop = 0;
+void OnStop(int) { g_stop = 1; }
+
+double WallStamp() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
+
+msg::GaitCommand ToMessage(const TeleopCommand& c, uint64_t seq, double lease = kDefaultLease) {
   msg::GaitCommand m;
+  m.source(msg::SOURCE_TELEOP);
+  m.lease(lease);
   m.seq(seq);
-  m.stamp(std::chrono::duration<double>(Clock::now().time_since_epoch()).count());
+  m.stamp(WallStamp());
   m.mode(c.mode);
   m.gait(c.gait);
   m.vx(c.vx);
@@ -81,7 +98,46 @@ std::string KeyName(int key) {
 /// --send: start from the command on the bus (the latest GaitCommand of a live sender,
 /// else the controller's applied command), apply the words, publish once, wait for it
 /// to be acknowledged.
-int Send(const quadmpc::dds::DdsOptions& options, const std::vector<std::string>& words, double wait_s) {
+/// --estop: one EStop (engaged or not) from source "teleop", acknowledged.
+int SendEStop(const quadmpc::dds::DdsOptions& options, bool engaged, double wait_s) {
+  quadmpc::dds::Participant participant(options, "quadmpc-teleop-estop");
+  auto writer = participant.MakeWriter<msg::EStop>();
+  if (!writer.WaitForMatch(std::chrono::milliseconds(static_cast<int>(wait_s * 1000)))) {
+    std::fprintf(stderr, "quadmpc-teleop: nobody subscribes to quadmpc/estop on domain %d within "
+                 "%g s: is quadmpc-service running? Nothing sent.\n", options.domain, wait_s);
+    return 3;
+  }
+  msg::EStop e;
+  e.seq(static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count()));
+  e.stamp(WallStamp());
+  e.source("teleop");
+  e.engaged(engaged);
+  if (!writer.Write(e)) {
+    std::fprintf(stderr, "quadmpc-teleop: the middleware refused the EStop\n");
+    return 3;
+  }
+  const auto acked = writer.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  std::printf("sent: e-stop %s%s\n", engaged ? "engaged" : "cleared",
+              acked == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK ? "" : " — not acknowledged within 2 s");
+  return 0;
+}
+
+/// --keep: sends `message` again every kRefreshPeriod for keep_s s (< 0: until a signal).
+void KeepAlive(quadmpc::dds::Writer<msg::GaitCommand>& writer, const msg::GaitCommand& message,
+               double keep_s) {
+  std::signal(SIGINT, OnStop);
+  std::signal(SIGTERM, OnStop);
+  const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long long>(keep_s * 1000));
+  size_t refreshes = 0;
+  while (!g_stop && (keep_s < 0 || Clock::now() < end)) {
+    std::this_thread::sleep_for(kRefreshPeriod);
+    if (writer.Write(message)) ++refreshes;
+  }
+  std::printf("kept: %zu refreshes%s\n", refreshes, g_stop ? " (stopped by a signal)" : "");
+}
+
+int Send(const quadmpc::dds::DdsOptions& options, const std::vector<std::string>& words, double wait_s,
+         double lease_s, double keep_s) {
   TeleopCommand command;
   std::string base = "defaults";
   {
@@ -135,7 +191,8 @@ int Send(const quadmpc::dds::DdsOptions& options, const std::vector<std::string>
   }
   const uint64_t seq =
       static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
-  if (!writer.Write(ToMessage(command, seq))) {
+  const msg::GaitCommand message = ToMessage(command, seq, lease_s);
+  if (!writer.Write(message)) {
     std::fprintf(stderr, "quadmpc-teleop: the middleware refused the GaitCommand\n");
     return 3;
   }
@@ -144,12 +201,15 @@ int Send(const quadmpc::dds::DdsOptions& options, const std::vector<std::string>
               acked == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK
                   ? ""
                   : " — not acknowledged within 2 s");
+  std::fflush(stdout);
+  if (keep_s != 0) KeepAlive(writer, message, keep_s);
   return 0;
 }
 
 int Interactive(const quadmpc::dds::DdsOptions& options, const TeleopSettings& settings) {
   quadmpc::dds::Participant participant(options, "quadmpc-teleop");
   auto writer = participant.MakeWriter<msg::GaitCommand>();
+  auto estop_writer = participant.MakeWriter<msg::EStop>();
   auto status_reader = participant.MakeReader<msg::ControllerStatus>();
 
   Terminal terminal;
@@ -162,9 +222,17 @@ int Interactive(const quadmpc::dds::DdsOptions& options, const TeleopSettings& s
   Clock::time_point status_time = Clock::now();
   Clock::time_point last_draw = Clock::now() - std::chrono::seconds(1);
   msg::ControllerStatus status;
+  msg::GaitCommand last_sent;
+  Clock::time_point last_write = Clock::now();
+  uint64_t estop_seq = 0;
   bool quit = false;
   while (!quit && !Terminal::StopRequested()) {
     const std::vector<int> keys = terminal.ReadKeys(50);
+    // Keep our lease while we command: the latest command again (the service only renews).
+    if (seq > 0 && Clock::now() - last_write >= kRefreshPeriod) {
+      if (!writer.Write(last_sent)) ++view.write_failures;
+      last_write = Clock::now();
+    }
     if (status_reader.TakeLatest(&status)) {
       view.status = status;
       status_time = Clock::now();
@@ -178,16 +246,30 @@ int Interactive(const quadmpc::dds::DdsOptions& options, const TeleopSettings& s
         reported.step_height = view.status->step_height();
       }
       view.last_key = KeyName(key);
-      switch (ApplyKey(key, settings, reported, &view.command)) {
+      const KeyEffect effect = ApplyKey(key, settings, reported, &view.command);
+      switch (effect) {
         case KeyEffect::kChanged:
           // One GaitCommand per key, so every step is on the bus.
           view.adopted = false;
-          if (writer.Write(ToMessage(view.command, ++seq))) {
+          last_sent = ToMessage(view.command, ++seq);
+          last_write = Clock::now();
+          if (writer.Write(last_sent)) {
             ++view.commands_sent;
           } else {
             ++view.write_failures;
           }
           break;
+        case KeyEffect::kEStop:
+        case KeyEffect::kEStopRelease: {
+          msg::EStop e;
+          e.seq(++estop_seq);
+          e.stamp(WallStamp());
+          e.source("teleop");
+          e.engaged(effect == KeyEffect::kEStop);
+          if (!estop_writer.Write(e)) ++view.write_failures;
+          if (effect == KeyEffect::kEStop) view.command.mode = msg::MODE_DAMP;
+          break;
+        }
         case KeyEffect::kHelp: view.help = !view.help; break;
         case KeyEffect::kQuit: quit = true; break;
         case KeyEffect::kNone: break;
@@ -219,14 +301,28 @@ int main(int argc, char** argv) {
   CLI::App app{"quadmpc-teleop: drive the quadmpc service from the keyboard.\n" + help_text +
                "Script form: quadmpc-teleop --send mode=locomotion gait=trot vx=0.4 (keys: mode, "
                "gait, vx, vy, yaw_rate, height, step_height, gait_period; left-out fields keep "
-               "the value on the bus).\nExit: 0 ok, 2 usage error or not a terminal, 3 --send "
-               "found no subscriber."};
+               "the value on the bus).\nLease (dead-man): a command holds for its lease (--lease, s "
+               "of sim time, default 1) after the sender falls silent; then the service slows the "
+               "robot to a stand. A script keeps the robot moving with --keep S (this process "
+               "re-sends the command every 0.1 s for S s of wall time; -1: until killed or "
+               "Ctrl-C), or one long --lease (at most 600 s), or by calling --send again within "
+               "the lease (a new --send takes over from one that has exited; one still alive "
+               "keeps authority).\nE-stop: quadmpc-teleop --estop engage (the service damps and "
+               "latches), --estop clear (it stays damped until the next command).\nExit: 0 ok, 2 "
+               "usage error or not a terminal, 3 --send/--estop found no subscriber."};
   std::vector<std::string> send;
   std::string profile;
   int domain = -1;
   double wait_s = 5.0;
   app.add_option("--send", send, "publish one GaitCommand made of key=value words, then exit")
       ->expected(1, -1);
+  double lease_s = kDefaultLease, keep_s = 0.0;
+  std::string estop;
+  app.add_option("--lease", lease_s, "--send: the command's lease, s of sim time (default 1, max 600)")
+      ->check(CLI::Range(0.0, 600.0));
+  app.add_option("--keep", keep_s, "--send: re-send every 0.1 s for S s (-1: until killed; default 0)");
+  app.add_option("--estop", estop, "publish one EStop: engage or clear, then exit")
+      ->check(CLI::IsMember({"engage", "clear"}));
   app.add_option("--wait", wait_s, "--send: s to wait for a subscriber (default 5)")
       ->check(CLI::PositiveNumber);
   app.add_option("--domain", domain, "DDS domain id 0..232 (default $QUADMPC_DOMAIN or 0)")
@@ -265,7 +361,8 @@ int main(int argc, char** argv) {
   if (!profile.empty()) options.profile = profile;
 
   try {
-    if (!send.empty()) return Send(options, send, wait_s);
+    if (!estop.empty()) return SendEStop(options, estop == "engage", wait_s);
+    if (!send.empty()) return Send(options, send, wait_s, lease_s, keep_s);
     if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
       std::fprintf(stderr,
                    "quadmpc-teleop: %s is not a terminal; the keyboard teleop needs one. For "

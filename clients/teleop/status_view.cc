@@ -28,6 +28,7 @@ std::vector<std::string> KeyHelp() {
       "      u stand up   j sit down   p passive   x damp (safe stop)",
       "      0 gait stand  1 trot  2 walk  3 pace  4 bound  5 pronk  6 gallop",
       "      +/- body height   [ ] step height   h help   Esc or Ctrl-C quit",
+      "      b E-STOP (damp, latched)   r release the e-stop (then u to stand up)",
   };
 }
 
@@ -79,6 +80,12 @@ std::vector<std::string> RenderStatus(const StatusViewInput& in) {
                            s.fault() == msg::FAULT_NONE ? "none" : ToString(s.fault()),
                            s.rejected_states(), s.stale_state_events(), s.clamped_commands(),
                            s.mpc_failures(), s.mpc_late()));
+    lines.push_back(Format("authority  %s  ignored %u  lease %s%s",
+                           s.authority_held()
+                               ? Format("%s %08x", ToString(s.authority_source()), s.authority_id()).c_str()
+                               : "nobody",
+                           s.commands_ignored(), s.lease_expired() ? "EXPIRED (standing)" : "ok",
+                           s.estop_latched() ? "   E-STOP LATCHED (r releases)" : ""));
     if (in.status_age_s > kStatusStaleAfter) {
       lines.push_back(Format("link       STALE: last ControllerStatus %.1f s ago (service "
                              "stopped or crashed?)",

@@ -142,6 +142,8 @@ KeyEffect ApplyKey(int key, const TeleopSettings& s, const ReportedHeights& repo
       break;
     }
     case 'h': case 'H': case '?': return KeyEffect::kHelp;
+    case 'b': case 'B': return KeyEffect::kEStop;
+    case 'r': case 'R': return KeyEffect::kEStopRelease;
     case kKeyEscape: case kKeyCtrlC: return KeyEffect::kQuit;
     default: return KeyEffect::kNone;
   }

@@ -4,7 +4,8 @@
 // Keys: w/s (or Up/Down) forward/back, a/d sidestep left/right, q/e (or Left/Right) turn
 // left/right, space zero velocity, 0 gait stand, 1 trot, 2 walk, 3 pace, 4 bound, 5 pronk,
 // 6 gallop, u stand up, j sit down, p passive, x damp, +/- body height, [ ] step height,
-// h help, Esc or Ctrl-C quit.
+// b E-STOP (quadmpc/estop engaged: the service damps and latches), r release the e-stop
+// (then press u to stand up), h help, Esc or Ctrl-C quit.
 // A velocity key while standing switches to locomotion with the current gait; a gait key
 // while standing or walking selects locomotion with that gait. In passive, sit or damp
 // they only change the values (press u to stand up first).
@@ -66,6 +67,8 @@ enum class KeyEffect {
   kNone,     ///< Not a key of ours, or nothing changed.
   kChanged,  ///< The command changed: publish it.
   kHelp,     ///< Toggle the help text.
+  kEStop,    ///< Engage the e-stop (publish EStop engaged).
+  kEStopRelease,  ///< Clear the e-stop (publish EStop not engaged).
   kQuit,     ///< Leave.
 };
 

@@ -73,6 +73,16 @@ class Reader {
     }
     return false;
   }
+  /// As Take; *writer = the publication handle (the GUID) of the writer that sent it.
+  bool Take(T* out, eprosima::fastdds::dds::InstanceHandle_t* writer) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(out, &info) == ReturnOk()) {
+      if (!info.valid_data) continue;
+      *writer = info.publication_handle;
+      return true;
+    }
+    return false;
+  }
   /// Takes every unread sample, keeping the newest in *out; false when there was none.
   bool TakeLatest(T* out) {
     bool any = false;

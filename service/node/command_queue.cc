@@ -12,6 +12,8 @@ std::string_view ToString(CommandRejection rejection) {
     case CommandRejection::kUnknownGait: return "unknown gait";
     case CommandRejection::kNonFinite: return "non-finite value";
     case CommandRejection::kTooFarAhead: return "apply_at too far ahead";
+    case CommandRejection::kUnknownSource: return "unknown source";
+    case CommandRejection::kBadLease: return "negative lease";
   }
   return "unknown";
 }
@@ -23,10 +25,14 @@ CommandRejection CheckCommand(const msg::GaitCommand& c, double stamp) {
   if (static_cast<unsigned>(c.gait()) > static_cast<unsigned>(msg::GAIT_GALLOP)) {
     return CommandRejection::kUnknownGait;
   }
+  if (static_cast<unsigned>(c.source()) > static_cast<unsigned>(msg::SOURCE_TELEOP)) {
+    return CommandRejection::kUnknownSource;
+  }
   for (double v : {c.vx(), c.vy(), c.yaw_rate(), c.body_height(), c.step_height(),
-                   c.gait_period(), c.apply_at()}) {
+                   c.gait_period(), c.apply_at(), c.lease()}) {
     if (!std::isfinite(v)) return CommandRejection::kNonFinite;
   }
+  if (c.lease() < 0.0) return CommandRejection::kBadLease;
   if (c.apply_at() > stamp + kMaxApplyAhead) return CommandRejection::kTooFarAhead;
   return CommandRejection::kNone;
 }

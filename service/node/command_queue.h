@@ -26,6 +26,8 @@ enum class CommandRejection : std::uint8_t {
   kUnknownGait,  ///< gait outside the contract's enum.
   kNonFinite,    ///< NaN or Inf in a value or in apply_at.
   kTooFarAhead,  ///< apply_at more than kMaxApplyAhead after the latest state's stamp.
+  kUnknownSource,  ///< source outside the contract's enum.
+  kBadLease,     ///< lease negative (non-finite is kNonFinite).
 };
 std::string_view ToString(CommandRejection rejection);
 
@@ -48,6 +50,8 @@ class CommandQueue {
   bool PopDue(double stamp, msg::GaitCommand* out);
 
   int size() const { return size_; }
+  /// Drops every queued command (a new owner, an e-stop, a lapsed lease, damp or passive).
+  void Clear() { size_ = 0; }
   /// Commands dropped because the queue was full.
   std::uint64_t dropped() const { return dropped_; }
 

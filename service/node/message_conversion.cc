@@ -159,7 +159,39 @@ void ToMessage(const control::RobotStateSample& state, const estimation::Estimat
   status->estimator_resets(Saturate(est.resets));
 }
 
+/// The authority fields (AuthorityReport).
+void ToMessage(const AuthorityReport& a, msg::ControllerStatus* status) {
+  status->authority_held(a.held);
+  status->authority_source(node::ToMessage(a.source));
+  status->authority_id(a.id);
+  status->authority_changes(Saturate(static_cast<std::int64_t>(a.changes)));
+  status->commands_ignored(Saturate(static_cast<std::int64_t>(a.ignored)));
+  status->lease_expired(a.lease_expired);
+  status->lease_expirations(Saturate(static_cast<std::int64_t>(a.lease_expirations)));
+  status->estop_latched(a.estop_latched);
+  status->estops_engaged(Saturate(static_cast<std::int64_t>(a.estops_engaged)));
+  status->estops_cleared(Saturate(static_cast<std::int64_t>(a.estops_cleared)));
+}
+
 }  // namespace
+
+control::SourceKind ToCore(msg::CommandSource source) {
+  switch (source) {
+    case msg::SOURCE_OTHER: return control::SourceKind::kOther;
+    case msg::SOURCE_MISSION: return control::SourceKind::kMission;
+    case msg::SOURCE_TELEOP: return control::SourceKind::kTeleop;
+  }
+  return control::SourceKind::kOther;
+}
+
+msg::CommandSource ToMessage(control::SourceKind kind) {
+  switch (kind) {
+    case control::SourceKind::kOther: return msg::SOURCE_OTHER;
+    case control::SourceKind::kMission: return msg::SOURCE_MISSION;
+    case control::SourceKind::kTeleop: return msg::SOURCE_TELEOP;
+  }
+  return msg::SOURCE_OTHER;
+}
 
 void ToCore(const msg::RobotState& in, control::RobotStateSample* out) {
   out->seq = in.seq();
@@ -288,6 +320,7 @@ void ToMessage(const control::ControllerOutput& out, const control::LocomotionCo
   }
   status->commands_refused(counters.commands_refused);
   status->commands_rejected(counters.commands_rejected);
+  ToMessage(counters.authority, status);
   ToMessage(state, estimator, status);
 }
 

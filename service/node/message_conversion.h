@@ -10,6 +10,7 @@
 #include "idl/robot_state.h"
 #include "idl/sensor_state.h"
 #include "service/control/command.h"
+#include "service/control/command_authority.h"
 #include "service/control/locomotion_controller.h"
 #include "service/control/robot_state.h"
 #include "service/control/state_gate.h"
@@ -31,8 +32,27 @@ void ToCore(const msg::SensorState& in, estimation::SensorSample* out);
 /// outside the contract's range maps to the safe choice (mode damp, gait stand).
 void ToCore(const msg::GaitCommand& in, double default_height, control::LocomotionCommand* out);
 
+/// GaitCommand.source → the core's kind. Precondition: a value of the enum (CheckCommand).
+control::SourceKind ToCore(msg::CommandSource source);
+msg::CommandSource ToMessage(control::SourceKind kind);
+
+/// Command authority, e-stop latch and lease as the node keeps them (ControllerStatus).
+struct AuthorityReport {
+  bool held = false;                  ///< An operator holds authority.
+  control::SourceKind source = control::SourceKind::kOther;  ///< Its kind.
+  std::uint32_t id = 0;               ///< Short id of its writer (0 = none).
+  std::uint64_t changes = 0;          ///< Times authority passed to another writer.
+  std::uint64_t ignored = 0;          ///< GaitCommands ignored (not the owner, or e-stop latched).
+  bool lease_expired = false;         ///< Slowing to a stand after the owner's lease lapsed.
+  std::uint64_t lease_expirations = 0;
+  bool estop_latched = false;
+  std::uint64_t estops_engaged = 0;
+  std::uint64_t estops_cleared = 0;
+};
+
 /// Fields the node adds to the controller's status.
 struct NodeCounters {
+  AuthorityReport authority;             ///< Who commands; e-stop; lease.
   std::uint32_t stale_state_events = 0;  ///< Times the state stream went stale.
   /// The border's verdicts (StateGate): the current reason and the counts per reason.
   control::Rejection rejection = control::Rejection::kNone;

@@ -85,6 +85,7 @@ ServiceNode::ServiceNode(const ServiceOptions& options)
     state_reader_ = participant_.MakeReader<msg::RobotState>(state_depth);
   }
   command_reader_ = participant_.MakeReader<msg::GaitCommand>();
+  estop_reader_ = participant_.MakeReader<msg::EStop>();
   joint_writer_ = participant_.MakeWriter<msg::JointCommand>();
   forces_writer_ = participant_.MakeWriter<msg::FootForces>();
   status_writer_ = participant_.MakeWriter<msg::ControllerStatus>();
@@ -128,7 +129,9 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
   if (options_.realtime) worker_ = std::thread([this] { WorkerLoop(); });
   last_state_wall_ = last_report_wall_ = last_loop_wall_ = Clock::now();
   while (!stop) {
+    TakeEStops();
     TakeCommands();
+    CheckOwnerLeft();
     if (TakeState()) HandleState();
     // Only our sim session's states count: another simulator's do not keep us fresh.
     // While stale the damp is repeated every stale timeout; last_state_wall_ keeps the
@@ -204,36 +207,6 @@ bool ServiceNode::Estimate() {
   return false;
 }
 
-void ServiceNode::TakeCommands() {
-  bool queued = false;
-  while (command_reader_.Take(&incoming_command_)) {
-    const CommandRejection why = CheckCommand(incoming_command_, last_stamp_);
-    if (why != CommandRejection::kNone) {
-      ++counters_.commands_rejected;
-      if (counters_.commands_rejected <= 5 || counters_.commands_rejected % 1000 == 0) {
-        std::fprintf(stderr, "[service] GaitCommand seq %llu rejected: %s (%u rejected so far)\n",
-                     static_cast<unsigned long long>(incoming_command_.seq()),
-                     std::string(ToString(why)).c_str(), counters_.commands_rejected);
-      }
-      continue;
-    }
-    pending_.Push(incoming_command_);
-    queued = true;
-  }
-  if (queued) ApplyDueCommand(last_stamp_);  // immediate ones take effect at once
-}
-
-void ServiceNode::ApplyDueCommand(double stamp) {
-  // apply_at is simulator time: a command scheduled ahead waits for the state sample that
-  // reaches it, so in lock-step it takes effect on a defined tick whatever the DDS timing.
-  if (!pending_.PopDue(stamp, &command_msg_)) return;
-  commanded_mode_ = command_msg_.mode();
-  ToCore(command_msg_, settings_.posture.stand_height, &command_);
-  // Clamped once per command, so clamped_commands counts commands, not ticks.
-  counters_.command_clamped = control::ClampCommand(command_, settings_, &applied_) != 0;
-  if (counters_.command_clamped) ++counters_.clamped_commands;
-}
-
 void ServiceNode::HandleState() {
   const Clock::time_point now = Clock::now();
   if (!have_session_ || in_.session != session_) {
@@ -288,14 +261,16 @@ void ServiceNode::HandleState() {
     counters_.stale = false;
   }
   last_state_seq_ = in_.seq;
+  const double dt = in_.stamp - last_stamp_;
   last_stamp_ = in_.stamp;
   estimator_diverged_ = from_sensors_ && !Estimate();
   counters_.estimator_diverged = estimator_diverged_;
   sample_ = incoming_;
   NoteMotorRefusals();
   ApplyDueCommand(last_stamp_);
+  CheckLease(dt);
   const control::ControllerOutput& out =
-      refusing_ticks_ >= kRefusedTicksToDamp || estimator_diverged_
+      estop_.latched() || refusing_ticks_ >= kRefusedTicksToDamp || estimator_diverged_
           ? controller_->Damp()
           : controller_->Step(sample_, command_);
   counters_.mpc_late = static_cast<std::uint32_t>(controller_->plan_exchange().requests_overwritten());
@@ -364,6 +339,7 @@ void ServiceNode::HandleStale() {
 void ServiceNode::Publish(const control::ControllerOutput& out, std::uint64_t state_seq,
                           double stamp) {
   ++out_seq_;
+  NoteAuthority();
   ToMessage(out, out_seq_, state_seq, stamp, &joint_msg_, &forces_msg_);
   ToMessage(out, applied_, sample_, estimator_report_, commanded_mode_, counters_, out_seq_, state_seq, stamp,
             &status_msg_);

@@ -49,7 +49,10 @@
 #include "idl/dds/foreign_sessions.h"
 #include "idl/dds/participant.h"
 #include "idl/dds/realtime.h"
+#include "service/control/command_authority.h"
+#include "service/control/estop_latch.h"
 #include "service/control/locomotion_controller.h"
+#include "service/control/stop_ramp.h"
 #include "service/model/robot_description.h"
 #include "service/node/command_queue.h"
 #include "service/node/message_conversion.h"
@@ -94,10 +97,24 @@ class ServiceNode {
   int Run(const std::atomic<bool>& stop);
 
  private:
+  // Command intake (service_commands.cc): e-stop, authority, lease, queue.
   /// Makes the latest pending GaitCommand due at `stamp` (sim time) the current one.
   void ApplyDueCommand(double stamp);
-  /// Takes the GaitCommands that arrived: checked at the border, then queued.
+  /// Makes `command` the current one (clamped, counted).
+  void ApplyCommand(const msg::GaitCommand& command);
+  /// Takes the GaitCommands that arrived: checked at the border, offered to the authority,
+  /// then queued (damp and passive from the owner: applied at once).
   void TakeCommands();
+  /// The border and the authority's verdict on one command: true = queue or apply it.
+  bool Admit(const msg::GaitCommand& command, const eprosima::fastdds::dds::InstanceHandle_t& writer);
+  /// Takes the EStops that arrived: engaged latches damping at once, a clear releases it.
+  void TakeEStops();
+  /// Releases authority at once when the owner's writer has left (unmatched).
+  void CheckOwnerLeft();
+  /// Per accepted state: the owner's lease; once lapsed, ramps the command to a stand.
+  void CheckLease(double dt);
+  /// Copies the authority's, the latch's and the lease's state into counters_.authority.
+  void NoteAuthority();
   /// The fields of the state message just taken that the border needs.
   struct InputHeader {
     std::uint32_t session = 0;
@@ -132,6 +149,7 @@ class ServiceNode {
   dds::Reader<msg::RobotState> state_reader_;    ///< ground-truth source
   dds::Reader<msg::SensorState> sensor_reader_;  ///< sensor source
   dds::Reader<msg::GaitCommand> command_reader_;
+  dds::Reader<msg::EStop> estop_reader_;
   dds::Writer<msg::JointCommand> joint_writer_;
   dds::Writer<msg::FootForces> forces_writer_;
   dds::Writer<msg::ControllerStatus> status_writer_;
@@ -145,6 +163,14 @@ class ServiceNode {
   msg::GaitCommand command_msg_;
   CommandQueue pending_;  ///< received commands waiting for their apply_at
   msg::GaitCommand incoming_command_;
+  msg::EStop estop_msg_;
+  control::CommandAuthority authority_;
+  control::EStopLatch estop_;
+  control::StopRampSettings stop_ramp_;
+  eprosima::fastdds::dds::InstanceHandle_t owner_handle_;  ///< the owner's writer
+  std::uint64_t owner_last_seq_ = 0;  ///< its latest seq: the same again only refreshes
+  bool lease_expired_ = false;        ///< slowing to a stand since the owner's lease lapsed
+  std::uint64_t ignored_while_latched_ = 0;
   msg::JointCommand joint_msg_;
   msg::JointCommand answer_msg_;  ///< the answer to the last accepted state (for repeats)
   msg::FootForces forces_msg_;

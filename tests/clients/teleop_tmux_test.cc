@@ -119,7 +119,15 @@ class TeleopTmux : public ::testing::Test {
     while (Clock::now() < deadline) {
       msg::GaitCommand c;
       if (commands_.WaitForData(std::chrono::milliseconds(100))) {
-        while (commands_.Take(&c)) received_.push_back(c);
+        // The teleop repeats its latest command every 0.1 s to keep its lease (same seq):
+        // counted, kept once.
+        while (commands_.Take(&c)) {
+          if (!received_.empty() && c.seq() == received_.back().seq()) {
+            ++refreshes_;
+            continue;
+          }
+          received_.push_back(c);
+        }
       }
       if (!received_.empty() && done(received_.back())) break;
     }
@@ -129,6 +137,7 @@ class TeleopTmux : public ::testing::Test {
   dds::DdsOptions options_;
   std::unique_ptr<dds::Participant> participant_;
   dds::Reader<msg::GaitCommand> commands_;
+  int refreshes_ = 0;  ///< lease refreshes seen (the latest command again)
   dds::Writer<msg::ControllerStatus> status_writer_;
   std::vector<msg::GaitCommand> received_;
 };
@@ -165,6 +174,8 @@ TEST_F(TeleopTmux, KeysProduceGaitCommandsAndTheScreenShowsTheStatus) {
   EXPECT_DOUBLE_EQ(got[5].body_height(), 0.28);
   EXPECT_DOUBLE_EQ(got[5].vx(), 0.2);
   EXPECT_GT(got[5].seq(), got[4].seq());
+  EXPECT_EQ(got[5].source(), msg::SOURCE_TELEOP);
+  EXPECT_GT(got[5].lease(), 0.0);
   screen = pane.WaitFor("vx +0.20 m/s  vy +0.10 m/s  yaw +0.20", std::chrono::seconds(5));
   EXPECT_NE(screen.find("mode locomotion gait trot"), std::string::npos) << screen;
   EXPECT_NE(screen.find("body height 0.280 m"), std::string::npos) << screen;
@@ -177,6 +188,9 @@ TEST_F(TeleopTmux, KeysProduceGaitCommandsAndTheScreenShowsTheStatus) {
   EXPECT_EQ(got.back().vx(), 0.0);
   EXPECT_EQ(got.back().vy(), 0.0);
   EXPECT_EQ(got.back().yaw_rate(), 0.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  (void)CollectUntil([](const msg::GaitCommand&) { return false; }, std::chrono::milliseconds(200));
+  EXPECT_GE(refreshes_, 2) << "the teleop keeps its lease: the latest command again every 0.1 s";
   screen = pane.WaitFor("mode sit", std::chrono::seconds(5));
   EXPECT_NE(screen.find("mode sit"), std::string::npos) << screen;
 

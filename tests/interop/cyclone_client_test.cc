@@ -294,6 +294,16 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
   f.Number("innovation_position", c.innovation_position());
   f.Number("innovation_velocity", c.innovation_velocity());
   f.Number("estimator_resets", c.estimator_resets());
+  f.Number("authority_held", c.authority_held());
+  f.Number("authority_source", c.authority_source());
+  f.Number("authority_id", c.authority_id());
+  f.Number("authority_changes", c.authority_changes());
+  f.Number("commands_ignored", c.commands_ignored());
+  f.Number("lease_expired", c.lease_expired());
+  f.Number("lease_expirations", c.lease_expirations());
+  f.Number("estop_latched", c.estop_latched());
+  f.Number("estops_engaged", c.estops_engaged());
+  f.Number("estops_cleared", c.estops_cleared());
   EXPECT_EQ(f.checked(), static_cast<int>(status.size())) << "fields not compared";
   // The expected sample differs from the sample of another seed in every field, so a
   // misread field cannot pass by accident.
@@ -307,6 +317,9 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
   EXPECT_NE(c.commands_rejected(), other.commands_rejected());
   EXPECT_NE(c.estimated_velocity(), other.estimated_velocity());
   EXPECT_NE(c.estimator_resets(), other.estimator_resets());
+  EXPECT_NE(c.authority_source(), other.authority_source());
+  EXPECT_NE(c.commands_ignored(), other.commands_ignored());
+  EXPECT_NE(c.estops_cleared(), other.estops_cleared());
 }
 
 TEST(CycloneClient, ItsGaitCommandsReachFastDds) {
@@ -338,6 +351,8 @@ TEST(CycloneClient, ItsGaitCommandsReachFastDds) {
     if (phase == kTrot && !trotting) { phase = kStop; stop_start = c.stamp(); }
     EXPECT_FALSE(phase == kStop && trotting) << "trot again after the stop";
     EXPECT_EQ(c.body_height(), 0.27);
+    EXPECT_EQ(c.source(), msg::SOURCE_OTHER) << "the C client declares itself an other client";
+    EXPECT_EQ(c.lease(), 0.0) << "the default lease, kept by re-sending at 10 Hz";
     EXPECT_EQ(c.step_height(), 0.0);
     EXPECT_EQ(c.gait_period(), 0.0);
     if (trotting) {

@@ -128,6 +128,9 @@ inline msg::GaitCommand MakeSample(msg::GaitCommand*, int seed) {
   s.body_height(v.Next());
   s.step_height(v.Next());
   s.gait_period(v.Next());
+  s.apply_at(v.Next());
+  s.source(seed % 2 ? msg::SOURCE_TELEOP : msg::SOURCE_MISSION);
+  s.lease(v.Next());
   return s;
 }
 
@@ -142,6 +145,9 @@ inline void ExpectFieldsEqual(const msg::GaitCommand& a, const msg::GaitCommand&
   EXPECT_EQ(a.body_height(), b.body_height());
   EXPECT_EQ(a.step_height(), b.step_height());
   EXPECT_EQ(a.gait_period(), b.gait_period());
+  EXPECT_EQ(a.apply_at(), b.apply_at());
+  EXPECT_EQ(a.source(), b.source());
+  EXPECT_EQ(a.lease(), b.lease());
 }
 
 inline msg::JointCommand MakeSample(msg::JointCommand*, int seed) {
@@ -240,6 +246,16 @@ inline msg::ControllerStatus MakeSample(msg::ControllerStatus*, int seed) {
   s.innovation_position(v.Next());
   s.innovation_velocity(v.Next());
   s.estimator_resets(static_cast<uint32_t>(v.NextInt()));
+  s.authority_held(seed % 2 != 0);
+  s.authority_source(seed % 2 ? msg::SOURCE_MISSION : msg::SOURCE_TELEOP);
+  s.authority_id(static_cast<uint32_t>(v.NextInt()));
+  s.authority_changes(static_cast<uint32_t>(v.NextInt()));
+  s.commands_ignored(static_cast<uint32_t>(v.NextInt()));
+  s.lease_expired(seed % 2 == 0);
+  s.lease_expirations(static_cast<uint32_t>(v.NextInt()));
+  s.estop_latched(seed % 2 != 0);
+  s.estops_engaged(static_cast<uint32_t>(v.NextInt()));
+  s.estops_cleared(static_cast<uint32_t>(v.NextInt()));
   return s;
 }
 
@@ -291,6 +307,16 @@ inline void ExpectFieldsEqual(const msg::ControllerStatus& a, const msg::Control
   EXPECT_EQ(a.innovation_position(), b.innovation_position());
   EXPECT_EQ(a.innovation_velocity(), b.innovation_velocity());
   EXPECT_EQ(a.estimator_resets(), b.estimator_resets());
+  EXPECT_EQ(a.authority_held(), b.authority_held());
+  EXPECT_EQ(a.authority_source(), b.authority_source());
+  EXPECT_EQ(a.authority_id(), b.authority_id());
+  EXPECT_EQ(a.authority_changes(), b.authority_changes());
+  EXPECT_EQ(a.commands_ignored(), b.commands_ignored());
+  EXPECT_EQ(a.lease_expired(), b.lease_expired());
+  EXPECT_EQ(a.lease_expirations(), b.lease_expirations());
+  EXPECT_EQ(a.estop_latched(), b.estop_latched());
+  EXPECT_EQ(a.estops_engaged(), b.estops_engaged());
+  EXPECT_EQ(a.estops_cleared(), b.estops_cleared());
 }
 
 }  // namespace quadmpc::testing

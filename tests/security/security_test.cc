@@ -219,12 +219,18 @@ TEST_F(SecureProfile, TeleopCannotWriteJointCommand) {
   auto command_writer = teleop.MakeWriter<msg::GaitCommand>();
   [[maybe_unused]] auto command_reader = service.MakeReader<msg::GaitCommand>();  // to match
   EXPECT_TRUE(command_writer.WaitForMatch(kMatchTimeout));
+  // And the e-stop: the teleop publishes it, the service subscribes.
+  auto estop_writer = teleop.MakeWriter<msg::EStop>();
+  [[maybe_unused]] auto estop_reader = service.MakeReader<msg::EStop>();  // to match
+  EXPECT_TRUE(estop_writer.WaitForMatch(kMatchTimeout));
 }
 
 TEST_F(SecureProfile, MonitorOnlyReads) {
   Participant monitor(Secure("monitor"), "security_test_monitor");
   EXPECT_THROW((void)monitor.MakeWriter<msg::GaitCommand>(), std::runtime_error);
   EXPECT_THROW((void)monitor.MakeWriter<msg::RobotState>(), std::runtime_error);
+  EXPECT_THROW((void)monitor.MakeWriter<msg::EStop>(), std::runtime_error);
+  EXPECT_NO_THROW((void)monitor.MakeReader<msg::EStop>());
   EXPECT_NO_THROW((void)monitor.MakeReader<msg::JointCommand>());
   EXPECT_NO_THROW((void)monitor.MakeReader<msg::RobotState>());
 }

@@ -99,5 +99,32 @@ TEST(CheckCommand, UnknownEnumsNonFiniteValuesAndFarFutureAreRefused) {
   EXPECT_EQ(CheckCommand(bad, 10.0), CommandRejection::kNone);
 }
 
+TEST(CheckCommand, UnknownSourceAndBadLeaseAreRefused) {
+  msg::GaitCommand c;
+  c.source(msg::SOURCE_TELEOP);
+  c.lease(2.0);
+  EXPECT_EQ(CheckCommand(c, 0.0), CommandRejection::kNone);
+  msg::GaitCommand bad = c;
+  bad.source(static_cast<msg::CommandSource>(7));
+  EXPECT_EQ(CheckCommand(bad, 0.0), CommandRejection::kUnknownSource);
+  bad = c;
+  bad.lease(-1.0);
+  EXPECT_EQ(CheckCommand(bad, 0.0), CommandRejection::kBadLease);
+  bad.lease(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(CheckCommand(bad, 0.0), CommandRejection::kNonFinite);
+  bad.lease(1e9);
+  EXPECT_EQ(CheckCommand(bad, 0.0), CommandRejection::kNone) << "long leases are clamped, not refused";
+}
+
+TEST(CommandQueue, ClearDropsEverythingQueued) {
+  CommandQueue q;
+  q.Push(At(5.0, 1));
+  q.Push(At(0.0, 2));
+  q.Clear();
+  msg::GaitCommand out;
+  EXPECT_EQ(q.size(), 0);
+  EXPECT_FALSE(q.PopDue(100.0, &out));
+}
+
 }  // namespace
 }  // namespace quadmpc::node
