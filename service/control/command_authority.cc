@@ -33,7 +33,8 @@ CommandAuthority::Verdict CommandAuthority::Offer(std::uint64_t writer, SourceKi
     ++ignored_;
     return Verdict::kIgnored;
   }
-  if (held_ && writer != owner_) ++changes_;
+  if (had_owner_ && writer != owner_) ++changes_;  // also after a lapse or a clean exit
+  had_owner_ = true;
   held_ = true;
   owner_left_ = false;
   owner_ = writer;

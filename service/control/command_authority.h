@@ -59,6 +59,7 @@ class CommandAuthority {
   SourceKind owner_kind() const { return held_ ? kind_ : SourceKind::kOther; }
   double lease_s() const { return lease_; }
   std::uint64_t ignored() const { return ignored_; }
+  /// Times authority passed to another writer (taken over, or after a lapse or a clean exit).
   std::uint64_t changes() const { return changes_; }
   std::uint64_t lapses() const { return lapses_; }
 
@@ -67,6 +68,7 @@ class CommandAuthority {
 
   AuthoritySettings settings_;
   bool held_ = false;
+  bool had_owner_ = false;  ///< someone held authority before (owner_ is the latest)
   bool owner_left_ = false;
   std::uint64_t owner_ = 0;
   SourceKind kind_ = SourceKind::kOther;

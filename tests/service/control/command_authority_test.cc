@@ -45,6 +45,10 @@ TEST(CommandAuthority, LeaseLapsesOnceAfterSilenceAndTheNextWriterTakesOver) {
   EXPECT_EQ(a.lapses(), 1u);
   EXPECT_EQ(a.Offer(kMission, SourceKind::kMission, 1.0, 2.6), Verdict::kTookOver);
   EXPECT_EQ(a.owner(), kMission);
+  EXPECT_EQ(a.changes(), 1u) << "authority passed to another writer after the lapse";
+  ASSERT_TRUE(a.CheckLapsed(4.0));
+  EXPECT_EQ(a.Offer(kMission, SourceKind::kMission, 1.0, 4.1), Verdict::kTookOver);
+  EXPECT_EQ(a.changes(), 1u) << "the same writer again is no change";
 }
 
 TEST(CommandAuthority, LapsedOwnerOfferingBeforeTheCheckIsStillAWeakerWritersTurn) {
