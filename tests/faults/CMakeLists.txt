@@ -47,3 +47,18 @@ foreach(kind stamp_jump seq_jump stamp_back nan_position nan_gyro nan_body_rate 
              sensor_gyro_saturated sensor_accel_saturated sensor_joint_range)
   quadmpc_fault_test(${kind})
 endforeach()
+
+# Command authority, e-stop, lease and kill/stall/flood cases: the real sim, service and
+# mission runner, with tests/faults/operator_probe as watcher and extra operator.
+add_executable(operator_probe operator_probe.cc)
+target_link_libraries(operator_probe PRIVATE quadmpc_dds)
+target_include_directories(operator_probe PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(operator_probe quadmpc-teleop)
+foreach(case two_operators owner_killed mission_killed estop_behind_apply_at damp_behind_apply_at
+             command_flood service_killed service_sigstop sim_restart)
+  add_test(NAME faults.authority_${case}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/authority_test.py
+            --build ${PROJECT_BINARY_DIR} --case ${case}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(faults.authority_${case} PROPERTIES LABELS "faults;loopback" TIMEOUT 300)
+endforeach()
