@@ -98,6 +98,15 @@ std::string KeyName(int key) {
 /// --send: start from the command on the bus (the latest GaitCommand of a live sender,
 /// else the controller's applied command), apply the words, publish once, wait for it
 /// to be acknowledged.
+msg::EStop MakeEStop(uint64_t seq, bool engaged) {
+  msg::EStop e;
+  e.seq(seq);
+  e.stamp(WallStamp());
+  e.source("teleop");
+  e.engaged(engaged);
+  return e;
+}
+
 /// --estop: one EStop (engaged or not) from source "teleop", acknowledged.
 int SendEStop(const quadmpc::dds::DdsOptions& options, bool engaged, double wait_s) {
   quadmpc::dds::Participant participant(options, "quadmpc-teleop-estop");
@@ -107,11 +116,8 @@ int SendEStop(const quadmpc::dds::DdsOptions& options, bool engaged, double wait
                  "%g s: is quadmpc-service running? Nothing sent.\n", options.domain, wait_s);
     return 3;
   }
-  msg::EStop e;
-  e.seq(static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count()));
-  e.stamp(WallStamp());
-  e.source("teleop");
-  e.engaged(engaged);
+  const msg::EStop e = MakeEStop(
+      static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count()), engaged);
   if (!writer.Write(e)) {
     std::fprintf(stderr, "quadmpc-teleop: the middleware refused the EStop\n");
     return 3;
@@ -206,6 +212,15 @@ int Send(const quadmpc::dds::DdsOptions& options, const std::vector<std::string>
   return 0;
 }
 
+/// Keeps our lease while we command: the latest command again every kRefreshPeriod (same
+/// seq: the service only renews the lease).
+void Refresh(quadmpc::dds::Writer<msg::GaitCommand>& writer, const msg::GaitCommand& last_sent,
+             Clock::time_point* last_write, size_t* write_failures) {
+  if (Clock::now() - *last_write < kRefreshPeriod) return;
+  if (!writer.Write(last_sent)) ++*write_failures;
+  *last_write = Clock::now();
+}
+
 int Interactive(const quadmpc::dds::DdsOptions& options, const TeleopSettings& settings) {
   quadmpc::dds::Participant participant(options, "quadmpc-teleop");
   auto writer = participant.MakeWriter<msg::GaitCommand>();
@@ -228,11 +243,7 @@ int Interactive(const quadmpc::dds::DdsOptions& options, const TeleopSettings& s
   bool quit = false;
   while (!quit && !Terminal::StopRequested()) {
     const std::vector<int> keys = terminal.ReadKeys(50);
-    // Keep our lease while we command: the latest command again (the service only renews).
-    if (seq > 0 && Clock::now() - last_write >= kRefreshPeriod) {
-      if (!writer.Write(last_sent)) ++view.write_failures;
-      last_write = Clock::now();
-    }
+    if (seq > 0) Refresh(writer, last_sent, &last_write, &view.write_failures);
     if (status_reader.TakeLatest(&status)) {
       view.status = status;
       status_time = Clock::now();
@@ -260,16 +271,10 @@ int Interactive(const quadmpc::dds::DdsOptions& options, const TeleopSettings& s
           }
           break;
         case KeyEffect::kEStop:
-        case KeyEffect::kEStopRelease: {
-          msg::EStop e;
-          e.seq(++estop_seq);
-          e.stamp(WallStamp());
-          e.source("teleop");
-          e.engaged(effect == KeyEffect::kEStop);
-          if (!estop_writer.Write(e)) ++view.write_failures;
+        case KeyEffect::kEStopRelease:
+          if (!estop_writer.Write(MakeEStop(++estop_seq, effect == KeyEffect::kEStop))) ++view.write_failures;
           if (effect == KeyEffect::kEStop) view.command.mode = msg::MODE_DAMP;
           break;
-        }
         case KeyEffect::kHelp: view.help = !view.help; break;
         case KeyEffect::kQuit: quit = true; break;
         case KeyEffect::kNone: break;
