@@ -15,6 +15,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -440,6 +441,45 @@ TEST(CycloneClient, FailsClearlyWithoutRobotState) {
   EXPECT_EQ(client.exit_code(), 1) << output;
   EXPECT_NE(output.find("no robot state received"), std::string::npos) << output;
   EXPECT_NE(output.find("CYCLONEDDS_URI set to 127.0.0.1"), std::string::npos) << output;
+}
+
+}  // namespace
+}  // namespace quadmpc
+
+namespace quadmpc {
+namespace {
+
+// The C client's e-stop call: one EStop (engaged, then cleared) reaches a Fast DDS reader
+// with every field as sent, and the client exits 0 once it is acknowledged.
+TEST(CycloneClient, ItsEStopReachesFastDds) {
+  dds::DdsOptions options;
+  options.domain = testing::TestDomainId();
+  options.profile = "loopback";
+  dds::Participant participant(options, "interop_estop_reader");
+  auto estop_reader = participant.MakeReader<msg::EStop>();
+  for (const char* action : {"engage", "clear"}) {
+    SCOPED_TRACE(action);
+    testing::ChildProcess client(
+        {QUADMPC_C_CLIENT, "--domain", std::to_string(options.domain), "--profile", "loopback",
+         "--estop", action, "--wait", "20"},
+        testing::EnvironmentWith({}, {"CYCLONEDDS_URI", "QUADMPC_DOMAIN", "QUADMPC_PROFILE"}),
+        (std::filesystem::temp_directory_path() / ("quadmpc_interop_estop_" + std::string(action) + "_" +
+                                                   std::to_string(getpid()) + ".log")).string());
+    ASSERT_TRUE(client.started());
+    msg::EStop e;
+    bool got = false;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (!got && std::chrono::steady_clock::now() < deadline) {
+      if (estop_reader.WaitForData(std::chrono::milliseconds(50))) got = estop_reader.Take(&e);
+    }
+    ASSERT_TRUE(got) << client.Output();
+    EXPECT_EQ(e.engaged(), std::string(action) == "engage");
+    EXPECT_EQ(e.source().to_string(), "c-client");
+    EXPECT_GT(e.seq(), 0u);
+    for (int i = 0; i < 500 && !client.Exited(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    client.Stop();
+    EXPECT_EQ(client.exit_code(), 0) << client.Output();
+  }
 }
 
 }  // namespace
