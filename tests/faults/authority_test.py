@@ -186,7 +186,9 @@ def standard(run, readers=3, duration=6.5, probe_end=None, probe_steps=(), servi
 
 
 def case_two_operators(run, check, kill):
-    standard(run, duration=12.0)
+    # Long enough for a teleop that starts slowly on a loaded machine (--send first reads
+    # the bus for up to 4 s of wall time): the mission must outlive it to take over.
+    standard(run, duration=25.0)
     run.wait_time(3.5)  # trotting
     run.start_teleop(["mode=stand"], ["--lease", "1", "--keep", "-1" if kill else "3"])
     take = run.wait_until("the teleop's authority",
@@ -216,9 +218,12 @@ def case_two_operators(run, check, kill):
     check(back["changes"] >= 2, f"authority changed twice (authority_changes {back['changes']:.0f})")
     trot = run.wait_until("the trot again", lambda rows: first(rows, lambda r: r["state"] == STATE["locomotion"], after=back["t"]))
     check(trot is not None, "the robot trots again on the mission's command")
+    run.wait_time(trot["t"] + 1.0)
+    run.kill("mission", signal.SIGTERM)  # the rest of the mission is not part of the case
     run.wait("mission")
     s = run.summary()
-    check(s.get("outcome") == "completed" and not s.get("fell"), f"mission {s.get('outcome')}, fell {s.get('fell')}")
+    check(s.get("outcome") in ("completed", "interrupted") and not s.get("fell"),
+          f"mission {s.get('outcome')}, fell {s.get('fell')}")
 
 
 def case_mission_killed(run, check):
