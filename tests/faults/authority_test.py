@@ -341,8 +341,9 @@ def case_sim_restart(run, check):
     run.start_service(["--stale-timeout", "1"])
     run.start_probe(60.0, steps)
     run.start_sim(2)
-    before = run.wait_time(4.0)
-    check(before["state"] == STATE["locomotion"], "trotting on the probe's command")
+    trot = run.wait_until("the trot", lambda rows: first(rows, lambda r: r["state"] == STATE["locomotion"]))
+    before = run.wait_time(trot["t"] + 1.0)
+    check(before["state"] == STATE["locomotion"], f"trotting on the probe's command (t={before['t']:.3f})")
     run.kill("sim")
     stale = run.wait_until("damping while the sim is gone", lambda rows: first(
         rows, lambda r: r["state"] == STATE["damp"], after=before["t"]))

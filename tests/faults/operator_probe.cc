@@ -115,8 +115,16 @@ struct Probe {
       : participant(Options(domain), "operator_probe"),
         command_writer(participant.MakeWriter<msg::GaitCommand>()),
         estop_writer(participant.MakeWriter<msg::EStop>()),
-        status_reader(participant.MakeReader<msg::ControllerStatus>()),
-        state_reader(participant.MakeReader<msg::RobotState>({true, 1, false})) {}
+        status_reader(participant.MakeReader<msg::ControllerStatus>()) {
+    // Our writers reach the service before the sim can start: the sim waits for its state
+    // readers, and ours is made only once the service's readers matched our writers (on a
+    // loaded machine discovery took seconds, and the first steps were acted on too late).
+    if (!command_writer.WaitForMatch(std::chrono::seconds(60)) ||
+        !estop_writer.WaitForMatch(std::chrono::seconds(60))) {
+      std::fprintf(stderr, "operator_probe: no service reader matched within 60 s\n");
+    }
+    state_reader = participant.MakeReader<msg::RobotState>({true, 1, false});
+  }
 
   static quadmpc::dds::DdsOptions Options(int domain) {
     quadmpc::dds::DdsOptions o = quadmpc::dds::DdsOptions::FromEnvironment("operator_probe");
