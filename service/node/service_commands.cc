@@ -111,10 +111,12 @@ bool ServiceNode::Admit(const msg::GaitCommand& c, const fdds::InstanceHandle_t&
                    previous != 0 && previous != id ? " writer" : "");
       break;
     case control::CommandAuthority::Verdict::kAccepted:
-      if (c.seq() <= owner_last_seq_) return false;  // the same command again: a refresh only
+      // The same command again (same seq, same content): a lease refresh only. A client that
+      // never counts seq up still has each new command applied.
+      if (c.seq() == owner_latest_.seq() && c == owner_latest_) return false;
       break;
   }
-  owner_last_seq_ = c.seq();
+  owner_latest_ = c;
   if (estop_.latched()) {
     ++ignored_while_latched_;
     if (LogThis(ignored_while_latched_)) {

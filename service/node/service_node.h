@@ -168,7 +168,7 @@ class ServiceNode {
   control::EStopLatch estop_;
   control::StopRampSettings stop_ramp_;
   eprosima::fastdds::dds::InstanceHandle_t owner_handle_;  ///< the owner's writer
-  std::uint64_t owner_last_seq_ = 0;  ///< its latest seq: the same again only refreshes
+  msg::GaitCommand owner_latest_;      ///< its latest command: the same again only refreshes
   bool lease_expired_ = false;        ///< slowing to a stand since the owner's lease lapsed
   std::uint64_t ignored_while_latched_ = 0;
   msg::JointCommand joint_msg_;
