@@ -20,6 +20,7 @@ constexpr std::array<const char*, 11> kQpStatuses = {
     "unsupported", "constraints_violated"};
 constexpr std::array<const char*, 7> kFaults = {"none", "stale_state", "invalid_state", "fallen",
                                                 "mpc", "commands_refused", "estimator"};
+constexpr std::array<const char*, 3> kSources = {"other", "mission", "teleop"};
 constexpr std::array<const char*, 14> kRejections = {
     "none",      "non_finite",  "bad_quaternion", "joint_range",    "joint_speed",
     "base_speed", "position",   "torque",         "foot_force",     "imu",
@@ -68,6 +69,7 @@ const char* ToString(msg::MpcStatus status) { return NameOf(kMpcStatuses, status
 const char* ToString(msg::QpStatus status) { return NameOf(kQpStatuses, status); }
 const char* ToString(msg::Fault fault) { return NameOf(kFaults, fault); }
 const char* ToString(msg::StateRejection rejection) { return NameOf(kRejections, rejection); }
+const char* ToString(msg::CommandSource source) { return NameOf(kSources, source); }
 
 std::optional<msg::Mode> ParseMode(std::string_view text) {
   if (auto i = IndexOf(kModes, text)) return static_cast<msg::Mode>(*i);

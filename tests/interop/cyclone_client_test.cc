@@ -15,6 +15,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -296,6 +297,16 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
   f.Number("innovation_position", c.innovation_position());
   f.Number("innovation_velocity", c.innovation_velocity());
   f.Number("estimator_resets", c.estimator_resets());
+  f.Number("authority_held", c.authority_held());
+  f.Number("authority_source", c.authority_source());
+  f.Number("authority_id", c.authority_id());
+  f.Number("authority_changes", c.authority_changes());
+  f.Number("commands_ignored", c.commands_ignored());
+  f.Number("lease_expired", c.lease_expired());
+  f.Number("lease_expirations", c.lease_expirations());
+  f.Number("estop_latched", c.estop_latched());
+  f.Number("estops_engaged", c.estops_engaged());
+  f.Number("estops_cleared", c.estops_cleared());
   EXPECT_EQ(f.checked(), static_cast<int>(status.size())) << "fields not compared";
   // The expected sample differs from the sample of another seed in every field, so a
   // misread field cannot pass by accident.
@@ -309,6 +320,9 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
   EXPECT_NE(c.commands_rejected(), other.commands_rejected());
   EXPECT_NE(c.estimated_velocity(), other.estimated_velocity());
   EXPECT_NE(c.estimator_resets(), other.estimator_resets());
+  EXPECT_NE(c.authority_source(), other.authority_source());
+  EXPECT_NE(c.commands_ignored(), other.commands_ignored());
+  EXPECT_NE(c.estops_cleared(), other.estops_cleared());
 }
 
 TEST(CycloneClient, ItsGaitCommandsReachFastDds) {
@@ -340,6 +354,8 @@ TEST(CycloneClient, ItsGaitCommandsReachFastDds) {
     if (phase == kTrot && !trotting) { phase = kStop; stop_start = c.stamp(); }
     EXPECT_FALSE(phase == kStop && trotting) << "trot again after the stop";
     EXPECT_EQ(c.body_height(), 0.27);
+    EXPECT_EQ(c.source(), msg::SOURCE_OTHER) << "the C client declares itself an other client";
+    EXPECT_EQ(c.lease(), 0.0) << "the default lease, kept by re-sending at 10 Hz";
     EXPECT_EQ(c.step_height(), 0.0);
     EXPECT_EQ(c.gait_period(), 0.0);
     if (trotting) {
@@ -427,6 +443,45 @@ TEST(CycloneClient, FailsClearlyWithoutRobotState) {
   EXPECT_EQ(client.exit_code(), 1) << output;
   EXPECT_NE(output.find("no robot state received"), std::string::npos) << output;
   EXPECT_NE(output.find("CYCLONEDDS_URI set to 127.0.0.1"), std::string::npos) << output;
+}
+
+}  // namespace
+}  // namespace quadmpc
+
+namespace quadmpc {
+namespace {
+
+// The C client's e-stop call: one EStop (engaged, then cleared) reaches a Fast DDS reader
+// with every field as sent, and the client exits 0 once it is acknowledged.
+TEST(CycloneClient, ItsEStopReachesFastDds) {
+  dds::DdsOptions options;
+  options.domain = testing::TestDomainId();
+  options.profile = "loopback";
+  dds::Participant participant(options, "interop_estop_reader");
+  auto estop_reader = participant.MakeReader<msg::EStop>();
+  for (const char* action : {"engage", "clear"}) {
+    SCOPED_TRACE(action);
+    testing::ChildProcess client(
+        {QUADMPC_C_CLIENT, "--domain", std::to_string(options.domain), "--profile", "loopback",
+         "--estop", action, "--wait", "20"},
+        testing::EnvironmentWith({}, {"CYCLONEDDS_URI", "QUADMPC_DOMAIN", "QUADMPC_PROFILE"}),
+        (std::filesystem::temp_directory_path() / ("quadmpc_interop_estop_" + std::string(action) + "_" +
+                                                   std::to_string(getpid()) + ".log")).string());
+    ASSERT_TRUE(client.started());
+    msg::EStop e;
+    bool got = false;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (!got && std::chrono::steady_clock::now() < deadline) {
+      if (estop_reader.WaitForData(std::chrono::milliseconds(50))) got = estop_reader.Take(&e);
+    }
+    ASSERT_TRUE(got) << client.Output();
+    EXPECT_EQ(e.engaged(), std::string(action) == "engage");
+    EXPECT_EQ(e.source().to_string(), "c-client");
+    EXPECT_GT(e.seq(), 0u);
+    for (int i = 0; i < 500 && !client.Exited(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    client.Stop();
+    EXPECT_EQ(client.exit_code(), 0) << client.Output();
+  }
 }
 
 }  // namespace
