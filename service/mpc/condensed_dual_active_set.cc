@@ -1,18 +1,11 @@
 #include "service/mpc/condensed_dual_active_set.h"
 
-#include <chrono>
 #include <stdexcept>
 
 #include "service/qp/sparse_qp.h"
 
 namespace quadmpc::mpc {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
 
 // OSQP form of a dense QP: P = upper triangle of H, rows = A's rows then one identity row
 // per variable with a finite bound.
@@ -83,10 +76,10 @@ void CondensedDualActiveSet::ShiftWorkingSet() {
 BackendSolve CondensedDualActiveSet::Solve(const MpcProblem& problem, TrajectoryMatrix* force_plan,
                                            TrajectoryMatrix* predicted_states) {
   BackendSolve out;
-  const auto t0 = Clock::now();
+  const auto t0 = BackendClock::now();
   condensed_.Build(problem);
   built_ = true;
-  const auto t1 = Clock::now();
+  const auto t1 = BackendClock::now();
   out.num_variables = condensed_.num_variables();
   out.num_constraints = condensed_.num_constraints();
   if (shift_ && previous_first_step_variables_ > 0) ShiftWorkingSet();
@@ -99,8 +92,8 @@ BackendSolve CondensedDualActiveSet::Solve(const MpcProblem& problem, Trajectory
   } else {
     previous_first_step_variables_ = -1;
   }
-  out.build_time_s = Seconds(t0, t1);
-  out.solve_time_s = Seconds(t1, Clock::now());
+  out.build_time_s = SecondsBetween(t0, t1);
+  out.solve_time_s = SecondsBetween(t1, BackendClock::now());
   return out;
 }
 

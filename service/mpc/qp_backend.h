@@ -10,6 +10,7 @@
 // except where an implementation's header says otherwise. Not thread-safe.
 #pragma once
 
+#include <chrono>
 #include <string_view>
 
 #include "service/mpc/mpc_problem.h"
@@ -23,6 +24,12 @@ struct OcpQp;
 }  // namespace quadmpc::qp
 
 namespace quadmpc::mpc {
+
+/// The clock of BackendSolve's times, and seconds between two of its points.
+using BackendClock = std::chrono::steady_clock;
+inline double SecondsBetween(BackendClock::time_point a, BackendClock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 
 /// What one backend solve reports besides the plan.
 struct BackendSolve {

@@ -1,18 +1,8 @@
 #include "service/mpc/sparse_admm.h"
 
-#include <chrono>
 #include <stdexcept>
 
 namespace quadmpc::mpc {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
-
-}  // namespace
 
 void SparseAdmm::Setup(const MpcSettings& settings) {
   sparse_.Setup(settings.horizon_steps, include_swing_legs_);
@@ -25,10 +15,10 @@ void SparseAdmm::Setup(const MpcSettings& settings) {
 BackendSolve SparseAdmm::Solve(const MpcProblem& problem, TrajectoryMatrix* force_plan,
                                TrajectoryMatrix* predicted_states) {
   BackendSolve out;
-  const auto t0 = Clock::now();
+  const auto t0 = BackendClock::now();
   sparse_.Build(problem);
   built_ = true;
-  const auto t1 = Clock::now();
+  const auto t1 = BackendClock::now();
   out.num_variables = sparse_.num_variables();
   out.num_constraints = sparse_.num_constraints();
   const bool same_pattern = solver_set_up_ && solver_.num_variables() == out.num_variables &&
@@ -43,8 +33,8 @@ BackendSolve SparseAdmm::Solve(const MpcProblem& problem, TrajectoryMatrix* forc
   if (qp::IsSolved(out.status)) {
     sparse_.ExtractSolution(problem, solver_.x(), force_plan, predicted_states);
   }
-  out.build_time_s = Seconds(t0, t1);
-  out.solve_time_s = Seconds(t1, Clock::now());
+  out.build_time_s = SecondsBetween(t0, t1);
+  out.solve_time_s = SecondsBetween(t1, BackendClock::now());
   return out;
 }
 

@@ -1,20 +1,10 @@
 #include "service/mpc/stance_riccati_ipm.h"
 
-#include <chrono>
 #include <stdexcept>
 
 #include "service/qp/ocp_to_sparse.h"
 
 namespace quadmpc::mpc {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
-
-}  // namespace
 
 void StanceRiccatiIpm::Setup(const MpcSettings& settings) {
   const int N = settings.horizon_steps;
@@ -40,10 +30,10 @@ BackendSolve StanceRiccatiIpm::Solve(const MpcProblem& problem, TrajectoryMatrix
                                      TrajectoryMatrix* predicted_states) {
   BackendSolve out;
   const int N = problem.horizon_steps;
-  const auto t0 = Clock::now();
+  const auto t0 = BackendClock::now();
   ocp_.Build(problem);
   built_ = true;
-  const auto t1 = Clock::now();
+  const auto t1 = BackendClock::now();
   out.num_variables = ocp_.num_variables();
   out.num_constraints = ocp_.num_constraints();
   const qp::OcpQp& ocp = ocp_.qp();
@@ -58,8 +48,8 @@ BackendSolve StanceRiccatiIpm::Solve(const MpcProblem& problem, TrajectoryMatrix
   if (qp::IsSolved(out.status)) {
     ocp_.ExtractSolution(problem, solver_.solution(), force_plan, predicted_states);
   }
-  out.build_time_s = Seconds(t0, t1);
-  out.solve_time_s = Seconds(t1, Clock::now());
+  out.build_time_s = SecondsBetween(t0, t1);
+  out.solve_time_s = SecondsBetween(t1, BackendClock::now());
   return out;
 }
 
