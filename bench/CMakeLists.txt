@@ -9,12 +9,10 @@ function(quadmpc_add_bench name)
   set_property(GLOBAL APPEND PROPERTY QUADMPC_BENCHES ${name})
 endfunction()
 
-file(GLOB bench_modules LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(dir ${bench_modules})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(model)
+add_subdirectory(mpc)
+add_subdirectory(qp)
+add_subdirectory(sim)   # bench/estimation is a script (accuracy.py), not a program
 
 # Every benchmark program (./quadmpc bench builds this target).
 get_property(benches GLOBAL PROPERTY QUADMPC_BENCHES)

@@ -3,5 +3,5 @@
 add_subdirectory(plant)
 add_subdirectory(sensors)
 if(QUADMPC_WITH_DDS)
-  quadmpc_add_subdirectory_if_present(node)
+  add_subdirectory(node)
 endif()

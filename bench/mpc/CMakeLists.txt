@@ -1,5 +1,5 @@
-# MPC formulation benchmarks: every *_bench.cc in this folder, one binary.
-file(GLOB mpc_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
-if(mpc_bench_sources)
-  quadmpc_add_bench(mpc_bench SOURCES ${mpc_bench_sources} LIBS quadmpc_mpc)
-endif()
+# MPC benchmarks, one binary: each backend on trot/stand problems, the formulations'
+# build times, and the closed-loop horizon sweep.
+quadmpc_add_bench(mpc_bench
+  SOURCES convex_mpc_bench.cc formulation_build_bench.cc horizon_sweep_bench.cc
+  LIBS quadmpc_mpc)

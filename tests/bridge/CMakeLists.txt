@@ -4,11 +4,11 @@ quadmpc_add_test(bridge_test
   LIBS quadmpc_bridge_core quadmpc_test_support)
 target_compile_definitions(bridge_test PRIVATE QUADMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-if(TARGET quadmpc-bridge AND TARGET quadmpc-sim AND TARGET quadmpc-service AND TARGET quadmpc-mission)
+if(QUADMPC_WITH_DDS)
   add_executable(bridge_command_injector command_injector.cc)
   target_link_libraries(bridge_command_injector PRIVATE quadmpc_dds)
 endif()
-if(TARGET quadmpc-bridge)
+if(QUADMPC_WITH_DDS)
   add_executable(bridge_estop_publisher estop_publisher.cc)
   target_link_libraries(bridge_estop_publisher PRIVATE quadmpc_dds)
 endif()

@@ -94,7 +94,6 @@ std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<st
   return a;
 }
 
-#ifdef QUADMPC_SIM_BINARY
 TEST(CycloneClientWithSim, DecodesTheSimulatedRobot) {
   // The sim starts once a controller is there: stand in for one with a JointCommand
   // writer that sends nothing (the sim's motor watchdog then damps the joints).
@@ -147,9 +146,7 @@ TEST(CycloneClientWithSim, DecodesTheSimulatedRobot) {
   EXPECT_GT(Number(summary, "last_seq"), Number(summary, "first_seq"));
   EXPECT_GT(Number(summary, "t1"), Number(summary, "t0"));
 }
-#endif
 
-#if defined(QUADMPC_SIM_BINARY) && defined(QUADMPC_SERVICE_BINARY)
 // The C client drives the service through PASSIVE -> STANDING_UP -> STANDING -> LOCOMOTION
 // over Cyclone <-> Fast DDS, against the real sim.
 TEST(CycloneClientDrivesService, TheRobotStandsAndTrotsForward) {
@@ -187,7 +184,6 @@ TEST(CycloneClientDrivesService, TheRobotStandsAndTrotsForward) {
   EXPECT_LT(dx, 3.0 * vx * trot_s) << output;
   EXPECT_GT(Number(summary, "z1"), 0.2) << "not standing at the end: " << output;
 }
-#endif
 
 }  // namespace
 }  // namespace quadmpc

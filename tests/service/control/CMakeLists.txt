@@ -1,7 +1,7 @@
-# One gtest binary for the control module: every *_test.cc in this folder.
-file(GLOB control_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-if(control_test_sources AND TARGET quadmpc_control)
-  quadmpc_add_test(control_test SOURCES ${control_test_sources}
-                   LIBS quadmpc_control quadmpc_test_support TIMEOUT 300)
-  target_compile_definitions(control_test PRIVATE QUADMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
+# One gtest binary for the control module.
+quadmpc_add_test(control_test
+  SOURCES command_authority_test.cc command_test.cc locomotion_controller_test.cc
+          mpc_force_solver_test.cc settings_test.cc srb_closed_loop_test.cc state_gate_test.cc
+          touchdown_detection_test.cc
+  LIBS quadmpc_control quadmpc_test_support TIMEOUT 300)
+target_compile_definitions(control_test PRIVATE QUADMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,5 @@
-# One gtest binary for the gait module: every *_test.cc in this folder.
-file(GLOB gait_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-if(gait_test_sources)
-  quadmpc_add_test(gait_test SOURCES ${gait_test_sources} LIBS quadmpc_gait quadmpc_test_support)
-endif()
+# One gtest binary for the gait module.
+quadmpc_add_test(gait_test
+  SOURCES foothold_planner_test.cc gait_pattern_test.cc gait_scheduler_test.cc
+          swing_trajectory_test.cc
+  LIBS quadmpc_gait quadmpc_test_support)

@@ -1,14 +1,10 @@
 # The service's DDS node: message conversions.
-if(TARGET quadmpc_node)
-  quadmpc_add_test(node_test SOURCES command_queue_test.cc message_conversion_test.cc
-    LIBS quadmpc_node)
-endif()
+quadmpc_add_test(node_test SOURCES command_queue_test.cc message_conversion_test.cc
+  LIBS quadmpc_node)
 
 # The service as a process over DDS loopback, this test playing the lock-step sim.
-if(TARGET quadmpc-service)
-  quadmpc_add_test(service_loopback_test SOURCES service_loopback_test.cc
-    LIBS quadmpc_dds quadmpc_test_support LABELS loopback TIMEOUT 120)
-  target_compile_definitions(service_loopback_test PRIVATE
-    QUADMPC_SERVICE_BINARY="$<TARGET_FILE:quadmpc-service>")
-  add_dependencies(service_loopback_test quadmpc-service)
-endif()
+quadmpc_add_test(service_loopback_test SOURCES service_loopback_test.cc
+  LIBS quadmpc_dds quadmpc_test_support LABELS loopback TIMEOUT 120)
+target_compile_definitions(service_loopback_test PRIVATE
+  QUADMPC_SERVICE_BINARY="$<TARGET_FILE:quadmpc-service>")
+add_dependencies(service_loopback_test quadmpc-service)

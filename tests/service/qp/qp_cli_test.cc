@@ -1,6 +1,5 @@
 // Runs the quadmpc-qp binary on the problem directories in tests/data/qp and checks its
 // JSON answers and exit codes.
-#ifdef QUADMPC_QP_CLI
 
 #include <sys/wait.h>
 
@@ -164,4 +163,4 @@ TEST(QpCliTest, ListSolversOneALineNameFirst) {
 }  // namespace
 }  // namespace quadmpc::qp
 
-#endif  // QUADMPC_QP_CLI
+
