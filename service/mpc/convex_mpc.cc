@@ -104,10 +104,7 @@ MpcStatus ConvexMpc::Solve(const MpcProblem& problem) {
   info.solve_time_s = solve.solve_time_s;
   info.iterations = solve.iterations;
   info.qp_status = solve.status;
-  if (!qp::IsSolved(solve.status)) {
-    Fail(MpcStatus::kSolverFailed, solve.status);
-    return MpcStatus::kSolverFailed;
-  }
+  if (!qp::IsSolved(solve.status)) return Fail(MpcStatus::kSolverFailed, solve.status);
   if (!solution_.force_plan.allFinite() || !solution_.predicted_states.allFinite()) {
     return Fail(MpcStatus::kSolverFailed, qp::SolveStatus::kNonFiniteSolution);
   }
