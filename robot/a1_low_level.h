@@ -95,9 +95,9 @@ struct LowState {
   std::uint8_t bandWidth = 0;
   Imu imu;
   std::array<MotorState, kNumMotors> motorState{};
-  std::array<std::int16_t, 4> footForce{};     ///< raw foot sensor readings
+  std::array<std::int16_t, 4> footForce{};  ///< raw foot sensor readings
   std::array<std::int16_t, 4> footForceEst{};
-  std::uint32_t tick = 0;                      ///< µs, the motion controller's clock
+  std::uint32_t tick = 0;  ///< µs, the motion controller's clock
   std::array<std::uint8_t, 40> wirelessRemote{};
   std::uint32_t reserve = 0;
   std::uint32_t crc = 0;
@@ -105,26 +105,26 @@ struct LowState {
 
 /// Byte offsets of the packed layout (comm.h v3.3.1, pack(1)).
 namespace layout {
-inline constexpr std::size_t kHeader = 10;  ///< levelFlag..bandWidth: 1+2+2+4+1
-inline constexpr std::size_t kMotorCmdSize = 33;    ///< 1 + 5·4 + 3·4
-inline constexpr std::size_t kMotorCmd = kHeader;   ///< motorCmd[0]
+inline constexpr std::size_t kHeader = 10;         ///< levelFlag..bandWidth: 1+2+2+4+1
+inline constexpr std::size_t kMotorCmdSize = 33;   ///< 1 + 5·4 + 3·4
+inline constexpr std::size_t kMotorCmd = kHeader;  ///< motorCmd[0]
 inline constexpr std::size_t kCmdLed = kMotorCmd + kNumMotors * kMotorCmdSize;  // 670
-inline constexpr std::size_t kCmdWireless = kCmdLed + 4 * 3;                     // 682
-inline constexpr std::size_t kCmdReserve = kCmdWireless + 40;                    // 722
-inline constexpr std::size_t kCmdCrc = kCmdReserve + 4;                          // 726
-inline constexpr std::size_t kLowCmdSize = kCmdCrc + 4;                          // 730
+inline constexpr std::size_t kCmdWireless = kCmdLed + 4 * 3;                    // 682
+inline constexpr std::size_t kCmdReserve = kCmdWireless + 40;                   // 722
+inline constexpr std::size_t kCmdCrc = kCmdReserve + 4;                         // 726
+inline constexpr std::size_t kLowCmdSize = kCmdCrc + 4;                         // 730
 
-inline constexpr std::size_t kImu = kHeader;         ///< 4+3+3+3 floats + int8 = 53
+inline constexpr std::size_t kImu = kHeader;  ///< 4+3+3+3 floats + int8 = 53
 inline constexpr std::size_t kImuSize = 53;
-inline constexpr std::size_t kMotorStateSize = 38;   ///< 1 + 7·4 + 1 + 2·4
-inline constexpr std::size_t kMotorState = kImu + kImuSize;                          // 63
+inline constexpr std::size_t kMotorStateSize = 38;           ///< 1 + 7·4 + 1 + 2·4
+inline constexpr std::size_t kMotorState = kImu + kImuSize;  // 63
 inline constexpr std::size_t kFootForce = kMotorState + kNumMotors * kMotorStateSize;  // 823
-inline constexpr std::size_t kFootForceEst = kFootForce + 8;                          // 831
-inline constexpr std::size_t kTick = kFootForceEst + 8;                               // 839
-inline constexpr std::size_t kStateWireless = kTick + 4;                              // 843
-inline constexpr std::size_t kStateReserve = kStateWireless + 40;                     // 883
-inline constexpr std::size_t kStateCrc = kStateReserve + 4;                           // 887
-inline constexpr std::size_t kLowStateSize = kStateCrc + 4;                           // 891
+inline constexpr std::size_t kFootForceEst = kFootForce + 8;                           // 831
+inline constexpr std::size_t kTick = kFootForceEst + 8;                                // 839
+inline constexpr std::size_t kStateWireless = kTick + 4;                               // 843
+inline constexpr std::size_t kStateReserve = kStateWireless + 40;                      // 883
+inline constexpr std::size_t kStateCrc = kStateReserve + 4;                            // 887
+inline constexpr std::size_t kLowStateSize = kStateCrc + 4;                            // 891
 }  // namespace layout
 
 inline constexpr std::size_t kLowCmdSize = layout::kLowCmdSize;

@@ -27,9 +27,7 @@ inline void PutF32(std::uint8_t* buffer, std::size_t offset, float value) {
   PutU32(buffer, offset, bits);
 }
 
-inline std::uint8_t GetU8(const std::uint8_t* buffer, std::size_t offset) {
-  return buffer[offset];
-}
+inline std::uint8_t GetU8(const std::uint8_t* buffer, std::size_t offset) { return buffer[offset]; }
 inline std::uint16_t GetU16(const std::uint8_t* buffer, std::size_t offset) {
   return static_cast<std::uint16_t>(buffer[offset] | (buffer[offset + 1] << 8));
 }

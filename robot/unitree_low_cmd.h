@@ -61,10 +61,10 @@ namespace crc_layout {
 inline constexpr std::size_t kSn = 4, kVersion = 12, kBandwidth = 20;
 inline constexpr std::size_t kMotorCmd = 24, kMotorCmdSize = 36;  ///< mode, 3 pad, 8 words
 inline constexpr std::size_t kBmsCmd = kMotorCmd + kNumMotors * kMotorCmdSize;  // 744
-inline constexpr std::size_t kWirelessRemote = kBmsCmd + 4;                      // 748
-inline constexpr std::size_t kLed = kWirelessRemote + 40;                        // 788
-inline constexpr std::size_t kFan = kLed + 12;                                   // 800
-inline constexpr std::size_t kGpio = kFan + 2;                                   // 802
+inline constexpr std::size_t kWirelessRemote = kBmsCmd + 4;                     // 748
+inline constexpr std::size_t kLed = kWirelessRemote + 40;                       // 788
+inline constexpr std::size_t kFan = kLed + 12;                                  // 800
+inline constexpr std::size_t kGpio = kFan + 2;                                  // 802
 inline constexpr std::size_t kReserve = 804;  ///< after 1 pad byte
 inline constexpr std::size_t kCrc = 808;
 inline constexpr std::size_t kSize = 812;

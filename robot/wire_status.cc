@@ -6,12 +6,18 @@ namespace quadmpc::robot {
 
 const char* to_string(WireStatus status) {
   switch (status) {
-    case WireStatus::kOk: return "ok";
-    case WireStatus::kWrongSize: return "wrong size";
-    case WireStatus::kBadLevelFlag: return "bad level flag";
-    case WireStatus::kBadCrc: return "bad crc";
-    case WireStatus::kNonFinite: return "non-finite";
-    case WireStatus::kOutOfRange: return "out of range";
+    case WireStatus::kOk:
+      return "ok";
+    case WireStatus::kWrongSize:
+      return "wrong size";
+    case WireStatus::kBadLevelFlag:
+      return "bad level flag";
+    case WireStatus::kBadCrc:
+      return "bad crc";
+    case WireStatus::kNonFinite:
+      return "non-finite";
+    case WireStatus::kOutOfRange:
+      return "out of range";
   }
   return "unknown";
 }

@@ -7,12 +7,12 @@
 namespace quadmpc::robot {
 
 enum class WireStatus {
-  kOk,             ///< Encoded / decoded; every check passed.
-  kWrongSize,      ///< Buffer size is not the message's size (short or long packet).
-  kBadLevelFlag,   ///< levelFlag is not 0xff (low level): a high-level or foreign packet.
-  kBadCrc,         ///< CRC32 in the message does not match its bytes.
-  kNonFinite,      ///< A float field is NaN or infinite (`field`, `motor` say which).
-  kOutOfRange,     ///< A value lies outside its wire bound (`field`, `motor`, `value`).
+  kOk,            ///< Encoded / decoded; every check passed.
+  kWrongSize,     ///< Buffer size is not the message's size (short or long packet).
+  kBadLevelFlag,  ///< levelFlag is not 0xff (low level): a high-level or foreign packet.
+  kBadCrc,        ///< CRC32 in the message does not match its bytes.
+  kNonFinite,     ///< A float field is NaN or infinite (`field`, `motor` say which).
+  kOutOfRange,    ///< A value lies outside its wire bound (`field`, `motor`, `value`).
 };
 
 const char* to_string(WireStatus status);

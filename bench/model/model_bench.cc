@@ -32,7 +32,8 @@ class A1Model : public benchmark::Fixture {
       }
       configurations_.push_back(q);
       std::array<Eigen::Vector3d, kNumLegs> t;
-      for (int leg = 0; leg < kNumLegs; ++leg) t[leg] = FootPositionInBody(*desc_, leg, LegJoints(q, leg));
+      for (int leg = 0; leg < kNumLegs; ++leg)
+        t[leg] = FootPositionInBody(*desc_, leg, LegJoints(q, leg));
       targets_.push_back(t);
     }
   }

@@ -53,11 +53,28 @@ void RunMpc(benchmark::State& state, Formulation formulation, const char* solver
   state.counters["n_constraints"] = mpc.solution().info.num_constraints;
 }
 
-#define QUADMPC_MPC_BENCH(name, formulation, solver)                                       \
-  void BM_Trot_##name(benchmark::State& s) { RunMpc(s, formulation, solver, bench::Schedule::kTrot); } \
-  void BM_Stand_##name(benchmark::State& s) { RunMpc(s, formulation, solver, bench::Schedule::kStand); } \
-  BENCHMARK(BM_Trot_##name)->Arg(10)->Arg(20)->Arg(33)->Arg(40)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond); \
-  BENCHMARK(BM_Stand_##name)->Arg(10)->Arg(20)->Arg(40)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond)
+#define QUADMPC_MPC_BENCH(name, formulation, solver)         \
+  void BM_Trot_##name(benchmark::State& s) {                 \
+    RunMpc(s, formulation, solver, bench::Schedule::kTrot);  \
+  }                                                          \
+  void BM_Stand_##name(benchmark::State& s) {                \
+    RunMpc(s, formulation, solver, bench::Schedule::kStand); \
+  }                                                          \
+  BENCHMARK(BM_Trot_##name)                                  \
+      ->Arg(10)                                              \
+      ->Arg(20)                                              \
+      ->Arg(33)                                              \
+      ->Arg(40)                                              \
+      ->Repetitions(5)                                       \
+      ->ReportAggregatesOnly(true)                           \
+      ->Unit(benchmark::kMicrosecond);                       \
+  BENCHMARK(BM_Stand_##name)                                 \
+      ->Arg(10)                                              \
+      ->Arg(20)                                              \
+      ->Arg(40)                                              \
+      ->Repetitions(5)                                       \
+      ->ReportAggregatesOnly(true)                           \
+      ->Unit(benchmark::kMicrosecond)
 
 QUADMPC_MPC_BENCH(Condensed_DualActiveSet, Formulation::kCondensed, "dual_active_set");
 QUADMPC_MPC_BENCH(SparseAllLegs_Admm, Formulation::kSparseAllLegs, "admm");

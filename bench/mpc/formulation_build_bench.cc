@@ -41,7 +41,9 @@ void BM_BuildSparseStanceOcp(benchmark::State& state) {
   RunBuild<OcpFormulation>(state, [](OcpFormulation& f, int N) { f.Setup(N); });
 }
 
-#define QUADMPC_HORIZONS ->Arg(10)->Arg(20)->Arg(33)->Arg(40)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond)
+#define QUADMPC_HORIZONS                                                                  \
+  ->Arg(10)->Arg(20)->Arg(33)->Arg(40)->Repetitions(5)->ReportAggregatesOnly(true)->Unit( \
+      benchmark::kMicrosecond)
 BENCHMARK(BM_BuildCondensed) QUADMPC_HORIZONS;
 BENCHMARK(BM_BuildSparseAllLegs) QUADMPC_HORIZONS;
 BENCHMARK(BM_BuildSparseStance) QUADMPC_HORIZONS;

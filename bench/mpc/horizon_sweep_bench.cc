@@ -73,10 +73,8 @@ struct Pair {
   const char* solver;
 };
 constexpr Pair kPairs[] = {
-    {Formulation::kCondensed, "dual_active_set"},
-    {Formulation::kCondensed, "admm"},
-    {Formulation::kSparseAllLegs, "admm"},
-    {Formulation::kSparseStance, "admm"},
+    {Formulation::kCondensed, "dual_active_set"}, {Formulation::kCondensed, "admm"},
+    {Formulation::kSparseAllLegs, "admm"},        {Formulation::kSparseStance, "admm"},
     {Formulation::kSparseStance, "riccati_ipm"},
 };
 
@@ -218,7 +216,8 @@ class CondensedAdmmRunner final : public Runner {
     for (int j = 0; j < n_; ++j)
       if (d.lb[j] > -qp::kInfinity || d.ub[j] < qp::kInfinity) bounded_.push_back(j);
     const int rows = m_ + static_cast<int>(bounded_.size());
-    for (size_t k = 0; k < bounded_.size(); ++k) a.emplace_back(m_ + static_cast<int>(k), bounded_[k], 1.0);
+    for (size_t k = 0; k < bounded_.size(); ++k)
+      a.emplace_back(m_ + static_cast<int>(k), bounded_[k], 1.0);
     osqp_.P.resize(n_, n_);
     osqp_.P.setFromTriplets(p.begin(), p.end());
     osqp_.P.makeCompressed();
@@ -325,7 +324,8 @@ void RunSweepPoint(benchmark::State& state, const std::string& name, bench::Sche
   Runner* runner = point.runner.get();
   const auto& problems = point.problems;
   std::vector<double> build, solve, wall, cpu;
-  for (auto* v : {&build, &solve, &wall, &cpu}) v->reserve(static_cast<size_t>(state.max_iterations));
+  for (auto* v : {&build, &solve, &wall, &cpu})
+    v->reserve(static_cast<size_t>(state.max_iterations));
   double iterations = 0.0;
   int64_t failures = 0;
   size_t k = point.next;

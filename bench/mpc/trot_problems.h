@@ -43,8 +43,8 @@ inline MpcProblem MakeBenchProblem(Schedule schedule, int N, int phase, unsigned
     const Eigen::Vector3d com = StepCom(p, i);
     const Eigen::Matrix3d R = YawRotation(StepYaw(p, i));
     for (int leg = 0; leg < kNumLegs; ++leg) {
-      const bool stance = schedule == Schedule::kStand ||
-                          ((i + phase - offsets[leg]) % 10 + 10) % 10 < 5;
+      const bool stance =
+          schedule == Schedule::kStand || ((i + phase - offsets[leg]) % 10 + 10) % 10 < 5;
       p.contact(i, leg) = stance;
       if (!(i > 0 && stance && p.contact(i - 1, leg))) {
         last[leg] = com + R * hips[leg];

@@ -26,11 +26,11 @@
 namespace quadmpc::qp::bench {
 
 struct A1TrotOptions {
-  int horizon = 20;          ///< N (stages 0..N; inputs on 0..N-1).
-  double start_time = 0.0;   ///< Gait phase and reference time of stage 0, s.
-  bool all_legs = false;     ///< 12 inputs per stage (swing legs pinned) instead of 6.
-  unsigned seed = 0;         ///< Perturbation of x0 around the reference.
-  double dt = 0.03;          ///< Step, s.
+  int horizon = 20;         ///< N (stages 0..N; inputs on 0..N-1).
+  double start_time = 0.0;  ///< Gait phase and reference time of stage 0, s.
+  bool all_legs = false;    ///< 12 inputs per stage (swing legs pinned) instead of 6.
+  unsigned seed = 0;        ///< Perturbation of x0 around the reference.
+  double dt = 0.03;         ///< Step, s.
 };
 
 inline OcpQp MakeA1TrotOcp(const A1TrotOptions& o) {
@@ -38,12 +38,13 @@ inline OcpQp MakeA1TrotOcp(const A1TrotOptions& o) {
   constexpr double kSwapPeriod = 0.15;
   const Eigen::Vector3d inertia_diag(0.152, 0.369, 0.388);
   // Nominal feet relative to the CoM in the body frame: FR, FL, RR, RL.
-  const Eigen::Vector3d feet_B[4] = {{0.18, -0.13, -0.30}, {0.18, 0.13, -0.30},
-                                     {-0.18, -0.13, -0.30}, {-0.18, 0.13, -0.30}};
+  const Eigen::Vector3d feet_B[4] = {
+      {0.18, -0.13, -0.30}, {0.18, 0.13, -0.30}, {-0.18, -0.13, -0.30}, {-0.18, 0.13, -0.30}};
   const double v_ref = 0.5, yaw_rate_ref = 0.2, z_ref = 0.30;
   const int N = o.horizon;
   auto stance = [&](int k, int leg) {
-    const int pair = static_cast<int>(std::floor((o.start_time + k * o.dt) / kSwapPeriod + 1e-9)) % 2;
+    const int pair =
+        static_cast<int>(std::floor((o.start_time + k * o.dt) / kSwapPeriod + 1e-9)) % 2;
     const bool diagonal_a = (leg == 0 || leg == 3);  // FR + RL
     return pair == 0 ? diagonal_a : !diagonal_a;
   };

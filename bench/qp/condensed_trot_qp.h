@@ -21,13 +21,13 @@
 namespace quadmpc::qp::bench {
 
 struct TrotQpOptions {
-  int horizon = 10;             ///< N steps.
-  int phase = 0;                ///< Gait phase offset in steps (0..9).
-  double forward_speed = 0.5;   ///< m/s, reference.
-  double yaw_rate = 0.3;        ///< rad/s, reference.
-  double yaw0 = 0.2;            ///< rad, current yaw.
-  double disturbance = 1.0;     ///< Scales the initial-state error.
-  bool fz_as_bounds = false;    ///< f_z limits as variable bounds instead of rows (4 rows/leg).
+  int horizon = 10;            ///< N steps.
+  int phase = 0;               ///< Gait phase offset in steps (0..9).
+  double forward_speed = 0.5;  ///< m/s, reference.
+  double yaw_rate = 0.3;       ///< rad/s, reference.
+  double yaw0 = 0.2;           ///< rad, current yaw.
+  double disturbance = 1.0;    ///< Scales the initial-state error.
+  bool fz_as_bounds = false;   ///< f_z limits as variable bounds instead of rows (4 rows/leg).
 };
 
 inline Eigen::Matrix3d Skew(const Eigen::Vector3d& r) {
@@ -43,8 +43,10 @@ inline DenseQp CondensedTrotQp(const TrotQpOptions& o) {
   const Eigen::Vector3d inertia_diag(0.0168, 0.0565, 0.064);
   const double body_height = 0.30;
   // Nominal feet relative to the COM in the heading frame: FR, FL, RR, RL.
-  const Eigen::Vector3d foot_nominal[4] = {{0.18, -0.13, -body_height}, {0.18, 0.13, -body_height},
-                                           {-0.18, -0.13, -body_height}, {-0.18, 0.13, -body_height}};
+  const Eigen::Vector3d foot_nominal[4] = {{0.18, -0.13, -body_height},
+                                           {0.18, 0.13, -body_height},
+                                           {-0.18, -0.13, -body_height},
+                                           {-0.18, 0.13, -body_height}};
   auto stance = [&](int k, int leg) {
     const bool pair_a = ((k + o.phase) / 5) % 2 == 0;  // (FR, RL) else (FL, RR)
     return pair_a ? (leg == 0 || leg == 3) : (leg == 1 || leg == 2);

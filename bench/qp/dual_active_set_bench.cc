@@ -125,11 +125,17 @@ BENCHMARK_DEFINE_F(DenseFixture, TrotWarmStart)(benchmark::State& state) {
 
 // Arguments: horizon N, difficulty level (0 nominal, 1 hard).
 BENCHMARK_REGISTER_F(DenseFixture, TrotNewQp)
-    ->ArgsProduct({{10, 20, 40}, {0, 1}})->ArgNames({"N", "hard"})->Unit(benchmark::kMicrosecond);
+    ->ArgsProduct({{10, 20, 40}, {0, 1}})
+    ->ArgNames({"N", "hard"})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_REGISTER_F(DenseFixture, TrotSetupAndSolve)
-    ->ArgsProduct({{10, 40}, {0, 1}})->ArgNames({"N", "hard"})->Unit(benchmark::kMicrosecond);
+    ->ArgsProduct({{10, 40}, {0, 1}})
+    ->ArgNames({"N", "hard"})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_REGISTER_F(DenseFixture, TrotWarmStart)
-    ->ArgsProduct({{10, 20, 40}, {0, 1}})->ArgNames({"N", "hard"})->Unit(benchmark::kMicrosecond);
+    ->ArgsProduct({{10, 20, 40}, {0, 1}})
+    ->ArgNames({"N", "hard"})
+    ->Unit(benchmark::kMicrosecond);
 
 class RandomFixture : public benchmark::Fixture {
  public:
@@ -169,7 +175,12 @@ BENCHMARK_DEFINE_F(RandomFixture, RandomNewQp)(benchmark::State& state) {
   state.counters["qp_iterations"] = static_cast<double>(it) / solves;
 }
 
-BENCHMARK_REGISTER_F(RandomFixture, RandomNewQp)->Arg(20)->Arg(60)->Arg(120)->Arg(240)->Unit(benchmark::kMicrosecond);
+BENCHMARK_REGISTER_F(RandomFixture, RandomNewQp)
+    ->Arg(20)
+    ->Arg(60)
+    ->Arg(120)
+    ->Arg(240)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace quadmpc::qp

@@ -71,7 +71,8 @@ BENCHMARK_DEFINE_F(PlantFixture, PeriodStanding)(benchmark::State& state) {
     (void)plant_->SetCommand(Command(plant_->time(), false));
     plant_->Advance(4);
   }
-  state.counters["rtf"] = benchmark::Counter(state.iterations() * 0.002, benchmark::Counter::kIsRate);
+  state.counters["rtf"] =
+      benchmark::Counter(state.iterations() * 0.002, benchmark::Counter::kIsRate);
 }
 BENCHMARK_REGISTER_F(PlantFixture, PeriodStanding)->UseRealTime();
 
@@ -81,7 +82,8 @@ BENCHMARK_DEFINE_F(PlantFixture, PeriodLegsMoving)(benchmark::State& state) {
     (void)plant_->SetCommand(Command(plant_->time(), true));
     plant_->Advance(4);
   }
-  state.counters["rtf"] = benchmark::Counter(state.iterations() * 0.002, benchmark::Counter::kIsRate);
+  state.counters["rtf"] =
+      benchmark::Counter(state.iterations() * 0.002, benchmark::Counter::kIsRate);
 }
 BENCHMARK_REGISTER_F(PlantFixture, PeriodLegsMoving)->UseRealTime();
 
@@ -98,7 +100,8 @@ static void FeetOnlyPeriodStanding(benchmark::State& state) {
     (void)plant.SetCommand(Command(plant.time(), false));
     plant.Advance(4);
   }
-  state.counters["rtf"] = benchmark::Counter(state.iterations() * 0.002, benchmark::Counter::kIsRate);
+  state.counters["rtf"] =
+      benchmark::Counter(state.iterations() * 0.002, benchmark::Counter::kIsRate);
 }
 BENCHMARK(FeetOnlyPeriodStanding)->UseRealTime();
 
@@ -153,14 +156,16 @@ class LockStepFixture : public benchmark::Fixture {
 BENCHMARK_DEFINE_F(LockStepFixture, PeriodStanding)(benchmark::State& state) {
   for (int i = 0; i < 50; ++i) RoundTrip(false);  // discovery and settling, untimed
   for (auto _ : state) RoundTrip(false);
-  state.counters["rtf"] = benchmark::Counter(state.iterations() * 0.002, benchmark::Counter::kIsRate);
+  state.counters["rtf"] =
+      benchmark::Counter(state.iterations() * 0.002, benchmark::Counter::kIsRate);
 }
 BENCHMARK_REGISTER_F(LockStepFixture, PeriodStanding)->UseRealTime();
 
 BENCHMARK_DEFINE_F(LockStepFixture, PeriodLegsMoving)(benchmark::State& state) {
   for (int i = 0; i < 50; ++i) RoundTrip(true);
   for (auto _ : state) RoundTrip(true);
-  state.counters["rtf"] = benchmark::Counter(state.iterations() * 0.002, benchmark::Counter::kIsRate);
+  state.counters["rtf"] =
+      benchmark::Counter(state.iterations() * 0.002, benchmark::Counter::kIsRate);
 }
 BENCHMARK_REGISTER_F(LockStepFixture, PeriodLegsMoving)->UseRealTime();
 #endif

@@ -42,21 +42,30 @@ JointArray Negated(const JointArray& values) {
 
 std::string_view ToString(SafetyMode mode) {
   switch (mode) {
-    case SafetyMode::kWaiting: return "waiting";
-    case SafetyMode::kSoftStart: return "soft-start";
-    case SafetyMode::kActive: return "active";
-    case SafetyMode::kStale: return "stale";
-    case SafetyMode::kEStop: return "e-stop";
+    case SafetyMode::kWaiting:
+      return "waiting";
+    case SafetyMode::kSoftStart:
+      return "soft-start";
+    case SafetyMode::kActive:
+      return "active";
+    case SafetyMode::kStale:
+      return "stale";
+    case SafetyMode::kEStop:
+      return "e-stop";
   }
   return "unknown";
 }
 
 std::string_view ToString(CommandVerdict verdict) {
   switch (verdict) {
-    case CommandVerdict::kAccepted: return "accepted";
-    case CommandVerdict::kClamped: return "clamped";
-    case CommandVerdict::kRejectedNonFinite: return "rejected: non-finite value";
-    case CommandVerdict::kRejectedNegativeGain: return "rejected: negative gain";
+    case CommandVerdict::kAccepted:
+      return "accepted";
+    case CommandVerdict::kClamped:
+      return "clamped";
+    case CommandVerdict::kRejectedNonFinite:
+      return "rejected: non-finite value";
+    case CommandVerdict::kRejectedNegativeGain:
+      return "rejected: negative gain";
   }
   return "unknown";
 }

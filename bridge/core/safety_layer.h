@@ -80,7 +80,7 @@ class SafetyLayer {
 
   SafetySettings settings_;
   SafetyCounters counters_;
-  JointTargets command_;          // the command in force (clamped)
+  JointTargets command_;  // the command in force (clamped)
   SafetyMode mode_ = SafetyMode::kWaiting;
   double last_command_time_ = 0.0;
   double soft_start_begin_ = 0.0;

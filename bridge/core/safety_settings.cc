@@ -11,8 +11,8 @@ void CheckRange(std::vector<std::string>* errors, const char* name, double value
   const bool ok = std::isfinite(value) && (low_open ? value > low : value >= low) && value <= high;
   if (ok) return;
   std::ostringstream message;
-  message << name << " must be in " << (low_open ? "(" : "[") << low << ", " << high << "] "
-          << unit << ", got " << value;
+  message << name << " must be in " << (low_open ? "(" : "[") << low << ", " << high << "] " << unit
+          << ", got " << value;
   errors->push_back(message.str());
 }
 
@@ -38,7 +38,8 @@ std::vector<std::string> SafetySettings::Validate() const {
   CheckRange(&errors, "damping_kd", damping_kd, 0.0, max_kd, false, "N·m·s/rad");
   for (int j = 0; j < kNumJoints; ++j) {
     if (!(q_lower[j] < q_upper[j]) || !(max_speed[j] > 0) || !(max_torque[j] > 0)) {
-      errors.push_back("joint " + std::to_string(j) + " limits must have lower < upper and "
+      errors.push_back("joint " + std::to_string(j) +
+                       " limits must have lower < upper and "
                        "positive speed and torque limits");
     }
   }

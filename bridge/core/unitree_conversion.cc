@@ -11,7 +11,8 @@ void PassiveUnitreeLowCmd(unitree::LowCmd* out) {
   out->crc = unitree::LowCmdCrc(*out);
 }
 
-void ToUnitreeLowCmd(const JointTargets& targets, std::uint32_t answered_tick, unitree::LowCmd* out) {
+void ToUnitreeLowCmd(const JointTargets& targets, std::uint32_t answered_tick,
+                     unitree::LowCmd* out) {
   *out = unitree::LowCmd{};
   for (int j = 0; j < kNumJoints; ++j) {
     unitree::MotorCmd& motor = out->motor_cmd[robot::MotorOfJoint(robot::RobotModel::kGo2, j)];

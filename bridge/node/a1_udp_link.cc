@@ -16,13 +16,19 @@ A1UdpLink::A1UdpLink(const std::string& robot_address, int robot_port,
 void A1UdpLink::CountDropped(const robot::WireResult& result, long size) {
   std::uint64_t n = 0;
   switch (result.status) {
-    case robot::WireStatus::kWrongSize: n = ++wrong_size_; break;
-    case robot::WireStatus::kBadCrc: n = ++bad_crc_; break;
-    default: n = ++bad_flag_; break;
+    case robot::WireStatus::kWrongSize:
+      n = ++wrong_size_;
+      break;
+    case robot::WireStatus::kBadCrc:
+      n = ++bad_crc_;
+      break;
+    default:
+      n = ++bad_flag_;
+      break;
   }
   if (n <= 3 || n % 1000 == 0) {
-    std::fprintf(stderr, "quadmpc-bridge: dropped a %ld-byte packet: %s (%llu of this kind)\n", size,
-                 robot::Describe(result).c_str(), static_cast<unsigned long long>(n));
+    std::fprintf(stderr, "quadmpc-bridge: dropped a %ld-byte packet: %s (%llu of this kind)\n",
+                 size, robot::Describe(result).c_str(), static_cast<unsigned long long>(n));
   }
 }
 
@@ -71,7 +77,8 @@ LinkCounters A1UdpLink::counters() const {
 }
 
 std::string A1UdpLink::Describe() const {
-  return "a1-udp, robot " + robot_.ToString() + ", local port " + std::to_string(socket_.local_port());
+  return "a1-udp, robot " + robot_.ToString() + ", local port " +
+         std::to_string(socket_.local_port());
 }
 
 }  // namespace quadmpc::bridge

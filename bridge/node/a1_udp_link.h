@@ -19,7 +19,8 @@ class A1UdpLink final : public RobotLink {
   A1UdpLink(const std::string& robot_address, int robot_port, const std::string& local_address,
             int local_port);
 
-  bool ReceiveState(std::chrono::milliseconds timeout, RobotSensors* sensors, std::uint32_t* tick) override;
+  bool ReceiveState(std::chrono::milliseconds timeout, RobotSensors* sensors,
+                    std::uint32_t* tick) override;
   bool SendCommand(const JointTargets& targets, std::uint32_t answered_tick) override;
   bool SendPassive() override;
   LinkCounters counters() const override;

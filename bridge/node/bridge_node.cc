@@ -45,7 +45,6 @@ struct StateRecord {
 };
 constexpr std::size_t kStateRecords = 256;
 
-
 }  // namespace
 
 class BridgeNode::Impl {
@@ -132,7 +131,8 @@ void BridgeNode::Impl::PublishState(std::uint32_t tick, double received) {
 void BridgeNode::Impl::ReceiveStates(const std::atomic<bool>& stop) {
   std::uint32_t tick = 0;
   while (!stop.load()) {
-    if (link_->ReceiveState(std::chrono::milliseconds(50), &sensors_, &tick)) PublishState(tick, Now());
+    if (link_->ReceiveState(std::chrono::milliseconds(50), &sensors_, &tick))
+      PublishState(tick, Now());
   }
 }
 
@@ -141,9 +141,10 @@ bool BridgeNode::Impl::WaitForController(const std::atomic<bool>& stop) {
   while (sensor_writer_.matched() < 1 || command_reader_.matched() < 1) {
     if (stop.load()) return false;
     if (Clock::now() - last_print > std::chrono::seconds(2)) {
-      std::printf("quadmpc-bridge waiting for a controller: SensorState readers %d, JointCommand "
-                  "writers %d (domain %d); nothing is sent to the robot\n",
-                  sensor_writer_.matched(), command_reader_.matched(), options_.dds.domain);
+      std::printf(
+          "quadmpc-bridge waiting for a controller: SensorState readers %d, JointCommand "
+          "writers %d (domain %d); nothing is sent to the robot\n",
+          sensor_writer_.matched(), command_reader_.matched(), options_.dds.domain);
       std::fflush(stdout);
       last_print = Clock::now();
     }
@@ -157,8 +158,8 @@ void BridgeNode::Impl::TakeEStops() {
     const bool was = safety_.mode() == SafetyMode::kEStop;
     safety_.SetEStop(estop_msg_.engaged());
     if (was != (safety_.mode() == SafetyMode::kEStop)) {
-      std::printf("quadmpc-bridge: e-stop %s by '%s'\n", estop_msg_.engaged() ? "ENGAGED" : "cleared",
-                  estop_msg_.source().c_str());
+      std::printf("quadmpc-bridge: e-stop %s by '%s'\n",
+                  estop_msg_.engaged() ? "ENGAGED" : "cleared", estop_msg_.source().c_str());
       std::fflush(stdout);
     }
   }
@@ -173,7 +174,8 @@ std::uint64_t BridgeNode::Impl::TakeCommands() {
     if (verdict == CommandVerdict::kAccepted || verdict == CommandVerdict::kClamped) {
       answered = command_msg_.state_seq();
     }
-    const std::uint64_t n = verdict == CommandVerdict::kClamped ? c.commands_clamped : c.commands_rejected;
+    const std::uint64_t n =
+        verdict == CommandVerdict::kClamped ? c.commands_clamped : c.commands_rejected;
     if (verdict != CommandVerdict::kAccepted && (n <= 3 || n % 1000 == 0)) {
       std::fprintf(stderr, "quadmpc-bridge: JointCommand seq %llu %s (%llu so far)\n",
                    static_cast<unsigned long long>(command_msg_.seq()),
@@ -234,25 +236,27 @@ void BridgeNode::Impl::PublishStatus(double now) {
 void BridgeNode::Impl::PrintStatus() {
   const msg::BridgeStatus& s = status_msg_;
   const SafetyCounters& c = safety_.counters();
-  std::printf("quadmpc-bridge%s mode=%s states=%llu dropped(size/crc/flag)=%llu/%llu/%llu commands=%llu "
-              "(rejected %llu, clamped %llu) clamps(q/qd/tau/gain)=%llu/%llu/%llu/%llu sent=%llu (damping %llu, withheld %llu) stale_trips=%u "
-              "estops=%u soft_starts=%u latency p50 %.3f p99 %.3f ms\n",
-              options_.dry_run ? " DRY RUN" : "", std::string(ToString(safety_.mode())).c_str(),
-              static_cast<unsigned long long>(s.states_received()),
-              static_cast<unsigned long long>(s.packets_wrong_size()),
-              static_cast<unsigned long long>(s.packets_bad_crc()),
-              static_cast<unsigned long long>(s.packets_bad_flag()),
-              static_cast<unsigned long long>(c.commands_received),
-              static_cast<unsigned long long>(c.commands_rejected),
-              static_cast<unsigned long long>(c.commands_clamped),
-              static_cast<unsigned long long>(c.position_clamps),
-              static_cast<unsigned long long>(c.velocity_clamps),
-              static_cast<unsigned long long>(c.torque_clamps),
-              static_cast<unsigned long long>(c.gain_clamps),
-              static_cast<unsigned long long>(commands_sent_),
-              static_cast<unsigned long long>(damping_sent_), static_cast<unsigned long long>(withheld_),
-              c.stale_trips, c.estop_engagements, c.soft_starts, s.latency_p50() * 1e3,
-              s.latency_p99() * 1e3);
+  std::printf(
+      "quadmpc-bridge%s mode=%s states=%llu dropped(size/crc/flag)=%llu/%llu/%llu commands=%llu "
+      "(rejected %llu, clamped %llu) clamps(q/qd/tau/gain)=%llu/%llu/%llu/%llu sent=%llu (damping "
+      "%llu, withheld %llu) stale_trips=%u "
+      "estops=%u soft_starts=%u latency p50 %.3f p99 %.3f ms\n",
+      options_.dry_run ? " DRY RUN" : "", std::string(ToString(safety_.mode())).c_str(),
+      static_cast<unsigned long long>(s.states_received()),
+      static_cast<unsigned long long>(s.packets_wrong_size()),
+      static_cast<unsigned long long>(s.packets_bad_crc()),
+      static_cast<unsigned long long>(s.packets_bad_flag()),
+      static_cast<unsigned long long>(c.commands_received),
+      static_cast<unsigned long long>(c.commands_rejected),
+      static_cast<unsigned long long>(c.commands_clamped),
+      static_cast<unsigned long long>(c.position_clamps),
+      static_cast<unsigned long long>(c.velocity_clamps),
+      static_cast<unsigned long long>(c.torque_clamps),
+      static_cast<unsigned long long>(c.gain_clamps),
+      static_cast<unsigned long long>(commands_sent_),
+      static_cast<unsigned long long>(damping_sent_), static_cast<unsigned long long>(withheld_),
+      c.stale_trips, c.estop_engagements, c.soft_starts, s.latency_p50() * 1e3,
+      s.latency_p99() * 1e3);
   std::fflush(stdout);
 }
 
@@ -316,8 +320,8 @@ std::unique_ptr<RobotLink> MakeRobotLink(const BridgeOptions& options) {
     if (!options.network_interface.empty()) robot.interfaces = options.network_interface;
     return std::make_unique<UnitreeDdsLink>(robot);
   }
-  return std::make_unique<A1UdpLink>(options.robot_address, options.robot_port, options.local_address,
-                                     options.local_port);
+  return std::make_unique<A1UdpLink>(options.robot_address, options.robot_port,
+                                     options.local_address, options.local_port);
 }
 
 }  // namespace quadmpc::bridge

@@ -40,7 +40,8 @@ struct BridgeSummary {
 class BridgeNode {
  public:
   /// Joins DDS; throws std::runtime_error / std::invalid_argument.
-  BridgeNode(const BridgeOptions& options, const SafetySettings& safety, std::unique_ptr<RobotLink> link);
+  BridgeNode(const BridgeOptions& options, const SafetySettings& safety,
+             std::unique_ptr<RobotLink> link);
   ~BridgeNode();
   BridgeNode(const BridgeNode&) = delete;
   BridgeNode& operator=(const BridgeNode&) = delete;

@@ -44,21 +44,25 @@ int main(int argc, char** argv) {
   }
   try {
     std::unique_ptr<quadmpc::bridge::RobotLink> link = quadmpc::bridge::MakeRobotLink(options);
-    std::printf("quadmpc-bridge: %s%s, staleness %.3f s, soft start %.2f s, damping kd %.2f, "
-                "domain %d, profile %s\n",
-                link->Describe().c_str(), options.dry_run ? ", DRY RUN (motors off)" : "",
-                safety.staleness_timeout, safety.soft_start_time, safety.damping_kd, options.dds.domain,
-                options.dds.profile.c_str());
+    std::printf(
+        "quadmpc-bridge: %s%s, staleness %.3f s, soft start %.2f s, damping kd %.2f, "
+        "domain %d, profile %s\n",
+        link->Describe().c_str(), options.dry_run ? ", DRY RUN (motors off)" : "",
+        safety.staleness_timeout, safety.soft_start_time, safety.damping_kd, options.dds.domain,
+        options.dds.profile.c_str());
     std::fflush(stdout);
     quadmpc::bridge::BridgeNode bridge(options, safety, std::move(link));
     const quadmpc::bridge::BridgeSummary s = bridge.Run(g_stop);
-    std::printf("quadmpc-bridge summary: states %llu, packets dropped %llu, commands %llu, sent %llu "
-                "(damping %llu), stale trips %u, latency state received -> command sent p50 %.3f p99 %.3f ms\n",
-                static_cast<unsigned long long>(s.states_received),
-                static_cast<unsigned long long>(s.packets_dropped),
-                static_cast<unsigned long long>(s.commands_received),
-                static_cast<unsigned long long>(s.commands_sent),
-                static_cast<unsigned long long>(s.damping_sent), s.stale_trips, s.latency_p50 * 1e3, s.latency_p99 * 1e3);
+    std::printf(
+        "quadmpc-bridge summary: states %llu, packets dropped %llu, commands %llu, sent %llu "
+        "(damping %llu), stale trips %u, latency state received -> command sent p50 %.3f p99 %.3f "
+        "ms\n",
+        static_cast<unsigned long long>(s.states_received),
+        static_cast<unsigned long long>(s.packets_dropped),
+        static_cast<unsigned long long>(s.commands_received),
+        static_cast<unsigned long long>(s.commands_sent),
+        static_cast<unsigned long long>(s.damping_sent), s.stale_trips, s.latency_p50 * 1e3,
+        s.latency_p99 * 1e3);
     std::fflush(stdout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quadmpc-bridge: %s\n", e.what());

@@ -51,11 +51,16 @@ void FromUnitreeLowState(const unitree_go::msg::dds_::LowState_& in, RobotSensor
 
 msg::BridgeMode ToBridgeMode(SafetyMode mode) {
   switch (mode) {
-    case SafetyMode::kWaiting: return msg::BRIDGE_WAITING;
-    case SafetyMode::kSoftStart: return msg::BRIDGE_SOFT_START;
-    case SafetyMode::kActive: return msg::BRIDGE_ACTIVE;
-    case SafetyMode::kStale: return msg::BRIDGE_STALE;
-    case SafetyMode::kEStop: return msg::BRIDGE_ESTOP;
+    case SafetyMode::kWaiting:
+      return msg::BRIDGE_WAITING;
+    case SafetyMode::kSoftStart:
+      return msg::BRIDGE_SOFT_START;
+    case SafetyMode::kActive:
+      return msg::BRIDGE_ACTIVE;
+    case SafetyMode::kStale:
+      return msg::BRIDGE_STALE;
+    case SafetyMode::kEStop:
+      return msg::BRIDGE_ESTOP;
   }
   return msg::BRIDGE_WAITING;
 }

@@ -15,7 +15,7 @@ namespace quadmpc::bridge {
 /// What SensorState carries besides the sensors.
 struct SensorHeader {
   std::uint64_t seq = 0;
-  double stamp = 0.0;             ///< s, the bridge's monotonic clock at reception
+  double stamp = 0.0;  ///< s, the bridge's monotonic clock at reception
   std::uint32_t session = 0;
   std::uint32_t rejected_commands = 0;
   std::uint32_t stale_trips = 0;  ///< sent as watchdog_trips

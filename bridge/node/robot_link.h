@@ -31,7 +31,8 @@ class RobotLink {
                             std::uint32_t* tick) = 0;
   /// Sends `targets` (our joint order) as the robot's command, carrying `answered_tick`
   /// (0: none); false if it could not be encoded or sent.
-  [[nodiscard]] virtual bool SendCommand(const JointTargets& targets, std::uint32_t answered_tick) = 0;
+  [[nodiscard]] virtual bool SendCommand(const JointTargets& targets,
+                                         std::uint32_t answered_tick) = 0;
   /// Sends the passive command: every motor off (the dry run's only command).
   [[nodiscard]] virtual bool SendPassive() = 0;
   virtual LinkCounters counters() const = 0;

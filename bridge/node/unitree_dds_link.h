@@ -19,7 +19,8 @@ class UnitreeDdsLink final : public RobotLink {
   /// Joins `robot_dds` (domain, interfaces); throws std::runtime_error.
   explicit UnitreeDdsLink(const dds::DdsOptions& robot_dds);
 
-  bool ReceiveState(std::chrono::milliseconds timeout, RobotSensors* sensors, std::uint32_t* tick) override;
+  bool ReceiveState(std::chrono::milliseconds timeout, RobotSensors* sensors,
+                    std::uint32_t* tick) override;
   bool SendCommand(const JointTargets& targets, std::uint32_t answered_tick) override;
   bool SendPassive() override;
   LinkCounters counters() const override;
@@ -31,9 +32,9 @@ class UnitreeDdsLink final : public RobotLink {
   dds::Participant participant_;
   dds::Reader<unitree_go::msg::dds_::LowState_> state_reader_;
   dds::Writer<unitree_go::msg::dds_::LowCmd_> command_writer_;
-  unitree_go::msg::dds_::LowState_ state_msg_;       // receiver thread
-  robot::unitree::LowCmd command_;                   // commander thread
-  unitree_go::msg::dds_::LowCmd_ command_msg_;       // commander thread
+  unitree_go::msg::dds_::LowState_ state_msg_;  // receiver thread
+  robot::unitree::LowCmd command_;              // commander thread
+  unitree_go::msg::dds_::LowCmd_ command_msg_;  // commander thread
   std::atomic<std::uint64_t> send_failures_{0};
 };
 

@@ -53,8 +53,8 @@
 #define TOPIC_ESTOP "quadmpc/estop"
 
 /* CYCLONEDDS_URI used for the loopback profile when the user has not set one. */
-#define LOOPBACK_URI                                                        \
-  "<General><Interfaces><NetworkInterface address=\"127.0.0.1\" "           \
+#define LOOPBACK_URI                                              \
+  "<General><Interfaces><NetworkInterface address=\"127.0.0.1\" " \
   "multicast=\"true\"/></Interfaces></General>"
 
 enum { kMaxDomainId = 232 };
@@ -62,20 +62,23 @@ enum { kMaxDomainId = 232 };
 typedef struct {
   int domain;
   const char* profile;
-  double stand_s;      /* s of sim time */
-  double trot_s;       /* s of sim time */
-  double stop_s;       /* s of sim time */
+  double stand_s; /* s of sim time */
+  double trot_s;  /* s of sim time */
+  double stop_s;  /* s of sim time */
   double vx, vy, yaw_rate;
-  double body_height;  /* m, 0 = controller default */
-  double wait_s;       /* wall s: longest wait for the first / next robot state */
-  double print_hz;     /* wall Hz of the status line */
-  bool dump;           /* print every field of the first RobotState / SensorState / ControllerStatus */
-  bool probe;          /* only wait for a ControllerStatus (a health check), publish nothing */
-  const char* estop;   /* "engage" or "clear": publish one EStop and exit; NULL = the script */
+  double body_height; /* m, 0 = controller default */
+  double wait_s;      /* wall s: longest wait for the first / next robot state */
+  double print_hz;    /* wall Hz of the status line */
+  bool dump;  /* print every field of the first RobotState / SensorState / ControllerStatus */
+  bool probe; /* only wait for a ControllerStatus (a health check), publish nothing */
+  const char* estop; /* "engage" or "clear": publish one EStop and exit; NULL = the script */
 } Options;
 
 static volatile sig_atomic_t g_interrupted = 0;
-static void OnSignal(int sig) { (void)sig; g_interrupted = 1; }
+static void OnSignal(int sig) {
+  (void)sig;
+  g_interrupted = 1;
+}
 
 /* ------------------------------------------------------------------ names */
 static const char* ModeName(quadmpc_msg_Mode m) {
@@ -87,18 +90,19 @@ static const char* GaitName(quadmpc_msg_Gait g) {
   return (unsigned)g < sizeof names / sizeof *names ? names[g] : "?";
 }
 static const char* StateName(quadmpc_msg_ControllerState s) {
-  static const char* names[] = {"PASSIVE", "STANDING_UP", "STANDING", "LOCOMOTION",
-                                "SITTING_DOWN", "DAMP", "FAULT"};
+  static const char* names[] = {"PASSIVE",      "STANDING_UP", "STANDING", "LOCOMOTION",
+                                "SITTING_DOWN", "DAMP",        "FAULT"};
   return (unsigned)s < sizeof names / sizeof *names ? names[s] : "?";
 }
 static const char* MpcName(quadmpc_msg_MpcStatus s) {
-  static const char* names[] = {"NOT_RUN", "SOLVED", "INACCURATE", "FAILED", "LATE",
-                                "INVALID_PROBLEM", "NON_FINITE_INPUT", "NON_FINITE_OUTPUT"};
+  static const char* names[] = {
+      "NOT_RUN", "SOLVED",          "INACCURATE",       "FAILED",
+      "LATE",    "INVALID_PROBLEM", "NON_FINITE_INPUT", "NON_FINITE_OUTPUT"};
   return (unsigned)s < sizeof names / sizeof *names ? names[s] : "?";
 }
 static const char* FaultName(quadmpc_msg_Fault f) {
-  static const char* names[] = {"NONE", "STALE_STATE", "INVALID_STATE", "FALLEN", "MPC",
-                                "COMMANDS_REFUSED", "ESTIMATOR"};
+  static const char* names[] = {"NONE", "STALE_STATE",      "INVALID_STATE", "FALLEN",
+                                "MPC",  "COMMANDS_REFUSED", "ESTIMATOR"};
   return (unsigned)f < sizeof names / sizeof *names ? names[f] : "?";
 }
 
@@ -149,9 +153,20 @@ static bool ParseDomain(const char* text, int* out) {
 
 /* Returns 0 on success, 2 on bad usage (message printed), -1 for --help. */
 static int ParseOptions(int argc, char** argv, Options* o) {
-  *o = (Options){.domain = 0, .profile = "default", .stand_s = 3, .trot_s = 4, .stop_s = 2,
-                 .vx = 0.3, .vy = 0, .yaw_rate = 0, .body_height = 0, .wait_s = 20,
-                 .print_hz = 2, .dump = false, .probe = false, .estop = NULL};
+  *o = (Options){.domain = 0,
+                 .profile = "default",
+                 .stand_s = 3,
+                 .trot_s = 4,
+                 .stop_s = 2,
+                 .vx = 0.3,
+                 .vy = 0,
+                 .yaw_rate = 0,
+                 .body_height = 0,
+                 .wait_s = 20,
+                 .print_hz = 2,
+                 .dump = false,
+                 .probe = false,
+                 .estop = NULL};
   const char* env_domain = getenv("QUADMPC_DOMAIN");
   if (env_domain != NULL && *env_domain && !ParseDomain(env_domain, &o->domain)) {
     fprintf(stderr, "QUADMPC_DOMAIN must be an integer in [0, %d], got '%s'\n", kMaxDomainId,
@@ -164,30 +179,46 @@ static int ParseOptions(int argc, char** argv, Options* o) {
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) return -1;
-    if (strcmp(a, "--dump") == 0) { o->dump = true; continue; }
-    if (strcmp(a, "--probe") == 0) { o->probe = true; continue; }
+    if (strcmp(a, "--dump") == 0) {
+      o->dump = true;
+      continue;
+    }
+    if (strcmp(a, "--probe") == 0) {
+      o->probe = true;
+      continue;
+    }
     if (i + 1 >= argc) {
       fprintf(stderr, "%s: missing value (or unknown option)\n", a);
       return 2;
     }
     const char* v = argv[++i];
     bool ok = true;
-    if (strcmp(a, "--domain") == 0) ok = ParseDomain(v, &o->domain);
-    else if (strcmp(a, "--profile") == 0) o->profile = v;
-    else if (strcmp(a, "--stand") == 0) ok = ParseDouble(v, 0, 3600, &o->stand_s);
-    else if (strcmp(a, "--trot") == 0) ok = ParseDouble(v, 0, 3600, &o->trot_s);
-    else if (strcmp(a, "--stop") == 0) ok = ParseDouble(v, 0, 3600, &o->stop_s);
-    else if (strcmp(a, "--vx") == 0) ok = ParseDouble(v, -5, 5, &o->vx);
-    else if (strcmp(a, "--vy") == 0) ok = ParseDouble(v, -5, 5, &o->vy);
-    else if (strcmp(a, "--yaw-rate") == 0) ok = ParseDouble(v, -10, 10, &o->yaw_rate);
-    else if (strcmp(a, "--body-height") == 0) ok = ParseDouble(v, 0, 1, &o->body_height);
-    else if (strcmp(a, "--wait") == 0) ok = ParseDouble(v, 0.1, 3600, &o->wait_s);
-    else if (strcmp(a, "--print-hz") == 0) ok = ParseDouble(v, 0, 1000, &o->print_hz);
+    if (strcmp(a, "--domain") == 0)
+      ok = ParseDomain(v, &o->domain);
+    else if (strcmp(a, "--profile") == 0)
+      o->profile = v;
+    else if (strcmp(a, "--stand") == 0)
+      ok = ParseDouble(v, 0, 3600, &o->stand_s);
+    else if (strcmp(a, "--trot") == 0)
+      ok = ParseDouble(v, 0, 3600, &o->trot_s);
+    else if (strcmp(a, "--stop") == 0)
+      ok = ParseDouble(v, 0, 3600, &o->stop_s);
+    else if (strcmp(a, "--vx") == 0)
+      ok = ParseDouble(v, -5, 5, &o->vx);
+    else if (strcmp(a, "--vy") == 0)
+      ok = ParseDouble(v, -5, 5, &o->vy);
+    else if (strcmp(a, "--yaw-rate") == 0)
+      ok = ParseDouble(v, -10, 10, &o->yaw_rate);
+    else if (strcmp(a, "--body-height") == 0)
+      ok = ParseDouble(v, 0, 1, &o->body_height);
+    else if (strcmp(a, "--wait") == 0)
+      ok = ParseDouble(v, 0.1, 3600, &o->wait_s);
+    else if (strcmp(a, "--print-hz") == 0)
+      ok = ParseDouble(v, 0, 1000, &o->print_hz);
     else if (strcmp(a, "--estop") == 0) {
       ok = strcmp(v, "engage") == 0 || strcmp(v, "clear") == 0;
       o->estop = v;
-    }
-    else {
+    } else {
       fprintf(stderr, "unknown option '%s'\n", a);
       Usage(stderr);
       return 2;
@@ -215,8 +246,10 @@ static void ApplyProfile(const char* profile) {
     printf("profile: default (Cyclone's own interface choice%s)\n",
            uri_set ? ", CYCLONEDDS_URI from the environment" : "");
   } else {
-    printf("profile: '%s' is not a name this client knows (Fast DDS XML files do not apply "
-           "to Cyclone); using %s\n", profile, uri_set ? "CYCLONEDDS_URI" : "Cyclone's defaults");
+    printf(
+        "profile: '%s' is not a name this client knows (Fast DDS XML files do not apply "
+        "to Cyclone); using %s\n",
+        profile, uri_set ? "CYCLONEDDS_URI" : "Cyclone's defaults");
   }
 }
 
@@ -240,8 +273,8 @@ static void DumpBools(const char* prefix, const char* name, const bool* v, int n
 
 static void DumpRobotState(const quadmpc_msg_RobotState* s) {
   const char* p = "robot_state";
-  printf("%s.seq=%" PRIu64 "\n%s.stamp=%.17g\n%s.sim_session=%" PRIu32 "\n", p, s->seq, p,
-         s->stamp, p, s->sim_session);
+  printf("%s.seq=%" PRIu64 "\n%s.stamp=%.17g\n%s.sim_session=%" PRIu32 "\n", p, s->seq, p, s->stamp,
+         p, s->sim_session);
   DumpArray(p, "position", s->position, 3);
   DumpArray(p, "orientation", s->orientation, 4);
   DumpArray(p, "linear_velocity", s->linear_velocity, 3);
@@ -261,8 +294,8 @@ static void DumpRobotState(const quadmpc_msg_RobotState* s) {
 
 static void DumpSensorState(const quadmpc_msg_SensorState* s) {
   const char* p = "sensor_state";
-  printf("%s.seq=%" PRIu64 "\n%s.stamp=%.17g\n%s.sim_session=%" PRIu32 "\n", p, s->seq, p,
-         s->stamp, p, s->sim_session);
+  printf("%s.seq=%" PRIu64 "\n%s.stamp=%.17g\n%s.sim_session=%" PRIu32 "\n", p, s->seq, p, s->stamp,
+         p, s->sim_session);
   DumpArray(p, "imu_orientation", s->imu_orientation, 4);
   DumpArray(p, "imu_gyro", s->imu_gyro, 3);
   DumpArray(p, "imu_accel", s->imu_accel, 3);
@@ -279,30 +312,30 @@ static void DumpControllerStatus(const quadmpc_msg_ControllerStatus* s) {
   const char* p = "controller_status";
   printf("%s.seq=%" PRIu64 "\n%s.state_seq=%" PRIu64 "\n%s.stamp=%.17g\n", p, s->seq, p,
          s->state_seq, p, s->stamp);
-  printf("%s.state=%d\n%s.mode=%d\n%s.gait=%d\n%s.phase=%.17g\n", p, (int)s->state, p,
-         (int)s->mode, p, (int)s->gait, p, s->phase);
+  printf("%s.state=%d\n%s.mode=%d\n%s.gait=%d\n%s.phase=%.17g\n", p, (int)s->state, p, (int)s->mode,
+         p, (int)s->gait, p, s->phase);
   DumpBools(p, "stance", s->stance, 4);
   DumpBools(p, "early_contact", s->early_contact, 4);
   DumpBools(p, "late_contact", s->late_contact, 4);
-  printf("%s.vx=%.17g\n%s.vy=%.17g\n%s.yaw_rate=%.17g\n%s.body_height=%.17g\n"
-         "%s.step_height=%.17g\n%s.command_clamped=%d\n",
-         p, s->vx, p, s->vy, p, s->yaw_rate, p, s->body_height, p, s->step_height, p,
-         s->command_clamped ? 1 : 0);
-  printf("%s.measured_vx=%.17g\n%s.measured_vy=%.17g\n%s.measured_yaw_rate=%.17g\n"
-         "%s.measured_height=%.17g\n",
-         p, s->measured_vx, p, s->measured_vy, p, s->measured_yaw_rate, p, s->measured_height);
+  printf(
+      "%s.vx=%.17g\n%s.vy=%.17g\n%s.yaw_rate=%.17g\n%s.body_height=%.17g\n"
+      "%s.step_height=%.17g\n%s.command_clamped=%d\n",
+      p, s->vx, p, s->vy, p, s->yaw_rate, p, s->body_height, p, s->step_height, p,
+      s->command_clamped ? 1 : 0);
+  printf(
+      "%s.measured_vx=%.17g\n%s.measured_vy=%.17g\n%s.measured_yaw_rate=%.17g\n"
+      "%s.measured_height=%.17g\n",
+      p, s->measured_vx, p, s->measured_vy, p, s->measured_yaw_rate, p, s->measured_height);
   printf("%s.mpc_status=%d\n%s.mpc_solve_time=%.17g\n%s.mpc_iterations=%" PRIu32
          "\n%s.horizon_steps=%" PRIu32 "\n%s.mpc_dt=%.17g\n%s.mpc_solves=%" PRIu64 "\n",
-         p, (int)s->mpc_status, p, s->mpc_solve_time, p, s->mpc_iterations, p,
-         s->horizon_steps, p, s->mpc_dt, p, s->mpc_solves);
-  printf("%s.qp_status=%d\n%s.ik_failures=%" PRIu32 "\n", p, (int)s->qp_status, p,
-         s->ik_failures);
+         p, (int)s->mpc_status, p, s->mpc_solve_time, p, s->mpc_iterations, p, s->horizon_steps, p,
+         s->mpc_dt, p, s->mpc_solves);
+  printf("%s.qp_status=%d\n%s.ik_failures=%" PRIu32 "\n", p, (int)s->qp_status, p, s->ik_failures);
   printf("%s.fault=%d\n%s.rejected_states=%" PRIu32 "\n%s.stale_state_events=%" PRIu32
          "\n%s.clamped_commands=%" PRIu32 "\n%s.mpc_failures=%" PRIu32 "\n%s.mpc_late=%" PRIu32
          "\n%s.early_contacts=%" PRIu32 "\n%s.late_contacts=%" PRIu32 "\n",
-         p, (int)s->fault, p, s->rejected_states, p, s->stale_state_events, p,
-         s->clamped_commands, p, s->mpc_failures, p, s->mpc_late, p, s->early_contacts, p,
-         s->late_contacts);
+         p, (int)s->fault, p, s->rejected_states, p, s->stale_state_events, p, s->clamped_commands,
+         p, s->mpc_failures, p, s->mpc_late, p, s->early_contacts, p, s->late_contacts);
   printf("%s.rejection=%d\n", p, (int)s->rejection);
   DumpCounts(p, "rejections", s->rejections, 14);
   printf("%s.commands_refused=%" PRIu32 "\n%s.commands_rejected=%" PRIu32 "\n", p,
@@ -320,7 +353,8 @@ static void DumpControllerStatus(const quadmpc_msg_ControllerStatus* s) {
          "\n%s.authority_changes=%" PRIu32 "\n%s.commands_ignored=%" PRIu32 "\n",
          p, s->authority_held ? 1 : 0, p, (int)s->authority_source, p, s->authority_id, p,
          s->authority_changes, p, s->commands_ignored);
-  printf("%s.lease_expired=%d\n%s.lease_expirations=%" PRIu32 "\n%s.estop_latched=%d\n"
+  printf("%s.lease_expired=%d\n%s.lease_expirations=%" PRIu32
+         "\n%s.estop_latched=%d\n"
          "%s.estops_engaged=%" PRIu32 "\n%s.estops_cleared=%" PRIu32 "\n",
          p, s->lease_expired ? 1 : 0, p, s->lease_expirations, p, s->estop_latched ? 1 : 0, p,
          s->estops_engaged, p, s->estops_cleared);
@@ -341,8 +375,8 @@ static dds_qos_t* MakeQos(bool reliable, bool transient_local) {
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                        DDS_SECS(1));
-  dds_qset_durability(qos, transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL
-                                           : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(qos,
+                      transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
   const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(qos, 1, &xcdr1);
@@ -365,12 +399,12 @@ static bool DdsOpen(int domain, Dds* d) {
 
   const dds_entity_t state_topic =
       dds_create_topic(d->participant, &quadmpc_msg_RobotState_desc, TOPIC_ROBOT_STATE, NULL, NULL);
-  const dds_entity_t sensor_topic = dds_create_topic(
-      d->participant, &quadmpc_msg_SensorState_desc, TOPIC_SENSOR_STATE, NULL, NULL);
+  const dds_entity_t sensor_topic = dds_create_topic(d->participant, &quadmpc_msg_SensorState_desc,
+                                                     TOPIC_SENSOR_STATE, NULL, NULL);
   const dds_entity_t status_topic = dds_create_topic(
       d->participant, &quadmpc_msg_ControllerStatus_desc, TOPIC_CONTROLLER_STATUS, NULL, NULL);
-  const dds_entity_t command_topic = dds_create_topic(
-      d->participant, &quadmpc_msg_GaitCommand_desc, TOPIC_GAIT_COMMAND, NULL, NULL);
+  const dds_entity_t command_topic = dds_create_topic(d->participant, &quadmpc_msg_GaitCommand_desc,
+                                                      TOPIC_GAIT_COMMAND, NULL, NULL);
   const dds_entity_t estop_topic =
       dds_create_topic(d->participant, &quadmpc_msg_EStop_desc, TOPIC_ESTOP, NULL, NULL);
   if (!Check(state_topic, "topic " TOPIC_ROBOT_STATE) ||
@@ -393,8 +427,7 @@ static bool DdsOpen(int domain, Dds* d) {
   if (!Check(d->state_reader, "robot_state reader") ||
       !Check(d->sensor_reader, "sensor_state reader") ||
       !Check(d->status_reader, "controller_status reader") ||
-      !Check(d->command_writer, "gait_command writer") ||
-      !Check(d->estop_writer, "estop writer")) {
+      !Check(d->command_writer, "gait_command writer") || !Check(d->estop_writer, "estop writer")) {
     return false;
   }
 
@@ -431,7 +464,8 @@ static int TakeAll(dds_entity_t reader, void* out) {
 static int32_t MatchedReaders(dds_entity_t writer) {
   dds_publication_matched_status_t st;
   return dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK
-             ? (int32_t)st.current_count : 0;
+             ? (int32_t)st.current_count
+             : 0;
 }
 
 /* ------------------------------------------------------------------ the probe */
@@ -523,7 +557,8 @@ static bool Publish(Dds* d, const Options* o, Phase phase, double stamp, uint64_
     return false;
   }
   if (announce) {
-    printf("command: seq=%" PRIu64 " phase=%s mode=%s gait=%s vx=%.3f vy=%.3f yaw_rate=%.3f "
+    printf("command: seq=%" PRIu64
+           " phase=%s mode=%s gait=%s vx=%.3f vy=%.3f yaw_rate=%.3f "
            "t=%.3f readers=%" PRId32 "\n",
            c.seq, PhaseName(phase), ModeName(c.mode), GaitName(c.gait), c.vx, c.vy, c.yaw_rate,
            stamp, MatchedReaders(d->command_writer));
@@ -534,9 +569,12 @@ static bool Publish(Dds* d, const Options* o, Phase phase, double stamp, uint64_
 int main(int argc, char** argv) {
   Options o;
   const int parse = ParseOptions(argc, argv, &o);
-  if (parse == -1) { Usage(stdout); return 0; }
+  if (parse == -1) {
+    Usage(stdout);
+    return 0;
+  }
   if (parse != 0) return parse;
-  setvbuf(stdout, NULL, _IOLBF, 0);   /* one line at a time, also into pipes */
+  setvbuf(stdout, NULL, _IOLBF, 0); /* one line at a time, also into pipes */
   signal(SIGINT, OnSignal);
   signal(SIGTERM, OnSignal);
 
@@ -571,15 +609,18 @@ int main(int argc, char** argv) {
   bool seen_state[quadmpc_msg_STATE_FAULT + 1] = {false};
   double min_height = INFINITY, max_height = -INFINITY;
   Phase phase = kPhaseWaiting;
-  double phase_start = 0;               /* sim time the phase began */
-  double last_state_wall = WallNow();   /* for the stale-state timeout */
+  double phase_start = 0;             /* sim time the phase began */
+  double last_state_wall = WallNow(); /* for the stale-state timeout */
   double first_state_wall = 0;
   double next_print = 0, next_resend = 0;
   const char* failure = NULL;
 
   printf("waiting for %s (up to %.1f s)\n", TOPIC_ROBOT_STATE, o.wait_s);
   while (phase != kPhaseDone) {
-    if (g_interrupted) { failure = "interrupted"; break; }
+    if (g_interrupted) {
+      failure = "interrupted";
+      break;
+    }
     dds_attach_t triggered[3];
     (void)dds_waitset_wait(d.waitset, triggered, 3, DDS_MSECS(20));
     const double now = WallNow();
@@ -597,8 +638,8 @@ int main(int argc, char** argv) {
     if (new_states > 0) {
       if (states == 0) {
         first_state = state;
-        printf("first state: seq=%" PRIu64 " t=%.3f session=%" PRIu32 "\n", state.seq,
-               state.stamp, state.sim_session);
+        printf("first state: seq=%" PRIu64 " t=%.3f session=%" PRIu32 "\n", state.seq, state.stamp,
+               state.sim_session);
         if (o.dump) DumpRobotState(&state);
         first_state_wall = now;
       }
@@ -637,8 +678,14 @@ int main(int argc, char** argv) {
         phase_start = t;
       }
     }
-    if (phase == kPhaseStand && t - phase_start >= o.stand_s) { phase = kPhaseTrot; phase_start = t; }
-    if (phase == kPhaseTrot && t - phase_start >= o.trot_s) { phase = kPhaseStop; phase_start = t; }
+    if (phase == kPhaseStand && t - phase_start >= o.stand_s) {
+      phase = kPhaseTrot;
+      phase_start = t;
+    }
+    if (phase == kPhaseTrot && t - phase_start >= o.trot_s) {
+      phase = kPhaseStop;
+      phase_start = t;
+    }
     if (phase == kPhaseStop && t - phase_start >= o.stop_s) { phase = kPhaseDone; }
     if (phase == kPhaseDone) break;
     if (phase == kPhaseWaiting) continue;
@@ -652,7 +699,8 @@ int main(int argc, char** argv) {
     }
     if (o.print_hz > 0 && now >= next_print) {
       next_print = now + 1.0 / o.print_hz;
-      printf("state: seq=%" PRIu64 " t=%.3f pos=(%.3f %.3f %.3f) vel=(%.2f %.2f %.2f) "
+      printf("state: seq=%" PRIu64
+             " t=%.3f pos=(%.3f %.3f %.3f) vel=(%.2f %.2f %.2f) "
              "contact=%d%d%d%d",
              state.seq, state.stamp, state.position[0], state.position[1], state.position[2],
              state.linear_velocity[0], state.linear_velocity[1], state.linear_velocity[2],
@@ -670,24 +718,26 @@ int main(int argc, char** argv) {
     ++write_failures;
   }
   /* Give reliable delivery of the last command a moment before the writer goes away. */
-  if (commands > 0) {
-    (void)dds_wait_for_acks(d.command_writer, DDS_SECS(1));
-  }
+  if (commands > 0) { (void)dds_wait_for_acks(d.command_writer, DDS_SECS(1)); }
 
   printf("summary: states=%" PRIu64 " sensor_states=%" PRIu64 " commands=%" PRIu64
          " write_failures=%" PRIu64 " statuses=%" PRIu64,
          states, sensor_states, commands, write_failures, statuses);
   if (states > 0) {
-    printf(" first_seq=%" PRIu64 " last_seq=%" PRIu64 " t0=%.3f t1=%.3f"
+    printf(" first_seq=%" PRIu64 " last_seq=%" PRIu64
+           " t0=%.3f t1=%.3f"
            " x0=%.4f y0=%.4f z0=%.4f x1=%.4f y1=%.4f z1=%.4f min_z=%.4f max_z=%.4f",
            first_state.seq, state.seq, first_state.stamp, state.stamp, first_state.position[0],
-           first_state.position[1], first_state.position[2], state.position[0],
-           state.position[1], state.position[2], min_height, max_height);
+           first_state.position[1], first_state.position[2], state.position[0], state.position[1],
+           state.position[2], min_height, max_height);
   }
   printf(" controller_states=");
   bool any = false;
   for (int s = 0; s <= quadmpc_msg_STATE_FAULT; ++s) {
-    if (seen_state[s]) { printf("%s%s", any ? "," : "", StateName((quadmpc_msg_ControllerState)s)); any = true; }
+    if (seen_state[s]) {
+      printf("%s%s", any ? "," : "", StateName((quadmpc_msg_ControllerState)s));
+      any = true;
+    }
   }
   printf("%s result=%s\n", any ? "" : "none", failure ? "failed" : "ok");
   if (failure) fprintf(stderr, "quadmpc-c-client: %s\n", failure);

@@ -9,22 +9,22 @@ namespace {
 constexpr std::array<const char*, 5> kModes = {"passive", "stand", "locomotion", "sit", "damp"};
 constexpr std::array<const char*, 7> kGaits = {"stand", "trot",  "walk",  "pace",
                                                "bound", "pronk", "gallop"};
-constexpr std::array<const char*, 7> kStates = {"passive", "standing_up",  "standing", "locomotion",
-                                                "sitting_down", "damp", "fault"};
+constexpr std::array<const char*, 7> kStates = {
+    "passive", "standing_up", "standing", "locomotion", "sitting_down", "damp", "fault"};
 constexpr std::array<const char*, 8> kMpcStatuses = {
-    "not_run", "solved", "inaccurate", "failed", "late",
-    "invalid_problem", "non_finite_input", "non_finite_output"};
+    "not_run", "solved",          "inaccurate",       "failed",
+    "late",    "invalid_problem", "non_finite_input", "non_finite_output"};
 constexpr std::array<const char*, 11> kQpStatuses = {
-    "not_run", "solved", "solved_inaccurate", "max_iterations", "primal_infeasible",
-    "dual_infeasible", "non_finite_input", "non_finite_solution", "invalid_input",
-    "unsupported", "constraints_violated"};
-constexpr std::array<const char*, 7> kFaults = {"none", "stale_state", "invalid_state", "fallen",
-                                                "mpc", "commands_refused", "estimator"};
+    "not_run",           "solved",          "solved_inaccurate",   "max_iterations",
+    "primal_infeasible", "dual_infeasible", "non_finite_input",    "non_finite_solution",
+    "invalid_input",     "unsupported",     "constraints_violated"};
+constexpr std::array<const char*, 7> kFaults = {
+    "none", "stale_state", "invalid_state", "fallen", "mpc", "commands_refused", "estimator"};
 constexpr std::array<const char*, 3> kSources = {"other", "mission", "teleop"};
 constexpr std::array<const char*, 14> kRejections = {
-    "none",      "non_finite",  "bad_quaternion", "joint_range",    "joint_speed",
-    "base_speed", "position",   "torque",         "foot_force",     "imu",
-    "time_backwards", "time_jump", "seq_jump", "stuck_sensor"};
+    "none",           "non_finite", "bad_quaternion", "joint_range", "joint_speed",
+    "base_speed",     "position",   "torque",         "foot_force",  "imu",
+    "time_backwards", "time_jump",  "seq_jump",       "stuck_sensor"};
 
 template <std::size_t N>
 const char* NameOf(const std::array<const char*, N>& names, unsigned value) {

@@ -202,18 +202,24 @@ EstimationSummary EstimationMetrics::Summarize() const {
 
 const char* ToString(msg::EstimationSource source) {
   switch (source) {
-    case msg::ESTIMATION_SENSORS: return "sensors";
-    case msg::ESTIMATION_GROUND_TRUTH: return "ground_truth";
+    case msg::ESTIMATION_SENSORS:
+      return "sensors";
+    case msg::ESTIMATION_GROUND_TRUTH:
+      return "ground_truth";
   }
   return "unknown";
 }
 
 const char* ToString(msg::EstimatorHealth health) {
   switch (health) {
-    case msg::ESTIMATOR_OFF: return "off";
-    case msg::ESTIMATOR_CONVERGING: return "converging";
-    case msg::ESTIMATOR_OK: return "ok";
-    case msg::ESTIMATOR_DIVERGED: return "diverged";
+    case msg::ESTIMATOR_OFF:
+      return "off";
+    case msg::ESTIMATOR_CONVERGING:
+      return "converging";
+    case msg::ESTIMATOR_OK:
+      return "ok";
+    case msg::ESTIMATOR_DIVERGED:
+      return "diverged";
   }
   return "unknown";
 }
@@ -247,8 +253,8 @@ nlohmann::json ToJson(const EstimationSummary& s) {
       {"false_contacts", s.false_contacts},
       {"missed_contacts", s.missed_contacts},
       {"samples_by_health", by_health},
-      {"health_at_end", s.health_at_end ? nlohmann::json(ToString(*s.health_at_end))
-                                        : nlohmann::json(nullptr)},
+      {"health_at_end",
+       s.health_at_end ? nlohmann::json(ToString(*s.health_at_end)) : nlohmann::json(nullptr)},
       {"estimator_resets", s.estimator_resets},
   };
 }

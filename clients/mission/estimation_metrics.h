@@ -41,8 +41,8 @@
 namespace quadmpc::clients {
 
 struct EstimationSettings {
-  double contact_window_s = 0.05;     ///< s, > 0: how far a believed touchdown may be from a true one.
-  double min_air_time_s = 0.02;       ///< s, >= 0: a contact back after a shorter break is a bounce.
+  double contact_window_s = 0.05;  ///< s, > 0: how far a believed touchdown may be from a true one.
+  double min_air_time_s = 0.02;    ///< s, >= 0: a contact back after a shorter break is a bounce.
   double min_walk_for_drift_m = 0.5;  ///< m, >= 0: shorter walks report xy_drift_per_m 0.
 };
 
@@ -56,9 +56,9 @@ struct BaseMotion {
 
 /// One state with the controller's answer to it.
 struct EstimationSample {
-  double t = 0.0;      ///< s, sim time of the state.
-  BaseMotion truth;    ///< RobotState.
-  BaseMotion estimate; ///< ControllerStatus.estimated_*, contact_believed.
+  double t = 0.0;       ///< s, sim time of the state.
+  BaseMotion truth;     ///< RobotState.
+  BaseMotion estimate;  ///< ControllerStatus.estimated_*, contact_believed.
   msg::ControllerState controller_state = msg::STATE_PASSIVE;
   msg::EstimationSource source = msg::ESTIMATION_SENSORS;
   msg::EstimatorHealth health = msg::ESTIMATOR_OFF;
@@ -67,25 +67,25 @@ struct EstimationSample {
 
 struct EstimationSummary {
   std::optional<msg::EstimationSource> source;  ///< Of the last counted sample; none: no samples.
-  std::size_t samples = 0;             ///< Counted samples.
-  std::size_t nonfinite_samples = 0;   ///< Active samples skipped: an estimated value not finite.
-  std::optional<double> velocity_rms_error;         ///< m/s, |e| over x, y, z.
+  std::size_t samples = 0;                      ///< Counted samples.
+  std::size_t nonfinite_samples = 0;  ///< Active samples skipped: an estimated value not finite.
+  std::optional<double> velocity_rms_error;                      ///< m/s, |e| over x, y, z.
   std::array<std::optional<double>, 3> velocity_axis_rms_error;  ///< m/s, heading-frame x, y, z.
-  std::optional<double> height_rms_error;           ///< m.
-  std::optional<double> xy_drift_m;                 ///< m, after aligning the start.
-  double distance_walked_m = 0.0;                   ///< m, xy path of the truth.
-  std::optional<double> xy_drift_per_m;             ///< fraction; 0 below min_walk_for_drift_m.
-  std::optional<double> yaw_drift_deg;              ///< deg.
-  double contact_window_ms = 0.0;   ///< ms, the matching window (±).
-  double min_air_time_ms = 0.0;     ///< ms, off this long before a contact is a touchdown.
+  std::optional<double> height_rms_error;                        ///< m.
+  std::optional<double> xy_drift_m;                              ///< m, after aligning the start.
+  double distance_walked_m = 0.0;                                ///< m, xy path of the truth.
+  std::optional<double> xy_drift_per_m;  ///< fraction; 0 below min_walk_for_drift_m.
+  std::optional<double> yaw_drift_deg;   ///< deg.
+  double contact_window_ms = 0.0;        ///< ms, the matching window (±).
+  double min_air_time_ms = 0.0;          ///< ms, off this long before a contact is a touchdown.
   std::size_t true_touchdowns = 0, believed_touchdowns = 0, matched_touchdowns = 0;
-  std::optional<double> contact_delay_ms;           ///< Mean over matched touchdowns.
+  std::optional<double> contact_delay_ms;  ///< Mean over matched touchdowns.
   std::optional<double> contact_delay_min_ms, contact_delay_max_ms;
   std::size_t false_contacts = 0;   ///< Believed touchdowns with no true one in the window.
   std::size_t missed_contacts = 0;  ///< True touchdowns with no believed one in the window.
-  std::array<std::size_t, 4> samples_by_health{};   ///< Counted samples per EstimatorHealth.
+  std::array<std::size_t, 4> samples_by_health{};  ///< Counted samples per EstimatorHealth.
   std::optional<msg::EstimatorHealth> health_at_end;
-  std::uint32_t estimator_resets = 0;               ///< As the last counted sample reports.
+  std::uint32_t estimator_resets = 0;  ///< As the last counted sample reports.
 };
 
 /// The controller steps on its state in these states (counted samples).

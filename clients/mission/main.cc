@@ -70,9 +70,7 @@ int main(int argc, char** argv) {
                "print the quadmpc-sim flags for the mission's start pose and pushes, then exit");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  } catch (const CLI::ParseError& e) { return app.exit(e) == 0 ? 0 : 2; }
 
   Mission mission;
   try {
@@ -91,10 +89,11 @@ int main(int argc, char** argv) {
                 mission.name.c_str(), mission.start_pose.c_str(), mission.duration,
                 mission.commands.size(), mission.pushes.size());
     for (const auto& c : mission.commands) {
-      std::printf("  line %3d  t %7.2f  %-10s %-6s vx %5.2f vy %5.2f yaw_rate %5.2f height %.3f "
-                  "step_height %.3f gait_period %.3f\n",
-                  c.line, c.t, ToString(c.mode), ToString(c.gait), c.vx, c.vy, c.yaw_rate,
-                  c.height, c.step_height, c.gait_period);
+      std::printf(
+          "  line %3d  t %7.2f  %-10s %-6s vx %5.2f vy %5.2f yaw_rate %5.2f height %.3f "
+          "step_height %.3f gait_period %.3f\n",
+          c.line, c.t, ToString(c.mode), ToString(c.gait), c.vx, c.vy, c.yaw_rate, c.height,
+          c.step_height, c.gait_period);
     }
     return 0;
   }
@@ -160,7 +159,8 @@ int main(int argc, char** argv) {
                summary.value("distance_m", 0.0), summary.value("missed_commands", 0u),
                json_path.empty() ? "" : "; summary: ", json_path.c_str());
   switch (outcome) {
-    case RunOutcome::kCompleted: break;
+    case RunOutcome::kCompleted:
+      break;
     case RunOutcome::kNoState:
       std::fprintf(stderr,
                    "quadmpc-mission: no RobotState on domain %d (profile %s) within %g s: "
@@ -171,7 +171,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "quadmpc-mission: RobotState stopped for %g s at sim time %.2f s\n",
                    options.state_timeout, summary.value("duration_s", 0.0));
       return fell ? 1 : 3;
-    case RunOutcome::kInterrupted: return fell ? 1 : 130;
+    case RunOutcome::kInterrupted:
+      return fell ? 1 : 130;
   }
   if (fell) return 1;
   if (summary.value("stand_up_failed", false)) {

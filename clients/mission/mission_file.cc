@@ -51,11 +51,9 @@ std::string ReadString(const std::string& source, const std::string& field,
   return node.Scalar();
 }
 
-void RequireNonNegative(const std::string& source, const std::string& field,
-                        const YAML::Node& node, double value) {
-  if (value < 0.0) {
-    Fail(source, LineOf(node), field, "must be >= 0, got " + node.Scalar());
-  }
+void RequireNonNegative(const std::string& source, const std::string& field, const YAML::Node& node,
+                        double value) {
+  if (value < 0.0) { Fail(source, LineOf(node), field, "must be >= 0, got " + node.Scalar()); }
 }
 
 /// Reads the key/value pairs of one map, rejecting keys outside `allowed` and keys given
@@ -84,43 +82,45 @@ void ForEachField(const std::string& source, const YAML::Node& map, const std::s
 
 MissionCommand ParseCommand(const std::string& source, const YAML::Node& node,
                             const MissionCommand& previous) {
-  static const std::set<std::string> kKeys = {"t",        "mode",   "gait",        "vx",
-                                              "vy",       "yaw_rate", "height", "step_height",
-                                              "gait_period"};
+  static const std::set<std::string> kKeys = {
+      "t", "mode", "gait", "vx", "vy", "yaw_rate", "height", "step_height", "gait_period"};
   MissionCommand command = previous;
   command.line = LineOf(node);
   bool has_t = false;
-  ForEachField(source, node, "a command", kKeys, [&](const std::string& key, const YAML::Node& v, int) {
-    if (key == "t") {
-      command.t = ReadNumber(source, key, v);
-      has_t = true;
-    } else if (key == "mode") {
-      const std::string word = ReadString(source, key, v);
-      const auto mode = ParseMode(word);
-      if (!mode) Fail(source, LineOf(v), key, "'" + word + "' is not one of " + ModeChoices());
-      command.mode = *mode;
-    } else if (key == "gait") {
-      const std::string word = ReadString(source, key, v);
-      const auto gait = ParseGait(word);
-      if (!gait) Fail(source, LineOf(v), key, "'" + word + "' is not one of " + GaitChoices());
-      command.gait = *gait;
-    } else if (key == "vx") {
-      command.vx = ReadNumber(source, key, v);
-    } else if (key == "vy") {
-      command.vy = ReadNumber(source, key, v);
-    } else if (key == "yaw_rate") {
-      command.yaw_rate = ReadNumber(source, key, v);
-    } else if (key == "height") {
-      command.height = ReadNumber(source, key, v);
-      RequireNonNegative(source, key, v, command.height);
-    } else if (key == "step_height") {
-      command.step_height = ReadNumber(source, key, v);
-      RequireNonNegative(source, key, v, command.step_height);
-    } else if (key == "gait_period") {
-      command.gait_period = ReadNumber(source, key, v);
-      RequireNonNegative(source, key, v, command.gait_period);
-    }
-  });
+  ForEachField(source, node, "a command", kKeys,
+               [&](const std::string& key, const YAML::Node& v, int) {
+                 if (key == "t") {
+                   command.t = ReadNumber(source, key, v);
+                   has_t = true;
+                 } else if (key == "mode") {
+                   const std::string word = ReadString(source, key, v);
+                   const auto mode = ParseMode(word);
+                   if (!mode)
+                     Fail(source, LineOf(v), key, "'" + word + "' is not one of " + ModeChoices());
+                   command.mode = *mode;
+                 } else if (key == "gait") {
+                   const std::string word = ReadString(source, key, v);
+                   const auto gait = ParseGait(word);
+                   if (!gait)
+                     Fail(source, LineOf(v), key, "'" + word + "' is not one of " + GaitChoices());
+                   command.gait = *gait;
+                 } else if (key == "vx") {
+                   command.vx = ReadNumber(source, key, v);
+                 } else if (key == "vy") {
+                   command.vy = ReadNumber(source, key, v);
+                 } else if (key == "yaw_rate") {
+                   command.yaw_rate = ReadNumber(source, key, v);
+                 } else if (key == "height") {
+                   command.height = ReadNumber(source, key, v);
+                   RequireNonNegative(source, key, v, command.height);
+                 } else if (key == "step_height") {
+                   command.step_height = ReadNumber(source, key, v);
+                   RequireNonNegative(source, key, v, command.step_height);
+                 } else if (key == "gait_period") {
+                   command.gait_period = ReadNumber(source, key, v);
+                   RequireNonNegative(source, key, v, command.gait_period);
+                 }
+               });
   if (!has_t) Fail(source, command.line, "t", "every command needs a time t (s)");
   return command;
 }
@@ -130,26 +130,28 @@ MissionPush ParsePush(const std::string& source, const YAML::Node& node) {
   MissionPush push;
   push.line = LineOf(node);
   bool has_t = false;
-  ForEachField(source, node, "a push", kKeys, [&](const std::string& key, const YAML::Node& v, int) {
-    const double value = ReadNumber(source, key, v);
-    if (key == "t") {
-      push.t = value;
-      has_t = true;
-    } else if (key == "fx") {
-      push.fx = value;
-    } else if (key == "fy") {
-      push.fy = value;
-    } else if (key == "fz") {
-      push.fz = value;
-    } else if (key == "duration") {
-      if (value <= 0.0) Fail(source, LineOf(v), key, "must be > 0 s, got " + v.Scalar());
-      if (value > kMaxPushDuration) {
-        Fail(source, LineOf(v), key,
-             "must be <= " + Number(kMaxPushDuration) + " s, got " + v.Scalar());
-      }
-      push.duration = value;
-    }
-  });
+  ForEachField(source, node, "a push", kKeys,
+               [&](const std::string& key, const YAML::Node& v, int) {
+                 const double value = ReadNumber(source, key, v);
+                 if (key == "t") {
+                   push.t = value;
+                   has_t = true;
+                 } else if (key == "fx") {
+                   push.fx = value;
+                 } else if (key == "fy") {
+                   push.fy = value;
+                 } else if (key == "fz") {
+                   push.fz = value;
+                 } else if (key == "duration") {
+                   if (value <= 0.0)
+                     Fail(source, LineOf(v), key, "must be > 0 s, got " + v.Scalar());
+                   if (value > kMaxPushDuration) {
+                     Fail(source, LineOf(v), key,
+                          "must be <= " + Number(kMaxPushDuration) + " s, got " + v.Scalar());
+                   }
+                   push.duration = value;
+                 }
+               });
   if (!has_t) Fail(source, push.line, "t", "every push needs a time t (s)");
   const double force = std::sqrt(push.fx * push.fx + push.fy * push.fy + push.fz * push.fz);
   if (force > kMaxPushForce) {
@@ -188,26 +190,28 @@ Mission ParseMission(const std::string& text, const std::string& source) {
   YAML::Node pushes;
   bool has_duration = false;
   int commands_line = 1;  // of the key; line 1 (the mission's map) when it is missing
-  ForEachField(source, root, "the mission", kKeys, [&](const std::string& key,
-                                                        const YAML::Node& v, int key_line) {
-    if (key == "name") {
-      mission.name = ReadString(source, key, v);
-    } else if (key == "start_pose") {
-      mission.start_pose = ReadString(source, key, v);
-      if (mission.start_pose != "lying" && mission.start_pose != "standing") {
-        Fail(source, LineOf(v), key, "'" + mission.start_pose + "' is not one of lying|standing");
-      }
-    } else if (key == "duration") {
-      mission.duration = ReadNumber(source, key, v);
-      if (mission.duration <= 0.0) Fail(source, LineOf(v), key, "must be > 0 s, got " + v.Scalar());
-      has_duration = true;
-    } else if (key == "commands") {
-      commands = v;
-      commands_line = key_line;
-    } else if (key == "pushes") {
-      pushes = v;
-    }
-  });
+  ForEachField(source, root, "the mission", kKeys,
+               [&](const std::string& key, const YAML::Node& v, int key_line) {
+                 if (key == "name") {
+                   mission.name = ReadString(source, key, v);
+                 } else if (key == "start_pose") {
+                   mission.start_pose = ReadString(source, key, v);
+                   if (mission.start_pose != "lying" && mission.start_pose != "standing") {
+                     Fail(source, LineOf(v), key,
+                          "'" + mission.start_pose + "' is not one of lying|standing");
+                   }
+                 } else if (key == "duration") {
+                   mission.duration = ReadNumber(source, key, v);
+                   if (mission.duration <= 0.0)
+                     Fail(source, LineOf(v), key, "must be > 0 s, got " + v.Scalar());
+                   has_duration = true;
+                 } else if (key == "commands") {
+                   commands = v;
+                   commands_line = key_line;
+                 } else if (key == "pushes") {
+                   pushes = v;
+                 }
+               });
   if (!has_duration) Fail(source, 1, "duration", "missing: the mission's length in s of sim time");
   if (!commands || commands.IsNull() || (commands.IsSequence() && commands.size() == 0)) {
     Fail(source, commands_line, "commands", "missing: at least one command");
@@ -241,8 +245,7 @@ Mission ParseMission(const std::string& text, const std::string& source) {
     for (const auto& node : pushes) {
       MissionPush push = ParsePush(source, node);
       if (push.t < 0.0 || push.t >= mission.duration) {
-        Fail(source, push.line, "t",
-             "must be in [0, duration) s, got " + std::to_string(push.t));
+        Fail(source, push.line, "t", "must be in [0, duration) s, got " + std::to_string(push.t));
       }
       if (!mission.pushes.empty() && push.t < mission.pushes.back().t) {
         Fail(source, push.line, "t", "pushes must be in time order");

@@ -124,7 +124,8 @@ void MissionMetrics::AddState(const StateSample& s, const MissionCommand* comman
   if (!summary_.fell) {
     char reason[96] = "";
     if (height < settings_.fall_height) {
-      std::snprintf(reason, sizeof(reason), "height %.3f m < %.3f m", height, settings_.fall_height);
+      std::snprintf(reason, sizeof(reason), "height %.3f m < %.3f m", height,
+                    settings_.fall_height);
     } else if (roll_deg > settings_.fall_tilt_deg) {
       std::snprintf(reason, sizeof(reason), "|roll| %.1f deg > %.1f deg", roll_deg,
                     settings_.fall_tilt_deg);

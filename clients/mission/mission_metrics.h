@@ -41,11 +41,11 @@ struct MetricsSettings {
 
 /// The trunk's motion in one RobotState.
 struct StateSample {
-  double t = 0.0;                                  ///< s, sim time.
-  std::array<double, 3> position{};                ///< m, world.
-  std::array<double, 4> orientation{1, 0, 0, 0};   ///< quaternion w, x, y, z (R_WB).
-  std::array<double, 3> velocity_world{};          ///< m/s, world.
-  double yaw_rate = 0.0;                           ///< rad/s, angular velocity about world z.
+  double t = 0.0;                                 ///< s, sim time.
+  std::array<double, 3> position{};               ///< m, world.
+  std::array<double, 4> orientation{1, 0, 0, 0};  ///< quaternion w, x, y, z (R_WB).
+  std::array<double, 3> velocity_world{};         ///< m/s, world.
+  double yaw_rate = 0.0;                          ///< rad/s, angular velocity about world z.
 };
 
 /// What the controller last reported (from ControllerStatus), if anything.
@@ -74,22 +74,22 @@ Distribution DistributionOf(const std::vector<double>& values);
 
 /// Tracking over one command's span.
 struct SegmentSummary {
-  MissionCommand command;                ///< As commanded.
-  double t_start = 0.0, t_end = 0.0;     ///< s, first and last sample under this command.
-  std::size_t settled_samples = 0;       ///< Active, settled samples.
-  std::optional<double> mean_vx, mean_vy, mean_yaw_rate, mean_height;  ///< Over those.
+  MissionCommand command;             ///< As commanded.
+  double t_start = 0.0, t_end = 0.0;  ///< s, first and last sample under this command.
+  std::size_t settled_samples = 0;    ///< Active, settled samples.
+  std::optional<double> mean_vx, mean_vy, mean_yaw_rate, mean_height;    ///< Over those.
   std::optional<double> vx_rms_error, vy_rms_error, yaw_rate_rms_error;  ///< Locomotion only.
 };
 
 struct MissionSummary {
   bool fell = false;
-  std::optional<double> fell_at;        ///< s, first fall detected.
-  std::string fall_reason;              ///< e.g. "height 0.12 m < 0.15 m".
-  bool stood_up = false;                ///< Stood up at least once.
-  bool stand_up_failed = false;         ///< Stand commanded > stand_up_timeout without standing.
-  double duration_s = 0.0;              ///< s of sim time covered by the samples.
-  double distance_m = 0.0;              ///< Horizontal path length.
-  double displacement_m = 0.0;          ///< Horizontal distance first to last position.
+  std::optional<double> fell_at;  ///< s, first fall detected.
+  std::string fall_reason;        ///< e.g. "height 0.12 m < 0.15 m".
+  bool stood_up = false;          ///< Stood up at least once.
+  bool stand_up_failed = false;   ///< Stand commanded > stand_up_timeout without standing.
+  double duration_s = 0.0;        ///< s of sim time covered by the samples.
+  double distance_m = 0.0;        ///< Horizontal path length.
+  double displacement_m = 0.0;    ///< Horizontal distance first to last position.
   std::optional<double> vx_rms_error, vy_rms_error, yaw_rate_rms_error, height_rms_error;
   double max_roll_deg = 0.0, max_pitch_deg = 0.0;
   Distribution mpc_solve_ms;
@@ -128,9 +128,7 @@ class MissionMetrics {
       sum += value;
       sum_sq += error * error;
     }
-    std::optional<double> Mean() const {
-      return n ? std::optional<double>(sum / n) : std::nullopt;
-    }
+    std::optional<double> Mean() const { return n ? std::optional<double>(sum / n) : std::nullopt; }
     std::optional<double> Rms() const {
       return n ? std::optional<double>(std::sqrt(sum_sq / n)) : std::nullopt;
     }
@@ -148,10 +146,10 @@ class MissionMetrics {
   bool have_first_ = false;
   double first_t_ = 0.0, last_t_ = 0.0;
   std::array<double, 2> first_xy_{}, last_xy_{};
-  int command_line_ = -1;        // line of the command in effect (identifies it)
-  double change_t_ = 0.0;        // s, latest command change or stand-up
-  bool upright_mode_ = false;    // commanded stand or locomotion
-  double upright_since_ = 0.0;   // s, since when
+  int command_line_ = -1;       // line of the command in effect (identifies it)
+  double change_t_ = 0.0;       // s, latest command change or stand-up
+  bool upright_mode_ = false;   // commanded stand or locomotion
+  double upright_since_ = 0.0;  // s, since when
   bool stood_up_ = false;
   bool active_ = false;
 };

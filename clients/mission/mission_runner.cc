@@ -62,8 +62,9 @@ class CsvLog {
         "cmd_mode,cmd_gait,cmd_vx,cmd_vy,cmd_yaw_rate,cmd_height,target_height,active";
     for (const char* leg : kLegs) header += std::string(",contact_") + leg;
     for (const char* leg : kLegs) header += std::string(",normal_force_") + leg;
-    header += ",answer_seq,ctrl_state,ctrl_gait,phase,mpc_status,qp_status,mpc_solve_ms,"
-              "mpc_iterations,mpc_solves,fault,ctrl_height";
+    header +=
+        ",answer_seq,ctrl_state,ctrl_gait,phase,mpc_status,qp_status,mpc_solve_ms,"
+        "mpc_iterations,mpc_solves,fault,ctrl_height";
     for (const char* leg : kLegs) {
       for (const char* axis : {"x", "y", "z"}) header += std::string(",force_") + leg + "_" + axis;
     }
@@ -106,8 +107,8 @@ void AppendF(std::string* out, const char* format, double value) {
 constexpr double kCommandLead = 0.1;
 /// Bounds on one step of the state stream (as the service's StateGate, more generous):
 /// a sample beyond them is counted as implausible and not recorded.
-constexpr double kMaxStampJump = 1.0;      // s of sim time
-constexpr uint64_t kMaxSeqJump = 1000;     // states (the writers' repair depth)
+constexpr double kMaxStampJump = 1.0;   // s of sim time
+constexpr uint64_t kMaxSeqJump = 1000;  // states (the writers' repair depth)
 /// Commands published ahead of their time: the service queues them by apply_at, so each
 /// takes effect on its tick however far this process lags (half the service's queue).
 constexpr std::size_t kCommandsAhead = dds::kCommandQueueDepth / 2;
@@ -259,7 +260,7 @@ class MissionRun {
   uint64_t candidate_seq_ = 0;
   double candidate_stamp_ = 0.0;
   uint64_t states_published_ = 0;  // the sim's seqs seen, over every session
-  dds::ForeignSessions foreign_;  // states of a second simulator while ours is live
+  dds::ForeignSessions foreign_;   // states of a second simulator while ours is live
   Clock::time_point start_, last_state_wall_, first_state_wall_;
   bool done_ = false;
 
@@ -304,12 +305,13 @@ MissionRun::MissionRun(const Mission& mission, const RunnerOptions& options)
       static_cast<int>(std::min(options_.first_state_timeout, 10.0) * 1000));
   if (!joint_reader_.WaitForMatch(match_wait) || !forces_reader_.WaitForMatch(match_wait) ||
       !status_reader_.WaitForMatch(match_wait)) {
-    std::fprintf(stderr, "quadmpc-mission: the service's JointCommand, FootForces or "
-                         "ControllerStatus writer not matched; going on\n");
+    std::fprintf(stderr,
+                 "quadmpc-mission: the service's JointCommand, FootForces or "
+                 "ControllerStatus writer not matched; going on\n");
   }
   state_reader_ = participant_.MakeReader<msg::RobotState>(KeepAll());
-  for (fdds::DataReader* r : {state_reader_.get(), joint_reader_.get(), forces_reader_.get(),
-                              status_reader_.get()}) {
+  for (fdds::DataReader* r :
+       {state_reader_.get(), joint_reader_.get(), forces_reader_.get(), status_reader_.get()}) {
     r->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
     waitset_.attach_condition(r->get_statuscondition());
   }
@@ -321,9 +323,12 @@ void MissionRun::PublishFirstCommands() {
   // so even the first command is applied on its tick (apply_at). Bounded: without a
   // service the run goes on (and the first-state timeout reports what is missing).
   const double match_wait = std::min(options_.first_state_timeout, 10.0);
-  if (!command_writer_.WaitForMatch(std::chrono::milliseconds(static_cast<int>(match_wait * 1000)))) {
-    std::fprintf(stderr, "quadmpc-mission: no GaitCommand reader (service) matched within %.0f s; going on\n",
-                 match_wait);
+  if (!command_writer_.WaitForMatch(
+          std::chrono::milliseconds(static_cast<int>(match_wait * 1000)))) {
+    std::fprintf(
+        stderr,
+        "quadmpc-mission: no GaitCommand reader (service) matched within %.0f s; going on\n",
+        match_wait);
   }
   // The first commands go out now, before the state reader exists (so before a waiting
   // lock-step sim can start). Matched is not delivered: wait until the service's reader
@@ -338,8 +343,9 @@ void MissionRun::PublishDueCommands(double sim_t) {
   // Command i goes out once command i - kCommandsAhead has taken effect: the service's
   // queue never holds more than it can, and each command is there long before its tick.
   const auto& commands = mission_.commands;
-  while (next_published_ < commands.size() &&
-         (next_published_ < kCommandsAhead || commands[next_published_ - kCommandsAhead].t <= sim_t)) {
+  while (
+      next_published_ < commands.size() &&
+      (next_published_ < kCommandsAhead || commands[next_published_ - kCommandsAhead].t <= sim_t)) {
     last_published_ = ToMessage(commands[next_published_], ++command_seq_);
     if (command_writer_.Write(last_published_)) {
       ++commands_sent_;
@@ -350,7 +356,8 @@ void MissionRun::PublishDueCommands(double sim_t) {
     last_refresh_t_ = sim_t;
   }
   // Keep the lease: the latest command again (the service renews the lease, applies nothing).
-  if (next_published_ > 0 && (sim_t - last_refresh_t_ >= kLeaseRefresh || sim_t < last_refresh_t_)) {
+  if (next_published_ > 0 &&
+      (sim_t - last_refresh_t_ >= kLeaseRefresh || sim_t < last_refresh_t_)) {
     if (!command_writer_.Write(last_published_)) ++write_failures_;
     ++lease_refreshes_;
     last_refresh_t_ = sim_t;
@@ -363,10 +370,9 @@ bool MissionRun::AcceptState(const msg::RobotState& state, Clock::time_point now
     return false;
   }
   const bool plausible = Plausible(state);
-  const bool in_order =
-      !have_state_ || state.sim_session() != sim_session_ ||
-      (state.stamp() > sim_t_ && state.stamp() <= sim_t_ + kMaxStampJump &&
-       state.seq() <= last_state_seq_ + kMaxSeqJump);
+  const bool in_order = !have_state_ || state.sim_session() != sim_session_ ||
+                        (state.stamp() > sim_t_ && state.stamp() <= sim_t_ + kMaxStampJump &&
+                         state.seq() <= last_state_seq_ + kMaxSeqJump);
   // As the service's border does: one sample from the future (or the past) is not the new
   // normal and cannot end the mission early; a real gap is told apart by the sample after
   // it, which continues the one rejected.
@@ -689,7 +695,8 @@ nlohmann::json MissionRun::Summary(RunOutcome outcome) const {
                              {"rejections", nlohmann::json::object()}};
     for (int r = 1; r < static_cast<int>(msg::kNumStateRejections); ++r) {
       const auto n = status.rejections()[r];
-      if (n > 0) out["fault_counters"]["rejections"][ToString(static_cast<msg::StateRejection>(r))] = n;
+      if (n > 0)
+        out["fault_counters"]["rejections"][ToString(static_cast<msg::StateRejection>(r))] = n;
     }
     out["formulation_horizon_steps"] = status.horizon_steps();
     out["mpc_dt"] = status.mpc_dt();
@@ -724,10 +731,14 @@ nlohmann::json MissionRun::Summary(RunOutcome outcome) const {
 
 const char* ToString(RunOutcome outcome) {
   switch (outcome) {
-    case RunOutcome::kCompleted: return "completed";
-    case RunOutcome::kNoState: return "no_state";
-    case RunOutcome::kStateStopped: return "state_stopped";
-    case RunOutcome::kInterrupted: return "interrupted";
+    case RunOutcome::kCompleted:
+      return "completed";
+    case RunOutcome::kNoState:
+      return "no_state";
+    case RunOutcome::kStateStopped:
+      return "state_stopped";
+    case RunOutcome::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }

@@ -25,21 +25,21 @@
 namespace quadmpc::clients {
 
 struct RunnerOptions {
-  dds::DdsOptions dds;               ///< Domain and profile.
-  std::string csv_path;              ///< CSV log; empty = none.
-  double first_state_timeout = 60.0; ///< s of wall time to wait for the first RobotState.
-  double state_timeout = 10.0;       ///< s of wall time without RobotState mid-run: abort.
+  dds::DdsOptions dds;                ///< Domain and profile.
+  std::string csv_path;               ///< CSV log; empty = none.
+  double first_state_timeout = 60.0;  ///< s of wall time to wait for the first RobotState.
+  double state_timeout = 10.0;        ///< s of wall time without RobotState mid-run: abort.
   enum class Progress { kNone, kLine, kJson } progress = Progress::kNone;
-  MetricsSettings metrics;           ///< Thresholds of the summary.
-  EstimationSettings estimation;     ///< Windows of the `estimation` summary.
+  MetricsSettings metrics;        ///< Thresholds of the summary.
+  EstimationSettings estimation;  ///< Windows of the `estimation` summary.
 };
 
 /// How a run ended.
 enum class RunOutcome {
-  kCompleted,      ///< The mission's duration of sim time passed.
-  kNoState,        ///< No RobotState arrived within first_state_timeout.
-  kStateStopped,   ///< RobotState stopped mid-run for state_timeout.
-  kInterrupted,    ///< RequestStop() (SIGINT/SIGTERM).
+  kCompleted,     ///< The mission's duration of sim time passed.
+  kNoState,       ///< No RobotState arrived within first_state_timeout.
+  kStateStopped,  ///< RobotState stopped mid-run for state_timeout.
+  kInterrupted,   ///< RequestStop() (SIGINT/SIGTERM).
 };
 const char* ToString(RunOutcome outcome);
 

@@ -61,9 +61,9 @@ void StateRecords::DropEarlyHistory(double written) {
   const double oldest = written - kHistoryMargin;
   for (auto it = early_.begin(); it != early_.end();) {
     Early& e = it->second;
-    for (auto [has, at] : {std::pair{&e.has_status, e.status_written},
-                           std::pair{&e.has_forces, e.forces_written},
-                           std::pair{&e.has_command, e.command_written}}) {
+    for (auto [has, at] :
+         {std::pair{&e.has_status, e.status_written}, std::pair{&e.has_forces, e.forces_written},
+          std::pair{&e.has_command, e.command_written}}) {
       if (*has && at < oldest) {
         *has = false;
         ++answers_from_before_;

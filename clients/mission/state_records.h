@@ -102,9 +102,9 @@ class StateRecords {
   std::size_t max_wait_;
   std::deque<StateRecord> pending_;
   std::map<std::uint64_t, Early> early_;
-  bool have_state_ = false;  ///< a state of this session arrived
+  bool have_state_ = false;       ///< a state of this session arrived
   double session_written_ = 0.0;  ///< s, wall: when the session's first state was written
-  std::uint64_t last_seq_ = 0;  ///< newest state added
+  std::uint64_t last_seq_ = 0;    ///< newest state added
   /// Per stream, the newest state whose answer on it was joined.
   std::uint64_t newest_status_ = 0, newest_forces_ = 0, newest_command_ = 0;
   std::uint64_t states_added_ = 0, states_lost_ = 0, gaps_ = 0, longest_gap_ = 0;

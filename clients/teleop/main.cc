@@ -37,7 +37,9 @@ constexpr auto kRefreshPeriod = std::chrono::milliseconds(100);
 volatile std::sig_atomic_t g_stop = 0;
 void OnStop(int) { g_stop = 1; }
 
-double WallStamp() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
+double WallStamp() {
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
 
 msg::GaitCommand ToMessage(const TeleopCommand& c, uint64_t seq, double lease = kDefaultLease) {
   msg::GaitCommand m;
@@ -84,12 +86,18 @@ TeleopCommand FromStatus(const msg::ControllerStatus& s) {
 
 std::string KeyName(int key) {
   switch (key) {
-    case kKeyUp: return "Up";
-    case kKeyDown: return "Down";
-    case kKeyLeft: return "Left";
-    case kKeyRight: return "Right";
-    case ' ': return "space";
-    default: break;
+    case kKeyUp:
+      return "Up";
+    case kKeyDown:
+      return "Down";
+    case kKeyLeft:
+      return "Left";
+    case kKeyRight:
+      return "Right";
+    case ' ':
+      return "space";
+    default:
+      break;
   }
   if (key >= 32 && key < 127) return std::string(1, static_cast<char>(key));
   return "0x" + std::to_string(key);
@@ -112,8 +120,10 @@ int SendEStop(const quadmpc::dds::DdsOptions& options, bool engaged, double wait
   quadmpc::dds::Participant participant(options, "quadmpc-teleop-estop");
   auto writer = participant.MakeWriter<msg::EStop>();
   if (!writer.WaitForMatch(std::chrono::milliseconds(static_cast<int>(wait_s * 1000)))) {
-    std::fprintf(stderr, "quadmpc-teleop: nobody subscribes to quadmpc/estop on domain %d within "
-                 "%g s: is quadmpc-service running? Nothing sent.\n", options.domain, wait_s);
+    std::fprintf(stderr,
+                 "quadmpc-teleop: nobody subscribes to quadmpc/estop on domain %d within "
+                 "%g s: is quadmpc-service running? Nothing sent.\n",
+                 options.domain, wait_s);
     return 3;
   }
   const msg::EStop e = MakeEStop(
@@ -124,7 +134,9 @@ int SendEStop(const quadmpc::dds::DdsOptions& options, bool engaged, double wait
   }
   const auto acked = writer.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   std::printf("sent: e-stop %s%s\n", engaged ? "engaged" : "cleared",
-              acked == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK ? "" : " — not acknowledged within 2 s");
+              acked == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK
+                  ? ""
+                  : " — not acknowledged within 2 s");
   return 0;
 }
 
@@ -142,8 +154,8 @@ void KeepAlive(quadmpc::dds::Writer<msg::GaitCommand>& writer, const msg::GaitCo
   std::printf("kept: %zu refreshes%s\n", refreshes, g_stop ? " (stopped by a signal)" : "");
 }
 
-int Send(const quadmpc::dds::DdsOptions& options, const std::vector<std::string>& words, double wait_s,
-         double lease_s, double keep_s) {
+int Send(const quadmpc::dds::DdsOptions& options, const std::vector<std::string>& words,
+         double wait_s, double lease_s, double keep_s) {
   TeleopCommand command;
   std::string base = "defaults";
   {
@@ -272,12 +284,18 @@ int Interactive(const quadmpc::dds::DdsOptions& options, const TeleopSettings& s
           break;
         case KeyEffect::kEStop:
         case KeyEffect::kEStopRelease:
-          if (!estop_writer.Write(MakeEStop(++estop_seq, effect == KeyEffect::kEStop))) ++view.write_failures;
+          if (!estop_writer.Write(MakeEStop(++estop_seq, effect == KeyEffect::kEStop)))
+            ++view.write_failures;
           if (effect == KeyEffect::kEStop) view.command.mode = msg::MODE_DAMP;
           break;
-        case KeyEffect::kHelp: view.help = !view.help; break;
-        case KeyEffect::kQuit: quit = true; break;
-        case KeyEffect::kNone: break;
+        case KeyEffect::kHelp:
+          view.help = !view.help;
+          break;
+        case KeyEffect::kQuit:
+          quit = true;
+          break;
+        case KeyEffect::kNone:
+          break;
       }
       if (quit) break;
     }
@@ -303,18 +321,19 @@ int main(int argc, char** argv) {
   TeleopSettings settings;
   std::string help_text;
   for (const auto& line : KeyHelp()) help_text += line + "\n";
-  CLI::App app{"quadmpc-teleop: drive the quadmpc service from the keyboard.\n" + help_text +
-               "Script form: quadmpc-teleop --send mode=locomotion gait=trot vx=0.4 (keys: mode, "
-               "gait, vx, vy, yaw_rate, height, step_height, gait_period; left-out fields keep "
-               "the value on the bus).\nLease (dead-man): a command holds for its lease (--lease, s "
-               "of sim time, default 1) after the sender falls silent; then the service slows the "
-               "robot to a stand. A script keeps the robot moving with --keep S (this process "
-               "re-sends the command every 0.1 s for S s of wall time; -1: until killed or "
-               "Ctrl-C), or one long --lease (at most 600 s), or by calling --send again within "
-               "the lease (a new --send takes over from one that has exited; one still alive "
-               "keeps authority).\nE-stop: quadmpc-teleop --estop engage (the service damps and "
-               "latches), --estop clear (it stays damped until the next command).\nExit: 0 ok, 2 "
-               "usage error or not a terminal, 3 --send/--estop found no subscriber."};
+  CLI::App app{
+      "quadmpc-teleop: drive the quadmpc service from the keyboard.\n" + help_text +
+      "Script form: quadmpc-teleop --send mode=locomotion gait=trot vx=0.4 (keys: mode, "
+      "gait, vx, vy, yaw_rate, height, step_height, gait_period; left-out fields keep "
+      "the value on the bus).\nLease (dead-man): a command holds for its lease (--lease, s "
+      "of sim time, default 1) after the sender falls silent; then the service slows the "
+      "robot to a stand. A script keeps the robot moving with --keep S (this process "
+      "re-sends the command every 0.1 s for S s of wall time; -1: until killed or "
+      "Ctrl-C), or one long --lease (at most 600 s), or by calling --send again within "
+      "the lease (a new --send takes over from one that has exited; one still alive "
+      "keeps authority).\nE-stop: quadmpc-teleop --estop engage (the service damps and "
+      "latches), --estop clear (it stays damped until the next command).\nExit: 0 ok, 2 "
+      "usage error or not a terminal, 3 --send/--estop found no subscriber."};
   std::vector<std::string> send;
   std::string profile;
   int domain = -1;
@@ -323,9 +342,11 @@ int main(int argc, char** argv) {
       ->expected(1, -1);
   double lease_s = kDefaultLease, keep_s = 0.0;
   std::string estop;
-  app.add_option("--lease", lease_s, "--send: the command's lease, s of sim time (default 1, max 600)")
+  app.add_option("--lease", lease_s,
+                 "--send: the command's lease, s of sim time (default 1, max 600)")
       ->check(CLI::Range(0.0, 600.0));
-  app.add_option("--keep", keep_s, "--send: re-send every 0.1 s for S s (-1: until killed; default 0)");
+  app.add_option("--keep", keep_s,
+                 "--send: re-send every 0.1 s for S s (-1: until killed; default 0)");
   app.add_option("--estop", estop, "publish one EStop: engage or clear, then exit")
       ->check(CLI::IsMember({"engage", "clear"}));
   app.add_option("--wait", wait_s, "--send: s to wait for a subscriber (default 5)")
@@ -347,9 +368,7 @@ int main(int argc, char** argv) {
   app.add_option("--step-height-max", settings.step_height_max, "m (default 0.15)");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  } catch (const CLI::ParseError& e) { return app.exit(e) == 0 ? 0 : 2; }
   const std::vector<std::string> errors = settings.Validate();
   if (!errors.empty()) {
     for (const auto& e : errors) std::fprintf(stderr, "quadmpc-teleop: %s\n", e.c_str());

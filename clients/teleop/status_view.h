@@ -12,17 +12,17 @@
 namespace quadmpc::clients {
 
 struct StatusViewInput {
-  TeleopCommand command;                 ///< What the teleop commands now.
-  std::size_t commands_sent = 0;         ///< GaitCommands published.
-  std::size_t write_failures = 0;        ///< Writes the middleware refused.
-  bool adopted = false;                  ///< Still mirroring the controller (no key yet).
+  TeleopCommand command;                        ///< What the teleop commands now.
+  std::size_t commands_sent = 0;                ///< GaitCommands published.
+  std::size_t write_failures = 0;               ///< Writes the middleware refused.
+  bool adopted = false;                         ///< Still mirroring the controller (no key yet).
   std::optional<msg::ControllerStatus> status;  ///< Latest ControllerStatus, if any.
-  double status_age_s = 0.0;             ///< s since it arrived (wall clock).
-  int service_readers = 0;               ///< Matched GaitCommand readers.
+  double status_age_s = 0.0;                    ///< s since it arrived (wall clock).
+  int service_readers = 0;                      ///< Matched GaitCommand readers.
   int domain = 0;
   std::string profile;
-  std::string last_key;                  ///< Shown for feedback.
-  bool help = false;                     ///< Show the key help.
+  std::string last_key;  ///< Shown for feedback.
+  bool help = false;     ///< Show the key help.
 };
 
 /// Age after which the status is shown as stale.

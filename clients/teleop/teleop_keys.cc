@@ -85,34 +85,50 @@ KeyEffect ApplyKey(int key, const TeleopSettings& s, const ReportedHeights& repo
                    TeleopCommand* c) {
   const TeleopCommand before = *c;
   switch (key) {
-    case 'w': case 'W': case kKeyUp:
+    case 'w':
+    case 'W':
+    case kKeyUp:
       c->vx = Step(c->vx, s.vx_step, s.vx_max);
       OnVelocityKey(c);
       break;
-    case 's': case 'S': case kKeyDown:
+    case 's':
+    case 'S':
+    case kKeyDown:
       c->vx = Step(c->vx, -s.vx_step, s.vx_max);
       OnVelocityKey(c);
       break;
-    case 'a': case 'A':
+    case 'a':
+    case 'A':
       c->vy = Step(c->vy, s.vy_step, s.vy_max);
       OnVelocityKey(c);
       break;
-    case 'd': case 'D':
+    case 'd':
+    case 'D':
       c->vy = Step(c->vy, -s.vy_step, s.vy_max);
       OnVelocityKey(c);
       break;
-    case 'q': case 'Q': case kKeyLeft:
+    case 'q':
+    case 'Q':
+    case kKeyLeft:
       c->yaw_rate = Step(c->yaw_rate, s.yaw_rate_step, s.yaw_rate_max);
       OnVelocityKey(c);
       break;
-    case 'e': case 'E': case kKeyRight:
+    case 'e':
+    case 'E':
+    case kKeyRight:
       c->yaw_rate = Step(c->yaw_rate, -s.yaw_rate_step, s.yaw_rate_max);
       OnVelocityKey(c);
       break;
     case ' ':
       c->vx = c->vy = c->yaw_rate = 0.0;
       break;
-    case '0': case '1': case '2': case '3': case '4': case '5': case '6': {
+    case '0':
+    case '1':
+    case '2':
+    case '3':
+    case '4':
+    case '5':
+    case '6': {
       static constexpr msg::Gait kGaits[] = {msg::GAIT_STAND, msg::GAIT_TROT,  msg::GAIT_WALK,
                                              msg::GAIT_PACE,  msg::GAIT_BOUND, msg::GAIT_PRONK,
                                              msg::GAIT_GALLOP};
@@ -120,18 +136,34 @@ KeyEffect ApplyKey(int key, const TeleopSettings& s, const ReportedHeights& repo
       if (c->mode == msg::MODE_STAND) c->mode = msg::MODE_LOCOMOTION;
       break;
     }
-    case 'u': case 'U': c->mode = msg::MODE_STAND; break;
-    case 'j': case 'J': c->mode = msg::MODE_SIT; break;
-    case 'p': case 'P': c->mode = msg::MODE_PASSIVE; break;
-    case 'x': case 'X': c->mode = msg::MODE_DAMP; break;
-    case '+': case '=': case '-': case '_': {
+    case 'u':
+    case 'U':
+      c->mode = msg::MODE_STAND;
+      break;
+    case 'j':
+    case 'J':
+      c->mode = msg::MODE_SIT;
+      break;
+    case 'p':
+    case 'P':
+      c->mode = msg::MODE_PASSIVE;
+      break;
+    case 'x':
+    case 'X':
+      c->mode = msg::MODE_DAMP;
+      break;
+    case '+':
+    case '=':
+    case '-':
+    case '_': {
       const double sign = (key == '+' || key == '=') ? 1.0 : -1.0;
       double base = c->body_height;
       if (base <= 0.0) base = reported.body_height > 0.0 ? reported.body_height : s.default_height;
       c->body_height = StepRange(base, sign * s.height_step, s.height_min, s.height_max);
       break;
     }
-    case '[': case ']': {
+    case '[':
+    case ']': {
       const double sign = key == ']' ? 1.0 : -1.0;
       double base = c->step_height;
       if (base <= 0.0) {
@@ -141,17 +173,26 @@ KeyEffect ApplyKey(int key, const TeleopSettings& s, const ReportedHeights& repo
           StepRange(base, sign * s.step_height_step, s.step_height_min, s.step_height_max);
       break;
     }
-    case 'h': case 'H': case '?': return KeyEffect::kHelp;
-    case 'b': case 'B': return KeyEffect::kEStop;
-    case 'r': case 'R': return KeyEffect::kEStopRelease;
-    case kKeyEscape: case kKeyCtrlC: return KeyEffect::kQuit;
-    default: return KeyEffect::kNone;
+    case 'h':
+    case 'H':
+    case '?':
+      return KeyEffect::kHelp;
+    case 'b':
+    case 'B':
+      return KeyEffect::kEStop;
+    case 'r':
+    case 'R':
+      return KeyEffect::kEStopRelease;
+    case kKeyEscape:
+    case kKeyCtrlC:
+      return KeyEffect::kQuit;
+    default:
+      return KeyEffect::kNone;
   }
   return *c == before ? KeyEffect::kNone : KeyEffect::kChanged;
 }
 
-std::vector<std::string> ApplyAssignments(const std::vector<std::string>& words,
-                                          TeleopCommand* c) {
+std::vector<std::string> ApplyAssignments(const std::vector<std::string>& words, TeleopCommand* c) {
   std::vector<std::string> errors;
   for (const std::string& word : words) {
     const auto eq = word.find('=');

@@ -19,19 +19,19 @@
 namespace quadmpc::clients {
 
 struct TeleopSettings {
-  double vx_step = 0.1;           ///< m/s per w/s key press, > 0.
-  double vy_step = 0.1;           ///< m/s per a/d key press, > 0.
-  double yaw_rate_step = 0.2;     ///< rad/s per q/e key press, > 0.
-  double vx_max = 2.0;            ///< m/s, |vx| limit, > 0.
-  double vy_max = 0.8;            ///< m/s, |vy| limit, > 0.
-  double yaw_rate_max = 2.5;      ///< rad/s, |yaw_rate| limit, > 0.
-  double height_step = 0.01;      ///< m per +/- key press, > 0.
-  double height_min = 0.18;       ///< m, body height range [min, max].
-  double height_max = 0.32;       ///< m.
-  double default_height = 0.28;   ///< m, where +/- start when the controller reported none.
-  double step_height_step = 0.01; ///< m per [ ] key press, > 0.
-  double step_height_min = 0.02;  ///< m, swing apex range [min, max].
-  double step_height_max = 0.15;  ///< m.
+  double vx_step = 0.1;               ///< m/s per w/s key press, > 0.
+  double vy_step = 0.1;               ///< m/s per a/d key press, > 0.
+  double yaw_rate_step = 0.2;         ///< rad/s per q/e key press, > 0.
+  double vx_max = 2.0;                ///< m/s, |vx| limit, > 0.
+  double vy_max = 0.8;                ///< m/s, |vy| limit, > 0.
+  double yaw_rate_max = 2.5;          ///< rad/s, |yaw_rate| limit, > 0.
+  double height_step = 0.01;          ///< m per +/- key press, > 0.
+  double height_min = 0.18;           ///< m, body height range [min, max].
+  double height_max = 0.32;           ///< m.
+  double default_height = 0.28;       ///< m, where +/- start when the controller reported none.
+  double step_height_step = 0.01;     ///< m per [ ] key press, > 0.
+  double step_height_min = 0.02;      ///< m, swing apex range [min, max].
+  double step_height_max = 0.15;      ///< m.
   double default_step_height = 0.08;  ///< m, where [ ] start when none was reported.
 
   /// One message per bad field ("vx_step must be > 0, got -1"); empty when valid.
@@ -64,12 +64,12 @@ enum Key : int {
 };
 
 enum class KeyEffect {
-  kNone,     ///< Not a key of ours, or nothing changed.
-  kChanged,  ///< The command changed: publish it.
-  kHelp,     ///< Toggle the help text.
-  kEStop,    ///< Engage the e-stop (publish EStop engaged).
+  kNone,          ///< Not a key of ours, or nothing changed.
+  kChanged,       ///< The command changed: publish it.
+  kHelp,          ///< Toggle the help text.
+  kEStop,         ///< Engage the e-stop (publish EStop engaged).
   kEStopRelease,  ///< Clear the e-stop (publish EStop not engaged).
-  kQuit,     ///< Leave.
+  kQuit,          ///< Leave.
 };
 
 /// What the controller last reported, used where the operator starts from "default".

@@ -132,10 +132,18 @@ std::vector<int> Terminal::ReadKeys(int timeout_ms) {
       const unsigned char code = buffer[i + 2];
       i += 2;
       switch (code) {
-        case 'A': keys.push_back(kKeyUp); break;
-        case 'B': keys.push_back(kKeyDown); break;
-        case 'C': keys.push_back(kKeyRight); break;
-        case 'D': keys.push_back(kKeyLeft); break;
+        case 'A':
+          keys.push_back(kKeyUp);
+          break;
+        case 'B':
+          keys.push_back(kKeyDown);
+          break;
+        case 'C':
+          keys.push_back(kKeyRight);
+          break;
+        case 'D':
+          keys.push_back(kKeyLeft);
+          break;
         default:
           // Skip the rest of an unknown CSI sequence (e.g. "\x1b[3~").
           while (i < n && !(buffer[i] >= 0x40 && buffer[i] <= 0x7e)) ++i;

@@ -68,8 +68,8 @@ fs::path ExecutableDir() {
 
 std::string ResolveProfileFile(const std::string& profile) {
   if (profile.empty()) throw std::runtime_error("DDS profile name is empty");
-  const bool is_path = profile.find('/') != std::string::npos ||
-                       fs::path(profile).extension() == ".xml";
+  const bool is_path =
+      profile.find('/') != std::string::npos || fs::path(profile).extension() == ".xml";
   if (is_path) {
     if (fs::is_regular_file(profile)) return fs::absolute(profile).string();
     throw std::runtime_error("DDS profile file '" + profile + "' does not exist");

@@ -25,19 +25,19 @@ namespace quadmpc::dds {
 inline constexpr int kMaxDomainId = 232;
 
 struct DdsOptions {
-  int domain = 0;                  ///< DDS domain id, 0..232. Env: QUADMPC_DOMAIN.
-  std::string profile = "default"; ///< "default" (UDP on 127.0.0.1 + SHM), "loopback" (UDP
-                                   ///< on 127.0.0.1 only), "secure" (loopback + DDS Security)
-                                   ///< or a path to an XML file. Env: QUADMPC_PROFILE.
-  std::string interfaces;          ///< Comma-separated IPv4 addresses UDP binds to instead of
-                                   ///< the profile's; "any" = every interface; empty = the
-                                   ///< profile's. Env: QUADMPC_DDS_INTERFACES.
-  std::string role;                ///< DDS Security role (sim, service, teleop, mission,
-                                   ///< monitor); programs set theirs. Env: QUADMPC_ROLE.
-  std::string secure_dir;          ///< Security material; empty = DefaultSecureDir()
-                                   ///< (idl/dds/security.h). Env: QUADMPC_SECURE_DIR.
-  int drop_data_percent = 0;       ///< Fault injection, 0..100 (see above); 0 = off.
-                                   ///< Env: QUADMPC_DDS_DROP_PERCENT.
+  int domain = 0;                   ///< DDS domain id, 0..232. Env: QUADMPC_DOMAIN.
+  std::string profile = "default";  ///< "default" (UDP on 127.0.0.1 + SHM), "loopback" (UDP
+                                    ///< on 127.0.0.1 only), "secure" (loopback + DDS Security)
+                                    ///< or a path to an XML file. Env: QUADMPC_PROFILE.
+  std::string interfaces;           ///< Comma-separated IPv4 addresses UDP binds to instead of
+                                    ///< the profile's; "any" = every interface; empty = the
+                                    ///< profile's. Env: QUADMPC_DDS_INTERFACES.
+  std::string role;                 ///< DDS Security role (sim, service, teleop, mission,
+                                    ///< monitor); programs set theirs. Env: QUADMPC_ROLE.
+  std::string secure_dir;           ///< Security material; empty = DefaultSecureDir()
+                                    ///< (idl/dds/security.h). Env: QUADMPC_SECURE_DIR.
+  int drop_data_percent = 0;        ///< Fault injection, 0..100 (see above); 0 = off.
+                                    ///< Env: QUADMPC_DDS_DROP_PERCENT.
 
   /// Defaults overridden by QUADMPC_DOMAIN / QUADMPC_PROFILE / QUADMPC_DDS_DROP_PERCENT /
   /// QUADMPC_DDS_INTERFACES / QUADMPC_ROLE / QUADMPC_SECURE_DIR when set.

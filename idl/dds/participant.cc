@@ -44,8 +44,8 @@ void UseLossyLoopback(int percent, const std::string& name, fdds::DomainParticip
 }
 
 std::string Where(const DdsOptions& options, const std::string& file) {
-  return "domain " + std::to_string(options.domain) + ", profile '" + options.profile +
-         "' (" + file + ")";
+  return "domain " + std::to_string(options.domain) + ", profile '" + options.profile + "' (" +
+         file + ")";
 }
 
 // The participant QoS of the profile file's participant profile kParticipantProfile.
@@ -91,15 +91,17 @@ void BindInterfaces(const DdsOptions& options, const std::string& file,
       rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
       in_addr parsed{};
       if (inet_pton(AF_INET, addresses.back().c_str(), &parsed) != 1) {
-        throw std::invalid_argument("DDS interfaces (QUADMPC_DDS_INTERFACES) must be \"any\" or "
-                                    "comma-separated IPv4 addresses, got '" + options.interfaces +
-                                    "'");
+        throw std::invalid_argument(
+            "DDS interfaces (QUADMPC_DDS_INTERFACES) must be \"any\" or "
+            "comma-separated IPv4 addresses, got '" +
+            options.interfaces + "'");
       }
     }
   }
   bool bound = false;
   for (auto& transport : qos->transport().user_transports) {
-    auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(transport);
+    auto udp =
+        std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(transport);
     if (udp == nullptr) continue;
     // A copy: the descriptor is shared with Fast DDS's XML profile registry.
     auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
@@ -108,8 +110,10 @@ void BindInterfaces(const DdsOptions& options, const std::string& file,
     bound = true;
   }
   if (!bound) {
-    throw std::runtime_error("DDS interfaces '" + options.interfaces + "' given, but the profile "
-                             "declares no UDPv4 transport to bind: " + Where(options, file));
+    throw std::runtime_error("DDS interfaces '" + options.interfaces +
+                             "' given, but the profile "
+                             "declares no UDPv4 transport to bind: " +
+                             Where(options, file));
   }
 }
 
@@ -120,16 +124,15 @@ void BindInterfaces(const DdsOptions& options, const std::string& file,
 bool ApplySecurity(const DdsOptions& options, const std::string& file,
                    fdds::DomainParticipantQos* qos) {
   auto& properties = qos->properties().properties();
-  const auto marker = std::find_if(properties.begin(), properties.end(), [](const auto& p) {
-    return p.name() == kSecurityProperty;
-  });
+  const auto marker = std::find_if(properties.begin(), properties.end(),
+                                   [](const auto& p) { return p.name() == kSecurityProperty; });
   if (marker == properties.end()) return false;
   const std::string value = marker->value();
   properties.erase(marker);
   if (value != kSecurityBuiltin) {
     throw std::runtime_error(std::string("DDS profile property ") + kSecurityProperty +
-                             " must be '" + kSecurityBuiltin + "', got '" + value + "': " +
-                             Where(options, file));
+                             " must be '" + kSecurityBuiltin + "', got '" + value +
+                             "': " + Where(options, file));
   }
   AddSecurityProperties(FindSecurityFiles(options.secure_dir, options.role), &qos->properties());
   return true;
@@ -161,8 +164,8 @@ Participant::Participant(const DdsOptions& options, const std::string& name)
   if (options.drop_data_percent > 0) UseLossyLoopback(options.drop_data_percent, name, &qos);
   participant_ = factory->create_participant(options.domain, qos);
   if (participant_ == nullptr) {
-    throw std::runtime_error("cannot create DDS participant '" + name + "': " +
-                             Where(options, profile_file_) +
+    throw std::runtime_error("cannot create DDS participant '" + name +
+                             "': " + Where(options, profile_file_) +
                              (secure_ ? ", role '" + options.role + "'" : std::string()) +
                              " (Fast DDS's log above says why)");
   }
@@ -189,8 +192,8 @@ fdds::Topic* Participant::CreateTopic(const char* name, fdds::TypeSupport type) 
   if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error(std::string("cannot register DDS type for topic ") + name);
   }
-  fdds::Topic* topic = participant_->create_topic(name, type.get_type_name(),
-                                                  fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* topic =
+      participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) throw std::runtime_error(std::string("cannot create topic ") + name);
   return topic;
 }
@@ -200,8 +203,8 @@ template <class Qos>
 void ApplyQos(bool reliable, bool transient_local, bool keep_all, int depth, Qos* qos) {
   qos->reliability().kind =
       reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  qos->durability().kind = transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                           : fdds::VOLATILE_DURABILITY_QOS;
+  qos->durability().kind =
+      transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   if (keep_all) {
     qos->history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     // Keep all is bounded by the resource limits: room for kKeepAllSamples, then the
@@ -243,8 +246,8 @@ fdds::DataWriter* Participant::CreateWriter(fdds::Topic* topic, const TopicQos& 
 fdds::DataReader* Participant::CreateReader(fdds::Topic* topic, const TopicQos& topic_qos,
                                             const EndpointOptions& options) {
   fdds::DataReaderQos qos = subscriber_->get_default_datareader_qos();
-  ApplyQos(topic_qos.reliable && !options.best_effort, topic_qos.transient_local,
-           options.keep_all, options.depth > 0 ? options.depth : topic_qos.reader_depth, &qos);
+  ApplyQos(topic_qos.reliable && !options.best_effort, topic_qos.transient_local, options.keep_all,
+           options.depth > 0 ? options.depth : topic_qos.reader_depth, &qos);
   if (qos.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS) {
     qos.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
   }

@@ -18,11 +18,16 @@ std::atomic<bool> g_memory_locked{false};
 
 std::string ErrnoName(int error) {
   switch (error) {
-    case EPERM: return "EPERM";
-    case ENOMEM: return "ENOMEM";
-    case EINVAL: return "EINVAL";
-    case EAGAIN: return "EAGAIN";
-    default: return "errno " + std::to_string(error);
+    case EPERM:
+      return "EPERM";
+    case ENOMEM:
+      return "ENOMEM";
+    case EINVAL:
+      return "EINVAL";
+    case EAGAIN:
+      return "EAGAIN";
+    default:
+      return "errno " + std::to_string(error);
   }
 }
 
@@ -82,8 +87,9 @@ std::string LockMemory() {
     text += limit.rlim_cur == RLIM_INFINITY
                 ? std::string(":")
                 : ": the locked-memory limit is " + std::to_string(limit.rlim_cur / 1024) + " kB;";
-    text += " allow it with `ulimit -l unlimited` (memlock in /etc/security/limits.conf) or "
-            "CAP_IPC_LOCK";
+    text +=
+        " allow it with `ulimit -l unlimited` (memlock in /etc/security/limits.conf) or "
+        "CAP_IPC_LOCK";
   }
   return text + "; memory stays pageable";
 }
@@ -95,7 +101,8 @@ std::string SetCpu(int cpu) {
   cpu_set_t set;
   CPU_ZERO(&set);
   if (cpu < CPU_SETSIZE) CPU_SET(cpu, &set);
-  const int error = cpu < CPU_SETSIZE ? pthread_setaffinity_np(pthread_self(), sizeof(set), &set) : EINVAL;
+  const int error =
+      cpu < CPU_SETSIZE ? pthread_setaffinity_np(pthread_self(), sizeof(set), &set) : EINVAL;
   if (error == 0) return "";
   return "CPU affinity " + std::to_string(cpu) + " refused (" + ErrnoName(error) +
          "): this process may run on CPUs " + CpuList(allowed) + "; running on any of them";

@@ -28,13 +28,15 @@ bool IsRoleName(const std::string& role) {
 
 SecurityFiles FindSecurityFiles(const std::string& dir_or_empty, const std::string& role) {
   if (!IsRoleName(role)) {
-    throw std::runtime_error("DDS Security: the role must be a name of [a-z0-9_-] (sim, service, "
-                             "teleop, mission, monitor; QUADMPC_ROLE), got '" + role + "'");
+    throw std::runtime_error(
+        "DDS Security: the role must be a name of [a-z0-9_-] (sim, service, "
+        "teleop, mission, monitor; QUADMPC_ROLE), got '" +
+        role + "'");
   }
   const fs::path dir = fs::absolute(dir_or_empty.empty() ? DefaultSecureDir() : dir_or_empty);
   const SecurityFiles files{(dir / "ca_cert.pem").string(), (dir / (role + "_cert.pem")).string(),
-                            (dir / (role + "_key.pem")).string(),
-                            (dir / "governance.p7s").string(), (dir / "permissions.p7s").string()};
+                            (dir / (role + "_key.pem")).string(), (dir / "governance.p7s").string(),
+                            (dir / "permissions.p7s").string()};
   for (const std::string* file : {&files.ca_certificate, &files.certificate, &files.private_key,
                                   &files.governance, &files.permissions}) {
     if (!fs::is_regular_file(*file)) {
@@ -49,7 +51,9 @@ SecurityFiles FindSecurityFiles(const std::string& dir_or_empty, const std::stri
 void AddSecurityProperties(const SecurityFiles& files,
                            eprosima::fastrtps::rtps::PropertyPolicy* policy) {
   auto& p = policy->properties();
-  const auto add = [&p](const char* name, const std::string& value) { p.emplace_back(name, value); };
+  const auto add = [&p](const char* name, const std::string& value) {
+    p.emplace_back(name, value);
+  };
   const auto uri = [](const std::string& path) { return "file://" + path; };
   add("dds.sec.auth.plugin", "builtin.PKI-DH");
   add("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(files.ca_certificate));

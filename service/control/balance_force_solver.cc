@@ -26,7 +26,8 @@ ForceSolveInfo BalanceForceSolver::Solve(const mpc::MpcProblem& p, mpc::Trajecto
     info.status = PlanStatus::kInvalidInput;
     return info;
   }
-  if (!p.x0.allFinite() || !p.x_ref.row(0).allFinite() || !p.foot_positions.topRows(n).allFinite()) {
+  if (!p.x0.allFinite() || !p.x_ref.row(0).allFinite() ||
+      !p.foot_positions.topRows(n).allFinite()) {
     info.status = PlanStatus::kNonFiniteInput;
     return info;
   }
@@ -37,17 +38,19 @@ ForceSolveInfo BalanceForceSolver::Solve(const mpc::MpcProblem& p, mpc::Trajecto
   ref.segment<3>(mpc::kPosition) -= p.dt * ref.segment<3>(mpc::kLinearVelocity);
   ref.segment<3>(mpc::kOrientation) -= p.dt * ref.segment<3>(mpc::kAngularVelocity);
   const Eigen::Vector3d e_p = ref.segment<3>(mpc::kPosition) - x.segment<3>(mpc::kPosition);
-  const Eigen::Vector3d e_v = ref.segment<3>(mpc::kLinearVelocity) - x.segment<3>(mpc::kLinearVelocity);
+  const Eigen::Vector3d e_v =
+      ref.segment<3>(mpc::kLinearVelocity) - x.segment<3>(mpc::kLinearVelocity);
   Eigen::Vector3d e_th = ref.segment<3>(mpc::kOrientation) - x.segment<3>(mpc::kOrientation);
   for (int k = 0; k < 3; ++k) e_th[k] = WrapAngle(e_th[k]);
-  const Eigen::Vector3d e_w = ref.segment<3>(mpc::kAngularVelocity) - x.segment<3>(mpc::kAngularVelocity);
-  const Eigen::Vector3d a = gains_.kp_position.cwiseProduct(e_p) + gains_.kd_velocity.cwiseProduct(e_v);
+  const Eigen::Vector3d e_w =
+      ref.segment<3>(mpc::kAngularVelocity) - x.segment<3>(mpc::kAngularVelocity);
+  const Eigen::Vector3d a =
+      gains_.kp_position.cwiseProduct(e_p) + gains_.kd_velocity.cwiseProduct(e_v);
   const double yaw = x[mpc::kOrientation + 2];
   const Eigen::Matrix3d Rz = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   // Euler-rate errors live in the yaw frame (ω ≈ R_z Θ̇ for small roll and pitch).
-  const Eigen::Vector3d alpha =
-      Rz * (gains_.kp_orientation.cwiseProduct(e_th) +
-            gains_.kd_angular.cwiseProduct(Rz.transpose() * e_w));
+  const Eigen::Vector3d alpha = Rz * (gains_.kp_orientation.cwiseProduct(e_th) +
+                                      gains_.kd_angular.cwiseProduct(Rz.transpose() * e_w));
   const Eigen::Matrix3d I_W = Rz * p.inertia * Rz.transpose();
   Eigen::Matrix<double, 6, 1> b;
   b.head<3>() = p.mass * (a + Eigen::Vector3d(0, 0, p.gravity));
@@ -83,7 +86,8 @@ ForceSolveInfo BalanceForceSolver::Solve(const mpc::MpcProblem& p, mpc::Trajecto
   }
   info.status = PlanStatus::kSolved;
   info.iterations = 1;
-  info.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  info.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return info;
 }
 

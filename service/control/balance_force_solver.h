@@ -17,12 +17,13 @@
 namespace quadmpc::control {
 
 struct BalanceGains {
-  Eigen::Vector3d kp_position{60, 60, 150};   ///< 1/s².
-  Eigen::Vector3d kd_velocity{12, 12, 20};    ///< 1/s.
+  Eigen::Vector3d kp_position{60, 60, 150};      ///< 1/s².
+  Eigen::Vector3d kd_velocity{12, 12, 20};       ///< 1/s.
   Eigen::Vector3d kp_orientation{150, 150, 60};  ///< 1/s².
-  Eigen::Vector3d kd_angular{20, 20, 12};     ///< 1/s.
-  Eigen::Matrix<double, 6, 1> wrench_weight = (Eigen::Matrix<double, 6, 1>() << 1, 1, 1, 20, 20, 10).finished();
-  double regularisation = 1e-4;               ///< λ.
+  Eigen::Vector3d kd_angular{20, 20, 12};        ///< 1/s.
+  Eigen::Matrix<double, 6, 1> wrench_weight =
+      (Eigen::Matrix<double, 6, 1>() << 1, 1, 1, 20, 20, 10).finished();
+  double regularisation = 1e-4;  ///< λ.
 };
 
 class BalanceForceSolver final : public ForceSolver {

@@ -7,18 +7,24 @@ namespace quadmpc::control {
 
 std::string_view ToString(RequestedMode mode) {
   switch (mode) {
-    case RequestedMode::kPassive: return "passive";
-    case RequestedMode::kStand: return "stand";
-    case RequestedMode::kLocomotion: return "locomotion";
-    case RequestedMode::kSit: return "sit";
-    case RequestedMode::kDamp: return "damp";
+    case RequestedMode::kPassive:
+      return "passive";
+    case RequestedMode::kStand:
+      return "stand";
+    case RequestedMode::kLocomotion:
+      return "locomotion";
+    case RequestedMode::kSit:
+      return "sit";
+    case RequestedMode::kDamp:
+      return "damp";
   }
   return "unknown";
 }
 
 namespace {
 // Clamps v to [lo, hi]; a non-finite v becomes `fallback`. Sets the flag bits.
-double Clamp(double v, double lo, double hi, double fallback, std::uint32_t bit, std::uint32_t* flags) {
+double Clamp(double v, double lo, double hi, double fallback, std::uint32_t bit,
+             std::uint32_t* flags) {
   if (!std::isfinite(v)) {
     *flags |= kClampNonFinite;
     return fallback;
@@ -42,7 +48,8 @@ std::uint32_t ClampCommand(const LocomotionCommand& in, const ControllerSettings
   out->height = Clamp(in.height, l.height_min, l.height_max, settings.posture.stand_height,
                       kClampHeight, &flags);
   const double step = std::isfinite(in.step_height) && in.step_height <= 0.0
-                          ? settings.gait.step_height : in.step_height;
+                          ? settings.gait.step_height
+                          : in.step_height;
   out->step_height = Clamp(step, l.step_height_min, l.step_height_max, settings.gait.step_height,
                            kClampStepHeight, &flags);
   const int g = static_cast<int>(in.gait);

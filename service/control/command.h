@@ -23,12 +23,12 @@ std::string_view ToString(RequestedMode mode);
 struct LocomotionCommand {
   RequestedMode mode = RequestedMode::kPassive;
   gait::GaitType gait = gait::GaitType::kTrot;  ///< Used in kLocomotion.
-  double vx = 0.0;           ///< Forward velocity, heading frame, m/s.
-  double vy = 0.0;           ///< Leftward velocity, heading frame, m/s.
-  double yaw_rate = 0.0;     ///< About world z, rad/s.
-  double height = 0.28;      ///< Body height above ground, m.
-  double step_height = 0.0;  ///< Swing apex, m; <= 0 = the settings' default.
-  double period = 0.0;       ///< Gait period, s; <= 0 = the settings' default for the gait.
+  double vx = 0.0;                              ///< Forward velocity, heading frame, m/s.
+  double vy = 0.0;                              ///< Leftward velocity, heading frame, m/s.
+  double yaw_rate = 0.0;                        ///< About world z, rad/s.
+  double height = 0.28;                         ///< Body height above ground, m.
+  double step_height = 0.0;                     ///< Swing apex, m; <= 0 = the settings' default.
+  double period = 0.0;  ///< Gait period, s; <= 0 = the settings' default for the gait.
 };
 
 /// Bits of what ClampCommand changed.

@@ -6,9 +6,12 @@ namespace quadmpc::control {
 
 std::string_view ToString(SourceKind kind) {
   switch (kind) {
-    case SourceKind::kOther: return "other";
-    case SourceKind::kMission: return "mission";
-    case SourceKind::kTeleop: return "teleop";
+    case SourceKind::kOther:
+      return "other";
+    case SourceKind::kMission:
+      return "mission";
+    case SourceKind::kTeleop:
+      return "teleop";
   }
   return "unknown";
 }

@@ -36,9 +36,9 @@ struct AuthoritySettings {
 class CommandAuthority {
  public:
   enum class Verdict : std::uint8_t {
-    kAccepted,   ///< From the owner: apply it (its lease is refreshed).
-    kTookOver,   ///< The sender takes authority now (first, stronger, or the owner lapsed/left).
-    kIgnored,    ///< Another writer holds authority: not applied, counted.
+    kAccepted,  ///< From the owner: apply it (its lease is refreshed).
+    kTookOver,  ///< The sender takes authority now (first, stronger, or the owner lapsed/left).
+    kIgnored,   ///< Another writer holds authority: not applied, counted.
   };
 
   explicit CommandAuthority(const AuthoritySettings& settings = {}) : settings_(settings) {}
@@ -72,8 +72,8 @@ class CommandAuthority {
   bool owner_left_ = false;
   std::uint64_t owner_ = 0;
   SourceKind kind_ = SourceKind::kOther;
-  double heard_ = 0.0;   ///< time of the owner's latest command, s
-  double lease_ = 0.0;   ///< its lease, s
+  double heard_ = 0.0;  ///< time of the owner's latest command, s
+  double lease_ = 0.0;  ///< its lease, s
   std::uint64_t ignored_ = 0;
   std::uint64_t changes_ = 0;
   std::uint64_t lapses_ = 0;

@@ -17,7 +17,8 @@ class Checker {
   // lo/hi inclusive unless the open flags say otherwise.
   void Range(const std::string& name, double v, double lo, double hi, bool lo_open = false,
              bool hi_open = false) {
-    const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    const bool ok =
+        std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
     if (ok) return;
     std::ostringstream m;
     m << name << " must be in " << (lo_open ? "(" : "[") << lo << ", " << hi
@@ -114,8 +115,10 @@ void ValidateEstimation(const estimation::EstimationSettings& e, Checker* c) {
   c->Range("estimation.contact.offset_tracking_time", k.offset_tracking_time, 0.0, 100.0);
   const estimation::DivergenceSettings& d = e.divergence;
   c->Range("estimation.divergence.slip_velocity", d.slip_velocity, 0.0, 10.0, true);
-  c->Range("estimation.divergence.max_velocity_innovation", d.max_velocity_innovation, 0.0, 10.0, true);
-  c->Range("estimation.divergence.max_position_innovation", d.max_position_innovation, 0.0, 1.0, true);
+  c->Range("estimation.divergence.max_velocity_innovation", d.max_velocity_innovation, 0.0, 10.0,
+           true);
+  c->Range("estimation.divergence.max_position_innovation", d.max_position_innovation, 0.0, 1.0,
+           true);
   c->Range("estimation.divergence.max_time", d.max_time, 0.0, 10.0, true);
   c->Range("estimation.divergence.converge_time", d.converge_time, 0.0, 10.0);
   c->Range("estimation.stationary_gyro", e.stationary_gyro, 0.0, 10.0);
@@ -148,8 +151,8 @@ std::vector<std::string> ControllerSettings::ValidateForRobot(
     const bool mirrored_out = role == model::kHip && std::isfinite(q) && (-q < lower || -q > upper);
     if (std::isfinite(q) && (q < lower || q > upper || mirrored_out)) {
       std::ostringstream m;
-      m << "posture.sit_joint[" << role << "] must be in [" << lower << ", " << upper << "], got " << q
-        << " (the joint limits of every leg in " << robot.source() << ")";
+      m << "posture.sit_joint[" << role << "] must be in [" << lower << ", " << upper << "], got "
+        << q << " (the joint limits of every leg in " << robot.source() << ")";
       out.push_back(m.str());
     }
   }
@@ -166,7 +169,8 @@ std::vector<std::string> ControllerSettings::Validate() const {
   c.Range("mpc.mu", mpc.mu, 0.0, 2.0, true);
   c.Positive("mpc.f_min", mpc.f_min);
   c.Positive("mpc.f_max", mpc.f_max);
-  if (std::isfinite(mpc.f_min) && std::isfinite(mpc.f_max)) c.Less("mpc.f_min", mpc.f_min, "mpc.f_max", mpc.f_max);
+  if (std::isfinite(mpc.f_min) && std::isfinite(mpc.f_max))
+    c.Less("mpc.f_min", mpc.f_min, "mpc.f_max", mpc.f_max);
   c.Range("mpc.max_plan_age_periods", mpc.max_plan_age_periods, 1.0, 100.0);
   c.Range("mpc.inertia_scale", mpc.inertia_scale, 0.01, 10.0);
   c.Range("mpc.velocity_integral_gain", mpc.velocity_integral_gain, 0.0, 20.0);
@@ -188,8 +192,8 @@ std::vector<std::string> ControllerSettings::Validate() const {
   c.Range("gait.liftoff_window", gait.scheduler.liftoff_window, 0.0, 0.5);
   c.Range("gait.early_contact_min_progress", gait.scheduler.early_contact_min_progress, 0.0, 1.0);
   c.Positive("gait.late_timeout", gait.scheduler.late_timeout);
-  c.Range("gait.late_count_after", gait.scheduler.late_count_after, 0.0, gait.scheduler.late_timeout,
-          false, true);
+  c.Range("gait.late_count_after", gait.scheduler.late_count_after, 0.0,
+          gait.scheduler.late_timeout, false, true);
   c.Range("gait.min_stance_fraction", gait.scheduler.min_stance_fraction, 0.0, 1.0);
   c.Range("gait.prediction_substep", gait.scheduler.prediction_substep, 1e-4, 0.05);
   c.NonNegative("gait.raibert_gain", gait.foothold.raibert_gain);
@@ -222,7 +226,8 @@ std::vector<std::string> ControllerSettings::Validate() const {
   c.Range("limits.height_max", limits.height_max, 0.0, 0.6, true);
   c.Less("limits.height_min", limits.height_min, "limits.height_max", limits.height_max);
   c.NonNegative("limits.step_height_min", limits.step_height_min);
-  c.Less("limits.step_height_min", limits.step_height_min, "limits.step_height_max", limits.step_height_max);
+  c.Less("limits.step_height_min", limits.step_height_min, "limits.step_height_max",
+         limits.step_height_max);
   c.Positive("limits.period_min", limits.period_min);
   c.Less("limits.period_min", limits.period_min, "limits.period_max", limits.period_max);
   c.Range("limits.accel_max", limits.accel_max, 0.0, 20.0, true);
@@ -234,7 +239,8 @@ std::vector<std::string> ControllerSettings::Validate() const {
   c.Range("state_check.max_angular_rate", state_check.max_angular_rate, 0.0, 100.0, true);
   c.Range("state_check.max_joint_speed", state_check.max_joint_speed, 0.0, 100.0, true);
   c.Range("state_check.joint_limit_margin", state_check.joint_limit_margin, 0.0, 1.0);
-  c.Range("state_check.quaternion_norm_tolerance", state_check.quaternion_norm_tolerance, 0.0, 0.5, true);
+  c.Range("state_check.quaternion_norm_tolerance", state_check.quaternion_norm_tolerance, 0.0, 0.5,
+          true);
   c.Range("state_check.max_tilt", state_check.max_tilt, 0.0, 3.2, true);
   ValidateEstimation(estimation, &c);
   return out;

@@ -35,9 +35,9 @@ struct MpcSettings : mpc::MpcSettings {
   Eigen::Matrix<double, 12, 1> state_weight = mpc::DefaultStateWeight();
   /// Diagonal force weight per stance leg (x, y, z), > 0.
   Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(mpc::kDefaultForceWeight);
-  double mu = mpc::kDefaultMu;        ///< Friction coefficient of the pyramid, (0, 2].
-  double f_min = mpc::kDefaultFMin;   ///< Minimum normal force of a stance leg, N, > 0.
-  double f_max = mpc::kDefaultFMax;   ///< Maximum normal force of a stance leg, N, > f_min.
+  double mu = mpc::kDefaultMu;       ///< Friction coefficient of the pyramid, (0, 2].
+  double f_min = mpc::kDefaultFMin;  ///< Minimum normal force of a stance leg, N, > 0.
+  double f_max = mpc::kDefaultFMax;  ///< Maximum normal force of a stance leg, N, > f_min.
   /// A plan older than this many MPC periods is stale: reported, and the controller
   /// falls back to the balance force distribution. >= 1.
   double max_plan_age_periods = 4.0;
@@ -50,8 +50,8 @@ struct MpcSettings : mpc::MpcSettings {
   /// limits below and reset whenever the robot is not walking. It removes the steady lag
   /// the rigid-body model leaves (swing-leg impacts, friction). Gain 1/s, >= 0 (0 = off).
   double velocity_integral_gain = 1.0;
-  double velocity_integral_limit = 0.3;   ///< |correction| of vx and vy, m/s, >= 0.
-  double yaw_rate_integral_limit = 0.5;   ///< |correction| of the yaw rate, rad/s, >= 0.
+  double velocity_integral_limit = 0.3;  ///< |correction| of vx and vy, m/s, >= 0.
+  double yaw_rate_integral_limit = 0.5;  ///< |correction| of the yaw rate, rad/s, >= 0.
 };
 
 /// Gait timing.
@@ -69,12 +69,12 @@ struct GaitSettings {
 struct GainSettings {
   // Stiffnesses in [0, kMaxJointKp = 1000] N·m/rad, dampings in [0, kMaxJointKd = 100]
   // N·m·s/rad (model/motor_limits.h: what the motor layer accepts).
-  Eigen::Vector3d swing_kp{40, 40, 40};   ///< Swing-leg joint stiffness, N·m/rad.
-  Eigen::Vector3d swing_kd{1.5, 1.5, 1.5};  ///< Swing-leg joint damping, N·m·s/rad.
+  Eigen::Vector3d swing_kp{40, 40, 40};      ///< Swing-leg joint stiffness, N·m/rad.
+  Eigen::Vector3d swing_kd{1.5, 1.5, 1.5};   ///< Swing-leg joint damping, N·m·s/rad.
   Eigen::Vector3d stance_kd{0.5, 0.5, 0.5};  ///< Stance-leg damping about the consistent qd.
-  Eigen::Vector3d stand_kp{80, 80, 80};   ///< Stand-up / sit-down stiffness.
-  Eigen::Vector3d stand_kd{2.5, 2.5, 2.5};  ///< Stand-up / sit-down damping.
-  double damp_kd = 2.0;                   ///< Damp mode (kd only).
+  Eigen::Vector3d stand_kp{80, 80, 80};      ///< Stand-up / sit-down stiffness.
+  Eigen::Vector3d stand_kd{2.5, 2.5, 2.5};   ///< Stand-up / sit-down damping.
+  double damp_kd = 2.0;                      ///< Damp mode (kd only).
   /// |τ_ff| clamp per joint, N·m, in (0, the robot's smallest joint effort limit] (A1 33.5).
   double torque_limit = 33.5;
   /// A leg that has just touched down takes its planned force over this long, s, [0, 0.1]
@@ -109,21 +109,21 @@ struct LimitSettings {
   double height_max = 0.32;
   double step_height_min = 0.02;  ///< Swing apex range, m, 0 <= min < max.
   double step_height_max = 0.15;
-  double period_min = 0.2;    ///< Gait period range, s, 0 < min < max.
+  double period_min = 0.2;  ///< Gait period range, s, 0 < min < max.
   double period_max = 1.0;
-  double accel_max = 3.0;     ///< Shaping: |dv/dt| of the commanded velocity, m/s², (0, 20].
-  double yaw_accel_max = 6.0;  ///< |d(yaw rate)/dt|, rad/s², (0, 50].
+  double accel_max = 3.0;        ///< Shaping: |dv/dt| of the commanded velocity, m/s², (0, 20].
+  double yaw_accel_max = 6.0;    ///< |d(yaw rate)/dt|, rad/s², (0, 50].
   double height_rate_max = 0.2;  ///< |d(height)/dt|, m/s, (0, 2].
 };
 
 /// Plausibility bounds of a measured state (beyond: fault → damp).
 struct StateCheckSettings {
-  double max_speed = 10.0;             ///< |v|, m/s, (0, 20].
-  double max_angular_rate = 40.0;      ///< |ω|, rad/s, (0, 100].
-  double max_joint_speed = 60.0;       ///< |qd|, rad/s, (0, 100].
-  double joint_limit_margin = 0.3;     ///< Allowed excursion beyond the URDF limits, rad, [0, 1].
+  double max_speed = 10.0;          ///< |v|, m/s, (0, 20].
+  double max_angular_rate = 40.0;   ///< |ω|, rad/s, (0, 100].
+  double max_joint_speed = 60.0;    ///< |qd|, rad/s, (0, 100].
+  double joint_limit_margin = 0.3;  ///< Allowed excursion beyond the URDF limits, rad, [0, 1].
   double quaternion_norm_tolerance = 0.1;  ///< | |q| − 1 | allowed.
-  double max_tilt = 1.2;               ///< Roll/pitch beyond this in locomotion → fault, rad.
+  double max_tilt = 1.2;                   ///< Roll/pitch beyond this in locomotion → fault, rad.
 };
 
 struct ControllerSettings {

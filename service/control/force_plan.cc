@@ -7,13 +7,20 @@ namespace quadmpc::control {
 
 std::string_view ToString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kNone: return "none";
-    case PlanStatus::kSolved: return "solved";
-    case PlanStatus::kSolvedInaccurate: return "solved_inaccurate";
-    case PlanStatus::kFailed: return "failed";
-    case PlanStatus::kInvalidInput: return "invalid_input";
-    case PlanStatus::kNonFiniteInput: return "non_finite_input";
-    case PlanStatus::kNonFiniteOutput: return "non_finite_output";
+    case PlanStatus::kNone:
+      return "none";
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kSolvedInaccurate:
+      return "solved_inaccurate";
+    case PlanStatus::kFailed:
+      return "failed";
+    case PlanStatus::kInvalidInput:
+      return "invalid_input";
+    case PlanStatus::kNonFiniteInput:
+      return "non_finite_input";
+    case PlanStatus::kNonFiniteOutput:
+      return "non_finite_output";
   }
   return "unknown";
 }

@@ -16,16 +16,18 @@ namespace quadmpc::control {
 
 /// Outcome of a force solve.
 enum class PlanStatus : std::uint8_t {
-  kNone,               ///< No solve has happened yet.
-  kSolved,             ///< Optimal (to tolerance); forces usable.
-  kSolvedInaccurate,   ///< Stopped early but usable.
-  kFailed,             ///< Solver failed (iteration cap, infeasible ...); forces not usable.
-  kInvalidInput,       ///< The problem was malformed (sizes, bounds).
-  kNonFiniteInput,     ///< The problem held NaN/Inf.
-  kNonFiniteOutput,    ///< The solver returned NaN/Inf forces.
+  kNone,              ///< No solve has happened yet.
+  kSolved,            ///< Optimal (to tolerance); forces usable.
+  kSolvedInaccurate,  ///< Stopped early but usable.
+  kFailed,            ///< Solver failed (iteration cap, infeasible ...); forces not usable.
+  kInvalidInput,      ///< The problem was malformed (sizes, bounds).
+  kNonFiniteInput,    ///< The problem held NaN/Inf.
+  kNonFiniteOutput,   ///< The solver returned NaN/Inf forces.
 };
 std::string_view ToString(PlanStatus status);
-inline bool IsUsable(PlanStatus s) { return s == PlanStatus::kSolved || s == PlanStatus::kSolvedInaccurate; }
+inline bool IsUsable(PlanStatus s) {
+  return s == PlanStatus::kSolved || s == PlanStatus::kSolvedInaccurate;
+}
 
 struct ForceSolveInfo {
   PlanStatus status = PlanStatus::kNone;
@@ -40,11 +42,11 @@ struct ForceSolveInfo {
 
 /// One MPC solve's result.
 struct PlanResult {
-  std::uint64_t seq = 0;        ///< Of the request it answers (0 = none).
-  double start_time = 0.0;      ///< Time of the state it was solved from, s.
-  double dt = 0.03;             ///< Step length, s.
-  int steps = 0;                ///< Valid rows of `forces`.
-  mpc::TrajectoryMatrix forces; ///< N×12 ground-reaction forces on the robot, world, N.
+  std::uint64_t seq = 0;         ///< Of the request it answers (0 = none).
+  double start_time = 0.0;       ///< Time of the state it was solved from, s.
+  double dt = 0.03;              ///< Step length, s.
+  int steps = 0;                 ///< Valid rows of `forces`.
+  mpc::TrajectoryMatrix forces;  ///< N×12 ground-reaction forces on the robot, world, N.
   ForceSolveInfo info;
 
   /// Sizes `forces` (allocates). Call at setup.

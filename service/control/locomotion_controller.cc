@@ -12,11 +12,16 @@ namespace quadmpc::control {
 
 std::string_view ToString(ControllerMode mode) {
   switch (mode) {
-    case ControllerMode::kPassive: return "passive";
-    case ControllerMode::kStandUp: return "stand_up";
-    case ControllerMode::kLocomotion: return "locomotion";
-    case ControllerMode::kSitDown: return "sit_down";
-    case ControllerMode::kDamp: return "damp";
+    case ControllerMode::kPassive:
+      return "passive";
+    case ControllerMode::kStandUp:
+      return "stand_up";
+    case ControllerMode::kLocomotion:
+      return "locomotion";
+    case ControllerMode::kSitDown:
+      return "sit_down";
+    case ControllerMode::kDamp:
+      return "damp";
   }
   return "unknown";
 }
@@ -164,8 +169,8 @@ const ControllerOutput& LocomotionController::Step(const RobotStateSample& s,
   StateFault fault = CheckState(s, settings_.state_check, robot_);
   if (fault == StateFault::kNone) {
     ComputeKinematics(s);
-    const bool upright_expected =
-        mode_ == ControllerMode::kLocomotion || (mode_ == ControllerMode::kSitDown && !sit_interpolating_);
+    const bool upright_expected = mode_ == ControllerMode::kLocomotion ||
+                                  (mode_ == ControllerMode::kSitDown && !sit_interpolating_);
     if (upright_expected && (std::abs(rpy_.x()) > settings_.state_check.max_tilt ||
                              std::abs(rpy_.y()) > settings_.state_check.max_tilt)) {
       fault = StateFault::kTilt;
@@ -303,8 +308,8 @@ void LocomotionController::UpdateMode(const RobotStateSample& s, const Locomotio
 void LocomotionController::ShapeCommand(const RobotStateSample& s, double dt,
                                         const LocomotionCommand& cmd) {
   const LimitSettings& l = settings_.limits;
-  const bool moving = mode_ == ControllerMode::kLocomotion && cmd.mode == RequestedMode::kLocomotion &&
-                      cmd.gait != gait::GaitType::kStand;
+  const bool moving = mode_ == ControllerMode::kLocomotion &&
+                      cmd.mode == RequestedMode::kLocomotion && cmd.gait != gait::GaitType::kStand;
   const double vx = moving ? cmd.vx : 0.0;
   const double vy = moving ? cmd.vy : 0.0;
   const double wz = moving ? cmd.yaw_rate : 0.0;
@@ -320,11 +325,14 @@ void LocomotionController::ShapeCommand(const RobotStateSample& s, double dt,
     return;
   }
   const double c = std::cos(rpy_.z()), sn = std::sin(rpy_.z());
-  const Eigen::Vector3d measured(c * s.v_WB_W.x() + sn * s.v_WB_W.y(), -sn * s.v_WB_W.x() + c * s.v_WB_W.y(),
-                                 s.w_WB_W.z());
-  const Eigen::Vector3d error = Eigen::Vector3d(shaped_vx_, shaped_vy_, shaped_yaw_rate_) - measured;
-  const Eigen::Vector3d limit(m.velocity_integral_limit, m.velocity_integral_limit, m.yaw_rate_integral_limit);
-  velocity_integral_ = (velocity_integral_ + m.velocity_integral_gain * dt * error).cwiseMax(-limit).cwiseMin(limit);
+  const Eigen::Vector3d measured(c * s.v_WB_W.x() + sn * s.v_WB_W.y(),
+                                 -sn * s.v_WB_W.x() + c * s.v_WB_W.y(), s.w_WB_W.z());
+  const Eigen::Vector3d error =
+      Eigen::Vector3d(shaped_vx_, shaped_vy_, shaped_yaw_rate_) - measured;
+  const Eigen::Vector3d limit(m.velocity_integral_limit, m.velocity_integral_limit,
+                              m.yaw_rate_integral_limit);
+  velocity_integral_ =
+      (velocity_integral_ + m.velocity_integral_gain * dt * error).cwiseMax(-limit).cwiseMin(limit);
 }
 
 void LocomotionController::EnterLocomotion(const RobotStateSample& s) {
@@ -336,14 +344,15 @@ void LocomotionController::EnterLocomotion(const RobotStateSample& s) {
   ground_z_ = ground / kLegs;
   shaped_vx_ = shaped_vy_ = shaped_yaw_rate_ = 0.0;
   velocity_integral_.setZero();
-  shaped_height_ = std::clamp(s.p_WB.z() - ground_z_, settings_.limits.height_min,
-                              settings_.limits.height_max);
+  shaped_height_ =
+      std::clamp(s.p_WB.z() - ground_z_, settings_.limits.height_min, settings_.limits.height_max);
   plan_.steps = 0;
   plan_is_fallback_ = false;
   next_mpc_time_ = s.time;
 }
 
-void LocomotionController::PosturePhase(const RobotStateSample& s, double duration, bool feed_forward) {
+void LocomotionController::PosturePhase(const RobotStateSample& s, double duration,
+                                        bool feed_forward) {
   double b, db;
   Smooth((s.time - mode_start_time_) / duration, &b, &db);
   JointCommand& j = out_.joint;
@@ -485,7 +494,8 @@ void LocomotionController::BuildProblem(const RobotStateSample& s, bool new_requ
   const LimitSettings& l = settings_.limits;
   mc.vx = std::clamp(shaped_vx_ + velocity_integral_.x(), -l.vx_max, l.vx_max);
   mc.vy = std::clamp(shaped_vy_ + velocity_integral_.y(), -l.vy_max, l.vy_max);
-  mc.yaw_rate = std::clamp(shaped_yaw_rate_ + velocity_integral_.z(), -l.yaw_rate_max, l.yaw_rate_max);
+  mc.yaw_rate =
+      std::clamp(shaped_yaw_rate_ + velocity_integral_.z(), -l.yaw_rate_max, l.yaw_rate_max);
   mc.body_height = ground_z_ + shaped_height_ + p_BCom_.z();  // COM height of a level trunk
   mpc::GenerateReference(p.x0, mc, p.dt, n, &p.x_ref);
 
@@ -498,7 +508,8 @@ void LocomotionController::BuildProblem(const RobotStateSample& s, bool new_requ
   if (new_request) {
     request_.seq = ++request_seq_;
     request_.time = s.time;
-    for (int i = 0; i < kLegs; ++i) planned_stance_[i] = scheduler_.leg(i).mode == gait::LegMode::kStance;
+    for (int i = 0; i < kLegs; ++i)
+      planned_stance_[i] = scheduler_.leg(i).mode == gait::LegMode::kStance;
   }
 }
 

@@ -62,7 +62,6 @@ std::string_view ToString(ControllerMode mode);
 
 enum class MpcExecution : std::uint8_t { kSynchronous, kExternal };
 
-
 /// What the controller reports (ControllerStatus + parts of FootForces).
 struct ControllerStatus {
   ControllerMode mode = ControllerMode::kPassive;
@@ -71,43 +70,46 @@ struct ControllerStatus {
   std::array<gait::LegMode, 4> leg_mode{};       ///< Per leg FR, FL, RR, RL.
   std::array<double, 4> swing_progress{};        ///< [0, 1].
   // MPC
-  PlanStatus mpc_status = PlanStatus::kNone;     ///< Of the latest solve adopted or failed.
-  bool qp_ran = false;                           ///< That solve ran a QP (ForceSolveInfo).
+  PlanStatus mpc_status = PlanStatus::kNone;  ///< Of the latest solve adopted or failed.
+  bool qp_ran = false;                        ///< That solve ran a QP (ForceSolveInfo).
   qp::SolveStatus qp_status = qp::SolveStatus::kInvalidInput;  ///< The QP's own outcome.
-  double mpc_solve_time_s = 0.0;                 ///< Of the latest solve.
+  double mpc_solve_time_s = 0.0;                               ///< Of the latest solve.
   int mpc_iterations = 0;
   int horizon_steps = 0;
-  double plan_age_s = 0.0;                       ///< Now − start time of the plan in force.
-  double ground_z = 0.0;                         ///< Estimated ground height under the stance feet, m (world z).
-  bool using_fallback = false;                   ///< The balance fallback plan is in force.
-  std::int64_t mpc_solves = 0;                   ///< Solves done (sync) or results adopted (external).
-  std::int64_t mpc_failures = 0;                 ///< Unusable results (previous plan kept).
-  std::int64_t fallback_ticks = 0;               ///< Ticks on the balance fallback.
-  std::int64_t fallback_plans = 0;               ///< Balance fallback plans computed.
-  std::int64_t event_replans = 0;                ///< MPC runs brought forward by a touchdown / liftoff.
-  std::int64_t mpc_requests_dropped = 0;         ///< External: post refused (lock busy).
+  double plan_age_s = 0.0;          ///< Now − start time of the plan in force.
+  double ground_z = 0.0;            ///< Estimated ground height under the stance feet, m (world z).
+  bool using_fallback = false;      ///< The balance fallback plan is in force.
+  std::int64_t mpc_solves = 0;      ///< Solves done (sync) or results adopted (external).
+  std::int64_t mpc_failures = 0;    ///< Unusable results (previous plan kept).
+  std::int64_t fallback_ticks = 0;  ///< Ticks on the balance fallback.
+  std::int64_t fallback_plans = 0;  ///< Balance fallback plans computed.
+  std::int64_t event_replans = 0;   ///< MPC runs brought forward by a touchdown / liftoff.
+  std::int64_t mpc_requests_dropped = 0;  ///< External: post refused (lock busy).
   /// Leg ticks whose IK target was out of reach or beyond a joint limit (swing legs and
   /// the stand-up pose): the nearest pose was commanded instead.
   std::int64_t ik_failures = 0;
   // Commands
-  std::uint32_t clamp_flags = 0;                 ///< ClampFlag bits of the latest command.
-  std::int64_t clamped_commands = 0;             ///< Steps whose command was clamped.
+  std::uint32_t clamp_flags = 0;      ///< ClampFlag bits of the latest command.
+  std::int64_t clamped_commands = 0;  ///< Steps whose command was clamped.
   // Faults
-  StateFault last_fault = StateFault::kNone;  ///< The fault that caused the damping now; kNone otherwise.
+  StateFault last_fault =
+      StateFault::kNone;  ///< The fault that caused the damping now; kNone otherwise.
   std::array<std::int64_t, kNumStateFaults> fault_counts{};  ///< Indexed by StateFault.
-  std::int64_t ignored_samples = 0;              ///< Time not increasing.
+  std::int64_t ignored_samples = 0;                          ///< Time not increasing.
   // Contact events (from the gait scheduler)
   gait::ContactCounters contact_counters;
-  std::array<bool, 4> early_touchdown{};         ///< This tick.
-  std::array<bool, 4> late{};                    ///< Leg currently late.
+  std::array<bool, 4> early_touchdown{};  ///< This tick.
+  std::array<bool, 4> late{};             ///< Leg currently late.
 };
 
 /// Everything one Step() produces.
 struct ControllerOutput {
   JointCommand joint;
-  std::array<Eigen::Vector3d, 4> foot_force_W{};  ///< Applied reaction forces on the robot, N (0 in swing).
-  std::array<bool, 4> stance{};                   ///< Leg treated as stance this tick.
-  std::array<Eigen::Vector3d, 4> foothold_W{};    ///< Planned touchdown (swing) / current foot (stance).
+  std::array<Eigen::Vector3d, 4>
+      foot_force_W{};            ///< Applied reaction forces on the robot, N (0 in swing).
+  std::array<bool, 4> stance{};  ///< Leg treated as stance this tick.
+  std::array<Eigen::Vector3d, 4>
+      foothold_W{};  ///< Planned touchdown (swing) / current foot (stance).
   ControllerStatus status;
 };
 
@@ -223,7 +225,7 @@ class LocomotionController {
   std::uint64_t request_seq_ = 0;
   std::uint64_t taken_seq_ = 0;  // external: newest result taken
   bool plan_is_fallback_ = false;
-  double ground_z_ = 0.0;        // estimated ground height under the feet, m
+  double ground_z_ = 0.0;  // estimated ground height under the feet, m
   double next_mpc_time_ = 0.0;
   std::array<bool, 4> planned_stance_{};  // stance set the latest MPC request was built for
   ControllerStatus status_;

@@ -25,12 +25,22 @@ class ConvexMpcForceSolver final : public ForceSolver {
     info.qp_status = sol.info.qp_status;
     info.solve_time_s = sol.info.build_time_s + sol.info.solve_time_s;
     switch (st) {
-      case mpc::MpcStatus::kSolved: info.status = PlanStatus::kSolved; break;
-      case mpc::MpcStatus::kSolvedInaccurate: info.status = PlanStatus::kSolvedInaccurate; break;
-      case mpc::MpcStatus::kNonFiniteInput: info.status = PlanStatus::kNonFiniteInput; break;
-      case mpc::MpcStatus::kSolverFailed: info.status = PlanStatus::kFailed; break;
+      case mpc::MpcStatus::kSolved:
+        info.status = PlanStatus::kSolved;
+        break;
+      case mpc::MpcStatus::kSolvedInaccurate:
+        info.status = PlanStatus::kSolvedInaccurate;
+        break;
+      case mpc::MpcStatus::kNonFiniteInput:
+        info.status = PlanStatus::kNonFiniteInput;
+        break;
+      case mpc::MpcStatus::kSolverFailed:
+        info.status = PlanStatus::kFailed;
+        break;
       case mpc::MpcStatus::kInvalidProblem:
-      case mpc::MpcStatus::kNotSetUp: info.status = PlanStatus::kInvalidInput; break;
+      case mpc::MpcStatus::kNotSetUp:
+        info.status = PlanStatus::kInvalidInput;
+        break;
     }
     if (IsUsable(info.status)) {
       const int n = std::min<int>(problem.horizon_steps, static_cast<int>(forces->rows()));

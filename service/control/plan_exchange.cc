@@ -51,9 +51,9 @@ void PlanExchange::PostResult(const PlanResult& result) {
 
 bool PlanExchange::WaitForResult(std::uint64_t seq, double timeout_s) {
   std::unique_lock<std::mutex> lock(mutex_);
-  return result_cv_.wait_for(lock, std::chrono::duration<double>(timeout_s),
-                             [this, seq] { return result_.seq >= seq || shutdown_; }) &&
-         result_.seq >= seq;
+  return result_cv_.wait_for(lock, std::chrono::duration<double>(timeout_s), [this, seq] {
+    return result_.seq >= seq || shutdown_;
+  }) && result_.seq >= seq;
 }
 
 void PlanExchange::Shutdown() {

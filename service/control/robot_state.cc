@@ -5,8 +5,7 @@
 namespace quadmpc::control {
 
 void ToStateSample(const estimation::SensorSample& s, const estimation::StateEstimate& e,
-                   const std::array<double, 4>& foot_force, bool estimated,
-                   RobotStateSample* out) {
+                   const std::array<double, 4>& foot_force, bool estimated, RobotStateSample* out) {
   out->seq = s.seq;
   out->time = s.time;
   out->p_WB = e.p_WB;
@@ -26,14 +25,22 @@ void ToStateSample(const estimation::SensorSample& s, const estimation::StateEst
 
 std::string_view ToString(StateFault fault) {
   switch (fault) {
-    case StateFault::kNone: return "none";
-    case StateFault::kNonFinite: return "non_finite";
-    case StateFault::kBadQuaternion: return "bad_quaternion";
-    case StateFault::kJointOutOfRange: return "joint_out_of_range";
-    case StateFault::kJointSpeed: return "joint_speed";
-    case StateFault::kBaseSpeed: return "base_speed";
-    case StateFault::kTimeNotIncreasing: return "time_not_increasing";
-    case StateFault::kTilt: return "tilt";
+    case StateFault::kNone:
+      return "none";
+    case StateFault::kNonFinite:
+      return "non_finite";
+    case StateFault::kBadQuaternion:
+      return "bad_quaternion";
+    case StateFault::kJointOutOfRange:
+      return "joint_out_of_range";
+    case StateFault::kJointSpeed:
+      return "joint_speed";
+    case StateFault::kBaseSpeed:
+      return "base_speed";
+    case StateFault::kTimeNotIncreasing:
+      return "time_not_increasing";
+    case StateFault::kTilt:
+      return "tilt";
   }
   return "unknown";
 }
@@ -44,7 +51,8 @@ StateFault CheckState(const RobotStateSample& s, const StateCheckSettings& c,
       !s.v_WB_W.allFinite() || !s.w_WB_W.allFinite() || !s.q.allFinite() || !s.qd.allFinite()) {
     return StateFault::kNonFinite;
   }
-  if (std::abs(s.q_WB.norm() - 1.0) > c.quaternion_norm_tolerance) return StateFault::kBadQuaternion;
+  if (std::abs(s.q_WB.norm() - 1.0) > c.quaternion_norm_tolerance)
+    return StateFault::kBadQuaternion;
   for (int j = 0; j < model::kNumJoints; ++j) {
     if (s.q[j] < robot.lower_limits()[j] - c.joint_limit_margin ||
         s.q[j] > robot.upper_limits()[j] + c.joint_limit_margin) {

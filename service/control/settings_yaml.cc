@@ -209,9 +209,12 @@ std::map<std::string, Section> Schema(ControllerSettings* s) {
   schema["gait"] = gait;
   GainSettings& k = s->gains;
   schema["gains"] = {
-      {"swing_kp", Vector<3>(&k.swing_kp)},   {"swing_kd", Vector<3>(&k.swing_kd)},
-      {"stance_kd", Vector<3>(&k.stance_kd)}, {"stand_kp", Vector<3>(&k.stand_kp)},
-      {"stand_kd", Vector<3>(&k.stand_kd)},   {"damp_kd", Number(&k.damp_kd)},
+      {"swing_kp", Vector<3>(&k.swing_kp)},
+      {"swing_kd", Vector<3>(&k.swing_kd)},
+      {"stance_kd", Vector<3>(&k.stance_kd)},
+      {"stand_kp", Vector<3>(&k.stand_kp)},
+      {"stand_kd", Vector<3>(&k.stand_kd)},
+      {"damp_kd", Number(&k.damp_kd)},
       {"torque_limit", Number(&k.torque_limit)},
       {"touchdown_force_ramp", Number(&k.touchdown_force_ramp)},
       {"leg_gravity_compensation", Boolean(&k.leg_gravity_compensation)},
@@ -257,8 +260,9 @@ using Lines = std::map<std::string, int>;
 
 // "FILE:LINE: duplicate key ..." when `key` was seen in this map already (yaml-cpp
 // keeps both; the last would win).
-bool Duplicate(const YAML::Node& key_node, const std::string& shown, std::map<std::string, int>* seen,
-               const std::string& source, std::vector<std::string>* errors) {
+bool Duplicate(const YAML::Node& key_node, const std::string& shown,
+               std::map<std::string, int>* seen, const std::string& source,
+               std::vector<std::string>* errors) {
   const std::string key = key_node.as<std::string>();
   const int line = key_node.Mark().line + 1;
   const auto it = seen->find(key);
@@ -292,7 +296,8 @@ void ApplyMap(const YAML::Node& node, const std::string& prefix, const std::stri
           continue;
         }
       }
-      errors->push_back(Where(source, kv.first) + ": unknown key '" + section_name + "." + full + "'");
+      errors->push_back(Where(source, kv.first) + ": unknown key '" + section_name + "." + full +
+                        "'");
       continue;
     }
     std::string why;
@@ -316,9 +321,10 @@ std::string WithLine(const std::string& source, const std::string& message, cons
     if (key.find('.') == std::string::npos) continue;
     for (std::size_t p = message.find(key); p != std::string::npos; p = message.find(key, p + 1)) {
       const std::size_t end = p + key.size();
-      const bool whole = (p == 0 || message[p - 1] == ' ' || message[p - 1] == '(') &&
-                         (end == message.size() || !(std::isalnum(static_cast<unsigned char>(message[end])) ||
-                                                     message[end] == '_' || message[end] == '.'));
+      const bool whole =
+          (p == 0 || message[p - 1] == ' ' || message[p - 1] == '(') &&
+          (end == message.size() || !(std::isalnum(static_cast<unsigned char>(message[end])) ||
+                                      message[end] == '_' || message[end] == '.'));
       if (whole && p < best_position) {
         best_position = p;
         best = line;
@@ -343,7 +349,8 @@ std::vector<std::string> ParseControllerSettings(const std::string& yaml_text,
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    errors.push_back(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    errors.push_back(source + ":" + std::to_string(e.mark.line + 1) +
+                     ": YAML syntax error: " + e.msg);
     return errors;
   }
   ControllerSettings candidate = *settings;
@@ -367,7 +374,8 @@ std::vector<std::string> ParseControllerSettings(const std::string& yaml_text,
       }
       if (kv.second.IsNull()) continue;
       if (!kv.second.IsMap()) {
-        errors.push_back(Where(source, kv.second) + ": " + name + ": expected a map, got " + Text(kv.second));
+        errors.push_back(Where(source, kv.second) + ": " + name + ": expected a map, got " +
+                         Text(kv.second));
         continue;
       }
       ApplyMap(kv.second, "", name, it->second, source, &errors, &lines);
@@ -380,7 +388,8 @@ std::vector<std::string> ParseControllerSettings(const std::string& yaml_text,
   return errors;
 }
 
-std::vector<std::string> LoadControllerSettings(const std::string& path, ControllerSettings* settings,
+std::vector<std::string> LoadControllerSettings(const std::string& path,
+                                                ControllerSettings* settings,
                                                 const model::RobotDescription* robot) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {

@@ -27,7 +27,8 @@ std::vector<std::string> ParseControllerSettings(const std::string& yaml_text,
                                                  const model::RobotDescription* robot = nullptr);
 
 /// Reads and parses a file; a missing file or a directory is one message.
-std::vector<std::string> LoadControllerSettings(const std::string& path, ControllerSettings* settings,
+std::vector<std::string> LoadControllerSettings(const std::string& path,
+                                                ControllerSettings* settings,
                                                 const model::RobotDescription* robot = nullptr);
 
 /// As LoadControllerSettings from defaults; throws std::runtime_error listing every message.

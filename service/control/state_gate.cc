@@ -6,20 +6,34 @@ namespace quadmpc::control {
 
 std::string_view ToString(Rejection rejection) {
   switch (rejection) {
-    case Rejection::kNone: return "none";
-    case Rejection::kNonFinite: return "non_finite";
-    case Rejection::kBadQuaternion: return "bad_quaternion";
-    case Rejection::kJointOutOfRange: return "joint_out_of_range";
-    case Rejection::kJointSpeed: return "joint_speed";
-    case Rejection::kBaseSpeed: return "base_speed";
-    case Rejection::kPosition: return "position";
-    case Rejection::kTorque: return "torque";
-    case Rejection::kFootForce: return "foot_force";
-    case Rejection::kStuckSensor: return "stuck_sensor";
-    case Rejection::kImu: return "imu";
-    case Rejection::kTimeBackwards: return "time_backwards";
-    case Rejection::kTimeJump: return "time_jump";
-    case Rejection::kSeqJump: return "seq_jump";
+    case Rejection::kNone:
+      return "none";
+    case Rejection::kNonFinite:
+      return "non_finite";
+    case Rejection::kBadQuaternion:
+      return "bad_quaternion";
+    case Rejection::kJointOutOfRange:
+      return "joint_out_of_range";
+    case Rejection::kJointSpeed:
+      return "joint_speed";
+    case Rejection::kBaseSpeed:
+      return "base_speed";
+    case Rejection::kPosition:
+      return "position";
+    case Rejection::kTorque:
+      return "torque";
+    case Rejection::kFootForce:
+      return "foot_force";
+    case Rejection::kStuckSensor:
+      return "stuck_sensor";
+    case Rejection::kImu:
+      return "imu";
+    case Rejection::kTimeBackwards:
+      return "time_backwards";
+    case Rejection::kTimeJump:
+      return "time_jump";
+    case Rejection::kSeqJump:
+      return "seq_jump";
   }
   return "unknown";
 }
@@ -35,12 +49,18 @@ Rejection StateGate::Plausibility(const RobotStateSample& s) const {
                       s.imu_gyro.allFinite() && s.imu_accel.allFinite();
   if (!finite) return Rejection::kNonFinite;
   switch (CheckState(s, check_, robot_)) {
-    case StateFault::kNone: break;
-    case StateFault::kBadQuaternion: return Rejection::kBadQuaternion;
-    case StateFault::kJointOutOfRange: return Rejection::kJointOutOfRange;
-    case StateFault::kJointSpeed: return Rejection::kJointSpeed;
-    case StateFault::kBaseSpeed: return Rejection::kBaseSpeed;
-    default: return Rejection::kNonFinite;
+    case StateFault::kNone:
+      break;
+    case StateFault::kBadQuaternion:
+      return Rejection::kBadQuaternion;
+    case StateFault::kJointOutOfRange:
+      return Rejection::kJointOutOfRange;
+    case StateFault::kJointSpeed:
+      return Rejection::kJointSpeed;
+    case StateFault::kBaseSpeed:
+      return Rejection::kBaseSpeed;
+    default:
+      return Rejection::kNonFinite;
   }
   const StateGateSettings& g = settings_;
   if (std::abs(s.p_WB.x()) > g.max_horizontal_position ||
@@ -73,8 +93,8 @@ bool StateGate::ContinuesCandidate(const RobotStateSample& s) const {
 }
 
 bool StateGate::ImuStuck(const RobotStateSample& s) {
-  const bool same = s.imu_gyro == last_gyro_ && s.imu_accel == last_accel_ &&
-                    s.q_WB.coeffs() == last_q_.coeffs();
+  const bool same =
+      s.imu_gyro == last_gyro_ && s.imu_accel == last_accel_ && s.q_WB.coeffs() == last_q_.coeffs();
   imu_repeats_ = same ? imu_repeats_ + 1 : 0;
   last_gyro_ = s.imu_gyro;
   last_accel_ = s.imu_accel;

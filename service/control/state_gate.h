@@ -49,17 +49,17 @@ std::string_view ToString(Rejection rejection);
 /// Bounds of the gate beyond StateCheckSettings. Defaults for the A1 in the sim or on
 /// the ground; every one generous, to catch broken data, not to judge motion.
 struct StateGateSettings {
-  double max_time_jump = 0.5;         ///< s of sim time between accepted samples, > 0.
-  std::uint64_t max_seq_jump = 250;   ///< samples between accepted samples (0.5 s at 500 Hz), >= 1.
-  int max_held_samples = 25;          ///< rejections in a row answered with the last command, >= 1.
+  double max_time_jump = 0.5;        ///< s of sim time between accepted samples, > 0.
+  std::uint64_t max_seq_jump = 250;  ///< samples between accepted samples (0.5 s at 500 Hz), >= 1.
+  int max_held_samples = 25;         ///< rejections in a row answered with the last command, >= 1.
   double max_horizontal_position = 1e4;  ///< |x|, |y| of the trunk, m.
-  double min_height = -1.0;           ///< trunk z, m (below the ground plane: broken data).
-  double max_height = 5.0;            ///< trunk z, m.
-  double max_torque = 100.0;          ///< |τ| measured, N·m (the A1's motors: 33.5).
-  double min_foot_force = -50.0;      ///< N (sensors read a little below zero).
-  double max_foot_force = 2000.0;     ///< N (15 × the A1's weight).
-  double max_gyro = 40.0;             ///< |imu gyro|, |ω_body|, rad/s.
-  double max_accel = 300.0;           ///< |imu accel|, m/s² (30 g).
+  double min_height = -1.0;              ///< trunk z, m (below the ground plane: broken data).
+  double max_height = 5.0;               ///< trunk z, m.
+  double max_torque = 100.0;             ///< |τ| measured, N·m (the A1's motors: 33.5).
+  double min_foot_force = -50.0;         ///< N (sensors read a little below zero).
+  double max_foot_force = 2000.0;        ///< N (15 × the A1's weight).
+  double max_gyro = 40.0;                ///< |imu gyro|, |ω_body|, rad/s.
+  double max_accel = 300.0;              ///< |imu accel|, m/s² (30 g).
   /// The IMU (gyro, accel and orientation) bit-identical this many samples in a row is a
   /// stuck sensor; 0 = not checked (a simulator's perfect IMU can repeat itself at rest;
   /// a real one never does: it has noise).

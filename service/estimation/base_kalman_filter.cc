@@ -43,7 +43,8 @@ void BaseKalmanFilter::Reset(const Eigen::Vector3d& p, const Eigen::Matrix3d& R_
   P_.setZero();
   P_.diagonal().segment<3>(0).setConstant(Square(0.01));
   P_.diagonal().segment<3>(3).setConstant(Square(0.1));
-  if (estimate_accel_bias_) P_.diagonal().segment<3>(kBias).setConstant(Square(noise_.accel_bias_initial));
+  if (estimate_accel_bias_)
+    P_.diagonal().segment<3>(kBias).setConstant(Square(noise_.accel_bias_initial));
   for (int leg = 0; leg < 4; ++leg) Unanchor(leg, p + R_WB * legs.p_BF[leg]);
   slips_ = 0;
   innovation_ = Innovation{};
@@ -77,7 +78,8 @@ void BaseKalmanFilter::Predict(const Eigen::Vector3d& a_W, const Eigen::Matrix3d
   P_.diagonal().segment<3>(0).array() += Square(noise_.position);
   P_.diagonal().segment<3>(3).array() += Square(noise_.accel * dt);
   P_.diagonal().segment<12>(6).array() += Square(noise_.foot);
-  if (estimate_accel_bias_) P_.diagonal().segment<3>(kBias).array() += Square(noise_.accel_bias_walk) * dt;
+  if (estimate_accel_bias_)
+    P_.diagonal().segment<3>(kBias).array() += Square(noise_.accel_bias_walk) * dt;
 }
 
 const Innovation& BaseKalmanFilter::Update(const Eigen::Matrix3d& R_WB, const LegMeasurement& legs,

@@ -42,7 +42,8 @@ namespace quadmpc::estimation {
 struct LegMeasurement {
   std::array<Eigen::Vector3d, 4> p_BF{};  ///< Foot centre relative to the trunk, m.
   std::array<Eigen::Vector3d, 4> v_BF{};  ///< Its velocity relative to the trunk (ω×p + J q̇), m/s.
-  std::array<Eigen::Vector3d, 4> v_roll_W{};  ///< Centre velocity of a foot rolling on the ground, world, m/s.
+  std::array<Eigen::Vector3d, 4>
+      v_roll_W{};  ///< Centre velocity of a foot rolling on the ground, world, m/s.
   std::array<bool, 4> contact{false, false, false, false};
   /// Trust in each foot's kinematics, (0, 1]: the velocity and height measurements' std is
   /// divided by it (ContactPrior::trust).
@@ -57,7 +58,7 @@ struct Innovation {
   double position_rms = 0.0;  ///< m
   double velocity_rms = 0.0;  ///< m/s
   int feet_used = 0;
-  int slips = 0;              ///< Stance feet left out for slipping.
+  int slips = 0;  ///< Stance feet left out for slipping.
 };
 
 class BaseKalmanFilter {
@@ -78,7 +79,8 @@ class BaseKalmanFilter {
                double dt);
 
   /// Corrects with the legs (and zero velocity when `stationary`).
-  const Innovation& Update(const Eigen::Matrix3d& R_WB, const LegMeasurement& legs, bool stationary);
+  const Innovation& Update(const Eigen::Matrix3d& R_WB, const LegMeasurement& legs,
+                           bool stationary);
 
   Eigen::Vector3d position() const { return x_.segment<3>(0); }
   Eigen::Vector3d velocity() const { return x_.segment<3>(3); }

@@ -21,8 +21,8 @@ double ContactEstimator::Calibrate(int leg, double raw) const {
 }
 
 void ContactEstimator::Update(const std::array<double, 4>& raw,
-                              const std::array<double, 4>& calf_vertical,
-                              const ContactPrior& prior, double dt) {
+                              const std::array<double, 4>& calf_vertical, const ContactPrior& prior,
+                              double dt) {
   // At most ×2: a steeper calf would also multiply the offset's error (a foot mid-swing
   // read 8 N of nothing at ×4).
   constexpr double kMinProjection = 0.5;

@@ -30,13 +30,13 @@ bool ParseFilter(std::string_view text, Filter* out);
 /// Standard deviations of the linear Kalman filter (trunk position and velocity, four foot
 /// positions; the IMU's acceleration drives it, leg kinematics measure it).
 struct KalmanNoise {
-  double accel = 0.5;                 ///< Process: acceleration, m/s² (white, per step).
-  double position = 0.001;            ///< Process: trunk position, m per step.
-  double foot = 0.002;                ///< Process: a stance foot creeping, m per step.
-  double kinematics_position = 0.003; ///< Measurement: foot relative to trunk, m.
-  double kinematics_velocity = 0.08;  ///< Measurement: trunk velocity from a stance foot, m/s.
-  double foot_height = 0.005;         ///< Measurement: stance foot on the ground plane, m.
-  double zero_velocity = 0.02;        ///< Measurement while stationary with < 2 feet down, m/s.
+  double accel = 0.5;                  ///< Process: acceleration, m/s² (white, per step).
+  double position = 0.001;             ///< Process: trunk position, m per step.
+  double foot = 0.002;                 ///< Process: a stance foot creeping, m per step.
+  double kinematics_position = 0.003;  ///< Measurement: foot relative to trunk, m.
+  double kinematics_velocity = 0.08;   ///< Measurement: trunk velocity from a stance foot, m/s.
+  double foot_height = 0.005;          ///< Measurement: stance foot on the ground plane, m.
+  double zero_velocity = 0.02;         ///< Measurement while stationary with < 2 feet down, m/s.
   /// bias_kf only. Process: the accelerometer bias' random walk, m/s²/√s (the sim's 3e-3,
   /// EuRoC's ADIS16448: sim/README.md).
   double accel_bias_walk = 3e-3;
@@ -52,9 +52,9 @@ struct ContactSettings {
   /// Newtons per count, per foot, > 0. 0.2 = the inverse of the sim's nominal 5 counts/N
   /// (sim/README.md, "Sensor model"); a robot's own calibration goes here.
   std::array<double, 4> force_gain{0.2, 0.2, 0.2, 0.2};
-  double force_on_stance = 8.0;   ///< N: contact begins, for a leg the schedule has down.
-  double force_on_swing = 25.0;   ///< N: contact begins, for a leg the schedule has in the air.
-  double force_off = 4.0;         ///< N: contact ends (below both thresholds: hysteresis).
+  double force_on_stance = 8.0;  ///< N: contact begins, for a leg the schedule has down.
+  double force_on_swing = 25.0;  ///< N: contact begins, for a leg the schedule has in the air.
+  double force_off = 4.0;        ///< N: contact ends (below both thresholds: hysteresis).
   /// Time constant of the offset tracking in mid-swing, s; 0 = the offset stays fixed.
   double offset_tracking_time = 0.1;
   /// The sensor reads the ground force along the calf (the A1's foot sensor; the sim's

@@ -16,12 +16,12 @@ enum class Health : std::uint8_t {
 };
 
 struct EstimatorReport {
-  bool from_sensors = false;                        ///< The estimate comes from SensorState.
+  bool from_sensors = false;  ///< The estimate comes from SensorState.
   Health health = Health::kOff;
   std::array<bool, 4> contact{false, false, false, false};  ///< Believed foot contacts.
-  double innovation_position = 0.0;                 ///< m, RMS over stance legs.
-  double innovation_velocity = 0.0;                 ///< m/s, RMS over stance legs.
-  std::int64_t resets = 0;                          ///< Restarts (new session, divergence).
+  double innovation_position = 0.0;                         ///< m, RMS over stance legs.
+  double innovation_velocity = 0.0;                         ///< m/s, RMS over stance legs.
+  std::int64_t resets = 0;                                  ///< Restarts (new session, divergence).
 };
 
 }  // namespace quadmpc::estimation

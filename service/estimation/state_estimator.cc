@@ -25,9 +25,7 @@ std::string_view ToString(Source source) {
   return source == Source::kSensors ? "sensors" : "ground_truth";
 }
 
-std::string_view ToString(Filter filter) {
-  return filter == Filter::kKalman ? "kf" : "bias_kf";
-}
+std::string_view ToString(Filter filter) { return filter == Filter::kKalman ? "kf" : "bias_kf"; }
 
 bool ParseFilter(std::string_view text, Filter* out) {
   if (text == "kf") {

@@ -74,7 +74,8 @@ class StateEstimator {
   void Kinematics(const SensorSample& s, const Eigen::Matrix3d& R_WB);
   void Start(const SensorSample& s, const Eigen::Matrix3d& R_WB);
   /// The estimate handed out: the filter's, carried sensor_delay ahead.
-  void Extrapolate(const SensorSample& s, const Eigen::Quaterniond& q_WB, const Eigen::Vector3d& a_W);
+  void Extrapolate(const SensorSample& s, const Eigen::Quaterniond& q_WB,
+                   const Eigen::Vector3d& a_W);
   void UpdateHealth(double time, double dt, const Innovation& innovation);
 
   const model::RobotDescription& robot_;

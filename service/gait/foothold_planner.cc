@@ -17,27 +17,26 @@ Eigen::Vector3d FootholdPlanner::Plan(int leg, double time_to_touchdown, double 
   const Eigen::Vector2d r = settings_.nominal_foot_B[leg].head<2>();
   const double w = in.yaw_rate_cmd;
 
-  const Eigen::Vector2d p_hip =
-      in.p_WB.head<2>() + in.v_cmd_W * dt + RotZ(in.yaw + w * dt, r);
+  const Eigen::Vector2d p_hip = in.p_WB.head<2>() + in.v_cmd_W * dt + RotZ(in.yaw + w * dt, r);
   const Eigen::Vector2d r_now = RotZ(in.yaw, r);
   const Eigen::Vector2d v_hip = in.v_cmd_W + w * Eigen::Vector2d(-r_now.y(), r_now.x());
   const double h = std::max(in.height, 0.0);
   const double g = settings_.gravity;
   const Eigen::Vector2d v = in.v_WB_W.head<2>();
 
-  Eigen::Vector2d offset = settings_.raibert_gain * 0.5 * stance_duration * v_hip +
-                           settings_.capture_point_gain * std::sqrt(h / g) * (v - in.v_cmd_W) +
-                           settings_.centripetal_gain * (h / g) * w * Eigen::Vector2d(v.y(), -v.x());
+  Eigen::Vector2d offset =
+      settings_.raibert_gain * 0.5 * stance_duration * v_hip +
+      settings_.capture_point_gain * std::sqrt(h / g) * (v - in.v_cmd_W) +
+      settings_.centripetal_gain * (h / g) * w * Eigen::Vector2d(v.y(), -v.x());
   const double n = offset.norm();
   if (n > settings_.max_offset) offset *= settings_.max_offset / n;
   if (!offset.allFinite()) offset.setZero();
   return {p_hip.x() + offset.x(), p_hip.y() + offset.y(), in.ground_z};
 }
 
-void FootholdPlanner::PredictFootholds(
-    const HorizonSchedule& schedule, const std::array<Eigen::Vector3d, kNumLegs>& current_foot_W,
-    const FootholdInput& in,
-    FootholdMatrix* out) const {
+void FootholdPlanner::PredictFootholds(const HorizonSchedule& schedule,
+                                       const std::array<Eigen::Vector3d, kNumLegs>& current_foot_W,
+                                       const FootholdInput& in, FootholdMatrix* out) const {
   const int steps = std::min<int>(schedule.steps, static_cast<int>(out->rows()));
   for (int i = 0; i < kNumLegs; ++i) {
     // Footholds of the predicted touchdowns, computed once each.
@@ -58,7 +57,10 @@ void FootholdPlanner::PredictFootholds(
         // Swing: the foothold it is heading for (the next touchdown after step k).
         int next = 0;
         for (int kk = k + 1; kk < steps; ++kk) {
-          if (schedule.stance_index(kk, i) > 0) { next = schedule.stance_index(kk, i); break; }
+          if (schedule.stance_index(kk, i) > 0) {
+            next = schedule.stance_index(kk, i);
+            break;
+          }
         }
         p = next > 0 ? planned[std::min(next, n) - 1] : current_foot_W[i];
       }

@@ -43,13 +43,13 @@ struct FootholdSettings {
 
 /// What the planner needs to know about the body and the command.
 struct FootholdInput {
-  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();    ///< Body position, world, m.
-  double yaw = 0.0;                                  ///< Body yaw ψ, rad.
-  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();  ///< Measured velocity v, world, m/s.
-  Eigen::Vector2d v_cmd_W = Eigen::Vector2d::Zero(); ///< Commanded velocity, world xy, m/s.
-  double yaw_rate_cmd = 0.0;                         ///< ψ̇_cmd, rad/s.
-  double height = 0.28;                              ///< Body height h above ground, m.
-  double ground_z = 0.0;                             ///< Ground height under the feet, m.
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();     ///< Body position, world, m.
+  double yaw = 0.0;                                   ///< Body yaw ψ, rad.
+  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();   ///< Measured velocity v, world, m/s.
+  Eigen::Vector2d v_cmd_W = Eigen::Vector2d::Zero();  ///< Commanded velocity, world xy, m/s.
+  double yaw_rate_cmd = 0.0;                          ///< ψ̇_cmd, rad/s.
+  double height = 0.28;                               ///< Body height h above ground, m.
+  double ground_z = 0.0;                              ///< Ground height under the feet, m.
 };
 
 class FootholdPlanner {
@@ -67,8 +67,7 @@ class FootholdPlanner {
   /// gives them no force). `out` must have >= schedule.steps rows.
   void PredictFootholds(const HorizonSchedule& schedule,
                         const std::array<Eigen::Vector3d, kNumLegs>& current_foot_W,
-                        const FootholdInput& in,
-                        FootholdMatrix* out) const;
+                        const FootholdInput& in, FootholdMatrix* out) const;
 
   const FootholdSettings& settings() const { return settings_; }
 

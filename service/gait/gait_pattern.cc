@@ -6,13 +6,20 @@ namespace quadmpc::gait {
 
 std::string_view ToString(GaitType type) {
   switch (type) {
-    case GaitType::kStand: return "stand";
-    case GaitType::kTrot: return "trot";
-    case GaitType::kWalk: return "walk";
-    case GaitType::kPace: return "pace";
-    case GaitType::kBound: return "bound";
-    case GaitType::kPronk: return "pronk";
-    case GaitType::kGallop: return "gallop";
+    case GaitType::kStand:
+      return "stand";
+    case GaitType::kTrot:
+      return "trot";
+    case GaitType::kWalk:
+      return "walk";
+    case GaitType::kPace:
+      return "pace";
+    case GaitType::kBound:
+      return "bound";
+    case GaitType::kPronk:
+      return "pronk";
+    case GaitType::kGallop:
+      return "gallop";
   }
   return "unknown";
 }
@@ -33,13 +40,34 @@ GaitPattern MakeGaitPattern(GaitType type, double period) {
   p.type = type;
   p.period = period;
   switch (type) {
-    case GaitType::kStand: p.duty = 1.0; p.offset = {0.0, 0.0, 0.0, 0.0}; break;
-    case GaitType::kTrot: p.duty = 0.5; p.offset = {0.0, 0.5, 0.5, 0.0}; break;
-    case GaitType::kWalk: p.duty = 0.75; p.offset = {0.25, 0.75, 0.5, 0.0}; break;
-    case GaitType::kPace: p.duty = 0.5; p.offset = {0.0, 0.5, 0.0, 0.5}; break;
-    case GaitType::kBound: p.duty = 0.5; p.offset = {0.0, 0.0, 0.5, 0.5}; break;
-    case GaitType::kPronk: p.duty = 0.5; p.offset = {0.0, 0.0, 0.0, 0.0}; break;
-    case GaitType::kGallop: p.duty = 0.4; p.offset = {0.4, 0.5, 0.0, 0.9}; break;
+    case GaitType::kStand:
+      p.duty = 1.0;
+      p.offset = {0.0, 0.0, 0.0, 0.0};
+      break;
+    case GaitType::kTrot:
+      p.duty = 0.5;
+      p.offset = {0.0, 0.5, 0.5, 0.0};
+      break;
+    case GaitType::kWalk:
+      p.duty = 0.75;
+      p.offset = {0.25, 0.75, 0.5, 0.0};
+      break;
+    case GaitType::kPace:
+      p.duty = 0.5;
+      p.offset = {0.0, 0.5, 0.0, 0.5};
+      break;
+    case GaitType::kBound:
+      p.duty = 0.5;
+      p.offset = {0.0, 0.0, 0.5, 0.5};
+      break;
+    case GaitType::kPronk:
+      p.duty = 0.5;
+      p.offset = {0.0, 0.0, 0.0, 0.0};
+      break;
+    case GaitType::kGallop:
+      p.duty = 0.4;
+      p.offset = {0.4, 0.5, 0.0, 0.9};
+      break;
   }
   return p;
 }

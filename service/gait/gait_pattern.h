@@ -38,8 +38,8 @@ bool ParseGaitType(std::string_view name, GaitType* type);
 /// One gait cycle's timing.
 struct GaitPattern {
   GaitType type = GaitType::kStand;
-  double period = 0.5;                            ///< Cycle duration T, s, > 0.
-  double duty = 1.0;                              ///< Stance fraction d, in (0, 1].
+  double period = 0.5;                              ///< Cycle duration T, s, > 0.
+  double duty = 1.0;                                ///< Stance fraction d, in (0, 1].
   std::array<double, kNumLegs> offset{0, 0, 0, 0};  ///< Phase offset o_i per leg, [0, 1).
 
   double stance_duration() const { return duty * period; }

@@ -11,9 +11,12 @@ constexpr double kTimeEpsilon = 1e-7;
 
 std::string_view ToString(LegMode mode) {
   switch (mode) {
-    case LegMode::kStance: return "stance";
-    case LegMode::kSwing: return "swing";
-    case LegMode::kLate: return "late";
+    case LegMode::kStance:
+      return "stance";
+    case LegMode::kSwing:
+      return "swing";
+    case LegMode::kLate:
+      return "late";
   }
   return "unknown";
 }
@@ -179,7 +182,8 @@ void GaitScheduler::PredictHorizon(double dt, int steps, HorizonSchedule* out) c
   for (int i = 0; i < kNumLegs; ++i) {
     out->current_stance_remaining[i] = state_.legs[i].mode == LegMode::kStance ? steps * dt : 0.0;
   }
-  const int substeps = std::max(1, static_cast<int>(std::ceil(dt / settings_.prediction_substep - 1e-9)));
+  const int substeps =
+      std::max(1, static_cast<int>(std::ceil(dt / settings_.prediction_substep - 1e-9)));
   State s = state_;
   for (int k = 0; k < steps; ++k) {
     for (int i = 0; i < kNumLegs; ++i) {

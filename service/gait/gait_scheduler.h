@@ -71,14 +71,14 @@ std::string_view ToString(LegMode mode);
 /// One leg's timing. Times are absolute (the clock passed to Update()), s.
 struct LegState {
   LegMode mode = LegMode::kStance;
-  double liftoff_time = 0.0;    ///< Start of the current/last swing.
-  double touchdown_time = 0.0;  ///< Planned end of the current/last swing.
+  double liftoff_time = 0.0;       ///< Start of the current/last swing.
+  double touchdown_time = 0.0;     ///< Planned end of the current/last swing.
   double stance_start_time = 0.0;  ///< When the current/last stance began.
-  bool early_touchdown = false;  ///< This Update() ended the swing on early contact.
-  bool late_touchdown = false;   ///< This Update() ended a late swing (contact or timeout).
-  bool lifted_off = false;       ///< This Update() started a swing.
-  bool late_counted = false;     ///< This swing was counted late.
-  bool touched_down = false;     ///< This Update() started a stance (any reason).
+  bool early_touchdown = false;    ///< This Update() ended the swing on early contact.
+  bool late_touchdown = false;     ///< This Update() ended a late swing (contact or timeout).
+  bool lifted_off = false;         ///< This Update() started a swing.
+  bool late_counted = false;       ///< This swing was counted late.
+  bool touched_down = false;       ///< This Update() started a stance (any reason).
 
   bool in_air() const { return mode != LegMode::kStance; }
   double swing_duration() const { return touchdown_time - liftoff_time; }
@@ -86,8 +86,8 @@ struct LegState {
 
 /// Counters since construction / Reset().
 struct ContactCounters {
-  std::array<std::int64_t, kNumLegs> early{0, 0, 0, 0};    ///< Early touchdowns.
-  std::array<std::int64_t, kNumLegs> late{0, 0, 0, 0};     ///< Swings that became late.
+  std::array<std::int64_t, kNumLegs> early{0, 0, 0, 0};         ///< Early touchdowns.
+  std::array<std::int64_t, kNumLegs> late{0, 0, 0, 0};          ///< Swings that became late.
   std::array<std::int64_t, kNumLegs> late_timeout{0, 0, 0, 0};  ///< Late legs forced to stance.
 };
 

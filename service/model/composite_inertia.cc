@@ -37,7 +37,8 @@ CompositeInertia CompositeRigidBody(const RobotDescription& desc, const JointVec
   for (int i = 0; i < kNumBodies; ++i) {
     const Eigen::Vector3d d = com[i] - out.p_BCom;
     out.I_Com_B += inertia[i];
-    out.I_Com_B.noalias() += mass[i] * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+    out.I_Com_B.noalias() +=
+        mass[i] * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
   }
   return out;
 }

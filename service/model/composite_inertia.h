@@ -19,9 +19,9 @@ namespace quadmpc::model {
 
 /// The robot as one rigid body, in the trunk frame B.
 struct CompositeInertia {
-  double mass = 0.0;                                   ///< total mass, kg
-  Eigen::Vector3d p_BCom = Eigen::Vector3d::Zero();    ///< whole-robot COM in B, m
-  Eigen::Matrix3d I_Com_B = Eigen::Matrix3d::Zero();   ///< inertia about that COM, axes of B, kg m^2
+  double mass = 0.0;                                  ///< total mass, kg
+  Eigen::Vector3d p_BCom = Eigen::Vector3d::Zero();   ///< whole-robot COM in B, m
+  Eigen::Matrix3d I_Com_B = Eigen::Matrix3d::Zero();  ///< inertia about that COM, axes of B, kg m^2
 };
 
 /// Composite mass, COM and inertia at joint angles q (12, index 3*leg + role, rad).

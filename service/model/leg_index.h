@@ -30,8 +30,7 @@ inline constexpr int kThigh = 1;  ///< hip flexion, axis y
 inline constexpr int kCalf = 2;   ///< knee, axis y
 
 inline constexpr std::array<const char*, kNumLegs> kLegNames = {"FR", "FL", "RR", "RL"};
-inline constexpr std::array<const char*, kJointsPerLeg> kJointRoleNames = {"hip", "thigh",
-                                                                           "calf"};
+inline constexpr std::array<const char*, kJointsPerLeg> kJointRoleNames = {"hip", "thigh", "calf"};
 /// URDF joint names in joint-index order (index = 3 * leg + role).
 inline constexpr std::array<const char*, kNumJoints> kJointNames = {
     "FR_hip_joint", "FR_thigh_joint", "FR_calf_joint",  //

@@ -64,9 +64,9 @@ void FootPositionAndJacobianInBody(const RobotDescription& desc, int leg,
   const double c1 = std::cos(theta(1)), s1 = std::sin(theta(1));
   const double c2 = std::cos(theta(2)), s2 = std::sin(theta(2));
   const Eigen::Vector3d f_T = RotY(c2, s2, d.p_CF);  // foot from the calf joint, thigh axes
-  const Eigen::Vector3d u = d.p_TC + f_T;           // foot from the thigh joint, thigh axes
-  const Eigen::Vector3d u_H = RotY(c1, s1, u);      // same, hip axes
-  const Eigen::Vector3d v = d.p_HT + u_H;           // foot from the hip joint, hip axes
+  const Eigen::Vector3d u = d.p_TC + f_T;            // foot from the thigh joint, thigh axes
+  const Eigen::Vector3d u_H = RotY(c1, s1, u);       // same, hip axes
+  const Eigen::Vector3d v = d.p_HT + u_H;            // foot from the hip joint, hip axes
   if (p_BF != nullptr) *p_BF = d.p_BH + RotX(c0, s0, v);
   if (J_B != nullptr) {
     J_B->col(0) = d.axis_sign(0) * RotX(c0, s0, CrossX(v));
@@ -99,17 +99,20 @@ FootPositions FootPositionsInBody(const RobotDescription& desc, const JointVecto
 
 const char* ToString(IkStatus status) {
   switch (status) {
-    case IkStatus::kOk: return "ok";
-    case IkStatus::kOutOfReach: return "out of reach";
-    case IkStatus::kJointLimit: return "joint limit";
-    case IkStatus::kNonFiniteInput: return "non-finite input";
+    case IkStatus::kOk:
+      return "ok";
+    case IkStatus::kOutOfReach:
+      return "out of reach";
+    case IkStatus::kJointLimit:
+      return "joint limit";
+    case IkStatus::kNonFiniteInput:
+      return "non-finite input";
   }
   return "unknown";
 }
 
-IkStatus InverseKinematics(const RobotDescription& desc, int leg,
-                           const Eigen::Vector3d& p_target_B, const LegJointVector& q_seed,
-                           LegJointVector* q_out) {
+IkStatus InverseKinematics(const RobotDescription& desc, int leg, const Eigen::Vector3d& p_target_B,
+                           const LegJointVector& q_seed, LegJointVector* q_out) {
   const LegDescription& d = desc.leg(leg);
   Eigen::Vector3d lo, hi;
   for (int role = 0; role < kJointsPerLeg; ++role) {
@@ -122,8 +125,8 @@ IkStatus InverseKinematics(const RobotDescription& desc, int leg,
       double fallback = std::isfinite(lo(role)) && std::isfinite(hi(role))
                             ? 0.5 * (lo(role) + hi(role))
                             : Clamp(0.0, lo(role), hi(role));
-      (*q_out)(role) = std::isfinite(q_seed(role)) ? Clamp(q_seed(role), lo(role), hi(role))
-                                                   : fallback;
+      (*q_out)(role) =
+          std::isfinite(q_seed(role)) ? Clamp(q_seed(role), lo(role), hi(role)) : fallback;
     }
     return IkStatus::kNonFiniteInput;
   }
@@ -173,8 +176,8 @@ IkStatus InverseKinematics(const RobotDescription& desc, int leg,
     for (int knee_branch = 0; knee_branch < 2; ++knee_branch) {
       const double phi = knee_branch == 0 ? phi_abs : -phi_abs;
       const double theta2 = alpha2 - alpha1 - phi;
-      const double theta1 = alpha1 + std::atan2(L2 * std::sin(phi), L1 + L2 * std::cos(phi)) -
-                            std::atan2(wz, wx);
+      const double theta1 =
+          alpha1 + std::atan2(L2 * std::sin(phi), L1 + L2 * std::cos(phi)) - std::atan2(wz, wx);
       const Eigen::Vector3d theta(theta0, theta1, theta2);
       LegJointVector q;
       double violation = 0.0;
@@ -242,8 +245,7 @@ IkStatus InverseKinematics(const RobotDescription& desc, int leg,
   return out_of_reach ? IkStatus::kOutOfReach : IkStatus::kJointLimit;
 }
 
-LegChainPoses EvaluateLegChain(const RobotDescription& desc, int leg,
-                               const LegJointVector& q_leg) {
+LegChainPoses EvaluateLegChain(const RobotDescription& desc, int leg, const LegJointVector& q_leg) {
   const LegDescription& d = desc.leg(leg);
   LegChainPoses out;
   Eigen::Matrix3d R_BP = Eigen::Matrix3d::Identity();

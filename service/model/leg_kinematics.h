@@ -39,17 +39,17 @@ void FootPositionAndJacobianInBody(const RobotDescription& desc, int leg,
 
 /// Outcome of InverseKinematics.
 enum class IkStatus {
-  kOk,               ///< exact solution within the joint limits
-  kOutOfReach,       ///< target not reachable by the chain: q_out points the leg at it
-                     ///< (hip solved or clamped, knee stretched/folded as far as the limits
-                     ///< allow, thigh aimed along the ray to the target), within the limits;
-                     ///< for targets in the leg's sagittal plane that is the nearest
-                     ///< reachable foot position (tested against a grid search)
-  kJointLimit,       ///< reachable, but every exact solution violates a joint limit: q_out
-                     ///< is the same projection (hip clamped, knee clamped, thigh re-aimed),
-                     ///< within the limits
-  kNonFiniteInput,   ///< target or seed not finite: q_out = seed clamped to the limits
-                     ///< (or the middle of the range where the seed is not finite)
+  kOk,              ///< exact solution within the joint limits
+  kOutOfReach,      ///< target not reachable by the chain: q_out points the leg at it
+                    ///< (hip solved or clamped, knee stretched/folded as far as the limits
+                    ///< allow, thigh aimed along the ray to the target), within the limits;
+                    ///< for targets in the leg's sagittal plane that is the nearest
+                    ///< reachable foot position (tested against a grid search)
+  kJointLimit,      ///< reachable, but every exact solution violates a joint limit: q_out
+                    ///< is the same projection (hip clamped, knee clamped, thigh re-aimed),
+                    ///< within the limits
+  kNonFiniteInput,  ///< target or seed not finite: q_out = seed clamped to the limits
+                    ///< (or the middle of the range where the seed is not finite)
 };
 const char* ToString(IkStatus status);
 
@@ -73,8 +73,7 @@ struct LegChainPoses {
 
 /// Reference evaluation of a leg from the URDF joint frames (JointDescription), valid
 /// for any joint axes and frame rotations. Slower than the analytic functions.
-LegChainPoses EvaluateLegChain(const RobotDescription& desc, int leg,
-                               const LegJointVector& q_leg);
+LegChainPoses EvaluateLegChain(const RobotDescription& desc, int leg, const LegJointVector& q_leg);
 
 /// Joint torques (hip, thigh, calf), N·m, that hold one leg's bodies (hip, thigh, calf
 /// with foot) still against gravity with the trunk held: tau = dV/dq with

@@ -41,14 +41,14 @@
 namespace quadmpc::model {
 
 /// Joint-space vectors.
-using LegJointVector = Eigen::Vector3d;                  ///< (hip, thigh, calf) of one leg
+using LegJointVector = Eigen::Vector3d;                    ///< (hip, thigh, calf) of one leg
 using JointVector = Eigen::Matrix<double, kNumJoints, 1>;  ///< 12 joints, index 3*leg+role
 
 /// Mass properties of one rigid body, expressed in its own frame L.
 struct BodyInertia {
-  double mass = 0.0;                                    ///< kg
-  Eigen::Vector3d p_LCom = Eigen::Vector3d::Zero();     ///< COM in L, m
-  Eigen::Matrix3d I_Com_L = Eigen::Matrix3d::Zero();    ///< inertia about the COM, axes of L, kg m^2
+  double mass = 0.0;                                  ///< kg
+  Eigen::Vector3d p_LCom = Eigen::Vector3d::Zero();   ///< COM in L, m
+  Eigen::Matrix3d I_Com_L = Eigen::Matrix3d::Zero();  ///< inertia about the COM, axes of L, kg m^2
 };
 
 /// Limits and dynamics of one joint, from the URDF's <limit> and <dynamics>.
@@ -64,11 +64,12 @@ struct JointLimits {
 /// One revolute joint of a leg chain, in the general form used by the reference chain
 /// evaluation: X_PC(q) = [R_PJ, p_PJ] * Rot(axis_J, q), P the parent body's frame.
 struct JointDescription {
-  std::string name;                                  ///< URDF name, e.g. "FR_thigh_joint"
-  std::string child_link;                            ///< URDF child link (this body's frame)
-  Eigen::Matrix3d R_PJ = Eigen::Matrix3d::Identity();  ///< joint frame orientation in the parent body
-  Eigen::Vector3d p_PJ = Eigen::Vector3d::Zero();      ///< joint frame origin in the parent body, m
-  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitX();   ///< unit rotation axis in the joint frame
+  std::string name;        ///< URDF name, e.g. "FR_thigh_joint"
+  std::string child_link;  ///< URDF child link (this body's frame)
+  Eigen::Matrix3d R_PJ =
+      Eigen::Matrix3d::Identity();                 ///< joint frame orientation in the parent body
+  Eigen::Vector3d p_PJ = Eigen::Vector3d::Zero();  ///< joint frame origin in the parent body, m
+  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitX();  ///< unit rotation axis in the joint frame
   JointLimits limits;
 };
 
@@ -125,9 +126,9 @@ class RobotDescription {
   }
 
   /// Per-joint limits in joint-index order.
-  const JointVector& lower_limits() const { return lower_; }      ///< rad
-  const JointVector& upper_limits() const { return upper_; }      ///< rad
-  const JointVector& effort_limits() const { return effort_; }    ///< N m
+  const JointVector& lower_limits() const { return lower_; }        ///< rad
+  const JointVector& upper_limits() const { return upper_; }        ///< rad
+  const JointVector& effort_limits() const { return effort_; }      ///< N m
   const JointVector& velocity_limits() const { return velocity_; }  ///< rad/s
 
   /// Names of non-leg joints that are not FIXED but were locked at q = 0 (usually empty).

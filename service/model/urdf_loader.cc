@@ -28,17 +28,14 @@ struct Transform {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
 };
 
-Transform operator*(const Transform& a, const Transform& b) {
-  return {a.R * b.R, a.p + a.R * b.p};
-}
+Transform operator*(const Transform& a, const Transform& b) { return {a.R * b.R, a.p + a.R * b.p}; }
 
 Transform Inverse(const Transform& a) { return {a.R.transpose(), -(a.R.transpose() * a.p)}; }
 
 Transform FromUrdf(const urdf::Pose& pose) {
   Transform x;
   // urdf::Rotation stores x, y, z, w; Eigen's constructor takes (w, x, y, z).
-  x.R = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                           pose.rotation.z)
+  x.R = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
             .normalized()
             .toRotationMatrix();
   x.p = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
@@ -59,13 +56,20 @@ std::string Vec(const Eigen::Vector3d& v) {
 
 const char* JointTypeName(int type) {
   switch (type) {
-    case urdf::Joint::REVOLUTE: return "revolute";
-    case urdf::Joint::CONTINUOUS: return "continuous";
-    case urdf::Joint::PRISMATIC: return "prismatic";
-    case urdf::Joint::FLOATING: return "floating";
-    case urdf::Joint::PLANAR: return "planar";
-    case urdf::Joint::FIXED: return "fixed";
-    default: return "unknown";
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    default:
+      return "unknown";
   }
 }
 
@@ -77,8 +81,7 @@ class LogCapture : public console_bridge::OutputHandler {
   LogCapture(const LogCapture&) = delete;
   LogCapture& operator=(const LogCapture&) = delete;
 
-  void log(const std::string& text, console_bridge::LogLevel level, const char*,
-           int) override {
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
       if (!text_.empty()) text_ += "; ";
       text_ += text;
@@ -104,13 +107,15 @@ class LogCapture : public console_bridge::OutputHandler {
 // definite with principal moments obeying the triangle inequality (a physical body:
 // each moment at most the sum of the other two); m = 0: I = 0. Returns "" or why not.
 std::string CheckInertial(double mass, const Eigen::Matrix3d& I) {
-  if (!std::isfinite(mass) || mass < 0.0) return "has mass " + Num(mass) + " (must be finite and >= 0)";
+  if (!std::isfinite(mass) || mass < 0.0)
+    return "has mass " + Num(mass) + " (must be finite and >= 0)";
   std::ostringstream tensor;
   tensor << "(ixx " << I(0, 0) << ", iyy " << I(1, 1) << ", izz " << I(2, 2) << ", ixy " << I(0, 1)
          << ", ixz " << I(0, 2) << ", iyz " << I(1, 2) << ")";
   if (!I.allFinite()) return "has a non-finite inertia " + tensor.str();
   if (mass == 0.0) {
-    if (!I.isZero(0.0)) return "has mass 0 but inertia " + tensor.str() + " (a massless link has none)";
+    if (!I.isZero(0.0))
+      return "has mass 0 but inertia " + tensor.str() + " (a massless link has none)";
     return "";
   }
   const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
@@ -169,8 +174,7 @@ class UrdfLoader {
   std::vector<std::string> locked_joints_;
 };
 
-std::vector<ClusterLink> UrdfLoader::Cluster(const urdf::LinkConstSharedPtr& root,
-                                             int cluster_id) {
+std::vector<ClusterLink> UrdfLoader::Cluster(const urdf::LinkConstSharedPtr& root, int cluster_id) {
   std::vector<ClusterLink> out;
   std::vector<ClusterLink> stack{{root, Transform{}}};
   std::set<std::string> seen{root->name};
@@ -184,7 +188,8 @@ std::vector<ClusterLink> UrdfLoader::Cluster(const urdf::LinkConstSharedPtr& roo
       if (IsLegJoint(joint->name)) continue;
       if (seen.count(joint->child_link_name)) continue;
       urdf::LinkConstSharedPtr child = model_.getLink(joint->child_link_name);
-      if (!child) Fail("link '" + joint->child_link_name + "' of joint '" + joint->name + "' not found");
+      if (!child)
+        Fail("link '" + joint->child_link_name + "' of joint '" + joint->name + "' not found");
       if (joint->type != urdf::Joint::FIXED) locked_joints_.push_back(joint->name);
       seen.insert(child->name);
       stack.push_back({child, current.X_BL * FromUrdf(joint->parent_to_joint_origin_transform)});
@@ -193,7 +198,8 @@ std::vector<ClusterLink> UrdfLoader::Cluster(const urdf::LinkConstSharedPtr& roo
     const auto& joint = current.link->parent_joint;
     if (joint && !IsLegJoint(joint->name) && !seen.count(joint->parent_link_name)) {
       urdf::LinkConstSharedPtr parent = model_.getLink(joint->parent_link_name);
-      if (!parent) Fail("link '" + joint->parent_link_name + "' of joint '" + joint->name + "' not found");
+      if (!parent)
+        Fail("link '" + joint->parent_link_name + "' of joint '" + joint->name + "' not found");
       if (joint->type != urdf::Joint::FIXED) locked_joints_.push_back(joint->name);
       seen.insert(parent->name);
       stack.push_back(
@@ -230,8 +236,8 @@ BodyInertia UrdfLoader::Lump(const std::vector<ClusterLink>& cluster) const {
   if (body.mass > 0.0) body.p_LCom = first_moment / body.mass;
   for (const Part& part : parts) {
     const Eigen::Vector3d d = part.c - body.p_LCom;
-    body.I_Com_L += part.I + part.m * (d.squaredNorm() * Eigen::Matrix3d::Identity() -
-                                       d * d.transpose());
+    body.I_Com_L +=
+        part.I + part.m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
   }
   return body;
 }
@@ -256,8 +262,8 @@ JointLimits UrdfLoader::ReadLimits(const urdf::Joint& joint) const {
     limits.upper = joint.limits->upper;
     if (!std::isfinite(limits.lower) || !std::isfinite(limits.upper) ||
         !(limits.lower < limits.upper)) {
-      Fail(where + " has limit lower " + Num(limits.lower) + " >= upper " +
-           Num(limits.upper) + " (need lower < upper)");
+      Fail(where + " has limit lower " + Num(limits.lower) + " >= upper " + Num(limits.upper) +
+           " (need lower < upper)");
     }
   }
   limits.effort = joint.limits->effort;
@@ -321,7 +327,8 @@ RobotDescription UrdfLoader::Load() {
       }
       const ClusterLink* parent_link = FindIn(*parent_cluster, joint.parent_link_name);
       urdf::LinkConstSharedPtr child = model_.getLink(joint.child_link_name);
-      if (!child) Fail("link '" + joint.child_link_name + "' of joint '" + joint.name + "' not found");
+      if (!child)
+        Fail("link '" + joint.child_link_name + "' of joint '" + joint.name + "' not found");
       const int id = 1 + index;
       clusters[role] = Cluster(child, id);
 
@@ -348,8 +355,8 @@ RobotDescription UrdfLoader::Load() {
       total_mass += out.bodies[role].mass;
 
       // Analytic form: unrotated joint frames, axes +-x (hip) and +-y (thigh, calf).
-      const Eigen::Vector3d expected = role == kHip ? Eigen::Vector3d::UnitX()
-                                                    : Eigen::Vector3d::UnitY();
+      const Eigen::Vector3d expected =
+          role == kHip ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
       const double dot = jd.axis_J.dot(expected);
       if (!jd.R_PJ.isIdentity(1e-9) || std::abs(std::abs(dot) - 1.0) > 1e-9) {
         Fail("joint '" + joint.name + "': the analytic leg kinematics need axis " +
@@ -385,8 +392,7 @@ RobotDescription UrdfLoader::Load() {
     out.foot_link = foot_name;
     bool have_sphere = false;
     for (const auto& collision : foot->link->collision_array) {
-      if (collision && collision->geometry &&
-          collision->geometry->type == urdf::Geometry::SPHERE) {
+      if (collision && collision->geometry && collision->geometry->type == urdf::Geometry::SPHERE) {
         const auto sphere = std::static_pointer_cast<const urdf::Sphere>(collision->geometry);
         out.foot_radius = sphere->radius;
         out.p_CF = (foot->X_BL * FromUrdf(collision->origin)).p;

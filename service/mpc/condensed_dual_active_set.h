@@ -29,7 +29,7 @@ class CondensedDualActiveSet final : public QpBackend {
   bool shift_ = true;
   bool built_ = false;
   std::vector<qp::ConstraintState> shifted_working_set_;  // capacity n_max + m_max
-  int previous_first_step_variables_ = -1;  // after a solved QP, else -1
+  int previous_first_step_variables_ = -1;                // after a solved QP, else -1
   int previous_first_step_rows_ = 0;
 };
 

@@ -41,7 +41,8 @@ void FillColumnBlock(int j, const std::vector<StepLegs>& layout, const std::vect
     const int oi = offset[i];
     for (int a = 0; a < legs_i.count; ++a) {
       Eigen::Matrix<double, 3, kCols> Hij;
-      Hij.noalias() = 2.0 * di.B_omega[legs_i.leg[a]].transpose() * K.template middleRows<3>(kAngularVelocity);
+      Hij.noalias() =
+          2.0 * di.B_omega[legs_i.leg[a]].transpose() * K.template middleRows<3>(kAngularVelocity);
       Hij += (2.0 * di.dt_over_mass) * K.template middleRows<3>(kLinearVelocity);
       H->block<3, kCols>(oi + 3 * a, oj) = Hij;
       if (i < j) H->block<kCols, 3>(oj, oi + 3 * a) = Hij.transpose();
@@ -122,18 +123,27 @@ void CondensedFormulation::Build(const MpcProblem& p) {
     // Gradient block g_j = 2 B_jᵀ λ_{j+1}.
     for (int a = 0; a < legs_j.count; ++a) {
       qp_->g.segment<3>(oj + 3 * a).noalias() =
-          2.0 * (dj.B_omega[legs_j.leg[a]].transpose() *
-                     lambda_[j + 1].segment<3>(kAngularVelocity) +
-                 dj.dt_over_mass * lambda_[j + 1].segment<3>(kLinearVelocity));
+          2.0 *
+          (dj.B_omega[legs_j.leg[a]].transpose() * lambda_[j + 1].segment<3>(kAngularVelocity) +
+           dj.dt_over_mass * lambda_[j + 1].segment<3>(kLinearVelocity));
     }
     // Column block j: K = P_{j+1} B_j, then rows i = j, j-1, …, 0.
     MultiplyPB(P_[j + 1], dj, legs_j, &K);
     switch (cols) {
-      case 3: FillColumnBlock<3>(j, layout_, offset_, steps_, K, &H); break;
-      case 6: FillColumnBlock<6>(j, layout_, offset_, steps_, K, &H); break;
-      case 9: FillColumnBlock<9>(j, layout_, offset_, steps_, K, &H); break;
-      case 12: FillColumnBlock<12>(j, layout_, offset_, steps_, K, &H); break;
-      default: break;  // 3 variables per stance leg, 1–4 legs: no other size
+      case 3:
+        FillColumnBlock<3>(j, layout_, offset_, steps_, K, &H);
+        break;
+      case 6:
+        FillColumnBlock<6>(j, layout_, offset_, steps_, K, &H);
+        break;
+      case 9:
+        FillColumnBlock<9>(j, layout_, offset_, steps_, K, &H);
+        break;
+      case 12:
+        FillColumnBlock<12>(j, layout_, offset_, steps_, K, &H);
+        break;
+      default:
+        break;  // 3 variables per stance leg, 1–4 legs: no other size
     }
     // + 2W on the diagonal block.
     for (int a = 0; a < legs_j.count; ++a) {
@@ -157,8 +167,8 @@ void CondensedFormulation::ExtractSolution(const MpcProblem& problem,
                                            TrajectoryMatrix* u, TrajectoryMatrix* x) const {
   const int N = problem.horizon_steps;
   if (u->rows() != N) u->resize(N, kNumInputs);
-  ScatterForces(layout_, N,
-                [&](int i) { return z.segment(offset_[i], layout_[i].num_inputs()); }, u);
+  ScatterForces(
+      layout_, N, [&](int i) { return z.segment(offset_[i], layout_[i].num_inputs()); }, u);
   RollOut(problem, *u, x);
 }
 

@@ -64,8 +64,8 @@ class CondensedFormulation {
   std::vector<Matrix12d> P_;         // P_k, k = 0..N
   std::vector<Vector12d> lambda_;    // λ_k, k = 0..N
   std::vector<Vector12d> error_;     // e_k, k = 0..N
-  std::vector<qp::DenseQp> qps_;  // by number of variables / 3 (stance legs × steps)
-  qp::DenseQp* qp_ = nullptr;     // the one Build() filled last
+  std::vector<qp::DenseQp> qps_;     // by number of variables / 3 (stance legs × steps)
+  qp::DenseQp* qp_ = nullptr;        // the one Build() filled last
 };
 
 }  // namespace quadmpc::mpc

@@ -14,12 +14,18 @@ namespace quadmpc::mpc {
 
 std::string_view ToString(MpcStatus s) {
   switch (s) {
-    case MpcStatus::kSolved: return "solved";
-    case MpcStatus::kSolvedInaccurate: return "solved_inaccurate";
-    case MpcStatus::kInvalidProblem: return "invalid_problem";
-    case MpcStatus::kNonFiniteInput: return "non_finite_input";
-    case MpcStatus::kSolverFailed: return "solver_failed";
-    case MpcStatus::kNotSetUp: return "not_set_up";
+    case MpcStatus::kSolved:
+      return "solved";
+    case MpcStatus::kSolvedInaccurate:
+      return "solved_inaccurate";
+    case MpcStatus::kInvalidProblem:
+      return "invalid_problem";
+    case MpcStatus::kNonFiniteInput:
+      return "non_finite_input";
+    case MpcStatus::kSolverFailed:
+      return "solver_failed";
+    case MpcStatus::kNotSetUp:
+      return "not_set_up";
   }
   return "unknown";
 }
@@ -66,7 +72,8 @@ MpcStatus ConvexMpc::Fail(MpcStatus status, qp::SolveStatus qp_status) {
 // The forces that will be applied must satisfy the constraints whatever the solver
 // claims (a "solved" status with a bad x must not reach the motors).
 bool ConvexMpc::FirstStepForcesFeasible(const MpcProblem& problem) const {
-  const double tol = 1e-3 * problem.f_max + 10.0 * (settings_.eps_abs + settings_.eps_rel * problem.f_max);
+  const double tol =
+      1e-3 * problem.f_max + 10.0 * (settings_.eps_abs + settings_.eps_rel * problem.f_max);
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const auto f = solution_.forces.row(leg);
     const bool ok = problem.contact(0, leg)
@@ -84,12 +91,16 @@ MpcStatus ConvexMpc::Solve(const MpcProblem& problem) {
   info = MpcInfo{};
   if (!backend_) return Fail(MpcStatus::kNotSetUp, qp::SolveStatus::kInvalidInput);
   switch (CheckProblem(problem)) {
-    case ProblemCheck::kValid: break;
-    case ProblemCheck::kInvalid: return Fail(MpcStatus::kInvalidProblem, qp::SolveStatus::kInvalidInput);
-    case ProblemCheck::kNonFinite: return Fail(MpcStatus::kNonFiniteInput, qp::SolveStatus::kNonFiniteInput);
+    case ProblemCheck::kValid:
+      break;
+    case ProblemCheck::kInvalid:
+      return Fail(MpcStatus::kInvalidProblem, qp::SolveStatus::kInvalidInput);
+    case ProblemCheck::kNonFinite:
+      return Fail(MpcStatus::kNonFiniteInput, qp::SolveStatus::kNonFiniteInput);
   }
   const int N = problem.horizon_steps;
-  if (N > settings_.horizon_steps) return Fail(MpcStatus::kInvalidProblem, qp::SolveStatus::kInvalidInput);
+  if (N > settings_.horizon_steps)
+    return Fail(MpcStatus::kInvalidProblem, qp::SolveStatus::kInvalidInput);
   info.horizon_steps = N;
   if (solution_.force_plan.rows() != N) {  // a new horizon length: once per size
     solution_.force_plan.setZero(N, kNumInputs);
@@ -113,8 +124,8 @@ MpcStatus ConvexMpc::Solve(const MpcProblem& problem) {
   }
   if (!FirstStepForcesFeasible(problem)) return Fail(MpcStatus::kSolverFailed, solve.status);
   info.cost = MpcCost(problem, solution_.predicted_states, solution_.force_plan);
-  info.status = solve.status == qp::SolveStatus::kSolved ? MpcStatus::kSolved
-                                                         : MpcStatus::kSolvedInaccurate;
+  info.status =
+      solve.status == qp::SolveStatus::kSolved ? MpcStatus::kSolved : MpcStatus::kSolvedInaccurate;
   return info.status;
 }
 

@@ -56,14 +56,14 @@ constexpr bool IsSolved(MpcStatus s) {
 struct MpcInfo {
   MpcStatus status = MpcStatus::kNotSetUp;
   qp::SolveStatus qp_status = qp::SolveStatus::kInvalidInput;  ///< The solver's own status.
-  int horizon_steps = 0;     ///< N of the problem.
-  int num_variables = 0;     ///< QP variables.
-  int num_constraints = 0;   ///< QP rows (dense: rows of A, bounds not counted; sparse:
-                             ///< rows of A; OCP: dynamics + general rows).
-  int iterations = 0;        ///< QP solver iterations.
-  double build_time_s = 0.0; ///< Building the QP (steady clock).
-  double solve_time_s = 0.0; ///< The QP solve (steady clock).
-  double cost = 0.0;         ///< MPC cost J (mpc_problem.h) of the solution, constants included.
+  int horizon_steps = 0;                                       ///< N of the problem.
+  int num_variables = 0;                                       ///< QP variables.
+  int num_constraints = 0;    ///< QP rows (dense: rows of A, bounds not counted; sparse:
+                              ///< rows of A; OCP: dynamics + general rows).
+  int iterations = 0;         ///< QP solver iterations.
+  double build_time_s = 0.0;  ///< Building the QP (steady clock).
+  double solve_time_s = 0.0;  ///< The QP solve (steady clock).
+  double cost = 0.0;          ///< MPC cost J (mpc_problem.h) of the solution, constants included.
 };
 
 struct MpcSolution {

@@ -12,9 +12,9 @@ namespace quadmpc::mpc {
 /// The legs with force variables in one step: the stance legs, or all four legs in the
 /// sparse all-legs formulation (then `stance` says which of them may push).
 struct StepLegs {
-  int count = 0;                            ///< Legs with variables in this step.
-  std::array<int, kNumLegs> leg{};          ///< Their indices (0..3, FR FL RR RL), ascending.
-  std::array<bool, kNumLegs> stance{};      ///< stance[a]: leg[a] is in contact.
+  int count = 0;                        ///< Legs with variables in this step.
+  std::array<int, kNumLegs> leg{};      ///< Their indices (0..3, FR FL RR RL), ascending.
+  std::array<bool, kNumLegs> stance{};  ///< stance[a]: leg[a] is in contact.
   int num_inputs() const { return kForcesPerLeg * count; }
 };
 

@@ -69,35 +69,30 @@ void CheckFields(const MpcProblem& p, Report&& report) {
     if (!symmetric || llt.info() != Eigen::Success) {
       report(Fault::kInvalid, [&] {
         return std::string("inertia must be symmetric positive definite, diagonal (") +
-               Num(p.inertia(0, 0)) + ", " + Num(p.inertia(1, 1)) + ", " +
-               Num(p.inertia(2, 2)) + ")";
+               Num(p.inertia(0, 0)) + ", " + Num(p.inertia(1, 1)) + ", " + Num(p.inertia(2, 2)) +
+               ")";
       });
     }
   }
   if (!p.state_weight.allFinite()) {
-    report(Fault::kNonFinite,
-           [&] { return std::string("state_weight holds a non-finite value"); });
+    report(Fault::kNonFinite, [&] { return std::string("state_weight holds a non-finite value"); });
   } else if (p.state_weight.minCoeff() < 0.0) {
-    report(Fault::kInvalid, [&] {
-      return "state_weight must be >= 0, got " + Num(p.state_weight.minCoeff());
-    });
+    report(Fault::kInvalid,
+           [&] { return "state_weight must be >= 0, got " + Num(p.state_weight.minCoeff()); });
   }
   if (!p.force_weight.allFinite()) {
-    report(Fault::kNonFinite,
-           [&] { return std::string("force_weight holds a non-finite value"); });
+    report(Fault::kNonFinite, [&] { return std::string("force_weight holds a non-finite value"); });
   } else if (p.force_weight.minCoeff() <= 0.0) {
-    report(Fault::kInvalid, [&] {
-      return "force_weight must be > 0, got " + Num(p.force_weight.minCoeff());
-    });
+    report(Fault::kInvalid,
+           [&] { return "force_weight must be > 0, got " + Num(p.force_weight.minCoeff()); });
   }
   positive("mu", p.mu);
   positive("f_min", p.f_min);
   if (!std::isfinite(p.f_max)) {
     report(Fault::kNonFinite, [&] { return "f_max must be finite, got " + Num(p.f_max); });
   } else if (std::isfinite(p.f_min) && p.f_max <= p.f_min) {
-    report(Fault::kInvalid, [&] {
-      return "f_max must be > f_min = " + Num(p.f_min) + ", got " + Num(p.f_max);
-    });
+    report(Fault::kInvalid,
+           [&] { return "f_max must be > f_min = " + Num(p.f_min) + ", got " + Num(p.f_max); });
   }
   if (!std::isfinite(p.gravity)) {
     report(Fault::kNonFinite, [&] { return "gravity must be finite, got " + Num(p.gravity); });

@@ -63,20 +63,20 @@ inline constexpr double kDefaultFMax = 150.0;  ///< N.
 struct MpcProblem {
   int horizon_steps = 10;  ///< N, number of steps, >= 1 (at most the ConvexMpc's horizon).
   double dt = 0.03;        ///< Step length (s), > 0.
-  Vector12d x0 = Vector12d::Zero();        ///< Current state (see the layout above).
-  TrajectoryMatrix x_ref;                  ///< N×12 reference, row i for x_{i+1}.
-  ContactTable contact;                    ///< N×4 stance flags, row i for step i.
-  TrajectoryMatrix foot_positions;         ///< N×12 predicted foot positions (m, world).
-  double mass = 13.0;                      ///< Robot mass (kg), > 0.
-  Eigen::Matrix3d inertia =                ///< COM inertia in the body frame (kg·m²),
+  Vector12d x0 = Vector12d::Zero();  ///< Current state (see the layout above).
+  TrajectoryMatrix x_ref;            ///< N×12 reference, row i for x_{i+1}.
+  ContactTable contact;              ///< N×4 stance flags, row i for step i.
+  TrajectoryMatrix foot_positions;   ///< N×12 predicted foot positions (m, world).
+  double mass = 13.0;                ///< Robot mass (kg), > 0.
+  Eigen::Matrix3d inertia =          ///< COM inertia in the body frame (kg·m²),
       Eigen::Vector3d(0.15, 0.37, 0.39).asDiagonal();  ///< symmetric positive definite.
-  Vector12d state_weight = DefaultStateWeight();  ///< Diagonal state weight, >= 0.
+  Vector12d state_weight = DefaultStateWeight();       ///< Diagonal state weight, >= 0.
   /// Diagonal force weight per stance leg (x, y, z), > 0 (keeps the condensed H definite).
   Eigen::Vector3d force_weight = Eigen::Vector3d::Constant(kDefaultForceWeight);
-  double mu = kDefaultMu;        ///< Friction coefficient of the pyramid, > 0.
-  double f_min = kDefaultFMin;   ///< Minimum normal force of a stance leg (N), > 0.
-  double f_max = kDefaultFMax;   ///< Maximum normal force of a stance leg (N), > f_min.
-  double gravity = 9.81; ///< Gravitational acceleration (m/s²), >= 0, along −z.
+  double mu = kDefaultMu;       ///< Friction coefficient of the pyramid, > 0.
+  double f_min = kDefaultFMin;  ///< Minimum normal force of a stance leg (N), > 0.
+  double f_max = kDefaultFMax;  ///< Maximum normal force of a stance leg (N), > f_min.
+  double gravity = 9.81;        ///< Gravitational acceleration (m/s²), >= 0, along −z.
 
   /// Sets horizon_steps = N and sizes x_ref, contact, foot_positions to N rows
   /// (allocates; contents zero / all stance).

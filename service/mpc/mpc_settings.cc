@@ -19,9 +19,12 @@ std::string Num(double v) {
 
 std::string_view ToString(Formulation f) {
   switch (f) {
-    case Formulation::kSparseAllLegs: return "sparse_all_legs";
-    case Formulation::kSparseStance: return "sparse_stance";
-    case Formulation::kCondensed: return "condensed";
+    case Formulation::kSparseAllLegs:
+      return "sparse_all_legs";
+    case Formulation::kSparseStance:
+      return "sparse_stance";
+    case Formulation::kCondensed:
+      return "condensed";
   }
   return "unknown";
 }
@@ -41,8 +44,8 @@ std::vector<std::string> MpcSettings::Validate(std::string_view prefix) const {
   std::vector<std::string> m;
   const std::string p(prefix);
   if (horizon_steps < 1 || horizon_steps > kMaxHorizonSteps) {
-    m.push_back(p + "horizon_steps must be in [1, " + std::to_string(kMaxHorizonSteps) +
-                "], got " + std::to_string(horizon_steps));
+    m.push_back(p + "horizon_steps must be in [1, " + std::to_string(kMaxHorizonSteps) + "], got " +
+                std::to_string(horizon_steps));
   }
   if (!(dt >= 0.005 && dt <= 0.1)) m.push_back(p + "dt must be in [0.005, 0.1], got " + Num(dt));
   const auto names = SolverNames();
@@ -52,8 +55,10 @@ std::vector<std::string> MpcSettings::Validate(std::string_view prefix) const {
     m.push_back(p + "solver '" + solver + "' cannot solve formulation '" +
                 std::string(ToString(formulation)) + "'");
   }
-  if (!(eps_abs > 0.0) || !std::isfinite(eps_abs)) m.push_back(p + "eps_abs must be > 0, got " + Num(eps_abs));
-  if (!(eps_rel >= 0.0) || !std::isfinite(eps_rel)) m.push_back(p + "eps_rel must be >= 0, got " + Num(eps_rel));
+  if (!(eps_abs > 0.0) || !std::isfinite(eps_abs))
+    m.push_back(p + "eps_abs must be > 0, got " + Num(eps_abs));
+  if (!(eps_rel >= 0.0) || !std::isfinite(eps_rel))
+    m.push_back(p + "eps_rel must be >= 0, got " + Num(eps_rel));
   if (max_iterations < 0) {
     m.push_back(p + "max_iterations must be >= 0, got " + std::to_string(max_iterations));
   }

@@ -36,13 +36,13 @@ struct MpcSettings {
   /// Largest N the workspace is sized for, in [1, kMaxHorizonSteps]. 12 × 0.03 s = 0.36 s
   /// = one trot cycle.
   int horizon_steps = 12;
-  double dt = 0.03;        ///< MPC step and re-plan period (s), in [0.005, 0.1].
+  double dt = 0.03;  ///< MPC step and re-plan period (s), in [0.005, 0.1].
   Formulation formulation = Formulation::kCondensed;  ///< Which QP is built.
   /// A solver that suits the formulation (see above and qp_backend_registry.h).
   std::string solver = "dual_active_set";
-  double eps_abs = 1e-6;     ///< QP absolute tolerance, > 0.
-  double eps_rel = 1e-6;     ///< QP relative tolerance, >= 0.
-  int max_iterations = 0;    ///< QP iteration cap, >= 0; 0: the solver's default.
+  double eps_abs = 1e-6;   ///< QP absolute tolerance, > 0.
+  double eps_rel = 1e-6;   ///< QP relative tolerance, >= 0.
+  int max_iterations = 0;  ///< QP iteration cap, >= 0; 0: the solver's default.
   /// Start the QP from the previous solve (dual active set: its working set; ADMM: x, y;
   /// Riccati IPM: the primal point and multipliers). Riccati IPM, interleaved A/B over the
   /// bench's 10 consecutive problems (40 rounds), warm (shifted) vs cold: trot N = 10 3.1

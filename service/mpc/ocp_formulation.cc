@@ -109,8 +109,8 @@ void OcpFormulation::ExtractSolution(const MpcProblem& problem, const qp::OcpSol
   const int N = problem.horizon_steps;
   if (u->rows() != N) u->resize(N, kNumInputs);
   if (x->rows() != N) x->resize(N, kNumStates);
-  ScatterForces(layout_, N, [&](int i) { return Eigen::Ref<const Eigen::VectorXd>(solution.u[i]); },
-                u);
+  ScatterForces(
+      layout_, N, [&](int i) { return Eigen::Ref<const Eigen::VectorXd>(solution.u[i]); }, u);
   for (int i = 0; i < N; ++i) x->row(i) = solution.x[i + 1].transpose();
 }
 

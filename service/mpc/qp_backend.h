@@ -35,10 +35,10 @@ inline double SecondsBetween(BackendClock::time_point a, BackendClock::time_poin
 struct BackendSolve {
   qp::SolveStatus status = qp::SolveStatus::kInvalidInput;  ///< The solver's own outcome.
   int iterations = 0;
-  int num_variables = 0;     ///< QP variables.
-  int num_constraints = 0;   ///< QP rows (see MpcInfo).
-  double build_time_s = 0.0; ///< Building the QP (steady clock).
-  double solve_time_s = 0.0; ///< The QP solve (steady clock).
+  int num_variables = 0;      ///< QP variables.
+  int num_constraints = 0;    ///< QP rows (see MpcInfo).
+  double build_time_s = 0.0;  ///< Building the QP (steady clock).
+  double solve_time_s = 0.0;  ///< The QP solve (steady clock).
 };
 
 class QpBackend {

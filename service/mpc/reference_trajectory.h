@@ -14,10 +14,10 @@
 namespace quadmpc::mpc {
 
 struct MotionCommand {
-  double vx = 0.0;            ///< Forward velocity in the heading frame (m/s).
-  double vy = 0.0;            ///< Leftward velocity in the heading frame (m/s).
-  double yaw_rate = 0.0;      ///< About world z (rad/s).
-  double body_height = 0.3;   ///< Trunk height above ground (m).
+  double vx = 0.0;           ///< Forward velocity in the heading frame (m/s).
+  double vy = 0.0;           ///< Leftward velocity in the heading frame (m/s).
+  double yaw_rate = 0.0;     ///< About world z (rad/s).
+  double body_height = 0.3;  ///< Trunk height above ground (m).
 };
 
 /// Writes the N×12 reference starting from the current state x0.

@@ -53,8 +53,8 @@ void SparseFormulation::Build(const MpcProblem& p) {
   }
   const int n = total_inputs + N * kNumStates;
   const int m = N * kNumStates + kRowsPerLeg * total_legs;
-  const int nnz_A = kNonZerosPerLeg * total_legs + N * kNonZerosPerState +
-                    (N - 1) * kNonZerosPerMinusA;
+  const int nnz_A =
+      kNonZerosPerLeg * total_legs + N * kNonZerosPerState + (N - 1) * kNonZerosPerMinusA;
   Shape(&qp_.A, m, n, nnz_A);
   Shape(&qp_.P, n, n, n);
   if (qp_.q.size() != n) qp_.q.resize(n);
@@ -164,8 +164,8 @@ void SparseFormulation::ExtractSolution(const MpcProblem& problem,
   const int N = problem.horizon_steps;
   if (u->rows() != N) u->resize(N, kNumInputs);
   if (x->rows() != N) x->resize(N, kNumStates);
-  ScatterForces(layout_, N,
-                [&](int i) { return z.segment(input_offset_[i], layout_[i].num_inputs()); }, u);
+  ScatterForces(
+      layout_, N, [&](int i) { return z.segment(input_offset_[i], layout_[i].num_inputs()); }, u);
   for (int i = 0; i < N; ++i) x->row(i) = z.segment<kNumStates>(state_offset(i)).transpose();
 }
 

@@ -20,8 +20,8 @@ namespace quadmpc::mpc {
 
 struct StepDynamics {
   double dt = 0.0;
-  double dt_over_mass = 0.0;             ///< Input gain of the v rows.
-  double gravity_dt = 0.0;               ///< g·dt, subtracted from v_z each step.
+  double dt_over_mass = 0.0;                            ///< Input gain of the v rows.
+  double gravity_dt = 0.0;                              ///< g·dt, subtracted from v_z each step.
   Eigen::Matrix3d R_yaw = Eigen::Matrix3d::Identity();  ///< R_z(ψ_i) (body→world yaw).
   std::array<Eigen::Matrix3d, kNumLegs> B_omega;        ///< dt · I_w⁻¹ [r_ij]× per leg.
 
@@ -33,7 +33,8 @@ struct StepDynamics {
     return y;
   }
   /// In place K ← A_iᵀ K for a 12×c block (c columns).
-  void ApplyATransposeInPlace(Eigen::Ref<Eigen::Matrix<double, kNumStates, Eigen::Dynamic>> K) const {
+  void ApplyATransposeInPlace(
+      Eigen::Ref<Eigen::Matrix<double, kNumStates, Eigen::Dynamic>> K) const {
     K.middleRows<3>(kAngularVelocity).noalias() += dt * R_yaw * K.middleRows<3>(kOrientation);
     K.middleRows<3>(kLinearVelocity) += dt * K.middleRows<3>(kPosition);
   }

@@ -7,13 +7,20 @@ namespace quadmpc::node {
 
 std::string_view ToString(CommandRejection rejection) {
   switch (rejection) {
-    case CommandRejection::kNone: return "none";
-    case CommandRejection::kUnknownMode: return "unknown mode";
-    case CommandRejection::kUnknownGait: return "unknown gait";
-    case CommandRejection::kNonFinite: return "non-finite value";
-    case CommandRejection::kTooFarAhead: return "apply_at too far ahead";
-    case CommandRejection::kUnknownSource: return "unknown source";
-    case CommandRejection::kBadLease: return "negative lease";
+    case CommandRejection::kNone:
+      return "none";
+    case CommandRejection::kUnknownMode:
+      return "unknown mode";
+    case CommandRejection::kUnknownGait:
+      return "unknown gait";
+    case CommandRejection::kNonFinite:
+      return "non-finite value";
+    case CommandRejection::kTooFarAhead:
+      return "apply_at too far ahead";
+    case CommandRejection::kUnknownSource:
+      return "unknown source";
+    case CommandRejection::kBadLease:
+      return "negative lease";
   }
   return "unknown";
 }
@@ -28,8 +35,8 @@ CommandRejection CheckCommand(const msg::GaitCommand& c, double stamp) {
   if (static_cast<unsigned>(c.source()) > static_cast<unsigned>(msg::SOURCE_TELEOP)) {
     return CommandRejection::kUnknownSource;
   }
-  for (double v : {c.vx(), c.vy(), c.yaw_rate(), c.body_height(), c.step_height(),
-                   c.gait_period(), c.apply_at(), c.lease()}) {
+  for (double v : {c.vx(), c.vy(), c.yaw_rate(), c.body_height(), c.step_height(), c.gait_period(),
+                   c.apply_at(), c.lease()}) {
     if (!std::isfinite(v)) return CommandRejection::kNonFinite;
   }
   if (c.lease() < 0.0) return CommandRejection::kBadLease;

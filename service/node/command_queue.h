@@ -21,13 +21,13 @@ namespace quadmpc::node {
 
 /// Why a GaitCommand is refused at the border (it is then not queued, only counted).
 enum class CommandRejection : std::uint8_t {
-  kNone,         ///< Valid.
-  kUnknownMode,  ///< mode outside the contract's enum.
-  kUnknownGait,  ///< gait outside the contract's enum.
-  kNonFinite,    ///< NaN or Inf in a value or in apply_at.
-  kTooFarAhead,  ///< apply_at more than kMaxApplyAhead after the latest state's stamp.
+  kNone,           ///< Valid.
+  kUnknownMode,    ///< mode outside the contract's enum.
+  kUnknownGait,    ///< gait outside the contract's enum.
+  kNonFinite,      ///< NaN or Inf in a value or in apply_at.
+  kTooFarAhead,    ///< apply_at more than kMaxApplyAhead after the latest state's stamp.
   kUnknownSource,  ///< source outside the contract's enum.
-  kBadLease,     ///< lease negative (non-finite is kNonFinite).
+  kBadLease,       ///< lease negative (non-finite is kNonFinite).
 };
 std::string_view ToString(CommandRejection rejection);
 
@@ -54,7 +54,6 @@ class CommandQueue {
   void Clear() { size_ = 0; }
   /// Commands dropped because the queue was full.
   std::uint64_t dropped() const { return dropped_; }
-
 
  private:
   /// The time a command is due: apply_at, or -inf when it applies at once.

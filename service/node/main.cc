@@ -30,9 +30,7 @@ std::vector<std::string> CheckConfiguration(const quadmpc::node::ServiceOptions&
   std::optional<quadmpc::model::RobotDescription> robot;
   try {
     robot.emplace(quadmpc::model::RobotDescription::FromUrdfFile(options.model_file));
-  } catch (const std::exception& e) {
-    return {e.what()};
-  }
+  } catch (const std::exception& e) { return {e.what()}; }
   quadmpc::control::ControllerSettings settings;
   if (!options.config_file.empty()) {
     const std::vector<std::string> errors =
@@ -62,33 +60,36 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, quadmpc::dds::kMaxDomainId));
   app.add_option("--profile", options.dds.profile,
                  "DDS profile: loopback, default or an XML file (env QUADMPC_PROFILE)");
-  app.add_option("--config", options.config_file, "controller settings (YAML)")->capture_default_str();
+  app.add_option("--config", options.config_file, "controller settings (YAML)")
+      ->capture_default_str();
   app.add_option("--model", options.model_file, "robot URDF")->capture_default_str();
   app.add_flag("--realtime", options.realtime,
                "solve the MPC on a worker thread (for a real-time sim or robot)");
-  app.add_option("--formulation", options.formulation,
-                 "MPC formulation: condensed, sparse_all_legs, sparse_stance (overrides the config)");
+  app.add_option(
+      "--formulation", options.formulation,
+      "MPC formulation: condensed, sparse_all_legs, sparse_stance (overrides the config)");
   app.add_option("--estimation", options.estimation_source,
                  "state source: sensors (SensorState + estimator) or ground_truth (RobotState); "
                  "overrides estimation.source")
       ->check(CLI::IsMember({"sensors", "ground_truth"}));
   app.add_option("--solver", options.solver,
                  "QP solver: dual_active_set, admm, riccati_ipm (overrides the config)");
-  app.add_option("--stale-timeout", options.stale_timeout_s,
-                 "wall seconds without RobotState before damping (default 0.25 real-time, 5 lock-step)");
-  app.add_option("--rt-priority", options.scheduling.priority,
-                 "SCHED_FIFO priority 1-99 for the service's threads, the MPC worker one lower (0 = off)")
+  app.add_option(
+      "--stale-timeout", options.stale_timeout_s,
+      "wall seconds without RobotState before damping (default 0.25 real-time, 5 lock-step)");
+  app.add_option(
+         "--rt-priority", options.scheduling.priority,
+         "SCHED_FIFO priority 1-99 for the service's threads, the MPC worker one lower (0 = off)")
       ->check(CLI::Range(0, 99));
-  app.add_flag("--mlockall", options.scheduling.lock_memory, "lock the service's memory (mlockall)");
+  app.add_flag("--mlockall", options.scheduling.lock_memory,
+               "lock the service's memory (mlockall)");
   app.add_option("--cpu", options.scheduling.cpu, "run on this CPU only (affinity); -1 = any")
       ->check(CLI::Range(-1, 1023));
   app.add_option("--report-period", options.report_period_s, "console status period, s (0 = off)")
       ->capture_default_str();
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : kExitConfigError;
-  }
+  } catch (const CLI::ParseError& e) { return app.exit(e) == 0 ? 0 : kExitConfigError; }
   if (const std::vector<std::string> errors = CheckConfiguration(options); !errors.empty()) {
     for (const std::string& e : errors) std::fprintf(stderr, "quadmpc-service: %s\n", e.c_str());
     return kExitConfigError;

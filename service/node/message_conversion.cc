@@ -30,48 +30,70 @@ namespace {
 
 control::RequestedMode ToCore(msg::Mode mode) {
   switch (mode) {
-    case msg::MODE_PASSIVE: return control::RequestedMode::kPassive;
-    case msg::MODE_STAND: return control::RequestedMode::kStand;
-    case msg::MODE_LOCOMOTION: return control::RequestedMode::kLocomotion;
-    case msg::MODE_SIT: return control::RequestedMode::kSit;
-    case msg::MODE_DAMP: return control::RequestedMode::kDamp;
+    case msg::MODE_PASSIVE:
+      return control::RequestedMode::kPassive;
+    case msg::MODE_STAND:
+      return control::RequestedMode::kStand;
+    case msg::MODE_LOCOMOTION:
+      return control::RequestedMode::kLocomotion;
+    case msg::MODE_SIT:
+      return control::RequestedMode::kSit;
+    case msg::MODE_DAMP:
+      return control::RequestedMode::kDamp;
   }
   return control::RequestedMode::kDamp;
 }
 
 gait::GaitType ToCore(msg::Gait gait) {
   switch (gait) {
-    case msg::GAIT_STAND: return gait::GaitType::kStand;
-    case msg::GAIT_TROT: return gait::GaitType::kTrot;
-    case msg::GAIT_WALK: return gait::GaitType::kWalk;
-    case msg::GAIT_PACE: return gait::GaitType::kPace;
-    case msg::GAIT_BOUND: return gait::GaitType::kBound;
-    case msg::GAIT_PRONK: return gait::GaitType::kPronk;
-    case msg::GAIT_GALLOP: return gait::GaitType::kGallop;
+    case msg::GAIT_STAND:
+      return gait::GaitType::kStand;
+    case msg::GAIT_TROT:
+      return gait::GaitType::kTrot;
+    case msg::GAIT_WALK:
+      return gait::GaitType::kWalk;
+    case msg::GAIT_PACE:
+      return gait::GaitType::kPace;
+    case msg::GAIT_BOUND:
+      return gait::GaitType::kBound;
+    case msg::GAIT_PRONK:
+      return gait::GaitType::kPronk;
+    case msg::GAIT_GALLOP:
+      return gait::GaitType::kGallop;
   }
   return gait::GaitType::kStand;
 }
 
 msg::Gait ToMessage(gait::GaitType gait) {
   switch (gait) {
-    case gait::GaitType::kStand: return msg::GAIT_STAND;
-    case gait::GaitType::kTrot: return msg::GAIT_TROT;
-    case gait::GaitType::kWalk: return msg::GAIT_WALK;
-    case gait::GaitType::kPace: return msg::GAIT_PACE;
-    case gait::GaitType::kBound: return msg::GAIT_BOUND;
-    case gait::GaitType::kPronk: return msg::GAIT_PRONK;
-    case gait::GaitType::kGallop: return msg::GAIT_GALLOP;
+    case gait::GaitType::kStand:
+      return msg::GAIT_STAND;
+    case gait::GaitType::kTrot:
+      return msg::GAIT_TROT;
+    case gait::GaitType::kWalk:
+      return msg::GAIT_WALK;
+    case gait::GaitType::kPace:
+      return msg::GAIT_PACE;
+    case gait::GaitType::kBound:
+      return msg::GAIT_BOUND;
+    case gait::GaitType::kPronk:
+      return msg::GAIT_PRONK;
+    case gait::GaitType::kGallop:
+      return msg::GAIT_GALLOP;
   }
   return msg::GAIT_STAND;
 }
 
 msg::ControllerState ToMessage(const control::ControllerStatus& status) {
   switch (status.mode) {
-    case control::ControllerMode::kPassive: return msg::STATE_PASSIVE;
-    case control::ControllerMode::kStandUp: return msg::STATE_STANDING_UP;
+    case control::ControllerMode::kPassive:
+      return msg::STATE_PASSIVE;
+    case control::ControllerMode::kStandUp:
+      return msg::STATE_STANDING_UP;
     case control::ControllerMode::kLocomotion:
       return status.gait == gait::GaitType::kStand ? msg::STATE_STANDING : msg::STATE_LOCOMOTION;
-    case control::ControllerMode::kSitDown: return msg::STATE_SITTING_DOWN;
+    case control::ControllerMode::kSitDown:
+      return msg::STATE_SITTING_DOWN;
     case control::ControllerMode::kDamp:
       return status.last_fault == control::StateFault::kNone ? msg::STATE_DAMP : msg::STATE_FAULT;
   }
@@ -80,13 +102,20 @@ msg::ControllerState ToMessage(const control::ControllerStatus& status) {
 
 msg::MpcStatus ToMessage(control::PlanStatus status) {
   switch (status) {
-    case control::PlanStatus::kNone: return msg::MPC_NOT_RUN;
-    case control::PlanStatus::kSolved: return msg::MPC_SOLVED;
-    case control::PlanStatus::kSolvedInaccurate: return msg::MPC_INACCURATE;
-    case control::PlanStatus::kFailed: return msg::MPC_FAILED;
-    case control::PlanStatus::kInvalidInput: return msg::MPC_INVALID_PROBLEM;
-    case control::PlanStatus::kNonFiniteInput: return msg::MPC_NON_FINITE_INPUT;
-    case control::PlanStatus::kNonFiniteOutput: return msg::MPC_NON_FINITE_OUTPUT;
+    case control::PlanStatus::kNone:
+      return msg::MPC_NOT_RUN;
+    case control::PlanStatus::kSolved:
+      return msg::MPC_SOLVED;
+    case control::PlanStatus::kSolvedInaccurate:
+      return msg::MPC_INACCURATE;
+    case control::PlanStatus::kFailed:
+      return msg::MPC_FAILED;
+    case control::PlanStatus::kInvalidInput:
+      return msg::MPC_INVALID_PROBLEM;
+    case control::PlanStatus::kNonFiniteInput:
+      return msg::MPC_NON_FINITE_INPUT;
+    case control::PlanStatus::kNonFiniteOutput:
+      return msg::MPC_NON_FINITE_OUTPUT;
   }
   return msg::MPC_FAILED;
 }
@@ -95,19 +124,29 @@ msg::MpcStatus ToMessage(control::PlanStatus status) {
 // returned non-finite forces, which the MPC status says).
 msg::QpStatus ToMessage(bool qp_ran, qp::SolveStatus status, control::PlanStatus plan) {
   if (!qp_ran) return msg::QP_NOT_RUN;
-  if (qp::IsSolved(status) && !control::IsUsable(plan) && plan != control::PlanStatus::kNonFiniteOutput) {
+  if (qp::IsSolved(status) && !control::IsUsable(plan) &&
+      plan != control::PlanStatus::kNonFiniteOutput) {
     return msg::QP_CONSTRAINTS_VIOLATED;
   }
   switch (status) {
-    case qp::SolveStatus::kSolved: return msg::QP_SOLVED;
-    case qp::SolveStatus::kSolvedInaccurate: return msg::QP_SOLVED_INACCURATE;
-    case qp::SolveStatus::kMaxIterations: return msg::QP_MAX_ITERATIONS;
-    case qp::SolveStatus::kPrimalInfeasible: return msg::QP_PRIMAL_INFEASIBLE;
-    case qp::SolveStatus::kDualInfeasible: return msg::QP_DUAL_INFEASIBLE;
-    case qp::SolveStatus::kNonFiniteInput: return msg::QP_NON_FINITE_INPUT;
-    case qp::SolveStatus::kNonFiniteSolution: return msg::QP_NON_FINITE_SOLUTION;
-    case qp::SolveStatus::kInvalidInput: return msg::QP_INVALID_INPUT;
-    case qp::SolveStatus::kUnsupported: return msg::QP_UNSUPPORTED;
+    case qp::SolveStatus::kSolved:
+      return msg::QP_SOLVED;
+    case qp::SolveStatus::kSolvedInaccurate:
+      return msg::QP_SOLVED_INACCURATE;
+    case qp::SolveStatus::kMaxIterations:
+      return msg::QP_MAX_ITERATIONS;
+    case qp::SolveStatus::kPrimalInfeasible:
+      return msg::QP_PRIMAL_INFEASIBLE;
+    case qp::SolveStatus::kDualInfeasible:
+      return msg::QP_DUAL_INFEASIBLE;
+    case qp::SolveStatus::kNonFiniteInput:
+      return msg::QP_NON_FINITE_INPUT;
+    case qp::SolveStatus::kNonFiniteSolution:
+      return msg::QP_NON_FINITE_SOLUTION;
+    case qp::SolveStatus::kInvalidInput:
+      return msg::QP_INVALID_INPUT;
+    case qp::SolveStatus::kUnsupported:
+      return msg::QP_UNSUPPORTED;
   }
   return msg::QP_INVALID_INPUT;
 }
@@ -115,43 +154,64 @@ msg::QpStatus ToMessage(bool qp_ran, qp::SolveStatus status, control::PlanStatus
 msg::Fault ToMessage(control::StateFault fault) {
   switch (fault) {
     case control::StateFault::kNone:
-    case control::StateFault::kTimeNotIncreasing: return msg::FAULT_NONE;
-    case control::StateFault::kTilt: return msg::FAULT_FALLEN;
+    case control::StateFault::kTimeNotIncreasing:
+      return msg::FAULT_NONE;
+    case control::StateFault::kTilt:
+      return msg::FAULT_FALLEN;
     case control::StateFault::kNonFinite:
     case control::StateFault::kBadQuaternion:
     case control::StateFault::kJointOutOfRange:
     case control::StateFault::kJointSpeed:
-    case control::StateFault::kBaseSpeed: return msg::FAULT_INVALID_STATE;
+    case control::StateFault::kBaseSpeed:
+      return msg::FAULT_INVALID_STATE;
   }
   return msg::FAULT_INVALID_STATE;
 }
 
 msg::StateRejection ToMessage(control::Rejection r) {
   switch (r) {
-    case control::Rejection::kNone: return msg::REJECT_NONE;
-    case control::Rejection::kNonFinite: return msg::REJECT_NON_FINITE;
-    case control::Rejection::kBadQuaternion: return msg::REJECT_BAD_QUATERNION;
-    case control::Rejection::kJointOutOfRange: return msg::REJECT_JOINT_RANGE;
-    case control::Rejection::kJointSpeed: return msg::REJECT_JOINT_SPEED;
-    case control::Rejection::kBaseSpeed: return msg::REJECT_BASE_SPEED;
-    case control::Rejection::kPosition: return msg::REJECT_POSITION;
-    case control::Rejection::kTorque: return msg::REJECT_TORQUE;
-    case control::Rejection::kFootForce: return msg::REJECT_FOOT_FORCE;
-    case control::Rejection::kImu: return msg::REJECT_IMU;
-    case control::Rejection::kTimeBackwards: return msg::REJECT_TIME_BACKWARDS;
-    case control::Rejection::kTimeJump: return msg::REJECT_TIME_JUMP;
-    case control::Rejection::kSeqJump: return msg::REJECT_SEQ_JUMP;
-    case control::Rejection::kStuckSensor: return msg::REJECT_STUCK_SENSOR;
+    case control::Rejection::kNone:
+      return msg::REJECT_NONE;
+    case control::Rejection::kNonFinite:
+      return msg::REJECT_NON_FINITE;
+    case control::Rejection::kBadQuaternion:
+      return msg::REJECT_BAD_QUATERNION;
+    case control::Rejection::kJointOutOfRange:
+      return msg::REJECT_JOINT_RANGE;
+    case control::Rejection::kJointSpeed:
+      return msg::REJECT_JOINT_SPEED;
+    case control::Rejection::kBaseSpeed:
+      return msg::REJECT_BASE_SPEED;
+    case control::Rejection::kPosition:
+      return msg::REJECT_POSITION;
+    case control::Rejection::kTorque:
+      return msg::REJECT_TORQUE;
+    case control::Rejection::kFootForce:
+      return msg::REJECT_FOOT_FORCE;
+    case control::Rejection::kImu:
+      return msg::REJECT_IMU;
+    case control::Rejection::kTimeBackwards:
+      return msg::REJECT_TIME_BACKWARDS;
+    case control::Rejection::kTimeJump:
+      return msg::REJECT_TIME_JUMP;
+    case control::Rejection::kSeqJump:
+      return msg::REJECT_SEQ_JUMP;
+    case control::Rejection::kStuckSensor:
+      return msg::REJECT_STUCK_SENSOR;
   }
   return msg::REJECT_NON_FINITE;
 }
 
 msg::EstimatorHealth ToMessage(estimation::Health h) {
   switch (h) {
-    case estimation::Health::kOff: return msg::ESTIMATOR_OFF;
-    case estimation::Health::kConverging: return msg::ESTIMATOR_CONVERGING;
-    case estimation::Health::kOk: return msg::ESTIMATOR_OK;
-    case estimation::Health::kDiverged: return msg::ESTIMATOR_DIVERGED;
+    case estimation::Health::kOff:
+      return msg::ESTIMATOR_OFF;
+    case estimation::Health::kConverging:
+      return msg::ESTIMATOR_CONVERGING;
+    case estimation::Health::kOk:
+      return msg::ESTIMATOR_OK;
+    case estimation::Health::kDiverged:
+      return msg::ESTIMATOR_DIVERGED;
   }
   return msg::ESTIMATOR_DIVERGED;
 }
@@ -198,18 +258,24 @@ void ToMessage(const AuthorityReport& a, msg::ControllerStatus* status) {
 
 control::SourceKind ToCore(msg::CommandSource source) {
   switch (source) {
-    case msg::SOURCE_OTHER: return control::SourceKind::kOther;
-    case msg::SOURCE_MISSION: return control::SourceKind::kMission;
-    case msg::SOURCE_TELEOP: return control::SourceKind::kTeleop;
+    case msg::SOURCE_OTHER:
+      return control::SourceKind::kOther;
+    case msg::SOURCE_MISSION:
+      return control::SourceKind::kMission;
+    case msg::SOURCE_TELEOP:
+      return control::SourceKind::kTeleop;
   }
   return control::SourceKind::kOther;
 }
 
 msg::CommandSource ToMessage(control::SourceKind kind) {
   switch (kind) {
-    case control::SourceKind::kOther: return msg::SOURCE_OTHER;
-    case control::SourceKind::kMission: return msg::SOURCE_MISSION;
-    case control::SourceKind::kTeleop: return msg::SOURCE_TELEOP;
+    case control::SourceKind::kOther:
+      return msg::SOURCE_OTHER;
+    case control::SourceKind::kMission:
+      return msg::SOURCE_MISSION;
+    case control::SourceKind::kTeleop:
+      return msg::SOURCE_TELEOP;
   }
   return msg::SOURCE_OTHER;
 }
@@ -268,10 +334,9 @@ void ToMessage(const control::ControllerOutput& out, std::uint64_t seq, std::uin
 }
 
 void ToMessage(const control::ControllerOutput& out, const control::LocomotionCommand& applied,
-               const control::RobotStateSample& state,
-               const estimation::EstimatorReport& estimator, msg::Mode commanded_mode,
-               const NodeCounters& counters, std::uint64_t seq, std::uint64_t state_seq,
-               double stamp, msg::ControllerStatus* status) {
+               const control::RobotStateSample& state, const estimation::EstimatorReport& estimator,
+               msg::Mode commanded_mode, const NodeCounters& counters, std::uint64_t seq,
+               std::uint64_t state_seq, double stamp, msg::ControllerStatus* status) {
   const control::ControllerStatus& s = out.status;
   status->seq(seq);
   status->state_seq(state_seq);

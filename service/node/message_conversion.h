@@ -38,12 +38,12 @@ msg::CommandSource ToMessage(control::SourceKind kind);
 
 /// Command authority, e-stop latch and lease as the node keeps them (ControllerStatus).
 struct AuthorityReport {
-  bool held = false;                  ///< An operator holds authority.
+  bool held = false;                                         ///< An operator holds authority.
   control::SourceKind source = control::SourceKind::kOther;  ///< Its kind.
-  std::uint32_t id = 0;               ///< Short id of its writer (0 = none).
-  std::uint64_t changes = 0;          ///< Times authority passed to another writer.
-  std::uint64_t ignored = 0;          ///< GaitCommands ignored (not the owner, or e-stop latched).
-  bool lease_expired = false;         ///< Slowing to a stand after the owner's lease lapsed.
+  std::uint32_t id = 0;                                      ///< Short id of its writer (0 = none).
+  std::uint64_t changes = 0;   ///< Times authority passed to another writer.
+  std::uint64_t ignored = 0;   ///< GaitCommands ignored (not the owner, or e-stop latched).
+  bool lease_expired = false;  ///< Slowing to a stand after the owner's lease lapsed.
   std::uint64_t lease_expirations = 0;
   bool estop_latched = false;
   std::uint64_t estops_engaged = 0;
@@ -57,15 +57,15 @@ struct NodeCounters {
   /// The border's verdicts (StateGate): the current reason and the counts per reason.
   control::Rejection rejection = control::Rejection::kNone;
   std::array<std::uint64_t, control::kNumRejections> rejections{};
-  std::uint64_t rejected_states = 0;     ///< Their total.
-  std::uint32_t commands_refused = 0;    ///< Times the motor layer's rejected count rose.
-  std::uint32_t commands_rejected = 0;   ///< GaitCommands refused at the border (CheckCommand).
-  std::uint32_t clamped_commands = 0;    ///< GaitCommands clamped to the limits.
-  bool refusing = false;                 ///< The motor layer refuses our commands now.
-  std::uint32_t mpc_late = 0;            ///< MPC requests overwritten before solved.
-  bool stale = false;                    ///< The state stream is stale now.
-  bool estimator_diverged = false;       ///< The state estimate diverged on this sample.
-  bool command_clamped = false;          ///< The last command was clamped.
+  std::uint64_t rejected_states = 0;    ///< Their total.
+  std::uint32_t commands_refused = 0;   ///< Times the motor layer's rejected count rose.
+  std::uint32_t commands_rejected = 0;  ///< GaitCommands refused at the border (CheckCommand).
+  std::uint32_t clamped_commands = 0;   ///< GaitCommands clamped to the limits.
+  bool refusing = false;                ///< The motor layer refuses our commands now.
+  std::uint32_t mpc_late = 0;           ///< MPC requests overwritten before solved.
+  bool stale = false;                   ///< The state stream is stale now.
+  bool estimator_diverged = false;      ///< The state estimate diverged on this sample.
+  bool command_clamped = false;         ///< The last command was clamped.
 };
 
 void ToMessage(const control::ControllerOutput& out, std::uint64_t seq, std::uint64_t state_seq,
@@ -75,9 +75,8 @@ void ToMessage(const control::ControllerOutput& out, std::uint64_t seq, std::uin
 /// on (the estimate, or the RobotState as received), for the measured velocities (heading
 /// frame) and the estimation fields; `estimator`: the estimator's report.
 void ToMessage(const control::ControllerOutput& out, const control::LocomotionCommand& applied,
-               const control::RobotStateSample& state,
-               const estimation::EstimatorReport& estimator, msg::Mode commanded_mode,
-               const NodeCounters& counters, std::uint64_t seq, std::uint64_t state_seq,
-               double stamp, msg::ControllerStatus* status);
+               const control::RobotStateSample& state, const estimation::EstimatorReport& estimator,
+               msg::Mode commanded_mode, const NodeCounters& counters, std::uint64_t seq,
+               std::uint64_t state_seq, double stamp, msg::ControllerStatus* status);
 
 }  // namespace quadmpc::node

@@ -44,15 +44,20 @@ void ServiceNode::TakeEStops() {
         applied_ = command_;
         commanded_mode_ = msg::MODE_DAMP;
         lease_expired_ = false;
-        std::fprintf(stderr, "[service] E-STOP engaged by '%s' (seq %llu) at t=%.3f: damping, "
-                     "latched until a clear\n", estop_msg_.source().c_str(),
-                     static_cast<unsigned long long>(estop_msg_.seq()), last_stamp_);
+        std::fprintf(stderr,
+                     "[service] E-STOP engaged by '%s' (seq %llu) at t=%.3f: damping, "
+                     "latched until a clear\n",
+                     estop_msg_.source().c_str(), static_cast<unsigned long long>(estop_msg_.seq()),
+                     last_stamp_);
         break;
       case control::EStopLatch::Change::kCleared:
-        std::fprintf(stderr, "[service] e-stop cleared by '%s' at t=%.3f: damped until an "
-                     "operator commands again\n", estop_msg_.source().c_str(), last_stamp_);
+        std::fprintf(stderr,
+                     "[service] e-stop cleared by '%s' at t=%.3f: damped until an "
+                     "operator commands again\n",
+                     estop_msg_.source().c_str(), last_stamp_);
         break;
-      case control::EStopLatch::Change::kNone: break;
+      case control::EStopLatch::Change::kNone:
+        break;
     }
   }
 }
@@ -93,9 +98,11 @@ bool ServiceNode::Admit(const msg::GaitCommand& c, const fdds::InstanceHandle_t&
   switch (authority_.Offer(id, kind, c.lease(), last_stamp_)) {
     case control::CommandAuthority::Verdict::kIgnored:
       if (LogThis(authority_.ignored())) {
-        std::fprintf(stderr, "[service] GaitCommand from %s writer %08x ignored: %s writer %08x "
-                     "holds authority (%llu ignored)\n", std::string(ToString(kind)).c_str(),
-                     ShortId(id), std::string(ToString(authority_.owner_kind())).c_str(),
+        std::fprintf(stderr,
+                     "[service] GaitCommand from %s writer %08x ignored: %s writer %08x "
+                     "holds authority (%llu ignored)\n",
+                     std::string(ToString(kind)).c_str(), ShortId(id),
+                     std::string(ToString(authority_.owner_kind())).c_str(),
                      ShortId(authority_.owner()),
                      static_cast<unsigned long long>(authority_.ignored()));
       }
@@ -104,11 +111,12 @@ bool ServiceNode::Admit(const msg::GaitCommand& c, const fdds::InstanceHandle_t&
       if (id != previous) pending_.Clear();  // the previous owner's schedule goes
       owner_handle_ = writer;
       lease_expired_ = false;
-      std::fprintf(stderr, "[service] command authority: %s writer %08x (lease %.2f s) at t=%.3f%s%s%s\n",
-                   std::string(ToString(kind)).c_str(), ShortId(id), authority_.lease_s(), last_stamp_,
-                   previous != 0 && previous != id ? ", taken from " : "",
-                   previous != 0 && previous != id ? std::string(ToString(previous_kind)).c_str() : "",
-                   previous != 0 && previous != id ? " writer" : "");
+      std::fprintf(
+          stderr, "[service] command authority: %s writer %08x (lease %.2f s) at t=%.3f%s%s%s\n",
+          std::string(ToString(kind)).c_str(), ShortId(id), authority_.lease_s(), last_stamp_,
+          previous != 0 && previous != id ? ", taken from " : "",
+          previous != 0 && previous != id ? std::string(ToString(previous_kind)).c_str() : "",
+          previous != 0 && previous != id ? " writer" : "");
       break;
     case control::CommandAuthority::Verdict::kAccepted:
       // The same command again (same seq, same content): a lease refresh only. A client that
@@ -157,7 +165,8 @@ void ServiceNode::CheckOwnerLeft() {
   }
   if (!left) return;
   authority_.WriterLeft(authority_.owner());
-  std::fprintf(stderr, "[service] the owner's writer %08x left: its command stays in force for "
+  std::fprintf(stderr,
+               "[service] the owner's writer %08x left: its command stays in force for "
                "its lease (%.2f s), any operator may take authority\n",
                ShortId(authority_.owner()), authority_.lease_s());
 }
@@ -166,7 +175,8 @@ void ServiceNode::CheckLease(double dt) {
   if (authority_.CheckLapsed(last_stamp_)) {
     lease_expired_ = true;
     pending_.Clear();
-    std::fprintf(stderr, "[service] lease of the %s writer lapsed at t=%.3f (silent > %.2f s): "
+    std::fprintf(stderr,
+                 "[service] lease of the %s writer lapsed at t=%.3f (silent > %.2f s): "
                  "slowing to a stand (%llu lapses)\n",
                  std::string(ToString(counters_.authority.source)).c_str(), last_stamp_,
                  authority_.lease_s(), static_cast<unsigned long long>(authority_.lapses()));

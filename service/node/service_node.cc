@@ -101,17 +101,17 @@ ServiceNode::ServiceNode(const ServiceOptions& options)
   forces_writer_ = participant_.MakeWriter<msg::FootForces>();
   status_writer_ = participant_.MakeWriter<msg::ControllerStatus>();
 
-  std::fprintf(stderr,
-               "[service] domain %d, profile %s; model %s; state from %s; MPC %s/%s, N=%d, "
-               "dt=%.3f s; %s mode; stale after %.3f s; %s\n",
-               options_.dds.domain, participant_.profile_file().c_str(),
-               options_.model_file.c_str(),
-               from_sensors_ ? "sensors (quadmpc/sensor_state, estimator)"
-                             : "ground truth (quadmpc/robot_state)",
-               std::string(mpc::ToString(settings_.mpc.formulation)).c_str(),
-               settings_.mpc.solver.c_str(), settings_.mpc.horizon_steps, settings_.mpc.dt,
-               options_.realtime ? "real-time (MPC on a worker thread)" : "lock-step (MPC in the loop)",
-               options_.stale_timeout_s, dds::DescribeRealTime().c_str());
+  std::fprintf(
+      stderr,
+      "[service] domain %d, profile %s; model %s; state from %s; MPC %s/%s, N=%d, "
+      "dt=%.3f s; %s mode; stale after %.3f s; %s\n",
+      options_.dds.domain, participant_.profile_file().c_str(), options_.model_file.c_str(),
+      from_sensors_ ? "sensors (quadmpc/sensor_state, estimator)"
+                    : "ground truth (quadmpc/robot_state)",
+      std::string(mpc::ToString(settings_.mpc.formulation)).c_str(), settings_.mpc.solver.c_str(),
+      settings_.mpc.horizon_steps, settings_.mpc.dt,
+      options_.realtime ? "real-time (MPC on a worker thread)" : "lock-step (MPC in the loop)",
+      options_.stale_timeout_s, dds::DescribeRealTime().c_str());
 }
 
 ServiceNode::~ServiceNode() {
@@ -127,7 +127,9 @@ void ServiceNode::WorkerLoop() {
   result.Resize(settings_.mpc.horizon_steps);
   // Under SCHED_FIFO the leg loop must preempt a solve: one priority below it.
   if (!dds::LowerRealTimePriority(1)) {
-    std::fprintf(stderr, "[service] could not lower the MPC worker's priority: it competes with the leg loop\n");
+    std::fprintf(
+        stderr,
+        "[service] could not lower the MPC worker's priority: it competes with the leg loop\n");
   }
   while (!worker_stop_) {
     if (!controller_->plan_exchange().WaitForRequest(&request, 0.1)) continue;
@@ -180,8 +182,8 @@ bool ServiceNode::TakeState() {
     return got;
   }
   if (!state_reader_.WaitForData(kWait)) return false;
-  const bool got = options_.realtime ? state_reader_.TakeLatest(&state_msg_)
-                                     : state_reader_.Take(&state_msg_);
+  const bool got =
+      options_.realtime ? state_reader_.TakeLatest(&state_msg_) : state_reader_.Take(&state_msg_);
   if (got) {
     in_ = {state_msg_.sim_session(), state_msg_.seq(), state_msg_.stamp(),
            state_msg_.rejected_commands()};
@@ -284,7 +286,8 @@ void ServiceNode::HandleState() {
       estop_.latched() || refusing_ticks_ >= kRefusedTicksToDamp || estimator_diverged_
           ? controller_->Damp()
           : controller_->Step(sample_, command_);
-  counters_.mpc_late = static_cast<std::uint32_t>(controller_->plan_exchange().requests_overwritten());
+  counters_.mpc_late =
+      static_cast<std::uint32_t>(controller_->plan_exchange().requests_overwritten());
   ++states_handled_;
   Publish(out, last_state_seq_, last_stamp_);
   answer_msg_ = joint_msg_;
@@ -332,7 +335,7 @@ void ServiceNode::NoteMotorRefusals() {
 }
 
 void ServiceNode::HandleStale() {
-  gate_.Reset();  // the next plausible sample anchors time and seq again
+  gate_.Reset();                        // the next plausible sample anchors time and seq again
   if (estimator_) estimator_->Reset();  // it cannot integrate across the gap
   if (!counters_.stale) {
     counters_.stale = true;
@@ -352,8 +355,8 @@ void ServiceNode::Publish(const control::ControllerOutput& out, std::uint64_t st
   ++out_seq_;
   NoteAuthority();
   ToMessage(out, out_seq_, state_seq, stamp, &joint_msg_, &forces_msg_);
-  ToMessage(out, applied_, sample_, estimator_report_, commanded_mode_, counters_, out_seq_, state_seq, stamp,
-            &status_msg_);
+  ToMessage(out, applied_, sample_, estimator_report_, commanded_mode_, counters_, out_seq_,
+            state_seq, stamp, &status_msg_);
   status_msg_.mpc_dt(settings_.mpc.dt);
   if (!joint_writer_.Write(joint_msg_)) ++write_failures_;
   if (!forces_writer_.Write(forces_msg_)) ++write_failures_;
@@ -366,23 +369,24 @@ void ServiceNode::Report(bool force) {
   const double elapsed = Seconds(now - last_report_wall_);
   if (!force && elapsed < options_.report_period_s) return;
   const control::ControllerStatus& s = controller_->output().status;
-  std::fprintf(stderr,
-               "[service] t=%.2f s %s gait=%s | %.0f states/s, ignored %llu, answered again %llu, "
-               "other sim %llu | MPC %s %.3f ms "
-               "(%d it), %lld solves (%lld on touchdown/liftoff), failures %lld | faults %s, stale %u, "
-               "sim restarts %llu, write errors %llu\n",
-               last_stamp_, std::string(control::ToString(s.mode)).c_str(),
-               std::string(gait::ToString(s.gait)).c_str(),
-               elapsed > 0 ? static_cast<double>(states_handled_ - states_at_last_report_) / elapsed : 0.0,
-               static_cast<unsigned long long>(states_ignored_),
-               static_cast<unsigned long long>(states_repeated_),
-               static_cast<unsigned long long>(foreign_.states()),
-               std::string(control::ToString(s.mpc_status)).c_str(), s.mpc_solve_time_s * 1e3,
-               s.mpc_iterations, static_cast<long long>(s.mpc_solves),
-               static_cast<long long>(s.event_replans), static_cast<long long>(s.mpc_failures),
-               std::string(control::ToString(s.last_fault)).c_str(), counters_.stale_state_events,
-               static_cast<unsigned long long>(sim_restarts_),
-               static_cast<unsigned long long>(write_failures_));
+  std::fprintf(
+      stderr,
+      "[service] t=%.2f s %s gait=%s | %.0f states/s, ignored %llu, answered again %llu, "
+      "other sim %llu | MPC %s %.3f ms "
+      "(%d it), %lld solves (%lld on touchdown/liftoff), failures %lld | faults %s, stale %u, "
+      "sim restarts %llu, write errors %llu\n",
+      last_stamp_, std::string(control::ToString(s.mode)).c_str(),
+      std::string(gait::ToString(s.gait)).c_str(),
+      elapsed > 0 ? static_cast<double>(states_handled_ - states_at_last_report_) / elapsed : 0.0,
+      static_cast<unsigned long long>(states_ignored_),
+      static_cast<unsigned long long>(states_repeated_),
+      static_cast<unsigned long long>(foreign_.states()),
+      std::string(control::ToString(s.mpc_status)).c_str(), s.mpc_solve_time_s * 1e3,
+      s.mpc_iterations, static_cast<long long>(s.mpc_solves),
+      static_cast<long long>(s.event_replans), static_cast<long long>(s.mpc_failures),
+      std::string(control::ToString(s.last_fault)).c_str(), counters_.stale_state_events,
+      static_cast<unsigned long long>(sim_restarts_),
+      static_cast<unsigned long long>(write_failures_));
   last_report_wall_ = now;
   states_at_last_report_ = states_handled_;
 }

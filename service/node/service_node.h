@@ -69,22 +69,22 @@ inline constexpr double kRealTimeStaleTimeoutS = 0.25;
 inline constexpr double kLockStepStaleTimeoutS = 5.0;
 
 struct ServiceOptions {
-  dds::DdsOptions dds;          ///< Domain and profile.
+  dds::DdsOptions dds;              ///< Domain and profile.
   dds::RealTimeOptions scheduling;  ///< SCHED_FIFO, mlockall, CPU (applied by main, before the
                                     ///< participant); the MPC worker runs one priority lower.
-  std::string config_file;      ///< Controller settings (YAML); empty = built-in defaults.
-  std::string model_file;       ///< Robot URDF.
-  bool realtime = false;        ///< MPC on a worker thread (real-time sims).
-  double stale_timeout_s = -1;  ///< Wall time without RobotState before damping, s;
-                                ///< < 0 = default: kRealTimeStaleTimeoutS (0.25) real-time;
-                                ///< kLockStepStaleTimeoutS (5.0) lock-step, where
-                                ///< the sim's clock stops while it waits for us, so a
-                                ///< gap is a starved or dead sim, never a robot falling
-                                ///< uncontrolled (the plant's own watchdog is sim time).
-  std::string formulation;      ///< Overrides mpc.formulation when not empty.
-  std::string solver;           ///< Overrides mpc.solver when not empty.
-  std::string estimation_source;  ///< Overrides estimation.source when not empty.
-  double report_period_s = 2.0; ///< Console status line period (wall), s; <= 0 = off.
+  std::string config_file;          ///< Controller settings (YAML); empty = built-in defaults.
+  std::string model_file;           ///< Robot URDF.
+  bool realtime = false;            ///< MPC on a worker thread (real-time sims).
+  double stale_timeout_s = -1;      ///< Wall time without RobotState before damping, s;
+                                    ///< < 0 = default: kRealTimeStaleTimeoutS (0.25) real-time;
+                                    ///< kLockStepStaleTimeoutS (5.0) lock-step, where
+                                    ///< the sim's clock stops while it waits for us, so a
+                                    ///< gap is a starved or dead sim, never a robot falling
+                                    ///< uncontrolled (the plant's own watchdog is sim time).
+  std::string formulation;          ///< Overrides mpc.formulation when not empty.
+  std::string solver;               ///< Overrides mpc.solver when not empty.
+  std::string estimation_source;    ///< Overrides estimation.source when not empty.
+  double report_period_s = 2.0;     ///< Console status line period (wall), s; <= 0 = off.
 };
 
 /// Applies the command-line overrides of `options` (formulation, solver, estimation
@@ -111,7 +111,8 @@ class ServiceNode {
   /// then queued (damp and passive from the owner: applied at once).
   void TakeCommands();
   /// The border and the authority's verdict on one command: true = queue or apply it.
-  bool Admit(const msg::GaitCommand& command, const eprosima::fastdds::dds::InstanceHandle_t& writer);
+  bool Admit(const msg::GaitCommand& command,
+             const eprosima::fastdds::dds::InstanceHandle_t& writer);
   /// Takes the EStops that arrived: engaged latches damping at once, a clear releases it.
   void TakeEStops();
   /// Releases authority at once when the owner's writer has left (unmatched).
@@ -173,18 +174,18 @@ class ServiceNode {
   control::EStopLatch estop_;
   control::StopRampSettings stop_ramp_;
   eprosima::fastdds::dds::InstanceHandle_t owner_handle_;  ///< the owner's writer
-  msg::GaitCommand owner_latest_;      ///< its latest command: the same again only refreshes
-  bool lease_expired_ = false;        ///< slowing to a stand since the owner's lease lapsed
+  msg::GaitCommand owner_latest_;  ///< its latest command: the same again only refreshes
+  bool lease_expired_ = false;     ///< slowing to a stand since the owner's lease lapsed
   std::uint64_t ignored_while_latched_ = 0;
   msg::JointCommand joint_msg_;
   msg::JointCommand answer_msg_;  ///< the answer to the last accepted state (for repeats)
   msg::FootForces forces_msg_;
   msg::ControllerStatus status_msg_;
   control::StateGate gate_;
-  control::RobotStateSample incoming_;  ///< the sample being checked
-  control::RobotStateSample sample_;    ///< the last accepted sample
+  control::RobotStateSample incoming_;            ///< the sample being checked
+  control::RobotStateSample sample_;              ///< the last accepted sample
   estimation::EstimatorReport estimator_report_;  ///< ground truth: health kOff
-  bool estimator_diverged_ = false;  ///< the latest estimate diverged (fault, damp)
+  bool estimator_diverged_ = false;               ///< the latest estimate diverged (fault, damp)
   bool have_rejected_count_ = false;
   std::uint32_t last_rejected_count_ = 0;
   int refusing_ticks_ = 0;  ///< samples in a row on which the motor layer's count rose
@@ -219,7 +220,7 @@ class ServiceNode {
   double silence_s_ = 0.0;
   static constexpr double kMaxCountedLoopGapS = 0.01;
   std::chrono::steady_clock::time_point last_loop_wall_;
-  std::chrono::steady_clock::time_point last_damp_wall_;   // last damp sent while stale
+  std::chrono::steady_clock::time_point last_damp_wall_;  // last damp sent while stale
   std::chrono::steady_clock::time_point last_report_wall_;
   std::uint64_t states_at_last_report_ = 0;
 

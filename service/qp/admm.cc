@@ -152,8 +152,8 @@ void AdmmSolver::Setup(const SparseQp& qp, const AdmmSettings& settings) {
   for (int j = 0; j < n_; ++j) {
     bool has_diag = false;
     for (SpMat::InnerIterator it(P_, j); it; ++it) has_diag |= (it.row() == j);
-    col_count[j] = static_cast<int>(P_.outerIndexPtr()[j + 1] - P_.outerIndexPtr()[j]) +
-                   (has_diag ? 0 : 1);
+    col_count[j] =
+        static_cast<int>(P_.outerIndexPtr()[j + 1] - P_.outerIndexPtr()[j]) + (has_diag ? 0 : 1);
   }
   for (int j = 0; j < n_; ++j) {
     for (SpMat::InnerIterator it(A_, j); it; ++it) ++col_count[n_ + it.row()];
@@ -274,7 +274,8 @@ SolveStatus AdmmSolver::Update(const SparseQp& qp) {
   if (!set_up_ || !SamePattern(P_, qp.P) || !SamePattern(A_, qp.A)) {
     return SolveStatus::kInvalidInput;
   }
-  if (qp.q.size() != n_ || qp.l.size() != m_ || qp.u.size() != m_) return SolveStatus::kInvalidInput;
+  if (qp.q.size() != n_ || qp.l.size() != m_ || qp.u.size() != m_)
+    return SolveStatus::kInvalidInput;
   for (int i = 0; i < m_; ++i) {
     if (qp.l[i] > qp.u[i]) return SolveStatus::kInvalidInput;
   }
@@ -397,9 +398,8 @@ bool AdmmSolver::FillAndFactorKkt() {
   return kkt_.Factor() && kkt_.num_positive_pivots() == n_;
 }
 
-void AdmmSolver::ComputeResiduals(double* prim, double* dual, double* eps_prim,
-                                  double* eps_dual, double* prim_scaled_norm,
-                                  double* dual_scaled_norm) {
+void AdmmSolver::ComputeResiduals(double* prim, double* dual, double* eps_prim, double* eps_dual,
+                                  double* prim_scaled_norm, double* dual_scaled_norm) {
   // Primal: E⁻¹(Āx − z).
   Times(As_, x_, work_m_);
   double r = 0, ax = 0, zn = 0, rs = 0, axs = 0, zs = 0;

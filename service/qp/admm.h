@@ -35,18 +35,18 @@ namespace quadmpc::qp {
 struct AdmmSettings {
   /// Tolerances, iteration cap (ADMM default 4000), warm start (reuse the last x, y).
   CommonSettings common{1e-6, 1e-6, 4000, true};
-  double rho = 0.1;                      ///< Initial step size ρ, > 0.
-  double sigma = 1e-6;                   ///< Primal regularisation σ, > 0.
-  double alpha = 1.6;                    ///< Relaxation α, in (0, 2).
-  int scaling_iterations = 10;           ///< Ruiz iterations, in [0, 100]; 0: no scaling.
-  bool adaptive_rho = true;              ///< Adapt ρ from the residual ratio.
-  int adaptive_rho_interval = 25;        ///< Iterations between ρ updates, >= 1.
-  double adaptive_rho_tolerance = 5.0;   ///< Refactor only if ρ changes by this factor, >= 1.
-  int check_termination = 5;             ///< Iterations between termination checks, >= 1.
-  double eps_primal_infeasible = 1e-5;   ///< Primal infeasibility tolerance, > 0.
-  double eps_dual_infeasible = 1e-5;     ///< Dual infeasibility tolerance, > 0.
-  bool polish = true;                    ///< Polish the solution (exact active-set solve).
-  double polish_delta = 1e-6;            ///< Polishing regularisation δ, > 0.
+  double rho = 0.1;                     ///< Initial step size ρ, > 0.
+  double sigma = 1e-6;                  ///< Primal regularisation σ, > 0.
+  double alpha = 1.6;                   ///< Relaxation α, in (0, 2).
+  int scaling_iterations = 10;          ///< Ruiz iterations, in [0, 100]; 0: no scaling.
+  bool adaptive_rho = true;             ///< Adapt ρ from the residual ratio.
+  int adaptive_rho_interval = 25;       ///< Iterations between ρ updates, >= 1.
+  double adaptive_rho_tolerance = 5.0;  ///< Refactor only if ρ changes by this factor, >= 1.
+  int check_termination = 5;            ///< Iterations between termination checks, >= 1.
+  double eps_primal_infeasible = 1e-5;  ///< Primal infeasibility tolerance, > 0.
+  double eps_dual_infeasible = 1e-5;    ///< Dual infeasibility tolerance, > 0.
+  bool polish = true;                   ///< Polish the solution (exact active-set solve).
+  double polish_delta = 1e-6;           ///< Polishing regularisation δ, > 0.
   /// Iterative-refinement steps, in [0, 50]. With degenerate active sets (dependent
   /// rows) the refinement contracts slowly: 3 left stationarity ~5e-7 on MPC QPs, 10
   /// reach ~1e-11.
@@ -93,17 +93,17 @@ class AdmmSolver {
   const Eigen::VectorXd& x() const { return x_out_; }  ///< n, unscaled primal solution.
   const Eigen::VectorXd& y() const { return y_out_; }  ///< m, multipliers of l <= Ax <= u.
   const SolveInfo& info() const { return info_; }
-  double rho() const { return rho_; }                  ///< Current (scaled) ρ.
+  double rho() const { return rho_; }  ///< Current (scaled) ρ.
   int num_refactorisations() const { return num_refactor_; }
-  bool polished() const { return polished_; }          ///< The last solution was polished.
+  bool polished() const { return polished_; }  ///< The last solution was polished.
   int num_variables() const { return n_; }
   int num_constraints() const { return m_; }
 
  private:
-  void Scale();                 // Ruiz scaling of the stored problem into the scaled copies.
-  void ScaleVectors();          // q, l, u only.
-  void ComputeRhoVector();      // Per-row ρ from constraint types.
-  bool FillAndFactorKkt();      // ADMM KKT values from scaled data, σ, ρ; factor.
+  void Scale();             // Ruiz scaling of the stored problem into the scaled copies.
+  void ScaleVectors();      // q, l, u only.
+  void ComputeRhoVector();  // Per-row ρ from constraint types.
+  bool FillAndFactorKkt();  // ADMM KKT values from scaled data, σ, ρ; factor.
   void MultiplyP(const Eigen::VectorXd& x, Eigen::VectorXd& out) const;   // P̄ x (scaled)
   void MultiplyA(const Eigen::VectorXd& x, Eigen::VectorXd& out) const;   // Ā x
   void MultiplyAt(const Eigen::VectorXd& y, Eigen::VectorXd& out) const;  // Ā' y
@@ -125,7 +125,7 @@ class AdmmSolver {
   Eigen::VectorXd q_, l_, u_, qs_, ls_, us_;
   Eigen::VectorXd D_, E_, D_inv_, E_inv_;  // Variable and row scalings.
   double c_ = 1.0, c_inv_ = 1.0;           // Cost scaling.
-  Eigen::VectorXd ruiz_d_, ruiz_e_;         // Ruiz work.
+  Eigen::VectorXd ruiz_d_, ruiz_e_;        // Ruiz work.
 
   // KKT.
   SparseLdl kkt_, polish_kkt_;
@@ -138,9 +138,9 @@ class AdmmSolver {
   // Iterates (scaled) and work vectors.
   Eigen::VectorXd x_, z_, y_, x_prev_, z_prev_, y_prev_, delta_x_, delta_y_;
   Eigen::VectorXd rhs_, work_n_, work_n2_, work_m_, work_m2_;
-  Eigen::VectorXd sol_, res_;       // Polishing (n + m).
+  Eigen::VectorXd sol_, res_;                    // Polishing (n + m).
   Eigen::VectorXd x_saved_, y_saved_, z_saved_;  // Polishing: the ADMM iterate (n, m, m).
-  Eigen::VectorXi active_;          // Polishing: -1 lower, +1 upper, 0 inactive.
+  Eigen::VectorXi active_;                       // Polishing: -1 lower, +1 upper, 0 inactive.
   Eigen::VectorXd x_out_, y_out_, x_start_, y_start_;
   bool have_start_ = false;
   bool polished_ = false;

@@ -48,7 +48,8 @@ void UpdateRowBlock(double* L, int ld, int row, int j0) {
     for (int c = 0; c < kCols; ++c) {
       for (int r = 0; r < kPackets; ++r) {
         double* o = out + static_cast<std::ptrdiff_t>(c) * ld + r * kSize;
-        Eigen::internal::pstoreu(o, Eigen::internal::psub(Eigen::internal::ploadu<P>(o), acc[c][r]));
+        Eigen::internal::pstoreu(o,
+                                 Eigen::internal::psub(Eigen::internal::ploadu<P>(o), acc[c][r]));
       }
     }
     return;
@@ -57,7 +58,8 @@ void UpdateRowBlock(double* L, int ld, int row, int j0) {
   for (int c = 0; c < kCols; ++c) {
     double sum[kPackets * kSize];
     for (int r = 0; r < kPackets; ++r) Eigen::internal::pstoreu(sum + r * kSize, acc[c][r]);
-    for (int r = c; r < kPackets * kSize; ++r) out[static_cast<std::ptrdiff_t>(c) * ld + r] -= sum[r];
+    for (int r = c; r < kPackets * kSize; ++r)
+      out[static_cast<std::ptrdiff_t>(c) * ld + r] -= sum[r];
   }
 }
 
@@ -80,7 +82,8 @@ bool FactorPanel(double* L, int n, int ld, int j0) {
     int row = j0;
     // 2 packets × kCols accumulators must fit the registers (32 with AVX-512, else 16).
     if (kPacket >= 8 || kCols <= 4) {
-      for (; row + 2 * kPacket <= n; row += 2 * kPacket) UpdateRowBlock<Packet, 2, kCols>(L, ld, row, j0);
+      for (; row + 2 * kPacket <= n; row += 2 * kPacket)
+        UpdateRowBlock<Packet, 2, kCols>(L, ld, row, j0);
     }
     for (; row + kPacket <= n; row += kPacket) UpdateRowBlock<Packet, 1, kCols>(L, ld, row, j0);
     if (kHalfPacket < kPacket && row + kHalfPacket <= n) {

@@ -71,8 +71,7 @@ KktResiduals ComputeKktResiduals(const DenseQp& qp, const Eigen::Ref<const Eigen
   for (Eigen::Index i = 0; i < m; ++i) {
     const double v = qp.A.row(i).dot(x);
     r.primal = std::max(r.primal, Violation(v, qp.lbA[i], qp.ubA[i]));
-    r.complementarity =
-        std::max(r.complementarity, Complementarity(v, y[i], qp.lbA[i], qp.ubA[i]));
+    r.complementarity = std::max(r.complementarity, Complementarity(v, y[i], qp.lbA[i], qp.ubA[i]));
   }
   return r;
 }

@@ -60,7 +60,8 @@ struct DenseQp {
 [[nodiscard]] std::optional<SolveStatus> CheckDenseQp(const DenseQp& qp);
 
 /// ½ xᵀH x + gᵀx. Allocation-free.
-[[nodiscard]] double DenseQpObjective(const DenseQp& qp, const Eigen::Ref<const Eigen::VectorXd>& x);
+[[nodiscard]] double DenseQpObjective(const DenseQp& qp,
+                                      const Eigen::Ref<const Eigen::VectorXd>& x);
 
 /// KKT residuals of a candidate primal-dual point, all in the max-norm.
 struct KktResiduals {

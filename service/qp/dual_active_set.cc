@@ -81,7 +81,8 @@ void TransposeFactor(const double* L, int n, double* U) {
       }
       for (int i = i0; i < i1; ++i) {
         double* row = U + static_cast<std::ptrdiff_t>(i) * n;
-        for (int j = j0; j < std::min(j1, i + 1); ++j) row[j] = L[static_cast<std::ptrdiff_t>(j) * n + i];
+        for (int j = j0; j < std::min(j1, i + 1); ++j)
+          row[j] = L[static_cast<std::ptrdiff_t>(j) * n + i];
       }
     }
   }
@@ -177,9 +178,8 @@ void DualActiveSetSolver::Setup(int max_variables, int max_constraints) {
                                 std::to_string(max_variables));
   }
   if (max_constraints < 0) {
-    throw std::invalid_argument(
-        "DualActiveSetSolver::Setup: max_constraints must be >= 0, got " +
-        std::to_string(max_constraints));
+    throw std::invalid_argument("DualActiveSetSolver::Setup: max_constraints must be >= 0, got " +
+                                std::to_string(max_constraints));
   }
   max_n_ = max_variables;
   max_m_ = max_constraints;
@@ -229,15 +229,14 @@ void DualActiveSetSolver::Setup(int max_variables, int max_constraints) {
 
 void DualActiveSetSolver::SetWorkingSet(const std::vector<ConstraintState>& working_set) {
   if (working_set.size() > static_cast<std::size_t>(max_n_ + max_m_)) {
-    throw std::invalid_argument("DualActiveSetSolver::SetWorkingSet: size " +
-                                std::to_string(working_set.size()) +
-                                " exceeds max_variables + max_constraints = " +
-                                std::to_string(max_n_ + max_m_));
+    throw std::invalid_argument(
+        "DualActiveSetSolver::SetWorkingSet: size " + std::to_string(working_set.size()) +
+        " exceeds max_variables + max_constraints = " + std::to_string(max_n_ + max_m_));
   }
   working_set_.assign(working_set.begin(), working_set.end());  // within capacity
-  num_active_ = static_cast<int>(std::count_if(working_set_.begin(), working_set_.end(), [](auto s) {
-    return s != ConstraintState::kInactive;
-  }));
+  num_active_ =
+      static_cast<int>(std::count_if(working_set_.begin(), working_set_.end(),
+                                     [](auto s) { return s != ConstraintState::kInactive; }));
   have_working_set_ = true;
 }
 
@@ -310,7 +309,8 @@ void DualActiveSetSolver::DropFromWorkingSet(int slot) {
     w_[j] = w_[j + 1];
     std::copy_n(v_.data() + static_cast<std::ptrdiff_t>(j + 1) * n, n,
                 v_.data() + static_cast<std::ptrdiff_t>(j) * n);
-    std::copy_n(R + static_cast<std::ptrdiff_t>(j + 1) * n, j + 2, R + static_cast<std::ptrdiff_t>(j) * n);
+    std::copy_n(R + static_cast<std::ptrdiff_t>(j + 1) * n, j + 2,
+                R + static_cast<std::ptrdiff_t>(j) * n);
   }
   const int cols = q_ - 1;
   // R is now upper Hessenberg in columns slot..cols-1; rotate rows (j, j+1) to zero the
@@ -422,7 +422,8 @@ bool DualActiveSetSolver::CompressRows() {
   std::fill_n(count, m, 0);
   int nnz = 0;
   // Stops compressing (dense products) once a quarter of the entries are nonzero.
-  const int capacity = std::min(nnz_capacity_, static_cast<int>(static_cast<std::int64_t>(m) * n / 4));
+  const int capacity =
+      std::min(nnz_capacity_, static_cast<int>(static_cast<std::int64_t>(m) * n / 4));
   dense_rows_ = false;
   bool finite = true;
   for (int j = 0; j < n && !dense_rows_; ++j) {
@@ -463,7 +464,8 @@ bool DualActiveSetSolver::CompressRows() {
     finite = AllFinite(qp.A);
     for (int i = 0; i < m; ++i) norm2[i] = qp.A.row(i).squaredNorm();
   }
-  for (int i = 0; i < m; ++i) norm2[i] = norm2[i] > 0.0 ? 1.0 / std::sqrt(norm2[i]) : 1.0;  // now 1/‖row‖
+  for (int i = 0; i < m; ++i)
+    norm2[i] = norm2[i] > 0.0 ? 1.0 / std::sqrt(norm2[i]) : 1.0;  // now 1/‖row‖
   if (dense_rows_ || !finite) return finite;
   a_col_start_[n] = nnz;
   // Then by rows (counting sort of the column-ordered entries: columns stay sorted).
@@ -535,8 +537,8 @@ SolveStatus DualActiveSetSolver::Iterate(int* iterations) {
       const bool upper_side = above > below;
       const double violation = upper_side ? above : below;
       const double bound = std::abs(upper_side ? upper_[i] : lower_[i]);
-      const bool candidate = state_[i] == ConstraintState::kInactive &&
-                             violation > eps_abs + eps_rel * bound;
+      const bool candidate =
+          state_[i] == ConstraintState::kInactive && violation > eps_abs + eps_rel * bound;
       const double scaled = candidate ? violation * inv_norm_[i] : 0.0;
       if (scaled > best) {
         best = scaled;
@@ -725,7 +727,8 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
     for (int k = 0; k < q_; ++k) {
       const int i = slot_constraint_[k] - n;
       if (i < 0) continue;
-      for (int e = row_start_[i]; e < row_start_[i + 1]; ++e) dx_[row_col_[e]] += row_value_[e] * y_[i];
+      for (int e = row_start_[i]; e < row_start_[i + 1]; ++e)
+        dx_[row_col_[e]] += row_value_[e] * y_[i];
     }
   }
   info_.primal_residual = primal;
@@ -738,7 +741,8 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
     for (int k = 0; k < q_; ++k) {
       const int c = slot_constraint_[k];
       ConstraintState side = slot_side_[k];
-      if (lower_[c] == upper_[c]) side = w_[k] >= 0.0 ? ConstraintState::kUpper : ConstraintState::kLower;
+      if (lower_[c] == upper_[c])
+        side = w_[k] >= 0.0 ? ConstraintState::kUpper : ConstraintState::kLower;
       working_set_[c] = side;
     }
     num_active_ = q_;

@@ -180,9 +180,9 @@ class DualActiveSetSolver {
   int pattern_nnz_ = -1, pattern_m_ = 0, pattern_n_ = 0;
   bool dense_rows_ = false;
   int nnz_capacity_ = 0;
-  Eigen::VectorXd inv_norm_;   // 1 / ‖c_i‖ per constraint (n + m); 1 for a zero row.
-  Eigen::VectorXd lower_;      // lo_i per constraint (n + m), ±inf for absent.
-  Eigen::VectorXd upper_;      // hi_i per constraint (n + m).
+  Eigen::VectorXd inv_norm_;  // 1 / ‖c_i‖ per constraint (n + m); 1 for a zero row.
+  Eigen::VectorXd lower_;     // lo_i per constraint (n + m), ±inf for absent.
+  Eigen::VectorXd upper_;     // hi_i per constraint (n + m).
 
   // Working set: q_ slots; slot k holds constraint slot_constraint_[k], its side, its
   // multiplier w_[k], v_k = L⁻¹c in column k of v_ (leading dimension n), and column k
@@ -193,19 +193,19 @@ class DualActiveSetSolver {
   Eigen::VectorXd w_;
   Eigen::VectorXd v_;
   Eigen::VectorXd r_;
-  std::vector<ConstraintState> state_;   // per constraint (n + m)
+  std::vector<ConstraintState> state_;  // per constraint (n + m)
 
   // Iterates and scratch.
   Eigen::VectorXd x_unconstrained_;  // -H⁻¹g
   Eigen::VectorXd x_;
-  Eigen::VectorXd s_;        // constraint values [x; A x]
-  Eigen::VectorXd dx_;       // primal direction
-  Eigen::VectorXd ds_;       // constraint-value direction
-  Eigen::VectorXd vp_;       // L⁻¹c_p of the constraint being added
-  Eigen::VectorXd xi_;       // n scratch
-  Eigen::VectorXd u_;        // q scratch: R⁻ᵀV_Wᵀv_p
-  Eigen::VectorXd dw_;       // q scratch: multiplier direction
-  Eigen::VectorXd rhs_;      // q scratch
+  Eigen::VectorXd s_;    // constraint values [x; A x]
+  Eigen::VectorXd dx_;   // primal direction
+  Eigen::VectorXd ds_;   // constraint-value direction
+  Eigen::VectorXd vp_;   // L⁻¹c_p of the constraint being added
+  Eigen::VectorXd xi_;   // n scratch
+  Eigen::VectorXd u_;    // q scratch: R⁻ᵀV_Wᵀv_p
+  Eigen::VectorXd dw_;   // q scratch: multiplier direction
+  Eigen::VectorXd rhs_;  // q scratch
   Eigen::VectorXd y_;
   Eigen::VectorXd z_;
 

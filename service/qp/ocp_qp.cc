@@ -15,11 +15,11 @@ bool BoundsNaN(const Eigen::VectorXd& v) {
   return nan;
 }
 
-std::string SizeMessage(int k, const char* name, Eigen::Index r, Eigen::Index c,
-                        Eigen::Index er, Eigen::Index ec) {
+std::string SizeMessage(int k, const char* name, Eigen::Index r, Eigen::Index c, Eigen::Index er,
+                        Eigen::Index ec) {
   std::ostringstream msg;
-  msg << "stages[" << k << "]." << name << " is " << r << "x" << c << ", expected " << er
-      << "x" << ec;
+  msg << "stages[" << k << "]." << name << " is " << r << "x" << c << ", expected " << er << "x"
+      << ec;
   return msg.str();
 }
 
@@ -28,9 +28,10 @@ std::string SizeMessage(int k, const char* name, Eigen::Index r, Eigen::Index c,
 void OcpQp::Resize(const std::vector<int>& nx, const std::vector<int>& nu,
                    const std::vector<int>& ng) {
   if (nx.empty() || nu.size() != nx.size() || ng.size() != nx.size()) {
-    throw std::invalid_argument("OcpQp::Resize: nx, nu, ng must have the same length N+1 >= 1, got " +
-                                std::to_string(nx.size()) + ", " + std::to_string(nu.size()) +
-                                ", " + std::to_string(ng.size()));
+    throw std::invalid_argument(
+        "OcpQp::Resize: nx, nu, ng must have the same length N+1 >= 1, got " +
+        std::to_string(nx.size()) + ", " + std::to_string(nu.size()) + ", " +
+        std::to_string(ng.size()));
   }
   const int stages_count = static_cast<int>(nx.size());
   stages.assign(stages_count, OcpStage{});
@@ -75,10 +76,12 @@ std::string CheckOcpQp(const OcpQp& qp) {
       return SizeMessage(k, "B", s.B.rows(), s.B.cols(), nn, nu);
     if (!nn && s.B.rows() != 0) return SizeMessage(k, "B", s.B.rows(), s.B.cols(), 0, nu);
     if (s.b.size() != nn) return SizeMessage(k, "b", s.b.size(), 1, nn, 1);
-    if (s.S.rows() != nu || s.S.cols() != nx) return SizeMessage(k, "S", s.S.rows(), s.S.cols(), nu, nx);
+    if (s.S.rows() != nu || s.S.cols() != nx)
+      return SizeMessage(k, "S", s.S.rows(), s.S.cols(), nu, nx);
     if (s.q.size() != nx) return SizeMessage(k, "q", s.q.size(), 1, nx, 1);
     if (s.r.size() != nu) return SizeMessage(k, "r", s.r.size(), 1, nu, 1);
-    if (s.D.rows() != ng || s.D.cols() != nu) return SizeMessage(k, "D", s.D.rows(), s.D.cols(), ng, nu);
+    if (s.D.rows() != ng || s.D.cols() != nu)
+      return SizeMessage(k, "D", s.D.rows(), s.D.cols(), ng, nu);
     if (s.C.cols() != nx) return SizeMessage(k, "C", s.C.rows(), s.C.cols(), ng, nx);
     if (s.lg.size() != ng) return SizeMessage(k, "lg", s.lg.size(), 1, ng, 1);
     if (s.ug.size() != ng) return SizeMessage(k, "ug", s.ug.size(), 1, ng, 1);
@@ -103,8 +106,8 @@ std::string CheckOcpQp(const OcpQp& qp) {
     if (auto m = check_order(s.lbu, s.ubu, "lbu/ubu"); !m.empty()) return m;
   }
   if (qp.fix_initial_state && qp.x0.size() != qp.stages[0].Q.rows()) {
-    return "x0 has " + std::to_string(qp.x0.size()) + " entries, expected nx_0 = " +
-           std::to_string(qp.stages[0].Q.rows());
+    return "x0 has " + std::to_string(qp.x0.size()) +
+           " entries, expected nx_0 = " + std::to_string(qp.stages[0].Q.rows());
   }
   return {};
 }

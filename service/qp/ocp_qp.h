@@ -60,9 +60,9 @@ struct OcpStage {
 };
 
 struct OcpQp {
-  std::vector<OcpStage> stages;  ///< N+1 stages, k = 0..N.
-  bool fix_initial_state = true; ///< If true, x_0 = x0 (an equality); else x_0 is free.
-  Eigen::VectorXd x0;            ///< nx_0 initial state (used if fix_initial_state).
+  std::vector<OcpStage> stages;   ///< N+1 stages, k = 0..N.
+  bool fix_initial_state = true;  ///< If true, x_0 = x0 (an equality); else x_0 is free.
+  Eigen::VectorXd x0;             ///< nx_0 initial state (used if fix_initial_state).
 
   /// N (number of dynamics steps); stages.size() - 1.
   int horizon() const { return static_cast<int>(stages.size()) - 1; }
@@ -70,8 +70,7 @@ struct OcpQp {
   /// Sizes every stage: nx[k], nu[k], ng[k] for k = 0..N (vectors of length N+1), all
   /// matrices zero, bounds ±kInfinity, x0 zero. The last stage gets no dynamics.
   /// Throws std::invalid_argument on inconsistent lengths or negative sizes.
-  void Resize(const std::vector<int>& nx, const std::vector<int>& nu,
-              const std::vector<int>& ng);
+  void Resize(const std::vector<int>& nx, const std::vector<int>& nu, const std::vector<int>& ng);
 };
 
 /// Empty string if every matrix has the size its stage implies (and A_k.rows() equals

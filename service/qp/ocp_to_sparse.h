@@ -29,13 +29,13 @@ namespace quadmpc::qp {
 
 /// Where each OCP quantity lives in the SparseQp.
 struct OcpSparseLayout {
-  std::vector<int> x_offset;                ///< N+1: first variable of x_k.
-  std::vector<int> u_offset;                ///< N+1: first variable of u_k.
-  int x0_row = -1;                          ///< First x_0 = x0 row, -1 if x_0 is free.
-  std::vector<int> g_row;                   ///< N+1: first C x + D u row of stage k.
-  std::vector<std::vector<int>> bx_row;     ///< [k][i]: row of the bound on x_k[i], or -1.
-  std::vector<std::vector<int>> bu_row;     ///< [k][i]: row of the bound on u_k[i], or -1.
-  std::vector<int> dynamics_row;            ///< N: first dynamics row of step k.
+  std::vector<int> x_offset;             ///< N+1: first variable of x_k.
+  std::vector<int> u_offset;             ///< N+1: first variable of u_k.
+  int x0_row = -1;                       ///< First x_0 = x0 row, -1 if x_0 is free.
+  std::vector<int> g_row;                ///< N+1: first C x + D u row of stage k.
+  std::vector<std::vector<int>> bx_row;  ///< [k][i]: row of the bound on x_k[i], or -1.
+  std::vector<std::vector<int>> bu_row;  ///< [k][i]: row of the bound on u_k[i], or -1.
+  std::vector<int> dynamics_row;         ///< N: first dynamics row of step k.
   int num_variables = 0;
   int num_constraints = 0;
 };

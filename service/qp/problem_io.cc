@@ -39,7 +39,8 @@ class MemoryBudget {
     throw ProblemFileError(file, line,
                            what + " needs about " + Megabytes(used_) +
                                " to read and solve, above the memory budget of " +
-                               Megabytes(budget_) + " (declared sizes are checked before allocating)");
+                               Megabytes(budget_) +
+                               " (declared sizes are checked before allocating)");
   }
 
  private:
@@ -162,14 +163,15 @@ MatrixFile ReadMatrixMarket(const fs::path& path, Values values, MemoryBudget* b
   const std::size_t size_tokens = coordinate ? 3 : 2;
   long rows = 0, cols = 0, count = 0;
   if (tokens.size() != size_tokens || !ParseIndex(tokens[0], &rows) ||
-      !ParseIndex(tokens[1], &cols) || (coordinate && !ParseIndex(tokens[2], &count)) ||
-      rows < 0 || cols < 0 || count < 0) {
+      !ParseIndex(tokens[1], &cols) || (coordinate && !ParseIndex(tokens[2], &count)) || rows < 0 ||
+      cols < 0 || count < 0) {
     fail(line, std::string("expected the size line '") +
-                   (coordinate ? "ROWS COLS ENTRIES" : "ROWS COLS") + "' (non-negative integers), got '" +
-                   text + "'");
+                   (coordinate ? "ROWS COLS ENTRIES" : "ROWS COLS") +
+                   "' (non-negative integers), got '" + text + "'");
   }
-  if (m.symmetric && rows != cols) fail(line, "a symmetric matrix must be square, got " +
-                                               std::to_string(rows) + "x" + std::to_string(cols));
+  if (m.symmetric && rows != cols)
+    fail(line, "a symmetric matrix must be square, got " + std::to_string(rows) + "x" +
+                   std::to_string(cols));
   if (rows > 100000000 || cols > 100000000) {
     fail(line, "matrix too large: " + std::to_string(rows) + "x" + std::to_string(cols) +
                    " (at most 100000000 rows and columns)");
@@ -177,16 +179,15 @@ MatrixFile ReadMatrixMarket(const fs::path& path, Values values, MemoryBudget* b
   m.rows = static_cast<int>(rows);
   m.cols = static_cast<int>(cols);
   m.size_line = line;
-  if (!coordinate) {
-    count = m.symmetric ? rows * (rows + 1) / 2 : rows * cols;
-  }
+  if (!coordinate) { count = m.symmetric ? rows * (rows + 1) / 2 : rows * cols; }
   // Each entry needs at least "I J V" (5 characters) or "V" (1) and a separator: nothing
   // is sized by more entries than the rest of the file can hold (a count beyond it ends
   // in "expected N entries, found K" at the end of the file).
   const std::streamoff here = in.tellg();
   const double rest = here < 0 ? 0.0 : static_cast<double>(file_size) - static_cast<double>(here);
   const double per_entry = coordinate ? 6.0 : 2.0;
-  const long can_hold = static_cast<long>(std::min<double>(static_cast<double>(count), rest / per_entry + 1.0));
+  const long can_hold =
+      static_cast<long>(std::min<double>(static_cast<double>(count), rest / per_entry + 1.0));
   budget->Charge(100.0 * static_cast<double>(can_hold), m.name, line,
                  "reading " + std::to_string(can_hold) + (coordinate ? " entries" : " values"));
   m.entries.reserve(static_cast<std::size_t>(can_hold));
@@ -202,14 +203,15 @@ MatrixFile ReadMatrixMarket(const fs::path& path, Values values, MemoryBudget* b
 
   // Entries.
   long found = 0;
-  long array_index = 0;  // column-major position for array files
+  long array_index = 0;                       // column-major position for array files
   long symmetric_row = 0, symmetric_col = 0;  // position in a symmetric array file
   while (std::getline(in, text)) {
     ++line;
     if (IsBlankOrComment(text)) continue;
     tokens = Tokens(text);
     if (coordinate) {
-      if (found == count) fail(line, "more entries than the " + std::to_string(count) + " declared");
+      if (found == count)
+        fail(line, "more entries than the " + std::to_string(count) + " declared");
       long i = 0, j = 0;
       double v = 0.0;
       if (tokens.size() != 3 || !ParseIndex(tokens[0], &i) || !ParseIndex(tokens[1], &j)) {
@@ -225,7 +227,8 @@ MatrixFile ReadMatrixMarket(const fs::path& path, Values values, MemoryBudget* b
       ++found;
     } else {
       for (const std::string& t : tokens) {
-        if (found == count) fail(line, "more values than the " + std::to_string(count) + " declared");
+        if (found == count)
+          fail(line, "more values than the " + std::to_string(count) + " declared");
         double v = 0.0;
         if (!ParseDouble(t, &v)) fail(line, "bad value '" + t + "'");
         int i = 0, j = 0;
@@ -264,13 +267,14 @@ Eigen::SparseMatrix<double> ToSparse(int rows, int cols, const std::vector<Entry
 
 Eigen::SparseMatrix<double> ReadHessian(const MatrixFile& f) {
   if (f.rows != f.cols) {
-    throw ProblemFileError(f.name, f.size_line, "P must be square, got " + std::to_string(f.rows) +
-                                                    "x" + std::to_string(f.cols));
+    throw ProblemFileError(
+        f.name, f.size_line,
+        "P must be square, got " + std::to_string(f.rows) + "x" + std::to_string(f.cols));
   }
   std::vector<Entry> upper;
   upper.reserve(f.entries.size());
-  const bool has_lower = std::any_of(f.entries.begin(), f.entries.end(),
-                                     [](const Entry& e) { return e.row > e.col; });
+  const bool has_lower =
+      std::any_of(f.entries.begin(), f.entries.end(), [](const Entry& e) { return e.row > e.col; });
   if (f.symmetric) {  // either triangle: mirror into the upper one
     for (Entry e : f.entries) {
       if (e.row > e.col) std::swap(e.row, e.col);
@@ -289,7 +293,8 @@ Eigen::SparseMatrix<double> ReadHessian(const MatrixFile& f) {
         if (std::abs(a - b) > 1e-12 * std::max({1.0, std::abs(a), std::abs(b)})) {
           int line = f.size_line;
           for (const Entry& e : f.entries) {
-            if ((e.row == it.row() && e.col == it.col()) || (e.row == it.col() && e.col == it.row())) {
+            if ((e.row == it.row() && e.col == it.col()) ||
+                (e.row == it.col() && e.col == it.row())) {
               line = e.line;
               break;
             }
@@ -321,9 +326,9 @@ Eigen::VectorXd ReadVector(const MatrixFile& f, int expected, const std::string&
   const bool column = f.cols == 1;
   const int length = column ? f.rows : f.cols;
   if (length != expected) {
-    throw ProblemFileError(f.name, f.size_line,
-                           what + " has " + std::to_string(length) + " entries, expected " +
-                               std::to_string(expected));
+    throw ProblemFileError(
+        f.name, f.size_line,
+        what + " has " + std::to_string(length) + " entries, expected " + std::to_string(expected));
   }
   Eigen::VectorXd v = Eigen::VectorXd::Zero(expected);
   for (const Entry& e : f.entries) v[column ? e.row : e.col] += e.value;
@@ -380,15 +385,18 @@ ProblemFileError::ProblemFileError(std::string file, int line, const std::string
 SparseQp ReadProblemDirectory(const std::filesystem::path& directory, double memory_budget_bytes) {
   std::error_code ec;
   if (!fs::is_directory(directory, ec)) {
-    throw ProblemFileError(directory.string(), 0,
-                           fs::exists(directory, ec) ? "is not a directory (a problem is a directory of P.mtx, q.mtx, ...)"
-                                                     : "no such directory");
+    throw ProblemFileError(
+        directory.string(), 0,
+        fs::exists(directory, ec)
+            ? "is not a directory (a problem is a directory of P.mtx, q.mtx, ...)"
+            : "no such directory");
   }
   MemoryBudget budget(memory_budget_bytes);
   const fs::path p_path = directory / "P.mtx";
   const MatrixFile p_file = ReadMatrixMarket(p_path, Values::kFinite, &budget);
   const int n = p_file.rows;
-  budget.Charge(kBytesPerVariableOrRow * n, p_file.name, p_file.size_line, "n = " + std::to_string(n));
+  budget.Charge(kBytesPerVariableOrRow * n, p_file.name, p_file.size_line,
+                "n = " + std::to_string(n));
   SparseQp qp;
   qp.P = ReadHessian(p_file);
   const MatrixFile q_file = ReadMatrixMarket(directory / "q.mtx", Values::kFinite, &budget);
@@ -410,7 +418,8 @@ SparseQp ReadProblemDirectory(const std::filesystem::path& directory, double mem
                                std::to_string(n) + " (from " + p_file.name + ")");
   }
   const int m = a_file.rows;
-  budget.Charge(kBytesPerVariableOrRow * m, a_file.name, a_file.size_line, "m = " + std::to_string(m));
+  budget.Charge(kBytesPerVariableOrRow * m, a_file.name, a_file.size_line,
+                "m = " + std::to_string(m));
   if (a_file.symmetric) {  // mirror a symmetric A (unusual but well defined)
     std::vector<Entry> all = a_file.entries;
     for (const Entry& e : a_file.entries) {

@@ -30,15 +30,24 @@ enum class SolveStatus : std::uint8_t {
 /// Lower-case snake name ("solved", "max_iterations", ...), as in quadmpc-qp --json.
 constexpr std::string_view ToString(SolveStatus s) {
   switch (s) {
-    case SolveStatus::kSolved: return "solved";
-    case SolveStatus::kSolvedInaccurate: return "solved_inaccurate";
-    case SolveStatus::kMaxIterations: return "max_iterations";
-    case SolveStatus::kPrimalInfeasible: return "primal_infeasible";
-    case SolveStatus::kDualInfeasible: return "dual_infeasible";
-    case SolveStatus::kNonFiniteInput: return "non_finite_input";
-    case SolveStatus::kNonFiniteSolution: return "non_finite_solution";
-    case SolveStatus::kInvalidInput: return "invalid_input";
-    case SolveStatus::kUnsupported: return "unsupported";
+    case SolveStatus::kSolved:
+      return "solved";
+    case SolveStatus::kSolvedInaccurate:
+      return "solved_inaccurate";
+    case SolveStatus::kMaxIterations:
+      return "max_iterations";
+    case SolveStatus::kPrimalInfeasible:
+      return "primal_infeasible";
+    case SolveStatus::kDualInfeasible:
+      return "dual_infeasible";
+    case SolveStatus::kNonFiniteInput:
+      return "non_finite_input";
+    case SolveStatus::kNonFiniteSolution:
+      return "non_finite_solution";
+    case SolveStatus::kInvalidInput:
+      return "invalid_input";
+    case SolveStatus::kUnsupported:
+      return "unsupported";
   }
   return "unknown";
 }
@@ -53,10 +62,10 @@ inline constexpr double kInfinity = 1e20;
 
 /// Settings every solver understands. Solvers embed this and add their own fields.
 struct CommonSettings {
-  double eps_abs = 1e-6;        ///< Absolute KKT tolerance, > 0.
-  double eps_rel = 1e-6;        ///< Relative KKT tolerance, >= 0.
-  int max_iterations = 1000;    ///< Iteration cap, >= 1.
-  bool warm_start = true;       ///< Start from the previous solution / active set.
+  double eps_abs = 1e-6;      ///< Absolute KKT tolerance, > 0.
+  double eps_rel = 1e-6;      ///< Relative KKT tolerance, >= 0.
+  int max_iterations = 1000;  ///< Iteration cap, >= 1.
+  bool warm_start = true;     ///< Start from the previous solution / active set.
 };
 
 /// What a solve returns besides x and y. Vectors are sized at Setup() and live in the

@@ -193,7 +193,7 @@ __attribute__((flatten)) bool InputPivotsFixed(double* a, double* inv_diag) {
   static_assert(NX % 4 == 0, "NX must be a multiple of 4");
   if (!CholeskyFixed<NU, LD>(a, inv_diag)) return false;
   double* __restrict X = a + NU * (LD + 1);  // the trailing block
-  const double* __restrict Lxu = a + NU;      // column p of L_xu at Lxu + p·LD
+  const double* __restrict Lxu = a + NU;     // column p of L_xu at Lxu + p·LD
   Unroll<0, NX / 4>([&](auto jc) {
     constexpr int j0 = 4 * decltype(jc)::value;  // panel: columns j0..j0+3, rows j0..NX-1
     constexpr int kRb = (NX - j0) / 4;
@@ -224,7 +224,8 @@ __attribute__((flatten)) bool InputPivotsFixed(double* a, double* inv_diag) {
       Unroll<0, 4>([&](auto mc) { Store4(X + (j0 + 4 * bc + mc) * LD + j0, acc[bc][mc]); });
     });
     Unroll<1, 4>([&](auto cc) {
-      Unroll<0, cc>([&](auto ic) { X[(j0 + ic) + (j0 + cc) * LD] = X[(j0 + cc) + (j0 + ic) * LD]; });
+      Unroll<0, cc>(
+          [&](auto ic) { X[(j0 + ic) + (j0 + cc) * LD] = X[(j0 + cc) + (j0 + ic) * LD]; });
     });
   });
   return true;
@@ -320,12 +321,24 @@ inline void GemmPanelDispatch(int rb, const double* A, int lda, const double* B,
     const double* Ar = A + 4 * r;
     double* Cr = C + 4 * r;
     switch (std::min(6, rb - r)) {
-      case 1: GemmPanel<1>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
-      case 2: GemmPanel<2>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
-      case 3: GemmPanel<3>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
-      case 4: GemmPanel<4>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
-      case 5: GemmPanel<5>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
-      default: GemmPanel<6>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc); break;
+      case 1:
+        GemmPanel<1>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc);
+        break;
+      case 2:
+        GemmPanel<2>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc);
+        break;
+      case 3:
+        GemmPanel<3>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc);
+        break;
+      case 4:
+        GemmPanel<4>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc);
+        break;
+      case 5:
+        GemmPanel<5>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc);
+        break;
+      default:
+        GemmPanel<6>(Ar, lda, B, bp, bc, p0, p1, ncols, Cr, ldc);
+        break;
     }
   }
 }
@@ -687,8 +700,8 @@ struct RiccatiIpmSolver::StageKernels {
 
   static bool Factor(Stage& s, const Stage* next, double reg, FactorMode mode, double* scratch) {
     const int nv = Nv(s), nu = Nu(s), ld = Ld(s);
-    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
-    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    const double* __restrict ml = s.ml.data(), * __restrict mu = s.mu.data(), * __restrict tl = s.tl.data(), * __restrict tu = s.tu.data();
+    const double* __restrict ll = s.ll.data(), * __restrict lu = s.lu.data();
     double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data(), *__restrict sigma = s.sigma.data();
     ForRowBlocks(s, [&](auto tag, int i) {
       using T = decltype(tag);
@@ -712,8 +725,10 @@ struct RiccatiIpmSolver::StageKernels {
     }
     if (has_next) {
       const int ld1 = next->ldv;
-      AddCostToGo(s, next->L.data() + next->nu * (ld1 + 1), ld1, inputs_only ? nu : nv, scratch,
-                  L, !fused ? Start::kL : add_hdiag ? Start::kZero : Start::kH);
+      AddCostToGo(s, next->L.data() + next->nu * (ld1 + 1), ld1, inputs_only ? nu : nv, scratch, L,
+                  !fused      ? Start::kL
+                  : add_hdiag ? Start::kZero
+                              : Start::kH);
     }
     const double* __restrict hdiag = s.hdiag.data();
     for (int j = 0; j < nv; ++j) L[j + j * ld] += reg + sigma[j] + (add_hdiag ? hdiag[j] : 0.0);
@@ -763,9 +778,12 @@ struct RiccatiIpmSolver::StageKernels {
     double* L = s.L.data();
     double* dinv = s.dinv.data();
     switch (mode) {
-      case FactorMode::kInputsOnly: return Cholesky<kNu, kNu>(L, nu, nu, ld, dinv);
-      case FactorMode::kAll: return Cholesky<kNv, kNv>(L, nv, nv, ld, dinv);
-      case FactorMode::kInputsAndSchur: break;
+      case FactorMode::kInputsOnly:
+        return Cholesky<kNu, kNu>(L, nu, nu, ld, dinv);
+      case FactorMode::kAll:
+        return Cholesky<kNv, kNv>(L, nv, nv, ld, dinv);
+      case FactorMode::kInputsAndSchur:
+        break;
     }
     if (!Cholesky<kNv, kNu>(L, nv, nu, ld, dinv)) return false;
     if constexpr (!kUsesInputPivots) MirrorSchur(s);  // InputPivotsFixed writes both triangles
@@ -774,11 +792,11 @@ struct RiccatiIpmSolver::StageKernels {
 
   static void Backward(Stage& s, const Stage* next, FactorMode mode, double sigma_mu) {
     const int nv = Nv(s), nu = Nu(s), ld = Ld(s);
-    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data(), *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
+    const double* __restrict ll = s.ll.data(), * __restrict lu = s.lu.data(), * __restrict tl = s.tl.data(), * __restrict tu = s.tu.data();
     const double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data(), *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
-    double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict wr = s.wr.data();
+    double* __restrict rcl = s.rcl.data(), * __restrict rcu = s.rcu.data(), * __restrict wr = s.wr.data();
     // Complementarity right-hand sides rc, then r̃_v = r_v + G'[(rcl + λl rl)/tl − (rcu + λu ru)/tu].
-    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
+    const double* __restrict ml = s.ml.data(), * __restrict mu = s.mu.data();
     const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
     const bool corrector = sigma_mu >= 0.0;
     ForRowBlocks(s, [&](auto tag, int i) {
@@ -812,15 +830,27 @@ struct RiccatiIpmSolver::StageKernels {
     const double* dinv = s.dinv.data();
     if constexpr (kFixed) {
       switch (mode) {
-        case FactorMode::kInputsOnly: LowerSolveFixed<NU, kLd>(L, dinv, l); break;
-        case FactorMode::kAll: LowerSolveFixed<NX + NU, kLd>(L, dinv, l); break;
-        case FactorMode::kInputsAndSchur: LowerSolveFixed<NX + NU, kLd, NU>(L, dinv, l); break;
+        case FactorMode::kInputsOnly:
+          LowerSolveFixed<NU, kLd>(L, dinv, l);
+          break;
+        case FactorMode::kAll:
+          LowerSolveFixed<NX + NU, kLd>(L, dinv, l);
+          break;
+        case FactorMode::kInputsAndSchur:
+          LowerSolveFixed<NX + NU, kLd, NU>(L, dinv, l);
+          break;
       }
     } else {
       switch (mode) {
-        case FactorMode::kInputsOnly: LowerSolve(L, dinv, nu, ld, l, nu); break;
-        case FactorMode::kAll: LowerSolve(L, dinv, nv, ld, l, nv); break;
-        case FactorMode::kInputsAndSchur: LowerSolve(L, dinv, nv, ld, l, nu); break;
+        case FactorMode::kInputsOnly:
+          LowerSolve(L, dinv, nu, ld, l, nu);
+          break;
+        case FactorMode::kAll:
+          LowerSolve(L, dinv, nv, ld, l, nv);
+          break;
+        case FactorMode::kInputsAndSchur:
+          LowerSolve(L, dinv, nv, ld, l, nu);
+          break;
       }
     }
   }
@@ -835,7 +865,7 @@ struct RiccatiIpmSolver::StageKernels {
       for (int i = 0; i < nu; ++i) dv[i] = -l[i];
       if (!u_only) {
         for (int i = 0; i < nu; ++i) {
-          const double* li = L + i * ld + nu;  // L_xu column i
+          const double* li = L + i * ld + nu;     // L_xu column i
           if constexpr (kFixed && NX % 4 == 0) {  // four partial sums, one per lane
             Vec4 acc4 = {0.0, 0.0, 0.0, 0.0};
             Unroll<0, NX / 4>([&](auto bc) {
@@ -873,10 +903,10 @@ struct RiccatiIpmSolver::StageKernels {
     double* __restrict gv = s.gval.data();
     for (int i = 0; i < nv; ++i) gv[i] = dv[i];
     RowsTimes(s, dv, gv + nv);
-    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
-    const double *__restrict rcl = s.rcl.data(), *__restrict rcu = s.rcu.data(), *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
-    const double *__restrict itl = s.itl.data(), *__restrict itu = s.itu.data();
-    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
+    const double* __restrict ml = s.ml.data(), * __restrict mu = s.mu.data(), * __restrict rl = s.rl.data(), * __restrict ru = s.ru.data();
+    const double* __restrict rcl = s.rcl.data(), * __restrict rcu = s.rcu.data(), * __restrict ll = s.ll.data(), * __restrict lu = s.lu.data();
+    const double* __restrict itl = s.itl.data(), * __restrict itu = s.itu.data();
+    const double* __restrict tl = s.tl.data(), * __restrict tu = s.tu.data();
     double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data(), *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
     double alpha = sums->alpha, s1 = 0.0, s2 = 0.0;
     Vec4 s1v = {0.0, 0.0, 0.0, 0.0}, s2v = s1v;
@@ -926,8 +956,8 @@ struct RiccatiIpmSolver::StageKernels {
                        ResidualNorms* out) {
     const int nv = Nv(s), nu = Nu(s), nx = Nx(s), ld = Ld(s);
     const double* __restrict v = s.v.data();
-    double *__restrict gv = s.gval.data(), *__restrict y = s.wr.data(), *__restrict rv = s.rv.data();
-    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data(), *__restrict g = s.g.data(), *__restrict H = s.H.data();
+    double* __restrict gv = s.gval.data(), * __restrict y = s.wr.data(), * __restrict rv = s.rv.data();
+    const double* __restrict ll = s.ll.data(), * __restrict lu = s.lu.data(), * __restrict g = s.g.data(), * __restrict H = s.H.data();
     for (int i = 0; i < nv; ++i) gv[i] = v[i];
     RowsTimes(s, v, gv + nv);
     ForRowBlocks(s, [&](auto tag, int i) {  // y = λ_u − λ_l per row
@@ -962,9 +992,9 @@ struct RiccatiIpmSolver::StageKernels {
     for (int i = 0; i < nv; ++i) vmax = std::max(vmax, std::abs(v[i]));
     out->stat = stat;
     out->v_max = vmax;
-    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data(), *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
-    const double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
-    double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
+    const double* __restrict ml = s.ml.data(), * __restrict mu = s.mu.data(), * __restrict lo = s.lo.data(), * __restrict up = s.up.data();
+    const double* __restrict tl = s.tl.data(), * __restrict tu = s.tu.data();
+    double* __restrict rl = s.rl.data(), * __restrict ru = s.ru.data();
     double ineq = out->ineq, comp = 0.0, cmax = out->comp_max, lmax = out->lam_max;
     Vec4 ineqv = {0.0, 0.0, 0.0, 0.0}, compv = ineqv, cmaxv = ineqv, lmaxv = ineqv;
     ForRowBlocks(s, [&](auto tag, int i) {
@@ -1012,11 +1042,11 @@ struct RiccatiIpmSolver::StageKernels {
     }
     for (int i = 0; i < s.nx1; ++i) rb[i] *= f;
     out->v_max = vmax;
-    double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
-    double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
-    double *__restrict rl = s.rl.data(), *__restrict ru = s.ru.data();
-    const double *__restrict dtl = s.dtl.data(), *__restrict dtu = s.dtu.data();
-    const double *__restrict dll = s.dll.data(), *__restrict dlu = s.dlu.data();
+    double* __restrict tl = s.tl.data(), * __restrict tu = s.tu.data();
+    double* __restrict ll = s.ll.data(), * __restrict lu = s.lu.data();
+    double* __restrict rl = s.rl.data(), * __restrict ru = s.ru.data();
+    const double* __restrict dtl = s.dtl.data(), * __restrict dtu = s.dtu.data();
+    const double* __restrict dll = s.dll.data(), * __restrict dlu = s.dlu.data();
     double comp = 0.0, cmax = out->comp_max, lmax = out->lam_max;
     Vec4 compv = {0.0, 0.0, 0.0, 0.0}, cmaxv = compv, lmaxv = compv;
     ForRowBlocks(s, [&](auto tag, int i) {
@@ -1060,12 +1090,23 @@ void RiccatiIpmSolver::ChooseKernels(Stage& s) {
   const bool fixed = s.nx == 12 && (s.nx1 == 12 || s.nx1 == 0) && s.nu % 3 == 0 && s.nu <= 12;
   if (fixed) {
     switch (s.nu) {
-      case 0: s.kernels = &StageKernels<12, 0>::kTable; return;
-      case 3: s.kernels = &StageKernels<12, 3>::kTable; return;
-      case 6: s.kernels = &StageKernels<12, 6>::kTable; return;
-      case 9: s.kernels = &StageKernels<12, 9>::kTable; return;
-      case 12: s.kernels = &StageKernels<12, 12>::kTable; return;
-      default: break;
+      case 0:
+        s.kernels = &StageKernels<12, 0>::kTable;
+        return;
+      case 3:
+        s.kernels = &StageKernels<12, 3>::kTable;
+        return;
+      case 6:
+        s.kernels = &StageKernels<12, 6>::kTable;
+        return;
+      case 9:
+        s.kernels = &StageKernels<12, 9>::kTable;
+        return;
+      case 12:
+        s.kernels = &StageKernels<12, 12>::kTable;
+        return;
+      default:
+        break;
     }
   }
   s.kernels = &StageKernels<Eigen::Dynamic, Eigen::Dynamic>::kTable;
@@ -1112,9 +1153,9 @@ void RiccatiIpmSolver::Setup(const OcpQp& qp, const RiccatiIpmSettings& settings
     s.rv.setZero(s.ldv);
     s.dinv.setZero(s.ldv);
     for (Eigen::VectorXd* v : {&s.b, &s.pi, &s.dpi, &s.rb, &s.tmp_nx1}) v->setZero(s.nx1);
-    for (Eigen::VectorXd* v : {&s.lo, &s.up, &s.ml, &s.mu, &s.gval, &s.tl, &s.tu, &s.ll, &s.lu,
-                               &s.rl, &s.ru, &s.dtl, &s.dtu, &s.dll, &s.dlu, &s.rcl, &s.rcu,
-                               &s.sigma, &s.wr, &s.itl, &s.itu})
+    for (Eigen::VectorXd* v :
+         {&s.lo,  &s.up,  &s.ml,  &s.mu,  &s.gval, &s.tl,  &s.tu,    &s.ll, &s.lu,  &s.rl, &s.ru,
+          &s.dtl, &s.dtu, &s.dll, &s.dlu, &s.rcl,  &s.rcu, &s.sigma, &s.wr, &s.itl, &s.itu})
       v->setZero(s.nr);
     ChooseKernels(s);
   }
@@ -1180,10 +1221,10 @@ using Mask4 = decltype(Vec4{} != Vec4{});
 
 // What LoadBounds gathers over the rows it loads.
 struct BoundScan {
-  int nan = 0;          // an input bound is NaN
-  int crossed = 0;      // an input lower bound > its upper bound
-  int sides = 0;        // present sides
-  double norm = 0.0;    // max |bound| over present sides (0 on absent ones)
+  int nan = 0;        // an input bound is NaN
+  int crossed = 0;    // an input lower bound > its upper bound
+  int sides = 0;      // present sides
+  double norm = 0.0;  // max |bound| over present sides (0 on absent ones)
 };
 
 // Loads n rows with input bounds lo_in, up_in into (lo, up, ml, mu): a side is present
@@ -1269,14 +1310,21 @@ int RiccatiIpmSolver::LoadStageData(const OcpStage& q, Stage& s) {
   const int nv = nx + nu, ld = kFixed ? RoundUp4(NX + NU) : s.ldv, ng = s.ng;
   // The fixed-size kernels serve stages with nx_{k+1} = nx only (or none).
   const int nx1 = s.nx1 == 0 ? 0 : (kFixed ? NX : s.nx1);
-  const double *__restrict R = q.R.data(), *__restrict S = q.S.data(), *__restrict Q = q.Q.data();
-  const double *__restrict B = q.B.data(), *__restrict A = q.A.data(), *__restrict b = q.b.data();
-  const double *__restrict r = q.r.data(), *__restrict qv = q.q.data();
-  const double *__restrict C = q.C.data(), *__restrict D = q.D.data();
+  const double* __restrict R = q.R.data(), * __restrict S = q.S.data(), * __restrict Q = q.Q.data();
+  const double* __restrict B = q.B.data(), * __restrict A = q.A.data(), * __restrict b = q.b.data();
+  const double* __restrict r = q.r.data(), * __restrict qv = q.q.data();
+  const double* __restrict C = q.C.data(), * __restrict D = q.D.data();
   // Finiteness of every entry read (S once): Σ x·0 over them all.
   Bits4 times_zero = {0, 0, 0, 0};
-  for (const auto& [p, size] : {std::pair{R, nu * nu}, {S, nu * nx}, {Q, nx * nx}, {r, nu},
-                                {qv, nx}, {B, nx1 * nu}, {A, nx1 * nx}, {b, nx1}, {C, ng * nx},
+  for (const auto& [p, size] : {std::pair{R, nu * nu},
+                                {S, nu * nx},
+                                {Q, nx * nx},
+                                {r, nu},
+                                {qv, nx},
+                                {B, nx1 * nu},
+                                {A, nx1 * nx},
+                                {b, nx1},
+                                {C, ng * nx},
                                 {D, ng * nu}})
     OrTimesZero(p, size, times_zero);
   // H = [R S; S' Q] column by column (rows nv..ld stay zero): column j < nu is
@@ -1329,7 +1377,7 @@ int RiccatiIpmSolver::LoadStageData(const OcpStage& q, Stage& s) {
   }
   s.rows_dense = kFixed && !c_nonzero && ng % 4 == 0;
   if (s.rows_dense) {
-    double *__restrict Dd = s.D.data(), *__restrict Dt = s.Dt.data();
+    double* __restrict Dd = s.D.data(), * __restrict Dt = s.Dt.data();
     constexpr int kLdu = kFixed ? RoundUp4(NU) : 1;
     for (int i = 0; i < ng * nu; ++i) Dd[i] = D[i];
     for (int row = 0; row < ng; ++row)
@@ -1352,12 +1400,24 @@ RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {
     // The sizes the fixed-size kernels serve (see ChooseKernels).
     const bool fixed = nx == 12 && (s.nx1 == 12 || s.nx1 == 0);
     switch (fixed ? nu : -1) {
-      case 0: bad |= LoadStageData<12, 0>(q, s); break;
-      case 3: bad |= LoadStageData<12, 3>(q, s); break;
-      case 6: bad |= LoadStageData<12, 6>(q, s); break;
-      case 9: bad |= LoadStageData<12, 9>(q, s); break;
-      case 12: bad |= LoadStageData<12, 12>(q, s); break;
-      default: bad |= LoadStageData<Eigen::Dynamic, Eigen::Dynamic>(q, s); break;
+      case 0:
+        bad |= LoadStageData<12, 0>(q, s);
+        break;
+      case 3:
+        bad |= LoadStageData<12, 3>(q, s);
+        break;
+      case 6:
+        bad |= LoadStageData<12, 6>(q, s);
+        break;
+      case 9:
+        bad |= LoadStageData<12, 9>(q, s);
+        break;
+      case 12:
+        bad |= LoadStageData<12, 12>(q, s);
+        break;
+      default:
+        bad |= LoadStageData<Eigen::Dynamic, Eigen::Dynamic>(q, s);
+        break;
     }
     if (nv > 0) grad_norm = std::max(grad_norm, s.g.lpNorm<Eigen::Infinity>());
     if (s.nx1 > 0) {
@@ -1366,15 +1426,14 @@ RiccatiIpmSolver::LoadResult RiccatiIpmSolver::Load(const OcpQp& qp) {
     }
     // Rows [u bounds; x bounds; general rows]; a fixed x_0's bounds are ignored.
     const double m = equality_margin_;
-    double *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
-    double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
+    double* __restrict lo = s.lo.data(), * __restrict up = s.up.data();
+    double* __restrict ml = s.ml.data(), * __restrict mu = s.mu.data();
     LoadBounds(q.lbu.data(), q.ubu.data(), nu, false, m, lo, up, ml, mu, &bounds);
     const int sides_before_x = bounds.sides;
-    LoadBounds(q.lbx.data(), q.ubx.data(), nx, k == 0 && fixed_x0_, m, lo + nu, up + nu,
-               ml + nu, mu + nu, &bounds);
+    LoadBounds(q.lbx.data(), q.ubx.data(), nx, k == 0 && fixed_x0_, m, lo + nu, up + nu, ml + nu,
+               mu + nu, &bounds);
     const bool state_bounds = bounds.sides != sides_before_x;
-    LoadBounds(q.lg.data(), q.ug.data(), ng, false, m, lo + nv, up + nv, ml + nv, mu + nv,
-               &bounds);
+    LoadBounds(q.lg.data(), q.ug.data(), ng, false, m, lo + nv, up + nv, ml + nv, mu + nv, &bounds);
     // The Hessian diagonal of what each present side acts on (a row's variables weighted
     // by |entry|), for the mean hessian_scale_.
     const double* __restrict hdiag = s.hdiag.data();
@@ -1457,7 +1516,7 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
     double* __restrict v = s.v.data();
     if (warm) {
       const int j = source(k);
-      const double *__restrict u = solution_.u[j].data(), *__restrict x = solution_.x[j].data();
+      const double* __restrict u = solution_.u[j].data(), * __restrict x = solution_.x[j].data();
       for (int i = 0; i < s.nu; ++i) v[i] = u[i];
       for (int i = 0; i < s.nx; ++i) v[s.nu + i] = x[i];
     } else {
@@ -1499,10 +1558,10 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
     double* __restrict gv = s.gval.data();
     for (int i = 0; i < nv; ++i) gv[i] = v[i];
     StageKernels<Eigen::Dynamic, Eigen::Dynamic>::RowsTimes(s, v, gv + nv);
-    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
-    const double *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
-    double *__restrict tl = s.tl.data(), *__restrict tu = s.tu.data();
-    double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+    const double* __restrict ml = s.ml.data(), * __restrict mu = s.mu.data();
+    const double* __restrict lo = s.lo.data(), * __restrict up = s.up.data();
+    double* __restrict tl = s.tl.data(), * __restrict tu = s.tu.data();
+    double* __restrict ll = s.ll.data(), * __restrict lu = s.lu.data();
     // Slacks from the rows, at least s0, and multipliers l0 on present sides; the neutral
     // values (t = 1, λ = 0) on absent ones. Four rows at a time (vector selects: the
     // compiler branches on scalar ones), then the rest.
@@ -1532,8 +1591,8 @@ void RiccatiIpmSolver::Initialise(const OcpQp& qp) {
       Stage& s = stages_[k];
       const int j = source(k);
       if (solution_.y_g[j].size() != s.ng) continue;
-      const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
-      double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
+      const double* __restrict ml = s.ml.data(), * __restrict mu = s.mu.data();
+      double* __restrict ll = s.ll.data(), * __restrict lu = s.lu.data();
       auto take = [&](int row, double y) {  // y > 0: upper side active (OSQP signs)
         if (ml[row] != 0.0) ll[row] = std::max(ll[row], -y);
         if (mu[row] != 0.0) lu[row] = std::max(lu[row], y);
@@ -1630,9 +1689,10 @@ void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
     Stage& s = stages_[k];
     const int nu = s.nu, nx = s.nx, nv = s.nv, ng = s.ng, ld = s.ldv;
     const double* __restrict v = s.v.data();
-    const double *__restrict ll = s.ll.data(), *__restrict lu = s.lu.data();
-    double *__restrict x = solution_.x[k].data(), *__restrict u = solution_.u[k].data();
-    double *__restrict y_bu = solution_.y_bu[k].data(), *__restrict y_bx = solution_.y_bx[k].data();
+    const double* __restrict ll = s.ll.data(), * __restrict lu = s.lu.data();
+    double* __restrict x = solution_.x[k].data(), * __restrict u = solution_.u[k].data();
+    double* __restrict y_bu = solution_.y_bu[k].data(), * __restrict y_bx =
+                                                            solution_.y_bx[k].data();
     double* __restrict y_g = solution_.y_g[k].data();
     for (int i = 0; i < nu; ++i) {
       u[i] = v[i];
@@ -1663,8 +1723,8 @@ void RiccatiIpmSolver::WriteSolution(const OcpQp& qp) {
     double* __restrict gv = s.gval.data();
     for (int i = 0; i < nv; ++i) gv[i] = v[i];
     StageKernels<Eigen::Dynamic, Eigen::Dynamic>::RowsTimes(s, v, gv + nv);
-    const double *__restrict ml = s.ml.data(), *__restrict mu = s.mu.data();
-    const double *__restrict lo = s.lo.data(), *__restrict up = s.up.data();
+    const double* __restrict ml = s.ml.data(), * __restrict mu = s.mu.data();
+    const double* __restrict lo = s.lo.data(), * __restrict up = s.up.data();
     int i = 0;
     for (; i + 4 <= s.nr; i += 4) {  // absent sides give 0, which leaves viol >= 0 unchanged
       const Vec4 row = Load4(gv + i);
@@ -1707,7 +1767,8 @@ SolveStatus RiccatiIpmSolver::Solve(const OcpQp& qp) {
   const auto t0 = std::chrono::steady_clock::now();
   auto finish = [&](SolveStatus st) {
     info_.status = st;
-    info_.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    info_.solve_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return st;
   };
   info_ = SolveInfo{};

@@ -63,7 +63,7 @@ struct RiccatiIpmSettings {
   /// 8.94 → 8.94; random OCPs 15.06 → 15.00 (N = 80: trot 5.31 → 4.38). 150
   /// ill-conditioned OCPs: all solved, 11.33 → 10.96 iterations.
   bool adaptive_fraction_to_boundary = true;
-  double regularization = 1e-10;        ///< Added to every Hessian diagonal, >= 0.
+  double regularization = 1e-10;  ///< Added to every Hessian diagonal, >= 0.
   /// Lower limit of the initial slacks, > 0; also the initial λ with
   /// initial_multiplier_scale = 0.
   double initial_slack = 1.0;
@@ -86,8 +86,8 @@ struct RiccatiIpmSettings {
   /// |λ| beyond this × max(1, ‖gradients‖∞): primal infeasible; |x, u| beyond this ×
   /// max(1, ‖bounds‖∞, ‖b‖∞): unbounded. > 1.
   double divergence_threshold = 1e8;
-  int max_stall_iterations = 5;         ///< Successive tiny steps before giving up, >= 1.
-  double min_step = 1e-10;              ///< A step length below this is "tiny", in (0, 1).
+  int max_stall_iterations = 5;  ///< Successive tiny steps before giving up, >= 1.
+  double min_step = 1e-10;       ///< A step length below this is "tiny", in (0, 1).
 
   /// One message per invalid field; empty if valid.
   [[nodiscard]] std::vector<std::string> Validate() const;
@@ -131,11 +131,11 @@ class RiccatiIpmSolver {
     // λ = 0, all steps and residuals 0), set by Load().
     int r1 = 0, r2 = 0;
     bool state_rows_neutral = false;  // rows [nu, nv) hold the neutral values (see Load())
-    Eigen::MatrixXd H;    // ldv×nv stage Hessian [R S; S' Q] (rows >= nv zero).
-    Eigen::VectorXd hdiag;     // its diagonal
-    bool h_diagonal = false;   // H has no nonzero off its diagonal (set by Load())
-    Eigen::MatrixXd AB;   // nx1×nv [B A].
-    Eigen::MatrixXd ABt;  // ldv×nx1 [B A]'.
+    Eigen::MatrixXd H;                // ldv×nv stage Hessian [R S; S' Q] (rows >= nv zero).
+    Eigen::VectorXd hdiag;            // its diagonal
+    bool h_diagonal = false;          // H has no nonzero off its diagonal (set by Load())
+    Eigen::MatrixXd AB;               // nx1×nv [B A].
+    Eigen::MatrixXd ABt;              // ldv×nx1 [B A]'.
     // ldv×nv: the stage matrix Z after its first nu pivots: columns [0, nu) hold the
     // factor [L_uu; L_xu] (lower), the block [nu, nv)² holds P_k (both triangles). On
     // stage 0 with a free x_0, all nv pivots (the block holds chol(P_0), lower).
@@ -206,9 +206,9 @@ class RiccatiIpmSolver {
   double v_max_ = 0.0;    // max |v| at the last Residuals()
   double equality_margin_ = 0.0;
   // Data scales set by Load() (tolerances, initial slacks and multipliers, divergence):
-  double grad_norm_ = 0.0;   // max |g| over the stages
-  double b_norm_ = 0.0;      // max |b|
-  double bound_norm_ = 0.0;  // max |bound| over present sides (after equality widening)
+  double grad_norm_ = 0.0;      // max |g| over the stages
+  double b_norm_ = 0.0;         // max |b|
+  double bound_norm_ = 0.0;     // max |bound| over present sides (after equality widening)
   double hessian_scale_ = 0.0;  // mean Hessian diagonal of what present sides act on (h̄)
 };
 

@@ -25,8 +25,8 @@ namespace quadmpc::qp {
 
 /// Options a caller may override; unset fields keep the solver's own defaults.
 struct SolveOptions {
-  std::optional<double> eps;             ///< Sets both eps_abs and eps_rel, > 0.
-  std::optional<int> max_iterations;     ///< >= 1.
+  std::optional<double> eps;          ///< Sets both eps_abs and eps_rel, > 0.
+  std::optional<int> max_iterations;  ///< >= 1.
   /// Bytes a solver may allocate (default kDefaultMemoryBudgetBytes, problem_io.h): the
   /// dense dual active set answers kUnsupported, with the size in `message`, for a
   /// problem whose dense form would need more.

@@ -46,8 +46,8 @@ class SparseLdl {
 
  private:
   int n_ = 0;
-  std::vector<int> perm_;     // perm_[new] = old.
-  std::vector<int> k_to_c_;   // K storage position -> position in permuted upper CSC C.
+  std::vector<int> perm_;    // perm_[new] = old.
+  std::vector<int> k_to_c_;  // K storage position -> position in permuted upper CSC C.
   std::vector<double> k_values_;
   // Permuted upper triangle C = P K Pᵀ (CSC).
   std::vector<int> c_outer_, c_inner_;

@@ -44,7 +44,8 @@ struct SparseQp {
 [[nodiscard]] bool HasNonFiniteData(const SparseQp& qp);
 
 /// ½ x'P x + q'x, with P given as its upper triangle. Does not allocate.
-[[nodiscard]] double SparseObjective(const SparseQp& qp, const Eigen::Ref<const Eigen::VectorXd>& x);
+[[nodiscard]] double SparseObjective(const SparseQp& qp,
+                                     const Eigen::Ref<const Eigen::VectorXd>& x);
 
 /// KKT residuals of (x, y) for `qp`, in the max-norm (KktResiduals from dense_qp.h):
 ///   primal = max_i dist(A_i x, [l_i, u_i]),  dual = ‖P x + q + A'y‖_∞,

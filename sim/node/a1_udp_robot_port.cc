@@ -19,8 +19,9 @@ std::int16_t ToInt16(double value) {
 
 void ToLowState(const SensorMeasurement& m, std::uint32_t tick, a1::LowState* out) {
   *out = a1::LowState{};
-  out->imu.quaternion = {static_cast<float>(m.imu_quat_WI.w()), static_cast<float>(m.imu_quat_WI.x()),
-                         static_cast<float>(m.imu_quat_WI.y()), static_cast<float>(m.imu_quat_WI.z())};
+  out->imu.quaternion = {
+      static_cast<float>(m.imu_quat_WI.w()), static_cast<float>(m.imu_quat_WI.x()),
+      static_cast<float>(m.imu_quat_WI.y()), static_cast<float>(m.imu_quat_WI.z())};
   for (int i = 0; i < 3; ++i) {
     out->imu.gyroscope[i] = static_cast<float>(m.imu_gyro_B[i]);
     out->imu.accelerometer[i] = static_cast<float>(m.imu_accel_B[i]);
@@ -59,12 +60,12 @@ bool A1UdpRobotPort::commander_ready() {
   if (peer_.valid()) return true;
   MotorCommand ignored;
   std::uint64_t seq = 0;
-  while (TakeCommand(&ignored, &seq)) {
-  }
+  while (TakeCommand(&ignored, &seq)) {}
   return peer_.valid();
 }
 
-bool A1UdpRobotPort::SendSensors(const SensorMeasurement& measurement, double, const StateHeader& header) {
+bool A1UdpRobotPort::SendSensors(const SensorMeasurement& measurement, double,
+                                 const StateHeader& header) {
   ToLowState(measurement, static_cast<std::uint32_t>(header.seq * period_us_), &state_);
   return ResendSensors();
 }
@@ -80,14 +81,22 @@ bool A1UdpRobotPort::ResendSensors() {
 void A1UdpRobotPort::CountDropped(const robot::WireResult& result, long size) {
   ++dropped_;
   switch (result.status) {
-    case robot::WireStatus::kWrongSize: ++dropped_size_; break;
-    case robot::WireStatus::kBadCrc: ++dropped_crc_; break;
-    case robot::WireStatus::kBadLevelFlag: ++dropped_flag_; break;
-    default: ++dropped_range_; break;
+    case robot::WireStatus::kWrongSize:
+      ++dropped_size_;
+      break;
+    case robot::WireStatus::kBadCrc:
+      ++dropped_crc_;
+      break;
+    case robot::WireStatus::kBadLevelFlag:
+      ++dropped_flag_;
+      break;
+    default:
+      ++dropped_range_;
+      break;
   }
   if (dropped_ <= 5 || dropped_ % 1000 == 0) {
-    std::fprintf(stderr, "quadmpc-sim: a1-udp: dropped a %ld-byte LowCmd: %s (%llu dropped)\n", size,
-                 robot::Describe(result).c_str(), static_cast<unsigned long long>(dropped_));
+    std::fprintf(stderr, "quadmpc-sim: a1-udp: dropped a %ld-byte LowCmd: %s (%llu dropped)\n",
+                 size, robot::Describe(result).c_str(), static_cast<unsigned long long>(dropped_));
   }
 }
 
@@ -97,10 +106,11 @@ void A1UdpRobotPort::NoteDamping(const MotorCommand& command, double arrival) {
                        (command.kd.array() > 0.0).any();
   if (driving_seen_ && damping) {
     ++damping_events_;
-    const double taken = std::chrono::duration<double>(
-        std::chrono::system_clock::now().time_since_epoch()).count();
-    std::printf("quadmpc-sim: a1-udp: damping command received at wall %.6f, taken at %.6f (event %llu)\n",
-                arrival > 0.0 ? arrival : taken, taken, static_cast<unsigned long long>(damping_events_));
+    const double taken =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    std::printf(
+        "quadmpc-sim: a1-udp: damping command received at wall %.6f, taken at %.6f (event %llu)\n",
+        arrival > 0.0 ? arrival : taken, taken, static_cast<unsigned long long>(damping_events_));
     std::fflush(stdout);
   }
   driving_seen_ = !damping;
@@ -110,8 +120,8 @@ bool A1UdpRobotPort::TakeCommand(MotorCommand* command, std::uint64_t* state_seq
   robot::UdpEndpoint from;
   while (true) {
     double arrival = 0.0;
-    const long size =
-        socket_.Receive(packet_.data(), packet_.size(), std::chrono::microseconds(0), &from, &arrival);
+    const long size = socket_.Receive(packet_.data(), packet_.size(), std::chrono::microseconds(0),
+                                      &from, &arrival);
     if (size < 0) return false;
     const std::size_t length = std::min(static_cast<std::size_t>(size), packet_.size());
     const robot::WireResult result = a1::DecodeLowCmd(packet_.data(), length, &command_);
@@ -134,14 +144,16 @@ void A1UdpRobotPort::WaitForCommand(std::chrono::nanoseconds timeout) {
 
 std::string A1UdpRobotPort::Describe() const {
   char text[256];
-  std::snprintf(text, sizeof text,
-                "a1-udp: LowCmds %llu, dropped %llu (size %llu, crc %llu, flag %llu, range %llu), "
-                "damping events %llu, send failures %llu",
-                static_cast<unsigned long long>(commands_), static_cast<unsigned long long>(dropped_),
-                static_cast<unsigned long long>(dropped_size_), static_cast<unsigned long long>(dropped_crc_),
-                static_cast<unsigned long long>(dropped_flag_), static_cast<unsigned long long>(dropped_range_),
-                static_cast<unsigned long long>(damping_events_),
-                static_cast<unsigned long long>(send_failures_));
+  std::snprintf(
+      text, sizeof text,
+      "a1-udp: LowCmds %llu, dropped %llu (size %llu, crc %llu, flag %llu, range %llu), "
+      "damping events %llu, send failures %llu",
+      static_cast<unsigned long long>(commands_), static_cast<unsigned long long>(dropped_),
+      static_cast<unsigned long long>(dropped_size_), static_cast<unsigned long long>(dropped_crc_),
+      static_cast<unsigned long long>(dropped_flag_),
+      static_cast<unsigned long long>(dropped_range_),
+      static_cast<unsigned long long>(damping_events_),
+      static_cast<unsigned long long>(send_failures_));
   return text;
 }
 

@@ -35,7 +35,8 @@ class A1UdpRobotPort final : public RobotPort {
 
   int state_readers() const override { return 0; }
   bool commander_ready() override;
-  bool SendSensors(const SensorMeasurement& measurement, double stamp, const StateHeader& header) override;
+  bool SendSensors(const SensorMeasurement& measurement, double stamp,
+                   const StateHeader& header) override;
   bool ResendSensors() override;
   bool TakeCommand(MotorCommand* command, std::uint64_t* state_seq) override;
   void WaitForCommand(std::chrono::nanoseconds timeout) override;

@@ -13,7 +13,8 @@ class DdsRobotPort final : public RobotPort {
 
   int state_readers() const override { return sensor_writer_.matched(); }
   bool commander_ready() override { return command_reader_.matched() >= 1; }
-  bool SendSensors(const SensorMeasurement& measurement, double stamp, const StateHeader& header) override;
+  bool SendSensors(const SensorMeasurement& measurement, double stamp,
+                   const StateHeader& header) override;
   bool ResendSensors() override { return sensor_writer_.Write(sensor_msg_); }
   bool TakeCommand(MotorCommand* command, std::uint64_t* state_seq) override;
   void WaitForCommand(std::chrono::nanoseconds timeout) override;

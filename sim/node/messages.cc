@@ -38,7 +38,8 @@ void ToSensorState(const SensorMeasurement& m, double stamp, const StateHeader& 
   out->seq(h.seq);
   out->stamp(stamp);
   out->sim_session(h.sim_session);
-  out->imu_orientation() = {m.imu_quat_WI.w(), m.imu_quat_WI.x(), m.imu_quat_WI.y(), m.imu_quat_WI.z()};
+  out->imu_orientation() = {m.imu_quat_WI.w(), m.imu_quat_WI.x(), m.imu_quat_WI.y(),
+                            m.imu_quat_WI.z()};
   Copy(m.imu_gyro_B, out->imu_gyro());
   Copy(m.imu_accel_B, out->imu_accel());
   Copy(m.q, out->q());

@@ -55,22 +55,31 @@ struct SensorKey {
   const char* help;
 };
 constexpr SensorKey kSensorKeys[] = {
-    {"gyro_noise_density", &SensorSettings::gyro_noise_density, "gyro white noise [rad/s/sqrt(Hz)]"},
-    {"gyro_bias_random_walk", &SensorSettings::gyro_bias_random_walk, "gyro bias random walk [rad/s/sqrt(s)]"},
+    {"gyro_noise_density", &SensorSettings::gyro_noise_density,
+     "gyro white noise [rad/s/sqrt(Hz)]"},
+    {"gyro_bias_random_walk", &SensorSettings::gyro_bias_random_walk,
+     "gyro bias random walk [rad/s/sqrt(s)]"},
     {"gyro_bias_initial", &SensorSettings::gyro_bias_initial, "gyro bias std at start [rad/s]"},
-    {"accel_noise_density", &SensorSettings::accel_noise_density, "accelerometer white noise [m/s^2/sqrt(Hz)]"},
-    {"accel_bias_random_walk", &SensorSettings::accel_bias_random_walk, "accelerometer bias random walk [m/s^2/sqrt(s)]"},
-    {"accel_bias_initial", &SensorSettings::accel_bias_initial, "accelerometer bias std at start [m/s^2]"},
+    {"accel_noise_density", &SensorSettings::accel_noise_density,
+     "accelerometer white noise [m/s^2/sqrt(Hz)]"},
+    {"accel_bias_random_walk", &SensorSettings::accel_bias_random_walk,
+     "accelerometer bias random walk [m/s^2/sqrt(s)]"},
+    {"accel_bias_initial", &SensorSettings::accel_bias_initial,
+     "accelerometer bias std at start [m/s^2]"},
     {"tilt_noise", &SensorSettings::tilt_noise, "AHRS roll/pitch noise std [rad]"},
-    {"yaw_drift_rate", &SensorSettings::yaw_drift_rate, "AHRS yaw drift [rad/s] (1.4544e-4 = 0.5 deg/min)"},
+    {"yaw_drift_rate", &SensorSettings::yaw_drift_rate,
+     "AHRS yaw drift [rad/s] (1.4544e-4 = 0.5 deg/min)"},
     {"yaw_random_walk", &SensorSettings::yaw_random_walk, "AHRS yaw random walk [rad/sqrt(s)]"},
-    {"encoder_resolution", &SensorSettings::encoder_resolution, "joint encoder step [rad]; 0 = none"},
+    {"encoder_resolution", &SensorSettings::encoder_resolution,
+     "joint encoder step [rad]; 0 = none"},
     {"torque_noise", &SensorSettings::torque_noise, "estimated torque noise std [N m]"},
     {"foot_force_gain", &SensorSettings::foot_force_gain, "mean foot force gain [counts/N]"},
-    {"foot_force_gain_spread", &SensorSettings::foot_force_gain_spread, "relative std of each foot's gain"},
+    {"foot_force_gain_spread", &SensorSettings::foot_force_gain_spread,
+     "relative std of each foot's gain"},
     {"foot_force_offset", &SensorSettings::foot_force_offset, "std of each foot's offset [counts]"},
     {"foot_force_noise", &SensorSettings::foot_force_noise, "foot force noise std [counts]"},
-    {"imu_stuck_at", &SensorSettings::imu_stuck_at, "fault: the IMU repeats its reading from this sim time [s] on; < 0 = never"},
+    {"imu_stuck_at", &SensorSettings::imu_stuck_at,
+     "fault: the IMU repeats its reading from this sim time [s] on; < 0 = never"},
 };
 
 std::string FlagName(const char* key) {
@@ -89,17 +98,22 @@ std::string ExecutableDir() {
 
 std::string_view ToString(SteppingMode mode) {
   switch (mode) {
-    case SteppingMode::kLockStep: return "lockstep";
-    case SteppingMode::kRealTime: return "realtime";
+    case SteppingMode::kLockStep:
+      return "lockstep";
+    case SteppingMode::kRealTime:
+      return "realtime";
   }
   return "unknown";
 }
 
 std::string_view ToString(RobotInterface robot_interface) {
   switch (robot_interface) {
-    case RobotInterface::kDds: return "dds";
-    case RobotInterface::kA1Udp: return "a1-udp";
-    case RobotInterface::kUnitreeDds: return "unitree-dds";
+    case RobotInterface::kDds:
+      return "dds";
+    case RobotInterface::kA1Udp:
+      return "a1-udp";
+    case RobotInterface::kUnitreeDds:
+      return "unitree-dds";
   }
   return "unknown";
 }
@@ -123,9 +137,11 @@ std::vector<std::string> SimConfig::Validate() const {
     std::ostringstream push;
     if (p.force_W.allFinite() && p.force_W.norm() > kMaxPushForce) {
       push << "pushes[" << i << "] force |(" << p.force_W.x() << ", " << p.force_W.y() << ", "
-           << p.force_W.z() << ")| = " << p.force_W.norm() << " N must be <= " << kMaxPushForce << " N";
+           << p.force_W.z() << ")| = " << p.force_W.norm() << " N must be <= " << kMaxPushForce
+           << " N";
     } else if (std::isfinite(p.duration) && p.duration > kMaxPushDuration) {
-      push << "pushes[" << i << "].duration must be <= " << kMaxPushDuration << " s, got " << p.duration;
+      push << "pushes[" << i << "].duration must be <= " << kMaxPushDuration << " s, got "
+           << p.duration;
     }
     if (!push.str().empty()) e.push_back(push.str());
   }
@@ -207,7 +223,8 @@ std::string KeyValueText(const YAML::Node& node) {
   if (node.IsScalar()) return node.as<std::string>();
   std::string text;
   for (const auto& kv : node) {
-    text += (text.empty() ? "" : ",") + kv.first.as<std::string>() + "=" + kv.second.as<std::string>();
+    text +=
+        (text.empty() ? "" : ",") + kv.first.as<std::string>() + "=" + kv.second.as<std::string>();
   }
   return text;
 }
@@ -231,11 +248,12 @@ Push ParsePush(std::string_view text) {
     } else if (key == "duration") {
       push.duration = value;
     } else {
-      throw std::invalid_argument("push '" + std::string(text) + "': unknown key '" + key + "' (keys " +
-                                  kKeys + ")");
+      throw std::invalid_argument("push '" + std::string(text) + "': unknown key '" + key +
+                                  "' (keys " + kKeys + ")");
     }
   }
-  if (!have_time) throw std::invalid_argument("push '" + std::string(text) + "' needs t=<start time>");
+  if (!have_time)
+    throw std::invalid_argument("push '" + std::string(text) + "' needs t=<start time>");
   return push;
 }
 
@@ -257,7 +275,8 @@ Platform ParsePlatform(std::string_view text) {
     ++seen;
   }
   if (seen != 3) {
-    throw std::invalid_argument("platform '" + std::string(text) + "' needs x_min, x_max and height");
+    throw std::invalid_argument("platform '" + std::string(text) +
+                                "' needs x_min, x_max and height");
   }
   return platform;
 }
@@ -273,10 +292,12 @@ void ApplyYamlFile(const std::string& path, SimConfig* config) {
   } catch (const YAML::BadFile&) {
     throw std::runtime_error(path + ": cannot read the sim config file");
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) +
+                             ": YAML syntax error: " + e.msg);
   }
   if (!root.IsMap() && !root.IsNull()) {
-    throw std::runtime_error(path + ":" + std::to_string(root.Mark().line + 1) + ": not a map of keys");
+    throw std::runtime_error(path + ":" + std::to_string(root.Mark().line + 1) +
+                             ": not a map of keys");
   }
   config->source = path;
   std::map<std::string, int> seen;
@@ -292,33 +313,57 @@ void ApplyYamlFile(const std::string& path, SimConfig* config) {
     seen[key] = line;
     config->source_lines[key] = line;
     try {
-      if (key == "rate") config->rate = v.as<double>();
-      else if (key == "step") config->plant.step_size = v.as<double>();
-      else if (key == "mode") config->mode = ParseMode(v.as<std::string>());
-      else if (key == "start_pose") config->start_pose = ParseStartPose(v.as<std::string>());
-      else if (key == "friction") config->plant.friction_coefficient = v.as<double>();
-      else if (key == "contact_stiffness") config->plant.contact_stiffness = v.as<double>();
-      else if (key == "contact_dissipation") config->plant.contact_dissipation = v.as<double>();
-      else if (key == "watchdog_timeout") config->watchdog_timeout = v.as<double>();
-      else if (key == "rt_priority") config->scheduling.priority = v.as<int>();
-      else if (key == "mlockall") config->scheduling.lock_memory = v.as<bool>();
-      else if (key == "cpu") config->scheduling.cpu = v.as<int>();
-      else if (key == "duration") config->duration = v.as<double>();
-      else if (key == "command_timeout") config->command_timeout = v.as<double>();
-      else if (key == "resend_period") config->resend_period = v.as<double>();
-      else if (key == "status_period") config->status_period = v.as<double>();
-      else if (key == "wait_readers") config->wait_readers = v.as<int>();
-      else if (key == "urdf") config->plant.urdf_path = v.as<std::string>();
-      else if (key == "visualize") config->plant.visualize = v.as<bool>();
-      else if (key == "domain") config->dds.domain = v.as<int>();
-      else if (key == "profile") config->dds.profile = v.as<std::string>();
-      else if (key == "sensor_noise") config->sensors.noise = ParseOnOff(key, v.as<std::string>());
-      else if (key == "sensor_delay") config->sensors.delay_periods = v.as<int>();
-      else if (key == "sensor_seed") config->sensors.seed = v.as<std::uint64_t>();
+      if (key == "rate")
+        config->rate = v.as<double>();
+      else if (key == "step")
+        config->plant.step_size = v.as<double>();
+      else if (key == "mode")
+        config->mode = ParseMode(v.as<std::string>());
+      else if (key == "start_pose")
+        config->start_pose = ParseStartPose(v.as<std::string>());
+      else if (key == "friction")
+        config->plant.friction_coefficient = v.as<double>();
+      else if (key == "contact_stiffness")
+        config->plant.contact_stiffness = v.as<double>();
+      else if (key == "contact_dissipation")
+        config->plant.contact_dissipation = v.as<double>();
+      else if (key == "watchdog_timeout")
+        config->watchdog_timeout = v.as<double>();
+      else if (key == "rt_priority")
+        config->scheduling.priority = v.as<int>();
+      else if (key == "mlockall")
+        config->scheduling.lock_memory = v.as<bool>();
+      else if (key == "cpu")
+        config->scheduling.cpu = v.as<int>();
+      else if (key == "duration")
+        config->duration = v.as<double>();
+      else if (key == "command_timeout")
+        config->command_timeout = v.as<double>();
+      else if (key == "resend_period")
+        config->resend_period = v.as<double>();
+      else if (key == "status_period")
+        config->status_period = v.as<double>();
+      else if (key == "wait_readers")
+        config->wait_readers = v.as<int>();
+      else if (key == "urdf")
+        config->plant.urdf_path = v.as<std::string>();
+      else if (key == "visualize")
+        config->plant.visualize = v.as<bool>();
+      else if (key == "domain")
+        config->dds.domain = v.as<int>();
+      else if (key == "profile")
+        config->dds.profile = v.as<std::string>();
+      else if (key == "sensor_noise")
+        config->sensors.noise = ParseOnOff(key, v.as<std::string>());
+      else if (key == "sensor_delay")
+        config->sensors.delay_periods = v.as<int>();
+      else if (key == "sensor_seed")
+        config->sensors.seed = v.as<std::uint64_t>();
       else if (key == "foot_force_along_calf") {
         config->sensors.foot_force_along_calf = ParseOnOff(key, v.as<std::string>());
-      } else if (const auto* sensor_key = std::find_if(std::begin(kSensorKeys), std::end(kSensorKeys),
-                                                       [&](const SensorKey& k) { return key == k.key; });
+      } else if (const auto* sensor_key =
+                     std::find_if(std::begin(kSensorKeys), std::end(kSensorKeys),
+                                  [&](const SensorKey& k) { return key == k.key; });
                  sensor_key != std::end(kSensorKeys)) {
         config->sensors.*(sensor_key->field) = v.as<double>();
       } else if (key == "pushes") {
@@ -331,17 +376,16 @@ void ApplyYamlFile(const std::string& path, SimConfig* config) {
       }
     } catch (const YAML::Exception& e) {
       const YAML::Mark mark = e.mark.line >= 0 ? e.mark : v.Mark();
-      const char* expected = key == "wait_readers" || key == "domain" || key == "sensor_delay"
-                                 ? "an integer"
-                             : key == "sensor_seed" ? "a non-negative integer"
-                             : key == "visualize"   ? "true or false"
-                             : key == "mode" || key == "start_pose" || key == "urdf" ||
-                                     key == "profile"
-                                 ? "a word"
-                                 : "a number";
-      throw std::runtime_error(path + ":" + std::to_string(mark.line + 1) + ": key '" + key +
-                               "': expected " + expected +
-                               (v.IsScalar() ? ", got '" + v.Scalar() + "'" : ", got a " + std::string(v.IsMap() ? "map" : "list")));
+      const char* expected =
+          key == "wait_readers" || key == "domain" || key == "sensor_delay" ? "an integer"
+          : key == "sensor_seed" ? "a non-negative integer"
+          : key == "visualize"   ? "true or false"
+          : key == "mode" || key == "start_pose" || key == "urdf" || key == "profile" ? "a word"
+                                                                                      : "a number";
+      throw std::runtime_error(
+          path + ":" + std::to_string(mark.line + 1) + ": key '" + key + "': expected " + expected +
+          (v.IsScalar() ? ", got '" + v.Scalar() + "'"
+                        : ", got a " + std::string(v.IsMap() ? "map" : "list")));
     } catch (const std::runtime_error&) {
       throw;  // ours, already "FILE:LINE: ..."
     } catch (const std::exception& e) {
@@ -396,8 +440,9 @@ std::string ResolveUrdfPath(const std::string& path) {
 }
 
 int ParseCommandLine(int argc, char** argv, SimConfig* config) {
-  CLI::App app{"quadmpc-sim: the Simbody A1 as a DDS participant (RobotState and SensorState out, "
-               "JointCommand in)"};
+  CLI::App app{
+      "quadmpc-sim: the Simbody A1 as a DDS participant (RobotState and SensorState out, "
+      "JointCommand in)"};
   std::string config_file, mode, start_pose, urdf, profile;
   std::vector<std::string> pushes;
   double rate = 0, step = 0, friction = 0, duration = 0, command_timeout = 0, status_period = 0;
@@ -410,53 +455,66 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
   auto* o_mode = app.add_option("--mode", mode, "lockstep (default) or realtime");
   auto* o_pose = app.add_option("--start-pose", start_pose, "standing (default) or lying");
   auto* o_friction = app.add_option("--friction", friction, "ground friction coefficient (0.8)");
-  auto* o_duration = app.add_option("--duration", duration, "sim time to run [s]; 0 = until SIGINT (0)");
+  auto* o_duration =
+      app.add_option("--duration", duration, "sim time to run [s]; 0 = until SIGINT (0)");
   auto* o_timeout = app.add_option("--command-timeout", command_timeout,
                                    "lock-step wait for each JointCommand [s wall] (1.0)");
-  auto* o_resend = app.add_option("--resend-period", resend_period,
-                                  "lock-step: publish an unanswered state again after [s wall] (0.05)");
-  auto* o_wait = app.add_option("--wait-readers", wait_readers,
-                                "start stepping once this many RobotState + SensorState readers are matched (1)");
-  auto* o_watchdog = app.add_option("--watchdog-timeout", watchdog_timeout,
-                                    "motor watchdog: damp after this long without a command [s sim time] "
-                                    "(0.05 lock-step, 0.25 real time)");
+  auto* o_resend =
+      app.add_option("--resend-period", resend_period,
+                     "lock-step: publish an unanswered state again after [s wall] (0.05)");
+  auto* o_wait = app.add_option(
+      "--wait-readers", wait_readers,
+      "start stepping once this many RobotState + SensorState readers are matched (1)");
+  auto* o_watchdog =
+      app.add_option("--watchdog-timeout", watchdog_timeout,
+                     "motor watchdog: damp after this long without a command [s sim time] "
+                     "(0.05 lock-step, 0.25 real time)");
   auto* o_priority = app.add_option("--rt-priority", rt_priority,
                                     "SCHED_FIFO priority 1-99 for the sim's threads (0 = off)");
   auto* o_mlockall = app.add_flag("--mlockall", mlockall, "lock the sim's memory (mlockall)");
   auto* o_cpu = app.add_option("--cpu", cpu, "run on this CPU only (affinity); -1 = any");
-  auto* o_status = app.add_option("--status-period", status_period, "status line period [s wall]; 0 = off (1)");
-  auto* o_push = app.add_option("--push", pushes, "push on the trunk, e.g. t=5.0,fy=60,duration=0.1 (repeatable)");
+  auto* o_status =
+      app.add_option("--status-period", status_period, "status line period [s wall]; 0 = off (1)");
+  auto* o_push = app.add_option("--push", pushes,
+                                "push on the trunk, e.g. t=5.0,fy=60,duration=0.1 (repeatable)");
   std::string platform;
-  auto* o_platform = app.add_option("--platform", platform,
-                                    "raised platform for the feet, e.g. x_min=1.0,x_max=3.0,height=0.02 "
-                                    "(a box across every y; off by default)");
+  auto* o_platform =
+      app.add_option("--platform", platform,
+                     "raised platform for the feet, e.g. x_min=1.0,x_max=3.0,height=0.02 "
+                     "(a box across every y; off by default)");
   auto* o_urdf = app.add_option("--urdf", urdf, "robot URDF (models/a1.urdf)");
   auto* o_domain = app.add_option("--domain", domain, "DDS domain id (QUADMPC_DOMAIN, 0)");
-  auto* o_profile = app.add_option("--profile", profile, "DDS profile: default, loopback or FILE.xml (QUADMPC_PROFILE)");
-  auto* o_viz = app.add_flag("--visualize", visualize, "open the Simbody visualizer (needs a display)");
+  auto* o_profile = app.add_option("--profile", profile,
+                                   "DDS profile: default, loopback or FILE.xml (QUADMPC_PROFILE)");
+  auto* o_viz =
+      app.add_flag("--visualize", visualize, "open the Simbody visualizer (needs a display)");
   std::string robot_interface;
-  app.add_option("--robot-interface", robot_interface,
-                 "dds (default: SensorState/JointCommand), a1-udp (a fake A1 on UDP) or unitree-dds "
-                 "(rt/lowstate + rt/lowcmd); the last two real time only")
+  app.add_option(
+         "--robot-interface", robot_interface,
+         "dds (default: SensorState/JointCommand), a1-udp (a fake A1 on UDP) or unitree-dds "
+         "(rt/lowstate + rt/lowcmd); the last two real time only")
       ->check(CLI::IsMember({"dds", "a1-udp", "unitree-dds"}));
   app.add_option("--unitree-domain", config->unitree_domain,
                  "unitree-dds: DDS domain of rt/lowstate and rt/lowcmd (default: --domain)")
       ->check(CLI::Range(-1, dds::kMaxDomainId));
   app.add_option("--a1-address", config->a1_address, "a1-udp: IPv4 address to bind (127.0.0.1)");
-  app.add_option("--a1-port", config->a1_port, "a1-udp: UDP port to bind (8007)")->check(CLI::Range(1, 65535));
+  app.add_option("--a1-port", config->a1_port, "a1-udp: UDP port to bind (8007)")
+      ->check(CLI::Range(1, 65535));
   std::string sensor_noise, along_calf;
   int sensor_delay = 0;
   std::uint64_t sensor_seed = 0;
   auto* o_sensor_noise = app.add_option("--sensor-noise", sensor_noise,
                                         "on (default) or off: perfect sensors (the delay stays)")
                              ->group("Sensor model (SensorState)");
-  auto* o_sensor_delay = app.add_option("--sensor-delay", sensor_delay, "sensor delay [control periods] (1)")
-                             ->group("Sensor model (SensorState)");
+  auto* o_sensor_delay =
+      app.add_option("--sensor-delay", sensor_delay, "sensor delay [control periods] (1)")
+          ->group("Sensor model (SensorState)");
   auto* o_sensor_seed = app.add_option("--sensor-seed", sensor_seed, "seed of the sensor noise (1)")
                             ->group("Sensor model (SensorState)");
-  auto* o_along_calf = app.add_option("--foot-force-along-calf", along_calf,
-                                      "on (default): the foot sensor reads the force along the calf")
-                           ->group("Sensor model (SensorState)");
+  auto* o_along_calf =
+      app.add_option("--foot-force-along-calf", along_calf,
+                     "on (default): the foot sensor reads the force along the calf")
+          ->group("Sensor model (SensorState)");
   std::array<double, std::size(kSensorKeys)> sensor_values{};
   std::array<CLI::Option*, std::size(kSensorKeys)> sensor_options{};
   for (std::size_t i = 0; i < std::size(kSensorKeys); ++i) {
@@ -467,18 +525,21 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
   }
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  } catch (const CLI::ParseError& e) { return app.exit(e); }
   try {
     config->dds = dds::DdsOptions::FromEnvironment("sim");
     if (!config_file.empty()) ApplyYamlFile(config_file, config);
     // A flag replaces the file's value, so an error about it is not the file's.
-    const std::pair<CLI::Option*, const char*> overrides[] = {
-        {o_rate, "rate"},         {o_step, "step"},         {o_friction, "friction"},
-        {o_duration, "duration"}, {o_timeout, "command_timeout"}, {o_resend, "resend_period"},
-        {o_status, "status_period"}, {o_wait, "wait_readers"}, {o_urdf, "urdf"},
-        {o_domain, "domain"}};
+    const std::pair<CLI::Option*, const char*> overrides[] = {{o_rate, "rate"},
+                                                              {o_step, "step"},
+                                                              {o_friction, "friction"},
+                                                              {o_duration, "duration"},
+                                                              {o_timeout, "command_timeout"},
+                                                              {o_resend, "resend_period"},
+                                                              {o_status, "status_period"},
+                                                              {o_wait, "wait_readers"},
+                                                              {o_urdf, "urdf"},
+                                                              {o_domain, "domain"}};
     for (const auto& [option, key] : overrides) {
       if (option->count()) config->source_lines.erase(key);
     }
@@ -492,7 +553,8 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
     if (o_sensor_noise->count()) config->sensors.noise = ParseOnOff("--sensor-noise", sensor_noise);
     if (o_sensor_delay->count()) config->sensors.delay_periods = sensor_delay;
     if (o_sensor_seed->count()) config->sensors.seed = sensor_seed;
-    if (o_along_calf->count()) config->sensors.foot_force_along_calf = ParseOnOff("--foot-force-along-calf", along_calf);
+    if (o_along_calf->count())
+      config->sensors.foot_force_along_calf = ParseOnOff("--foot-force-along-calf", along_calf);
     if (o_rate->count()) config->rate = rate;
     if (o_step->count()) config->plant.step_size = step;
     if (o_mode->count()) config->mode = ParseMode(mode);
@@ -522,7 +584,8 @@ int ParseCommandLine(int argc, char** argv, SimConfig* config) {
     config->plant.urdf_path = ResolveUrdfPath(config->plant.urdf_path);
     const std::vector<std::string> errors = config->Validate();
     if (!errors.empty()) {
-      for (const std::string& e : errors) std::cerr << "quadmpc-sim: " << WithSourceLine(*config, e) << "\n";
+      for (const std::string& e : errors)
+        std::cerr << "quadmpc-sim: " << WithSourceLine(*config, e) << "\n";
       return 2;
     }
   } catch (const std::exception& e) {

@@ -35,7 +35,8 @@ class LatencyHistogram {
   /// Upper edge of the bin holding quantile q [s]; NaN without samples.
   double Quantile(double q) const {
     if (count_ == 0) return std::nan("");
-    const std::uint64_t rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(count_)));
+    const std::uint64_t rank =
+        static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(count_)));
     std::uint64_t seen = 0;
     for (int i = 0; i < kBins; ++i) {
       seen += bins_[i];
@@ -126,21 +127,21 @@ class SimNode::Impl {
 
   SimConfig config_;
   A1Plant plant_;
-  SensorModel sensors_;               // plant sample -> SensorState, one Measure() a period
-  int steps_;                         // physics steps per period
-  Clock::duration period_;            // 1 / rate
-  Clock::duration command_timeout_;   // lock-step
-  Clock::duration resend_period_;     // lock-step
-  Clock::time_point due_;             // real time: end of the current period
-  Clock::time_point published_;       // when state seq_ was first published
-  LatencyHistogram answer_latency_;   // state published -> its first answer taken
-  static constexpr std::uint64_t kPublishTimes = 256;              // periods an answer is timed back
-  std::array<Clock::time_point, kPublishTimes> publish_times_{};   // by seq % kPublishTimes
+  SensorModel sensors_;              // plant sample -> SensorState, one Measure() a period
+  int steps_;                        // physics steps per period
+  Clock::duration period_;           // 1 / rate
+  Clock::duration command_timeout_;  // lock-step
+  Clock::duration resend_period_;    // lock-step
+  Clock::time_point due_;            // real time: end of the current period
+  Clock::time_point published_;      // when state seq_ was first published
+  LatencyHistogram answer_latency_;  // state published -> its first answer taken
+  static constexpr std::uint64_t kPublishTimes = 256;             // periods an answer is timed back
+  std::array<Clock::time_point, kPublishTimes> publish_times_{};  // by seq % kPublishTimes
   std::uint64_t last_published_seq_ = 0;
   std::uint64_t last_answered_seq_ = 0;
   dds::Participant participant_;
   dds::Writer<msg::RobotState> state_writer_;
-  std::unique_ptr<RobotPort> port_;   // SensorState out, commands in (DDS or a fake A1)
+  std::unique_ptr<RobotPort> port_;  // SensorState out, commands in (DDS or a fake A1)
   msg::RobotState state_msg_;
   MotorCommand motor_command_;
   SimSummary summary_;
@@ -198,11 +199,12 @@ bool SimNode::Impl::WaitForPeers(const std::atomic<bool>& stop) {
          !port_->commander_ready()) {
     if (stop.load()) return false;
     if (config_.status_period > 0 && Seconds(Clock::now() - last_print) >= config_.status_period) {
-      std::printf("quadmpc-sim waiting for a controller: state readers %d + sensor state readers %d "
-                  "of %d, commander %s (%s, domain %d)\n",
-                  state_writer_.matched(), port_->state_readers(), config_.wait_readers,
-                  port_->commander_ready() ? "ready" : "not yet",
-                  std::string(ToString(config_.robot_interface)).c_str(), config_.dds.domain);
+      std::printf(
+          "quadmpc-sim waiting for a controller: state readers %d + sensor state readers %d "
+          "of %d, commander %s (%s, domain %d)\n",
+          state_writer_.matched(), port_->state_readers(), config_.wait_readers,
+          port_->commander_ready() ? "ready" : "not yet",
+          std::string(ToString(config_.robot_interface)).c_str(), config_.dds.domain);
       std::fflush(stdout);
       last_print = Clock::now();
     }
@@ -218,16 +220,17 @@ void SimNode::Impl::MaybePrintStatus(bool force) {
   last_status_ = now;
   const PlantSample& s = plant_.sample();
   const double wall = Seconds(now - start_);
-  std::printf("quadmpc-sim t=%.3f s rtf=%.2f seq=%llu z=%.3f m motors=%s missed=%llu rejected=%llu "
-              "watchdog=%llu resent=%llu overruns=%llu slips=%llu\n",
-              s.time, wall > 0 ? s.time / wall : 0.0, static_cast<unsigned long long>(seq_),
-              s.p_WB.z(), std::string(ToString(s.motor_mode)).c_str(),
-              static_cast<unsigned long long>(summary_.missed_commands),
-              static_cast<unsigned long long>(plant_.counters().commands_rejected),
-              static_cast<unsigned long long>(plant_.counters().watchdog_trips),
-              static_cast<unsigned long long>(summary_.states_resent),
-              static_cast<unsigned long long>(summary_.overruns),
-              static_cast<unsigned long long>(summary_.slips));
+  std::printf(
+      "quadmpc-sim t=%.3f s rtf=%.2f seq=%llu z=%.3f m motors=%s missed=%llu rejected=%llu "
+      "watchdog=%llu resent=%llu overruns=%llu slips=%llu\n",
+      s.time, wall > 0 ? s.time / wall : 0.0, static_cast<unsigned long long>(seq_), s.p_WB.z(),
+      std::string(ToString(s.motor_mode)).c_str(),
+      static_cast<unsigned long long>(summary_.missed_commands),
+      static_cast<unsigned long long>(plant_.counters().commands_rejected),
+      static_cast<unsigned long long>(plant_.counters().watchdog_trips),
+      static_cast<unsigned long long>(summary_.states_resent),
+      static_cast<unsigned long long>(summary_.overruns),
+      static_cast<unsigned long long>(summary_.slips));
   std::fflush(stdout);
 }
 
@@ -272,7 +275,8 @@ void SimNode::Impl::LockStepPeriod(const std::atomic<bool>& stop) {
 
 void SimNode::Impl::RecordAnswer(std::uint64_t state_seq) {
   // The first answer to each state, late ones included (within kPublishTimes periods).
-  if (state_seq <= last_answered_seq_ || state_seq > seq_ || seq_ - state_seq >= kPublishTimes) return;
+  if (state_seq <= last_answered_seq_ || state_seq > seq_ || seq_ - state_seq >= kPublishTimes)
+    return;
   last_answered_seq_ = state_seq;
   answer_latency_.Add(Seconds(Clock::now() - publish_times_[state_seq % kPublishTimes]));
 }
@@ -327,7 +331,8 @@ SimSummary SimNode::Impl::Run(const std::atomic<bool>& stop) {
       summary_.stopped_by_signal = true;
       break;
     }
-    if (config_.duration > 0 && plant_.time() >= config_.duration - 0.5 * config_.plant.step_size) break;
+    if (config_.duration > 0 && plant_.time() >= config_.duration - 0.5 * config_.plant.step_size)
+      break;
     Publish(++seq_);
     if (lock_step) {
       LockStepPeriod(stop);

@@ -42,28 +42,31 @@
 namespace quadmpc::sim {
 
 struct SimSummary {
-  double sim_time = 0.0;        ///< [s]
-  double wall_time = 0.0;       ///< [s], from the first step
+  double sim_time = 0.0;                      ///< [s]
+  double wall_time = 0.0;                     ///< [s], from the first step
   std::uint64_t states_published = 0;         ///< RobotStates, one a period (resends not counted)
   std::uint64_t sensor_states_published = 0;  ///< SensorStates, one a period (resends not counted)
   std::uint64_t write_failures = 0;           ///< RobotState and SensorState writes that failed
-  std::uint64_t commands_received = 0;  ///< answering commands taken (lock-step) or new ones (real time)
-  std::uint64_t stale_commands = 0;     ///< lock-step: commands answering an older state, dropped
-  std::uint64_t missed_commands = 0;    ///< states not answered: lock-step timeouts, real-time periods ending unanswered
-  std::uint64_t states_resent = 0;      ///< lock-step: unanswered states published again (both messages)
-  std::uint64_t overruns = 0;           ///< real time: periods whose physics ended after the period's end
-  std::uint64_t slips = 0;              ///< real time: times the clock moved on after falling > 1 period behind
-  double slipped_time = 0.0;            ///< real time: wall time the clock moved on by, in total [s]
+  std::uint64_t commands_received =
+      0;  ///< answering commands taken (lock-step) or new ones (real time)
+  std::uint64_t stale_commands = 0;  ///< lock-step: commands answering an older state, dropped
+  std::uint64_t missed_commands =
+      0;  ///< states not answered: lock-step timeouts, real-time periods ending unanswered
+  std::uint64_t states_resent =
+      0;                       ///< lock-step: unanswered states published again (both messages)
+  std::uint64_t overruns = 0;  ///< real time: periods whose physics ended after the period's end
+  std::uint64_t slips = 0;  ///< real time: times the clock moved on after falling > 1 period behind
+  double slipped_time = 0.0;  ///< real time: wall time the clock moved on by, in total [s]
   /// Wall time from publishing a state to taking the first command that answers it [s],
   /// late answers included (up to 256 periods; 10 us bins; NaN when nothing was answered):
   /// the control latency as the robot sees it.
   double answer_latency_p50 = 0.0;
   double answer_latency_p99 = 0.0;
   double answer_latency_max = 0.0;
-  PlantCounters plant;                  ///< accepted / rejected / watchdog trips
+  PlantCounters plant;  ///< accepted / rejected / watchdog trips
   std::uint32_t sim_session = 0;
   bool stopped_by_signal = false;
-  std::string robot_port;               ///< the robot port's own counters (a1-udp), or empty
+  std::string robot_port;  ///< the robot port's own counters (a1-udp), or empty
 
   double real_time_factor() const { return wall_time > 0 ? sim_time / wall_time : 0.0; }
 };

@@ -15,7 +15,8 @@ namespace unitree = robot::unitree;
 constexpr std::uint8_t kServoMode = 0x01;
 constexpr float kPosStopF = 2.146e9f;
 
-void ToLowState(const SensorMeasurement& m, std::uint32_t tick, unitree_go::msg::dds_::LowState_* out) {
+void ToLowState(const SensorMeasurement& m, std::uint32_t tick,
+                unitree_go::msg::dds_::LowState_* out) {
   auto& imu = out->imu_state();
   imu.quaternion({static_cast<float>(m.imu_quat_WI.w()), static_cast<float>(m.imu_quat_WI.x()),
                   static_cast<float>(m.imu_quat_WI.y()), static_cast<float>(m.imu_quat_WI.z())});
@@ -77,10 +78,10 @@ void UnitreeDdsRobotPort::NoteDamping(const MotorCommand& command) {
                        (command.kd.array() > 0.0).any();
   if (driving_seen_ && damping) {
     ++damping_events_;
-    const double wall = std::chrono::duration<double>(
-        std::chrono::system_clock::now().time_since_epoch()).count();
-    std::printf("quadmpc-sim: unitree-dds: damping command received at wall %.6f (event %llu)\n", wall,
-                static_cast<unsigned long long>(damping_events_));
+    const double wall =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    std::printf("quadmpc-sim: unitree-dds: damping command received at wall %.6f (event %llu)\n",
+                wall, static_cast<unsigned long long>(damping_events_));
     std::fflush(stdout);
   }
   driving_seen_ = !damping;
@@ -90,11 +91,13 @@ bool UnitreeDdsRobotPort::TakeCommand(MotorCommand* command, std::uint64_t* stat
   while (command_reader_.Take(&command_msg_)) {
     command_ = unitree::FromDds(command_msg_);
     if (unitree::LowCmdCrc(command_) != command_.crc) {
-      if (++bad_crc_ <= 5) std::fprintf(stderr, "quadmpc-sim: unitree-dds: LowCmd_ with a bad CRC dropped\n");
+      if (++bad_crc_ <= 5)
+        std::fprintf(stderr, "quadmpc-sim: unitree-dds: LowCmd_ with a bad CRC dropped\n");
       continue;
     }
     if (!FromLowCmd(command_, command)) {
-      if (++bad_values_ <= 5) std::fprintf(stderr, "quadmpc-sim: unitree-dds: LowCmd_ out of range dropped\n");
+      if (++bad_values_ <= 5)
+        std::fprintf(stderr, "quadmpc-sim: unitree-dds: LowCmd_ out of range dropped\n");
       continue;
     }
     ++commands_;
@@ -111,9 +114,12 @@ void UnitreeDdsRobotPort::WaitForCommand(std::chrono::nanoseconds timeout) {
 
 std::string UnitreeDdsRobotPort::Describe() const {
   char text[192];
-  std::snprintf(text, sizeof text, "unitree-dds: LowCmds %llu, dropped bad CRC %llu, out of range %llu, "
-                "damping events %llu", static_cast<unsigned long long>(commands_),
-                static_cast<unsigned long long>(bad_crc_), static_cast<unsigned long long>(bad_values_),
+  std::snprintf(text, sizeof text,
+                "unitree-dds: LowCmds %llu, dropped bad CRC %llu, out of range %llu, "
+                "damping events %llu",
+                static_cast<unsigned long long>(commands_),
+                static_cast<unsigned long long>(bad_crc_),
+                static_cast<unsigned long long>(bad_values_),
                 static_cast<unsigned long long>(damping_events_));
   return text;
 }

@@ -26,8 +26,11 @@ class UnitreeDdsRobotPort final : public RobotPort {
   UnitreeDdsRobotPort(const dds::DdsOptions& robot_dds, double rate);
 
   int state_readers() const override { return 0; }
-  bool commander_ready() override { return command_reader_.matched() >= 1 && state_writer_.matched() >= 1; }
-  bool SendSensors(const SensorMeasurement& measurement, double stamp, const StateHeader& header) override;
+  bool commander_ready() override {
+    return command_reader_.matched() >= 1 && state_writer_.matched() >= 1;
+  }
+  bool SendSensors(const SensorMeasurement& measurement, double stamp,
+                   const StateHeader& header) override;
   bool ResendSensors() override { return state_writer_.Write(state_msg_); }
   bool TakeCommand(MotorCommand* command, std::uint64_t* state_seq) override;
   void WaitForCommand(std::chrono::nanoseconds timeout) override;

@@ -29,8 +29,7 @@ using SimTK::Transform;
 using SimTK::Vec3;
 
 Transform ToTransform(const urdf::Pose& pose) {
-  const SimTK::Quaternion quat(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                               pose.rotation.z);
+  const SimTK::Quaternion quat(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
   return Transform(Rotation(quat), Vec3(pose.position.x, pose.position.y, pose.position.z));
 }
 
@@ -116,8 +115,8 @@ class A1Plant::Impl {
   std::unique_ptr<SimTK::Force::DiscreteForces> discrete_forces_;
   std::unique_ptr<SimTK::SemiExplicitEulerIntegrator> integrator_;
   std::unique_ptr<SimTK::Visualizer> visualizer_;
-  State model_state_;             // realized to Model, zero velocity, default pose
-  mutable State scratch_state_;   // for kinematic queries
+  State model_state_;            // realized to Model, zero velocity, default pose
+  mutable State scratch_state_;  // for kinematic queries
 
   std::map<std::string, LinkFrame> link_frames_;
   std::map<std::string, MobilizedBody> joints_by_name_;
@@ -182,8 +181,8 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
   // --- Bodies: lump fixed-joint groups, Free root, Pin per revolute joint. ---
   struct Pending {
     urdf::LinkConstSharedPtr link;
-    MobilizedBodyIndex parent;      // invalid for the root
-    Transform X_PJ;                 // joint frame in the parent body
+    MobilizedBodyIndex parent;  // invalid for the root
+    Transform X_PJ;             // joint frame in the parent body
     urdf::JointConstSharedPtr joint;
   };
   std::vector<Pending> pending;
@@ -244,10 +243,9 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
       joints_by_name_[joint.name] = pin;
       urdf_joints_[joint.name] = item.link->parent_joint;
       if (joint.type == urdf::Joint::REVOLUTE && joint.limits) {
-        SimTK::Force::MobilityLinearStop(forces_, pin, SimTK::MobilizerQIndex(0),
-                                         settings_.joint_limit_stiffness,
-                                         settings_.joint_limit_dissipation,
-                                         joint.limits->lower, joint.limits->upper);
+        SimTK::Force::MobilityLinearStop(
+            forces_, pin, SimTK::MobilizerQIndex(0), settings_.joint_limit_stiffness,
+            settings_.joint_limit_dissipation, joint.limits->lower, joint.limits->upper);
       }
     }
     for (const auto& [link, X_BL] : group) link_frames_[link->name] = {index, X_BL};
@@ -286,8 +284,10 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
       info_.lower_limit[j] = joint.limits ? joint.limits->lower : -inf;
       info_.upper_limit[j] = joint.limits ? joint.limits->upper : inf;
       info_.effort_limit[j] = joint.limits && joint.limits->effort > 0 ? joint.limits->effort : inf;
-      info_.velocity_limit[j] = settings_.motor_speed_derating && joint.limits &&
-                                        joint.limits->velocity > 0 ? joint.limits->velocity : inf;
+      info_.velocity_limit[j] =
+          settings_.motor_speed_derating && joint.limits && joint.limits->velocity > 0
+              ? joint.limits->velocity
+              : inf;
       if (settings_.joint_dynamics_from_urdf && joint.dynamics) {
         info_.damping[j] = joint.dynamics->damping;
         info_.friction[j] = joint.dynamics->friction;
@@ -358,8 +358,9 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
   for (const CollisionSphere& sphere : spheres_) {
     SimTK::ContactSurface surface(SimTK::ContactGeometry::Sphere(sphere.radius), material);
     surface.joinClique(robot_clique);
-    const int ordinal =
-        matter_.updMobilizedBody(sphere.body).updBody().addContactSurface(Transform(sphere.p_BS), surface);
+    const int ordinal = matter_.updMobilizedBody(sphere.body)
+                            .updBody()
+                            .addContactSurface(Transform(sphere.p_BS), surface);
     sphere_ordinals.emplace_back(sphere.body, ordinal);
     if (settings_.visualize) {
       matter_.updMobilizedBody(sphere.body)
@@ -371,13 +372,18 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
   if (settings_.visualize) {
     // Stick figure: a line on each parent body from its origin to the child joint.
     for (int j = 0; j < kNumJoints; ++j) {
-      MobilizedBody& parent = matter_.updMobilizedBody(joint_bodies_[j].getParentMobilizedBody().getMobilizedBodyIndex());
-      parent.addBodyDecoration(Transform(), SimTK::DecorativeLine(Vec3(0), joint_bodies_[j].getDefaultInboardFrame().p())
-                                                .setLineThickness(4).setColor(SimTK::Blue));
+      MobilizedBody& parent = matter_.updMobilizedBody(
+          joint_bodies_[j].getParentMobilizedBody().getMobilizedBodyIndex());
+      parent.addBodyDecoration(
+          Transform(), SimTK::DecorativeLine(Vec3(0), joint_bodies_[j].getDefaultInboardFrame().p())
+                           .setLineThickness(4)
+                           .setColor(SimTK::Blue));
     }
     for (int leg = 0; leg < kNumLegs; ++leg) {
-      matter_.updMobilizedBody(foot_body_[leg]).addBodyDecoration(
-          Transform(), SimTK::DecorativeLine(Vec3(0), p_BF_[leg]).setLineThickness(4).setColor(SimTK::Blue));
+      matter_.updMobilizedBody(foot_body_[leg])
+          .addBodyDecoration(
+              Transform(),
+              SimTK::DecorativeLine(Vec3(0), p_BF_[leg]).setLineThickness(4).setColor(SimTK::Blue));
     }
   }
 
@@ -388,7 +394,8 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
     setenv("SIMBODY_VISUALIZER_NAME", "simbody-visualizer", 0);
     const char* display = std::getenv("DISPLAY");
     if (display == nullptr || display[0] == '\0') {
-      std::fprintf(stderr, "quadmpc sim: visualize requested but DISPLAY is not set; running without\n");
+      std::fprintf(stderr,
+                   "quadmpc sim: visualize requested but DISPLAY is not set; running without\n");
     } else {
       try {
         visualizer_ = std::make_unique<SimTK::Visualizer>(system_);
@@ -396,7 +403,8 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
         visualizer_->setDesiredFrameRate(30);
         visualizer_->setShowSimTime(true);
       } catch (const std::exception& e) {
-        std::fprintf(stderr, "quadmpc sim: visualizer unavailable (%s); running without\n", e.what());
+        std::fprintf(stderr, "quadmpc sim: visualizer unavailable (%s); running without\n",
+                     e.what());
         visualizer_.reset();
       }
     }
@@ -447,7 +455,8 @@ void A1Plant::Impl::Reset(const Eigen::Vector3d& p_WB, const Eigen::Quaterniond&
                           const JointVector& q) {
   if (!p_WB.allFinite() || !quat_WB.coeffs().allFinite() || !q.allFinite() ||
       quat_WB.norm() < 1e-9) {
-    throw std::invalid_argument("A1Plant::Reset: the pose must be finite (and the quaternion nonzero)");
+    throw std::invalid_argument(
+        "A1Plant::Reset: the pose must be finite (and the quaternion nonzero)");
   }
   State s = model_state_;
   const Eigen::Quaterniond qn = quat_WB.normalized();
@@ -464,15 +473,16 @@ void A1Plant::Impl::Reset(const Eigen::Vector3d& p_WB, const Eigen::Quaterniond&
   mode_ = MotorMode::kDamping;
   applied_tau_.setZero();
   push_force_applied_ = Vec3(0);
-  v_WI_before_advance_ = trunk_body_.findStationVelocityInGround(integrator_->getState(), X_BI_.p());
+  v_WI_before_advance_ =
+      trunk_body_.findStationVelocityInGround(integrator_->getState(), X_BI_.p());
   steps_in_advance_ = 0;
   UpdateSample();
 }
 
 CommandStatus A1Plant::Impl::SetCommand(const MotorCommand& c) {
   CommandStatus status = CommandStatus::kAccepted;
-  if (!c.tau_ff.allFinite() || !c.q_des.allFinite() || !c.qd_des.allFinite() ||
-      !c.kp.allFinite() || !c.kd.allFinite()) {
+  if (!c.tau_ff.allFinite() || !c.q_des.allFinite() || !c.qd_des.allFinite() || !c.kp.allFinite() ||
+      !c.kd.allFinite()) {
     status = CommandStatus::kRejectedNonFinite;
   } else if ((c.kp.array() < 0.0).any() || (c.kd.array() < 0.0).any()) {
     status = CommandStatus::kRejectedNegativeGain;
@@ -488,9 +498,15 @@ CommandStatus A1Plant::Impl::SetCommand(const MotorCommand& c) {
       command_step_ = step_count_;
       ++counters_.commands_accepted;
       break;
-    case CommandStatus::kRejectedNonFinite: ++counters_.rejected_non_finite; break;
-    case CommandStatus::kRejectedNegativeGain: ++counters_.rejected_negative_gain; break;
-    case CommandStatus::kRejectedOutOfRange: ++counters_.rejected_out_of_range; break;
+    case CommandStatus::kRejectedNonFinite:
+      ++counters_.rejected_non_finite;
+      break;
+    case CommandStatus::kRejectedNegativeGain:
+      ++counters_.rejected_negative_gain;
+      break;
+    case CommandStatus::kRejectedOutOfRange:
+      ++counters_.rejected_out_of_range;
+      break;
   }
   if (status != CommandStatus::kAccepted) ++counters_.commands_rejected;
   return status;
@@ -516,7 +532,8 @@ void A1Plant::Impl::StepOnce() {
                            command_.kd[j] * (command_.qd_des[j] - uj)
                      : -settings_.watchdog_damping * uj;
     tau = std::clamp(tau, -info_.effort_limit[j], info_.effort_limit[j]);
-    if (tau * uj > 0.0) {  // driving: the available torque falls linearly to 0 at the velocity limit
+    if (tau * uj >
+        0.0) {  // driving: the available torque falls linearly to 0 at the velocity limit
       const double available =
           info_.effort_limit[j] * std::max(0.0, 1.0 - std::abs(uj) / info_.velocity_limit[j]);
       if (std::abs(tau) > available) tau = std::copysign(available, tau);
@@ -547,7 +564,8 @@ void A1Plant::Impl::StepOnce() {
       const Vec3 f_W = PlatformForce(s, leg, &p_W_contact);
       discrete_forces_->setOneBodyForce(s, foot, SimTK::SpatialVec(Vec3(0), Vec3(0)));
       if (f_W != Vec3(0)) {
-        discrete_forces_->addForceToBodyPoint(s, foot, foot.findStationAtGroundPoint(s, p_W_contact), f_W);
+        discrete_forces_->addForceToBodyPoint(s, foot,
+                                              foot.findStationAtGroundPoint(s, p_W_contact), f_W);
       }
     }
   }
@@ -583,7 +601,9 @@ Vec3 A1Plant::Impl::PlatformForce(const State& s, int leg, Vec3* p_W_contact) co
     const double to_front = p[0] - platform.x_min;
     const double to_back = platform.x_max - p[0];
     const double nearest = std::min({to_top, to_front, to_back});
-    normal_W = nearest == to_top ? Vec3(0, 0, 1) : nearest == to_front ? Vec3(-1, 0, 0) : Vec3(1, 0, 0);
+    normal_W = nearest == to_top     ? Vec3(0, 0, 1)
+               : nearest == to_front ? Vec3(-1, 0, 0)
+                                     : Vec3(1, 0, 0);
     depth = r + nearest;
     *p_W_contact = p + nearest * normal_W;
   }
@@ -593,7 +613,8 @@ Vec3 A1Plant::Impl::PlatformForce(const State& s, int leg, Vec3* p_W_contact) co
   // half the stiffness), as Simbody's compliant contact does for a sphere on the ground.
   const double stiffness = 0.5 * settings_.contact_stiffness;
   const double elastic = 4.0 / 3.0 * stiffness * std::sqrt(r) * depth * std::sqrt(depth);
-  const double pressing = std::max(0.0, elastic * (1.0 - 1.5 * settings_.contact_dissipation * v_normal));
+  const double pressing =
+      std::max(0.0, elastic * (1.0 - 1.5 * settings_.contact_dissipation * v_normal));
   // Coulomb friction in the tangent plane, linear below the transition velocity.
   const Vec3 v_tangent = v - v_normal * normal_W;
   const double slip = v_tangent.norm();
@@ -677,9 +698,11 @@ void A1Plant::Impl::UpdateSample() {
       out.foot_normal_force[leg] += PlatformForce(s, leg, &p_W_contact)[2];
     }
     out.foot_contact[leg] = out.foot_normal_force[leg] > settings_.contact_force_threshold;
-    const Vec3 p = matter_.getMobilizedBody(foot_body_[leg]).findStationLocationInGround(s, p_BF_[leg]);
+    const Vec3 p =
+        matter_.getMobilizedBody(foot_body_[leg]).findStationLocationInGround(s, p_BF_[leg]);
     out.p_WF[leg] = Eigen::Vector3d(p[0], p[1], p[2]);
-    const Vec3 k = matter_.getMobilizedBody(calf_body_[leg]).findStationLocationInGround(s, p_BK_[leg]);
+    const Vec3 k =
+        matter_.getMobilizedBody(calf_body_[leg]).findStationLocationInGround(s, p_BK_[leg]);
     out.p_WK[leg] = Eigen::Vector3d(k[0], k[1], k[2]);
   }
 }
@@ -704,7 +727,9 @@ void A1Plant::Reset(const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& quat_
   impl_->Reset(p_WB, quat_WB, q);
 }
 
-CommandStatus A1Plant::SetCommand(const MotorCommand& command) { return impl_->SetCommand(command); }
+CommandStatus A1Plant::SetCommand(const MotorCommand& command) {
+  return impl_->SetCommand(command);
+}
 
 void A1Plant::Advance(int num_steps) { impl_->Advance(num_steps); }
 

@@ -35,18 +35,19 @@ namespace quadmpc::sim {
 
 /// Static facts about the built model.
 struct PlantInfo {
-  double total_mass = 0.0;      ///< [kg], all links
-  int num_mobilized_bodies = 0; ///< excluding Ground
-  int num_q = 0;                ///< generalized coordinates (19 for the A1)
-  int num_u = 0;                ///< generalized speeds (18 for the A1)
+  double total_mass = 0.0;                         ///< [kg], all links
+  int num_mobilized_bodies = 0;                    ///< excluding Ground
+  int num_q = 0;                                   ///< generalized coordinates (19 for the A1)
+  int num_u = 0;                                   ///< generalized speeds (18 for the A1)
   JointVector lower_limit = JointVector::Zero();   ///< [rad]
   JointVector upper_limit = JointVector::Zero();   ///< [rad]
   JointVector effort_limit = JointVector::Zero();  ///< [N m]
-  JointVector velocity_limit = JointVector::Zero();///< motor no-load speed [rad/s] (inf: no derating)
-  JointVector damping = JointVector::Zero();       ///< URDF damping [N m s / rad]
-  JointVector friction = JointVector::Zero();      ///< URDF Coulomb friction [N m]
-  std::array<double, kNumLegs> foot_radius{};      ///< [m]
-  std::vector<std::string> joint_names;            ///< URDF names in plant order
+  JointVector velocity_limit =
+      JointVector::Zero();                     ///< motor no-load speed [rad/s] (inf: no derating)
+  JointVector damping = JointVector::Zero();   ///< URDF damping [N m s / rad]
+  JointVector friction = JointVector::Zero();  ///< URDF Coulomb friction [N m]
+  std::array<double, kNumLegs> foot_radius{};  ///< [m]
+  std::vector<std::string> joint_names;        ///< URDF names in plant order
 };
 
 class A1Plant {

@@ -13,8 +13,8 @@ void CheckRange(std::vector<std::string>& errors, const char* name, double value
                   (hi_open ? value < hi : value <= hi);
   if (ok) return;
   std::ostringstream os;
-  os << name << " must be in " << (lo_open ? "(" : "[") << lo << ", " << hi
-     << (hi_open ? ")" : "]") << ", got " << value;
+  os << name << " must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]")
+     << ", got " << value;
   errors.push_back(os.str());
 }
 
@@ -35,7 +35,8 @@ std::vector<std::string> PlantSettings::Validate() const {
   CheckRange(e, "friction_coefficient", friction_coefficient, 0.0, 3.0, false, false);
   CheckRange(e, "contact_stiffness", contact_stiffness, 1e5, 1e10, false, false);
   CheckRange(e, "contact_dissipation", contact_dissipation, 0.0, 100.0, false, false);
-  CheckRange(e, "friction_transition_velocity", friction_transition_velocity, 0.0, 1.0, true, false);
+  CheckRange(e, "friction_transition_velocity", friction_transition_velocity, 0.0, 1.0, true,
+             false);
   CheckRange(e, "contact_force_threshold", contact_force_threshold, 0.0, 1000.0, false, false);
   CheckRange(e, "trunk_sphere_radius", trunk_sphere_radius, 0.0, 0.1, true, false);
   CheckRange(e, "knee_sphere_radius", knee_sphere_radius, 0.0, 0.1, true, false);
@@ -67,8 +68,10 @@ std::vector<std::string> PlantSettings::Validate() const {
     e.push_back(os.str());
   } else if (platform.enabled()) {
     std::ostringstream os;
-    if (!std::isfinite(platform.x_min) || !std::isfinite(platform.x_max) || platform.x_min >= platform.x_max) {
-      os << "platform.x_min must be < platform.x_max, got " << platform.x_min << " and " << platform.x_max;
+    if (!std::isfinite(platform.x_min) || !std::isfinite(platform.x_max) ||
+        platform.x_min >= platform.x_max) {
+      os << "platform.x_min must be < platform.x_max, got " << platform.x_min << " and "
+         << platform.x_max;
     } else if (platform.x_min <= kPlatformClearance && platform.x_max >= -kPlatformClearance) {
       os << "platform [" << platform.x_min << ", " << platform.x_max << "] m must keep "
          << kPlatformClearance << " m from x = 0, where the robot starts";

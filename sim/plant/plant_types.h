@@ -37,9 +37,9 @@ struct MotorCommand {
 
 /// Outcome of A1Plant::SetCommand.
 enum class CommandStatus {
-  kAccepted,            ///< valid; the motors use it from the next physics step on
-  kRejectedNonFinite,   ///< a NaN or Inf anywhere; not applied, counted
-  kRejectedNegativeGain,///< kp or kd < 0; not applied, counted
+  kAccepted,              ///< valid; the motors use it from the next physics step on
+  kRejectedNonFinite,     ///< a NaN or Inf anywhere; not applied, counted
+  kRejectedNegativeGain,  ///< kp or kd < 0; not applied, counted
   kRejectedOutOfRange,  ///< a gain, q_des or qd_des beyond the configured bound; not applied, counted
 };
 std::string_view ToString(CommandStatus status);
@@ -47,7 +47,7 @@ std::string_view ToString(CommandStatus status);
 /// What the motors are doing.
 enum class MotorMode {
   kCommanded,  ///< following the last accepted command
-  kDamping,    ///< watchdog: no fresh command for PlantSettings::watchdog_timeout, tau = -kd_damp qd
+  kDamping,  ///< watchdog: no fresh command for PlantSettings::watchdog_timeout, tau = -kd_damp qd
 };
 std::string_view ToString(MotorMode mode);
 
@@ -69,9 +69,9 @@ inline constexpr std::array<double, kJointsPerLeg> kLyingJointPose = {0.6, 1.2, 
 /// An external force on the trunk, world frame, applied at the trunk link origin while
 /// start_time <= t < start_time + duration.
 struct Push {
-  double start_time = 0.0;                           ///< [s] sim time
-  double duration = 0.1;                             ///< [s], > 0
-  Eigen::Vector3d force_W = Eigen::Vector3d::Zero(); ///< [N], world frame
+  double start_time = 0.0;                            ///< [s] sim time
+  double duration = 0.1;                              ///< [s], > 0
+  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();  ///< [N], world frame
 };
 
 /// A raised platform on the ground: a box over x_min <= x <= x_max (world), across every y,
@@ -89,27 +89,30 @@ struct Platform {
 
 /// What the plant reports after each Advance(): the state at the end of the last step.
 struct PlantSample {
-  double time = 0.0;                 ///< sim time [s]
-  std::uint64_t step_count = 0;      ///< physics steps taken since the last Reset
+  double time = 0.0;             ///< sim time [s]
+  std::uint64_t step_count = 0;  ///< physics steps taken since the last Reset
   // Trunk (base) link.
-  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();           ///< position [m]
-  Eigen::Quaterniond quat_WB = Eigen::Quaterniond::Identity(); ///< orientation R_WB
-  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();         ///< linear velocity of the origin, world [m/s]
-  Eigen::Vector3d w_WB_W = Eigen::Vector3d::Zero();         ///< angular velocity, world [rad/s]
-  Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();         ///< angular velocity, body [rad/s]
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();               ///< position [m]
+  Eigen::Quaterniond quat_WB = Eigen::Quaterniond::Identity();  ///< orientation R_WB
+  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();  ///< linear velocity of the origin, world [m/s]
+  Eigen::Vector3d w_WB_W = Eigen::Vector3d::Zero();  ///< angular velocity, world [rad/s]
+  Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();  ///< angular velocity, body [rad/s]
   // Joints.
-  JointVector q = JointVector::Zero();    ///< position [rad]
-  JointVector qd = JointVector::Zero();   ///< velocity [rad/s]
-  JointVector tau = JointVector::Zero();  ///< motor torque applied in the last step, after clamping [N m]
+  JointVector q = JointVector::Zero();   ///< position [rad]
+  JointVector qd = JointVector::Zero();  ///< velocity [rad/s]
+  JointVector tau =
+      JointVector::Zero();  ///< motor torque applied in the last step, after clamping [N m]
   // IMU (at the imu_link, which coincides with the trunk frame on the A1).
-  Eigen::Vector3d imu_gyro_B = Eigen::Vector3d::Zero();   ///< angular velocity, body [rad/s]
-  Eigen::Vector3d imu_accel_B = Eigen::Vector3d::Zero();  ///< specific force a - g, body [m/s^2], mean over the last Advance(); +9.81 z at rest
-  Eigen::Quaterniond imu_quat_WI = Eigen::Quaterniond::Identity(); ///< orientation R_WI
+  Eigen::Vector3d imu_gyro_B = Eigen::Vector3d::Zero();  ///< angular velocity, body [rad/s]
+  Eigen::Vector3d imu_accel_B = Eigen::Vector3d::
+      Zero();  ///< specific force a - g, body [m/s^2], mean over the last Advance(); +9.81 z at rest
+  Eigen::Quaterniond imu_quat_WI = Eigen::Quaterniond::Identity();  ///< orientation R_WI
   // Contacts.
-  std::array<bool, kNumLegs> foot_contact{};              ///< normal force > contact_force_threshold
-  Eigen::Vector4d foot_normal_force = Eigen::Vector4d::Zero();  ///< ground normal force (+ the platform's vertical force) on each foot [N]
-  std::array<Eigen::Vector3d, kNumLegs> p_WF{};           ///< foot sphere centres, world [m]
-  std::array<Eigen::Vector3d, kNumLegs> p_WK{};           ///< knees (calf link origins), world [m]
+  std::array<bool, kNumLegs> foot_contact{};  ///< normal force > contact_force_threshold
+  Eigen::Vector4d foot_normal_force = Eigen::Vector4d::
+      Zero();  ///< ground normal force (+ the platform's vertical force) on each foot [N]
+  std::array<Eigen::Vector3d, kNumLegs> p_WF{};  ///< foot sphere centres, world [m]
+  std::array<Eigen::Vector3d, kNumLegs> p_WK{};  ///< knees (calf link origins), world [m]
   double body_normal_force = 0.0;  ///< ground normal force on trunk/knee/shoulder spheres [N]
   MotorMode motor_mode = MotorMode::kDamping;  ///< motor mode during the last step
 };
@@ -117,11 +120,11 @@ struct PlantSample {
 /// Counters since construction (not reset by Reset()).
 struct PlantCounters {
   std::uint64_t commands_accepted = 0;
-  std::uint64_t commands_rejected = 0;   ///< all rejections, any reason
+  std::uint64_t commands_rejected = 0;  ///< all rejections, any reason
   std::uint64_t rejected_non_finite = 0;
   std::uint64_t rejected_negative_gain = 0;
   std::uint64_t rejected_out_of_range = 0;
-  std::uint64_t watchdog_trips = 0;      ///< transitions kCommanded -> kDamping
+  std::uint64_t watchdog_trips = 0;  ///< transitions kCommanded -> kDamping
 };
 
 }  // namespace quadmpc::sim

@@ -47,7 +47,8 @@ void SensorModel::Reset() {
   gyro_bias_ = Gaussian3(settings_.gyro_bias_initial);
   accel_bias_ = Gaussian3(settings_.accel_bias_initial);
   yaw_drift_rate_ = (rng_() & 1u) != 0 ? settings_.yaw_drift_rate : -settings_.yaw_drift_rate;
-  for (int leg = 0; leg < kNumLegs; ++leg) foot_force_offset_[leg] = settings_.foot_force_offset * Gaussian();
+  for (int leg = 0; leg < kNumLegs; ++leg)
+    foot_force_offset_[leg] = settings_.foot_force_offset * Gaussian();
   for (int leg = 0; leg < kNumLegs; ++leg) {
     // A gain never falls below a tenth of the mean (the spread is at most 0.5, 2 sigma).
     const double relative = std::max(1.0 + settings_.foot_force_gain_spread * Gaussian(), 0.1);
@@ -116,8 +117,10 @@ void SensorModel::MeasureNow(const PlantSample& truth, SensorMeasurement* out) {
     accel_bias_ += Gaussian3(settings_.accel_bias_random_walk * sqrt_dt);
     yaw_error_ += yaw_drift_rate_ * dt + settings_.yaw_random_walk * sqrt_dt * Gaussian();
   }
-  out->imu_gyro_B = truth.imu_gyro_B + gyro_bias_ + Gaussian3(settings_.gyro_noise_density * sqrt_rate);
-  out->imu_accel_B = truth.imu_accel_B + accel_bias_ + Gaussian3(settings_.accel_noise_density * sqrt_rate);
+  out->imu_gyro_B =
+      truth.imu_gyro_B + gyro_bias_ + Gaussian3(settings_.gyro_noise_density * sqrt_rate);
+  out->imu_accel_B =
+      truth.imu_accel_B + accel_bias_ + Gaussian3(settings_.accel_noise_density * sqrt_rate);
   const double roll_noise = settings_.tilt_noise * Gaussian();
   const double pitch_noise = settings_.tilt_noise * Gaussian();
   out->imu_quat_WI = (Eigen::AngleAxisd(yaw_error_, Eigen::Vector3d::UnitZ()) * truth.imu_quat_WI *

@@ -44,13 +44,15 @@ namespace quadmpc::sim {
 
 /// One period's sensor readings (SensorState's payload).
 struct SensorMeasurement {
-  Eigen::Quaterniond imu_quat_WI = Eigen::Quaterniond::Identity();  ///< AHRS orientation (w, x, y, z)
+  Eigen::Quaterniond imu_quat_WI =
+      Eigen::Quaterniond::Identity();                     ///< AHRS orientation (w, x, y, z)
   Eigen::Vector3d imu_gyro_B = Eigen::Vector3d::Zero();   ///< [rad/s], IMU frame
   Eigen::Vector3d imu_accel_B = Eigen::Vector3d::Zero();  ///< specific force [m/s^2], IMU frame
-  JointVector q = JointVector::Zero();        ///< [rad]
-  JointVector qd = JointVector::Zero();       ///< [rad/s]
-  JointVector tau_est = JointVector::Zero();  ///< [N m]
-  Eigen::Vector4d foot_force_raw = Eigen::Vector4d::Zero();  ///< counts (noise off: nominal gain × N)
+  JointVector q = JointVector::Zero();                    ///< [rad]
+  JointVector qd = JointVector::Zero();                   ///< [rad/s]
+  JointVector tau_est = JointVector::Zero();              ///< [N m]
+  Eigen::Vector4d foot_force_raw =
+      Eigen::Vector4d::Zero();  ///< counts (noise off: nominal gain × N)
 };
 
 class SensorModel {

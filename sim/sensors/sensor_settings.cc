@@ -47,20 +47,21 @@ std::vector<std::string> SensorSettings::Validate() const {
 std::string SensorSettings::Describe() const {
   char line[400];
   if (!noise) {
-    std::snprintf(line, sizeof line, "noise off (perfect sensors), delay %d period(s)%s", delay_periods,
-                  imu_stuck_at >= 0.0 ? ", IMU stuck (imu_stuck_at)" : "");
+    std::snprintf(line, sizeof line, "noise off (perfect sensors), delay %d period(s)%s",
+                  delay_periods, imu_stuck_at >= 0.0 ? ", IMU stuck (imu_stuck_at)" : "");
     return line;
   }
-  std::snprintf(line, sizeof line,
-                "noise on, delay %d period(s), seed %llu, gyro %.3g rad/s/rtHz (bias walk %.3g), "
-                "accel %.3g m/s^2/rtHz (bias walk %.3g), tilt %.3g rad, yaw drift %.3g deg/min, "
-                "encoder %.3g rad, tau %.3g N m, foot force %.3g counts/N +-%.0f%% offset %.3g noise "
-                "%.3g%s",
-                delay_periods, static_cast<unsigned long long>(seed), gyro_noise_density,
-                gyro_bias_random_walk, accel_noise_density, accel_bias_random_walk, tilt_noise,
-                yaw_drift_rate * 180.0 / M_PI * 60.0, encoder_resolution, torque_noise,
-                foot_force_gain, foot_force_gain_spread * 100.0, foot_force_offset,
-                foot_force_noise, foot_force_along_calf ? " along the calf" : "");
+  std::snprintf(
+      line, sizeof line,
+      "noise on, delay %d period(s), seed %llu, gyro %.3g rad/s/rtHz (bias walk %.3g), "
+      "accel %.3g m/s^2/rtHz (bias walk %.3g), tilt %.3g rad, yaw drift %.3g deg/min, "
+      "encoder %.3g rad, tau %.3g N m, foot force %.3g counts/N +-%.0f%% offset %.3g noise "
+      "%.3g%s",
+      delay_periods, static_cast<unsigned long long>(seed), gyro_noise_density,
+      gyro_bias_random_walk, accel_noise_density, accel_bias_random_walk, tilt_noise,
+      yaw_drift_rate * 180.0 / M_PI * 60.0, encoder_resolution, torque_noise, foot_force_gain,
+      foot_force_gain_spread * 100.0, foot_force_offset, foot_force_noise,
+      foot_force_along_calf ? " along the calf" : "");
   std::string text = line;
   if (imu_stuck_at >= 0.0) {
     std::snprintf(line, sizeof line, ", IMU stuck from t=%.3f s", imu_stuck_at);

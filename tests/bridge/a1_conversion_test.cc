@@ -35,10 +35,10 @@ TEST(A1Conversion, EachMotorsStateLandsOnOurJointOfTheSameName) {
     EXPECT_EQ(sensors.qd[j], state.motorState[m].dq) << "joint " << j;
     EXPECT_EQ(sensors.tau_est[j], state.motorState[m].tauEst) << "joint " << j;
   }
-  EXPECT_EQ(sensors.imu_orientation[0], 0.5);   // w first in both
+  EXPECT_EQ(sensors.imu_orientation[0], 0.5);  // w first in both
   EXPECT_EQ(sensors.imu_orientation[2], -0.5);
   EXPECT_FLOAT_EQ(sensors.imu_accel[2], 9.81f);
-  EXPECT_EQ(sensors.foot_force_raw[1], -3.0);   // FL
+  EXPECT_EQ(sensors.foot_force_raw[1], -3.0);  // FL
   EXPECT_EQ(sensors.foot_force_raw[3], 32767.0);
 }
 
@@ -57,9 +57,7 @@ TEST(A1Conversion, EachJointsCommandGoesToTheMotorOfTheSameNameInServoMode) {
   for (int j = 0; j < kNumJoints; ++j) {
     const a1::MotorCmd& motor = cmd.motorCmd[kMotorOfOurJoint[j]];
     EXPECT_EQ(motor.mode, kA1ServoMode);
-    if (j != 7) {
-      EXPECT_FLOAT_EQ(motor.q, static_cast<float>(t.q_des[j])) << "joint " << j;
-    }
+    if (j != 7) { EXPECT_FLOAT_EQ(motor.q, static_cast<float>(t.q_des[j])) << "joint " << j; }
     EXPECT_FLOAT_EQ(motor.dq, static_cast<float>(t.qd_des[j]));
     EXPECT_FLOAT_EQ(motor.tau, static_cast<float>(t.tau_ff[j]));
     EXPECT_FLOAT_EQ(motor.Kp, static_cast<float>(t.kp[j]));

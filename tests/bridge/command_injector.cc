@@ -24,10 +24,18 @@ constexpr std::uint64_t kOwnSeq = 1'000'000'000'000ULL;
 
 void Corrupt(int kind, JointCommand* c) {
   switch (kind) {
-    case 0: c->tau_ff()[2] = std::numeric_limits<double>::quiet_NaN(); break;
-    case 1: c->kp()[4] = -5.0; break;
-    case 2: c->q_des()[0] = 10.0; break;
-    default: c->tau_ff()[7] = 200.0; break;
+    case 0:
+      c->tau_ff()[2] = std::numeric_limits<double>::quiet_NaN();
+      break;
+    case 1:
+      c->kp()[4] = -5.0;
+      break;
+    case 2:
+      c->q_des()[0] = 10.0;
+      break;
+    default:
+      c->tau_ff()[7] = 200.0;
+      break;
   }
 }
 

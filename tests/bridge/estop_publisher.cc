@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   const eprosima::fastrtps::Duration_t ten_seconds(10, 0);
-  if (writer.get()->wait_for_acknowledgments(ten_seconds) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+  if (writer.get()->wait_for_acknowledgments(ten_seconds) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     std::fprintf(stderr, "estop_publisher: not acknowledged within 10 s\n");
     return 1;
   }

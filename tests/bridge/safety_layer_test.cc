@@ -11,7 +11,8 @@ namespace quadmpc::bridge {
 namespace {
 
 SafetySettings A1Settings() {
-  return SafetySettings::FromRobot(model::RobotDescription::FromUrdfFile(QUADMPC_SOURCE_DIR "/models/a1.urdf"));
+  return SafetySettings::FromRobot(
+      model::RobotDescription::FromUrdfFile(QUADMPC_SOURCE_DIR "/models/a1.urdf"));
 }
 
 /// A standing command: thigh 0.8, calf −1.5, kp 40, kd 1, tau 2.
@@ -38,9 +39,9 @@ void ExpectDamping(const JointTargets& out, double kd) {
 
 TEST(SafetySettings, LimitsComeFromTheUrdf) {
   const SafetySettings s = A1Settings();
-  EXPECT_NEAR(s.q_lower[0], -0.8028514559, 1e-9);   // FR hip
-  EXPECT_NEAR(s.q_upper[1], 4.188790205, 1e-9);     // FR thigh
-  EXPECT_NEAR(s.q_lower[11], -2.696533694, 1e-9);   // RL calf
+  EXPECT_NEAR(s.q_lower[0], -0.8028514559, 1e-9);  // FR hip
+  EXPECT_NEAR(s.q_upper[1], 4.188790205, 1e-9);    // FR thigh
+  EXPECT_NEAR(s.q_lower[11], -2.696533694, 1e-9);  // RL calf
   EXPECT_EQ(s.max_torque[5], 33.5);
   EXPECT_EQ(s.max_speed[7], 21.0);
   EXPECT_TRUE(s.Validate().empty());
@@ -76,13 +77,15 @@ TEST(SafetyLayer, SoftStartRampsGainsFromDampingToTheCommand) {
   EXPECT_EQ(safety.Output(10.0, &out), SafetyMode::kSoftStart);
   EXPECT_EQ(out.kp[1], 0.0);
   EXPECT_EQ(out.kd[1], 2.0);
-  for (int i = 1; i <= 25; ++i) ASSERT_EQ(safety.Accept(cmd, 10.0 + 0.01 * i), CommandVerdict::kAccepted);
+  for (int i = 1; i <= 25; ++i)
+    ASSERT_EQ(safety.Accept(cmd, 10.0 + 0.01 * i), CommandVerdict::kAccepted);
   EXPECT_EQ(safety.Output(10.25, &out), SafetyMode::kSoftStart);
   EXPECT_NEAR(out.kp[1], 0.25 * 40.0, 1e-12);
   EXPECT_NEAR(out.kd[1], 0.25 * 1.0 + 0.75 * 2.0, 1e-12);
   EXPECT_NEAR(out.tau_ff[1], 0.5, 1e-12);
   EXPECT_EQ(out.q_des[1], 0.8);
-  for (int i = 26; i <= 105; ++i) ASSERT_EQ(safety.Accept(cmd, 10.0 + 0.01 * i), CommandVerdict::kAccepted);
+  for (int i = 26; i <= 105; ++i)
+    ASSERT_EQ(safety.Accept(cmd, 10.0 + 0.01 * i), CommandVerdict::kAccepted);
   EXPECT_EQ(safety.Output(11.05, &out), SafetyMode::kActive);
   EXPECT_EQ(out.kp[1], 40.0);
   EXPECT_EQ(out.kd[1], 1.0);
@@ -143,11 +146,11 @@ TEST(SafetyLayer, OutOfRangeValuesAreClampedToTheRobotsLimitsAndCounted) {
   s.soft_start_time = 0.0;
   SafetyLayer safety(s);
   JointTargets cmd = Standing();
-  cmd.q_des[0] = 2.0;       // FR hip beyond 0.803
-  cmd.q_des[11] = -3.5;     // RL calf below −2.697
-  cmd.tau_ff[4] = -80.0;    // beyond 33.5 N·m
-  cmd.qd_des[6] = 50.0;     // beyond 21 rad/s
-  cmd.kp[3] = 5000.0;       // beyond 500
+  cmd.q_des[0] = 2.0;     // FR hip beyond 0.803
+  cmd.q_des[11] = -3.5;   // RL calf below −2.697
+  cmd.tau_ff[4] = -80.0;  // beyond 33.5 N·m
+  cmd.qd_des[6] = 50.0;   // beyond 21 rad/s
+  cmd.kp[3] = 5000.0;     // beyond 500
   ASSERT_EQ(safety.Accept(cmd, 0.0), CommandVerdict::kClamped);
   JointTargets out;
   ASSERT_EQ(safety.Output(0.0, &out), SafetyMode::kActive);

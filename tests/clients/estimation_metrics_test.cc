@@ -125,8 +125,7 @@ TEST(EstimationMetrics, TurnedEstimateFrameIsAlignedAtTheStart) {
 
 TEST(EstimationMetrics, DriftingYawIsReportedNotCountedAsVelocityError) {
   // The estimate's yaw drifts 0.05 rad/s: 0.2 rad = 11.46 deg after 4 s.
-  const EstimationSummary s =
-      Evaluate(InTurnedFrame(Trot(4.0), [](double t) { return 0.05 * t; }));
+  const EstimationSummary s = Evaluate(InTurnedFrame(Trot(4.0), [](double t) { return 0.05 * t; }));
   EXPECT_NEAR(*s.velocity_rms_error, 0.0, 1e-12);
   EXPECT_NEAR(*s.yaw_drift_deg, 0.2 * 180.0 / M_PI, 1e-9);
   // Walking 2 m on a heading off by up to 0.2 rad leaves the position behind.
@@ -143,7 +142,8 @@ TEST(EstimationMetrics, YawDriftIsWrapped) {
     s.estimate.orientation = YawQuaternion((179 + 2 * s.t) * deg);
   }
   EXPECT_NEAR(*Evaluate(samples).yaw_drift_deg, 2.0, 1e-9);
-  for (EstimationSample& s : samples) s.estimate.orientation = YawQuaternion((179 - 358 * s.t) * deg);
+  for (EstimationSample& s : samples)
+    s.estimate.orientation = YawQuaternion((179 - 358 * s.t) * deg);
   EXPECT_NEAR(*Evaluate(samples).yaw_drift_deg, 2.0, 1e-9);  // -358 deg is +2 deg
 }
 
@@ -273,10 +273,10 @@ TEST(EstimationMetrics, OnlyActiveFiniteSamplesCount) {
 
 TEST(EstimationMetrics, JsonHasTheIssueKeys) {
   const nlohmann::json j = ToJson(Evaluate(Trot(1.0)));
-  for (const char* key : {"source", "samples", "velocity_rms_error", "xy_drift_per_m",
-                          "distance_walked_m", "height_rms_error", "yaw_drift_deg",
-                          "contact_delay_ms", "contact_delay_max_ms", "matched_touchdowns",
-                          "false_contacts", "missed_contacts", "health_at_end"}) {
+  for (const char* key :
+       {"source", "samples", "velocity_rms_error", "xy_drift_per_m", "distance_walked_m",
+        "height_rms_error", "yaw_drift_deg", "contact_delay_ms", "contact_delay_max_ms",
+        "matched_touchdowns", "false_contacts", "missed_contacts", "health_at_end"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["source"], "sensors");

@@ -112,8 +112,8 @@ int main(int argc, char** argv) {
           controller = msg::STATE_STANDING_UP;
         } else {
           z = target;
-          controller = command.mode() == msg::MODE_STAND ? msg::STATE_STANDING
-                                                         : msg::STATE_LOCOMOTION;
+          controller =
+              command.mode() == msg::MODE_STAND ? msg::STATE_STANDING : msg::STATE_LOCOMOTION;
           if (controller == msg::STATE_LOCOMOTION) {
             vx_w = std::cos(yaw) * command.vx() - std::sin(yaw) * command.vy();
             vy_w = std::sin(yaw) * command.vx() + std::cos(yaw) * command.vy();

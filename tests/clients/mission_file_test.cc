@@ -12,9 +12,7 @@ namespace {
 std::string ErrorOf(const std::string& text) {
   try {
     ParseMission(text, "m.yaml");
-  } catch (const MissionError& e) {
-    return e.what();
-  }
+  } catch (const MissionError& e) { return e.what(); }
   return "";
 }
 
@@ -30,7 +28,8 @@ commands:
   - {t: 26.0, mode: sit}
 pushes:
   - {t: 12.0, fx: 0, fy: 50, fz: 0, duration: 0.1}
-)", "dir/example.yaml");
+)",
+                                 "dir/example.yaml");
   EXPECT_EQ(m.name, "example");
   EXPECT_EQ(m.start_pose, "lying");
   EXPECT_DOUBLE_EQ(m.duration, 30.0);
@@ -151,9 +150,10 @@ TEST(MissionFile, DuplicateKeysAreRefused) {
   EXPECT_NE(ErrorOf("duration: 5\nduration: 20\ncommands:\n  - {t: 0}\n")
                 .find("m.yaml:2: field 'duration': duplicate key in the mission (first at line 1)"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("duration: 5\ncommands:\n  - {t: 0}\npushes:\n  - t: 1\n    fy: 5\n    fy: 50\n")
-                .find("m.yaml:7: field 'fy': duplicate key in a push (first at line 6)"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf("duration: 5\ncommands:\n  - {t: 0}\npushes:\n  - t: 1\n    fy: 5\n    fy: 50\n")
+          .find("m.yaml:7: field 'fy': duplicate key in a push (first at line 6)"),
+      std::string::npos);
 }
 
 // Before: a 1e9 N push was passed on to the sim (--print-sim-args).
@@ -162,15 +162,18 @@ TEST(MissionFile, PushesAreBounded) {
   EXPECT_NE(ErrorOf(huge).find("m.yaml:5: field 'fx, fy, fz': |force| = 1e+09 N must be <= 1000 N"),
             std::string::npos)
       << ErrorOf(huge);
-  EXPECT_EQ(ErrorOf("duration: 10\ncommands:\n  - {t: 0}\npushes:\n  - {t: 5, fx: 600, fy: 800}\n"), "");
-  EXPECT_NE(ErrorOf("duration: 10\ncommands:\n  - {t: 0}\npushes:\n  - {t: 5, fy: 5, duration: 60}\n")
-                .find("m.yaml:5: field 'duration': must be <= 10 s, got 60"),
-            std::string::npos);
+  EXPECT_EQ(ErrorOf("duration: 10\ncommands:\n  - {t: 0}\npushes:\n  - {t: 5, fx: 600, fy: 800}\n"),
+            "");
+  EXPECT_NE(
+      ErrorOf("duration: 10\ncommands:\n  - {t: 0}\npushes:\n  - {t: 5, fy: 5, duration: 60}\n")
+          .find("m.yaml:5: field 'duration': must be <= 10 s, got 60"),
+      std::string::npos);
 }
 
 // Before: a file without "commands" reported line 0.
 TEST(MissionFile, EveryErrorHasALine) {
-  EXPECT_EQ(ErrorOf("name: x\nduration: 3\n"), "m.yaml:1: field 'commands': missing: at least one command");
+  EXPECT_EQ(ErrorOf("name: x\nduration: 3\n"),
+            "m.yaml:1: field 'commands': missing: at least one command");
   EXPECT_EQ(ErrorOf("name: x\nduration: 3\ncommands:\n"),
             "m.yaml:3: field 'commands': missing: at least one command");
   EXPECT_EQ(ErrorOf("duration: 3\ncommands: 5\n"),
@@ -182,7 +185,8 @@ TEST(MissionFile, ADirectoryIsRefused) {
     LoadMission(QUADMPC_SOURCE_DIR "/missions");
     FAIL() << "a directory was accepted";
   } catch (const MissionError& e) {
-    EXPECT_NE(std::string(e.what()).find("missions: is a directory, not a mission file"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("missions: is a directory, not a mission file"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -26,11 +26,11 @@ struct MissionRun {
 };
 
 MissionRun RunMission(const std::string& mission, const std::vector<std::string>& fake_args,
-               const std::vector<std::string>& mission_args = {}) {
+                      const std::vector<std::string>& mission_args = {}) {
   const std::string dir = testing::MakeTempDir("mission");
   const std::string domain = std::to_string(testing::TestDomainId());
-  std::vector<std::string> argv = {QUADMPC_MISSION_BIN, mission,   "--domain", domain,
-                                   "--profile",         "loopback", "--out",   dir,
+  std::vector<std::string> argv = {QUADMPC_MISSION_BIN, mission,    "--domain", domain,
+                                   "--profile",         "loopback", "--out",    dir,
                                    "--progress",        "none"};
   argv.insert(argv.end(), mission_args.begin(), mission_args.end());
   MissionRun run;
@@ -114,9 +114,9 @@ TEST(MissionLoopback, TrotForwardSummaryMatchesTheFakeRobot) {
   // The CSV: a header and a row per state (most of 8000), with latency filled in.
   ASSERT_FALSE(run.csv.empty());
   const std::string header = run.csv.substr(0, run.csv.find('\n'));
-  for (const char* column : {"t,seq,x,y,z", "cmd_vx", "force_FR_z", "foothold_RL_y",
-                             "mpc_solve_ms", "latency_ms", "est_x", "est_vy",
-                             "contact_believed_RL", "estimator_health"}) {
+  for (const char* column :
+       {"t,seq,x,y,z", "cmd_vx", "force_FR_z", "foothold_RL_y", "mpc_solve_ms", "latency_ms",
+        "est_x", "est_vy", "contact_believed_RL", "estimator_health"}) {
     EXPECT_NE(header.find(column), std::string::npos) << column;
   }
   const auto rows = std::count(run.csv.begin(), run.csv.end(), '\n') - 1;

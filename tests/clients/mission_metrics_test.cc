@@ -74,7 +74,8 @@ TEST(Metrics, VelocityErrorsUseHeadingFrameAndSettling) {
     s.orientation = YawQuaternion(yaw);
     // heading-frame (vx, vy) = (0.45, 0.1) -> world (-0.1, 0.45); during the first
     // sample after the change, something absurd that settling must hide.
-    s.velocity_world = first ? std::array<double, 3>{5, 5, 0} : std::array<double, 3>{-0.1, 0.45, 0};
+    s.velocity_world =
+        first ? std::array<double, 3>{5, 5, 0} : std::array<double, 3>{-0.1, 0.45, 0};
     s.yaw_rate = first ? 9.0 : 0.4;
     first = false;
     metrics.AddState(s, &trot, nullptr);
@@ -208,8 +209,8 @@ TEST(Metrics, JsonHasEveryFieldOfTheIssue) {
   metrics.AddLatency(0.5);
   const nlohmann::json j = ToJson(metrics.Summarize());
   for (const char* key : {"fell", "duration_s", "distance_m", "vx_rms_error", "vy_rms_error",
-                          "yaw_rate_rms_error", "height_rms_error", "max_roll_deg",
-                          "max_pitch_deg", "mpc_solve_ms", "control_latency_ms"}) {
+                          "yaw_rate_rms_error", "height_rms_error", "max_roll_deg", "max_pitch_deg",
+                          "mpc_solve_ms", "control_latency_ms"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_DOUBLE_EQ(j["mpc_solve_ms"]["p50"].get<double>(), 2.0);

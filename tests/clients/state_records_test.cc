@@ -120,11 +120,10 @@ TEST(StateRecords, MissingSeqsAreCountedAsLostAndRepeatsIgnored) {
 TEST(StateRecords, ANewSessionStartsItsSeqsAgainAndKeepsTheCounters) {
   StateRecords records;
   records.AddState(State(1), 0.0);
-  records.AddState(State(3), 0.0);  // 2 lost
+  records.AddState(State(3), 0.0);           // 2 lost
   records.AddStatus(Status(5, 0.010), 0.0);  // an answer to a state the old session never sent
   StateRecord r;
-  while (records.Next(&r, true)) {
-  }
+  while (records.Next(&r, true)) {}
   records.NewSession();
   records.AddState(State(1), 1.0);  // not a repeat: the new session's first state
   EXPECT_EQ(records.states_added(), 3u);

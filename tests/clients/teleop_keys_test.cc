@@ -24,14 +24,14 @@ TEST(TeleopKeys, VelocityKeysStepAndClamp) {
   EXPECT_EQ(ApplyKey('w', s, {}, &c), KeyEffect::kChanged);
   EXPECT_DOUBLE_EQ(c.vx, 0.2);
   EXPECT_EQ(ApplyKey(kKeyUp, s, {}, &c), KeyEffect::kChanged);
-  EXPECT_DOUBLE_EQ(c.vx, 0.25);  // clamped to vx_max
+  EXPECT_DOUBLE_EQ(c.vx, 0.25);                           // clamped to vx_max
   EXPECT_EQ(ApplyKey('w', s, {}, &c), KeyEffect::kNone);  // nothing changed: nothing to send
   ApplyKey('s', s, {}, &c);
   ApplyKey('s', s, {}, &c);
   ApplyKey('s', s, {}, &c);
   EXPECT_NEAR(c.vx, -0.05, 1e-12);
   ApplyKey('a', s, {}, &c);
-  EXPECT_DOUBLE_EQ(c.vy, 0.1);   // a = left = +vy
+  EXPECT_DOUBLE_EQ(c.vy, 0.1);  // a = left = +vy
   ApplyKey('d', s, {}, &c);
   ApplyKey('d', s, {}, &c);
   EXPECT_DOUBLE_EQ(c.vy, -0.1);
@@ -119,9 +119,8 @@ TEST(TeleopKeys, SettingsValidateOneMessagePerField) {
 TEST(TeleopSend, AssignmentsSetFieldsAndRejectBadWords) {
   TeleopCommand c;
   c.step_height = 0.07;
-  EXPECT_TRUE(ApplyAssignments({"mode=locomotion", "gait=trot", "vx=0.4", "yaw_rate=-0.5",
-                                "height=0.27"},
-                               &c)
+  EXPECT_TRUE(ApplyAssignments(
+                  {"mode=locomotion", "gait=trot", "vx=0.4", "yaw_rate=-0.5", "height=0.27"}, &c)
                   .empty());
   EXPECT_EQ(c.mode, msg::MODE_LOCOMOTION);
   EXPECT_EQ(c.gait, msg::GAIT_TROT);

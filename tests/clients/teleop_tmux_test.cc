@@ -76,8 +76,8 @@ std::string TeleopCommandLine(int domain) {
 bool TerminalRestored(const std::string& screen) {
   // After the teleop, stty -a must show canonical mode and echo on again.
   return screen.find(" icanon") != std::string::npos &&
-         screen.find("-icanon") == std::string::npos && screen.find(" echo ") != std::string::npos &&
-         screen.find("-echo ") == std::string::npos;
+         screen.find("-icanon") == std::string::npos &&
+         screen.find(" echo ") != std::string::npos && screen.find("-echo ") == std::string::npos;
 }
 
 msg::ControllerStatus KnownStatus() {
@@ -155,8 +155,9 @@ TEST_F(TeleopTmux, KeysProduceGaitCommandsAndTheScreenShowsTheStatus) {
   // Standing (mirrored from the status): 1 selects trot locomotion, w w = 0.2 m/s,
   // a = 0.1 m/s left, q = 0.2 rad/s left, + raises the reported 0.27 m to 0.28 m.
   pane.SendKeys("1");
-  auto got = CollectUntil([](const msg::GaitCommand& c) { return c.mode() == msg::MODE_LOCOMOTION; },
-                          std::chrono::seconds(5));
+  auto got =
+      CollectUntil([](const msg::GaitCommand& c) { return c.mode() == msg::MODE_LOCOMOTION; },
+                   std::chrono::seconds(5));
   ASSERT_FALSE(got.empty()) << pane.Capture();
   EXPECT_EQ(got.back().mode(), msg::MODE_LOCOMOTION);
   EXPECT_EQ(got.back().gait(), msg::GAIT_TROT);
@@ -234,9 +235,9 @@ TEST_F(TeleopTmux, CtrlCQuits) {
 
 TEST_F(TeleopTmux, NotATerminalSaysSoAndFails) {
   const std::string dir = testing::MakeTempDir("teleop");
-  testing::ChildProcess teleop({QUADMPC_TELEOP_BIN, "--domain", std::to_string(options_.domain),
-                                "--profile", "loopback"},
-                               dir + "/out");
+  testing::ChildProcess teleop(
+      {QUADMPC_TELEOP_BIN, "--domain", std::to_string(options_.domain), "--profile", "loopback"},
+      dir + "/out");
   EXPECT_EQ(teleop.Wait(std::chrono::seconds(10)), 2);
   const std::string out = testing::ReadFile(dir + "/out");
   EXPECT_NE(out.find("stdin is not a terminal"), std::string::npos) << out;
@@ -245,12 +246,12 @@ TEST_F(TeleopTmux, NotATerminalSaysSoAndFails) {
 
 TEST_F(TeleopTmux, SendPublishesOneCommandKeepingTheOtherFields) {
   const std::string dir = testing::MakeTempDir("teleop_send");
-  testing::ChildProcess teleop({QUADMPC_TELEOP_BIN, "--domain", std::to_string(options_.domain),
-                                "--profile", "loopback", "--send", "mode=locomotion", "gait=trot",
-                                "vx=0.4"},
-                               dir + "/out");
-  const auto got = CollectUntil([](const msg::GaitCommand&) { return true; },
-                                std::chrono::seconds(15));
+  testing::ChildProcess teleop(
+      {QUADMPC_TELEOP_BIN, "--domain", std::to_string(options_.domain), "--profile", "loopback",
+       "--send", "mode=locomotion", "gait=trot", "vx=0.4"},
+      dir + "/out");
+  const auto got =
+      CollectUntil([](const msg::GaitCommand&) { return true; }, std::chrono::seconds(15));
   EXPECT_EQ(teleop.Wait(std::chrono::seconds(15)), 0) << testing::ReadFile(dir + "/out");
   ASSERT_EQ(got.size(), 1u) << testing::ReadFile(dir + "/out");
   EXPECT_EQ(got[0].mode(), msg::MODE_LOCOMOTION);
@@ -267,8 +268,8 @@ TEST_F(TeleopTmux, SendWithoutSubscriberFails) {
   // Another domain where nobody listens.
   const int domain = (options_.domain % 232) + 1;
   const std::string dir = testing::MakeTempDir("teleop_send_none");
-  testing::ChildProcess teleop({QUADMPC_TELEOP_BIN, "--domain", std::to_string(domain),
-                                "--profile", "loopback", "--wait", "1", "--send", "mode=stand"},
+  testing::ChildProcess teleop({QUADMPC_TELEOP_BIN, "--domain", std::to_string(domain), "--profile",
+                                "loopback", "--wait", "1", "--send", "mode=stand"},
                                dir + "/out");
   EXPECT_EQ(teleop.Wait(std::chrono::seconds(15)), 3);
   EXPECT_NE(testing::ReadFile(dir + "/out").find("nobody subscribes"), std::string::npos);

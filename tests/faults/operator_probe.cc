@@ -52,7 +52,8 @@ Step ParseStep(const std::string& text) {
   bool first = true;
   while (pos <= rest.size()) {
     const auto comma = rest.find(',', pos);
-    const std::string word = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    const std::string word =
+        rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
     if (first) {
       s.action = word;
       first = false;
@@ -88,12 +89,18 @@ msg::GaitCommand MakeCommand(const Step& step, double now, std::uint64_t seq) {
   c.gait(msg::GAIT_STAND);
   for (const auto& [key, value] : step.fields) {
     const double x = std::atof(value.c_str());
-    if (key == "mode") c.mode(ModeOf(value));
-    else if (key == "gait") c.gait(value == "trot" ? msg::GAIT_TROT : msg::GAIT_STAND);
-    else if (key == "vx") c.vx(x);
-    else if (key == "source") c.source(SourceOf(value));
-    else if (key == "lease") c.lease(x);
-    else if (key == "apply_at") c.apply_at(!value.empty() && value[0] == '+' ? now + x : x);
+    if (key == "mode")
+      c.mode(ModeOf(value));
+    else if (key == "gait")
+      c.gait(value == "trot" ? msg::GAIT_TROT : msg::GAIT_STAND);
+    else if (key == "vx")
+      c.vx(x);
+    else if (key == "source")
+      c.source(SourceOf(value));
+    else if (key == "lease")
+      c.lease(x);
+    else if (key == "apply_at")
+      c.apply_at(!value.empty() && value[0] == '+' ? now + x : x);
   }
   return c;
 }
@@ -167,7 +174,8 @@ struct Probe {
     for (long i = 0; i < n && !g_stop; ++i) {
       c.seq(++seq);
       Write(c);
-      std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(period * (i + 1)));
+      std::this_thread::sleep_until(start +
+                                    std::chrono::duration_cast<Clock::duration>(period * (i + 1)));
     }
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     std::printf("flood: %ld commands in %.3f s wall (%.0f Hz)\n", n, wall, n / wall);
@@ -181,11 +189,12 @@ void PrintStatus(FILE* log, const Probe& p) {
                "t=%.3f st=%.3f state=%d mode=%d held=%d source=%d id=%08x ignored=%u changes=%u "
                "lease_expired=%d lapses=%u estop=%d engaged=%u cleared=%u vx=%.3f height=%.3f "
                "rejected=%u watchdog=%u missed=%u sent=%llu\n",
-               p.now, s.stamp(), static_cast<int>(s.state()), static_cast<int>(s.mode()), s.authority_held(),
-               static_cast<int>(s.authority_source()), s.authority_id(), s.commands_ignored(),
-               s.authority_changes(), s.lease_expired(), s.lease_expirations(), s.estop_latched(),
-               s.estops_engaged(), s.estops_cleared(), s.measured_vx(), s.measured_height(),
-               s.commands_rejected(), p.state.watchdog_trips(), p.state.missed_commands(),
+               p.now, s.stamp(), static_cast<int>(s.state()), static_cast<int>(s.mode()),
+               s.authority_held(), static_cast<int>(s.authority_source()), s.authority_id(),
+               s.commands_ignored(), s.authority_changes(), s.lease_expired(),
+               s.lease_expirations(), s.estop_latched(), s.estops_engaged(), s.estops_cleared(),
+               s.measured_vx(), s.measured_height(), s.commands_rejected(),
+               p.state.watchdog_trips(), p.state.missed_commands(),
                static_cast<unsigned long long>(p.sent));
   std::fflush(log);
 }
@@ -194,8 +203,9 @@ void PrintStatus(FILE* log, const Probe& p) {
 std::string Key(const msg::ControllerStatus& s) {
   char buffer[128];
   std::snprintf(buffer, sizeof(buffer), "%d %d %d %d %08x %d %d", static_cast<int>(s.state()),
-                static_cast<int>(s.mode()), s.authority_held(), static_cast<int>(s.authority_source()),
-                s.authority_id(), s.lease_expired(), s.estop_latched());
+                static_cast<int>(s.mode()), s.authority_held(),
+                static_cast<int>(s.authority_source()), s.authority_id(), s.lease_expired(),
+                s.estop_latched());
   return buffer;
 }
 

@@ -39,40 +39,64 @@ void OnSignal(int) { g_stop = true; }
 /// The ordering faults, shared by both message types.
 template <class State>
 bool CorruptOrder(const std::string& kind, State* s) {
-  if (kind == "stamp_jump") s->stamp(s->stamp() + 1000.0);
-  else if (kind == "seq_jump") s->seq(std::numeric_limits<unsigned long long>::max() - 10);
-  else if (kind == "stamp_back") s->stamp(s->stamp() - 1.0);
-  else return false;
+  if (kind == "stamp_jump")
+    s->stamp(s->stamp() + 1000.0);
+  else if (kind == "seq_jump")
+    s->seq(std::numeric_limits<unsigned long long>::max() - 10);
+  else if (kind == "stamp_back")
+    s->stamp(s->stamp() - 1.0);
+  else
+    return false;
   return true;
 }
 
 bool Corrupt(const std::string& kind, msg::RobotState* s) {
   if (CorruptOrder(kind, s)) return true;
-  if (kind == "nan_position") s->position()[2] = kNan;
-  else if (kind == "nan_gyro") s->imu_gyro()[0] = kNan;
-  else if (kind == "nan_body_rate") s->angular_velocity_body()[1] = kNan;
-  else if (kind == "nan_tau") s->tau()[4] = kNan;
-  else if (kind == "nan_foot_force") s->foot_normal_force()[2] = kNan;
-  else if (kind == "z_high") s->position()[2] = 100.0;
-  else if (kind == "z_low") s->position()[2] = -5.0;
-  else if (kind == "x_far") s->position()[0] = 1e12;
-  else if (kind == "not_unit") for (double& v : s->orientation()) v *= 2.0;
-  else return false;
+  if (kind == "nan_position")
+    s->position()[2] = kNan;
+  else if (kind == "nan_gyro")
+    s->imu_gyro()[0] = kNan;
+  else if (kind == "nan_body_rate")
+    s->angular_velocity_body()[1] = kNan;
+  else if (kind == "nan_tau")
+    s->tau()[4] = kNan;
+  else if (kind == "nan_foot_force")
+    s->foot_normal_force()[2] = kNan;
+  else if (kind == "z_high")
+    s->position()[2] = 100.0;
+  else if (kind == "z_low")
+    s->position()[2] = -5.0;
+  else if (kind == "x_far")
+    s->position()[0] = 1e12;
+  else if (kind == "not_unit")
+    for (double& v : s->orientation()) v *= 2.0;
+  else
+    return false;
   return true;
 }
 
 bool Corrupt(const std::string& kind, msg::SensorState* s) {
   if (CorruptOrder(kind, s)) return true;
-  if (kind == "nan_accel") s->imu_accel()[2] = kNan;
-  else if (kind == "nan_gyro") s->imu_gyro()[0] = kNan;
-  else if (kind == "nan_q") s->q()[7] = kNan;
-  else if (kind == "nan_tau") s->tau_est()[4] = kNan;
-  else if (kind == "nan_foot_force") s->foot_force_raw()[2] = kNan;
-  else if (kind == "not_unit") for (double& v : s->imu_orientation()) v *= 2.0;
-  else if (kind == "gyro_saturated") s->imu_gyro()[1] = 100.0;
-  else if (kind == "accel_saturated") s->imu_accel()[0] = 1000.0;
-  else if (kind == "joint_range") s->q()[2] = 10.0;
-  else return false;
+  if (kind == "nan_accel")
+    s->imu_accel()[2] = kNan;
+  else if (kind == "nan_gyro")
+    s->imu_gyro()[0] = kNan;
+  else if (kind == "nan_q")
+    s->q()[7] = kNan;
+  else if (kind == "nan_tau")
+    s->tau_est()[4] = kNan;
+  else if (kind == "nan_foot_force")
+    s->foot_force_raw()[2] = kNan;
+  else if (kind == "not_unit")
+    for (double& v : s->imu_orientation()) v *= 2.0;
+  else if (kind == "gyro_saturated")
+    s->imu_gyro()[1] = 100.0;
+  else if (kind == "accel_saturated")
+    s->imu_accel()[0] = 1000.0;
+  else if (kind == "joint_range")
+    s->q()[2] = 10.0;
+  else
+    return false;
   return true;
 }
 

@@ -23,7 +23,8 @@ TEST(DdsOptions, ParsesDomainIds) {
       ADD_FAILURE() << "accepted '" << bad << "'";
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find("--domain must be an integer in [0, 232]"),
-                std::string::npos) << e.what();
+                std::string::npos)
+          << e.what();
     }
   }
 }
@@ -67,8 +68,10 @@ TEST(DdsOptions, DropPercentageComesFromTheEnvironmentAndIsChecked) {
       (void)DdsOptions::FromEnvironment();
       ADD_FAILURE() << "accepted " << bad;
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("QUADMPC_DDS_DROP_PERCENT must be an integer percentage"),
-                std::string::npos) << e.what();
+      EXPECT_NE(
+          std::string(e.what()).find("QUADMPC_DDS_DROP_PERCENT must be an integer percentage"),
+          std::string::npos)
+          << e.what();
     }
   }
   unsetenv("QUADMPC_DDS_DROP_PERCENT");
@@ -82,7 +85,8 @@ TEST(DdsOptions, ResolvesProfileNamesAndRejectsUnknown) {
     ADD_FAILURE() << "accepted an unknown profile";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("'no_such_profile' not found; searched:"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
   EXPECT_THROW((void)ResolveProfileFile("/nonexistent/x.xml"), std::runtime_error);
 }
@@ -95,7 +99,7 @@ TEST(Participant, CreatesWithLoopbackProfile) {
   EXPECT_NE(participant.get(), nullptr);
   auto writer = participant.MakeWriter<msg::GaitCommand>();
   auto reader = participant.MakeReader<msg::GaitCommand>();
-  EXPECT_TRUE(writer.WaitForMatch(std::chrono::seconds(5)));   // same participant matches
+  EXPECT_TRUE(writer.WaitForMatch(std::chrono::seconds(5)));  // same participant matches
   EXPECT_EQ(reader.matched(), 1);
 }
 
@@ -105,12 +109,12 @@ TEST(Participant, CreatesWithLoopbackProfile) {
 std::set<std::string> UnicastBindAddresses(int domain) {
   std::ifstream udp("/proc/net/udp");
   std::string line;
-  std::getline(udp, line);   // header
+  std::getline(udp, line);  // header
   std::set<std::string> addresses;
   while (std::getline(udp, line)) {
     std::istringstream fields(line);
     std::string slot, local;
-    fields >> slot >> local;   // "0100007F:1CF2"
+    fields >> slot >> local;  // "0100007F:1CF2"
     const int port = std::stoi(local.substr(local.find(':') + 1), nullptr, 16);
     if (port >= 7410 + 250 * domain && port < 7400 + 250 * (domain + 1)) {
       addresses.insert(local.substr(0, local.find(':')));
@@ -140,7 +144,8 @@ TEST(Participant, DefaultProfileBindsLoopbackUnlessInterfacesAreNamed) {
     ADD_FAILURE() << "accepted an interface name";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("comma-separated IPv4 addresses, got '127.0.0.1,eth0'"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -114,7 +114,8 @@ TEST(ApplyRealTime, SchedFifoWhenPermittedWithARunawayGuard) {
                            : "unexpected: " + failures[0];
               }
               if (policy != SCHED_FIFO || priority != 3) return std::string("not SCHED_FIFO 3");
-              if (DescribeRealTime().rfind("SCHED_FIFO 3", 0) != 0) return "described as " + DescribeRealTime();
+              if (DescribeRealTime().rfind("SCHED_FIFO 3", 0) != 0)
+                return "described as " + DescribeRealTime();
               rlimit rttime{};
               getrlimit(RLIMIT_RTTIME, &rttime);
               if (rttime.rlim_cur != static_cast<rlim_t>(kRunawayCpuS * 1e6)) {
@@ -153,11 +154,13 @@ TEST(ApplyRealTime, RefusedPriorityIsOneLineSayingHowToAllowIt) {
 
 TEST(ApplyRealTime, RefusedMemoryLockNamesTheLimit) {
   const std::string result = InChild([] {
-    if (!DropCapability(CAP_IPC_LOCK) || !SetLimit(RLIMIT_MEMLOCK, 64 * 1024)) return std::string("setup");
+    if (!DropCapability(CAP_IPC_LOCK) || !SetLimit(RLIMIT_MEMLOCK, 64 * 1024))
+      return std::string("setup");
     RealTimeOptions o;
     o.lock_memory = true;
     const std::vector<std::string> failures = ApplyRealTime(o);
-    if (DescribeRealTime().find("memory pageable") == std::string::npos) return std::string("described as locked");
+    if (DescribeRealTime().find("memory pageable") == std::string::npos)
+      return std::string("described as locked");
     return failures.size() == 1 ? failures[0] : "failures: " + std::to_string(failures.size());
   });
   EXPECT_TRUE(Contains(result, "mlockall not permitted")) << result;
@@ -177,7 +180,8 @@ TEST(ApplyRealTime, CpuAffinityAppliesAndAMissingCpuIsNamed) {
               const std::vector<std::string> failures = ApplyRealTime(o);
               if (!failures.empty()) return failures[0];
               const std::string want = ", CPU " + std::to_string(o.cpu);
-              return DescribeRealTime().find(want) != std::string::npos ? std::string() : DescribeRealTime();
+              return DescribeRealTime().find(want) != std::string::npos ? std::string()
+                                                                        : DescribeRealTime();
             }),
             "");
   const std::string result = InChild([] {

@@ -114,8 +114,9 @@ TEST(CycloneClientWithSim, DecodesTheSimulatedRobot) {
   sim.Stop();
   const std::string sim_output = sim.Output();
   std::filesystem::remove(sim_log);
-  ASSERT_EQ(code, 0) << output << "\n--- sim:\n" << sim_output
-                     << "\n(JointCommand readers: " << command_writer.matched() << ")";
+  ASSERT_EQ(code, 0) << output << "\n--- sim:\n"
+                     << sim_output << "\n(JointCommand readers: " << command_writer.matched()
+                     << ")";
 
   // Real data from the Simbody plant, decoded by Cyclone: physically sensible values.
   const double w = Dumped(output, "orientation[0]"), x = Dumped(output, "orientation[1]"),

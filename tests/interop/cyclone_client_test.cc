@@ -137,9 +137,10 @@ ClientRun RunClient(const std::vector<std::string>& args, const char* log_name,
   std::vector<std::string> argv = {QUADMPC_C_CLIENT, "--domain", std::to_string(options.domain),
                                    "--profile", "loopback"};
   argv.insert(argv.end(), args.begin(), args.end());
-  const std::string log = (std::filesystem::temp_directory_path() /
-                           (std::string("quadmpc_interop_") + log_name + "_" +
-                            std::to_string(getpid()) + ".log")).string();
+  const std::string log =
+      (std::filesystem::temp_directory_path() /
+       (std::string("quadmpc_interop_") + log_name + "_" + std::to_string(getpid()) + ".log"))
+          .string();
   testing::ChildProcess client(
       argv, testing::EnvironmentWith({}, {"CYCLONEDDS_URI", "QUADMPC_DOMAIN", "QUADMPC_PROFILE"}),
       log);
@@ -237,7 +238,8 @@ TEST(CycloneClient, ReadsEveryFieldFastDdsWrites) {
   EXPECT_EQ(g.checked() + 1, static_cast<int>(sensors.size())) << "fields not compared";
   // Seed 5 against seed 6 differs in every field (a misread field cannot pass by accident),
   // and the SensorState's values are not the RobotState's (seed 7).
-  const msg::SensorState other_sensors = testing::MakeSample(static_cast<msg::SensorState*>(nullptr), 6);
+  const msg::SensorState other_sensors =
+      testing::MakeSample(static_cast<msg::SensorState*>(nullptr), 6);
   EXPECT_NE(m.imu_orientation(), other_sensors.imu_orientation());
   EXPECT_NE(m.tau_est(), other_sensors.tau_est());
   EXPECT_NE(m.foot_force_raw(), other_sensors.foot_force_raw());
@@ -350,8 +352,14 @@ TEST(CycloneClient, ItsGaitCommandsReachFastDds) {
       EXPECT_GE(c.stamp(), run.commands[i - 1].stamp());
     }
     const bool trotting = c.mode() == msg::MODE_LOCOMOTION;
-    if (phase == kStand && trotting) { phase = kTrot; trot_start = c.stamp(); }
-    if (phase == kTrot && !trotting) { phase = kStop; stop_start = c.stamp(); }
+    if (phase == kStand && trotting) {
+      phase = kTrot;
+      trot_start = c.stamp();
+    }
+    if (phase == kTrot && !trotting) {
+      phase = kStop;
+      stop_start = c.stamp();
+    }
     EXPECT_FALSE(phase == kStop && trotting) << "trot again after the stop";
     EXPECT_EQ(c.body_height(), 0.27);
     EXPECT_EQ(c.source(), msg::SOURCE_OTHER) << "the C client declares itself an other client";
@@ -386,9 +394,9 @@ TEST(CycloneClient, ItsGaitCommandsReachFastDds) {
 // heartbeat when it discovered the Cyclone reader first (10 ms for quadmpc's writers,
 // 3 s by Fast DDS's default); the client runs for 5 s of sim time here all the same.
 TEST(CycloneClient, LateJoinerGetsTheLatestControllerStatus) {
-  const ClientRun run = RunClient({"--stand", "5", "--trot", "0.1", "--stop", "0.1", "--wait",
-                                   "20", "--print-hz", "0"},
-                                  "late_joiner", StatusWrites::kOnceAtStart);
+  const ClientRun run = RunClient(
+      {"--stand", "5", "--trot", "0.1", "--stop", "0.1", "--wait", "20", "--print-hz", "0"},
+      "late_joiner", StatusWrites::kOnceAtStart);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const std::string summary = SummaryLine(run.output);
   EXPECT_NE(summary.find("statuses=1 "), std::string::npos) << summary;
@@ -412,10 +420,10 @@ TEST(CycloneClient, ProbeFailsWithoutService) {
   const std::string log = (std::filesystem::temp_directory_path() /
                            ("quadmpc_interop_noservice_" + std::to_string(getpid()) + ".log"))
                               .string();
-  testing::ChildProcess client({QUADMPC_C_CLIENT, "--domain",
-                                std::to_string(testing::TestDomainId()), "--profile", "loopback",
-                                "--probe", "--wait", "0.5"},
-                               testing::EnvironmentWith({}, {"CYCLONEDDS_URI"}), log);
+  testing::ChildProcess client(
+      {QUADMPC_C_CLIENT, "--domain", std::to_string(testing::TestDomainId()), "--profile",
+       "loopback", "--probe", "--wait", "0.5"},
+      testing::EnvironmentWith({}, {"CYCLONEDDS_URI"}), log);
   ASSERT_TRUE(client.started());
   for (int i = 0; i < 500 && !client.Exited(); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -465,8 +473,9 @@ TEST(CycloneClient, ItsEStopReachesFastDds) {
         {QUADMPC_C_CLIENT, "--domain", std::to_string(options.domain), "--profile", "loopback",
          "--estop", action, "--wait", "20"},
         testing::EnvironmentWith({}, {"CYCLONEDDS_URI", "QUADMPC_DOMAIN", "QUADMPC_PROFILE"}),
-        (std::filesystem::temp_directory_path() / ("quadmpc_interop_estop_" + std::string(action) + "_" +
-                                                   std::to_string(getpid()) + ".log")).string());
+        (std::filesystem::temp_directory_path() /
+         ("quadmpc_interop_estop_" + std::string(action) + "_" + std::to_string(getpid()) + ".log"))
+            .string());
     ASSERT_TRUE(client.started());
     msg::EStop e;
     bool got = false;
@@ -478,7 +487,8 @@ TEST(CycloneClient, ItsEStopReachesFastDds) {
     EXPECT_EQ(e.engaged(), std::string(action) == "engage");
     EXPECT_EQ(e.source().to_string(), "c-client");
     EXPECT_GT(e.seq(), 0u);
-    for (int i = 0; i < 500 && !client.Exited(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (int i = 0; i < 500 && !client.Exited(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     client.Stop();
     EXPECT_EQ(client.exit_code(), 0) << client.Output();
   }

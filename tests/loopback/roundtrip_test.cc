@@ -55,7 +55,7 @@ void ExpectRoundTrip(const char* type_name) {
 
   T received;
   bool got = false;
-  for (int i = 0; i < 100 && !got; ++i) {   // up to 10 s: discovery may miss a burst
+  for (int i = 0; i < 100 && !got; ++i) {  // up to 10 s: discovery may miss a burst
     if (reader.WaitForData(std::chrono::milliseconds(100))) got = reader.Take(&received);
   }
   ASSERT_TRUE(got) << type_name << ": nothing received on domain " << options.domain

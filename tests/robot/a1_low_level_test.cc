@@ -104,7 +104,8 @@ LowCmd SampleCommand() {
     m.Kd = 0.5f + 0.01f * i;
     m.reserve = {std::uint32_t(i), std::uint32_t(100 + i), std::uint32_t(200 + i)};
   }
-  for (int i = 0; i < 4; ++i) cmd.led[i] = {std::uint8_t(i), std::uint8_t(10 + i), std::uint8_t(20 + i)};
+  for (int i = 0; i < 4; ++i)
+    cmd.led[i] = {std::uint8_t(i), std::uint8_t(10 + i), std::uint8_t(20 + i)};
   for (int i = 0; i < 40; ++i) cmd.wirelessRemote[i] = static_cast<std::uint8_t>(3 * i);
   cmd.reserve = 0xdeadbeef;
   return cmd;
@@ -156,8 +157,8 @@ TEST(A1LowLevel, CommandRoundTripsAndMatchesTheMirrorBytes) {
   mirror.bandWidth = cmd.bandWidth;
   for (int i = 0; i < kNumMotors; ++i) {
     const MotorCmd& m = cmd.motorCmd[i];
-    mirror.motorCmd[i] = {m.mode, m.q, m.dq, m.tau, m.Kp, m.Kd,
-                          {m.reserve[0], m.reserve[1], m.reserve[2]}};
+    mirror.motorCmd[i] = {
+        m.mode, m.q, m.dq, m.tau, m.Kp, m.Kd, {m.reserve[0], m.reserve[1], m.reserve[2]}};
   }
   for (int i = 0; i < 4; ++i) {
     mirror.led[i][0] = cmd.led[i].r;
@@ -205,8 +206,9 @@ TEST(A1LowLevel, StateRoundTripsAndMatchesTheMirrorBytes) {
   mirror.imu.temperature = state.imu.temperature;
   for (int i = 0; i < kNumMotors; ++i) {
     const MotorState& m = state.motorState[i];
-    mirror.motorState[i] = {m.mode,   m.q,      m.dq,      m.ddq,         m.tauEst,
-                            m.q_raw,  m.dq_raw, m.ddq_raw, m.temperature, {m.reserve[0], m.reserve[1]}};
+    mirror.motorState[i] = {
+        m.mode,  m.q,      m.dq,      m.ddq,         m.tauEst,
+        m.q_raw, m.dq_raw, m.ddq_raw, m.temperature, {m.reserve[0], m.reserve[1]}};
   }
   std::memcpy(mirror.footForce, state.footForce.data(), 8);
   std::memcpy(mirror.footForceEst, state.footForceEst.data(), 8);

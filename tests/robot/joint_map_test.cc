@@ -24,9 +24,7 @@ TEST_P(JointMap, EveryJointMapsToADistinctMotorAndBack) {
   EXPECT_EQ(motors.size(), 12u);
   for (int motor = 0; motor < 20; ++motor) {
     const int joint = JointOfMotor(GetParam(), motor);
-    if (joint >= 0) {
-      EXPECT_EQ(MotorOfJoint(GetParam(), joint), motor);
-    }
+    if (joint >= 0) { EXPECT_EQ(MotorOfJoint(GetParam(), joint), motor); }
   }
 }
 

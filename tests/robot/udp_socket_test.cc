@@ -18,8 +18,8 @@ TEST(UdpSocket, ADatagramArrivesWholeWithItsSenderAndArrivalTime) {
   const UdpEndpoint to = ParseEndpoint("127.0.0.1", robot.local_port());
   std::array<std::uint8_t, 891> sent{};
   for (std::size_t i = 0; i < sent.size(); ++i) sent[i] = static_cast<std::uint8_t>(i * 7);
-  const double before = std::chrono::duration<double>(
-      std::chrono::system_clock::now().time_since_epoch()).count();
+  const double before =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   ASSERT_TRUE(bridge.SendTo(to, sent.data(), sent.size()));
   std::array<std::uint8_t, 2048> got{};
   UdpEndpoint from;
@@ -35,7 +35,8 @@ TEST(UdpSocket, ALongDatagramReportsItsFullLengthAndNothingTimesOut) {
   UdpSocket robot("127.0.0.1", 0);
   UdpSocket bridge("127.0.0.1", 0);
   std::array<std::uint8_t, 1500> big{};
-  ASSERT_TRUE(bridge.SendTo(ParseEndpoint("127.0.0.1", robot.local_port()), big.data(), big.size()));
+  ASSERT_TRUE(
+      bridge.SendTo(ParseEndpoint("127.0.0.1", robot.local_port()), big.data(), big.size()));
   std::array<std::uint8_t, 891> small{};
   UdpEndpoint from;
   EXPECT_EQ(robot.Receive(small.data(), small.size(), milliseconds(1000), &from), 1500);

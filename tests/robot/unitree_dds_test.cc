@@ -150,8 +150,8 @@ TEST(UnitreeDds, LowCmdCdrBytesSitAtTheXcdr1Offsets) {
   EXPECT_EQ(body[22], 0x01);  // motor_cmd[0].mode
   EXPECT_EQ(body[56], 0x01);  // motor_cmd[1].mode
   EXPECT_EQ(q1, 1.25f);
-  EXPECT_EQ(body[798], 3);    // gpio
-  EXPECT_EQ(u32(800), 99u);   // reserve
+  EXPECT_EQ(body[798], 3);   // gpio
+  EXPECT_EQ(u32(800), 99u);  // reserve
   EXPECT_EQ(u32(804), sample.crc());
 }
 

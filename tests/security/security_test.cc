@@ -53,8 +53,8 @@ class SecureProfile : public ::testing::Test {
     char pattern[] = "/tmp/quadmpc-security-XXXXXX";
     ASSERT_NE(mkdtemp(pattern), nullptr);
     temp_dir_ = new std::string(pattern);
-    const std::string command = std::string(QUADMPC_SECURE_INIT) + " " + SecureDir() + " 2>" +
-                                *temp_dir_ + "/init.log";
+    const std::string command =
+        std::string(QUADMPC_SECURE_INIT) + " " + SecureDir() + " 2>" + *temp_dir_ + "/init.log";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
   }
   static void TearDownTestSuite() {
@@ -106,7 +106,7 @@ std::optional<msg::RobotState> Exchange(Writer<msg::RobotState>& writer,
 
 std::string BytesOf(double value) {
   std::string bytes(sizeof(value), '\0');
-  std::memcpy(bytes.data(), &value, sizeof(value));   // CDR little endian on x86
+  std::memcpy(bytes.data(), &value, sizeof(value));  // CDR little endian on x86
   return bytes;
 }
 
@@ -161,8 +161,8 @@ TEST_F(SecureProfile, ParticipantWithoutSecurityReceivesNothing) {
 // plain loopback profile a stranger cannot even find it, let alone command it.
 TEST_F(SecureProfile, StrangersCannotCommandTheService) {
   const std::string other_ca = *temp_dir_ + "/other_ca";
-  ASSERT_EQ(std::system((std::string(QUADMPC_SECURE_INIT) + " " + other_ca + " 2>/dev/null").c_str()),
-            0);
+  ASSERT_EQ(
+      std::system((std::string(QUADMPC_SECURE_INIT) + " " + other_ca + " 2>/dev/null").c_str()), 0);
   DdsOptions forged = Secure("teleop");
   forged.secure_dir = other_ca;
   Participant service(Secure("service"), "security_test_service");
@@ -174,7 +174,7 @@ TEST_F(SecureProfile, StrangersCannotCommandTheService) {
   auto plain_writer = plain.MakeWriter<msg::GaitCommand>();
   auto impostor_writer = impostor.MakeWriter<msg::GaitCommand>();
   ASSERT_TRUE(teleop_writer.WaitForMatch(kMatchTimeout));
-  std::this_thread::sleep_for(milliseconds(1000));   // time for the strangers to try
+  std::this_thread::sleep_for(milliseconds(1000));  // time for the strangers to try
   EXPECT_EQ(command_reader.matched(), 1) << "only the teleop's writer";
   EXPECT_EQ(plain_writer.matched(), 0);
   EXPECT_EQ(impostor_writer.matched(), 0);
@@ -206,8 +206,10 @@ TEST_F(SecureProfile, TeleopCannotWriteJointCommand) {
     writer = teleop.MakeWriter<msg::JointCommand>();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("cannot create DDS writer on quadmpc/joint_command"),
-              std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("role 'teleop' have the grant"), std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("role 'teleop' have the grant"), std::string::npos)
+        << e.what();
     std::printf("Fast DDS refused the teleop's JointCommand writer at creation\n");
   }
   if (writer.has_value()) {
@@ -254,19 +256,19 @@ TEST_F(SecureProfile, MissingFilesAndRolesAreClearErrors) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("the role must be"), std::string::npos) << e.what();
   }
-  options = Secure("robot_bridge");   // no identity of that name
+  options = Secure("robot_bridge");  // no identity of that name
   try {
     Participant p(options, "security_test_unknown_role");
     ADD_FAILURE() << "a participant started with an unknown role";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("robot_bridge_cert.pem, which does not exist"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
 }
 
 // Runs `command` with stderr into a file; returns {exit status, stderr}.
-std::pair<int, std::string> RunCapturingStderr(const std::string& command,
-                                               const std::string& log) {
+std::pair<int, std::string> RunCapturingStderr(const std::string& command, const std::string& log) {
   const int status = std::system((command + " 2>" + log).c_str());
   std::ifstream in(log);
   std::stringstream text;
@@ -276,7 +278,8 @@ std::pair<int, std::string> RunCapturingStderr(const std::string& command,
 
 TEST_F(SecureProfile, InitRefusesAnExistingDirAndNeedsOpenssl) {
   const std::string log = *temp_dir_ + "/init_errors.log";
-  auto [status, err] = RunCapturingStderr(std::string(QUADMPC_SECURE_INIT) + " " + SecureDir(), log);
+  auto [status, err] =
+      RunCapturingStderr(std::string(QUADMPC_SECURE_INIT) + " " + SecureDir(), log);
   EXPECT_NE(status, 0);
   EXPECT_NE(err.find("exists; refusing to overwrite its keys (add --force"), std::string::npos)
       << err;
@@ -330,11 +333,12 @@ TEST_F(SecureProfile, PayloadIsNotInPlainOnTheWire) {
   const auto plain = run(Plain(), Plain());
   const auto secure = run(Secure("sim"), Secure("service"));
   ASSERT_TRUE(plain.has_value() && secure.has_value());
-  std::printf("wire (lo, domain %d): plain %d packets, marker in %d, topic name in %d; "
-              "secure %d packets, marker in %d, topic name in %d (%d handshake packets "
-              "carrying the permissions document)\n",
-              domain, plain->packets, plain->marker, plain->topic, secure->packets,
-              secure->marker, secure->topic, secure->handshake);
+  std::printf(
+      "wire (lo, domain %d): plain %d packets, marker in %d, topic name in %d; "
+      "secure %d packets, marker in %d, topic name in %d (%d handshake packets "
+      "carrying the permissions document)\n",
+      domain, plain->packets, plain->marker, plain->topic, secure->packets, secure->marker,
+      secure->topic, secure->handshake);
   EXPECT_GT(plain->marker, 0) << "the capture does not see the plain payload";
   EXPECT_GT(plain->topic, 0) << "the capture does not see plain discovery";
   EXPECT_GT(secure->packets, 0);
@@ -362,14 +366,15 @@ TEST_F(SecureProfile, RoundTripCost) {
       msg::RobotState state;
       msg::JointCommand command;
       while (!stop) {
-        if (!state_reader.WaitForData(milliseconds(20)) || !state_reader.TakeLatest(&state)) continue;
+        if (!state_reader.WaitForData(milliseconds(20)) || !state_reader.TakeLatest(&state))
+          continue;
         command.state_seq(state.seq());
         EXPECT_TRUE(command_writer.Write(command));
       }
     });
     std::vector<double> us;
     msg::JointCommand answer;
-    for (unsigned long long seq = 1; seq <= kSamples + 20; ++seq) {   // 20 warm-up
+    for (unsigned long long seq = 1; seq <= kSamples + 20; ++seq) {  // 20 warm-up
       const auto start = std::chrono::steady_clock::now();
       EXPECT_TRUE(state_writer.Write(StateWith(1.0, seq)));
       bool answered = false;
@@ -378,8 +383,9 @@ TEST_F(SecureProfile, RoundTripCost) {
           while (command_reader.Take(&answer)) answered |= answer.state_seq() == seq;
         }
       }
-      const double elapsed = std::chrono::duration<double, std::micro>(
-          std::chrono::steady_clock::now() - start).count();
+      const double elapsed =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+              .count();
       EXPECT_TRUE(answered) << "state " << seq << " unanswered";
       if (seq > 20) us.push_back(elapsed);
     }
@@ -390,9 +396,10 @@ TEST_F(SecureProfile, RoundTripCost) {
   };
   const auto [plain50, plain99] = measure(Plain(), Plain());
   const auto [secure50, secure99] = measure(Secure("sim"), Secure("service"));
-  std::printf("RobotState -> JointCommand round trip over lo, %d samples: plain p50 %.0f us "
-              "p99 %.0f us; secure p50 %.0f us p99 %.0f us\n",
-              kSamples, plain50, plain99, secure50, secure99);
+  std::printf(
+      "RobotState -> JointCommand round trip over lo, %d samples: plain p50 %.0f us "
+      "p99 %.0f us; secure p50 %.0f us p99 %.0f us\n",
+      kSamples, plain50, plain99, secure50, secure99);
   RecordProperty("plain_p50_us", std::to_string(plain50));
   RecordProperty("secure_p50_us", std::to_string(secure50));
 }

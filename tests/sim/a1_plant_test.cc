@@ -47,15 +47,18 @@ Eigen::Vector3d FootInTrunk(int leg, double q_hip, double q_thigh, double q_calf
   const double sy = leg == 1 || leg == 3 ? 1.0 : -1.0;  // left / right
   using Eigen::AngleAxisd;
   using Eigen::Vector3d;
-  const Vector3d p_calf = Vector3d(0, 0, -0.2) + AngleAxisd(q_calf, Vector3d::UnitY()) * Vector3d(0, 0, -0.2);
-  const Vector3d p_thigh = Vector3d(0, sy * 0.0838, 0) + AngleAxisd(q_thigh, Vector3d::UnitY()) * p_calf;
+  const Vector3d p_calf =
+      Vector3d(0, 0, -0.2) + AngleAxisd(q_calf, Vector3d::UnitY()) * Vector3d(0, 0, -0.2);
+  const Vector3d p_thigh =
+      Vector3d(0, sy * 0.0838, 0) + AngleAxisd(q_thigh, Vector3d::UnitY()) * p_calf;
   return Vector3d(sx * 0.1805, sy * 0.047, 0) + AngleAxisd(q_hip, Vector3d::UnitX()) * p_thigh;
 }
 
 const JointVector kStand = JointPoseFromLeg(kStandJointPose);
 
 // Holds the stand pose with a PD law for `seconds`, calling `each` after every 2 ms period.
-void HoldStand(A1Plant& plant, double seconds, const std::function<void(const PlantSample&)>& each = {}) {
+void HoldStand(A1Plant& plant, double seconds,
+               const std::function<void(const PlantSample&)>& each = {}) {
   const int steps_per_period = static_cast<int>(std::lround(0.002 / plant.settings().step_size));
   const int periods = static_cast<int>(std::lround(seconds / 0.002));
   for (int i = 0; i < periods; ++i) {
@@ -79,26 +82,46 @@ TEST(PlantSettingsTest, EachBadFieldHasItsOwnMessage) {
       {[](PlantSettings& s) { s.step_size = 0.002; }, "step_size must be in (0, 0.001], got 0.002"},
       {[](PlantSettings& s) { s.step_size = 0.0; }, "step_size must be in (0, 0.001], got 0"},
       {[](PlantSettings& s) { s.gravity = -1; }, "gravity must be in [0, 20], got -1"},
-      {[](PlantSettings& s) { s.friction_coefficient = NAN; }, "friction_coefficient must be in [0, 3]"},
-      {[](PlantSettings& s) { s.contact_stiffness = 10; }, "contact_stiffness must be in [100000, 1e+10], got 10"},
-      {[](PlantSettings& s) { s.contact_dissipation = -1; }, "contact_dissipation must be in [0, 100]"},
-      {[](PlantSettings& s) { s.friction_transition_velocity = 0; }, "friction_transition_velocity must be in (0, 1]"},
-      {[](PlantSettings& s) { s.contact_force_threshold = -1; }, "contact_force_threshold must be in [0, 1000]"},
-      {[](PlantSettings& s) { s.trunk_sphere_radius = 0; }, "trunk_sphere_radius must be in (0, 0.1]"},
-      {[](PlantSettings& s) { s.knee_sphere_radius = 1; }, "knee_sphere_radius must be in (0, 0.1]"},
-      {[](PlantSettings& s) { s.shoulder_sphere_radius = -1; }, "shoulder_sphere_radius must be in (0, 0.1]"},
-      {[](PlantSettings& s) { s.joint_limit_stiffness = 0; }, "joint_limit_stiffness must be in (0, 1e+06]"},
-      {[](PlantSettings& s) { s.joint_limit_dissipation = -1; }, "joint_limit_dissipation must be in [0, 100]"},
-      {[](PlantSettings& s) { s.joint_friction_velocity = 0; }, "joint_friction_velocity must be in (0, 10]"},
+      {[](PlantSettings& s) { s.friction_coefficient = NAN; },
+       "friction_coefficient must be in [0, 3]"},
+      {[](PlantSettings& s) { s.contact_stiffness = 10; },
+       "contact_stiffness must be in [100000, 1e+10], got 10"},
+      {[](PlantSettings& s) { s.contact_dissipation = -1; },
+       "contact_dissipation must be in [0, 100]"},
+      {[](PlantSettings& s) { s.friction_transition_velocity = 0; },
+       "friction_transition_velocity must be in (0, 1]"},
+      {[](PlantSettings& s) { s.contact_force_threshold = -1; },
+       "contact_force_threshold must be in [0, 1000]"},
+      {[](PlantSettings& s) { s.trunk_sphere_radius = 0; },
+       "trunk_sphere_radius must be in (0, 0.1]"},
+      {[](PlantSettings& s) { s.knee_sphere_radius = 1; },
+       "knee_sphere_radius must be in (0, 0.1]"},
+      {[](PlantSettings& s) { s.shoulder_sphere_radius = -1; },
+       "shoulder_sphere_radius must be in (0, 0.1]"},
+      {[](PlantSettings& s) { s.joint_limit_stiffness = 0; },
+       "joint_limit_stiffness must be in (0, 1e+06]"},
+      {[](PlantSettings& s) { s.joint_limit_dissipation = -1; },
+       "joint_limit_dissipation must be in [0, 100]"},
+      {[](PlantSettings& s) { s.joint_friction_velocity = 0; },
+       "joint_friction_velocity must be in (0, 10]"},
       {[](PlantSettings& s) { s.watchdog_timeout = 0; }, "watchdog_timeout must be > 0, got 0"},
       {[](PlantSettings& s) { s.watchdog_damping = -1; }, "watchdog_damping must be in [0, 100]"},
       {[](PlantSettings& s) { s.max_kp = 0; }, "max_kp must be > 0"},
       {[](PlantSettings& s) { s.max_kd = -2; }, "max_kd must be > 0, got -2"},
       {[](PlantSettings& s) { s.max_abs_q_des = 0; }, "max_abs_q_des must be > 0"},
       {[](PlantSettings& s) { s.max_abs_qd_des = 0; }, "max_abs_qd_des must be > 0"},
-      {[](PlantSettings& s) { s.pushes.push_back({-1.0, 0.1, Eigen::Vector3d::Zero()}); }, "pushes[0].start_time must be >= 0, got -1"},
-      {[](PlantSettings& s) { s.pushes.push_back({1.0, 0.0, Eigen::Vector3d::Zero()}); }, "pushes[0].duration must be > 0, got 0"},
-      {[](PlantSettings& s) { s.pushes.push_back({1.0, 0.1, Eigen::Vector3d(NAN, 0, 0)}); }, "pushes[0].force_W must be finite"},
+      {[](PlantSettings& s) {
+         s.pushes.push_back({-1.0, 0.1, Eigen::Vector3d::Zero()});
+       },
+       "pushes[0].start_time must be >= 0, got -1"},
+      {[](PlantSettings& s) {
+         s.pushes.push_back({1.0, 0.0, Eigen::Vector3d::Zero()});
+       },
+       "pushes[0].duration must be > 0, got 0"},
+      {[](PlantSettings& s) {
+         s.pushes.push_back({1.0, 0.1, Eigen::Vector3d(NAN, 0, 0)});
+       },
+       "pushes[0].force_W must be finite"},
   };
   for (const Case& c : cases) {
     PlantSettings s = DefaultSettings();
@@ -116,7 +139,8 @@ TEST(A1PlantTest, InvalidSettingsThrowListingTheField) {
     A1Plant plant(s);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("step_size must be in (0, 0.001], got 0.01"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("step_size must be in (0, 0.001], got 0.01"),
+              std::string::npos);
   }
 }
 
@@ -127,7 +151,8 @@ TEST(A1PlantTest, MissingUrdfThrowsNamingThePath) {
     A1Plant plant(s);
     FAIL() << "expected std::runtime_error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("'/nonexistent/a1.urdf' cannot be opened"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("'/nonexistent/a1.urdf' cannot be opened"),
+              std::string::npos);
   }
 }
 
@@ -138,13 +163,12 @@ TEST(A1PlantTest, MissingUrdfThrowsNamingThePath) {
 TEST(A1PlantTest, BadInertiasAreRefusedWithTheSharedLoadersMessage) {
   for (const char* file : {"trunk_ixx_nan", "trunk_ixx_inf", "trunk_ixx_negative", "trunk_triangle",
                            "trunk_products", "calf_mass_negative", "hip_massless"}) {
-    const std::string path = std::string(QUADMPC_SOURCE_DIR "/tests/data/bad_files/urdf/") + file + ".urdf";
+    const std::string path =
+        std::string(QUADMPC_SOURCE_DIR "/tests/data/bad_files/urdf/") + file + ".urdf";
     std::string loader_message;
     try {
       (void)model::RobotDescription::FromUrdfFile(path);
-    } catch (const std::runtime_error& e) {
-      loader_message = e.what();
-    }
+    } catch (const std::runtime_error& e) { loader_message = e.what(); }
     ASSERT_FALSE(loader_message.empty()) << file;
     PlantSettings s = DefaultSettings();
     s.urdf_path = path;
@@ -198,7 +222,8 @@ TEST(A1PlantTest, FootPositionsMatchHandWrittenKinematics) {
   EXPECT_TRUE(s.p_WB.isApprox(p, 1e-12));
   EXPECT_NEAR(std::abs(s.quat_WB.dot(quat)), 1.0, 1e-12);
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    const Eigen::Vector3d expected = p + quat * FootInTrunk(leg, q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]);
+    const Eigen::Vector3d expected =
+        p + quat * FootInTrunk(leg, q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]);
     EXPECT_LT((s.p_WF[leg] - expected).norm(), 1e-9) << "leg " << leg;
   }
   EXPECT_TRUE(s.q.isApprox(q, 0));
@@ -308,7 +333,8 @@ TEST(A1PlantTest, TorqueIsClampedToTheEffortLimitAndJointLimitsHold) {
   auto expected_sign = [](int j) { return j >= 3 && j < 6 ? -1.0 : 1.0; };
   ASSERT_EQ(plant.SetCommand(c), CommandStatus::kAccepted);
   plant.Advance(1);  // from rest: the full effort limit
-  for (int j = 0; j < kNumJoints; ++j) EXPECT_EQ(plant.sample().tau[j], expected_sign(j) * 33.5) << j;
+  for (int j = 0; j < kNumJoints; ++j)
+    EXPECT_EQ(plant.sample().tau[j], expected_sign(j) * 33.5) << j;
 
   const PlantInfo& info = plant.info();
   double worst_violation = 0.0;
@@ -320,7 +346,8 @@ TEST(A1PlantTest, TorqueIsClampedToTheEffortLimitAndJointLimitsHold) {
     for (int j = 0; j < kNumJoints; ++j) {
       EXPECT_LE(std::abs(s.tau[j]), 33.5);
       EXPECT_GE(s.tau[j] * expected_sign(j), 0.0);
-      worst_violation = std::max({worst_violation, s.q[j] - info.upper_limit[j], info.lower_limit[j] - s.q[j]});
+      worst_violation =
+          std::max({worst_violation, s.q[j] - info.upper_limit[j], info.lower_limit[j] - s.q[j]});
     }
   }
   EXPECT_LT(worst_violation, 0.1) << "stop stiffness 2000 N m/rad, hit at up to 21 rad/s";
@@ -328,9 +355,7 @@ TEST(A1PlantTest, TorqueIsClampedToTheEffortLimitAndJointLimitsHold) {
   // At the stops the joints are still: the torque is back at the effort limit, derated only
   // by the residual speed along the motor's torque-speed line.
   const PlantSample& s = plant.sample();
-  for (int j = 0; j < kNumJoints; ++j) {
-    EXPECT_NEAR(std::abs(s.tau[j]), 33.5, 33.5 * 0.05) << j;
-  }
+  for (int j = 0; j < kNumJoints; ++j) { EXPECT_NEAR(std::abs(s.tau[j]), 33.5, 33.5 * 0.05) << j; }
   EXPECT_DOUBLE_EQ(info.velocity_limit[0], 21.0);
 }
 
@@ -356,8 +381,14 @@ TEST(A1PlantTest, SameInputsGiveABitIdenticalTrajectory) {
     ASSERT_EQ(std::memcmp(a[i].qd.data(), b[i].qd.data(), sizeof(double) * kNumJoints), 0) << i;
     ASSERT_EQ(std::memcmp(a[i].tau.data(), b[i].tau.data(), sizeof(double) * kNumJoints), 0) << i;
     ASSERT_EQ(std::memcmp(a[i].p_WB.data(), b[i].p_WB.data(), sizeof(double) * 3), 0) << i;
-    ASSERT_EQ(std::memcmp(a[i].quat_WB.coeffs().data(), b[i].quat_WB.coeffs().data(), sizeof(double) * 4), 0) << i;
-    ASSERT_EQ(std::memcmp(a[i].foot_normal_force.data(), b[i].foot_normal_force.data(), sizeof(double) * 4), 0) << i;
+    ASSERT_EQ(
+        std::memcmp(a[i].quat_WB.coeffs().data(), b[i].quat_WB.coeffs().data(), sizeof(double) * 4),
+        0)
+        << i;
+    ASSERT_EQ(std::memcmp(a[i].foot_normal_force.data(), b[i].foot_normal_force.data(),
+                          sizeof(double) * 4),
+              0)
+        << i;
   }
   EXPECT_GT((a.back().q - kStand).norm(), 0.01) << "the trajectory is not trivial";
 }
@@ -370,7 +401,7 @@ TEST(A1PlantTest, WatchdogDampsAfterFiftyMillisecondsAndRecovers) {
   EXPECT_EQ(plant.counters().watchdog_trips, 0u);
   plant.Advance(96);  // 48 ms without a command
   EXPECT_EQ(plant.sample().motor_mode, MotorMode::kCommanded);
-  plant.Advance(8);   // 52 ms
+  plant.Advance(8);  // 52 ms
   const PlantSample& s = plant.sample();
   EXPECT_EQ(s.motor_mode, MotorMode::kDamping);
   EXPECT_EQ(plant.counters().watchdog_trips, 1u);
@@ -485,7 +516,8 @@ TEST(PlantSettingsTest, PlatformIsValidated) {
   EXPECT_EQ(s.Validate()[0], "platform.x_min must be < platform.x_max, got 3 and 1");
   s.platform = {-1.0, 0.2, 0.02};
   ASSERT_EQ(s.Validate().size(), 1u);
-  EXPECT_EQ(s.Validate()[0], "platform [-1, 0.2] m must keep 0.35 m from x = 0, where the robot starts");
+  EXPECT_EQ(s.Validate()[0],
+            "platform [-1, 0.2] m must keep 0.35 m from x = 0, where the robot starts");
   s.platform = {-1.0, 0.2, 0.0};
   EXPECT_TRUE(s.Validate().empty()) << "height 0: no platform, x ignored";
 }
@@ -530,7 +562,8 @@ TEST(A1PlantTest, FrontFeetOnThePlatformRearFeetOnTheGround) {
     EXPECT_TRUE(s.foot_contact[leg]);
     const bool front = leg < 2;
     EXPECT_EQ(s.p_WF[leg].x() > 1.0, front);
-    EXPECT_NEAR(s.p_WF[leg].z(), front ? 0.039 : 0.019, 1.5e-3) << "on the platform's top / the ground";
+    EXPECT_NEAR(s.p_WF[leg].z(), front ? 0.039 : 0.019, 1.5e-3)
+        << "on the platform's top / the ground";
   }
   const Eigen::Matrix3d R = s.quat_WB.toRotationMatrix();
   const double pitch = std::asin(-R(2, 0));
@@ -571,7 +604,8 @@ TEST(A1PlantTest, APlatformsSideStopsAFootThatSlidesIntoIt) {
   // = 1.6 mm: 2.6 mm.
   EXPECT_LT(with, 0.004) << "the side stops them within its compliance";
   EXPECT_EQ(load_with, 0.0) << "no foot was lifted onto the top";
-  std::printf("front feet creep %.4f m on the ground, %.4f m against the platform's side\n", without, with);
+  std::printf("front feet creep %.4f m on the ground, %.4f m against the platform's side\n",
+              without, with);
 }
 
 TEST(A1PlantTest, VisualizerWithoutADisplayIsOff) {

@@ -233,11 +233,14 @@ TEST(SensorModelTest, YawDriftsWhileRollAndPitchStayAccurate) {
   // Roll and pitch: white noise of tilt_noise per axis, the tilt angle's RMS sqrt(2) of it,
   // no growth over the minute.
   const double tilt_rms = std::sqrt(tilt_square_sum / kMinute);
-  EXPECT_NEAR(tilt_rms, std::sqrt(2.0) * settings.tilt_noise, 0.05 * std::sqrt(2.0) * settings.tilt_noise);
+  EXPECT_NEAR(tilt_rms, std::sqrt(2.0) * settings.tilt_noise,
+              0.05 * std::sqrt(2.0) * settings.tilt_noise);
   EXPECT_LT(tilt_max, 6 * settings.tilt_noise);
   EXPECT_NEAR(tilt_last / tilt_first, 1.0, 0.1) << "roll and pitch do not drift";
-  std::printf("yaw drift after 60 s %.3f deg (setting %.3f deg/min); tilt error rms %.3g rad, max %.3g rad\n",
-              drift_deg, expected_deg, tilt_rms, tilt_max);
+  std::printf(
+      "yaw drift after 60 s %.3f deg (setting %.3f deg/min); tilt error rms %.3g rad, max %.3g "
+      "rad\n",
+      drift_deg, expected_deg, tilt_rms, tilt_max);
 }
 
 TEST(SensorModelTest, YawDriftSignComesFromTheSeed) {
@@ -262,7 +265,8 @@ TEST(SensorModelTest, EncodersAreQuantizedAndQdIsTheirFiniteDifference) {
   std::vector<double> levels;
   for (int k = 0; k < 2000; ++k) {
     PlantSample t = Truth(k);
-    for (int j = 0; j < kNumJoints; ++j) t.q[j] = 0.3 + 0.05 * j + 1.3e-5 * k + 0.01 * std::sin(0.003 * k * (j + 1));
+    for (int j = 0; j < kNumJoints; ++j)
+      t.q[j] = 0.3 + 0.05 * j + 1.3e-5 * k + 0.01 * std::sin(0.003 * k * (j + 1));
     const SensorMeasurement& m = model.Measure(t);
     for (int j = 0; j < kNumJoints; ++j) {
       const double steps = m.q[j] / step;
@@ -295,7 +299,8 @@ TEST(SensorModelTest, FootForceHasOffsetGainAndReadsAlongTheCalf) {
     PlantSample t = Truth();
     for (int leg = 0; leg < kNumLegs; ++leg) {
       t.foot_normal_force[leg] = normal;
-      t.p_WK[leg] = t.p_WF[leg] + 0.2 * Eigen::Vector3d(std::sin(calf_angle), 0, std::cos(calf_angle));
+      t.p_WK[leg] =
+          t.p_WF[leg] + 0.2 * Eigen::Vector3d(std::sin(calf_angle), 0, std::cos(calf_angle));
     }
     return model.Measure(t).foot_force_raw;
   };
@@ -309,10 +314,12 @@ TEST(SensorModelTest, FootForceHasOffsetGainAndReadsAlongTheCalf) {
     EXPECT_EQ(vertical[leg], std::round(o + 100.0 * g));
     EXPECT_EQ(slanted[leg], std::round(o + 100.0 * g * std::cos(M_PI / 4)));
     // The calf-angle dependence, independent of the model's accessors.
-    EXPECT_NEAR((slanted[leg] - unloaded[leg]) / (vertical[leg] - unloaded[leg]), std::cos(M_PI / 4), 0.01);
+    EXPECT_NEAR((slanted[leg] - unloaded[leg]) / (vertical[leg] - unloaded[leg]),
+                std::cos(M_PI / 4), 0.01);
     EXPECT_NEAR(g, settings.foot_force_gain, 0.5 * settings.foot_force_gain);
   }
-  EXPECT_NE(model.foot_force_offset()[0], model.foot_force_offset()[1]) << "offsets differ per foot";
+  EXPECT_NE(model.foot_force_offset()[0], model.foot_force_offset()[1])
+      << "offsets differ per foot";
   EXPECT_NE(model.foot_force_gain()[2], model.foot_force_gain()[3]) << "gains differ per foot";
 
   // Over many seeds: offsets of std foot_force_offset, gains of mean foot_force_gain and
@@ -329,7 +336,8 @@ TEST(SensorModelTest, FootForceHasOffsetGainAndReadsAlongTheCalf) {
   EXPECT_NEAR(Of(offsets).std, settings.foot_force_offset, 0.1 * settings.foot_force_offset);
   EXPECT_NEAR(Of(offsets).mean, 0.0, 2.0);
   EXPECT_NEAR(Of(gains).mean, 1.0, 0.01);
-  EXPECT_NEAR(Of(gains).std, settings.foot_force_gain_spread, 0.1 * settings.foot_force_gain_spread);
+  EXPECT_NEAR(Of(gains).std, settings.foot_force_gain_spread,
+              0.1 * settings.foot_force_gain_spread);
 }
 
 TEST(SensorModelTest, FootForceNoiseAndWholeCounts) {
@@ -348,9 +356,12 @@ TEST(SensorModelTest, FootForceNoiseAndWholeCounts) {
   const double expected_std = std::sqrt(std::pow(settings.foot_force_noise, 2) + 1.0 / 12.0);
   EXPECT_NEAR(s.std, expected_std, 0.03 * expected_std);
   const double calf_vertical = 1.0;
-  EXPECT_NEAR(s.mean, model.foot_force_offset()[2] + model.foot_force_gain()[2] * t.foot_normal_force[2] * calf_vertical,
+  EXPECT_NEAR(s.mean,
+              model.foot_force_offset()[2] +
+                  model.foot_force_gain()[2] * t.foot_normal_force[2] * calf_vertical,
               0.1);
-  std::printf("foot force noise std %.3f counts (setting %.3f, + rounding)\n", s.std, settings.foot_force_noise);
+  std::printf("foot force noise std %.3f counts (setting %.3f, + rounding)\n", s.std,
+              settings.foot_force_noise);
 }
 
 /// Bytes of every field of a measurement, for bit-identical comparisons.
@@ -382,7 +393,8 @@ std::vector<double> Stream(std::uint64_t seed, int periods) {
 TEST(SensorModelTest, TheSameSeedGivesABitIdenticalStreamAnotherSeedAnother) {
   const std::vector<double> a = Stream(7, 1000), b = Stream(7, 1000), c = Stream(8, 1000);
   ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0) << "same seed: bit-identical";
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0)
+      << "same seed: bit-identical";
   std::size_t differ = 0;
   for (std::size_t i = 0; i < a.size(); ++i) differ += a[i] != c[i];
   // Everything noisy differs; quantized q and qd may agree by chance.
@@ -438,7 +450,8 @@ TEST(SensorModelTest, AStuckImuRepeatsItsReadingBitForBitTheRestGoesOn) {
       EXPECT_EQ(m.imu_quat_WI.coeffs(), frozen.imu_quat_WI.coeffs()) << k;
     }
   }
-  EXPECT_NE(settings.Describe().find("IMU stuck from t=0.020 s"), std::string::npos) << settings.Describe();
+  EXPECT_NE(settings.Describe().find("IMU stuck from t=0.020 s"), std::string::npos)
+      << settings.Describe();
 }
 
 TEST(SensorModelTest, EveryBadSettingHasItsMessage) {
@@ -447,24 +460,40 @@ TEST(SensorModelTest, EveryBadSettingHasItsMessage) {
     const char* message;
   };
   const Case cases[] = {
-      {[](SensorSettings& s) { s.delay_periods = 11; }, "sensor_delay must be in [0, 10] periods, got 11"},
-      {[](SensorSettings& s) { s.delay_periods = -1; }, "sensor_delay must be in [0, 10] periods, got -1"},
-      {[](SensorSettings& s) { s.gyro_noise_density = -1e-4; }, "gyro_noise_density must be in [0, 0.01], got -0.0001"},
-      {[](SensorSettings& s) { s.gyro_bias_random_walk = NAN; }, "gyro_bias_random_walk must be in [0, 0.01], got nan"},
-      {[](SensorSettings& s) { s.gyro_bias_initial = 1; }, "gyro_bias_initial must be in [0, 0.1], got 1"},
-      {[](SensorSettings& s) { s.accel_noise_density = 1; }, "accel_noise_density must be in [0, 0.1], got 1"},
-      {[](SensorSettings& s) { s.accel_bias_random_walk = -1; }, "accel_bias_random_walk must be in [0, 0.1], got -1"},
-      {[](SensorSettings& s) { s.accel_bias_initial = INFINITY; }, "accel_bias_initial must be in [0, 1], got inf"},
+      {[](SensorSettings& s) { s.delay_periods = 11; },
+       "sensor_delay must be in [0, 10] periods, got 11"},
+      {[](SensorSettings& s) { s.delay_periods = -1; },
+       "sensor_delay must be in [0, 10] periods, got -1"},
+      {[](SensorSettings& s) { s.gyro_noise_density = -1e-4; },
+       "gyro_noise_density must be in [0, 0.01], got -0.0001"},
+      {[](SensorSettings& s) { s.gyro_bias_random_walk = NAN; },
+       "gyro_bias_random_walk must be in [0, 0.01], got nan"},
+      {[](SensorSettings& s) { s.gyro_bias_initial = 1; },
+       "gyro_bias_initial must be in [0, 0.1], got 1"},
+      {[](SensorSettings& s) { s.accel_noise_density = 1; },
+       "accel_noise_density must be in [0, 0.1], got 1"},
+      {[](SensorSettings& s) { s.accel_bias_random_walk = -1; },
+       "accel_bias_random_walk must be in [0, 0.1], got -1"},
+      {[](SensorSettings& s) { s.accel_bias_initial = INFINITY; },
+       "accel_bias_initial must be in [0, 1], got inf"},
       {[](SensorSettings& s) { s.tilt_noise = 0.2; }, "tilt_noise must be in [0, 0.1], got 0.2"},
-      {[](SensorSettings& s) { s.yaw_drift_rate = -1e-3; }, "yaw_drift_rate must be in [0, 0.01], got -0.001"},
-      {[](SensorSettings& s) { s.yaw_random_walk = 0.5; }, "yaw_random_walk must be in [0, 0.01], got 0.5"},
-      {[](SensorSettings& s) { s.encoder_resolution = -1e-5; }, "encoder_resolution must be in [0, 0.01], got -1e-05"},
+      {[](SensorSettings& s) { s.yaw_drift_rate = -1e-3; },
+       "yaw_drift_rate must be in [0, 0.01], got -0.001"},
+      {[](SensorSettings& s) { s.yaw_random_walk = 0.5; },
+       "yaw_random_walk must be in [0, 0.01], got 0.5"},
+      {[](SensorSettings& s) { s.encoder_resolution = -1e-5; },
+       "encoder_resolution must be in [0, 0.01], got -1e-05"},
       {[](SensorSettings& s) { s.torque_noise = 11; }, "torque_noise must be in [0, 10], got 11"},
-      {[](SensorSettings& s) { s.foot_force_gain = 0; }, "foot_force_gain must be in (0, 1000], got 0"},
-      {[](SensorSettings& s) { s.foot_force_gain_spread = 0.6; }, "foot_force_gain_spread must be in [0, 0.5], got 0.6"},
-      {[](SensorSettings& s) { s.foot_force_offset = -3; }, "foot_force_offset must be in [0, 1000], got -3"},
-      {[](SensorSettings& s) { s.foot_force_noise = 2000; }, "foot_force_noise must be in [0, 1000], got 2000"},
-      {[](SensorSettings& s) { s.imu_stuck_at = -2; }, "imu_stuck_at must be in [-1, 1e+06], got -2"},
+      {[](SensorSettings& s) { s.foot_force_gain = 0; },
+       "foot_force_gain must be in (0, 1000], got 0"},
+      {[](SensorSettings& s) { s.foot_force_gain_spread = 0.6; },
+       "foot_force_gain_spread must be in [0, 0.5], got 0.6"},
+      {[](SensorSettings& s) { s.foot_force_offset = -3; },
+       "foot_force_offset must be in [0, 1000], got -3"},
+      {[](SensorSettings& s) { s.foot_force_noise = 2000; },
+       "foot_force_noise must be in [0, 1000], got 2000"},
+      {[](SensorSettings& s) { s.imu_stuck_at = -2; },
+       "imu_stuck_at must be in [-1, 1e+06], got -2"},
   };
   EXPECT_TRUE(Settings().Validate().empty());
   for (const Case& c : cases) {

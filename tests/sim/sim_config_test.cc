@@ -36,9 +36,7 @@ TEST(SimConfigTest, BadPushesNameTheProblem) {
   auto message = [](const char* text) {
     try {
       (void)ParsePush(text);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
+    } catch (const std::invalid_argument& e) { return std::string(e.what()); }
     return std::string("no exception");
   };
   EXPECT_NE(message("t=1,fw=3").find("unknown key 'fw'"), std::string::npos);
@@ -55,26 +53,28 @@ TEST(SimConfigTest, ParsesAPlatformFromFlagsAndYaml) {
   auto message = [](const char* text) {
     try {
       (void)ParsePlatform(text);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
+    } catch (const std::invalid_argument& e) { return std::string(e.what()); }
     return std::string("no exception");
   };
   EXPECT_NE(message("x_min=1,x_max=3").find("needs x_min, x_max and height"), std::string::npos);
-  EXPECT_NE(message("x_min=1,x_max=3,h=2").find("unknown key 'h' (keys x_min, x_max, height)"), std::string::npos);
-  EXPECT_NE(message("x_min=1,x_max=far,height=0.02").find("x_max = 'far' is not a number"), std::string::npos);
+  EXPECT_NE(message("x_min=1,x_max=3,h=2").find("unknown key 'h' (keys x_min, x_max, height)"),
+            std::string::npos);
+  EXPECT_NE(message("x_min=1,x_max=far,height=0.02").find("x_max = 'far' is not a number"),
+            std::string::npos);
 
   SimConfig c;
   EXPECT_FALSE(c.plant.platform.enabled()) << "off by default";
   ASSERT_EQ(Parse({"--platform", "x_min=1.0,x_max=3.0,height=0.02", "--urdf", "/x.urdf"}, &c), -1);
   EXPECT_TRUE(c.plant.platform.enabled());
   EXPECT_EQ(c.plant.platform.x_max, 3.0);
-  const std::string yaml = WriteTemp("platform.yaml", "rate: 500\nplatform: {x_min: -3, x_max: -1, height: 0.03}\n");
+  const std::string yaml =
+      WriteTemp("platform.yaml", "rate: 500\nplatform: {x_min: -3, x_max: -1, height: 0.03}\n");
   SimConfig y;
   ASSERT_EQ(Parse({"--config", yaml, "--urdf", "/x.urdf"}, &y), -1);
   EXPECT_EQ(y.plant.platform.x_min, -3.0);
   EXPECT_EQ(y.plant.platform.height, 0.03);
-  const std::string bad = WriteTemp("platform_bad.yaml", "\nplatform: \"x_min=0,x_max=2,height=0.02\"\n");
+  const std::string bad =
+      WriteTemp("platform_bad.yaml", "\nplatform: \"x_min=0,x_max=2,height=0.02\"\n");
   SimConfig b;
   ApplyYamlFile(bad, &b);
   b.plant.urdf_path = "/x.urdf";
@@ -85,11 +85,16 @@ TEST(SimConfigTest, ParsesAPlatformFromFlagsAndYaml) {
 }
 
 TEST(SimConfigTest, FlagsOverrideYamlWhichOverridesDefaults) {
-  const std::string yaml = WriteTemp("sim_ok.yaml",
+  const std::string yaml = WriteTemp(
+      "sim_ok.yaml",
       "rate: 250\nstep: 0.0004\nmode: realtime\nstart_pose: lying\nfriction: 0.5\nduration: 3\n"
-      "pushes:\n  - {t: 1.0, fy: 60, duration: 0.2}\n  - \"t=2,fx=-5\"\ndomain: 7\nprofile: loopback\n");
+      "pushes:\n  - {t: 1.0, fy: 60, duration: 0.2}\n  - \"t=2,fx=-5\"\ndomain: 7\nprofile: "
+      "loopback\n");
   SimConfig c;
-  ASSERT_EQ(Parse({"--config", yaml, "--friction", "0.9", "--push", "t=3,fz=10", "--urdf", "/x/a1.urdf"}, &c), -1);
+  ASSERT_EQ(
+      Parse({"--config", yaml, "--friction", "0.9", "--push", "t=3,fz=10", "--urdf", "/x/a1.urdf"},
+            &c),
+      -1);
   EXPECT_EQ(c.rate, 250.0);
   EXPECT_EQ(c.plant.step_size, 0.0004);
   EXPECT_EQ(c.mode, SteppingMode::kRealTime);
@@ -122,9 +127,7 @@ std::string YamlError(const std::string& name, const std::string& text) {
   SimConfig c;
   try {
     ApplyYamlFile(WriteTemp(name, text), &c);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
+  } catch (const std::runtime_error& e) { return e.what(); }
   return "no error";
 }
 
@@ -138,14 +141,17 @@ TEST(SimConfigTest, YamlErrorsNameFileLineAndKey) {
                 .find("type.yaml:2: key 'rate': expected a number, got 'fast'"),
             std::string::npos)
       << YamlError("type.yaml", "step: 0.0005\nrate: fast\n");
-  EXPECT_NE(YamlError("unknown.yaml", "\nfriktion: 0.5\n").find("unknown.yaml:2: unknown key 'friktion'"),
-            std::string::npos);
+  EXPECT_NE(
+      YamlError("unknown.yaml", "\nfriktion: 0.5\n").find("unknown.yaml:2: unknown key 'friktion'"),
+      std::string::npos);
   SimConfig c;
   try {
     ApplyYamlFile(::testing::TempDir(), &c);
     FAIL() << "a directory was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("is a directory, not a sim config file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is a directory, not a sim config file"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(Parse({"--config", ::testing::TempDir()}, &c), 2);
 }
@@ -222,16 +228,19 @@ TEST(SimConfigTest, WatchdogDefaultsPerModeAndRealTimeScheduling) {
   EXPECT_EQ(real_time.plant_settings().watchdog_timeout, kRealTimeWatchdogTimeout);
   EXPECT_GE(kRealTimeWatchdogTimeout, 0.06) << "rides through a 60 ms stall";
 
-  const std::string yaml = WriteTemp("sim_rt.yaml", "mode: realtime\nwatchdog_timeout: 0.1\nrt_priority: 70\n"
-                                                    "mlockall: true\ncpu: 1\n");
+  const std::string yaml = WriteTemp("sim_rt.yaml",
+                                     "mode: realtime\nwatchdog_timeout: 0.1\nrt_priority: 70\n"
+                                     "mlockall: true\ncpu: 1\n");
   SimConfig c;
   ASSERT_EQ(Parse({"--config", yaml, "--urdf", "/x.urdf"}, &c), -1);
   EXPECT_EQ(c.plant_settings().watchdog_timeout, 0.1);
   EXPECT_EQ(c.scheduling.priority, 70);
   EXPECT_TRUE(c.scheduling.lock_memory);
   EXPECT_EQ(c.scheduling.cpu, 1);
-  ASSERT_EQ(Parse({"--config", yaml, "--urdf", "/x.urdf", "--watchdog-timeout", "0.3", "--rt-priority", "20",
-                   "--cpu", "0"}, &c), -1);
+  ASSERT_EQ(Parse({"--config", yaml, "--urdf", "/x.urdf", "--watchdog-timeout", "0.3",
+                   "--rt-priority", "20", "--cpu", "0"},
+                  &c),
+            -1);
   EXPECT_EQ(c.plant_settings().watchdog_timeout, 0.3) << "flags override the file";
   EXPECT_EQ(c.scheduling.priority, 20);
   EXPECT_EQ(c.scheduling.cpu, 0);
@@ -242,11 +251,13 @@ TEST(SimConfigTest, WatchdogDefaultsPerModeAndRealTimeScheduling) {
   const std::vector<std::string> e = bad.Validate();
   ASSERT_EQ(e.size(), 2u);
   EXPECT_NE(e[0].find("watchdog_timeout must be > 0, got 0"), std::string::npos) << e[0];
-  EXPECT_NE(e[1].find("rt_priority must be in [0, 99] (0 = off), got 100"), std::string::npos) << e[1];
+  EXPECT_NE(e[1].find("rt_priority must be in [0, 99] (0 = off), got 100"), std::string::npos)
+      << e[1];
 }
 
 TEST(SimConfigTest, SensorSettingsFromYamlAndFlags) {
-  const std::string yaml = WriteTemp("sim_sensors.yaml",
+  const std::string yaml = WriteTemp(
+      "sim_sensors.yaml",
       "sensor_noise: off\nsensor_delay: 0\nsensor_seed: 42\ntilt_noise: 0.003\nfoot_force_gain: 7\n"
       "foot_force_along_calf: off\nencoder_resolution: 0\n");
   SimConfig c;
@@ -258,12 +269,31 @@ TEST(SimConfigTest, SensorSettingsFromYamlAndFlags) {
   EXPECT_EQ(c.sensors.foot_force_gain, 7.0);
   EXPECT_FALSE(c.sensors.foot_force_along_calf);
   EXPECT_EQ(c.sensors.encoder_resolution, 0.0);
-  EXPECT_EQ(c.sensors.gyro_noise_density, SensorSettings{}.gyro_noise_density) << "untouched: the default";
+  EXPECT_EQ(c.sensors.gyro_noise_density, SensorSettings{}.gyro_noise_density)
+      << "untouched: the default";
   SimConfig f;
-  ASSERT_EQ(Parse({"--config", yaml, "--urdf", "/x.urdf", "--sensor-noise", "on", "--sensor-delay", "2",
-                   "--sensor-seed", "9", "--tilt-noise", "0.004", "--foot-force-along-calf", "on",
-                   "--gyro-noise-density", "3e-4", "--foot-force-gain-spread", "0.2",
-                   "--imu-stuck-at", "4.5"}, &f), -1);
+  ASSERT_EQ(Parse({"--config",
+                   yaml,
+                   "--urdf",
+                   "/x.urdf",
+                   "--sensor-noise",
+                   "on",
+                   "--sensor-delay",
+                   "2",
+                   "--sensor-seed",
+                   "9",
+                   "--tilt-noise",
+                   "0.004",
+                   "--foot-force-along-calf",
+                   "on",
+                   "--gyro-noise-density",
+                   "3e-4",
+                   "--foot-force-gain-spread",
+                   "0.2",
+                   "--imu-stuck-at",
+                   "4.5"},
+                  &f),
+            -1);
   EXPECT_TRUE(f.sensors.noise) << "flags override the file";
   EXPECT_EQ(f.sensors.delay_periods, 2);
   EXPECT_EQ(f.sensors.seed, 9u);
@@ -285,35 +315,44 @@ TEST(SimConfigTest, SensorSettingsFromYamlAndFlags) {
 }
 
 TEST(SimConfigTest, SensorErrorsNameFileLineAndKey) {
-  const std::string yaml = WriteTemp("sensors_range.yaml",
-      "sensor_delay: 11\nfoot_force_gain_spread: 0.9\nfoot_force_gain: 0\n");
+  const std::string yaml = WriteTemp(
+      "sensors_range.yaml", "sensor_delay: 11\nfoot_force_gain_spread: 0.9\nfoot_force_gain: 0\n");
   SimConfig c;
   ApplyYamlFile(yaml, &c);
   c.plant.urdf_path = "/x.urdf";
   const std::vector<std::string> errors = c.Validate();
   ASSERT_EQ(errors.size(), 3u);
-  EXPECT_EQ(WithSourceLine(c, errors[0]), yaml + ":1: sensor_delay must be in [0, 10] periods, got 11");
+  EXPECT_EQ(WithSourceLine(c, errors[0]),
+            yaml + ":1: sensor_delay must be in [0, 10] periods, got 11");
   EXPECT_EQ(WithSourceLine(c, errors[1]), yaml + ":3: foot_force_gain must be in (0, 1000], got 0");
-  EXPECT_EQ(WithSourceLine(c, errors[2]), yaml + ":2: foot_force_gain_spread must be in [0, 0.5], got 0.9")
+  EXPECT_EQ(WithSourceLine(c, errors[2]),
+            yaml + ":2: foot_force_gain_spread must be in [0, 0.5], got 0.9")
       << "not the line of foot_force_gain, a prefix of its name";
-  EXPECT_NE(YamlError("noise.yaml", "\nsensor_noise: maybe\n")
-                .find("noise.yaml:2: key 'sensor_noise': sensor_noise must be on or off, got 'maybe'"),
-            std::string::npos)
+  EXPECT_NE(
+      YamlError("noise.yaml", "\nsensor_noise: maybe\n")
+          .find("noise.yaml:2: key 'sensor_noise': sensor_noise must be on or off, got 'maybe'"),
+      std::string::npos)
       << YamlError("noise.yaml", "\nsensor_noise: maybe\n");
-  EXPECT_NE(YamlError("delay.yaml", "sensor_delay: 1.5\n").find("delay.yaml:1: key 'sensor_delay': expected an integer, got '1.5'"),
+  EXPECT_NE(YamlError("delay.yaml", "sensor_delay: 1.5\n")
+                .find("delay.yaml:1: key 'sensor_delay': expected an integer, got '1.5'"),
             std::string::npos)
       << YamlError("delay.yaml", "sensor_delay: 1.5\n");
-  EXPECT_NE(YamlError("seed.yaml", "sensor_seed: -1\n").find("seed.yaml:1: key 'sensor_seed': expected a non-negative integer"),
+  EXPECT_NE(YamlError("seed.yaml", "sensor_seed: -1\n")
+                .find("seed.yaml:1: key 'sensor_seed': expected a non-negative integer"),
             std::string::npos)
       << YamlError("seed.yaml", "sensor_seed: -1\n");
-  EXPECT_NE(YamlError("gyro.yaml", "gyro_noise_density: lots\n").find("gyro.yaml:1: key 'gyro_noise_density': expected a number, got 'lots'"),
+  EXPECT_NE(YamlError("gyro.yaml", "gyro_noise_density: lots\n")
+                .find("gyro.yaml:1: key 'gyro_noise_density': expected a number, got 'lots'"),
             std::string::npos);
   // A flag replaces the file's value: its error is not the file's.
   SimConfig f;
-  ASSERT_EQ(Parse({"--config", yaml, "--urdf", "/x.urdf", "--foot-force-gain-spread", "0.7", "--sensor-delay", "0",
-                   "--foot-force-gain", "1"}, &f), 2);
+  ASSERT_EQ(Parse({"--config", yaml, "--urdf", "/x.urdf", "--foot-force-gain-spread", "0.7",
+                   "--sensor-delay", "0", "--foot-force-gain", "1"},
+                  &f),
+            2);
   ASSERT_EQ(f.Validate().size(), 1u);
-  EXPECT_EQ(WithSourceLine(f, f.Validate()[0]), "foot_force_gain_spread must be in [0, 0.5], got 0.7");
+  EXPECT_EQ(WithSourceLine(f, f.Validate()[0]),
+            "foot_force_gain_spread must be in [0, 0.5], got 0.7");
 }
 
 TEST(SimMessagesTest, SensorStateCarriesEveryMeasurementField) {

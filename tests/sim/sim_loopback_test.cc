@@ -40,8 +40,10 @@ std::string UrdfPath() {
 class SimProcess {
  public:
   explicit SimProcess(std::vector<std::string> extra) {
-    std::vector<std::string> args = {QUADMPC_SIM_BINARY, "--domain", std::to_string(testing::TestDomainId()),
-                                     "--profile", "loopback", "--urdf", UrdfPath(), "--status-period", "0"};
+    std::vector<std::string> args = {
+        QUADMPC_SIM_BINARY, "--domain",        std::to_string(testing::TestDomainId()),
+        "--profile",        "loopback",        "--urdf",
+        UrdfPath(),         "--status-period", "0"};
     args.insert(args.end(), extra.begin(), extra.end());
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
@@ -117,7 +119,8 @@ class PdClient {
   std::optional<msg::RobotState> NextState(milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {
-      const std::optional<msg::RobotState> s = NextSample(deadline - std::chrono::steady_clock::now());
+      const std::optional<msg::RobotState> s =
+          NextSample(deadline - std::chrono::steady_clock::now());
       if (!s) break;
       if (last_ && s->sim_session() == last_->sim_session() && s->seq() <= last_->seq()) {
         if (last_answer_ && last_answer_->state_seq() == s->seq()) {
@@ -170,8 +173,9 @@ class PdClient {
 
 /// Lock-step with sensors, for `periods` periods: the next RobotState, the SensorState of
 /// the same seq, each(state, sensors), the answer. A missing sample fails the test.
-void ForEachPeriod(PdClient& client, int periods,
-                   const std::function<void(const msg::RobotState&, const msg::SensorState&)>& each) {
+void ForEachPeriod(
+    PdClient& client, int periods,
+    const std::function<void(const msg::RobotState&, const msg::SensorState&)>& each) {
   for (int i = 0; i < periods; ++i) {
     const std::optional<msg::RobotState> s = client.NextState(milliseconds(i == 0 ? 20000 : 5000));
     ASSERT_TRUE(s.has_value()) << "no state " << i + 1;
@@ -226,7 +230,8 @@ TEST(SimLoopbackTest, LockStepPublishesAnUnansweredStateAgain) {
   const std::optional<msg::RobotState> first = client.NextState(milliseconds(20000));
   ASSERT_TRUE(first.has_value());
   ASSERT_EQ(first->seq(), 1u);
-  const std::optional<msg::SensorState> first_sensors = client.SensorStateFor(1, milliseconds(5000));
+  const std::optional<msg::SensorState> first_sensors =
+      client.SensorStateFor(1, milliseconds(5000));
   ASSERT_TRUE(first_sensors.has_value());
   // Not answered: the same state comes again, within a few resend periods.
   const std::optional<msg::RobotState> again = client.NextSample(std::chrono::seconds(10));
@@ -237,7 +242,8 @@ TEST(SimLoopbackTest, LockStepPublishesAnUnansweredStateAgain) {
   EXPECT_EQ(again->q(), first->q());
   EXPECT_EQ(again->position(), first->position());
   // The SensorState comes again too, unchanged (not measured again).
-  const std::optional<msg::SensorState> sensors_again = client.SensorStateFor(1, milliseconds(10000));
+  const std::optional<msg::SensorState> sensors_again =
+      client.SensorStateFor(1, milliseconds(10000));
   ASSERT_TRUE(sensors_again.has_value()) << "the SensorState is published again with the state";
   EXPECT_TRUE(*sensors_again == *first_sensors);
   client.Answer(*again);
@@ -296,7 +302,8 @@ TEST(SimLoopbackTest, WatchdogDampsWhenTheClientStopsAndRecoversWhenItReturns) {
 TEST(SimLoopbackTest, LockStepRunsAreBitIdentical) {
   auto run = [](std::vector<double>* out) {
     PdClient client;
-    SimProcess sim({"--mode", "lockstep", "--duration", "1.0", "--push", "t=0.3,fy=40,duration=0.1"});
+    SimProcess sim(
+        {"--mode", "lockstep", "--duration", "1.0", "--push", "t=0.3,fy=40,duration=0.1"});
     ASSERT_TRUE(sim.started());
     std::optional<msg::RobotState> s;
     for (int i = 0; i < 500; ++i) {
@@ -339,10 +346,13 @@ TEST(SimLoopbackTest, SensorStateComesWithEveryRobotStateOnePeriodLate) {
                                    measured.orientation()[2], measured.orientation()[3]);
     const Eigen::Quaterniond ahrs(sensors.imu_orientation()[0], sensors.imu_orientation()[1],
                                   sensors.imu_orientation()[2], sensors.imu_orientation()[3]);
-    max_angle = std::max(max_angle, ((ahrs * truth.conjugate()).angularDistance(Eigen::Quaterniond::Identity())));
+    max_angle = std::max(
+        max_angle, ((ahrs * truth.conjugate()).angularDistance(Eigen::Quaterniond::Identity())));
     for (int a = 0; a < 3; ++a) {
-      ASSERT_NEAR(sensors.imu_accel()[a], measured.imu_accel()[a], 0.5) << "noise and bias, axis " << a;
-      ASSERT_NEAR(sensors.imu_gyro()[a], measured.imu_gyro()[a], 0.05) << "noise and bias, axis " << a;
+      ASSERT_NEAR(sensors.imu_accel()[a], measured.imu_accel()[a], 0.5)
+          << "noise and bias, axis " << a;
+      ASSERT_NEAR(sensors.imu_gyro()[a], measured.imu_gyro()[a], 0.05)
+          << "noise and bias, axis " << a;
     }
     previous = state;
   });
@@ -355,8 +365,8 @@ TEST(SimLoopbackTest, SensorStateComesWithEveryRobotStateOnePeriodLate) {
 
 TEST(SimLoopbackTest, PerfectSensorsWithoutDelayReportTheTruth) {
   PdClient client(/*read_sensors=*/true);
-  SimProcess sim({"--mode", "lockstep", "--duration", "0.2", "--wait-readers", "2", "--sensor-noise", "off",
-                  "--sensor-delay", "0"});
+  SimProcess sim({"--mode", "lockstep", "--duration", "0.2", "--wait-readers", "2",
+                  "--sensor-noise", "off", "--sensor-delay", "0"});
   ASSERT_TRUE(sim.started());
   ForEachPeriod(client, 100, [](const msg::RobotState& state, const msg::SensorState& sensors) {
     ASSERT_EQ(sensors.q(), state.q());
@@ -369,7 +379,8 @@ TEST(SimLoopbackTest, PerfectSensorsWithoutDelayReportTheTruth) {
                 sim::SensorSettings{}.foot_force_gain * state.foot_normal_force()[leg])
           << "raw = the nominal gain × the normal force";
     }
-    for (int c = 0; c < 4; ++c) ASSERT_NEAR(sensors.imu_orientation()[c], state.orientation()[c], 1e-12);  // imu_link = trunk
+    for (int c = 0; c < 4; ++c)
+      ASSERT_NEAR(sensors.imu_orientation()[c], state.orientation()[c], 1e-12);  // imu_link = trunk
   });
   EXPECT_EQ(sim.Wait(std::chrono::seconds(10)), std::optional<int>(0));
 }
@@ -377,7 +388,8 @@ TEST(SimLoopbackTest, PerfectSensorsWithoutDelayReportTheTruth) {
 TEST(SimLoopbackTest, SensorStreamRepeatsBitForBitForASeed) {
   auto run = [](const char* seed, std::vector<double>* out) {
     PdClient client(/*read_sensors=*/true);
-    SimProcess sim({"--mode", "lockstep", "--duration", "0.2", "--wait-readers", "2", "--sensor-seed", seed});
+    SimProcess sim(
+        {"--mode", "lockstep", "--duration", "0.2", "--wait-readers", "2", "--sensor-seed", seed});
     ASSERT_TRUE(sim.started());
     ForEachPeriod(client, 100, [&](const msg::RobotState&, const msg::SensorState& m) {
       out->insert(out->end(), m.imu_orientation().begin(), m.imu_orientation().end());
@@ -409,7 +421,8 @@ TEST(SimLoopbackTest, WaitReadersCountsRobotStateAndSensorStateReadersTogether) 
   PdClient client;
   SimProcess sim({"--mode", "lockstep", "--duration", "0.1", "--wait-readers", "2"});
   ASSERT_TRUE(sim.started());
-  EXPECT_FALSE(client.NextState(milliseconds(3000)).has_value()) << "one reader of two: no stepping";
+  EXPECT_FALSE(client.NextState(milliseconds(3000)).has_value())
+      << "one reader of two: no stepping";
   dds::Participant sensors(PdClient::Options(), "sim_loopback_sensor_reader");
   // Only its being there matters (the sim's writer matching it), not what it reads.
   [[maybe_unused]] const auto sensor_reader = sensors.MakeReader<msg::SensorState>();
@@ -428,7 +441,8 @@ TEST(SimLoopbackTest, EachStartHasANewSession) {
     SimProcess sim({"--mode", "lockstep", "--duration", "0.01"});
     ASSERT_TRUE(sim.started());
     for (int i = 0; i < 5; ++i) {
-      const std::optional<msg::RobotState> s = client.NextState(milliseconds(i == 0 ? 20000 : 5000));
+      const std::optional<msg::RobotState> s =
+          client.NextState(milliseconds(i == 0 ? 20000 : 5000));
       ASSERT_TRUE(s.has_value());
       if (i == 0) sessions.push_back(s->sim_session());
       client.Answer(*s);
@@ -505,11 +519,12 @@ TEST(SimLoopbackTest, RealTimeSimThatWasHeldUpSlipsItsClockInsteadOfBursting) {
   // 150 periods back to back (states nobody could answer in time): its clock moves on,
   // counted, so 1 s of sim time takes at least the 1.3 s of wall time.
   PdClient client;
-  testing::ChildProcess sim({QUADMPC_SIM_BINARY, "--domain", std::to_string(testing::TestDomainId()),
-                             "--profile", "loopback", "--urdf", UrdfPath(), "--status-period", "0",
-                             "--mode", "realtime", "--duration", "1.0"},
-                            testing::EnvironmentWith({}, {"QUADMPC_DDS_DROP_PERCENT"}),
-                            ::testing::TempDir() + "sim_loopback_slip.log");
+  testing::ChildProcess sim(
+      {QUADMPC_SIM_BINARY, "--domain", std::to_string(testing::TestDomainId()), "--profile",
+       "loopback", "--urdf", UrdfPath(), "--status-period", "0", "--mode", "realtime", "--duration",
+       "1.0"},
+      testing::EnvironmentWith({}, {"QUADMPC_DDS_DROP_PERCENT"}),
+      ::testing::TempDir() + "sim_loopback_slip.log");
   ASSERT_TRUE(sim.started());
   std::optional<msg::RobotState> s;
   bool stopped = false;
@@ -526,7 +541,8 @@ TEST(SimLoopbackTest, RealTimeSimThatWasHeldUpSlipsItsClockInsteadOfBursting) {
   }
   ASSERT_TRUE(stopped) << sim.Output();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!sim.Exited() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(milliseconds(20));
+  while (!sim.Exited() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(milliseconds(20));
   ASSERT_TRUE(sim.Exited());
   EXPECT_EQ(sim.exit_code(), 0) << sim.Output();
   const std::string out = sim.Output();
@@ -534,7 +550,10 @@ TEST(SimLoopbackTest, RealTimeSimThatWasHeldUpSlipsItsClockInsteadOfBursting) {
   unsigned long long slips = 0;
   const std::size_t at = out.find("quadmpc-sim summary:");
   ASSERT_NE(at, std::string::npos) << out;
-  ASSERT_EQ(std::sscanf(out.c_str() + at, "quadmpc-sim summary: session %*x, sim %lf s in %lf s wall", &sim_time, &wall), 2)
+  ASSERT_EQ(
+      std::sscanf(out.c_str() + at, "quadmpc-sim summary: session %*x, sim %lf s in %lf s wall",
+                  &sim_time, &wall),
+      2)
       << out;
   const std::size_t slips_at = out.find("slips ", at);
   ASSERT_NE(slips_at, std::string::npos) << out;

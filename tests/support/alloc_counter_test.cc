@@ -32,7 +32,10 @@ TEST(AllocationCounter, SeesEigenAndNewAllocations) {
   EXPECT_EQ(none.count(), 0);
 
   const AllocationCounter this_thread;
-  std::thread other([] { std::vector<double> w(1000); (void)w; });
+  std::thread other([] {
+    std::vector<double> w(1000);
+    (void)w;
+  });
   other.join();
   EXPECT_LE(this_thread.count(), 2) << "the other thread's vector is not ours (the thread "
                                        "object itself may allocate once here)";

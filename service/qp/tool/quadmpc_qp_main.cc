@@ -124,8 +124,9 @@ int Solve(const std::string& directory, const std::string& solver_name,
 }
 
 int Main(int argc, char** argv) {
-  CLI::App app{"quadmpc-qp: solve OSQP-form QP problem directories (Matrix Market files "
-               "P.mtx q.mtx A.mtx l.mtx u.mtx)"};
+  CLI::App app{
+      "quadmpc-qp: solve OSQP-form QP problem directories (Matrix Market files "
+      "P.mtx q.mtx A.mtx l.mtx u.mtx)"};
   app.require_subcommand(1);
 
   CLI::App* solve = app.add_subcommand("solve", "solve the problem in DIR");
@@ -135,16 +136,16 @@ int Main(int argc, char** argv) {
   int max_iterations = 0;
   bool json = false;
   solve->add_option("DIR", directory, "problem directory")->required();
-  solve->add_option("--solver", solver_name, "solver name (see list-solvers)")->capture_default_str();
-  CLI::Option* eps_option =
-      solve->add_option("--eps", eps, "absolute and relative tolerance (> 0)")
-          ->check(CLI::PositiveNumber);
-  CLI::Option* iter_option =
-      solve->add_option("--max-iter", max_iterations, "iteration cap (>= 1)")
-          ->check(CLI::PositiveNumber);
+  solve->add_option("--solver", solver_name, "solver name (see list-solvers)")
+      ->capture_default_str();
+  CLI::Option* eps_option = solve->add_option("--eps", eps, "absolute and relative tolerance (> 0)")
+                                ->check(CLI::PositiveNumber);
+  CLI::Option* iter_option = solve->add_option("--max-iter", max_iterations, "iteration cap (>= 1)")
+                                 ->check(CLI::PositiveNumber);
   double memory_budget_mb = quadmpc::qp::kDefaultMemoryBudgetBytes / 1e6;
-  solve->add_option("--memory-budget", memory_budget_mb,
-                    "MB the reader and solver may allocate; larger declared sizes are refused")
+  solve
+      ->add_option("--memory-budget", memory_budget_mb,
+                   "MB the reader and solver may allocate; larger declared sizes are refused")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   solve->add_flag("--json", json, "print one JSON object");
@@ -179,12 +180,11 @@ int main(int argc, char** argv) {
   try {
     return Main(argc, argv);
   } catch (const std::bad_alloc&) {
-    std::fputs("quadmpc-qp: out of memory (lower --memory-budget to refuse such problems up front)\n",
-               stderr);
+    std::fputs(
+        "quadmpc-qp: out of memory (lower --memory-budget to refuse such problems up front)\n",
+        stderr);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quadmpc-qp: unexpected error: %s\n", e.what());
-  } catch (...) {
-    std::fputs("quadmpc-qp: unexpected error\n", stderr);
-  }
+  } catch (...) { std::fputs("quadmpc-qp: unexpected error\n", stderr); }
   return kExitMalformed;
 }

@@ -11,7 +11,12 @@ TEST(ClampCommand, WithinLimitsUnchanged) {
   ControllerSettings s;
   LocomotionCommand in;
   in.mode = RequestedMode::kLocomotion;
-  in.vx = 1.9; in.vy = -0.7; in.yaw_rate = 2.4; in.height = 0.2; in.step_height = 0.1; in.period = 0.4;
+  in.vx = 1.9;
+  in.vy = -0.7;
+  in.yaw_rate = 2.4;
+  in.height = 0.2;
+  in.step_height = 0.1;
+  in.period = 0.4;
   LocomotionCommand out;
   EXPECT_EQ(ClampCommand(in, s, &out), 0u);
   EXPECT_EQ(out.vx, 1.9);
@@ -25,10 +30,16 @@ TEST(ClampCommand, WithinLimitsUnchanged) {
 TEST(ClampCommand, BeyondLimitsClampedAndReported) {
   ControllerSettings s;
   LocomotionCommand in;
-  in.vx = -3.0; in.vy = 1.0; in.yaw_rate = 9.0; in.height = 0.5; in.step_height = 0.4; in.period = 0.05;
+  in.vx = -3.0;
+  in.vy = 1.0;
+  in.yaw_rate = 9.0;
+  in.height = 0.5;
+  in.step_height = 0.4;
+  in.period = 0.05;
   LocomotionCommand out;
   const std::uint32_t f = ClampCommand(in, s, &out);
-  EXPECT_EQ(f, kClampVx | kClampVy | kClampYawRate | kClampHeight | kClampStepHeight | kClampPeriod);
+  EXPECT_EQ(f,
+            kClampVx | kClampVy | kClampYawRate | kClampHeight | kClampStepHeight | kClampPeriod);
   EXPECT_EQ(out.vx, -2.0);
   EXPECT_EQ(out.vy, 0.8);
   EXPECT_EQ(out.yaw_rate, 2.5);

@@ -20,7 +20,8 @@ using testing::SrbPlant;
 
 constexpr double kTick = 0.002;
 
-LocomotionCommand Cmd(RequestedMode mode, gait::GaitType g = gait::GaitType::kTrot, double vx = 0.0) {
+LocomotionCommand Cmd(RequestedMode mode, gait::GaitType g = gait::GaitType::kTrot,
+                      double vx = 0.0) {
   LocomotionCommand c;
   c.mode = mode;
   c.gait = g;
@@ -36,7 +37,8 @@ TEST(LocomotionController, RejectsBadSettings) {
     LocomotionController c(A1(), s, nullptr);
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("mpc.mu must be in (0, 2], got -1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mpc.mu must be in (0, 2], got -1"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -84,7 +86,8 @@ TEST(LocomotionController, StandsUpFromLyingWithinTwoAndAHalfSeconds) {
   double max_joint_step = 0.0;
   while (plant.state().time < t0 + 3.0) {
     const auto& out = c.Step(plant.state(), Cmd(RequestedMode::kStand));
-    if (out.status.mode == ControllerMode::kLocomotion && t_standing < 0) t_standing = plant.state().time;
+    if (out.status.mode == ControllerMode::kLocomotion && t_standing < 0)
+      t_standing = plant.state().time;
     plant.Apply(out.joint, kTick);
     max_joint_step = std::max(max_joint_step, (plant.state().q - q_prev).cwiseAbs().maxCoeff());
     q_prev = plant.state().q;
@@ -101,7 +104,8 @@ TEST(LocomotionController, LocomotionCommandDuringStandUpWaitsUntilStanding) {
   KinematicPlant plant(LyingPose());
   bool saw_stand_up = false;
   for (int k = 0; k < 1000; ++k) {
-    const auto& out = c.Step(plant.state(), Cmd(RequestedMode::kLocomotion, gait::GaitType::kTrot, 0.5));
+    const auto& out =
+        c.Step(plant.state(), Cmd(RequestedMode::kLocomotion, gait::GaitType::kTrot, 0.5));
     if (out.status.mode == ControllerMode::kStandUp) {
       saw_stand_up = true;
       // Still standing up: every leg in the posture phase, none swinging.
@@ -163,7 +167,10 @@ TEST(LocomotionController, FaultsDampAndAreCountedByReason) {
   for (int k = 0; k < 400; ++k) {
     s.time += kTick;
     c.Step(s, Cmd(RequestedMode::kStand));
-    if (c.mode() == ControllerMode::kStandUp) { t_up = s.time; break; }
+    if (c.mode() == ControllerMode::kStandUp) {
+      t_up = s.time;
+      break;
+    }
   }
   ASSERT_GT(t_up, 0);
   EXPECT_GE(t_up - t_fault, LocomotionController::kFaultHoldTime - 1e-9);
@@ -207,7 +214,8 @@ TEST_P(StanceTorque, MatchesVirtualWorkPlusLegGravity) {
   settings.gains.leg_gravity_compensation = compensate;
   LocomotionController c(A1(), settings, nullptr);
   SrbPlant plant;
-  for (int k = 0; k < 900; ++k) plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
+  for (int k = 0; k < 900; ++k)
+    plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
   ASSERT_EQ(c.mode(), ControllerMode::kLocomotion);
   // One more sample with the body yawed and rolled, so R_WB matters.
   RobotStateSample s = plant.state();
@@ -231,12 +239,14 @@ TEST_P(StanceTorque, MatchesVirtualWorkPlusLegGravity) {
       Eigen::Vector3d qp = q, qm = q;
       qp[j] += h;
       qm[j] -= h;
-      const Eigen::Vector3d dp = (model::FootPositionInBody(A1(), i, qp) -
-                                  model::FootPositionInBody(A1(), i, qm)) / (2 * h);
+      const Eigen::Vector3d dp =
+          (model::FootPositionInBody(A1(), i, qp) - model::FootPositionInBody(A1(), i, qm)) /
+          (2 * h);
       // The motor does work τ·δq on the leg; the leg pushes the ground with −f.
       const double gravity =
-          compensate ? model::LegGravityTorque(A1(), i, q, R.transpose() * Eigen::Vector3d(0, 0, -9.81))(j)
-                     : 0.0;
+          compensate
+              ? model::LegGravityTorque(A1(), i, q, R.transpose() * Eigen::Vector3d(0, 0, -9.81))(j)
+              : 0.0;
       EXPECT_NEAR(out->joint.tau_ff[3 * i + j], -f_B.dot(dp) + gravity, 1e-6) << i << " " << j;
       if (compensate && j > 0) {
         EXPECT_GT(std::abs(gravity), 1e-3);  // the term is really there
@@ -299,7 +309,8 @@ TEST(LocomotionController, TouchdownForceRampsIn) {
 TEST(LocomotionController, SitDownEndsPassive) {
   LocomotionController c(A1(), ControllerSettings{}, nullptr);
   SrbPlant plant;
-  for (int k = 0; k < 1000; ++k) plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
+  for (int k = 0; k < 1000; ++k)
+    plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
   ASSERT_EQ(c.mode(), ControllerMode::kLocomotion);
   KinematicPlant kin(plant.state().q);
   kin.mutable_state().time = plant.state().time;
@@ -348,20 +359,23 @@ TEST(LocomotionController, FailedSolveKeepsPreviousPlanThenFallsBack) {
   ControllerSettings settings;
   LocomotionController c(A1(), settings, std::move(solver));
   SrbPlant plant;
-  for (int k = 0; k < 900; ++k) plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
+  for (int k = 0; k < 900; ++k)
+    plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
   ASSERT_EQ(c.mode(), ControllerMode::kLocomotion) << ToString(c.output().status.last_fault);
   const int calls_before = flaky->calls;
   EXPECT_GT(calls_before, 0);
   const std::uint64_t plan_seq = c.plan().seq;
   flaky->fail = true;
   // Two MPC periods: failures counted, the old plan stays (shifted), no fallback yet.
-  for (int k = 0; k < 30; ++k) plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
+  for (int k = 0; k < 30; ++k)
+    plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
   EXPECT_GE(c.output().status.mpc_failures, 1);
   EXPECT_EQ(c.plan().seq, plan_seq);
   EXPECT_EQ(c.output().status.mpc_status, PlanStatus::kFailed);
   EXPECT_EQ(c.output().status.fallback_ticks, 0);
   // Past max_plan_age_periods: the balance fallback takes over, still carrying the weight.
-  for (int k = 0; k < 100; ++k) plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
+  for (int k = 0; k < 100; ++k)
+    plant.Apply(c.Step(plant.state(), Cmd(RequestedMode::kStand)), kTick);
   EXPECT_GT(c.output().status.fallback_ticks, 0);
   EXPECT_TRUE(c.output().status.using_fallback);
   double fz = 0;
@@ -440,7 +454,10 @@ TEST(LocomotionController, StepDoesNotAllocate) {
   ::quadmpc::testing::AllocationCounter counter;
   for (int k = 0; k < 1000; ++k) {
     if (k == 300) cmd.gait = gait::GaitType::kPace;
-    if (k == 600) { cmd.gait = gait::GaitType::kTrot; cmd.vx = 9.0; }  // clamped
+    if (k == 600) {
+      cmd.gait = gait::GaitType::kTrot;
+      cmd.vx = 9.0;
+    }  // clamped
     const auto& out = c.Step(plant.state(), cmd);
     plant.Apply(out, kTick);
   }

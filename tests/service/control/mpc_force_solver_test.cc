@@ -52,7 +52,10 @@ TEST(MpcForceSolver, TrotsForwardOnTheSrbPlant) {
     plant.Apply(out, kTick);
     max_tilt = std::max({max_tilt, std::abs(plant.roll()), std::abs(plant.pitch())});
     min_z = std::min(min_z, plant.state().p_WB.z());
-    if (k >= 1500) { vx += plant.state().v_WB_W.x(); ++n; }
+    if (k >= 1500) {
+      vx += plant.state().v_WB_W.x();
+      ++n;
+    }
   }
   EXPECT_NEAR(vx / n, 0.5, 0.05);
   EXPECT_LT(max_tilt, 0.2);
@@ -82,7 +85,8 @@ TEST(MpcForceSolver, TouchdownAndLiftoffReplanAtOnce) {
     ASSERT_NE(out.status.mode, ControllerMode::kDamp) << k;
     if (out.stance != previous) {
       ++changes;
-      EXPECT_NEAR(out.status.plan_age_s, 0.0, 1e-12) << "tick " << k << ": the stance set changed, no new plan";
+      EXPECT_NEAR(out.status.plan_age_s, 0.0, 1e-12)
+          << "tick " << k << ": the stance set changed, no new plan";
     }
     EXPECT_LE(out.status.plan_age_s, settings.mpc.dt + 1e-9) << k;
     for (int i = 0; i < 4; ++i) {
@@ -117,7 +121,10 @@ TEST(MpcForceSolver, VelocityIntegralRemovesTheLagUnderDrag) {
     int n = 0;
     for (int k = 0; k < 4000; ++k) {
       plant.Apply(c.Step(plant.state(), cmd), kTick);
-      if (k >= 2500) { sum += plant.state().v_WB_W.x(); ++n; }
+      if (k >= 2500) {
+        sum += plant.state().v_WB_W.x();
+        ++n;
+      }
     }
     const double bound = settings.limits.vx_max;
     EXPECT_LE(std::abs(c.last_problem().x_ref(0, 9)), bound + 1e-9);
@@ -125,7 +132,8 @@ TEST(MpcForceSolver, VelocityIntegralRemovesTheLagUnderDrag) {
   };
   const double without = mean_vx(0.0);
   const double with = mean_vx(1.0);
-  EXPECT_LT(without, 0.45) << "the drag should make the plain MPC lag (else this test proves nothing)";
+  EXPECT_LT(without, 0.45)
+      << "the drag should make the plain MPC lag (else this test proves nothing)";
   EXPECT_NEAR(with, 0.5, 0.02);
 }
 

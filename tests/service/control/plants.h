@@ -36,7 +36,10 @@ constexpr double kTrunkHalfHeight = 0.057;  // the trunk box rests on the ground
 
 class KinematicPlant {
  public:
-  explicit KinematicPlant(const model::JointVector& q0) { state_.q = q0; Settle(); }
+  explicit KinematicPlant(const model::JointVector& q0) {
+    state_.q = q0;
+    Settle();
+  }
 
   const RobotStateSample& state() const { return state_; }
   RobotStateSample& mutable_state() { return state_; }
@@ -137,7 +140,8 @@ class SrbPlant {
       state_.w_WB_W.setZero();
       const Eigen::Matrix3d R0 = state_.q_WB.toRotationMatrix();
       for (int i = 0; i < 4; ++i) {
-        foot_W_[i] = state_.p_WB + R0 * model::FootPositionInBody(robot, i, state_.q.segment<3>(3 * i));
+        foot_W_[i] =
+            state_.p_WB + R0 * model::FootPositionInBody(robot, i, state_.q.segment<3>(3 * i));
         pinned_[i] = foot_W_[i].z() <= robot.leg(i).foot_radius + 2e-3;
       }
       state_.time += dt;
@@ -152,14 +156,18 @@ class SrbPlant {
     for (int i = 0; i < 4; ++i) {
       const double r = robot.leg(i).foot_radius;
       if (out.stance[i] && foot_W_[i].z() <= r + 2e-3) {
-        if (!pinned_[i]) { pinned_[i] = true; foot_W_[i].z() = r; }
+        if (!pinned_[i]) {
+          pinned_[i] = true;
+          foot_W_[i].z() = r;
+        }
         const Eigen::Vector3d f = out.foot_force_W[i];
         force += f;
         torque += (foot_W_[i] - com_W).cross(f);
       } else {
         pinned_[i] = false;
         // Swing: the foot goes where the joint targets put it, not below the ground.
-        Eigen::Vector3d p = state_.p_WB + R * model::FootPositionInBody(robot, i, out.joint.q_des.segment<3>(3 * i));
+        Eigen::Vector3d p = state_.p_WB + R * model::FootPositionInBody(
+                                                  robot, i, out.joint.q_des.segment<3>(3 * i));
         p.z() = std::max(p.z(), r);
         foot_W_[i] = p;
       }
@@ -173,7 +181,8 @@ class SrbPlant {
     com_W += dt * v_com_W;
     const double angle = state_.w_WB_W.norm() * dt;
     if (angle > 0) {
-      state_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(angle, state_.w_WB_W.normalized())) * state_.q_WB;
+      state_.q_WB =
+          Eigen::Quaterniond(Eigen::AngleAxisd(angle, state_.w_WB_W.normalized())) * state_.q_WB;
       state_.q_WB.normalize();
     }
     state_.time += dt;
@@ -184,7 +193,8 @@ class SrbPlant {
     for (int i = 0; i < 4; ++i) {
       const Eigen::Vector3d p_B = R1.transpose() * (foot_W_[i] - state_.p_WB);
       model::LegJointVector q_leg;
-      const model::IkStatus st = model::InverseKinematics(robot, i, p_B, state_.q.segment<3>(3 * i), &q_leg);
+      const model::IkStatus st =
+          model::InverseKinematics(robot, i, p_B, state_.q.segment<3>(3 * i), &q_leg);
       (void)st;
       state_.qd.segment<3>(3 * i) = (q_leg - state_.q.segment<3>(3 * i)) / dt;
       state_.q.segment<3>(3 * i) = q_leg;
@@ -202,7 +212,8 @@ class SrbPlant {
  private:
   void UpdateContacts() {
     const auto& robot = A1();
-    for (int i = 0; i < 4; ++i) state_.contact[i] = foot_W_[i].z() <= robot.leg(i).foot_radius + 2e-3;
+    for (int i = 0; i < 4; ++i)
+      state_.contact[i] = foot_W_[i].z() <= robot.leg(i).foot_radius + 2e-3;
   }
   double mass_ = 13.0;
   Eigen::Matrix3d inertia_B_ = Eigen::Matrix3d::Identity();

@@ -25,44 +25,77 @@ TEST(ControllerSettings, DefaultsAreValid) {
 }
 
 TEST(ControllerSettings, OneMessagePerBadField) {
-  struct Case { void (*mutate)(ControllerSettings*); const char* message; };
+  struct Case {
+    void (*mutate)(ControllerSettings*);
+    const char* message;
+  };
   const Case cases[] = {
       {[](ControllerSettings* s) { s->mpc.mu = -1; }, "mpc.mu must be in (0, 2], got -1"},
-      {[](ControllerSettings* s) { s->mpc.horizon_steps = 0; }, "mpc.horizon_steps must be in [1, 200], got 0"},
+      {[](ControllerSettings* s) { s->mpc.horizon_steps = 0; },
+       "mpc.horizon_steps must be in [1, 200], got 0"},
       {[](ControllerSettings* s) { s->mpc.dt = 0.5; }, "mpc.dt must be in [0.005, 0.1], got 0.5"},
-      {[](ControllerSettings* s) { s->mpc.inertia_scale = 0.0; }, "mpc.inertia_scale must be in [0.01, 10], got 0"},
+      {[](ControllerSettings* s) { s->mpc.inertia_scale = 0.0; },
+       "mpc.inertia_scale must be in [0.01, 10], got 0"},
       {[](ControllerSettings* s) { s->mpc.f_min = 200; }, "mpc.f_min must be < mpc.f_max"},
-      {[](ControllerSettings* s) { s->mpc.force_weight[2] = 0; }, "mpc.force_weight[2] must be > 0, got 0"},
-      {[](ControllerSettings* s) { s->mpc.state_weight[5] = -2; }, "mpc.state_weight[5] must be >= 0, got -2"},
-      {[](ControllerSettings* s) { s->mpc.solver = "qpoases"; }, "mpc.solver must be one of dual_active_set, admm, riccati_ipm, got 'qpoases'"},
-      {[](ControllerSettings* s) { s->mpc.solver = "admm"; }, "mpc.solver 'admm' cannot solve formulation 'condensed'"},
+      {[](ControllerSettings* s) { s->mpc.force_weight[2] = 0; },
+       "mpc.force_weight[2] must be > 0, got 0"},
+      {[](ControllerSettings* s) { s->mpc.state_weight[5] = -2; },
+       "mpc.state_weight[5] must be >= 0, got -2"},
+      {[](ControllerSettings* s) { s->mpc.solver = "qpoases"; },
+       "mpc.solver must be one of dual_active_set, admm, riccati_ipm, got 'qpoases'"},
+      {[](ControllerSettings* s) { s->mpc.solver = "admm"; },
+       "mpc.solver 'admm' cannot solve formulation 'condensed'"},
       {[](ControllerSettings* s) { s->mpc.eps_abs = 0; }, "mpc.eps_abs must be > 0, got 0"},
-      {[](ControllerSettings* s) { s->mpc.max_iterations = -1; }, "mpc.max_iterations must be >= 0, got -1"},
-      {[](ControllerSettings* s) { s->gait.period[1] = 5.0; }, "gait.period.trot must be in [0.2, 1], got 5"},
-      {[](ControllerSettings* s) { s->gait.scheduler.liftoff_window = 0.9; }, "gait.liftoff_window must be in [0, 0.5], got 0.9"},
-      {[](ControllerSettings* s) { s->gains.swing_kp[1] = -1; }, "gains.swing_kp[1] must be in [0, 1000], got -1"},
+      {[](ControllerSettings* s) { s->mpc.max_iterations = -1; },
+       "mpc.max_iterations must be >= 0, got -1"},
+      {[](ControllerSettings* s) { s->gait.period[1] = 5.0; },
+       "gait.period.trot must be in [0.2, 1], got 5"},
+      {[](ControllerSettings* s) { s->gait.scheduler.liftoff_window = 0.9; },
+       "gait.liftoff_window must be in [0, 0.5], got 0.9"},
+      {[](ControllerSettings* s) { s->gains.swing_kp[1] = -1; },
+       "gains.swing_kp[1] must be in [0, 1000], got -1"},
       // Gains the sim's motor layer would refuse (before: stand_kp 5000 accepted, then 751
       // JointCommands rejected as out of range in the sim, unnoticed).
-      {[](ControllerSettings* s) { s->gains.stand_kp[0] = 5000; }, "gains.stand_kp[0] must be in [0, 1000], got 5000"},
-      {[](ControllerSettings* s) { s->gains.swing_kd[2] = 150; }, "gains.swing_kd[2] must be in [0, 100], got 150"},
-      {[](ControllerSettings* s) { s->gains.damp_kd = 1e9; }, "gains.damp_kd must be in [0, 100], got 1e+09"},
-      {[](ControllerSettings* s) { s->gains.touchdown_force_ramp = 0.5; }, "gains.touchdown_force_ramp must be in [0, 0.1], got 0.5"},
-      {[](ControllerSettings* s) { s->posture.stand_up_duration = 3.0; }, "posture.stand_up_duration must be in (0, 2.5], got 3"},
-      {[](ControllerSettings* s) { s->limits.height_min = 0.4; }, "limits.height_min must be < limits.height_max"},
-      {[](ControllerSettings* s) { s->limits.vx_max = std::nan(""); }, "limits.vx_max must be in (0, 5], got nan"},
-      {[](ControllerSettings* s) { s->limits.vx_max = 50; }, "limits.vx_max must be in (0, 5], got 50"},
+      {[](ControllerSettings* s) { s->gains.stand_kp[0] = 5000; },
+       "gains.stand_kp[0] must be in [0, 1000], got 5000"},
+      {[](ControllerSettings* s) { s->gains.swing_kd[2] = 150; },
+       "gains.swing_kd[2] must be in [0, 100], got 150"},
+      {[](ControllerSettings* s) { s->gains.damp_kd = 1e9; },
+       "gains.damp_kd must be in [0, 100], got 1e+09"},
+      {[](ControllerSettings* s) { s->gains.touchdown_force_ramp = 0.5; },
+       "gains.touchdown_force_ramp must be in [0, 0.1], got 0.5"},
+      {[](ControllerSettings* s) { s->posture.stand_up_duration = 3.0; },
+       "posture.stand_up_duration must be in (0, 2.5], got 3"},
+      {[](ControllerSettings* s) { s->limits.height_min = 0.4; },
+       "limits.height_min must be < limits.height_max"},
+      {[](ControllerSettings* s) { s->limits.vx_max = std::nan(""); },
+       "limits.vx_max must be in (0, 5], got nan"},
+      {[](ControllerSettings* s) { s->limits.vx_max = 50; },
+       "limits.vx_max must be in (0, 5], got 50"},
       // Before: 1e300 accepted (a check that checks nothing).
-      {[](ControllerSettings* s) { s->state_check.max_speed = 1e300; }, "state_check.max_speed must be in (0, 20], got 1e+300"},
-      {[](ControllerSettings* s) { s->state_check.max_joint_speed = 500; }, "state_check.max_joint_speed must be in (0, 100], got 500"},
-      {[](ControllerSettings* s) { s->gait.period[1] = 0.1; }, "gait.period.trot must be in [0.2, 1], got 0.1 (bounds from limits.period_min, limits.period_max)"},
-      {[](ControllerSettings* s) { s->state_check.max_tilt = 0; }, "state_check.max_tilt must be in (0, 3.2], got 0"},
-      {[](ControllerSettings* s) { s->estimation.noise.accel = 0; }, "estimation.noise.accel must be in (0, 100], got 0"},
-      {[](ControllerSettings* s) { s->estimation.contact.force_gain[2] = -1; }, "estimation.contact.force_gain[2] must be in (0, 1000], got -1"},
-      {[](ControllerSettings* s) { s->estimation.contact.force_off = 50; }, "estimation.contact.force_off must be < estimation.contact.force_on_stance"},
-      {[](ControllerSettings* s) { s->estimation.divergence.max_time = std::nan(""); }, "estimation.divergence.max_time must be in (0, 10], got nan"},
-      {[](ControllerSettings* s) { s->estimation.noise.accel_bias_walk = -1; }, "estimation.noise.accel_bias_walk must be in [0, 1], got -1"},
-      {[](ControllerSettings* s) { s->estimation.sensor_delay = 0.1; }, "estimation.sensor_delay must be in [0, 0.05], got 0.1"},
-      {[](ControllerSettings* s) { s->estimation.foot_contact_modulus = -1; }, "estimation.foot_contact_modulus must be in [0, 1e+12], got -1"},
+      {[](ControllerSettings* s) { s->state_check.max_speed = 1e300; },
+       "state_check.max_speed must be in (0, 20], got 1e+300"},
+      {[](ControllerSettings* s) { s->state_check.max_joint_speed = 500; },
+       "state_check.max_joint_speed must be in (0, 100], got 500"},
+      {[](ControllerSettings* s) { s->gait.period[1] = 0.1; },
+       "gait.period.trot must be in [0.2, 1], got 0.1 (bounds from limits.period_min, "
+       "limits.period_max)"},
+      {[](ControllerSettings* s) { s->state_check.max_tilt = 0; },
+       "state_check.max_tilt must be in (0, 3.2], got 0"},
+      {[](ControllerSettings* s) { s->estimation.noise.accel = 0; },
+       "estimation.noise.accel must be in (0, 100], got 0"},
+      {[](ControllerSettings* s) { s->estimation.contact.force_gain[2] = -1; },
+       "estimation.contact.force_gain[2] must be in (0, 1000], got -1"},
+      {[](ControllerSettings* s) { s->estimation.contact.force_off = 50; },
+       "estimation.contact.force_off must be < estimation.contact.force_on_stance"},
+      {[](ControllerSettings* s) { s->estimation.divergence.max_time = std::nan(""); },
+       "estimation.divergence.max_time must be in (0, 10], got nan"},
+      {[](ControllerSettings* s) { s->estimation.noise.accel_bias_walk = -1; },
+       "estimation.noise.accel_bias_walk must be in [0, 1], got -1"},
+      {[](ControllerSettings* s) { s->estimation.sensor_delay = 0.1; },
+       "estimation.sensor_delay must be in [0, 0.05], got 0.1"},
+      {[](ControllerSettings* s) { s->estimation.foot_contact_modulus = -1; },
+       "estimation.foot_contact_modulus must be in [0, 1e+12], got -1"},
   };
   for (const Case& c : cases) {
     ControllerSettings s;
@@ -90,14 +123,16 @@ TEST(ControllerSettings, ValidateForRobotChecksTheMotorTorqueAndJointLimits) {
   EXPECT_TRUE(s.Validate().empty());  // no robot, no bound
   std::vector<std::string> m = s.ValidateForRobot(a1);
   ASSERT_EQ(m.size(), 1u) << Joined(m);
-  EXPECT_TRUE(Contains(m, "gains.torque_limit must be in (0, 33.5], got 1000 (the motor torque limit: "
-                          "the smallest joint effort in"))
+  EXPECT_TRUE(Contains(m,
+                       "gains.torque_limit must be in (0, 33.5], got 1000 (the motor torque limit: "
+                       "the smallest joint effort in"))
       << Joined(m);
   s.gains.torque_limit = 33.5;
   EXPECT_TRUE(s.ValidateForRobot(a1).empty());
   s.posture.sit_joint[2] = -3.0;  // A1 calf: [-2.6965, -0.9163]
   m = s.ValidateForRobot(a1);
-  EXPECT_TRUE(Contains(m, "posture.sit_joint[2] must be in [-2.69653, -0.916298], got -3")) << Joined(m);
+  EXPECT_TRUE(Contains(m, "posture.sit_joint[2] must be in [-2.69653, -0.916298], got -3"))
+      << Joined(m);
   // Validate()'s messages come first.
   s.mpc.mu = -1;
   EXPECT_EQ(s.ValidateForRobot(a1).front(), "mpc.mu must be in (0, 2], got -1");
@@ -105,7 +140,8 @@ TEST(ControllerSettings, ValidateForRobotChecksTheMotorTorqueAndJointLimits) {
 
 TEST(SettingsYaml, ShippedA1FileLoadsAndMatchesDefaults) {
   ControllerSettings s;
-  const auto errors = LoadControllerSettings(std::string(QUADMPC_SOURCE_DIR) + "/deploy/config/a1.yaml", &s);
+  const auto errors =
+      LoadControllerSettings(std::string(QUADMPC_SOURCE_DIR) + "/deploy/config/a1.yaml", &s);
   ASSERT_TRUE(errors.empty()) << Joined(errors);
   const ControllerSettings d;
   EXPECT_EQ(s.mpc.formulation, d.mpc.formulation);
@@ -147,7 +183,8 @@ TEST(SettingsYaml, EstimationSection) {
   ControllerSettings s;
   auto errors = ParseControllerSettings(
       "estimation:\n  source: ground_truth\n  filter: bias_kf\n  noise:\n    accel: 0.7\n"
-      "  contact:\n    force_gain: [0.5, 0.5, 0.6, 0.6]\n", &s);
+      "  contact:\n    force_gain: [0.5, 0.5, 0.6, 0.6]\n",
+      &s);
   ASSERT_TRUE(errors.empty()) << Joined(errors);
   EXPECT_EQ(s.estimation.source, estimation::Source::kGroundTruth);
   EXPECT_EQ(s.estimation.filter, estimation::Filter::kBiasKalman);
@@ -155,19 +192,23 @@ TEST(SettingsYaml, EstimationSection) {
   EXPECT_EQ(s.estimation.contact.force_gain[2], 0.6);
   errors = ParseControllerSettings("estimation:\n  source: truth\n", &s);
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_NE(errors[0].find("<yaml>:2: estimation.source: expected sensors or ground_truth, got 'truth'"),
-            std::string::npos) << errors[0];
+  EXPECT_NE(
+      errors[0].find("<yaml>:2: estimation.source: expected sensors or ground_truth, got 'truth'"),
+      std::string::npos)
+      << errors[0];
   errors = ParseControllerSettings("estimation:\n  filter: inekf\n", &s);
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_NE(errors[0].find("estimation.filter: expected kf or bias_kf, got 'inekf'"),
-            std::string::npos) << errors[0];
+            std::string::npos)
+      << errors[0];
 }
 
 TEST(SettingsYaml, ValuesAreApplied) {
   ControllerSettings s;
   const auto errors = ParseControllerSettings(
       "mpc:\n  mu: 0.6\n  horizon_steps: 16\n  force_weight: [1e-4, 1e-4, 2e-4]\n"
-      "gait:\n  period:\n    bound: 0.3\n  use_contact_sensing: false\n", &s);
+      "gait:\n  period:\n    bound: 0.3\n  use_contact_sensing: false\n",
+      &s);
   ASSERT_TRUE(errors.empty()) << Joined(errors);
   EXPECT_EQ(s.mpc.mu, 0.6);
   EXPECT_EQ(s.mpc.horizon_steps, 16);
@@ -182,7 +223,8 @@ TEST(SettingsYaml, SolverOptionsReachTheMpc) {
   ControllerSettings s;
   auto errors = ParseControllerSettings(
       "mpc:\n  formulation: sparse_stance\n  solver: riccati_ipm\n  eps_abs: 1.0e-5\n"
-      "  eps_rel: 0\n  max_iterations: 7\n  warm_start: false\n  warm_start_shift: false\n", &s);
+      "  eps_rel: 0\n  max_iterations: 7\n  warm_start: false\n  warm_start_shift: false\n",
+      &s);
   ASSERT_TRUE(errors.empty()) << Joined(errors);
   const mpc::MpcSettings& m = s.mpc;
   EXPECT_EQ(m.formulation, mpc::Formulation::kSparseStance);
@@ -195,29 +237,35 @@ TEST(SettingsYaml, SolverOptionsReachTheMpc) {
   errors = ParseControllerSettings("mpc:\n  formulation: dense\n", &s);
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_NE(errors[0].find("<yaml>:2: mpc.formulation: expected condensed, sparse_all_legs or "
-                           "sparse_stance, got 'dense'"), std::string::npos) << errors[0];
+                           "sparse_stance, got 'dense'"),
+            std::string::npos)
+      << errors[0];
 }
 
 TEST(SettingsYaml, ErrorsNameLineAndField) {
   ControllerSettings s;
   const std::string text =
-      "mpc:\n"                       // 1
-      "  mu: lots\n"                 // 2
-      "  horizon: 10\n"              // 3
-      "  state_weight: [1, 2]\n"     // 4
-      "gait:\n"                      // 5
-      "  period:\n"                  // 6
-      "    canter: 0.3\n"            // 7
-      "  step_height: 0.5\n"         // 8
-      "wheels: {}\n";                // 9
+      "mpc:\n"                    // 1
+      "  mu: lots\n"              // 2
+      "  horizon: 10\n"           // 3
+      "  state_weight: [1, 2]\n"  // 4
+      "gait:\n"                   // 5
+      "  period:\n"               // 6
+      "    canter: 0.3\n"         // 7
+      "  step_height: 0.5\n"      // 8
+      "wheels: {}\n";             // 9
   const auto errors = ParseControllerSettings(text, &s, "x.yaml");
-  EXPECT_TRUE(Contains(errors, "x.yaml:2: mpc.mu: expected a number, got 'lots'")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:2: mpc.mu: expected a number, got 'lots'"))
+      << Joined(errors);
   EXPECT_TRUE(Contains(errors, "x.yaml:3: unknown key 'mpc.horizon'")) << Joined(errors);
-  EXPECT_TRUE(Contains(errors, "x.yaml:4: mpc.state_weight: expected a sequence of 12 numbers, got 2 elements")) << Joined(errors);
+  EXPECT_TRUE(Contains(
+      errors, "x.yaml:4: mpc.state_weight: expected a sequence of 12 numbers, got 2 elements"))
+      << Joined(errors);
   EXPECT_TRUE(Contains(errors, "x.yaml:7: unknown key 'gait.period.canter'")) << Joined(errors);
   EXPECT_TRUE(Contains(errors, "x.yaml:9: unknown section 'wheels'")) << Joined(errors);
   // A well-formed but out-of-range value is reported by validation, at its line.
-  EXPECT_TRUE(Contains(errors, "x.yaml:8: gait.step_height must be in [0.02, 0.15], got 0.5")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:8: gait.step_height must be in [0.02, 0.15], got 0.5"))
+      << Joined(errors);
   EXPECT_EQ(errors.size(), 6u) << Joined(errors);
   // Nothing applied on error.
   EXPECT_EQ(s.mpc.mu, ControllerSettings{}.mpc.mu);
@@ -230,21 +278,27 @@ TEST(SettingsYaml, RangeErrorsNameTheLineOfTheKey) {
       model::RobotDescription::FromUrdfFile(QUADMPC_SOURCE_DIR "/models/a1.urdf");
   ControllerSettings s;
   const std::string text =
-      "gains:\n"                           // 1
-      "  stand_kp: [80, 5000, 80]\n"       // 2
-      "  torque_limit: 1000\n"             // 3
-      "limits:\n"                          // 4
-      "  period_max: 0.3\n"                // 5  trot's default 0.36 now beyond it
-      "  height_min: 0.5\n"                // 6  above height_max
-      "state_check:\n"                     // 7
-      "  max_speed: 1.0e300\n";            // 8
+      "gains:\n"                      // 1
+      "  stand_kp: [80, 5000, 80]\n"  // 2
+      "  torque_limit: 1000\n"        // 3
+      "limits:\n"                     // 4
+      "  period_max: 0.3\n"           // 5  trot's default 0.36 now beyond it
+      "  height_min: 0.5\n"           // 6  above height_max
+      "state_check:\n"                // 7
+      "  max_speed: 1.0e300\n";       // 8
   const auto errors = ParseControllerSettings(text, &s, "x.yaml", &a1);
-  EXPECT_TRUE(Contains(errors, "x.yaml:2: gains.stand_kp[1] must be in [0, 1000], got 5000")) << Joined(errors);
-  EXPECT_TRUE(Contains(errors, "x.yaml:3: gains.torque_limit must be in (0, 33.5], got 1000")) << Joined(errors);
-  EXPECT_TRUE(Contains(errors, "x.yaml:5: gait.period.trot must be in [0.2, 0.3], got 0.36 (bounds from "
-                               "limits.period_min, limits.period_max)")) << Joined(errors);
-  EXPECT_TRUE(Contains(errors, "x.yaml:6: limits.height_min must be < limits.height_max")) << Joined(errors);
-  EXPECT_TRUE(Contains(errors, "x.yaml:8: state_check.max_speed must be in (0, 20], got 1e+300")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:2: gains.stand_kp[1] must be in [0, 1000], got 5000"))
+      << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:3: gains.torque_limit must be in (0, 33.5], got 1000"))
+      << Joined(errors);
+  EXPECT_TRUE(Contains(errors,
+                       "x.yaml:5: gait.period.trot must be in [0.2, 0.3], got 0.36 (bounds from "
+                       "limits.period_min, limits.period_max)"))
+      << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:6: limits.height_min must be < limits.height_max"))
+      << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "x.yaml:8: state_check.max_speed must be in (0, 20], got 1e+300"))
+      << Joined(errors);
   for (const std::string& e : errors) EXPECT_EQ(e.rfind("x.yaml:", 0), 0u) << e;
   for (const std::string& e : errors) EXPECT_NE(e.substr(0, 8), "x.yaml: ") << e;
   // Without the robot the torque limit has no bound.
@@ -255,18 +309,21 @@ TEST(SettingsYaml, RangeErrorsNameTheLineOfTheKey) {
 TEST(SettingsYaml, DuplicateKeysAreRefused) {
   ControllerSettings s;
   const std::string text =
-      "gains:\n"                 // 1
-      "  damp_kd: 2\n"           // 2
-      "  damp_kd: 3\n"           // 3
-      "gait:\n"                  // 4
-      "  period:\n"              // 5
-      "    trot: 0.3\n"          // 6
-      "    trot: 0.4\n"          // 7
-      "gains: {}\n";             // 8
+      "gains:\n"         // 1
+      "  damp_kd: 2\n"   // 2
+      "  damp_kd: 3\n"   // 3
+      "gait:\n"          // 4
+      "  period:\n"      // 5
+      "    trot: 0.3\n"  // 6
+      "    trot: 0.4\n"  // 7
+      "gains: {}\n";     // 8
   const auto errors = ParseControllerSettings(text, &s, "d.yaml");
-  EXPECT_TRUE(Contains(errors, "d.yaml:3: duplicate key 'gains.damp_kd' (first at line 2)")) << Joined(errors);
-  EXPECT_TRUE(Contains(errors, "d.yaml:7: duplicate key 'gait.period.trot' (first at line 6)")) << Joined(errors);
-  EXPECT_TRUE(Contains(errors, "d.yaml:8: duplicate key 'gains' (first at line 1)")) << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "d.yaml:3: duplicate key 'gains.damp_kd' (first at line 2)"))
+      << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "d.yaml:7: duplicate key 'gait.period.trot' (first at line 6)"))
+      << Joined(errors);
+  EXPECT_TRUE(Contains(errors, "d.yaml:8: duplicate key 'gains' (first at line 1)"))
+      << Joined(errors);
   EXPECT_EQ(errors.size(), 3u) << Joined(errors);
   EXPECT_EQ(s.gains.damp_kd, ControllerSettings{}.gains.damp_kd);
 }

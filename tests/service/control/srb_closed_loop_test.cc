@@ -27,8 +27,8 @@ struct RunStats {
 
 // Runs `seconds` of `cmd`; statistics over the last `window` seconds (velocities in the
 // heading frame).
-RunStats Drive(LocomotionController* c, SrbPlant* plant, const LocomotionCommand& cmd, double seconds,
-             double window) {
+RunStats Drive(LocomotionController* c, SrbPlant* plant, const LocomotionCommand& cmd,
+               double seconds, double window) {
   RunStats st;
   const int n = static_cast<int>(std::lround(seconds / kTick));
   const int from = n - static_cast<int>(std::lround(window / kTick));
@@ -113,8 +113,9 @@ TEST_F(SrbClosedLoop, TurnsAndSidesteps) {
 // under the body are stable: bound, pace, pronk and gallop need the predictive MPC, and
 // a walk entered from trot footholds puts the COM on the edge of its support triangles.
 TEST_F(SrbClosedLoop, GaitSequenceWithoutFalling) {
-  const gait::GaitType sequence[] = {gait::GaitType::kTrot, gait::GaitType::kStand, gait::GaitType::kTrot,
-                                     gait::GaitType::kStand, gait::GaitType::kWalk, gait::GaitType::kStand};
+  const gait::GaitType sequence[] = {gait::GaitType::kTrot, gait::GaitType::kStand,
+                                     gait::GaitType::kTrot, gait::GaitType::kStand,
+                                     gait::GaitType::kWalk, gait::GaitType::kStand};
   for (gait::GaitType g : sequence) {
     LocomotionCommand cmd = Trot(g == gait::GaitType::kStand ? 0.0 : 0.3);
     cmd.gait = g;

@@ -20,8 +20,8 @@ RobotStateSample Sample(std::uint64_t k) {
   s.seq = k;
   s.time = 0.002 * static_cast<double>(k);
   s.p_WB = Eigen::Vector3d(0.1, 0.0, 0.28);
-  s.q = testing::KinematicPlant(LocomotionController(A1(), ControllerSettings{}, nullptr)
-                                    .StandingPose(0.28))
+  s.q = testing::KinematicPlant(
+            LocomotionController(A1(), ControllerSettings{}, nullptr).StandingPose(0.28))
             .state()
             .q;
   s.foot_force = {30.0, 30.0, 30.0, 30.0};
@@ -88,11 +88,15 @@ TEST(StateGate, EveryFieldIsCheckedWithItsReason) {
     Rejection expected;
   };
   const Case cases[] = {
-      {"NaN gyro", [](RobotStateSample* s) { s->imu_gyro.x() = std::nan(""); }, Rejection::kNonFinite},
-      {"NaN body rate", [](RobotStateSample* s) { s->w_WB_B.y() = std::nan(""); }, Rejection::kNonFinite},
+      {"NaN gyro", [](RobotStateSample* s) { s->imu_gyro.x() = std::nan(""); },
+       Rejection::kNonFinite},
+      {"NaN body rate", [](RobotStateSample* s) { s->w_WB_B.y() = std::nan(""); },
+       Rejection::kNonFinite},
       {"NaN torque", [](RobotStateSample* s) { s->tau[7] = std::nan(""); }, Rejection::kNonFinite},
-      {"NaN foot force", [](RobotStateSample* s) { s->foot_force[2] = std::nan(""); }, Rejection::kNonFinite},
-      {"NaN accel", [](RobotStateSample* s) { s->imu_accel.z() = std::nan(""); }, Rejection::kNonFinite},
+      {"NaN foot force", [](RobotStateSample* s) { s->foot_force[2] = std::nan(""); },
+       Rejection::kNonFinite},
+      {"NaN accel", [](RobotStateSample* s) { s->imu_accel.z() = std::nan(""); },
+       Rejection::kNonFinite},
       {"NaN stamp", [](RobotStateSample* s) { s->time = std::nan(""); }, Rejection::kNonFinite},
       {"NaN joint", [](RobotStateSample* s) { s->q[1] = std::nan(""); }, Rejection::kNonFinite},
       {"z 100 m", [](RobotStateSample* s) { s->p_WB.z() = 100.0; }, Rejection::kPosition},

@@ -24,9 +24,9 @@ using gait::GaitType;
 using gait::LegMode;
 
 constexpr double kTick = 0.002;
-constexpr double kLoad = 60.0;      ///< N, a stance foot's share in a trot.
-constexpr double kRiseTime = 0.004; ///< s, 0 → kLoad after touching the ground.
-constexpr double kOffset = 12.0;    ///< counts of an unloaded sensor.
+constexpr double kLoad = 60.0;       ///< N, a stance foot's share in a trot.
+constexpr double kRiseTime = 0.004;  ///< s, 0 → kLoad after touching the ground.
+constexpr double kOffset = 12.0;     ///< counts of an unloaded sensor.
 
 /// A foot force sensor on one leg: touches the ground at `touchdown` (s) after each of its
 /// liftoffs (relative to the planned touchdown), raw = offset + load ramp, read one tick

@@ -38,7 +38,8 @@ TEST(ContactEstimator, HysteresisAndCalibration) {
   EXPECT_TRUE(c.contact()[2]);
   c.Update({106, 106, 106, 106}, kUpright, Expect(true), 0.002);  // 3 N
   EXPECT_FALSE(c.contact()[2]);
-  c.Update({114, 114, 114, 114}, kUpright, Expect(true), 0.002);  // 7 N: below force_on_stance (8 N)
+  c.Update({114, 114, 114, 114}, kUpright, Expect(true),
+           0.002);  // 7 N: below force_on_stance (8 N)
   EXPECT_FALSE(c.contact()[2]);
 }
 

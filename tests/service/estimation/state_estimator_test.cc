@@ -85,9 +85,8 @@ TEST(StateEstimator, TurningInPlaceKeepsPositionAndZeroVelocity) {
   StateEstimator est(A1(), Synthetic());
   std::uint64_t seq = 0;
   double worst_v = 0.0;
-  RunSamples(&robot, &est, 500, &seq, [&](int) {
-    worst_v = std::max(worst_v, est.estimate().v_WB_W.norm());
-  });
+  RunSamples(&robot, &est, 500, &seq,
+             [&](int) { worst_v = std::max(worst_v, est.estimate().v_WB_W.norm()); });
   EXPECT_LT(worst_v, 1e-3) << "the trunk turns about its origin: no translation";
   EXPECT_LT((est.estimate().p_WB - start.p).norm(), 1e-3);
   EXPECT_GT(est.estimate().w_WB_W.z(), 0.49);
@@ -100,9 +99,8 @@ TEST(StateEstimator, ASlippingFootIsLeftOut) {
   RunSamples(&robot, &est, 200, &seq, [](int) {});
   robot.foot_velocity(2) = Eigen::Vector3d(1.0, 0.0, 0.0);  // RR slides at 1 m/s
   double worst_v = 0.0;
-  RunSamples(&robot, &est, 100, &seq, [&](int) {
-    worst_v = std::max(worst_v, est.estimate().v_WB_W.norm());
-  });
+  RunSamples(&robot, &est, 100, &seq,
+             [&](int) { worst_v = std::max(worst_v, est.estimate().v_WB_W.norm()); });
   EXPECT_LT(worst_v, 0.01) << "the slide did not pull the trunk's velocity";
   EXPECT_GE(est.filter().slips(), 99);
   EXPECT_EQ(est.report().health, Health::kOk) << "three feet still agree";
@@ -201,7 +199,8 @@ TEST(StateEstimator, BiasKalmanFilterEstimatesTheAccelerometerBias) {
   StateEstimator bias_kf(A1(), settings);
   const double kf_error = TrotWithAccelBias(&kf, bias, 2500);
   const double bias_kf_error = TrotWithAccelBias(&bias_kf, bias, 2500);
-  EXPECT_LT((bias_kf.filter().accel_bias() - bias).norm(), 0.03) << bias_kf.filter().accel_bias().transpose();
+  EXPECT_LT((bias_kf.filter().accel_bias() - bias).norm(), 0.03)
+      << bias_kf.filter().accel_bias().transpose();
   EXPECT_EQ(kf.filter().accel_bias(), Eigen::Vector3d::Zero());
   EXPECT_LT(bias_kf_error, 0.5 * kf_error) << kf_error;
   EXPECT_EQ(bias_kf.report().health, Health::kOk);

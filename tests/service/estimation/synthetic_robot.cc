@@ -48,7 +48,8 @@ void SyntheticRobot::Advance(double dt) {
       // Rolls: the centre moves by (calf's turn) × (0, 0, r).
       const Eigen::AngleAxisd turn(CalfRotation(leg, trunk_.p, trunk_.q) *
                                    CalfRotation(leg, before.p, before.q).transpose());
-      foot_[leg] += (turn.angle() * turn.axis()).cross(Eigen::Vector3d(0, 0, A1().leg(leg).foot_radius));
+      foot_[leg] +=
+          (turn.angle() * turn.axis()).cross(Eigen::Vector3d(0, 0, A1().leg(leg).foot_radius));
     }
     foot_[leg] += dt * foot_v_[leg];
   }

@@ -45,7 +45,8 @@ class SyntheticRobot {
   model::LegJointVector JointAngles(int leg, const Eigen::Vector3d& p,
                                     const Eigen::Quaterniond& q) const;
   /// The calf's orientation in world.
-  Eigen::Matrix3d CalfRotation(int leg, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) const;
+  Eigen::Matrix3d CalfRotation(int leg, const Eigen::Vector3d& p,
+                               const Eigen::Quaterniond& q) const;
 
   TrunkState trunk_;
   std::array<Eigen::Vector3d, 4> foot_{};

@@ -87,7 +87,8 @@ TEST(FootholdPlanner, PredictedFootholdsFollowTheSchedule) {
   for (int k = 0; k < 50; ++k) {
     t += 0.002;
     std::array<bool, kNumLegs> c;
-    for (int i = 0; i < kNumLegs; ++i) c[i] = !s.leg(i).in_air() || t + 1e-7 >= s.leg(i).touchdown_time;
+    for (int i = 0; i < kNumLegs; ++i)
+      c[i] = !s.leg(i).in_air() || t + 1e-7 >= s.leg(i).touchdown_time;
     s.Update(t, c);
   }
   HorizonSchedule h;

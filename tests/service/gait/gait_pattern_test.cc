@@ -21,7 +21,8 @@ double SampledTouchdown(const GaitPattern& p, int leg) {
   for (int k = 0; k < n; ++k) {
     const double cur = (k + 0.5) / n;
     const double prev = cur - 1.0 / n < 0 ? cur - 1.0 / n + 1.0 : cur - 1.0 / n;
-    if (NominalStance(p, leg, cur) && !NominalStance(p, leg, prev)) return static_cast<double>(k) / n;
+    if (NominalStance(p, leg, cur) && !NominalStance(p, leg, prev))
+      return static_cast<double>(k) / n;
   }
   return -1.0;
 }
@@ -39,10 +40,12 @@ TEST(GaitPattern, NamesRoundTrip) {
 }
 
 TEST(GaitPattern, DutyFactorsBySampling) {
-  const struct { GaitType type; double duty; } cases[] = {
-      {GaitType::kStand, 1.0}, {GaitType::kTrot, 0.5},  {GaitType::kWalk, 0.75},
-      {GaitType::kPace, 0.5},  {GaitType::kBound, 0.5}, {GaitType::kPronk, 0.5},
-      {GaitType::kGallop, 0.4}};
+  const struct {
+    GaitType type;
+    double duty;
+  } cases[] = {{GaitType::kStand, 1.0}, {GaitType::kTrot, 0.5},  {GaitType::kWalk, 0.75},
+               {GaitType::kPace, 0.5},  {GaitType::kBound, 0.5}, {GaitType::kPronk, 0.5},
+               {GaitType::kGallop, 0.4}};
   for (const auto& c : cases) {
     const GaitPattern p = MakeGaitPattern(c.type, 0.4);
     for (int leg = 0; leg < kNumLegs; ++leg) {

@@ -69,8 +69,8 @@ TEST(GaitScheduler, StandToTrotStartsAtOnceAndHasDutyHalf) {
 // The predicted contact table equals the schedule the legs then actually follow,
 // through a pending gait change.
 TEST(GaitScheduler, PredictionMatchesExecution) {
-  for (GaitType next : {GaitType::kPace, GaitType::kBound, GaitType::kWalk, GaitType::kGallop,
-                        GaitType::kStand}) {
+  for (GaitType next :
+       {GaitType::kPace, GaitType::kBound, GaitType::kWalk, GaitType::kGallop, GaitType::kStand}) {
     GaitScheduler s(GaitSchedulerSettings{}, 40);
     double t = 0.0;
     s.Reset(t, MakeGaitPattern(GaitType::kTrot, 0.36));
@@ -121,8 +121,8 @@ TEST(GaitScheduler, TouchdownsAndStanceIndex) {
 // A change of gait at any moment never makes a leg swing much shorter than nominal nor
 // lift off after a very short stance; swings keep their own timing.
 TEST(GaitScheduler, GaitChangesAreBlended) {
-  const GaitType order[] = {GaitType::kTrot, GaitType::kPace, GaitType::kBound, GaitType::kGallop,
-                            GaitType::kWalk, GaitType::kPronk, GaitType::kTrot, GaitType::kStand};
+  const GaitType order[] = {GaitType::kTrot, GaitType::kPace,  GaitType::kBound, GaitType::kGallop,
+                            GaitType::kWalk, GaitType::kPronk, GaitType::kTrot,  GaitType::kStand};
   GaitSchedulerSettings settings;
   GaitScheduler s(settings, 10);
   double t = 0.0;
@@ -143,7 +143,8 @@ TEST(GaitScheduler, GaitChangesAreBlended) {
           ++swings;
           const double stance = t - stance_start[i];
           min_stance_ratio = std::min(min_stance_ratio, stance / s.pattern().stance_duration());
-          min_swing_ratio = std::min(min_swing_ratio, leg.swing_duration() / s.pattern().swing_duration());
+          min_swing_ratio =
+              std::min(min_swing_ratio, leg.swing_duration() / s.pattern().swing_duration());
         }
         if (leg.touched_down) stance_start[i] = leg.stance_start_time;
       }

@@ -27,10 +27,10 @@ TEST(CompositeInertia, MatchesIndependentPerLinkSummation) {
     const char* body;
   };
   std::mt19937 rng(4);
-  for (const Robot& robot : {Robot{"models/a1.urdf", "trunk"},
-                             Robot{"tests/data/model/a1_upstream_style.urdf", "trunk"},
-                             Robot{"tests/data/model/a1_offset_root.urdf", "trunk"},
-                             Robot{"tests/data/model/testdog.urdf", "base"}}) {
+  for (const Robot& robot :
+       {Robot{"models/a1.urdf", "trunk"}, Robot{"tests/data/model/a1_upstream_style.urdf", "trunk"},
+        Robot{"tests/data/model/a1_offset_root.urdf", "trunk"},
+        Robot{"tests/data/model/testdog.urdf", "base"}}) {
     const RobotDescription d = RobotDescription::FromUrdfFile(SourcePath(robot.file));
     const UrdfReference ref(SourcePath(robot.file), robot.body);
     for (int sample = 0; sample < 50; ++sample) {
@@ -49,7 +49,8 @@ TEST(CompositeInertia, MatchesIndependentPerLinkSummation) {
       EXPECT_NEAR(c.mass, d.total_mass(), 1e-12);
       EXPECT_LT((c.p_BCom - com).norm(), 1e-12) << robot.file;
       EXPECT_LT((c.I_Com_B - I).cwiseAbs().maxCoeff(), 1e-12) << robot.file << "\n"
-                                                              << c.I_Com_B << "\n" << I;
+                                                              << c.I_Com_B << "\n"
+                                                              << I;
     }
   }
 }
@@ -72,7 +73,8 @@ TEST(CompositeInertia, A1StandingNearReferenceValues) {
   EXPECT_NEAR(c.p_BCom.z(), -0.020, 0.002);
   // Symmetric and a valid inertia: positive eigenvalues obeying the triangle inequality.
   EXPECT_LT((c.I_Com_B - c.I_Com_B.transpose()).norm(), 1e-15);
-  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c.I_Com_B).eigenvalues();
+  const Eigen::Vector3d ev =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c.I_Com_B).eigenvalues();
   EXPECT_GT(ev.minCoeff(), 0.0);
   EXPECT_GE(ev(0) + ev(1), ev(2));
   // The trunk alone is far too small for the single-rigid-body model (the known pitfall).

@@ -134,7 +134,8 @@ TEST(LegKinematics, GravityTorqueIsTheGradientOfThePotentialEnergy) {
           qp(3 * leg + role) += h;
           qm(3 * leg + role) -= h;
           const double fd = (potential(qp) - potential(qm)) / (2 * h);
-          EXPECT_NEAR(tau(role), fd, 1e-6) << robot.file << " " << kLegNames[leg] << " role " << role;
+          EXPECT_NEAR(tau(role), fd, 1e-6)
+              << robot.file << " " << kLegNames[leg] << " role " << role;
         }
       }
     }
@@ -289,8 +290,8 @@ TEST(LegKinematics, JointLimitStatusWhenOnlyOutOfLimitSolutionsExist) {
 TEST(LegKinematics, NonFiniteInputIsAStatusNotNaN) {
   const RobotDescription d = RobotDescription::FromUrdfFile(SourcePath("models/a1.urdf"));
   LegJointVector q_out;
-  EXPECT_EQ(InverseKinematics(d, kFR, Eigen::Vector3d(NAN, 0, -0.3),
-                              LegJointVector(0, 0.8, -1.6), &q_out),
+  EXPECT_EQ(InverseKinematics(d, kFR, Eigen::Vector3d(NAN, 0, -0.3), LegJointVector(0, 0.8, -1.6),
+                              &q_out),
             IkStatus::kNonFiniteInput);
   EXPECT_TRUE(q_out.allFinite());
   EXPECT_TRUE(q_out.isApprox(LegJointVector(0, 0.8, -1.6)));
@@ -316,9 +317,8 @@ TEST(LegKinematics, HotCallsDoNotAllocate) {
     sink += FootPositionInBody(d, leg, q);
     sink += FootJacobianInBody(d, leg, q).col(1);
     sink += EvaluateLegChain(d, leg, q).p_BF;
-    const IkStatus status = InverseKinematics(d, leg, sink * 0.0 + d.leg(leg).p_BH +
-                                                          Eigen::Vector3d(0, 0, -0.3),
-                                              q, &q_out);
+    const IkStatus status = InverseKinematics(
+        d, leg, sink * 0.0 + d.leg(leg).p_BH + Eigen::Vector3d(0, 0, -0.3), q, &q_out);
     EXPECT_NE(status, IkStatus::kNonFiniteInput);
   }
   // The repair path (out of reach, joint limit) and the all-feet call.

@@ -123,8 +123,8 @@ TEST(UrdfLoader, UpstreamStyleVariantLoadsLikeTheProjectModel) {
       RobotDescription::FromUrdfFile(SourcePath("tests/data/model/a1_upstream_style.urdf"));
   const RobotDescription& a = A1();
   EXPECT_EQ(u.trunk_link(), "trunk");
-  EXPECT_NEAR(u.total_mass(), 13.741, 1e-9);               // + 0.001 kg IMU
-  EXPECT_NEAR(u.trunk_inertia().mass, 6.001, 1e-12);       // IMU lumped into the trunk
+  EXPECT_NEAR(u.total_mass(), 13.741, 1e-9);          // + 0.001 kg IMU
+  EXPECT_NEAR(u.trunk_inertia().mass, 6.001, 1e-12);  // IMU lumped into the trunk
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const LegDescription& lu = u.leg(leg);
     const LegDescription& la = a.leg(leg);
@@ -168,14 +168,15 @@ TEST(UrdfLoader, SecondQuadrupedLoadsWithItsOwnNumbers) {
   EXPECT_NEAR(d.trunk_inertia().mass, 9.0, 1e-12);
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const LegDescription& l = d.leg(leg);
-    EXPECT_TRUE(l.p_BH.isApprox(Eigen::Vector3d(FrontSign(leg) * 0.2, LeftSign(leg) * 0.06, -0.01)));
+    EXPECT_TRUE(
+        l.p_BH.isApprox(Eigen::Vector3d(FrontSign(leg) * 0.2, LeftSign(leg) * 0.06, -0.01)));
     EXPECT_NEAR(l.hip_offset(), LeftSign(leg) * 0.09, 1e-12);
     EXPECT_NEAR(l.thigh_length(), 0.25, 1e-12);
     EXPECT_NEAR(l.calf_length(), std::hypot(0.005, 0.26), 1e-12);
     EXPECT_TRUE(l.p_CF.isApprox(Eigen::Vector3d(0.005, 0.0, -0.26)));
     EXPECT_NEAR(l.foot_radius, 0.025, 1e-12);
     EXPECT_EQ(l.foot_link, std::string(kLegNames[leg]) + "_toe");  // via <LEG>_foot_fixed
-    EXPECT_EQ(l.axis_sign(kCalf), -1.0);                              // calf axis -y
+    EXPECT_EQ(l.axis_sign(kCalf), -1.0);                           // calf axis -y
     EXPECT_NEAR(l.joints[kCalf].limits.lower, 0.8, 1e-12);
     EXPECT_NEAR(l.joints[kCalf].limits.upper, 2.8, 1e-12);
     EXPECT_NEAR(l.joints[kHip].limits.lower, -0.9, 1e-12);
@@ -218,11 +219,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bad_no_limit.urdf", "FL_thigh_joint"},
         BadCase{"bad_zero_effort.urdf", "joint 'FR_hip_joint' has limit effort 0 (must be > 0)"},
         BadCase{"bad_massless_trunk.urdf", "trunk body 'trunk' has no mass"},
-        BadCase{"bad_thigh_axis.urdf", "joint 'FR_thigh_joint': the analytic leg kinematics need axis +-y"},
+        BadCase{"bad_thigh_axis.urdf",
+                "joint 'FR_thigh_joint': the analytic leg kinematics need axis +-y"},
         BadCase{"bad_calf_parent.urdf",
                 "joint 'RR_calf_joint' must be attached to body 'RR_thigh'"},
         BadCase{"bad_foot_no_sphere.urdf", "foot link 'FL_foot' has no <collision> sphere"},
-        BadCase{"bad_fixed_hip.urdf", "joint 'FR_hip_joint' must be revolute or continuous, is fixed"}),
+        BadCase{"bad_fixed_hip.urdf",
+                "joint 'FR_hip_joint' must be revolute or continuous, is fixed"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       std::string name = info.param.file;
       name = name.substr(0, name.find('.'));
@@ -258,19 +261,23 @@ INSTANTIATE_TEST_SUITE_P(
                 "element for Link [trunk]"},
         BadCase{"trunk_ixx_inf.urdf", "inertia element ixx is not a valid double"},
         BadCase{"trunk_mass_nan.urdf", "Inertial: mass [nan] is not a float"},
-        BadCase{"trunk_ixx_negative.urdf",
-                "link 'trunk' has inertia (ixx -5, iyy 0.0377999, izz 0.0456542, ixy -3.66e-05, "
-                "ixz -6.11e-05, iyz -2.75e-05) that is not positive definite (principal moments -5,"},
+        BadCase{
+            "trunk_ixx_negative.urdf",
+            "link 'trunk' has inertia (ixx -5, iyy 0.0377999, izz 0.0456542, ixy -3.66e-05, "
+            "ixz -6.11e-05, iyz -2.75e-05) that is not positive definite (principal moments -5,"},
         BadCase{"trunk_products.urdf",
                 "link 'trunk' has inertia (ixx 0.0158533, iyy 0.0377999, izz 0.0456542, ixy 0.03, "
                 "ixz 0, iyz 0) that is not positive definite"},
         BadCase{"trunk_triangle.urdf",
                 "that violates the triangle inequality (principal moments 0.0158533, 0.0177999, "
                 "0.0456542: 0.0456542 > 0.0158533 + 0.0177999"},
-        BadCase{"calf_mass_negative.urdf", "link 'FR_calf' has mass -0.166 (must be finite and >= 0)"},
-        BadCase{"hip_mass_zero_inertia.urdf", "link 'FR_hip' has mass 0 but inertia (ixx 0.000469246"},
-        BadCase{"hip_massless.urdf",
-                "leg body 'FR_hip' of joint 'FR_hip_joint' has no mass (no <inertial> with mass > 0"}),
+        BadCase{"calf_mass_negative.urdf",
+                "link 'FR_calf' has mass -0.166 (must be finite and >= 0)"},
+        BadCase{"hip_mass_zero_inertia.urdf",
+                "link 'FR_hip' has mass 0 but inertia (ixx 0.000469246"},
+        BadCase{
+            "hip_massless.urdf",
+            "leg body 'FR_hip' of joint 'FR_hip_joint' has no mass (no <inertial> with mass > 0"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       std::string name = info.param.file;
       name = name.substr(0, name.find('.'));
@@ -322,8 +329,8 @@ TEST(UrdfLoader, OtherMovingJointsAreLockedAndLumped) {
   EXPECT_EQ(d.locked_joints()[0], "lidar_joint");
   EXPECT_NEAR(d.trunk_inertia().mass, 6.5, 1e-12);
   EXPECT_NEAR(d.total_mass(), 14.24, 1e-9);
-  const Eigen::Vector3d com = (6.0 * Eigen::Vector3d(0, 0.0041, -0.0005) +
-                               0.5 * Eigen::Vector3d(0.1, 0, 0.1)) / 6.5;
+  const Eigen::Vector3d com =
+      (6.0 * Eigen::Vector3d(0, 0.0041, -0.0005) + 0.5 * Eigen::Vector3d(0.1, 0, 0.1)) / 6.5;
   EXPECT_TRUE(d.trunk_inertia().p_LCom.isApprox(com, 1e-12));
 }
 

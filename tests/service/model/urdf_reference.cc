@@ -99,7 +99,7 @@ void UrdfReference::CompositeInertia(const JointVector& q, Eigen::Vector3d* com_
     const Eigen::Vector3d d = X.p - *com_B;
     Eigen::Matrix3d shift;  // parallel axis, element by element
     shift << d.y() * d.y() + d.z() * d.z(), -d.x() * d.y(), -d.x() * d.z(),  //
-        -d.x() * d.y(), d.x() * d.x() + d.z() * d.z(), -d.y() * d.z(),      //
+        -d.x() * d.y(), d.x() * d.x() + d.z() * d.z(), -d.y() * d.z(),       //
         -d.x() * d.z(), -d.y() * d.z(), d.x() * d.x() + d.y() * d.y();
     *I_com_B += X.R * I * X.R.transpose() + in.mass * shift;
   }

@@ -42,9 +42,7 @@ std::vector<Pair> AvailablePairs() {
   return pairs;
 }
 
-std::string Name(const Pair& p) {
-  return std::string(ToString(p.formulation)) + "/" + p.solver;
-}
+std::string Name(const Pair& p) { return std::string(ToString(p.formulation)) + "/" + p.solver; }
 
 MpcSettings Settings(const Pair& pair, int N, double eps) {
   MpcSettings s;
@@ -69,7 +67,8 @@ TEST(ConvexMpcTest, AllFormulationsAndSolversGiveTheSameOptimum) {
         ConvexMpc mpc;
         mpc.Setup(Settings(pair, 12));
         const MpcStatus status = mpc.Solve(p);
-        const std::string what = Name(pair) + " " + testing::GaitName(gait) + " seed " + std::to_string(seed);
+        const std::string what =
+            Name(pair) + " " + testing::GaitName(gait) + " seed " + std::to_string(seed);
         ASSERT_TRUE(IsSolved(status)) << what << ": " << ToString(status) << " / "
                                       << qp::ToString(mpc.solution().info.qp_status);
         EXPECT_NEAR(mpc.solution().info.cost, r.info.cost, 1e-6 * r.info.cost) << what;
@@ -77,7 +76,9 @@ TEST(ConvexMpcTest, AllFormulationsAndSolversGiveTheSameOptimum) {
         // ~4e-4 N here (pronk); the cost still agrees to 1e-6.
         const double force_tol = std::string(pair.solver) == "riccati_ipm" ? 1e-3 : 1e-5;
         EXPECT_LT((mpc.solution().forces - r.forces).cwiseAbs().maxCoeff(), force_tol)
-            << what << "\n" << mpc.solution().forces << "\nvs\n" << r.forces;
+            << what << "\n"
+            << mpc.solution().forces << "\nvs\n"
+            << r.forces;
       }
     }
   }
@@ -113,7 +114,10 @@ TEST(ConvexMpcTest, AtRestFourLegsCarryTheWeightSymmetrically) {
     // The predicted pose stays put (velocities sag at the horizon's end, where the last
     // forces reach only v_N).
     EXPECT_LT((mpc.solution().predicted_states.rowwise() - p.x0.transpose())
-                  .leftCols(6).cwiseAbs().maxCoeff(), 5e-3);
+                  .leftCols(6)
+                  .cwiseAbs()
+                  .maxCoeff(),
+              5e-3);
   }
 }
 
@@ -141,8 +145,8 @@ TEST(ConvexMpcTest, ConstraintsHoldOverTheWholePlan) {
           EXPECT_LE(std::abs(f.y()), p.mu * f.z() + tol) << Name(pair);
           EXPECT_GE(f.z(), p.f_min - tol) << Name(pair);
           EXPECT_LE(f.z(), p.f_max + tol) << Name(pair);
-          some_bound_active |= std::abs(f.z() - p.f_max) < 1e-4 ||
-                               std::abs(std::abs(f.x()) - p.mu * f.z()) < 1e-4;
+          some_bound_active |=
+              std::abs(f.z() - p.f_max) < 1e-4 || std::abs(std::abs(f.x()) - p.mu * f.z()) < 1e-4;
         }
       }
       EXPECT_TRUE(some_bound_active) << Name(pair) << " " << testing::GaitName(gait);
@@ -168,7 +172,9 @@ TEST(ConvexMpcTest, UnconstrainedCondensedMatchesClosedForm) {
   int k = 0;
   for (int leg = 0; leg < 4; ++leg) {
     if (!p.contact(0, leg)) continue;
-    EXPECT_LT((mpc.solution().forces.row(leg).transpose() - z.segment<3>(3 * k)).cwiseAbs().maxCoeff(), 1e-7);
+    EXPECT_LT(
+        (mpc.solution().forces.row(leg).transpose() - z.segment<3>(3 * k)).cwiseAbs().maxCoeff(),
+        1e-7);
     ++k;
   }
 }
@@ -189,7 +195,7 @@ TEST(ConvexMpcTest, BadProblemsGetStatusesAndZeroForces) {
   EXPECT_EQ(mpc.Solve(p), MpcStatus::kInvalidProblem);
   p = testing::MakeProblem(Gait::kTrot, 12, 1);  // longer than the set-up horizon
   EXPECT_EQ(mpc.Solve(p), MpcStatus::kInvalidProblem);
-  p = testing::MakeProblem(Gait::kTrot, 8, 1);   // shorter is fine
+  p = testing::MakeProblem(Gait::kTrot, 8, 1);  // shorter is fine
   EXPECT_EQ(mpc.Solve(p), MpcStatus::kSolved);
   EXPECT_EQ(mpc.solution().force_plan.rows(), 8);
 }
@@ -243,7 +249,8 @@ TEST(ConvexMpcTest, EachBadSettingGetsItsMessage) {
 }
 
 TEST(ConvexMpcTest, FormulationNamesRoundTrip) {
-  for (Formulation f : {Formulation::kSparseAllLegs, Formulation::kSparseStance, Formulation::kCondensed}) {
+  for (Formulation f :
+       {Formulation::kSparseAllLegs, Formulation::kSparseStance, Formulation::kCondensed}) {
     Formulation parsed;
     ASSERT_TRUE(ParseFormulation(ToString(f), &parsed));
     EXPECT_EQ(parsed, f);
@@ -263,7 +270,7 @@ TEST(ConvexMpcTest, InfoReportsSizesAndTimes) {
     EXPECT_GE(info.iterations, 0) << Name(pair);  // 0 when no constraint is active
     EXPECT_GT(info.solve_time_s, 0.0);
     EXPECT_GT(info.build_time_s, 0.0);
-    const int expected_vars = pair.formulation == Formulation::kCondensed   ? 60
+    const int expected_vars = pair.formulation == Formulation::kCondensed       ? 60
                               : pair.formulation == Formulation::kSparseAllLegs ? 240
                                                                                 : 180;
     EXPECT_EQ(info.num_variables, expected_vars) << Name(pair);
@@ -319,7 +326,8 @@ TEST(ConvexMpcTest, ExportedQpReadsBackWithTheSameOptimum) {
     const testing::ReferenceResult r = testing::SolveReference(testing::FromSparse(read));
     ASSERT_TRUE(r.converged) << Name(pair);
     EXPECT_NEAR(r.objective + constant_read, mpc.solution().info.cost,
-                1e-6 * mpc.solution().info.cost) << Name(pair);
+                1e-6 * mpc.solution().info.cost)
+        << Name(pair);
   }
 }
 

@@ -35,8 +35,10 @@ TrajectoryMatrix RandomForces(const MpcProblem& p, std::mt19937* rng) {
   for (int i = 0; i < p.horizon_steps; ++i) {
     u.row(i) = RandomVector(kNumInputs, rng, 40.0).transpose();
     for (int leg = 0; leg < kNumLegs; ++leg) {
-      if (!p.contact(i, leg)) u.row(i).segment<3>(3 * leg).setZero();
-      else u(i, 3 * leg + 2) += 50.0;
+      if (!p.contact(i, leg))
+        u.row(i).segment<3>(3 * leg).setZero();
+      else
+        u(i, 3 * leg + 2) += 50.0;
     }
   }
   return u;
@@ -106,8 +108,8 @@ TEST(StepDynamicsTest, YawRotatesOrientationRatesAndInertia) {
   Vector12d u = Vector12d::Zero();
   u[1] = 2.0;
   const Vector12d next = d.Step(p.x0, u);
-  EXPECT_NEAR(next[0], 0.0, 1e-12);    // roll rate = (Rᵀω)_x = 0
-  EXPECT_NEAR(next[1], -0.1, 1e-12);   // pitch rate = (Rᵀω)_y = −1
+  EXPECT_NEAR(next[0], 0.0, 1e-12);   // roll rate = (Rᵀω)_x = 0
+  EXPECT_NEAR(next[1], -0.1, 1e-12);  // pitch rate = (Rᵀω)_y = −1
   // World-frame inertia about world x is the body's I_yy = 0.2: ω̇_x = 1.0 / 0.2.
   EXPECT_NEAR(next[kAngularVelocity], 1.0 + 0.1 * 1.0 / 0.2, 1e-12);
   EXPECT_NEAR(next[kAngularVelocity + 1], 0.0, 1e-12);
@@ -160,7 +162,8 @@ TEST(CondensedFormulationTest, ObjectiveEqualsCostOfRolloutForEveryStanceCount) 
   MpcProblem p = testing::MakeProblem(Gait::kStand, 10, 3);
   const int legs_in_step[10] = {1, 3, 2, 4, 0, 3, 1, 4, 2, 1};
   for (int i = 0; i < p.horizon_steps; ++i) {
-    for (int leg = 0; leg < kNumLegs; ++leg) p.contact(i, leg) = ((leg + i) % kNumLegs) < legs_in_step[i];
+    for (int leg = 0; leg < kNumLegs; ++leg)
+      p.contact(i, leg) = ((leg + i) % kNumLegs) < legs_in_step[i];
   }
   ExpectObjectiveEqualsCostOfRollout(p, &rng, "1, 3, 2, 4, 0, 3, 1, 4, 2, 1 legs");
 }
@@ -221,9 +224,7 @@ TEST(CondensedFormulationTest, PredictionEqualsRollingTheDynamicsForward) {
     Vector12d next = d.DenseA() * state + d.AffineTerm();
     for (int leg = 0; leg < 4; ++leg) {
       next += d.DenseBLeg(leg) * u.row(i).segment<3>(3 * leg).transpose();
-      if (!p.contact(i, leg)) {
-        EXPECT_EQ(u.row(i).segment<3>(3 * leg).norm(), 0.0);
-      }
+      if (!p.contact(i, leg)) { EXPECT_EQ(u.row(i).segment<3>(3 * leg).norm(), 0.0); }
     }
     state = next;
     EXPECT_LT((x.row(i).transpose() - state).cwiseAbs().maxCoeff(), 1e-10);
@@ -250,9 +251,7 @@ TEST(SparseFormulationTest, ObjectiveAndDynamicsRowsAgreeWithRollout) {
       // Dynamics rows hold exactly (equality rows), swing rows hold for zero swing forces.
       const Eigen::VectorXd Az = f.qp().A * z;
       for (int r = 0; r < f.num_constraints(); ++r) {
-        if (f.qp().l[r] == f.qp().u[r]) {
-          EXPECT_NEAR(Az[r], f.qp().l[r], 1e-9) << "row " << r;
-        }
+        if (f.qp().l[r] == f.qp().u[r]) { EXPECT_NEAR(Az[r], f.qp().l[r], 1e-9) << "row " << r; }
       }
       TrajectoryMatrix u2, x2;
       f.ExtractSolution(p, z, &u2, &x2);
@@ -327,7 +326,8 @@ Optimum SolveCondensed(const MpcProblem& p, bool equality_only) {
   CondensedFormulation f;
   f.Setup(p.horizon_steps);
   f.Build(p);
-  const testing::ReferenceResult r = testing::SolveReference(testing::FromDense(f.qp()), equality_only);
+  const testing::ReferenceResult r =
+      testing::SolveReference(testing::FromDense(f.qp()), equality_only);
   EXPECT_TRUE(r.converged);
   TrajectoryMatrix u, x;
   f.ExtractSolution(p, r.x, &u, &x);
@@ -337,7 +337,8 @@ Optimum SolveSparse(const MpcProblem& p, bool all_legs, bool equality_only) {
   SparseFormulation f;
   f.Setup(p.horizon_steps, all_legs);
   f.Build(p);
-  const testing::ReferenceResult r = testing::SolveReference(testing::FromSparse(f.qp()), equality_only);
+  const testing::ReferenceResult r =
+      testing::SolveReference(testing::FromSparse(f.qp()), equality_only);
   EXPECT_TRUE(r.converged);
   TrajectoryMatrix u, x;
   f.ExtractSolution(p, r.x, &u, &x);
@@ -347,19 +348,22 @@ Optimum SolveOcp(const MpcProblem& p, bool equality_only) {
   OcpFormulation f;
   f.Setup(p.horizon_steps);
   f.Build(p);
-  const testing::ReferenceResult r = testing::SolveReference(testing::FromOcp(f.qp()), equality_only);
+  const testing::ReferenceResult r =
+      testing::SolveReference(testing::FromOcp(f.qp()), equality_only);
   EXPECT_TRUE(r.converged);
   // z = [u_0, x_1, u_1, …]: the first forces are the first 3·n_0 entries.
   Eigen::Matrix<double, 1, 12> first = Eigen::Matrix<double, 1, 12>::Zero();
   const StepLegs& legs = f.layout()[0];
-  for (int a = 0; a < legs.count; ++a) first.segment<3>(3 * legs.leg[a]) = r.x.segment<3>(3 * a).transpose();
+  for (int a = 0; a < legs.count; ++a)
+    first.segment<3>(3 * legs.leg[a]) = r.x.segment<3>(3 * a).transpose();
   return {r.objective + f.constant(), first};
 }
 
 void ExpectSameOptimum(const Optimum& a, const Optimum& b, const std::string& what) {
   EXPECT_NEAR(a.cost, b.cost, 1e-6 * std::abs(a.cost)) << what;
-  EXPECT_LT((a.first_forces - b.first_forces).cwiseAbs().maxCoeff(), 1e-5)
-      << what << "\n" << a.first_forces << "\n" << b.first_forces;
+  EXPECT_LT((a.first_forces - b.first_forces).cwiseAbs().maxCoeff(), 1e-5) << what << "\n"
+                                                                           << a.first_forces << "\n"
+                                                                           << b.first_forces;
 }
 
 TEST(FormulationTest, RelaxedProblemsHaveTheSameOptimum) {
@@ -408,7 +412,8 @@ TEST(FormulationTest, UnconstrainedCondensedEqualsLqr) {
       ComputeStepDynamics(p, k, &d);
       const Eigen::MatrixXd A = d.DenseA();
       std::vector<int> legs;
-      for (int leg = 0; leg < 4; ++leg) if (p.contact(k, leg)) legs.push_back(leg);
+      for (int leg = 0; leg < 4; ++leg)
+        if (p.contact(k, leg)) legs.push_back(leg);
       Eigen::MatrixXd B(12, 3 * legs.size());
       Eigen::VectorXd w(3 * legs.size());
       for (size_t a = 0; a < legs.size(); ++a) {
@@ -417,12 +422,13 @@ TEST(FormulationTest, UnconstrainedCondensedEqualsLqr) {
       }
       const Eigen::VectorXd b = d.AffineTerm();
       const Eigen::MatrixXd M = Eigen::MatrixXd(w.asDiagonal()) + B.transpose() * P * B;
-      const Eigen::MatrixXd K = M.ldlt().solve(B.transpose() * P * A);       // u = −K x − kff
+      const Eigen::MatrixXd K = M.ldlt().solve(B.transpose() * P * A);  // u = −K x − kff
       const Eigen::VectorXd kff = M.ldlt().solve(B.transpose() * (P * b + s));
       const Eigen::MatrixXd Acl = A - B * K;
       const Eigen::VectorXd bcl = b - B * kff;
       Eigen::MatrixXd P_new = Acl.transpose() * P * Acl + K.transpose() * w.asDiagonal() * K;
-      Eigen::VectorXd s_new = Acl.transpose() * (P * bcl + s) + K.transpose() * w.asDiagonal() * kff;
+      Eigen::VectorXd s_new =
+          Acl.transpose() * (P * bcl + s) + K.transpose() * w.asDiagonal() * kff;
       if (k > 0) {
         P_new += Q;
         s_new -= Q * p.x_ref.row(k - 1).transpose();
@@ -439,8 +445,11 @@ TEST(FormulationTest, UnconstrainedCondensedEqualsLqr) {
     int a = 0;
     for (int leg = 0; leg < 4; ++leg) {
       if (!p.contact(0, leg)) continue;
-      EXPECT_LT((c.first_forces.segment<3>(3 * leg).transpose() - u0.segment<3>(3 * a)).cwiseAbs().maxCoeff(),
-                1e-6) << testing::GaitName(gait);
+      EXPECT_LT((c.first_forces.segment<3>(3 * leg).transpose() - u0.segment<3>(3 * a))
+                    .cwiseAbs()
+                    .maxCoeff(),
+                1e-6)
+          << testing::GaitName(gait);
       ++a;
     }
   }

@@ -34,37 +34,54 @@ TEST(MpcProblemTest, EachBadFieldGetsItsMessage) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   (void)nan;
   const BadField cases[] = {
-      {"horizon_steps must be >= 1, got 0", [](MpcProblem* p) { p->horizon_steps = 0; }, ProblemCheck::kInvalid},
+      {"horizon_steps must be >= 1, got 0", [](MpcProblem* p) { p->horizon_steps = 0; },
+       ProblemCheck::kInvalid},
       {"dt must be > 0, got -0.1", [](MpcProblem* p) { p->dt = -0.1; }, ProblemCheck::kInvalid},
       {"dt must be finite", [](MpcProblem* p) { p->dt = std::nan(""); }, ProblemCheck::kNonFinite},
-      {"x0 holds a non-finite value", [](MpcProblem* p) { p->x0[4] = INFINITY; }, ProblemCheck::kNonFinite},
-      {"x_ref has 9 rows, expected horizon_steps = 10", [](MpcProblem* p) { p->x_ref.conservativeResize(9, 12); }, ProblemCheck::kInvalid},
-      {"x_ref holds a non-finite value", [](MpcProblem* p) { p->x_ref(3, 2) = std::nan(""); }, ProblemCheck::kNonFinite},
-      {"contact has 11 rows, expected horizon_steps = 10", [](MpcProblem* p) { p->contact.conservativeResize(11, 4); }, ProblemCheck::kInvalid},
-      {"foot_positions has 0 rows", [](MpcProblem* p) { p->foot_positions.resize(0, 12); }, ProblemCheck::kInvalid},
-      {"foot_positions holds a non-finite value", [](MpcProblem* p) { p->foot_positions(0, 0) = -INFINITY; }, ProblemCheck::kNonFinite},
+      {"x0 holds a non-finite value", [](MpcProblem* p) { p->x0[4] = INFINITY; },
+       ProblemCheck::kNonFinite},
+      {"x_ref has 9 rows, expected horizon_steps = 10",
+       [](MpcProblem* p) { p->x_ref.conservativeResize(9, 12); }, ProblemCheck::kInvalid},
+      {"x_ref holds a non-finite value", [](MpcProblem* p) { p->x_ref(3, 2) = std::nan(""); },
+       ProblemCheck::kNonFinite},
+      {"contact has 11 rows, expected horizon_steps = 10",
+       [](MpcProblem* p) { p->contact.conservativeResize(11, 4); }, ProblemCheck::kInvalid},
+      {"foot_positions has 0 rows", [](MpcProblem* p) { p->foot_positions.resize(0, 12); },
+       ProblemCheck::kInvalid},
+      {"foot_positions holds a non-finite value",
+       [](MpcProblem* p) { p->foot_positions(0, 0) = -INFINITY; }, ProblemCheck::kNonFinite},
       {"mass must be > 0, got -2", [](MpcProblem* p) { p->mass = -2; }, ProblemCheck::kInvalid},
       {"mass must be finite", [](MpcProblem* p) { p->mass = INFINITY; }, ProblemCheck::kNonFinite},
-      {"inertia must be symmetric positive definite", [](MpcProblem* p) { p->inertia(0, 0) = -1; }, ProblemCheck::kInvalid},
-      {"inertia must be symmetric positive definite", [](MpcProblem* p) { p->inertia(0, 1) = 0.05; }, ProblemCheck::kInvalid},
-      {"inertia holds a non-finite value", [](MpcProblem* p) { p->inertia(2, 2) = std::nan(""); }, ProblemCheck::kNonFinite},
-      {"state_weight must be >= 0, got -1", [](MpcProblem* p) { p->state_weight[3] = -1; }, ProblemCheck::kInvalid},
-      {"state_weight holds a non-finite value", [](MpcProblem* p) { p->state_weight[3] = std::nan(""); }, ProblemCheck::kNonFinite},
-      {"force_weight must be > 0, got 0", [](MpcProblem* p) { p->force_weight[1] = 0; }, ProblemCheck::kInvalid},
-      {"force_weight holds a non-finite value", [](MpcProblem* p) { p->force_weight[1] = INFINITY; }, ProblemCheck::kNonFinite},
+      {"inertia must be symmetric positive definite", [](MpcProblem* p) { p->inertia(0, 0) = -1; },
+       ProblemCheck::kInvalid},
+      {"inertia must be symmetric positive definite",
+       [](MpcProblem* p) { p->inertia(0, 1) = 0.05; }, ProblemCheck::kInvalid},
+      {"inertia holds a non-finite value", [](MpcProblem* p) { p->inertia(2, 2) = std::nan(""); },
+       ProblemCheck::kNonFinite},
+      {"state_weight must be >= 0, got -1", [](MpcProblem* p) { p->state_weight[3] = -1; },
+       ProblemCheck::kInvalid},
+      {"state_weight holds a non-finite value",
+       [](MpcProblem* p) { p->state_weight[3] = std::nan(""); }, ProblemCheck::kNonFinite},
+      {"force_weight must be > 0, got 0", [](MpcProblem* p) { p->force_weight[1] = 0; },
+       ProblemCheck::kInvalid},
+      {"force_weight holds a non-finite value",
+       [](MpcProblem* p) { p->force_weight[1] = INFINITY; }, ProblemCheck::kNonFinite},
       {"mu must be > 0, got 0", [](MpcProblem* p) { p->mu = 0; }, ProblemCheck::kInvalid},
       {"f_min must be > 0, got 0", [](MpcProblem* p) { p->f_min = 0; }, ProblemCheck::kInvalid},
-      {"f_max must be > f_min = 1, got 0.5", [](MpcProblem* p) { p->f_max = 0.5; }, ProblemCheck::kInvalid},
-      {"f_max must be finite", [](MpcProblem* p) { p->f_max = INFINITY; }, ProblemCheck::kNonFinite},
-      {"gravity must be >= 0, got -9.81", [](MpcProblem* p) { p->gravity = -9.81; }, ProblemCheck::kInvalid},
+      {"f_max must be > f_min = 1, got 0.5", [](MpcProblem* p) { p->f_max = 0.5; },
+       ProblemCheck::kInvalid},
+      {"f_max must be finite", [](MpcProblem* p) { p->f_max = INFINITY; },
+       ProblemCheck::kNonFinite},
+      {"gravity must be >= 0, got -9.81", [](MpcProblem* p) { p->gravity = -9.81; },
+       ProblemCheck::kInvalid},
   };
   for (const BadField& c : cases) {
     MpcProblem p = testing::MakeProblem(testing::Gait::kTrot, 10, 1);
     c.spoil(&p);
     const auto messages = p.Validate();
     EXPECT_EQ(messages.size(), 1u) << c.message;
-    EXPECT_TRUE(HasMessage(messages, c.message)) << "expected '" << c.message << "', got '"
-                                                 << (messages.empty() ? "" : messages[0]) << "'";
+    EXPECT_TRUE(HasMessage(messages, c.message))
+        << "expected '" << c.message << "', got '" << (messages.empty() ? "" : messages[0]) << "'";
     EXPECT_EQ(CheckProblem(p), c.check) << c.message;
   }
 }

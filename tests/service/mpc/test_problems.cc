@@ -21,11 +21,16 @@ struct Schedule {
 
 Schedule ScheduleOf(Gait gait) {
   switch (gait) {
-    case Gait::kStand: return {{0, 0, 0, 0}, 10};
-    case Gait::kTrot: return {{0, 5, 5, 0}, 5};
-    case Gait::kPace: return {{5, 0, 5, 0}, 5};
-    case Gait::kBound: return {{5, 5, 0, 0}, 4};
-    case Gait::kPronk: return {{0, 0, 0, 0}, 4};
+    case Gait::kStand:
+      return {{0, 0, 0, 0}, 10};
+    case Gait::kTrot:
+      return {{0, 5, 5, 0}, 5};
+    case Gait::kPace:
+      return {{5, 0, 5, 0}, 5};
+    case Gait::kBound:
+      return {{5, 5, 0, 0}, 4};
+    case Gait::kPronk:
+      return {{0, 0, 0, 0}, 4};
   }
   return {{0, 0, 0, 0}, 10};
 }
@@ -34,11 +39,16 @@ Schedule ScheduleOf(Gait gait) {
 
 std::string GaitName(Gait gait) {
   switch (gait) {
-    case Gait::kStand: return "stand";
-    case Gait::kTrot: return "trot";
-    case Gait::kPace: return "pace";
-    case Gait::kBound: return "bound";
-    case Gait::kPronk: return "pronk";
+    case Gait::kStand:
+      return "stand";
+    case Gait::kTrot:
+      return "trot";
+    case Gait::kPace:
+      return "pace";
+    case Gait::kBound:
+      return "bound";
+    case Gait::kPronk:
+      return "pronk";
   }
   return "?";
 }
@@ -164,8 +174,10 @@ DenseOsqpForm FromOcp(const qp::OcpQp& qp) {
     for (int r = 0; r < s.num_constraints(); ++r) {
       Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(n);
       double shift = 0.0;
-      if (k > 0) row.segment(xo[k], nx) = s.C.row(r);
-      else shift = s.C.row(r).dot(qp.x0);
+      if (k > 0)
+        row.segment(xo[k], nx) = s.C.row(r);
+      else
+        shift = s.C.row(r).dot(qp.x0);
       row.segment(uo[k], nu) = s.D.row(r);
       add_row(row, s.lg[r] - shift, s.ug[r] - shift);
     }
@@ -187,8 +199,10 @@ DenseOsqpForm FromOcp(const qp::OcpQp& qp) {
         row[xo[k + 1] + r] = 1.0;
         row.segment(uo[k], nu) = -s.B.row(r);
         double rhs = s.b[r];
-        if (k > 0) row.segment(xo[k], nx) = -s.A.row(r);
-        else rhs += s.A.row(r).dot(qp.x0);
+        if (k > 0)
+          row.segment(xo[k], nx) = -s.A.row(r);
+        else
+          rhs += s.A.row(r).dot(qp.x0);
         add_row(row, rhs, rhs);
       }
     }
@@ -279,8 +293,8 @@ ReferenceResult SolveReference(const DenseOsqpForm& qp, bool equality_only) {
           Eigen::VectorXd::Constant(ni, sigma * mu) - s.cwiseProduct(z) - ds.cwiseProduct(dz);
       direction(comp, &dx, &dy, &ds, &dz);
     }
-    const double alpha = ni > 0 ? std::min(1.0, 0.995 * std::min(max_step(s, ds), max_step(z, dz)))
-                                : 1.0;
+    const double alpha =
+        ni > 0 ? std::min(1.0, 0.995 * std::min(max_step(s, ds), max_step(z, dz))) : 1.0;
     x += alpha * dx;
     y += alpha * dy;
     s += alpha * ds;

@@ -31,7 +31,7 @@ TEST(CommandQueue, ASchedulePublishedAheadAppliesEachOnItsTick) {
 TEST(CommandQueue, ACommandDueSoonerIsNotStuckBehindOneDueLater) {
   CommandQueue queue;
   queue.Push(At(1e300, 1));
-  queue.Push(At(0.0, 2));  // at once
+  queue.Push(At(0.0, 2));                                       // at once
   queue.Push(At(std::numeric_limits<double>::quiet_NaN(), 3));  // non-finite: at once
   queue.Push(At(2.0, 4));
   msg::GaitCommand out;
@@ -113,7 +113,8 @@ TEST(CheckCommand, UnknownSourceAndBadLeaseAreRefused) {
   bad.lease(std::numeric_limits<double>::infinity());
   EXPECT_EQ(CheckCommand(bad, 0.0), CommandRejection::kNonFinite);
   bad.lease(1e9);
-  EXPECT_EQ(CheckCommand(bad, 0.0), CommandRejection::kNone) << "long leases are clamped, not refused";
+  EXPECT_EQ(CheckCommand(bad, 0.0), CommandRejection::kNone)
+      << "long leases are clamped, not refused";
 }
 
 TEST(CommandQueue, ClearDropsEverythingQueued) {

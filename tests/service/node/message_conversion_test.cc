@@ -105,13 +105,20 @@ TEST(MessageConversion, StatusCarriesTheQpOutcome) {
     msg::QpStatus qp_expected;
   };
   const Case cases[] = {
-      {control::PlanStatus::kSolved, true, qp::SolveStatus::kSolved, msg::MPC_SOLVED, msg::QP_SOLVED},
-      {control::PlanStatus::kFailed, true, qp::SolveStatus::kMaxIterations, msg::MPC_FAILED, msg::QP_MAX_ITERATIONS},
-      {control::PlanStatus::kFailed, true, qp::SolveStatus::kPrimalInfeasible, msg::MPC_FAILED, msg::QP_PRIMAL_INFEASIBLE},
-      {control::PlanStatus::kFailed, true, qp::SolveStatus::kSolved, msg::MPC_FAILED, msg::QP_CONSTRAINTS_VIOLATED},
-      {control::PlanStatus::kNonFiniteInput, false, qp::SolveStatus::kNonFiniteInput, msg::MPC_NON_FINITE_INPUT, msg::QP_NOT_RUN},
-      {control::PlanStatus::kInvalidInput, false, qp::SolveStatus::kInvalidInput, msg::MPC_INVALID_PROBLEM, msg::QP_NOT_RUN},
-      {control::PlanStatus::kNonFiniteOutput, true, qp::SolveStatus::kSolved, msg::MPC_NON_FINITE_OUTPUT, msg::QP_SOLVED},
+      {control::PlanStatus::kSolved, true, qp::SolveStatus::kSolved, msg::MPC_SOLVED,
+       msg::QP_SOLVED},
+      {control::PlanStatus::kFailed, true, qp::SolveStatus::kMaxIterations, msg::MPC_FAILED,
+       msg::QP_MAX_ITERATIONS},
+      {control::PlanStatus::kFailed, true, qp::SolveStatus::kPrimalInfeasible, msg::MPC_FAILED,
+       msg::QP_PRIMAL_INFEASIBLE},
+      {control::PlanStatus::kFailed, true, qp::SolveStatus::kSolved, msg::MPC_FAILED,
+       msg::QP_CONSTRAINTS_VIOLATED},
+      {control::PlanStatus::kNonFiniteInput, false, qp::SolveStatus::kNonFiniteInput,
+       msg::MPC_NON_FINITE_INPUT, msg::QP_NOT_RUN},
+      {control::PlanStatus::kInvalidInput, false, qp::SolveStatus::kInvalidInput,
+       msg::MPC_INVALID_PROBLEM, msg::QP_NOT_RUN},
+      {control::PlanStatus::kNonFiniteOutput, true, qp::SolveStatus::kSolved,
+       msg::MPC_NON_FINITE_OUTPUT, msg::QP_SOLVED},
   };
   for (const Case& c : cases) {
     control::ControllerOutput out;
@@ -121,7 +128,8 @@ TEST(MessageConversion, StatusCarriesTheQpOutcome) {
     out.status.ik_failures = 7;
     msg::ControllerStatus status;
     ToMessage(out, control::LocomotionCommand{}, control::RobotStateSample{},
-              estimation::EstimatorReport{}, msg::MODE_LOCOMOTION, NodeCounters{}, 1, 1, 0.0, &status);
+              estimation::EstimatorReport{}, msg::MODE_LOCOMOTION, NodeCounters{}, 1, 1, 0.0,
+              &status);
     EXPECT_EQ(status.mpc_status(), c.mpc_expected) << control::ToString(c.plan);
     EXPECT_EQ(status.qp_status(), c.qp_expected) << qp::ToString(c.qp);
     EXPECT_EQ(status.ik_failures(), 7u);

@@ -42,7 +42,7 @@ class FakeSim {
 
   bool WaitForService(milliseconds timeout) {
     const bool state = sensor_writer_.get() != nullptr ? sensor_writer_.WaitForMatch(timeout)
-                                      : state_writer_.WaitForMatch(timeout);
+                                                       : state_writer_.WaitForMatch(timeout);
     return state && command_reader_.WaitForMatch(timeout);
   }
 
@@ -67,7 +67,8 @@ class FakeSim {
   /// Publishes states seq first.. at 500 Hz (stamps 0.002 s apart, lying, as the real-time
   /// sim would) for `count` periods, taking the answers as they come; returns the largest
   /// kd of any answer (0 while the controller is passive, > 0 once it damps).
-  double Stream(std::uint64_t first, int count, double kd_so_far, std::vector<msg::JointCommand>* got);
+  double Stream(std::uint64_t first, int count, double kd_so_far,
+                std::vector<msg::JointCommand>* got);
 
   /// Every JointCommand that arrives within `window`.
   std::vector<msg::JointCommand> Drain(milliseconds window) {
@@ -93,7 +94,8 @@ class FakeSim {
 
 msg::RobotState LyingState(std::uint64_t seq, double t);
 
-double FakeSim::Stream(std::uint64_t first, int count, double kd, std::vector<msg::JointCommand>* got) {
+double FakeSim::Stream(std::uint64_t first, int count, double kd,
+                       std::vector<msg::JointCommand>* got) {
   msg::JointCommand c;
   auto next = std::chrono::steady_clock::now();
   for (std::uint64_t seq = first; seq < first + count; ++seq) {
@@ -164,9 +166,11 @@ TEST(ServiceLoopback, SensorStateIsEstimatedAndBadSamplesAreRejected) {
   ASSERT_TRUE(sim.WaitForService(milliseconds(20000))) << service.Output();
   std::uint64_t seq = 1;
   for (; seq <= 150; ++seq) {
-    ASSERT_TRUE(sim.Exchange(LyingSensors(seq, 0.002 * static_cast<double>(seq)),
-                             milliseconds(20000)).has_value())
-        << "no answer to sensor state " << seq << "\n" << service.Output();
+    ASSERT_TRUE(
+        sim.Exchange(LyingSensors(seq, 0.002 * static_cast<double>(seq)), milliseconds(20000))
+            .has_value())
+        << "no answer to sensor state " << seq << "\n"
+        << service.Output();
   }
   msg::ControllerStatus status = StatusOf(&status_reader, seq - 1);
   ASSERT_EQ(status.state_seq(), seq - 1) << service.Output();
@@ -179,7 +183,8 @@ TEST(ServiceLoopback, SensorStateIsEstimatedAndBadSamplesAreRejected) {
 
   msg::SensorState bad = LyingSensors(seq, 0.002 * static_cast<double>(seq));
   bad.imu_accel({std::nan(""), 0.0, 9.81});
-  ASSERT_TRUE(sim.Exchange(bad, milliseconds(20000)).has_value()) << "a rejected sample is answered";
+  ASSERT_TRUE(sim.Exchange(bad, milliseconds(20000)).has_value())
+      << "a rejected sample is answered";
   ++seq;
   bad = LyingSensors(seq, 0.002 * static_cast<double>(seq));
   bad.imu_orientation({0.5, 0.0, 0.0, 0.0});  // not a unit quaternion
@@ -200,12 +205,14 @@ TEST(ServiceLoopback, AnswersARepeatedStateAgainWithoutStepping) {
   ASSERT_TRUE(service.started());
   ASSERT_TRUE(sim.WaitForService(milliseconds(20000))) << service.Output();
 
-  const std::optional<msg::JointCommand> first = sim.Exchange(LyingState(1, 0.0), milliseconds(20000));
+  const std::optional<msg::JointCommand> first =
+      sim.Exchange(LyingState(1, 0.0), milliseconds(20000));
   ASSERT_TRUE(first.has_value()) << "no answer to state 1\n" << service.Output();
   (void)sim.Drain(milliseconds(200));  // answers to the republished copies, if any
 
   // The same state again (a lock-step sim's resend): the same answer, not a new step.
-  const std::optional<msg::JointCommand> again = sim.Exchange(LyingState(1, 0.0), milliseconds(5000));
+  const std::optional<msg::JointCommand> again =
+      sim.Exchange(LyingState(1, 0.0), milliseconds(5000));
   ASSERT_TRUE(again.has_value()) << "a repeated state must be answered again\n" << service.Output();
   EXPECT_EQ(again->seq(), first->seq()) << "the controller did not step for the repeat";
   EXPECT_EQ(again->q_des(), first->q_des());
@@ -215,7 +222,8 @@ TEST(ServiceLoopback, AnswersARepeatedStateAgainWithoutStepping) {
   (void)sim.Drain(milliseconds(200));
 
   // The next state is a new step: a new answer.
-  const std::optional<msg::JointCommand> next = sim.Exchange(LyingState(2, 0.002), milliseconds(5000));
+  const std::optional<msg::JointCommand> next =
+      sim.Exchange(LyingState(2, 0.002), milliseconds(5000));
   ASSERT_TRUE(next.has_value()) << service.Output();
   EXPECT_GT(next->seq(), first->seq());
 
@@ -320,7 +328,8 @@ TEST(ServiceLoopback, RealTimeRidesThroughAShortGapAndDampsAfterTheStaleTimeout)
       ::testing::TempDir() + "service_loopback_stale.log");
   ASSERT_TRUE(service.started());
   ASSERT_TRUE(sim.WaitForService(milliseconds(20000))) << service.Output();
-  ASSERT_TRUE(sim.Exchange(LyingState(1, 0.002), milliseconds(20000)).has_value()) << service.Output();
+  ASSERT_TRUE(sim.Exchange(LyingState(1, 0.002), milliseconds(20000)).has_value())
+      << service.Output();
   EXPECT_NE(service.Output().find("stale after 0.250 s"), std::string::npos) << service.Output();
 
   std::vector<msg::JointCommand> answers;
@@ -328,7 +337,8 @@ TEST(ServiceLoopback, RealTimeRidesThroughAShortGapAndDampsAfterTheStaleTimeout)
   std::this_thread::sleep_for(milliseconds(100));  // a short gap
   kd = sim.Stream(152, 150, kd, &answers);
   EXPECT_GT(answers.size(), 100u) << "the service answered the stream\n" << service.Output();
-  EXPECT_EQ(kd, 0.0) << "a 0.1 s gap is ridden through: passive, never damped\n" << service.Output();
+  EXPECT_EQ(kd, 0.0) << "a 0.1 s gap is ridden through: passive, never damped\n"
+                     << service.Output();
   EXPECT_EQ(service.Output().find("damping"), std::string::npos) << service.Output();
 
   std::this_thread::sleep_for(milliseconds(1000));  // a long one
@@ -353,7 +363,8 @@ TEST(ServiceLoopback, RealTimeServiceHeldUpItselfDoesNotDamp) {
       ::testing::TempDir() + "service_loopback_held_up.log");
   ASSERT_TRUE(service.started());
   ASSERT_TRUE(sim.WaitForService(milliseconds(20000))) << service.Output();
-  ASSERT_TRUE(sim.Exchange(LyingState(1, 0.002), milliseconds(20000)).has_value()) << service.Output();
+  ASSERT_TRUE(sim.Exchange(LyingState(1, 0.002), milliseconds(20000)).has_value())
+      << service.Output();
 
   std::vector<msg::JointCommand> answers;
   double kd = sim.Stream(2, 150, 0.0, &answers);
@@ -362,7 +373,8 @@ TEST(ServiceLoopback, RealTimeServiceHeldUpItselfDoesNotDamp) {
   kill(service.pid(), SIGCONT);
   const std::size_t before_resume = answers.size();
   kd = sim.Stream(402, 150, kd, &answers);
-  EXPECT_GT(answers.size(), before_resume) << "answering again after the stall\n" << service.Output();
+  EXPECT_GT(answers.size(), before_resume) << "answering again after the stall\n"
+                                           << service.Output();
   EXPECT_EQ(kd, 0.0) << "held up itself, the service did not damp\n" << service.Output();
   EXPECT_EQ(service.Output().find("damping"), std::string::npos) << service.Output();
 }

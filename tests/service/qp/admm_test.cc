@@ -291,14 +291,17 @@ TEST(AdmmTest, EveryInvalidSettingHasItsOwnMessage) {
       {[](AdmmSettings& s) { s.rho = 0; }, "rho must be > 0"},
       {[](AdmmSettings& s) { s.sigma = -1; }, "sigma must be > 0"},
       {[](AdmmSettings& s) { s.alpha = 2.0; }, "alpha must be in (0, 2)"},
-      {[](AdmmSettings& s) { s.scaling_iterations = 101; }, "scaling_iterations must be in [0, 100]"},
+      {[](AdmmSettings& s) { s.scaling_iterations = 101; },
+       "scaling_iterations must be in [0, 100]"},
       {[](AdmmSettings& s) { s.adaptive_rho_interval = 0; }, "adaptive_rho_interval must be >= 1"},
-      {[](AdmmSettings& s) { s.adaptive_rho_tolerance = 0.5; }, "adaptive_rho_tolerance must be >= 1"},
+      {[](AdmmSettings& s) { s.adaptive_rho_tolerance = 0.5; },
+       "adaptive_rho_tolerance must be >= 1"},
       {[](AdmmSettings& s) { s.check_termination = 0; }, "check_termination must be >= 1"},
       {[](AdmmSettings& s) { s.eps_primal_infeasible = 0; }, "eps_primal_infeasible must be > 0"},
       {[](AdmmSettings& s) { s.eps_dual_infeasible = 0; }, "eps_dual_infeasible must be > 0"},
       {[](AdmmSettings& s) { s.polish_delta = 0; }, "polish_delta must be > 0"},
-      {[](AdmmSettings& s) { s.polish_refine_iterations = -1; }, "polish_refine_iterations must be in [0, 50]"},
+      {[](AdmmSettings& s) { s.polish_refine_iterations = -1; },
+       "polish_refine_iterations must be in [0, 50]"},
   };
   EXPECT_TRUE(AdmmSettings{}.Validate().empty());
   const SparseQp qp = RandomSparseQp(3, 2, 0.5, 1);

@@ -22,7 +22,8 @@ Eigen::MatrixXd RandomSpd(int n, double condition, unsigned seed) {
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(G);
   const Eigen::MatrixXd Q = qr.householderQ();
   Eigen::VectorXd eigenvalues(n);
-  for (int i = 0; i < n; ++i) eigenvalues[i] = std::pow(condition, n > 1 ? -double(i) / (n - 1) : 0.0);
+  for (int i = 0; i < n; ++i)
+    eigenvalues[i] = std::pow(condition, n > 1 ? -double(i) / (n - 1) : 0.0);
   return Q * eigenvalues.asDiagonal() * Q.transpose();
 }
 
@@ -45,7 +46,8 @@ TEST(DenseCholeskyTest, MatchesEigenLltOnAllPanelAndTailSizes) {
       ASSERT_TRUE(CholeskyInPlace(S.data(), n, ld)) << "n = " << n;
       const Eigen::MatrixXd L = S.topRows(n).triangularView<Eigen::Lower>();
       const Eigen::MatrixXd L_eigen = H.llt().matrixL();
-      EXPECT_LE((L - L_eigen).cwiseAbs().maxCoeff(), 1e-9 * L_eigen.cwiseAbs().maxCoeff()) << "n = " << n;
+      EXPECT_LE((L - L_eigen).cwiseAbs().maxCoeff(), 1e-9 * L_eigen.cwiseAbs().maxCoeff())
+          << "n = " << n;
       EXPECT_LE((L * L.transpose() - H).cwiseAbs().maxCoeff(), 1e-13 * n) << "n = " << n;
       // The strict upper triangle and the rows past n are untouched.
       for (int j = 0; j < n; ++j) {
@@ -71,7 +73,8 @@ TEST(DenseCholeskyTest, RejectsMatricesThatAreNotPositiveDefinite) {
         values[bad] = eigenvalue;
         H = eig.eigenvectors() * values.asDiagonal() * eig.eigenvectors().transpose();
         Eigen::MatrixXd S = Storage(H, n);
-        EXPECT_FALSE(CholeskyInPlace(S.data(), n, n)) << "n = " << n << " eigenvalue " << eigenvalue;
+        EXPECT_FALSE(CholeskyInPlace(S.data(), n, n))
+            << "n = " << n << " eigenvalue " << eigenvalue;
       }
       // A NaN on the diagonal.
       Eigen::MatrixXd H = RandomSpd(n, 10.0, 11u);

@@ -124,17 +124,16 @@ TEST_P(DualActiveSetKktTest, RandomFeasibleProblemsSatisfyKkt) {
 
 INSTANTIATE_TEST_SUITE_P(
     SizesAndConditionings, DualActiveSetKktTest,
-    ::testing::Values(KktCase{1, 1, 1.0, 1.0, 0.0, 0, 1.0},      // scalar
-                      KktCase{2, 0, 1e1, 1.0, 0.0, 0, 1.0},      // bounds only
-                      KktCase{5, 3, 1e2, 1.0, 0.0, 0, 0.5},
-                      KktCase{10, 20, 1e3, 0.5, 0.1, 0, 0.5},
-                      KktCase{20, 10, 1e6, 1.0, 0.3, 0, 0.0},    // many equalities
-                      KktCase{30, 60, 1e4, 0.1, 0.1, 5, 0.5},    // sparse, duplicate rows
-                      KktCase{40, 40, 1e8, 0.3, 0.0, 8, 1.0},    // ill-conditioned
-                      KktCase{60, 100, 1e3, 0.05, 0.05, 0, 1.0}, // MPC-like shape
+    ::testing::Values(KktCase{1, 1, 1.0, 1.0, 0.0, 0, 1.0},  // scalar
+                      KktCase{2, 0, 1e1, 1.0, 0.0, 0, 1.0},  // bounds only
+                      KktCase{5, 3, 1e2, 1.0, 0.0, 0, 0.5}, KktCase{10, 20, 1e3, 0.5, 0.1, 0, 0.5},
+                      KktCase{20, 10, 1e6, 1.0, 0.3, 0, 0.0},     // many equalities
+                      KktCase{30, 60, 1e4, 0.1, 0.1, 5, 0.5},     // sparse, duplicate rows
+                      KktCase{40, 40, 1e8, 0.3, 0.0, 8, 1.0},     // ill-conditioned
+                      KktCase{60, 100, 1e3, 0.05, 0.05, 0, 1.0},  // MPC-like shape
                       KktCase{120, 200, 1e5, 0.03, 0.05, 10, 0.5},
                       KktCase{25, 80, 1e2, 1.0, 0.0, 20, 1.0}),  // m ≫ n, many duplicates
-    [](const ::testing::TestParamInfo<KktCase>& info) {  // n and m tell the cases apart
+    [](const ::testing::TestParamInfo<KktCase>& info) {          // n and m tell the cases apart
       return "n" + std::to_string(info.param.n) + "_m" + std::to_string(info.param.m);
     });
 
@@ -197,7 +196,7 @@ TEST(DualActiveSetTest, DetectsInconsistentEqualities) {
   DenseQp qp(3, 3);
   qp.H.setIdentity();
   qp.A << 1.0, 0.0, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 2.0;  // row 3 = row 1 + row 2
-  qp.lbA << 1.0, 1.0, 3.0;                            // but 1 + 1 ≠ 3
+  qp.lbA << 1.0, 1.0, 3.0;                              // but 1 + 1 ≠ 3
   qp.ubA = qp.lbA;
   DualActiveSetSolver solver = MakeSolver(qp);
   EXPECT_EQ(solver.Solve(qp), SolveStatus::kPrimalInfeasible);
@@ -252,13 +251,14 @@ TEST(DualActiveSetTest, RejectsNonFiniteEntriesOfASparseA) {
   DualActiveSetSolver solver = MakeSolver(good, cold);
   ASSERT_EQ(solver.Solve(good), SolveStatus::kSolved);
   const Eigen::VectorXd x_good = solver.x();
-  for (const double bad : {kNaN, std::numeric_limits<double>::infinity(),
-                           -std::numeric_limits<double>::infinity()}) {
+  for (const double bad :
+       {kNaN, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
     for (int i = 0; i < good.num_constraints(); ++i) {
       for (int j = 0; j < good.num_variables(); j += 5) {
         DenseQp qp = good;
         qp.A(i, j) = bad;
-        ASSERT_EQ(solver.Solve(qp), SolveStatus::kNonFiniteInput) << "A(" << i << ", " << j << ") = " << bad;
+        ASSERT_EQ(solver.Solve(qp), SolveStatus::kNonFiniteInput)
+            << "A(" << i << ", " << j << ") = " << bad;
       }
     }
   }
@@ -367,7 +367,9 @@ TEST(DualActiveSetTest, EveryInvalidSettingHasItsOwnMessage) {
       {"hessian_regularization",
        [](DualActiveSetSettings& s) { s.hessian_regularization = -1e-9; }},
       {"hessian_regularization",
-       [](DualActiveSetSettings& s) { s.hessian_regularization = std::numeric_limits<double>::infinity(); }},
+       [](DualActiveSetSettings& s) {
+         s.hessian_regularization = std::numeric_limits<double>::infinity();
+       }},
       {"min_pivot", [](DualActiveSetSettings& s) { s.min_pivot = -1.0; }},
   };
   for (const Case& c : cases) {
@@ -551,11 +553,10 @@ TEST(DualActiveSetTest, CondensedTrotQpsSatisfyKktAndWarmStartHelps) {
       ASSERT_EQ(warm.Solve(qp), SolveStatus::kSolved);
       ASSERT_EQ(warm.Solve(next), SolveStatus::kSolved);
       ASSERT_EQ(cold.Solve(next), SolveStatus::kSolved);
-      EXPECT_LT((warm.x() - cold.x()).cwiseAbs().maxCoeff(), 1e-7 * (1.0 + cold.x().cwiseAbs().maxCoeff()));
+      EXPECT_LT((warm.x() - cold.x()).cwiseAbs().maxCoeff(),
+                1e-7 * (1.0 + cold.x().cwiseAbs().maxCoeff()));
       EXPECT_LE(warm.info().iterations, cold.info().iterations);
-      if (cold.info().iterations > 3) {
-        EXPECT_LT(warm.info().iterations, cold.info().iterations);
-      }
+      if (cold.info().iterations > 3) { EXPECT_LT(warm.info().iterations, cold.info().iterations); }
     }
   }
 }

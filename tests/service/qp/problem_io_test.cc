@@ -53,7 +53,8 @@ class ProblemIoTest : public ::testing::Test {
       const std::string message = e.what();
       EXPECT_EQ(fs::path(e.file()).filename().string(), file) << message;
       EXPECT_EQ(e.line(), line) << message;
-      const std::string where = (dir_ / file).string() + (line > 0 ? ":" + std::to_string(line) : "");
+      const std::string where =
+          (dir_ / file).string() + (line > 0 ? ":" + std::to_string(line) : "");
       EXPECT_EQ(message.rfind(where + ": ", 0), 0u) << message;
       EXPECT_NE(message.find(what), std::string::npos) << message;
     }
@@ -87,7 +88,8 @@ TEST_F(ProblemIoTest, UpperFullAndSymmetricHessiansAgree) {
   expected << 2, 0.5, 0, 1;
   EXPECT_EQ(upper, expected);
   // The whole matrix (an entry below the diagonal).
-  Write("P.mtx", "%%MatrixMarket matrix coordinate real general\n2 2 4\n1 1 2\n2 1 0.5\n1 2 0.5\n2 2 1\n");
+  Write("P.mtx",
+        "%%MatrixMarket matrix coordinate real general\n2 2 4\n1 1 2\n2 1 0.5\n1 2 0.5\n2 2 1\n");
   EXPECT_EQ(Dense(ReadProblemDirectory(dir_).P), expected);
   // Symmetric header, lower triangle (Matrix Market's convention) ...
   Write("P.mtx", "%%MatrixMarket matrix coordinate real symmetric\n2 2 3\n1 1 2\n2 1 0.5\n2 2 1\n");
@@ -214,8 +216,9 @@ TEST_F(ProblemIoTest, DeclaredSizesBeyondTheMemoryBudgetAreRefusedBeforeAllocati
   // (before: 3.9-4.7 GB allocated, then std::bad_alloc).
   Write("P.mtx", "%%MatrixMarket matrix coordinate real general\n100000000 100000000 0\n");
   Write("q.mtx", "%%MatrixMarket matrix coordinate real general\n100000000 1 0\n");
-  ExpectError("P.mtx", 2, "n = 100000000 needs about 20000 MB to read and solve, above the memory "
-                          "budget of 2000 MB");
+  ExpectError("P.mtx", 2,
+              "n = 100000000 needs about 20000 MB to read and solve, above the memory "
+              "budget of 2000 MB");
   WriteValid();
   Write("A.mtx", "%%MatrixMarket matrix coordinate real general\n50000000 2 0\n");
   ExpectError("A.mtx", 2, "m = 50000000 needs about");
@@ -226,7 +229,8 @@ TEST_F(ProblemIoTest, DeclaredSizesBeyondTheMemoryBudgetAreRefusedBeforeAllocati
     (void)ReadProblemDirectory(dir_, 1e3);
     FAIL() << "expected ProblemFileError";
   } catch (const ProblemFileError& e) {
-    EXPECT_NE(std::string(e.what()).find("above the memory budget of 0 MB"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("above the memory budget of 0 MB"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -243,9 +247,7 @@ TEST_F(ProblemIoTest, DirectoryAndFileMixUpsAreNamed) {
   auto message = [](const fs::path& dir) -> std::string {
     try {
       (void)ReadProblemDirectory(dir);
-    } catch (const ProblemFileError& e) {
-      return e.what();
-    }
+    } catch (const ProblemFileError& e) { return e.what(); }
     return "no error";
   };
   EXPECT_EQ(message(dir_ / "absent"), (dir_ / "absent").string() + ": no such directory");
@@ -293,7 +295,8 @@ TEST_F(ProblemIoTest, DenseSolverAnswersUnsupportedBeyondTheMemoryBudget) {
   const SparseSolveResult r = FindSolver("dual_active_set")->solve(qp, options);
   EXPECT_EQ(r.info.status, SolveStatus::kUnsupported);
   EXPECT_NE(r.message.find("the dense form of this problem (n = 3, m = 4) needs about"),
-            std::string::npos) << r.message;
+            std::string::npos)
+      << r.message;
   options.memory_budget_bytes = 1000.0;
   EXPECT_EQ(FindSolver("dual_active_set")->solve(qp, options).info.status, SolveStatus::kSolved);
 }

@@ -29,13 +29,15 @@ struct CliRun {
 
 // Runs quadmpc-qp with `arguments` (stderr discarded), capturing stdout.
 CliRun RunCli(const std::string& arguments) {
-  const std::string command = std::string("\"") + QUADMPC_QP_CLI + "\" " + arguments + " 2>/dev/null";
+  const std::string command =
+      std::string("\"") + QUADMPC_QP_CLI + "\" " + arguments + " 2>/dev/null";
   CliRun run;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return run;
   std::array<char, 4096> buffer;
   std::size_t got;
-  while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.out.append(buffer.data(), got);
+  while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    run.out.append(buffer.data(), got);
   const int status = ::pclose(pipe);
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return run;
@@ -45,7 +47,8 @@ std::string Dir(const std::string& name) { return "\"" + (kData / name).string()
 
 Eigen::VectorXd ToVector(const nlohmann::json& array) {
   Eigen::VectorXd v(static_cast<Eigen::Index>(array.size()));
-  for (std::size_t i = 0; i < array.size(); ++i) v[static_cast<Eigen::Index>(i)] = array[i].get<double>();
+  for (std::size_t i = 0; i < array.size(); ++i)
+    v[static_cast<Eigen::Index>(i)] = array[i].get<double>();
   return v;
 }
 
@@ -162,5 +165,3 @@ TEST(QpCliTest, ListSolversOneALineNameFirst) {
 
 }  // namespace
 }  // namespace quadmpc::qp
-
-

@@ -14,12 +14,12 @@ namespace quadmpc::qp::testing {
 struct RandomQpOptions {
   int n = 10;
   int m = 10;
-  double condition = 1e2;        ///< cond(H).
-  double density = 1.0;          ///< Fraction of nonzeros in A.
+  double condition = 1e2;  ///< cond(H).
+  double density = 1.0;    ///< Fraction of nonzeros in A.
   double equality_fraction = 0.1;
   double one_sided_fraction = 0.3;
   double bounded_fraction = 0.5;  ///< Variables with finite bounds.
-  int duplicate_rows = 0;        ///< Rows copied from earlier rows (degenerate).
+  int duplicate_rows = 0;         ///< Rows copied from earlier rows (degenerate).
   unsigned seed = 1;
 };
 

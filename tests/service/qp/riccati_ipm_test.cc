@@ -124,8 +124,8 @@ bool KktHoldsAndAdmmAgrees(const OcpQp& ocp, const std::string& what) {
 }
 
 TEST(RiccatiIpmTest, KktHoldsAndAdmmAgreesOnRandomOcpProblems) {
-  const Shape shapes[] = {{0, 3, 1, 1, true},  {0, 2, 2, 0, false}, {1, 2, 0, 1, true},
-                          {3, 4, 1, 2, false}, {5, 5, 2, 3, true},  {8, 3, 3, 0, true},
+  const Shape shapes[] = {{0, 3, 1, 1, true},   {0, 2, 2, 0, false}, {1, 2, 0, 1, true},
+                          {3, 4, 1, 2, false},  {5, 5, 2, 3, true},  {8, 3, 3, 0, true},
                           {12, 6, 1, 1, false}, {20, 4, 2, 2, true}, {30, 2, 0, 3, false},
                           {40, 8, 3, 1, true}};
   int solved = 0;
@@ -133,7 +133,8 @@ TEST(RiccatiIpmTest, KktHoldsAndAdmmAgreesOnRandomOcpProblems) {
     for (unsigned seed = 0; seed < 2; ++seed) {
       const OcpQp ocp = MakeRandom(sh, 1000 * sh.N + 10 * sh.nx + seed);
       const std::string what = "N=" + std::to_string(sh.N) + " nx=" + std::to_string(sh.nx) +
-                               " fix=" + std::to_string(sh.fix_x0) + " seed=" + std::to_string(seed);
+                               " fix=" + std::to_string(sh.fix_x0) +
+                               " seed=" + std::to_string(seed);
       solved += KktHoldsAndAdmmAgrees(ocp, what);
     }
   }
@@ -157,7 +158,8 @@ TEST(RiccatiIpmTest, TwelveStateKernelsOnDenseAndSparseDynamics) {
   for (const bool fix_x0 : {true, false}) {
     for (unsigned seed = 0; seed < 2; ++seed) {
       const std::string what = "fix=" + std::to_string(fix_x0) + " seed=" + std::to_string(seed);
-      solved += KktHoldsAndAdmmAgrees(RandomOcpQp(kNx, nu, ng, 60 + seed, fix_x0, 0.5), "dense " + what);
+      solved +=
+          KktHoldsAndAdmmAgrees(RandomOcpQp(kNx, nu, ng, 60 + seed, fix_x0, 0.5), "dense " + what);
       // Sparse: no state or input bounds (set around the dense trajectory), rows on the
       // inputs only, |D u| <= 0.3 (feasible at u = 0).
       OcpQp sparse = RandomOcpQp(kNx, nu, ng, 70 + seed, fix_x0, 0.5);
@@ -266,7 +268,8 @@ TEST(RiccatiIpmTest, A1TrotProblemAgreesWithAdmmOnTheAllLegsForm) {
     // The stance forces hold up the robot: Σ f_z ≈ m g on average.
     double fz = 0;
     for (int k = 0; k < N; ++k)
-      for (int leg = 0; leg < trot.stages[k].num_inputs() / 3; ++leg) fz += ipm.solution().u[k][3 * leg + 2];
+      for (int leg = 0; leg < trot.stages[k].num_inputs() / 3; ++leg)
+        fz += ipm.solution().u[k][3 * leg + 2];
     EXPECT_NEAR(fz / N, 13.7 * 9.81, 0.25 * 13.7 * 9.81);
   }
 }
@@ -431,7 +434,8 @@ TEST(RiccatiIpmTest, EveryFieldIsCheckedAndABadSolveLeavesNothingBehind) {
       if (lo.size() == 0) continue;
       lo[lo.size() - 1] = 1.0;
       hi[hi.size() - 1] = 0.5;
-      const std::string what = "crossed pair " + std::to_string(pair) + " at stage " + std::to_string(k);
+      const std::string what =
+          "crossed pair " + std::to_string(pair) + " at stage " + std::to_string(k);
       EXPECT_EQ(ipm.Solve(qp), SolveStatus::kInvalidInput) << what;
       expect_zeroed(what);
       // Non-finite data anywhere takes precedence over crossed bounds.
@@ -452,15 +456,18 @@ TEST(RiccatiIpmTest, EveryInvalidSettingHasItsOwnMessage) {
       {[](RiccatiIpmSettings& s) { s.common.eps_rel = -1; }, "eps_rel must be >= 0"},
       {[](RiccatiIpmSettings& s) { s.common.max_iterations = 0; }, "max_iterations must be >= 1"},
       {[](RiccatiIpmSettings& s) { s.eps_complementarity = 0; }, "eps_complementarity must be > 0"},
-      {[](RiccatiIpmSettings& s) { s.fraction_to_boundary = 1.0; }, "fraction_to_boundary must be in (0, 1)"},
+      {[](RiccatiIpmSettings& s) { s.fraction_to_boundary = 1.0; },
+       "fraction_to_boundary must be in (0, 1)"},
       {[](RiccatiIpmSettings& s) { s.regularization = -1; }, "regularization must be >= 0"},
       {[](RiccatiIpmSettings& s) { s.initial_slack = 0; }, "initial_slack must be > 0"},
       {[](RiccatiIpmSettings& s) { s.initial_slack_bound_fraction = -1; },
        "initial_slack_bound_fraction must be >= 0"},
       {[](RiccatiIpmSettings& s) { s.initial_multiplier_scale = -1; },
        "initial_multiplier_scale must be >= 0"},
-      {[](RiccatiIpmSettings& s) { s.divergence_threshold = 1; }, "divergence_threshold must be > 1"},
-      {[](RiccatiIpmSettings& s) { s.max_stall_iterations = 0; }, "max_stall_iterations must be >= 1"},
+      {[](RiccatiIpmSettings& s) { s.divergence_threshold = 1; },
+       "divergence_threshold must be > 1"},
+      {[](RiccatiIpmSettings& s) { s.max_stall_iterations = 0; },
+       "max_stall_iterations must be >= 1"},
       {[](RiccatiIpmSettings& s) { s.min_step = 0; }, "min_step must be in (0, 1)"},
   };
   EXPECT_TRUE(RiccatiIpmSettings{}.Validate().empty());
@@ -490,7 +497,7 @@ TEST(RiccatiIpmTest, SolveDoesNotAllocate) {
   a.Setup(trot, RiccatiIpmSettings{});
   b.Setup(random_free, RiccatiIpmSettings{});
   ASSERT_EQ(a.Solve(trot), SolveStatus::kSolved);  // warm-up
-  trot.x0[5] += 0.01;                               // new data, same sizes
+  trot.x0[5] += 0.01;                              // new data, same sizes
   trot.stages[3].B(6, 0) *= 1.1;
   quadmpc::testing::AllocationCounter counter;
   const SolveStatus s1 = a.Solve(trot);
@@ -583,9 +590,7 @@ TEST(RiccatiIpmTest, HessianScaledInitialMultipliersGiveTheSameSolutionInFewerIt
     scaled_iterations += c.first;
     unit_iterations += c.other;
     EXPECT_LE(c.first, c.other + 2) << c.what;
-    if (c.variant == 0) {
-      EXPECT_LT(c.first, c.other) << c.what;
-    }
+    if (c.variant == 0) { EXPECT_LT(c.first, c.other) << c.what; }
   }
   EXPECT_LT(scaled_iterations, unit_iterations);
   RiccatiIpmSettings random_unit = TightIpm();
@@ -601,7 +606,8 @@ TEST(RiccatiIpmTest, AdaptiveFractionToBoundaryGivesTheSameSolutionInFewerIterat
   RiccatiIpmSettings fixed = TightTrotIpm();
   fixed.adaptive_fraction_to_boundary = false;
   int adaptive_iterations = 0, fixed_iterations = 0;
-  for (const VariantIterations& c : TrotVariantsBothWays(TightTrotIpm(), fixed)) {  // adaptive, fixed
+  for (const VariantIterations& c :
+       TrotVariantsBothWays(TightTrotIpm(), fixed)) {  // adaptive, fixed
     adaptive_iterations += c.first;
     fixed_iterations += c.other;
     EXPECT_LE(c.first, c.other) << c.what;
@@ -642,7 +648,8 @@ TEST(RiccatiIpmTest, DynamicsWhosePatternChangesBetweenSolvesAreReadAfresh) {
     EXPECT_EQ(reused.info().iterations, fresh.info().iterations);
     EXPECT_EQ(reused.info().objective, fresh.info().objective);
     for (size_t k = 0; k < qp->stages.size(); ++k)
-      EXPECT_EQ((reused.solution().u[k] - fresh.solution().u[k]).lpNorm<Eigen::Infinity>(), 0.0) << k;
+      EXPECT_EQ((reused.solution().u[k] - fresh.solution().u[k]).lpNorm<Eigen::Infinity>(), 0.0)
+          << k;
   }
 }
 
@@ -700,7 +707,8 @@ TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
         unshifted_iterations += unshifted.info().iterations;
         cold_iterations += cold.info().iterations;
         EXPECT_LE(std::abs(shifted.info().objective - cold.info().objective),
-                  1e-6 * std::abs(cold.info().objective)) << N << " " << tick;
+                  1e-6 * std::abs(cold.info().objective))
+            << N << " " << tick;
         for (int k = 0; k < N; ++k) {
           EXPECT_LT((shifted.solution().u[k] - cold.solution().u[k]).lpNorm<Eigen::Infinity>(),
                     1e-5)
@@ -708,9 +716,7 @@ TEST(RiccatiIpmTest, ShiftedWarmStartGivesTheSameSolutionsInFewerIterations) {
         }
       }
       EXPECT_LT(shifted_iterations, cold_iterations) << N << " " << variant;
-      if (variant == 0) {
-        EXPECT_LE(shifted_iterations, unshifted_iterations) << N;
-      }
+      if (variant == 0) { EXPECT_LE(shifted_iterations, unshifted_iterations) << N; }
     }
   }
 }

@@ -27,8 +27,10 @@ std::vector<NamedProblem> Problems() {
     double condition, density, equalities;
     int duplicates;
   };
-  const Shape shapes[] = {{5, 0, 1e1, 1.0, 0.0, 0},   {8, 6, 1e2, 1.0, 0.2, 0},
-                          {20, 30, 1e3, 0.3, 0.1, 3}, {40, 60, 1e2, 0.1, 0.05, 0},
+  const Shape shapes[] = {{5, 0, 1e1, 1.0, 0.0, 0},
+                          {8, 6, 1e2, 1.0, 0.2, 0},
+                          {20, 30, 1e3, 0.3, 0.1, 3},
+                          {40, 60, 1e2, 0.1, 0.05, 0},
                           {30, 10, 1e4, 1.0, 0.3, 0}};
   unsigned seed = 11;
   for (const Shape& s : shapes) {

@@ -82,9 +82,10 @@ inline OcpQp RandomOcpQp(int nx, const std::vector<int>& nu, const std::vector<i
   for (int k = 0; k < stages; ++k) {
     OcpStage& s = ocp.stages[k];
     const int nuk = nu[k];
-    Eigen::MatrixXd M = Eigen::MatrixXd::NullaryExpr(nx + nuk, nx + nuk, [&]() { return uni(gen); });
-    Eigen::MatrixXd H = M.transpose() * M / (nx + nuk) +
-                        0.1 * Eigen::MatrixXd::Identity(nx + nuk, nx + nuk);
+    Eigen::MatrixXd M =
+        Eigen::MatrixXd::NullaryExpr(nx + nuk, nx + nuk, [&]() { return uni(gen); });
+    Eigen::MatrixXd H =
+        M.transpose() * M / (nx + nuk) + 0.1 * Eigen::MatrixXd::Identity(nx + nuk, nx + nuk);
     s.Q = H.topLeftCorner(nx, nx);
     s.S = H.bottomLeftCorner(nuk, nx);
     s.R = H.bottomRightCorner(nuk, nuk);
