@@ -10,7 +10,8 @@ add_library(quadmpc_control STATIC
   estop_latch.cc
   force_plan.cc
   leg_control.cc            # leg kinematics and per-leg joint commands
-  locomotion_controller.cc  # modes, command shaping, MPC scheduling
+  locomotion_controller.cc  # command shaping, MPC scheduling, the modes' commands
+  mode_machine.cc           # the modes and the rules between them
   mpc_force_solver.cc       # the ConvexMpc behind the ForceSolver seam
   plan_exchange.cc
   robot_state.cc

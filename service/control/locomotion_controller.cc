@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "service/model/composite_inertia.h"
@@ -9,22 +10,6 @@
 #include "service/mpc/reference_trajectory.h"
 
 namespace quadmpc::control {
-
-std::string_view ToString(ControllerMode mode) {
-  switch (mode) {
-    case ControllerMode::kPassive:
-      return "passive";
-    case ControllerMode::kStandUp:
-      return "stand_up";
-    case ControllerMode::kLocomotion:
-      return "locomotion";
-    case ControllerMode::kSitDown:
-      return "sit_down";
-    case ControllerMode::kDamp:
-      return "damp";
-  }
-  return "unknown";
-}
 
 namespace {
 
@@ -101,12 +86,9 @@ LocomotionController::LocomotionController(const model::RobotDescription& robot,
 }
 
 void LocomotionController::Reset() {
-  mode_ = ControllerMode::kPassive;
+  modes_.Reset();
   have_time_ = false;
   last_time_ = 0.0;
-  mode_start_time_ = 0.0;
-  valid_since_ = 0.0;
-  sit_interpolating_ = false;
   shaped_vx_ = shaped_vy_ = shaped_yaw_rate_ = 0.0;
   velocity_integral_.setZero();
   shaped_height_ = settings_.posture.stand_height;
@@ -161,6 +143,7 @@ void LocomotionController::ComputeKinematics(const RobotStateSample& s) {
 
 const ControllerOutput& LocomotionController::Step(const RobotStateSample& s,
                                                    const LocomotionCommand& command) {
+  took_command_ = false;
   if (have_time_ && !(s.time > last_time_)) {
     ++status_.ignored_samples;
     FillStatus();
@@ -169,19 +152,16 @@ const ControllerOutput& LocomotionController::Step(const RobotStateSample& s,
   StateFault fault = CheckState(s, settings_.state_check, robot_);
   if (fault == StateFault::kNone) {
     ComputeKinematics(s);
-    const bool upright_expected = mode_ == ControllerMode::kLocomotion ||
-                                  (mode_ == ControllerMode::kSitDown && !sit_interpolating_);
-    if (upright_expected && (std::abs(rpy_.x()) > settings_.state_check.max_tilt ||
-                             std::abs(rpy_.y()) > settings_.state_check.max_tilt)) {
+    if (modes_.UprightExpected() && (std::abs(rpy_.x()) > settings_.state_check.max_tilt ||
+                                     std::abs(rpy_.y()) > settings_.state_check.max_tilt)) {
       fault = StateFault::kTilt;
     }
   }
   if (fault != StateFault::kNone) {
     ++status_.fault_counts[static_cast<int>(fault)];
     status_.last_fault = fault;
-    mode_ = ControllerMode::kDamp;
+    modes_.Fault(s.time);
     if (std::isfinite(s.time)) {
-      valid_since_ = s.time;
       last_time_ = std::max(last_time_, s.time);
       have_time_ = true;
     }
@@ -194,14 +174,15 @@ const ControllerOutput& LocomotionController::Step(const RobotStateSample& s,
   have_time_ = true;
 
   status_.clamp_flags = ClampCommand(command, settings_, &clamped_);
+  took_command_ = true;
   if (status_.clamp_flags != 0) ++status_.clamped_commands;
 
-  UpdateMode(s, clamped_);
+  StartPosture(s, modes_.Request(clamped_.mode, s.time));
   // A fault lasts as long as the damping it caused: once the controller leaves damp
   // (stands up again, goes passive), the fault is over.
-  if (mode_ != ControllerMode::kDamp) status_.last_fault = StateFault::kNone;
+  if (modes_.mode() != ControllerMode::kDamp) status_.last_fault = StateFault::kNone;
   out_.foot_force_W.fill(Eigen::Vector3d::Zero());
-  switch (mode_) {
+  switch (modes_.mode()) {
     case ControllerMode::kPassive:
       PassiveCommand();
       out_.joint.q_des = s.q;
@@ -211,30 +192,28 @@ const ControllerOutput& LocomotionController::Step(const RobotStateSample& s,
       break;
     case ControllerMode::kStandUp:
       PosturePhase(s, settings_.posture.stand_up_duration, true);
-      if (s.time - mode_start_time_ >= settings_.posture.stand_up_duration) EnterLocomotion(s);
+      if (modes_.TimeInMode(s.time) >= settings_.posture.stand_up_duration) {
+        modes_.StandUpFinished(s.time);
+        EnterLocomotion(s);
+      }
       break;
     case ControllerMode::kLocomotion:
       ShapeCommand(s, dt, clamped_);
       LocomotionTick(s, clamped_);
       break;
     case ControllerMode::kSitDown:
-      if (!sit_interpolating_) {
+      if (!modes_.sit_posture()) {
         ShapeCommand(s, dt, clamped_);
         LocomotionTick(s, clamped_);
         const double v = std::hypot(shaped_vx_, shaped_vy_);
         if (scheduler_.AllStance() && scheduler_.pattern().type == gait::GaitType::kStand &&
             v < 1e-3 && std::abs(shaped_yaw_rate_) < 1e-3) {
-          sit_interpolating_ = true;
-          mode_start_time_ = s.time;
-          posture_start_q_ = s.q;
-          posture_target_q_ = SittingPose();
+          modes_.SitStopped(s.time);
+          StartPosture(s, PostureStart::kSitting);
         }
       } else {
         PosturePhase(s, settings_.posture.sit_down_duration, true);
-        if (s.time - mode_start_time_ >= settings_.posture.sit_down_duration) {
-          mode_ = ControllerMode::kPassive;
-          sit_interpolating_ = false;
-        }
+        if (modes_.TimeInMode(s.time) >= settings_.posture.sit_down_duration) modes_.SitFinished();
       }
       break;
   }
@@ -243,72 +222,25 @@ const ControllerOutput& LocomotionController::Step(const RobotStateSample& s,
 }
 
 const ControllerOutput& LocomotionController::Damp() {
-  mode_ = ControllerMode::kDamp;
-  if (have_time_) valid_since_ = last_time_;
+  took_command_ = false;
+  modes_.Fault(have_time_ ? last_time_ : std::numeric_limits<double>::quiet_NaN());
   DampCommand();
   FillStatus();
   return out_;
 }
 
-void LocomotionController::UpdateMode(const RobotStateSample& s, const LocomotionCommand& cmd) {
-  const RequestedMode r = cmd.mode;
-  auto start_stand_up = [&] {
-    mode_ = ControllerMode::kStandUp;
-    mode_start_time_ = s.time;
-    posture_start_q_ = s.q;
-    posture_target_q_ = StandingPose(settings_.posture.stand_height);
-  };
-  const bool wants_up = r == RequestedMode::kStand || r == RequestedMode::kLocomotion;
-  if (r == RequestedMode::kPassive) {
-    mode_ = ControllerMode::kPassive;
-    sit_interpolating_ = false;
-    return;
-  }
-  if (r == RequestedMode::kDamp) {
-    if (mode_ != ControllerMode::kDamp) valid_since_ = s.time;
-    mode_ = ControllerMode::kDamp;
-    sit_interpolating_ = false;
-    return;
-  }
-  switch (mode_) {
-    case ControllerMode::kPassive:
-      if (wants_up) start_stand_up();
-      break;
-    case ControllerMode::kDamp:
-      if (wants_up && s.time - valid_since_ >= kFaultHoldTime) start_stand_up();
-      break;
-    case ControllerMode::kStandUp:
-      if (r == RequestedMode::kSit) {
-        mode_ = ControllerMode::kSitDown;
-        sit_interpolating_ = true;
-        mode_start_time_ = s.time;
-        posture_start_q_ = s.q;
-        posture_target_q_ = SittingPose();
-      }
-      break;
-    case ControllerMode::kLocomotion:
-      if (r == RequestedMode::kSit) {
-        mode_ = ControllerMode::kSitDown;
-        sit_interpolating_ = false;
-      }
-      break;
-    case ControllerMode::kSitDown:
-      if (wants_up) {
-        if (sit_interpolating_) {
-          start_stand_up();
-        } else {
-          mode_ = ControllerMode::kLocomotion;
-        }
-        sit_interpolating_ = false;
-      }
-      break;
-  }
+void LocomotionController::StartPosture(const RobotStateSample& s, PostureStart posture) {
+  if (posture == PostureStart::kNone) return;
+  posture_start_q_ = s.q;
+  posture_target_q_ = posture == PostureStart::kStanding
+                          ? StandingPose(settings_.posture.stand_height)
+                          : SittingPose();
 }
 
 void LocomotionController::ShapeCommand(const RobotStateSample& s, double dt,
                                         const LocomotionCommand& cmd) {
   const LimitSettings& l = settings_.limits;
-  const bool moving = mode_ == ControllerMode::kLocomotion &&
+  const bool moving = modes_.mode() == ControllerMode::kLocomotion &&
                       cmd.mode == RequestedMode::kLocomotion && cmd.gait != gait::GaitType::kStand;
   const double vx = moving ? cmd.vx : 0.0;
   const double vy = moving ? cmd.vy : 0.0;
@@ -336,8 +268,6 @@ void LocomotionController::ShapeCommand(const RobotStateSample& s, double dt,
 }
 
 void LocomotionController::EnterLocomotion(const RobotStateSample& s) {
-  mode_ = ControllerMode::kLocomotion;
-  mode_start_time_ = s.time;
   scheduler_.Reset(s.time, gait::MakeGaitPattern(gait::GaitType::kStand, settings_.gait.period[0]));
   double ground = 0.0;
   for (int i = 0; i < kLegs; ++i) ground += legs_.foot_W(i).z() - robot_.leg(i).foot_radius;
@@ -354,7 +284,7 @@ void LocomotionController::EnterLocomotion(const RobotStateSample& s) {
 void LocomotionController::PosturePhase(const RobotStateSample& s, double duration,
                                         bool feed_forward) {
   double b, db;
-  Smooth((s.time - mode_start_time_) / duration, &b, &db);
+  Smooth(modes_.TimeInMode(s.time) / duration, &b, &db);
   JointCommand& j = out_.joint;
   j.q_des = posture_start_q_ + (posture_target_q_ - posture_start_q_) * b;
   j.qd_des = (posture_target_q_ - posture_start_q_) * (db / duration);
@@ -368,7 +298,7 @@ void LocomotionController::PosturePhase(const RobotStateSample& s, double durati
   j.tau_ff.setZero();
   if (feed_forward) {
     // Carry the weight: standing up it grows with the blend, sitting down it fades.
-    const bool standing_up = mode_ == ControllerMode::kStandUp;
+    const bool standing_up = modes_.mode() == ControllerMode::kStandUp;
     const double share = (standing_up ? b : 1.0 - b) * mass_ * 9.81 / kLegs;
     for (int i = 0; i < kLegs; ++i) {
       const Eigen::Vector3d f_W(0.0, 0.0, share);
@@ -383,7 +313,7 @@ void LocomotionController::LocomotionTick(const RobotStateSample& s, const Locom
   // The gait: stand while stopping or when asked to stand, else the commanded one.
   gait::GaitType type = cmd.gait;
   double period = cmd.period;
-  if (mode_ != ControllerMode::kLocomotion || cmd.mode != RequestedMode::kLocomotion) {
+  if (modes_.mode() != ControllerMode::kLocomotion || cmd.mode != RequestedMode::kLocomotion) {
     type = gait::GaitType::kStand;
     period = settings_.gait.period[0];
   }
@@ -598,7 +528,7 @@ void LocomotionController::DampCommand() {
 }
 
 void LocomotionController::FillStatus() {
-  status_.mode = mode_;
+  status_.mode = modes_.mode();
   status_.gait = scheduler_.pattern().type;
   status_.phase = scheduler_.phase();
   for (int i = 0; i < kLegs; ++i) {

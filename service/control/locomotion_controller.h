@@ -4,14 +4,13 @@
 //     locomotion: gait schedule → footholds → MPC (every dt_mpc) → stance τ = −J_Bᵀ R_WBᵀ f_W
 //                 + swing trajectory → IK → q_des, qd_des with kp/kd
 //
-// Modes (ControllerMode): passive → stand-up (joint interpolation from whatever pose,
-// incl. lying, to the standing pose in posture.stand_up_duration ≤ 2.5 s) → locomotion
-// (stand gait or the commanded gait; MPC balancing) → sit-down (stop, stand gait, then
-// interpolate to the sitting pose) → passive. Any rejected state sample (non-finite,
-// implausible, tilt beyond state_check.max_tilt while standing/walking) → damp, counted
-// by reason. Damp is left for stand-up only by a stand/locomotion command after
-// kFaultHoldTime of valid samples, or by a passive command. A locomotion command that
-// arrives during stand-up takes effect once standing.
+// Modes (ModeMachine, mode_machine.h has the rules): passive → stand-up (joint
+// interpolation from whatever pose, incl. lying, to the standing pose in
+// posture.stand_up_duration ≤ 2.5 s) → locomotion (stand gait or the commanded gait; MPC
+// balancing) → sit-down (stop, stand gait, then interpolate to the sitting pose) → passive.
+// Any rejected state sample (non-finite, implausible, tilt beyond state_check.max_tilt while
+// standing/walking) → damp, counted by reason. A locomotion command that arrives during
+// stand-up takes effect once standing.
 //
 // MPC execution (MpcExecution):
 //  - kSynchronous: Step() solves with the owned ForceSolver at the tick the MPC is due
@@ -41,6 +40,7 @@
 #include "service/control/controller_settings.h"
 #include "service/control/force_plan.h"
 #include "service/control/leg_control.h"
+#include "service/control/mode_machine.h"
 #include "service/control/plan_exchange.h"
 #include "service/control/robot_state.h"
 #include "service/gait/foothold_planner.h"
@@ -50,15 +50,6 @@
 #include "service/mpc/mpc_problem.h"
 
 namespace quadmpc::control {
-
-enum class ControllerMode : std::uint8_t {
-  kPassive,     ///< Zero torque, zero gains.
-  kStandUp,     ///< Interpolating to the standing pose.
-  kLocomotion,  ///< Standing or walking under MPC forces.
-  kSitDown,     ///< Stopping, then interpolating to the sitting pose.
-  kDamp,        ///< kd only (fault, stale input, or commanded).
-};
-std::string_view ToString(ControllerMode mode);
 
 enum class MpcExecution : std::uint8_t { kSynchronous, kExternal };
 
@@ -116,7 +107,7 @@ struct ControllerOutput {
 class LocomotionController {
  public:
   /// Minimum time of valid samples in damp before a stand command is obeyed, s.
-  static constexpr double kFaultHoldTime = 0.5;
+  static constexpr double kFaultHoldTime = ModeMachine::kFaultHoldTime;
 
   /// Throws std::invalid_argument listing ControllerSettings::Validate()'s messages.
   /// `solver`: the MPC for kSynchronous (null = BalanceForceSolver stand-in); unused in
@@ -141,7 +132,11 @@ class LocomotionController {
   std::uint64_t last_request_seq() const { return request_seq_; }
 
   const ControllerOutput& output() const { return out_; }
-  ControllerMode mode() const { return mode_; }
+  /// The command of the latest Step that took one, clamped to the limits (what it obeyed).
+  const LocomotionCommand& clamped_command() const { return clamped_; }
+  /// The latest Step took its command (false: the sample was ignored or rejected, or Damp).
+  bool took_command() const { return took_command_; }
+  ControllerMode mode() const { return modes_.mode(); }
   const ControllerSettings& settings() const { return settings_; }
   const gait::GaitScheduler& scheduler() const { return scheduler_; }
   /// The problem built at the last MPC tick (for tests and logging).
@@ -158,7 +153,8 @@ class LocomotionController {
 
  private:
   void ComputeKinematics(const RobotStateSample& s);
-  void UpdateMode(const RobotStateSample& s, const LocomotionCommand& cmd);
+  /// Takes the pose at s as the start of the posture a mode transition began.
+  void StartPosture(const RobotStateSample& s, PostureStart posture);
   void ShapeCommand(const RobotStateSample& s, double dt, const LocomotionCommand& cmd);
   void EnterLocomotion(const RobotStateSample& s);
   void PosturePhase(const RobotStateSample& s, double duration, bool feed_forward);
@@ -195,21 +191,19 @@ class LocomotionController {
   Eigen::Vector3d p_BCom_ = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, 4> nominal_foot_B_{};
 
-  // State machine
-  ControllerMode mode_ = ControllerMode::kPassive;
+  // Modes and the posture being interpolated
+  ModeMachine modes_;
   bool have_time_ = false;
   double last_time_ = 0.0;
-  double mode_start_time_ = 0.0;
-  double valid_since_ = 0.0;
   model::JointVector posture_start_q_ = model::JointVector::Zero();
   model::JointVector posture_target_q_ = model::JointVector::Zero();
-  bool sit_interpolating_ = false;
 
   // Shaped command (what the MPC and footholds track), heading frame.
   double shaped_vx_ = 0.0, shaped_vy_ = 0.0, shaped_yaw_rate_ = 0.0, shaped_height_ = 0.28;
   Eigen::Vector3d velocity_integral_ = Eigen::Vector3d::Zero();  // (vx, vy, yaw rate) correction
   double step_height_ = 0.08;
   LocomotionCommand clamped_;
+  bool took_command_ = false;
 
   // Per-tick kinematics and the legs' joint commands
   LegControl legs_;
