@@ -8,14 +8,12 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
-#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "service/control/settings_yaml.h"
-#include "service/model/robot_description.h"
 #include "service/node/service_node.h"
 
 namespace {
@@ -24,25 +22,6 @@ void OnSignal(int) { g_stop = true; }
 
 constexpr int kExitConfigError = 2;
 
-// The configuration the node will load, checked up front: the URDF, the settings file
-// against it (with lines), then the command-line overrides. Returns the messages.
-std::vector<std::string> CheckConfiguration(const quadmpc::node::ServiceOptions& options) {
-  std::optional<quadmpc::model::RobotDescription> robot;
-  try {
-    robot.emplace(quadmpc::model::RobotDescription::FromUrdfFile(options.model_file));
-  } catch (const std::exception& e) { return {e.what()}; }
-  quadmpc::control::ControllerSettings settings;
-  if (!options.config_file.empty()) {
-    const std::vector<std::string> errors =
-        quadmpc::control::LoadControllerSettings(options.config_file, &settings, &*robot);
-    if (!errors.empty()) return errors;
-  }
-  if (options.formulation.empty() && options.solver.empty()) return {};
-  std::vector<std::string> errors = quadmpc::node::ApplyOverrides(options, &settings);
-  if (errors.empty()) errors = settings.ValidateForRobot(*robot);
-  for (std::string& e : errors) e = "with --formulation/--solver: " + e;
-  return errors;
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,8 +69,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) { return app.exit(e) == 0 ? 0 : kExitConfigError; }
-  if (const std::vector<std::string> errors = CheckConfiguration(options); !errors.empty()) {
-    for (const std::string& e : errors) std::fprintf(stderr, "quadmpc-service: %s\n", e.c_str());
+  quadmpc::node::ServiceConfiguration config = quadmpc::node::LoadServiceConfiguration(options);
+  if (!config.errors.empty()) {
+    for (const std::string& e : config.errors) {
+      std::fprintf(stderr, "quadmpc-service: %s\n", e.c_str());
+    }
     return kExitConfigError;
   }
 
@@ -102,7 +84,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "quadmpc-service: %s\n", failure.c_str());
   }
   try {
-    quadmpc::node::ServiceNode node(options);
+    quadmpc::node::ServiceNode node(options, std::move(config.settings), std::move(*config.robot));
     return node.Run(g_stop);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quadmpc-service: %s\n", e.what());

@@ -146,9 +146,7 @@ void ServiceNode::ApplyDueCommand(double stamp) {
 void ServiceNode::ApplyCommand(const msg::GaitCommand& command) {
   commanded_mode_ = command.mode();
   ToCore(command, settings_.posture.stand_height, &command_);
-  // Clamped once per command, so clamped_commands counts commands, not ticks.
-  counters_.command_clamped = control::ClampCommand(command_, settings_, &applied_) != 0;
-  if (counters_.command_clamped) ++counters_.clamped_commands;
+  new_command_ = true;  // the controller clamps it; NoteClamping counts it once
 }
 
 void ServiceNode::CheckOwnerLeft() {
@@ -185,7 +183,14 @@ void ServiceNode::CheckLease(double dt) {
   if (control::StepTowardStand(stop_ramp_, dt, &command_)) {
     if (commanded_mode_ == msg::MODE_LOCOMOTION) commanded_mode_ = msg::MODE_STAND;
   }
-  counters_.command_clamped = control::ClampCommand(command_, settings_, &applied_) != 0;
+}
+
+void ServiceNode::NoteClamping(std::uint32_t clamp_flags) {
+  if (!controller_->took_command()) return;  // not yet: the next Step that takes it counts
+  applied_ = controller_->clamped_command();
+  counters_.command_clamped = clamp_flags != 0;
+  if (new_command_ && counters_.command_clamped) ++counters_.clamped_commands;
+  new_command_ = false;
 }
 
 void ServiceNode::NoteAuthority() {

@@ -14,20 +14,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-control::ControllerSettings LoadSettings(const ServiceOptions& options) {
-  control::ControllerSettings settings =
-      options.config_file.empty() ? control::ControllerSettings{}
-                                  : control::LoadControllerSettingsOrThrow(options.config_file);
-  std::vector<std::string> errors = ApplyOverrides(options, &settings);
-  if (errors.empty()) errors = settings.Validate();
-  if (!errors.empty()) {
-    std::string text = "invalid controller settings:";
-    for (const std::string& e : errors) text += "\n  " + e;
-    throw std::invalid_argument(text);
-  }
-  return settings;
-}
-
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 /// The border's bounds for this source: a real IMU never repeats itself, so a repeating
@@ -59,10 +45,34 @@ std::vector<std::string> ApplyOverrides(const ServiceOptions& options,
   return errors;
 }
 
-ServiceNode::ServiceNode(const ServiceOptions& options)
+ServiceConfiguration LoadServiceConfiguration(const ServiceOptions& options) {
+  ServiceConfiguration c;
+  try {
+    c.robot.emplace(model::RobotDescription::FromUrdfFile(options.model_file));
+  } catch (const std::exception& e) {
+    c.errors.push_back(e.what());
+    return c;
+  }
+  if (!options.config_file.empty()) {
+    c.errors = control::LoadControllerSettings(options.config_file, &c.settings, &*c.robot);
+    if (!c.errors.empty()) return c;
+  }
+  const bool overridden =
+      !options.formulation.empty() || !options.solver.empty() || !options.estimation_source.empty();
+  if (!overridden && !options.config_file.empty()) return c;  // the file's check covered it
+  std::vector<std::string> errors = ApplyOverrides(options, &c.settings);
+  if (errors.empty()) errors = c.settings.ValidateForRobot(*c.robot);
+  for (std::string& e : errors) {
+    c.errors.push_back(overridden ? "with --formulation/--solver/--estimation: " + e : e);
+  }
+  return c;
+}
+
+ServiceNode::ServiceNode(const ServiceOptions& options, control::ControllerSettings settings,
+                         model::RobotDescription robot)
     : options_(options),
-      settings_(LoadSettings(options)),
-      robot_(model::RobotDescription::FromUrdfFile(options.model_file)),
+      settings_(std::move(settings)),
+      robot_(std::move(robot)),
       participant_(options.dds, "quadmpc-service"),
       gate_(GateSettings(settings_), settings_.state_check, robot_) {
   from_sensors_ = settings_.estimation.source == estimation::Source::kSensors;
@@ -286,6 +296,7 @@ void ServiceNode::HandleState() {
       estop_.latched() || refusing_ticks_ >= kRefusedTicksToDamp || estimator_diverged_
           ? controller_->Damp()
           : controller_->Step(sample_, command_);
+  NoteClamping(out.status.clamp_flags);
   counters_.mpc_late =
       static_cast<std::uint32_t>(controller_->plan_exchange().requests_overwritten());
   ++states_handled_;

@@ -43,6 +43,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -92,10 +93,21 @@ struct ServiceOptions {
 std::vector<std::string> ApplyOverrides(const ServiceOptions& options,
                                         control::ControllerSettings* settings);
 
+/// The service's configuration, read and checked once: the URDF, the settings file (or the
+/// built-in defaults) with the command-line overrides, validated against the robot.
+struct ServiceConfiguration {
+  std::optional<model::RobotDescription> robot;  ///< Empty when the URDF failed.
+  control::ControllerSettings settings;
+  std::vector<std::string> errors;  ///< One per problem (settings ones with file and line).
+};
+ServiceConfiguration LoadServiceConfiguration(const ServiceOptions& options);
+
 class ServiceNode {
  public:
-  /// Loads the model and settings, joins DDS. Throws with a clear message on bad files.
-  explicit ServiceNode(const ServiceOptions& options);
+  /// Joins DDS with `settings` (checked against `robot`: LoadServiceConfiguration) on
+  /// `robot`. Throws with a clear message when DDS cannot start.
+  ServiceNode(const ServiceOptions& options, control::ControllerSettings settings,
+              model::RobotDescription robot);
   ~ServiceNode();
 
   /// Runs until `stop` becomes true. Returns the process exit code.
@@ -119,6 +131,9 @@ class ServiceNode {
   void CheckOwnerLeft();
   /// Per accepted state: the owner's lease; once lapsed, ramps the command to a stand.
   void CheckLease(double dt);
+  /// After a Step: the command as the controller clamped it is the one reported; a new
+  /// command the controller had to clamp is counted once (clamped_commands counts commands).
+  void NoteClamping(std::uint32_t clamp_flags);
   /// Copies the authority's, the latch's and the lease's state into counters_.authority.
   void NoteAuthority();
   /// The fields of the state message just taken that the border needs.
@@ -192,7 +207,8 @@ class ServiceNode {
   /// Refusals in a row after which the controller damps (0.05 s at 500 Hz).
   static constexpr int kRefusedTicksToDamp = 25;
   control::LocomotionCommand command_;
-  control::LocomotionCommand applied_;
+  control::LocomotionCommand applied_;  ///< command_ as clamped by the controller.
+  bool new_command_ = false;            ///< command_ not yet through a Step.
   msg::Mode commanded_mode_ = msg::MODE_PASSIVE;
 
   // Border bookkeeping.
