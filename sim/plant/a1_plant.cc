@@ -39,6 +39,31 @@ std::string LegLinkName(int leg, const char* part) {
 
 // A link's place in the Simbody tree: the mobilized body it was lumped into and its
 // frame in that body's frame.
+// The mass properties of a group of links rigidly attached to one body (each with its frame
+// in the body), about the body origin, in the body frame. Throws when the group has no mass.
+SimTK::MassProperties LumpedMassProperties(
+    const std::string& name,
+    const std::vector<std::pair<urdf::LinkConstSharedPtr, Transform>>& group) {
+  double mass = 0.0;
+  Vec3 first_moment(0);
+  SimTK::Inertia inertia_Bo(0);
+  for (const auto& [link, X_BL] : group) {
+    if (!link->inertial || link->inertial->mass <= 0.0) continue;
+    const urdf::Inertial& in = *link->inertial;
+    const Transform X_BI = X_BL * ToTransform(in.origin);
+    const SimTK::Inertia Ic_I(in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz);
+    inertia_Bo += Ic_I.reexpress(~X_BI.R()).shiftFromMassCenter(-X_BI.p(), in.mass);
+    mass += in.mass;
+    first_moment += in.mass * X_BI.p();
+  }
+  if (mass <= 0.0) {
+    throw std::runtime_error("URDF link '" + name +
+                             "' and its fixed children have no mass; a massless moving body "
+                             "makes the articulated inertia singular");
+  }
+  return SimTK::MassProperties(mass, first_moment / mass, inertia_Bo);
+}
+
 struct LinkFrame {
   MobilizedBodyIndex body;
   Transform X_BL;
@@ -92,6 +117,16 @@ class A1Plant::Impl {
   explicit Impl(const PlantSettings& settings);
 
   void Build(const urdf::ModelInterface& model);
+  /// Build's parts, in order: the mobilized bodies, the joints in plant order, the contact
+  /// spheres and surfaces, the visualizer's decorations, then the topology realized.
+  void BuildBodies(const urdf::ModelInterface& model);
+  void MapJoints();
+  void BuildContacts(const urdf::ModelInterface& model);
+  void AddDecorations();
+  void StartVisualizer();
+  void Realize();
+  /// The body and frame of URDF link `name`; throws when there is none.
+  const LinkFrame& FindLink(const std::string& name) const;
   void Reset(const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& quat_WB, const JointVector& q);
   double LowestPointBelowTrunk(const JointVector& q, bool feet_only) const;
   CommandStatus SetCommand(const MotorCommand& command);
@@ -123,6 +158,8 @@ class A1Plant::Impl {
   std::map<std::string, urdf::JointConstSharedPtr> urdf_joints_;
   std::vector<CollisionSphere> spheres_;
   std::vector<int> surface_foot_;  // per ContactSurfaceIndex: leg, -1 body, -2 ground
+  int ground_ordinal_ = -1;        // the ground's contact surface on the Ground body
+  std::vector<std::pair<MobilizedBodyIndex, int>> sphere_ordinals_;  // per sphere: body, surface
 
   MobilizedBody trunk_body_;
   Transform X_BT_;  // trunk link in its mobilized body
@@ -177,8 +214,24 @@ A1Plant::Impl::Impl(const PlantSettings& settings)
 void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
   system_.setUpDirection(SimTK::ZAxis);
   SimTK::Force::Gravity(forces_, matter_, -SimTK::ZAxis, settings_.gravity);
+  BuildBodies(model);
+  MapJoints();
+  BuildContacts(model);
+  if (settings_.visualize) AddDecorations();
+  discrete_forces_ = std::make_unique<SimTK::Force::DiscreteForces>(forces_, matter_);
 
-  // --- Bodies: lump fixed-joint groups, Free root, Pin per revolute joint. ---
+  if (settings_.visualize) StartVisualizer();
+  Realize();
+}
+
+const LinkFrame& A1Plant::Impl::FindLink(const std::string& name) const {
+  const auto it = link_frames_.find(name);
+  if (it == link_frames_.end()) throw std::runtime_error("URDF has no link '" + name + "'");
+  return it->second;
+}
+
+void A1Plant::Impl::BuildBodies(const urdf::ModelInterface& model) {
+  // Lump fixed-joint groups; a Free root, a Pin per revolute joint.
   struct Pending {
     urdf::LinkConstSharedPtr link;
     MobilizedBodyIndex parent;  // invalid for the root
@@ -203,25 +256,8 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
                            X_BL * ToTransform(joint->parent_to_joint_origin_transform));
       }
     }
-    // Lumped mass properties about the body origin, in the body frame.
-    double mass = 0.0;
-    Vec3 first_moment(0);
-    SimTK::Inertia inertia_Bo(0);
-    for (const auto& [link, X_BL] : group) {
-      if (!link->inertial || link->inertial->mass <= 0.0) continue;
-      const urdf::Inertial& in = *link->inertial;
-      const Transform X_BI = X_BL * ToTransform(in.origin);
-      const SimTK::Inertia Ic_I(in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz);
-      inertia_Bo += Ic_I.reexpress(~X_BI.R()).shiftFromMassCenter(-X_BI.p(), in.mass);
-      mass += in.mass;
-      first_moment += in.mass * X_BI.p();
-    }
-    if (mass <= 0.0) {
-      throw std::runtime_error("URDF link '" + item.link->name +
-                               "' and its fixed children have no mass; a massless moving body "
-                               "makes the articulated inertia singular");
-    }
-    const SimTK::MassProperties mass_properties(mass, first_moment / mass, inertia_Bo);
+    const SimTK::MassProperties mass_properties = LumpedMassProperties(item.link->name, group);
+    const double mass = mass_properties.getMass();
     info_.total_mass += mass;
 
     MobilizedBodyIndex index;
@@ -262,13 +298,10 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
     }
   }
   info_.num_mobilized_bodies = matter_.getNumBodies() - 1;
+}
 
-  // --- Joints in plant order. ---
-  auto find_link = [&](const std::string& name) -> const LinkFrame& {
-    const auto it = link_frames_.find(name);
-    if (it == link_frames_.end()) throw std::runtime_error("URDF has no link '" + name + "'");
-    return it->second;
-  };
+void A1Plant::Impl::MapJoints() {
+  // Joints in plant order, their limits, the trunk and IMU frames.
   for (int leg = 0; leg < kNumLegs; ++leg) {
     for (int part = 0; part < kJointsPerLeg; ++part) {
       const int j = kJointsPerLeg * leg + part;
@@ -294,16 +327,18 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
       }
     }
   }
-  const LinkFrame& trunk = find_link("trunk");
+  const LinkFrame& trunk = FindLink("trunk");
   trunk_body_ = matter_.updMobilizedBody(trunk.body);
   X_BT_ = trunk.X_BL;
   const auto imu = link_frames_.find("imu_link");
   X_BI_ = imu != link_frames_.end() && imu->second.body == trunk.body ? imu->second.X_BL : X_BT_;
+}
 
-  // --- Collision spheres. ---
+void A1Plant::Impl::BuildContacts(const urdf::ModelInterface& model) {
+  // Collision spheres: feet, and with body_contact knees, shoulders and the trunk corners.
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const std::string foot_name = model::kFootLinkNames[leg];
-    const LinkFrame& foot = find_link(foot_name);
+    const LinkFrame& foot = FindLink(foot_name);
     double radius = 0.02;
     Vec3 p_BF = foot.X_BL.p();
     const urdf::LinkConstSharedPtr foot_link = model.getLink(foot_name);
@@ -318,12 +353,12 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
     p_BF_[leg] = p_BF;
     info_.foot_radius[leg] = radius;
     spheres_.push_back({foot.body, p_BF, radius, leg});
-    const LinkFrame& calf = find_link(LegLinkName(leg, "calf"));
+    const LinkFrame& calf = FindLink(LegLinkName(leg, "calf"));
     calf_body_[leg] = calf.body;
     p_BK_[leg] = calf.X_BL.p();
     if (!settings_.body_contact) continue;
     spheres_.push_back({calf.body, calf.X_BL.p(), settings_.knee_sphere_radius, -1});
-    const LinkFrame& thigh = find_link(LegLinkName(leg, "thigh"));
+    const LinkFrame& thigh = FindLink(LegLinkName(leg, "thigh"));
     spheres_.push_back({thigh.body, thigh.X_BL.p(), settings_.shoulder_sphere_radius, -1});
   }
   if (settings_.body_contact) {
@@ -343,25 +378,24 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
         const double a = lo[k] + r, b = hi[k] - r;
         p[k] = (corner >> k) & 1 ? std::max(a, b) : std::min(a, b);
       }
-      spheres_.push_back({trunk.body, p, r, -1});
+      spheres_.push_back({trunk_body_.getMobilizedBodyIndex(), p, r, -1});
     }
   }
   const SimTK::ContactMaterial material(settings_.contact_stiffness, settings_.contact_dissipation,
                                         settings_.friction_coefficient,
                                         settings_.friction_coefficient, 0.0);
   contact_.setTransitionVelocity(settings_.friction_transition_velocity);
-  const int ground_ordinal = matter_.updGround().updBody().addContactSurface(
+  ground_ordinal_ = matter_.updGround().updBody().addContactSurface(
       Transform(Rotation(SimTK::Pi / 2, SimTK::YAxis)),
       SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(), material));
   const SimTK::ContactCliqueId robot_clique = SimTK::ContactSurface::createNewContactClique();
-  std::vector<std::pair<MobilizedBodyIndex, int>> sphere_ordinals;
   for (const CollisionSphere& sphere : spheres_) {
     SimTK::ContactSurface surface(SimTK::ContactGeometry::Sphere(sphere.radius), material);
     surface.joinClique(robot_clique);
     const int ordinal = matter_.updMobilizedBody(sphere.body)
                             .updBody()
                             .addContactSurface(Transform(sphere.p_BS), surface);
-    sphere_ordinals.emplace_back(sphere.body, ordinal);
+    sphere_ordinals_.emplace_back(sphere.body, ordinal);
     if (settings_.visualize) {
       matter_.updMobilizedBody(sphere.body)
           .addBodyDecoration(Transform(sphere.p_BS),
@@ -369,47 +403,47 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
                                  .setColor(sphere.foot >= 0 ? SimTK::Orange : SimTK::Gray));
     }
   }
-  if (settings_.visualize) {
-    // Stick figure: a line on each parent body from its origin to the child joint.
-    for (int j = 0; j < kNumJoints; ++j) {
-      MobilizedBody& parent = matter_.updMobilizedBody(
-          joint_bodies_[j].getParentMobilizedBody().getMobilizedBodyIndex());
-      parent.addBodyDecoration(
-          Transform(), SimTK::DecorativeLine(Vec3(0), joint_bodies_[j].getDefaultInboardFrame().p())
-                           .setLineThickness(4)
-                           .setColor(SimTK::Blue));
-    }
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      matter_.updMobilizedBody(foot_body_[leg])
-          .addBodyDecoration(
-              Transform(),
-              SimTK::DecorativeLine(Vec3(0), p_BF_[leg]).setLineThickness(4).setColor(SimTK::Blue));
+}
+
+void A1Plant::Impl::AddDecorations() {
+  // Stick figure: a line on each parent body from its origin to the child joint.
+  for (int j = 0; j < kNumJoints; ++j) {
+    MobilizedBody& parent =
+        matter_.updMobilizedBody(joint_bodies_[j].getParentMobilizedBody().getMobilizedBodyIndex());
+    parent.addBodyDecoration(
+        Transform(), SimTK::DecorativeLine(Vec3(0), joint_bodies_[j].getDefaultInboardFrame().p())
+                         .setLineThickness(4)
+                         .setColor(SimTK::Blue));
+  }
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    matter_.updMobilizedBody(foot_body_[leg])
+        .addBodyDecoration(
+            Transform(),
+            SimTK::DecorativeLine(Vec3(0), p_BF_[leg]).setLineThickness(4).setColor(SimTK::Blue));
+  }
+}
+
+void A1Plant::Impl::StartVisualizer() {
+  // The Debian library is built without NDEBUG and would look for "simbody-visualizer_d".
+  setenv("SIMBODY_VISUALIZER_NAME", "simbody-visualizer", 0);
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || display[0] == '\0') {
+    std::fprintf(stderr,
+                 "quadmpc sim: visualize requested but DISPLAY is not set; running without\n");
+  } else {
+    try {
+      visualizer_ = std::make_unique<SimTK::Visualizer>(system_);
+      visualizer_->setMode(SimTK::Visualizer::Sampling);
+      visualizer_->setDesiredFrameRate(30);
+      visualizer_->setShowSimTime(true);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "quadmpc sim: visualizer unavailable (%s); running without\n", e.what());
+      visualizer_.reset();
     }
   }
+}
 
-  discrete_forces_ = std::make_unique<SimTK::Force::DiscreteForces>(forces_, matter_);
-
-  if (settings_.visualize) {
-    // The Debian library is built without NDEBUG and would look for "simbody-visualizer_d".
-    setenv("SIMBODY_VISUALIZER_NAME", "simbody-visualizer", 0);
-    const char* display = std::getenv("DISPLAY");
-    if (display == nullptr || display[0] == '\0') {
-      std::fprintf(stderr,
-                   "quadmpc sim: visualize requested but DISPLAY is not set; running without\n");
-    } else {
-      try {
-        visualizer_ = std::make_unique<SimTK::Visualizer>(system_);
-        visualizer_->setMode(SimTK::Visualizer::Sampling);
-        visualizer_->setDesiredFrameRate(30);
-        visualizer_->setShowSimTime(true);
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "quadmpc sim: visualizer unavailable (%s); running without\n",
-                     e.what());
-        visualizer_.reset();
-      }
-    }
-  }
-
+void A1Plant::Impl::Realize() {
   system_.realizeTopology();
   model_state_ = system_.getDefaultState();
   system_.realizeModel(model_state_);
@@ -421,9 +455,9 @@ void A1Plant::Impl::Build(const urdf::ModelInterface& model) {
     u_index_[j] = joint_bodies_[j].getFirstUIndex(model_state_);
   }
   surface_foot_.assign(tracker_.getNumSurfaces(), -1);
-  surface_foot_.at(tracker_.getContactSurfaceIndex(MobilizedBodyIndex(0), ground_ordinal)) = -2;
+  surface_foot_.at(tracker_.getContactSurfaceIndex(MobilizedBodyIndex(0), ground_ordinal_)) = -2;
   for (std::size_t i = 0; i < spheres_.size(); ++i) {
-    const auto [body, ordinal] = sphere_ordinals[i];
+    const auto [body, ordinal] = sphere_ordinals_[i];
     surface_foot_.at(tracker_.getContactSurfaceIndex(body, ordinal)) = spheres_[i].foot;
   }
   mobility_forces_.resize(info_.num_u);
