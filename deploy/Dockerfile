@@ -38,6 +38,8 @@ COPY CMakeLists.txt CMakePresets.json /opt/quadmpc/
 COPY cmake /opt/quadmpc/cmake
 COPY idl /opt/quadmpc/idl
 COPY service /opt/quadmpc/service
+COPY robot /opt/quadmpc/robot
+COPY bridge /opt/quadmpc/bridge
 COPY sim /opt/quadmpc/sim
 COPY clients /opt/quadmpc/clients
 COPY models /opt/quadmpc/models
@@ -50,8 +52,7 @@ ARG QUADMPC_BUILD_JOBS=2
 # builder (DOCKER_BUILDKIT=0 on a Docker daemon) does not know RUN --mount.
 ENV CCACHE_DIR=/var/cache/ccache
 RUN --mount=type=cache,target=/var/cache/ccache,id=quadmpc-ccache \
-    cmake -S /opt/quadmpc -B /opt/quadmpc/build -G Ninja -DCMAKE_BUILD_TYPE=Release \
-      -DQUADMPC_NATIVE=OFF -DQUADMPC_BUILD_TESTS=OFF -DQUADMPC_BUILD_BENCH=OFF \
+    cmake --preset image -S /opt/quadmpc -B /opt/quadmpc/build \
  && cmake --build /opt/quadmpc/build -j "${QUADMPC_BUILD_JOBS}" \
  && ccache --show-stats
 
