@@ -7,7 +7,8 @@ add_library(quadmpc_qp STATIC
   ocp_qp.cc
   ocp_to_sparse.cc
   problem_io.cc
-  riccati_ipm.cc
+  riccati_ipm.cc            # the algorithm (kernels: riccati_kernels.h)
+  riccati_ipm_load.cc       # its data loading
   settings_check.cc
   solver_registry.cc
   sparse_ldl.cc
