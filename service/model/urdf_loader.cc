@@ -167,6 +167,25 @@ class UrdfLoader {
                             const std::string& link_name) const;
   JointLimits ReadLimits(const urdf::Joint& joint) const;
 
+  // Load()'s steps.
+  using LegJoints = std::array<urdf::JointConstSharedPtr, kNumJoints>;
+  using LegClusters = std::array<std::vector<ClusterLink>, kJointsPerLeg>;
+  /// The 12 leg joints by name, each revolute or continuous.
+  LegJoints FindLegJoints();
+  /// The link named trunk, else the parent of the first hip joint.
+  urdf::LinkConstSharedPtr FindTrunk(const LegJoints& joints) const;
+  /// Leg `leg`'s hip, thigh and calf bodies down the chain from the trunk; their mass.
+  double LoadLegChain(int leg, const LegJoints& joints,
+                      const std::vector<ClusterLink>& trunk_cluster, const std::string& trunk_name,
+                      LegDescription* out, LegClusters* clusters);
+  /// One leg joint's frame, axis and limits, checked against the analytic kinematics.
+  void LoadJoint(const urdf::Joint& joint, const ClusterLink& parent_link, int role,
+                 JointDescription* jd, double* axis_sign) const;
+  /// The foot link fixed to the calf, its collision sphere and the link lengths.
+  void LoadFoot(int leg, const std::vector<ClusterLink>& calf_cluster, LegDescription* out) const;
+  /// Every link belongs to the trunk or a leg body.
+  void CheckEveryLinkConnected(const std::string& trunk_name) const;
+
   const urdf::ModelInterface& model_;
   std::string source_;
   std::set<std::string> leg_joint_names_;
@@ -285,9 +304,39 @@ RobotDescription UrdfLoader::Load() {
   RobotDescription desc;
   desc.robot_name_ = model_.getName();
   desc.source_ = source_;
+  const LegJoints joints = FindLegJoints();
+  const urdf::LinkConstSharedPtr trunk = FindTrunk(joints);
+  desc.trunk_link_ = trunk->name;
+  const std::vector<ClusterLink> trunk_cluster = Cluster(trunk, 0);
+  desc.trunk_ = Lump(trunk_cluster);
+  if (!(desc.trunk_.mass > 0.0)) {
+    Fail("trunk body '" + trunk->name + "' has no mass (no <inertial> on it or its fixed links)");
+  }
+  double total_mass = desc.trunk_.mass;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    LegDescription& out = desc.legs_[leg];
+    LegClusters clusters;
+    total_mass += LoadLegChain(leg, joints, trunk_cluster, trunk->name, &out, &clusters);
+    out.p_BH = out.joints[kHip].p_PJ;
+    out.p_HT = out.joints[kThigh].p_PJ;
+    out.p_TC = out.joints[kCalf].p_PJ;
+    LoadFoot(leg, clusters[kCalf], &out);
+    for (int role = 0; role < kJointsPerLeg; ++role) {
+      const int j = JointIndex(leg, role);
+      desc.lower_(j) = out.joints[role].limits.lower;
+      desc.upper_(j) = out.joints[role].limits.upper;
+      desc.effort_(j) = out.joints[role].limits.effort;
+      desc.velocity_(j) = out.joints[role].limits.velocity;
+    }
+  }
+  CheckEveryLinkConnected(trunk->name);
+  desc.total_mass_ = total_mass;
+  desc.locked_joints_ = locked_joints_;
+  return desc;
+}
 
-  // The 12 leg joints, by name.
-  std::array<urdf::JointConstSharedPtr, kNumJoints> joints;
+UrdfLoader::LegJoints UrdfLoader::FindLegJoints() {
+  LegJoints joints;
   for (int j = 0; j < kNumJoints; ++j) leg_joint_names_.insert(kJointNames[j]);
   for (int j = 0; j < kNumJoints; ++j) {
     joints[j] = model_.getJoint(kJointNames[j]);
@@ -298,143 +347,135 @@ RobotDescription UrdfLoader::Load() {
     }
   }
 
-  // The trunk body.
+  return joints;
+}
+
+urdf::LinkConstSharedPtr UrdfLoader::FindTrunk(const LegJoints& joints) const {
   urdf::LinkConstSharedPtr trunk = model_.getLink("trunk");
   if (!trunk) trunk = model_.getLink(joints[JointIndex(kFR, kHip)]->parent_link_name);
   if (!trunk) Fail("trunk link (neither 'trunk' nor the parent of 'FR_hip_joint') not found");
-  desc.trunk_link_ = trunk->name;
-  const std::vector<ClusterLink> trunk_cluster = Cluster(trunk, 0);
-  desc.trunk_ = Lump(trunk_cluster);
-  if (!(desc.trunk_.mass > 0.0)) {
-    Fail("trunk body '" + trunk->name + "' has no mass (no <inertial> on it or its fixed links)");
+  return trunk;
+}
+
+double UrdfLoader::LoadLegChain(int leg, const LegJoints& joints,
+                                const std::vector<ClusterLink>& trunk_cluster,
+                                const std::string& trunk_name, LegDescription* out,
+                                LegClusters* clusters) {
+  const std::vector<ClusterLink>* parent_cluster = &trunk_cluster;
+  int parent_id = 0;
+  std::string parent_body = trunk_name;
+  double mass = 0.0;
+  for (int role = 0; role < kJointsPerLeg; ++role) {
+    const int index = JointIndex(leg, role);
+    const urdf::Joint& joint = *joints[index];
+    // The joint must hang off the previous body of the chain.
+    auto it = cluster_of_link_.find(joint.parent_link_name);
+    if (it == cluster_of_link_.end() || it->second != parent_id) {
+      Fail("joint '" + joint.name + "' must be attached to body '" + parent_body +
+           "' (or a link fixed to it), but its parent is '" + joint.parent_link_name + "'");
+    }
+    const ClusterLink* parent_link = FindIn(*parent_cluster, joint.parent_link_name);
+    urdf::LinkConstSharedPtr child = model_.getLink(joint.child_link_name);
+    if (!child)
+      Fail("link '" + joint.child_link_name + "' of joint '" + joint.name + "' not found");
+    const int id = 1 + index;
+    (*clusters)[role] = Cluster(child, id);
+    LoadJoint(joint, *parent_link, role, &out->joints[role], &out->axis_sign(role));
+    out->joints[role].child_link = child->name;
+    out->bodies[role] = Lump((*clusters)[role]);
+    if (!(out->bodies[role].mass > 0.0)) {
+      // A massless moving body makes the articulated inertia singular (the simulator
+      // cannot integrate it).
+      Fail("leg body '" + child->name + "' of joint '" + joint.name +
+           "' has no mass (no <inertial> with mass > 0 on it or its fixed links)");
+    }
+    mass += out->bodies[role].mass;
+    parent_cluster = &(*clusters)[role];
+    parent_id = id;
+    parent_body = child->name;
   }
-  double total_mass = desc.trunk_.mass;
+  return mass;
+}
 
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    LegDescription& out = desc.legs_[leg];
-    const std::vector<ClusterLink>* parent_cluster = &trunk_cluster;
-    int parent_id = 0;
-    std::string parent_body = trunk->name;
-    std::array<std::vector<ClusterLink>, kJointsPerLeg> clusters;
-    for (int role = 0; role < kJointsPerLeg; ++role) {
-      const int index = JointIndex(leg, role);
-      const urdf::Joint& joint = *joints[index];
-      // The joint must hang off the previous body of the chain.
-      auto it = cluster_of_link_.find(joint.parent_link_name);
-      if (it == cluster_of_link_.end() || it->second != parent_id) {
-        Fail("joint '" + joint.name + "' must be attached to body '" + parent_body +
-             "' (or a link fixed to it), but its parent is '" + joint.parent_link_name + "'");
-      }
-      const ClusterLink* parent_link = FindIn(*parent_cluster, joint.parent_link_name);
-      urdf::LinkConstSharedPtr child = model_.getLink(joint.child_link_name);
-      if (!child)
-        Fail("link '" + joint.child_link_name + "' of joint '" + joint.name + "' not found");
-      const int id = 1 + index;
-      clusters[role] = Cluster(child, id);
+void UrdfLoader::LoadJoint(const urdf::Joint& joint, const ClusterLink& parent_link, int role,
+                           JointDescription* jd, double* axis_sign) const {
+  jd->name = joint.name;
+  const Transform X_PJ = parent_link.X_BL * FromUrdf(joint.parent_to_joint_origin_transform);
+  jd->R_PJ = X_PJ.R;
+  jd->p_PJ = X_PJ.p;
+  const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+  if (!axis.allFinite() || axis.norm() < 1e-9) {
+    Fail("joint '" + joint.name + "' has axis " + Vec(axis) + " (must be non-zero)");
+  }
+  jd->axis_J = axis.normalized();
+  jd->limits = ReadLimits(joint);
+  // Analytic form: unrotated joint frames, axes +-x (hip) and +-y (thigh, calf).
+  const Eigen::Vector3d expected =
+      role == kHip ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const double dot = jd->axis_J.dot(expected);
+  if (!jd->R_PJ.isIdentity(1e-9) || std::abs(std::abs(dot) - 1.0) > 1e-9) {
+    Fail("joint '" + joint.name + "': the analytic leg kinematics need axis " +
+         (role == kHip ? "+-x" : "+-y") +
+         " and a joint frame unrotated relative to its parent body, got axis " + Vec(jd->axis_J) +
+         (jd->R_PJ.isIdentity(1e-9) ? "" : " and a rotated frame"));
+  }
+  *axis_sign = dot > 0.0 ? 1.0 : -1.0;
+}
 
-      JointDescription& jd = out.joints[role];
-      jd.name = joint.name;
-      jd.child_link = child->name;
-      const Transform X_PJ = parent_link->X_BL * FromUrdf(joint.parent_to_joint_origin_transform);
-      jd.R_PJ = X_PJ.R;
-      jd.p_PJ = X_PJ.p;
-      const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
-      if (!axis.allFinite() || axis.norm() < 1e-9) {
-        Fail("joint '" + joint.name + "' has axis " + Vec(axis) + " (must be non-zero)");
-      }
-      jd.axis_J = axis.normalized();
-      jd.limits = ReadLimits(joint);
-
-      out.bodies[role] = Lump(clusters[role]);
-      if (!(out.bodies[role].mass > 0.0)) {
-        // A massless moving body makes the articulated inertia singular (the simulator
-        // cannot integrate it).
-        Fail("leg body '" + child->name + "' of joint '" + joint.name +
-             "' has no mass (no <inertial> with mass > 0 on it or its fixed links)");
-      }
-      total_mass += out.bodies[role].mass;
-
-      // Analytic form: unrotated joint frames, axes +-x (hip) and +-y (thigh, calf).
-      const Eigen::Vector3d expected =
-          role == kHip ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-      const double dot = jd.axis_J.dot(expected);
-      if (!jd.R_PJ.isIdentity(1e-9) || std::abs(std::abs(dot) - 1.0) > 1e-9) {
-        Fail("joint '" + joint.name + "': the analytic leg kinematics need axis " +
-             (role == kHip ? "+-x" : "+-y") +
-             " and a joint frame unrotated relative to its parent body, got axis " +
-             Vec(jd.axis_J) + (jd.R_PJ.isIdentity(1e-9) ? "" : " and a rotated frame"));
-      }
-      out.axis_sign(role) = dot > 0.0 ? 1.0 : -1.0;
-
-      parent_cluster = &clusters[role];
-      parent_id = id;
-      parent_body = child->name;
+void UrdfLoader::LoadFoot(int leg, const std::vector<ClusterLink>& calf_cluster,
+                          LegDescription* leg_out) const {
+  LegDescription& out = *leg_out;
+  // The foot: a link "<LEG>_foot" or the child of the fixed joint "<LEG>_foot_fixed".
+  std::string foot_name = kFootLinkNames[leg];
+  if (!model_.getLink(foot_name)) {
+    urdf::JointConstSharedPtr foot_joint = model_.getJoint(kFootJointNames[leg]);
+    if (!foot_joint) {
+      Fail(std::string("foot of leg ") + kLegNames[leg] + " not found: no link '" +
+           kFootLinkNames[leg] + "' and no joint '" + kFootJointNames[leg] + "'");
     }
-    out.p_BH = out.joints[kHip].p_PJ;
-    out.p_HT = out.joints[kThigh].p_PJ;
-    out.p_TC = out.joints[kCalf].p_PJ;
-
-    // The foot: a link "<LEG>_foot" or the child of the fixed joint "<LEG>_foot_fixed".
-    std::string foot_name = kFootLinkNames[leg];
-    if (!model_.getLink(foot_name)) {
-      urdf::JointConstSharedPtr foot_joint = model_.getJoint(kFootJointNames[leg]);
-      if (!foot_joint) {
-        Fail(std::string("foot of leg ") + kLegNames[leg] + " not found: no link '" +
-             kFootLinkNames[leg] + "' and no joint '" + kFootJointNames[leg] + "'");
-      }
-      foot_name = foot_joint->child_link_name;
-    }
-    const ClusterLink* foot = FindIn(clusters[kCalf], foot_name);
-    if (!foot) {
-      Fail("foot link '" + foot_name + "' must be fixed to the calf '" +
-           out.joints[kCalf].child_link + "'");
-    }
-    out.foot_link = foot_name;
-    bool have_sphere = false;
-    for (const auto& collision : foot->link->collision_array) {
-      if (collision && collision->geometry && collision->geometry->type == urdf::Geometry::SPHERE) {
-        const auto sphere = std::static_pointer_cast<const urdf::Sphere>(collision->geometry);
-        out.foot_radius = sphere->radius;
-        out.p_CF = (foot->X_BL * FromUrdf(collision->origin)).p;
-        have_sphere = true;
-        break;
-      }
-    }
-    if (!have_sphere) {
-      Fail("foot link '" + foot_name + "' has no <collision> sphere (needed for the foot radius)");
-    }
-    if (!(out.foot_radius >= 0.0) || !std::isfinite(out.foot_radius)) {
-      Fail("foot link '" + foot_name + "' has sphere radius " + Num(out.foot_radius));
-    }
-    // The inverse kinematics needs both sagittal links to have length.
-    if (std::hypot(out.p_TC.x(), out.p_TC.z()) < 1e-6) {
-      Fail("joint '" + out.joints[kCalf].name + "' has no offset from the thigh joint in x-z " +
-           Vec(out.p_TC));
-    }
-    if (std::hypot(out.p_CF.x(), out.p_CF.z()) < 1e-6) {
-      Fail("foot '" + foot_name + "' has no offset from the calf joint in x-z " + Vec(out.p_CF));
-    }
-
-    for (int role = 0; role < kJointsPerLeg; ++role) {
-      const int j = JointIndex(leg, role);
-      desc.lower_(j) = out.joints[role].limits.lower;
-      desc.upper_(j) = out.joints[role].limits.upper;
-      desc.effort_(j) = out.joints[role].limits.effort;
-      desc.velocity_(j) = out.joints[role].limits.velocity;
+    foot_name = foot_joint->child_link_name;
+  }
+  const ClusterLink* foot = FindIn(calf_cluster, foot_name);
+  if (!foot) {
+    Fail("foot link '" + foot_name + "' must be fixed to the calf '" +
+         out.joints[kCalf].child_link + "'");
+  }
+  out.foot_link = foot_name;
+  bool have_sphere = false;
+  for (const auto& collision : foot->link->collision_array) {
+    if (collision && collision->geometry && collision->geometry->type == urdf::Geometry::SPHERE) {
+      const auto sphere = std::static_pointer_cast<const urdf::Sphere>(collision->geometry);
+      out.foot_radius = sphere->radius;
+      out.p_CF = (foot->X_BL * FromUrdf(collision->origin)).p;
+      have_sphere = true;
+      break;
     }
   }
+  if (!have_sphere) {
+    Fail("foot link '" + foot_name + "' has no <collision> sphere (needed for the foot radius)");
+  }
+  if (!(out.foot_radius >= 0.0) || !std::isfinite(out.foot_radius)) {
+    Fail("foot link '" + foot_name + "' has sphere radius " + Num(out.foot_radius));
+  }
+  // The inverse kinematics needs both sagittal links to have length.
+  if (std::hypot(out.p_TC.x(), out.p_TC.z()) < 1e-6) {
+    Fail("joint '" + out.joints[kCalf].name + "' has no offset from the thigh joint in x-z " +
+         Vec(out.p_TC));
+  }
+  if (std::hypot(out.p_CF.x(), out.p_CF.z()) < 1e-6) {
+    Fail("foot '" + foot_name + "' has no offset from the calf joint in x-z " + Vec(out.p_CF));
+  }
+}
 
+void UrdfLoader::CheckEveryLinkConnected(const std::string& trunk_name) const {
   // Every link must belong to the trunk or a leg body (a tree rooted elsewhere, e.g. a
   // trunk hanging below a leg, would leave some out).
   for (const auto& [name, link] : model_.links_) {
     if (!cluster_of_link_.count(name)) {
-      Fail("link '" + name + "' is not connected to the trunk '" + trunk->name +
+      Fail("link '" + name + "' is not connected to the trunk '" + trunk_name +
            "' or a leg (is the trunk the root of the tree?)");
     }
   }
-  desc.total_mass_ = total_mass;
-  desc.locked_joints_ = locked_joints_;
-  return desc;
 }
 
 namespace {
