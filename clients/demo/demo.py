@@ -321,7 +321,7 @@ def segments_table(s, out=sys.stdout):
               f"{m('mean_yaw_rate'):>6} {('-' if h is None else f'{h:.3f}'):>6}", file=out)
 
 
-def main():
+def parse_args():
     parser = argparse.ArgumentParser(
         prog="./quadmpc demo",
         description="Closed-loop demo: quadmpc-sim + quadmpc-service + quadmpc-mission over DDS "
@@ -374,50 +374,41 @@ def main():
     args.build = os.path.abspath(args.build)
     if args.fake_robot:
         args.fake_robot = os.path.abspath(args.fake_robot)
-
-    if not os.path.isfile(args.mission):
-        say(f"mission file {args.mission} not found")
-        return 2
-    found = {name: find_program(args.build, name) for name in PROGRAMS}
     if args.via:
         args.realtime = True
+    if not 0 <= args.rt_priority <= 99:
+        parser.error(f"--rt-priority must be in [0, 99], got {args.rt_priority}")
+    for flag, path in (("--config", args.config), ("--sim-config", args.sim_config)):
+        if path and not os.path.isfile(path):
+            parser.error(f"{flag} {path}: no such file")
+    return args
+
+
+def find_needed_programs(args):
+    """Every program of PROGRAMS found in the build (None where missing), or None after
+    saying which of those this run needs are missing."""
+    found = {name: find_program(args.build, name) for name in PROGRAMS}
     needed = ["quadmpc-mission"] if args.fake_robot else list(DIRECT_PROGRAMS)
     if args.via and not args.fake_robot:
         needed.append("quadmpc-bridge")
     missing = [n for n in needed if not found[n]]
-    if missing:
-        say("the demo cannot run: these programs are not built in " + args.build + ":")
-        for name in missing:
-            say(f"  {name} ({PROGRAMS[name][1]}): expected at {program_path(args.build, name)}")
-        for name in needed:
-            if found[name]:
-                say(f"  ({name} is there: {found[name]})")
-        say("nothing was started.")
-        return 3
+    if not missing:
+        return found
+    say("the demo cannot run: these programs are not built in " + args.build + ":")
+    for name in missing:
+        say(f"  {name} ({PROGRAMS[name][1]}): expected at {program_path(args.build, name)}")
+    for name in needed:
+        if found[name]:
+            say(f"  ({name} is there: {found[name]})")
+    say("nothing was started.")
+    return None
 
-    mission_bin = found["quadmpc-mission"]
-    check = subprocess.run([mission_bin, "--check", args.mission], capture_output=True, text=True)
-    if check.returncode != 0:
-        sys.stderr.write(check.stderr)
-        return 2
-    sim_args = subprocess.run([mission_bin, "--print-sim-args", args.mission], capture_output=True,
-                              text=True, check=True).stdout.split()
-    mission = load_mission(args.mission)
-    duration = args.duration or float(mission.get("duration", 0))
 
-    # A domain no other quadmpc run on this machine holds (held until this process ends).
-    claim = None if args.domain is not None else dds_domain.claim_domain()
-    domain = args.domain if args.domain is not None else claim.domain
-    out = os.path.abspath(args.out)
-    logs = os.path.join(out, "logs")
-    os.makedirs(logs, exist_ok=True)
-    for stale in ("summary.json", "log.csv"):
-        if os.path.exists(os.path.join(out, stale)):
-            os.remove(os.path.join(out, stale))
+def command_lines(args, found, sim_args, domain, out):
+    """The argv of the mission runner, the service, the sim and the bridge (None when the
+    run has none)."""
     env_dds = ["--domain", str(domain), "--profile", args.profile]
-    os.environ["QUADMPC_DOMAIN"] = str(domain)
-    os.environ["QUADMPC_PROFILE"] = args.profile
-
+    mission_bin = found["quadmpc-mission"]
     mission_argv = [mission_bin, args.mission, "--out", out, "--progress", "json"] + env_dds
     if args.duration:
         mission_argv += ["--duration", str(args.duration)]
@@ -429,15 +420,11 @@ def main():
     if args.estimation:
         service_argv += ["--estimation", args.estimation]
     if args.config:
-        if not os.path.isfile(args.config):
-            parser.error(f"--config {args.config}: no such file")
         service_argv += ["--config", os.path.abspath(args.config)]
     if args.realtime:
         service_argv.append("--realtime")
     sim_argv = [found.get("quadmpc-sim") or "", "--mode", "realtime" if args.realtime else "lockstep"]
     if args.sim_config:
-        if not os.path.isfile(args.sim_config):
-            parser.error(f"--sim-config {args.sim_config}: no such file")
         sim_argv += ["--config", os.path.abspath(args.sim_config)]
     sim_argv += sim_args + env_dds
     # Step only once the service and the mission runner both read the state, so discovery
@@ -457,8 +444,6 @@ def main():
                        "--robot-domain", str(domain)] + env_dds
     if bridge_argv:
         bridge_argv += args.bridge_arg
-    if not 0 <= args.rt_priority <= 99:
-        parser.error(f"--rt-priority must be in [0, 99], got {args.rt_priority}")
     for argv, cpu in ((sim_argv, args.sim_cpu), (service_argv, args.service_cpu), (bridge_argv, None)):
         if argv is None:
             continue
@@ -474,92 +459,84 @@ def main():
         else:
             say("--viz: no display (DISPLAY is not set); running without the visualizer")
 
-    say(f"mission {os.path.relpath(args.mission, ROOT)}: {duration:.1f} s of sim time, start pose "
-        f"{mission.get('start_pose', 'lying')}, {'real time' if args.realtime else 'lock-step'}; "
-        f"DDS domain {domain}, profile {args.profile}")
-    say(f"output: {out} (process logs in {logs})")
+    return mission_argv, service_argv, sim_argv, bridge_argv
 
-    children = Children()
+
+def catch_stop_signals():
+    """From now on SIGINT, SIGTERM and SIGHUP are appended to the list returned."""
     stop_signal = []
 
     def on_signal(signum, frame):
         stop_signal.append(signum)
 
-    signal.signal(signal.SIGINT, on_signal)
-    signal.signal(signal.SIGTERM, on_signal)
-    signal.signal(signal.SIGHUP, on_signal)
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, on_signal)
+    return stop_signal
 
+
+def follow_mission(runner, children, started, stop_signal):
+    """Shows the runner's progress until it ends, a program exits early, a signal comes or
+    nothing is heard for 60 s. Returns the runner's exit code (None if it did not end)."""
     tty = sys.stdout.isatty()
     mission_code = None
     last = {}
-    started = time.monotonic()
-    try:
-        runner = children.start("quadmpc-mission", mission_argv, os.path.join(logs, "mission.log"), stdout_pipe=True)
-        if args.fake_robot:
-            say("TEST MODE: a fake robot stands in for quadmpc-sim and quadmpc-service")
-            children.start("fake_robot", [args.fake_robot, str(domain)], os.path.join(logs, "fake_robot.log"))
-        else:
-            children.start("quadmpc-service", service_argv, os.path.join(logs, "service.log"))
-            if bridge_argv:
-                children.start("quadmpc-bridge", bridge_argv, os.path.join(logs, "bridge.log"))
-            children.start("quadmpc-sim", sim_argv, os.path.join(logs, "sim.log"))
-        buffer = b""
-        last_print = 0.0
-        while True:
-            if stop_signal:
-                if tty:
-                    print("", flush=True)
-                say(f"signal {stop_signal[0]}: stopping everything")
-                break
-            ready, _, _ = select.select([runner.stdout], [], [], 0.2)
-            if ready:
-                chunk = os.read(runner.stdout.fileno(), 65536)
-                buffer += chunk
-                while b"\n" in buffer:
-                    line, buffer = buffer.split(b"\n", 1)
-                    try:
-                        p = json.loads(line)
-                    except ValueError:
-                        continue
-                    if p.get("event") == "progress":
-                        last = p
-                now = time.monotonic()
-                if last and tty:
-                    sys.stdout.write("\r\x1b[K" + progress_line(last)[: shutil.get_terminal_size().columns - 1])
-                    sys.stdout.flush()
-                elif last and now - last_print > 5.0:
-                    print(progress_line(last), flush=True)
-                    last_print = now
-                if not chunk:  # the runner closed its stdout: it is finishing
-                    mission_code = runner.wait()
-                    break
-            exited = children.exited()
-            if exited and exited[0] != "quadmpc-mission":
-                name, code = exited
-                if tty:
-                    print("", flush=True)
-                say(f"{name} exited early with status {code}; the end of its log:")
-                sys.stderr.write(tail(children.log_paths[name]))
-                break
-            if exited:
+    buffer = b""
+    last_print = 0.0
+    while True:
+        if stop_signal:
+            if tty:
+                print("", flush=True)
+            say(f"signal {stop_signal[0]}: stopping everything")
+            break
+        ready, _, _ = select.select([runner.stdout], [], [], 0.2)
+        if ready:
+            chunk = os.read(runner.stdout.fileno(), 65536)
+            buffer += chunk
+            while b"\n" in buffer:
+                line, buffer = buffer.split(b"\n", 1)
+                try:
+                    p = json.loads(line)
+                except ValueError:
+                    continue
+                if p.get("event") == "progress":
+                    last = p
+            now = time.monotonic()
+            if last and tty:
+                sys.stdout.write("\r\x1b[K" + progress_line(last)[: shutil.get_terminal_size().columns - 1])
+                sys.stdout.flush()
+            elif last and now - last_print > 5.0:
+                print(progress_line(last), flush=True)
+                last_print = now
+            if not chunk:  # the runner closed its stdout: it is finishing
                 mission_code = runner.wait()
                 break
-            if not last and time.monotonic() - started > 60:
-                say("no progress from the mission runner after 60 s; see the logs")
-                break
-    finally:
-        if tty and last:
-            print("", flush=True)
-        children.stop()
-    if mission_code is None:
-        mission_code = children.procs[0][1].returncode
-    say(f"all processes stopped (mission runner exit status {mission_code})")
+        exited = children.exited()
+        if exited and exited[0] != "quadmpc-mission":
+            name, code = exited
+            if tty:
+                print("", flush=True)
+            say(f"{name} exited early with status {code}; the end of its log:")
+            sys.stderr.write(tail(children.log_paths[name]))
+            break
+        if exited:
+            mission_code = runner.wait()
+            break
+        if not last and time.monotonic() - started > 60:
+            say("no progress from the mission runner after 60 s; see the logs")
+            break
+    if tty and last:
+        print("", flush=True)
+    return mission_code
 
+
+def report(args, out, logs):
+    """Adds the sim's and the bridge's counters to summary.json, prints the tables and
+    makes the plots. Returns the summary, or None when the runner wrote none."""
     summary_path = os.path.join(out, "summary.json")
     if not os.path.exists(summary_path):
         say("no summary was written; the end of the mission runner's log:")
         sys.stderr.write(tail(os.path.join(logs, "mission.log")))
-        return 4
+        return None
     with open(summary_path) as f:
         summary = json.load(f)
     sim = sim_counters(os.path.join(logs, "sim.log"))
@@ -586,6 +563,68 @@ def main():
         except Exception as e:  # plots are a bonus; the run's result stands
             say(f"plots failed: {e}")
     print(f"  summary: {summary_path}\n  log:     {os.path.join(out, 'log.csv')}\n")
+    return summary
+
+
+def main():
+    args = parse_args()
+    if not os.path.isfile(args.mission):
+        say(f"mission file {args.mission} not found")
+        return 2
+    found = find_needed_programs(args)
+    if found is None:
+        return 3
+    mission_bin = found["quadmpc-mission"]
+    check = subprocess.run([mission_bin, "--check", args.mission], capture_output=True, text=True)
+    if check.returncode != 0:
+        sys.stderr.write(check.stderr)
+        return 2
+    sim_args = subprocess.run([mission_bin, "--print-sim-args", args.mission], capture_output=True,
+                              text=True, check=True).stdout.split()
+    mission = load_mission(args.mission)
+    duration = args.duration or float(mission.get("duration", 0))
+
+    # A domain no other quadmpc run on this machine holds (held until this process ends).
+    claim = None if args.domain is not None else dds_domain.claim_domain()
+    domain = args.domain if args.domain is not None else claim.domain
+    out = os.path.abspath(args.out)
+    logs = os.path.join(out, "logs")
+    os.makedirs(logs, exist_ok=True)
+    for stale in ("summary.json", "log.csv"):
+        if os.path.exists(os.path.join(out, stale)):
+            os.remove(os.path.join(out, stale))
+    os.environ["QUADMPC_DOMAIN"] = str(domain)
+    os.environ["QUADMPC_PROFILE"] = args.profile
+    mission_argv, service_argv, sim_argv, bridge_argv = command_lines(args, found, sim_args,
+                                                                      domain, out)
+    say(f"mission {os.path.relpath(args.mission, ROOT)}: {duration:.1f} s of sim time, start pose "
+        f"{mission.get('start_pose', 'lying')}, {'real time' if args.realtime else 'lock-step'}; "
+        f"DDS domain {domain}, profile {args.profile}")
+    say(f"output: {out} (process logs in {logs})")
+
+    children = Children()
+    stop_signal = catch_stop_signals()
+    try:
+        runner = children.start("quadmpc-mission", mission_argv, os.path.join(logs, "mission.log"),
+                                stdout_pipe=True)
+        if args.fake_robot:
+            say("TEST MODE: a fake robot stands in for quadmpc-sim and quadmpc-service")
+            children.start("fake_robot", [args.fake_robot, str(domain)],
+                           os.path.join(logs, "fake_robot.log"))
+        else:
+            children.start("quadmpc-service", service_argv, os.path.join(logs, "service.log"))
+            if bridge_argv:
+                children.start("quadmpc-bridge", bridge_argv, os.path.join(logs, "bridge.log"))
+            children.start("quadmpc-sim", sim_argv, os.path.join(logs, "sim.log"))
+        mission_code = follow_mission(runner, children, time.monotonic(), stop_signal)
+    finally:
+        children.stop()
+    if mission_code is None:
+        mission_code = children.procs[0][1].returncode
+    say(f"all processes stopped (mission runner exit status {mission_code})")
+    summary = report(args, out, logs)
+    if summary is None:
+        return 4
     if stop_signal:
         return 130
     if summary.get("fell"):
