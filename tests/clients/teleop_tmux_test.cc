@@ -70,7 +70,7 @@ class TmuxPane {
 /// The teleop, then `stty -a` to show whether the terminal came back in cooked mode.
 std::string TeleopCommandLine(int domain) {
   return std::string("sh -c \"") + QUADMPC_TELEOP_BIN + " --domain " + std::to_string(domain) +
-         " --profile loopback; echo TELEOP_EXIT=\\$?; stty -a; sleep 60\"";
+         " --profile loopback; echo TELEOP_EXIT=\\$?; stty -a; echo STTY_DONE; sleep 60\"";
 }
 
 bool TerminalRestored(const std::string& screen) {
@@ -202,7 +202,7 @@ TEST_F(TeleopTmux, KeysProduceGaitCommandsAndTheScreenShowsTheStatus) {
   // Esc quits and gives the terminal back.
   pane.SendKeys("Escape");
   screen = pane.WaitFor("TELEOP_EXIT=", std::chrono::seconds(5));
-  screen = pane.WaitFor("baud", std::chrono::seconds(5));  // stty -a has printed
+  screen = pane.WaitFor("STTY_DONE", std::chrono::seconds(5));  // all of stty -a is out
   EXPECT_NE(screen.find("TELEOP_EXIT=0"), std::string::npos) << screen;
   EXPECT_TRUE(TerminalRestored(screen)) << screen;
 }
@@ -216,7 +216,7 @@ TEST_F(TeleopTmux, SigtermRestoresTheTerminal) {
   ASSERT_GT(teleop, 0);
   ASSERT_EQ(kill(teleop, SIGTERM), 0);
   screen = pane.WaitFor("TELEOP_EXIT=", std::chrono::seconds(5));
-  screen = pane.WaitFor("baud", std::chrono::seconds(5));  // stty -a has printed
+  screen = pane.WaitFor("STTY_DONE", std::chrono::seconds(5));  // all of stty -a is out
   EXPECT_NE(screen.find("TELEOP_EXIT=143"), std::string::npos) << screen;
   EXPECT_NE(screen.find("stopped by signal 15"), std::string::npos) << screen;
   EXPECT_TRUE(TerminalRestored(screen)) << screen;
@@ -228,7 +228,7 @@ TEST_F(TeleopTmux, CtrlCQuits) {
             std::string::npos);
   pane.SendKeys("C-c");
   std::string screen = pane.WaitFor("TELEOP_EXIT=", std::chrono::seconds(5));
-  screen = pane.WaitFor("baud", std::chrono::seconds(5));  // stty -a has printed
+  screen = pane.WaitFor("STTY_DONE", std::chrono::seconds(5));  // all of stty -a is out
   EXPECT_NE(screen.find("TELEOP_EXIT=0"), std::string::npos) << screen;
   EXPECT_TRUE(TerminalRestored(screen)) << screen;
 }
