@@ -6,6 +6,7 @@ tracking errors of the two compared (ratio sensors / ground truth).
 
   /usr/bin/python3 bench/estimation/accuracy.py [--build build] [--out out/bench/estimation]
       [--seeds 1,2,3] [--variant NAME=CONFIG.yaml ...] [--missions bench_trot_60s_10]
+      [--domain N]
 
 --seeds: one sensors run per sim sensor seed (sensor_seed in a generated sim YAML); the
 ground-truth run does not depend on it and runs once. --variant: service configs to compare
@@ -33,11 +34,13 @@ HEADER = (f"{'mission':18} {'variant':10} {'seed':>4} {'fell':5} {'v RMS':>7} {'
           f"{'of m':>6} {'z RMS':>7} {'yaw':>7} {'td ms':>6} {'false':>5} | tracking vx, vy, yaw, z RMS")
 
 
-def run(build, mission, source, out, config=None, sim_config=None):
+def run(build, mission, source, out, config=None, sim_config=None, domain=None):
     """One demo run; returns its summary."""
     argv = [sys.executable, os.path.join(ROOT, "clients", "demo", "demo.py"), "--build", build,
             "--mission", os.path.join(ROOT, "missions", mission + ".yaml"), "--estimation", source,
             "--no-plots", "--out", out]
+    if domain is not None:
+        argv += ["--domain", str(domain)]
     if config:
         argv += ["--config", config]
     if sim_config:
@@ -92,6 +95,7 @@ def main():
     p.add_argument("--variant", action="append", default=[],
                    help="NAME=CONFIG: a service config to compare (repeatable)")
     p.add_argument("--missions", default=",".join(MISSIONS))
+    p.add_argument("--domain", type=int, help="DDS domain of every run (default: the demo picks a free one)")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
     seeds = [int(x) for x in a.seeds.split(",")]
@@ -100,7 +104,8 @@ def main():
     print(HEADER, flush=True)
     for mission in a.missions.split(","):
         print(f"[bench] {mission} on ground_truth ...", file=sys.stderr, flush=True)
-        truth = run(a.build, mission, "ground_truth", os.path.join(a.out, f"{mission}-ground_truth"))
+        truth = run(a.build, mission, "ground_truth", os.path.join(a.out, f"{mission}-ground_truth"),
+                    domain=a.domain)
         print(line(mission, "truth", "-", truth), flush=True)
         r = results.setdefault(mission, {"ground_truth": {"fell": truth["fell"],
                                                           **{k: truth.get(k) for k in TRACKING}},
@@ -111,7 +116,7 @@ def main():
             for name, config in variants:
                 print(f"[bench] {mission} {name} seed {seed} ...", file=sys.stderr, flush=True)
                 s = run(a.build, mission, "sensors", os.path.join(a.out, f"{mission}-{name}-{seed}"),
-                        config, sim_config)
+                        config, sim_config, a.domain)
                 runs[name].append(s)
                 print(line(mission, name, seed, s), flush=True)
         for name, _ in variants:

@@ -122,6 +122,7 @@ estimation:
   stationary_accel: 0.5       # m/s^2 from g: stationary (zero velocity with < 2 feet down)
   stuck_imu_samples: 50       # identical IMU readings in a row: stuck sensor (0 = off)
   sensor_delay: 0.002         # s the sensors lag the command's start: the estimate is
-                              # extrapolated by it (the sim's 1 period; 0 = off)
+                              # extrapolated by it, sensed touchdowns dated back by it
+                              # (the sim's 1 period; 0 = off)
   foot_contact_modulus: 5.0e6 # Pa, Hertz E* of a loaded foot: it sinks (3F/(4E*sqrt r))^(2/3)
                               # (the sim's default contact; calibrate a robot's; 0 = rigid)

@@ -318,7 +318,7 @@ void LocomotionController::LocomotionTick(const RobotStateSample& s, const Locom
     period = settings_.gait.period[0];
   }
   scheduler_.Request(gait::MakeGaitPattern(type, period));
-  scheduler_.Update(s.time, s.contact);
+  scheduler_.Update(s.time, s.contact, s.contact_age);
 
   // Ground height from the feet that are down.
   double ground = 0.0;

@@ -18,6 +18,7 @@ void ToStateSample(const estimation::SensorSample& s, const estimation::StateEst
   out->qd = s.qd;
   out->tau = s.tau;
   out->contact = e.contact;
+  out->contact_age = e.contact_age;
   out->foot_force = foot_force;
   out->imu_gyro = s.imu_gyro;
   out->imu_accel = s.imu_accel;

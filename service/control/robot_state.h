@@ -27,6 +27,9 @@ struct RobotStateSample {
   model::JointVector q = model::JointVector::Zero();   ///< Joint angles, index 3·leg + role, rad.
   model::JointVector qd = model::JointVector::Zero();  ///< Joint velocities, rad/s.
   std::array<bool, 4> contact{false, false, false, false};  ///< Foot contact flags FR, FL, RR, RL.
+  /// How long before `time` the contact flags were true, s, >= 0 (the sensors' delay;
+  /// 0 for the simulator's ground truth).
+  double contact_age = 0.0;
   // Measured but not stepped on: checked at the border (StateGate) all the same.
   Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();      ///< Angular velocity, body, rad/s.
   model::JointVector tau = model::JointVector::Zero();   ///< Joint torques as applied, N·m.

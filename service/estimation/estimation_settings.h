@@ -95,8 +95,10 @@ struct EstimationSettings {
   /// How old the sensors' data is when the command answering it takes effect (s, in
   /// [0, 0.05]): the estimate handed to the controller is extrapolated by it (attitude by
   /// the gyro, position and velocity by the velocity and the IMU's acceleration); the
-  /// filter itself stays at the measurement's time. 0.002 = the sim's one control period
-  /// of delay (sim/README.md, `sensor_delay`); 0 = not compensated.
+  /// filter itself stays at the measurement's time, and the contacts are handed on as
+  /// this old (StateEstimate::contact_age: the gait scheduler dates a sensed touchdown
+  /// back by it). 0.002 = the sim's one control period of delay (sim/README.md,
+  /// `sensor_delay`); 0 = not compensated.
   double sensor_delay = 0.002;
   /// Effective Hertz modulus E* of a loaded foot on the ground (Pa, 0 = rigid): a foot
   /// pressed with force F sits δ = (3F / (4 E* √r))^(2/3) deeper than its radius r, and the

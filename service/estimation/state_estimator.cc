@@ -128,6 +128,7 @@ const StateEstimate& StateEstimator::Step(const SensorSample& s, const ContactPr
 
   Extrapolate(s, q_WB, a_W);
   estimate_.contact = contacts_.contact();
+  estimate_.contact_age = settings_.sensor_delay;
   estimate_.foot_force = contacts_.force();
   report_.contact = estimate_.contact;
   report_.innovation_position = innovation.position_rms;

@@ -9,7 +9,10 @@
 //                             feet in contact as measurement
 //   delay                     the estimate handed out is extrapolated by sensor_delay
 //                             (gyro for the attitude, v and the IMU's acceleration for
-//                             position and velocity), to when the command applies
+//                             position and velocity), to when the command applies;
+//                             the contacts are not: they say how old they are
+//                             (contact_age = sensor_delay), and the gait scheduler
+//                             dates a sensed touchdown back by it
 //   health                    converging for divergence.converge_time after a (re)start;
 //                             diverged when the RMS innovations stay beyond their bounds
 //                             for divergence.max_time (the controller then damps and the
@@ -48,6 +51,9 @@ struct StateEstimate {
   Eigen::Vector3d w_WB_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();
   std::array<bool, 4> contact{false, false, false, false};
+  /// How long before `time` the contacts were as `contact` says, s: they are not carried
+  /// ahead like the state (sensor_delay).
+  double contact_age = 0.0;
   std::array<double, 4> foot_force{0.0, 0.0, 0.0, 0.0};  ///< Calibrated, N.
 };
 

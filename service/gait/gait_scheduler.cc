@@ -70,12 +70,15 @@ double GaitScheduler::SwingProgress(int i) const {
   return std::clamp((state_.time - leg.liftoff_time) / duration, 0.0, 1.0);
 }
 
-void GaitScheduler::Update(double time, const std::array<bool, kNumLegs>& contact) {
-  Advance(&state_, time, settings_.use_contact_sensing ? &contact : nullptr, &counters_);
+void GaitScheduler::Update(double time, const std::array<bool, kNumLegs>& contact,
+                           double contact_age) {
+  const bool sensing = settings_.use_contact_sensing;
+  Advance(&state_, time, sensing ? &contact : nullptr, sensing ? std::max(contact_age, 0.0) : 0.0,
+          &counters_);
 }
 
 void GaitScheduler::Advance(State* s, double time, const std::array<bool, kNumLegs>* contact,
-                            ContactCounters* counters) const {
+                            double contact_age, ContactCounters* counters) const {
   for (LegState& leg : s->legs) {
     leg.early_touchdown = leg.late_touchdown = leg.lifted_off = leg.touched_down = false;
   }
@@ -105,9 +108,12 @@ void GaitScheduler::Advance(State* s, double time, const std::array<bool, kNumLe
   s->time = time;
 
   const GaitPattern& p = s->pattern;
+  const double sensed_time = time - contact_age;  // what the contact flags describe
   for (int i = 0; i < kNumLegs; ++i) {
     LegState& leg = s->legs[i];
     const bool sensed = contact != nullptr && (*contact)[i];
+    // A sensed touchdown happened by sensed_time, never before this swing began.
+    const double sensed_stance_start = std::max(sensed_time, leg.liftoff_time);
     // Swing / late → stance.
     if (leg.mode == LegMode::kSwing) {
       const double duration = leg.swing_duration();
@@ -115,13 +121,13 @@ void GaitScheduler::Advance(State* s, double time, const std::array<bool, kNumLe
       if (contact != nullptr && sensed && progress >= settings_.early_contact_min_progress &&
           time + kTimeEpsilon < leg.touchdown_time) {
         leg.mode = LegMode::kStance;
-        leg.stance_start_time = time;
+        leg.stance_start_time = sensed_stance_start;
         leg.early_touchdown = leg.touched_down = true;
         if (counters) ++counters->early[i];
       } else if (time + kTimeEpsilon >= leg.touchdown_time) {
         if (contact == nullptr || sensed) {
           leg.mode = LegMode::kStance;
-          leg.stance_start_time = contact == nullptr ? leg.touchdown_time : time;
+          leg.stance_start_time = contact == nullptr ? leg.touchdown_time : sensed_stance_start;
           leg.touched_down = true;
         } else {
           leg.mode = LegMode::kLate;
@@ -130,7 +136,7 @@ void GaitScheduler::Advance(State* s, double time, const std::array<bool, kNumLe
       }
     }
     if (leg.mode == LegMode::kLate) {
-      const double late_for = time + kTimeEpsilon - leg.touchdown_time;
+      const double late_for = sensed_time + kTimeEpsilon - leg.touchdown_time;
       const bool count = !leg.late_counted && late_for >= settings_.late_count_after;
       if (count && !(contact == nullptr || sensed)) {
         leg.late_counted = true;  // still no contact this late: counted, once per swing
@@ -138,7 +144,7 @@ void GaitScheduler::Advance(State* s, double time, const std::array<bool, kNumLe
       }
       if (contact == nullptr || sensed) {
         leg.mode = LegMode::kStance;
-        leg.stance_start_time = time;
+        leg.stance_start_time = contact == nullptr ? time : sensed_stance_start;
         leg.late_touchdown = leg.touched_down = true;
       } else if (time - leg.touchdown_time >= settings_.late_timeout) {
         leg.mode = LegMode::kStance;
@@ -195,7 +201,7 @@ void GaitScheduler::PredictHorizon(double dt, int steps, HorizonSchedule* out) c
     const double t_start = state_.time + k * dt;
     for (int j = 1; j <= substeps; ++j) {
       const double t = j == substeps ? state_.time + (k + 1) * dt : t_start + j * dt / substeps;
-      Advance(&s, t, nullptr, nullptr);
+      Advance(&s, t, nullptr, 0.0, nullptr);
       for (int i = 0; i < kNumLegs; ++i) {
         const LegState& leg = s.legs[i];
         if (leg.lifted_off && !lifted[i]) {

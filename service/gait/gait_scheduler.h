@@ -19,6 +19,9 @@
 //    after `late_timeout` (counted separately). It is counted late once it has been late
 //    `late_count_after` (a sensed touchdown is always seen a few ms after it happens:
 //    counting those made every touchdown a late one).
+//  - sensor delay: contacts that describe the feet `contact_age` earlier date the
+//    stance they start back by that age (the touchdown force ramp then runs from when
+//    the foot landed), and lateness is judged at that time, not at the sample's.
 //
 // Prediction. PredictHorizon() runs the same rules forward on a copy of the state (no
 // sensing; late legs touch down at the first substep), so the contact table the MPC gets
@@ -127,8 +130,10 @@ class GaitScheduler {
   void Request(const GaitPattern& pattern);
 
   /// Advances to `time` (s, >= the last time; earlier times are ignored) with the
-  /// measured foot contacts. Fills the per-leg event flags of this call.
-  void Update(double time, const std::array<bool, kNumLegs>& contact);
+  /// measured foot contacts, which describe the feet `contact_age` s before `time` (a
+  /// sensor's delay, >= 0; 0 = now): a sensed touchdown's stance starts then, and a leg is
+  /// counted late by how late it was then. Fills the per-leg event flags of this call.
+  void Update(double time, const std::array<bool, kNumLegs>& contact, double contact_age = 0.0);
 
   /// Predicts the schedule from the current time over `steps` steps of `dt` (s).
   /// steps is clamped to max_horizon_steps. Does not change the scheduler. `out` is
@@ -160,8 +165,9 @@ class GaitScheduler {
     GaitPattern pending;
     std::array<LegState, kNumLegs> legs{};
   };
-  // Advances `s` to `time`. `contact` null = prediction (no sensing, late legs land).
-  void Advance(State* s, double time, const std::array<bool, kNumLegs>* contact,
+  // Advances `s` to `time`. `contact` null = prediction (no sensing, late legs land);
+  // else the contacts at time - contact_age.
+  void Advance(State* s, double time, const std::array<bool, kNumLegs>* contact, double contact_age,
                ContactCounters* counters) const;
 
   GaitSchedulerSettings settings_;

@@ -291,6 +291,7 @@ void ToCore(const msg::RobotState& in, control::RobotStateSample* out) {
   CopyArray(in.q(), &out->q);
   CopyArray(in.qd(), &out->qd);
   for (int leg = 0; leg < 4; ++leg) out->contact[leg] = in.foot_contact()[leg];
+  out->contact_age = 0.0;  // the simulator's contacts are of now
   CopyArray(in.angular_velocity_body(), &out->w_WB_B);
   CopyArray(in.tau(), &out->tau);
   for (int leg = 0; leg < 4; ++leg) out->foot_force[leg] = in.foot_normal_force()[leg];

@@ -30,7 +30,7 @@ constexpr double kOffset = 12.0;     ///< counts of an unloaded sensor.
 
 /// A foot force sensor on one leg: touches the ground at `touchdown` (s) after each of its
 /// liftoffs (relative to the planned touchdown), raw = offset + load ramp, read one tick
-/// late.
+/// late (and the scheduler told so).
 struct World {
   GaitScheduler scheduler{gait::GaitSchedulerSettings{}, 10};
   estimation::ContactEstimator contacts{Calibrated()};
@@ -57,7 +57,7 @@ struct World {
       raw_now[leg] = kOffset + load;
     }
     contacts.Update(raw_delayed, {1.0, 1.0, 1.0, 1.0}, ContactPriorOf(scheduler), kTick);
-    scheduler.Update(t, contacts.contact());
+    scheduler.Update(t, contacts.contact(), kTick);  // the sensor's delay
   }
 };
 
@@ -100,6 +100,11 @@ TEST(TouchdownDetection, LateTouchdownIsSeenWithinTenMsAndHeldInStance) {
   EXPECT_GE(delay, 0.0);
   EXPECT_LE(delay, 0.010) << "detected " << delay * 1e3 << " ms after it landed";
   std::printf("late touchdown: in stance %.1f ms after the foot landed\n", delay * 1e3);
+  // Its stance is dated back by the sensor's delay: it starts within a tick of the landing
+  // (the force's rise), so its touchdown force ramp runs from when the foot landed.
+  const double start_after_landing = w.scheduler.leg(1).stance_start_time - w.ground_since[1];
+  EXPECT_GE(start_after_landing, -1e-9);
+  EXPECT_LE(start_after_landing, kTick + 1e-9);
   // Held in stance: it does not lift off again before the next planned liftoff.
   const double held_until = w.t + 0.1;
   while (w.t < held_until) {
@@ -132,6 +137,10 @@ TEST(TouchdownDetection, EarlyTouchdownEndsTheSwingAtOnce) {
   EXPECT_GE(delay, 0.0);
   EXPECT_LE(delay, 0.010) << "detected " << delay * 1e3 << " ms after it landed";
   std::printf("early touchdown: in stance %.1f ms after the foot landed\n", delay * 1e3);
+  // Dated back by the sensor's delay; the second sample an early touchdown needs is not.
+  const double start_after_landing = w.scheduler.leg(1).stance_start_time - w.ground_since[1];
+  EXPECT_GE(start_after_landing, -1e-9);
+  EXPECT_LE(start_after_landing, 2 * kTick + 1e-9);
 }
 
 TEST(TouchdownDetection, AScuffMidSwingIsNotAContact) {

@@ -145,7 +145,8 @@ TEST(StateEstimator, ALoadedFootSinksAsHertzSays) {
 
 TEST(StateEstimator, EstimateIsCarriedAheadBySensorDelay) {
   // Walking at 0.5 m/s while turning at 0.5 rad/s: with sensor_delay τ the estimate is the
-  // state τ after the sample (p + v τ, yaw + ω τ), the filter's state stays at the sample.
+  // state τ after the sample (p + v τ, yaw + ω τ), the filter's state stays at the sample,
+  // and the contacts are handed on as τ old.
   TrunkState start;
   start.v = Eigen::Vector3d(0.5, 0.0, 0.0);
   start.w = Eigen::Vector3d(0.0, 0.0, 0.5);
@@ -161,6 +162,8 @@ TEST(StateEstimator, EstimateIsCarriedAheadBySensorDelay) {
     const double yaw_ahead =
         Eigen::AngleAxisd(robot.Sense(seq, 0.0).imu_orientation.inverse() * e.q_WB).angle();
     EXPECT_NEAR(yaw_ahead, 0.5 * 0.01, 1e-9);
+    // The contacts are not carried ahead: they say how old they are.
+    EXPECT_EQ(e.contact_age, 0.01);
   });
 }
 

@@ -284,6 +284,47 @@ TEST(GaitScheduler, LateIsCountedAfterLateCountAfter) {
   }
 }
 
+// Contacts that describe the feet `contact_age` ago (a sensor's delay): a foot that
+// landed 4 ms after its plan, seen 4 ms later still, is judged 4 ms late (not counted),
+// and its stance starts when it landed; without the age the same flags read 8 ms late.
+TEST(GaitScheduler, ContactAgeDatesTheTouchdownBack) {
+  GaitSchedulerSettings settings;
+  settings.late_count_after = 0.006;
+  constexpr double kAge = 2 * kTick;
+  for (const double age : {0.0, kAge}) {
+    GaitScheduler s(settings, 10);
+    double t = IntoSwing(&s, 0.5);
+    const double landed = s.leg(1).touchdown_time + 0.004;
+    std::array<bool, kNumLegs> contact{};
+    do {
+      t += kTick;
+      contact = PlannedContact(s);
+      contact[1] = t - kAge >= landed - 1e-9;  // what a sensor kAge behind reports
+      s.Update(t, contact, age);
+    } while (s.leg(1).mode != LegMode::kStance && t < landed + 0.1);
+    ASSERT_EQ(s.leg(1).mode, LegMode::kStance);
+    EXPECT_TRUE(s.leg(1).late_touchdown);
+    EXPECT_EQ(s.counters().late[1], age > 0.0 ? 0 : 1) << "age " << age;
+    EXPECT_NEAR(s.leg(1).stance_start_time, t - age, 1e-12);
+    EXPECT_NEAR(s.leg(1).stance_start_time, age > 0.0 ? landed : landed + kAge, kTick + 1e-9);
+  }
+  // An early touchdown's stance is dated back too; a negative age counts as none.
+  GaitScheduler s(settings, 10);
+  double t = IntoSwing(&s, 0.7);
+  std::array<bool, kNumLegs> contact = PlannedContact(s);
+  contact[1] = true;
+  t += kTick;
+  s.Update(t, contact, kAge);
+  EXPECT_TRUE(s.leg(1).early_touchdown);
+  EXPECT_NEAR(s.leg(1).stance_start_time, t - kAge, 1e-12);
+  t = IntoSwing(&s, 0.7);
+  contact = PlannedContact(s);
+  contact[1] = true;
+  t += kTick;
+  s.Update(t, contact, -1.0);
+  EXPECT_NEAR(s.leg(1).stance_start_time, t, 1e-12);
+}
+
 TEST(GaitScheduler, IgnoresTimeGoingBackwards) {
   GaitScheduler s(GaitSchedulerSettings{}, 10);
   double t = IntoSwing(&s, 0.3);
