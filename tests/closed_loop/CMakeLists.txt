@@ -17,7 +17,12 @@ endfunction()
 quadmpc_closed_loop_test(stand_hold missions/test_stand_hold.yaml --max-tilt-deg 3 --height 0.28 0.02)
 
 quadmpc_closed_loop_test(trot_in_place missions/test_trot_in_place.yaml)
-quadmpc_closed_loop_test(trot_forward missions/test_trot_forward.yaml --track vx 0.5 0.10 --max-touchdown-force 130)
+# Touchdown forces: with the force ramp (gains.touchdown_force_ramp 0.01 s) the rear feet's
+# peaks are 127-131 N and their medians 115-116 N; without it 140-141 N and 128-131 N. The
+# median separates the two robustly; the highest of 36 touchdowns moves by a few newtons
+# with last-bit changes of the run, so its bound sits half-way.
+quadmpc_closed_loop_test(trot_forward missions/test_trot_forward.yaml --track vx 0.5 0.10
+  --max-touchdown-force 136 --max-touchdown-median 122)
 # Over a 2 cm platform (sim: tests/closed_loop/data/platform_2cm.yaml): stepping up, the
 # feet land early, and the contact estimate ends their swings (0 early touchdowns on flat
 # ground, 9 here). (Late ones are not checked: on flat ground too the swing lands 10-20 ms

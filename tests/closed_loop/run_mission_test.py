@@ -4,7 +4,7 @@ loopback (lock-step), started by the demo orchestrator, then the mission summary
 
   run_mission_test.py --build BUILD --mission missions/test_trot_forward.yaml \
       [--formulation F --solver S] [--estimation sensors|ground_truth] [--track vx 0.5 0.10] [--max-tilt-deg 3] [--height 0.28 0.02]
-      [--max-touchdown-force 130] [--tag NAME] [--drop-percent P]
+      [--max-touchdown-force 136] [--max-touchdown-median 122] [--tag NAME] [--drop-percent P]
       [--realtime [--rt-priority N] --max-unanswered-percent P]
 
 Always required: the robot stood up and did not fall, and the sim missed no command
@@ -115,7 +115,10 @@ def main():
     p.add_argument("--track", nargs=3, action="append", default=[], metavar=("KEY", "VALUE", "REL"))
     p.add_argument("--max-tilt-deg", type=float)
     p.add_argument("--height", nargs=2, type=float, metavar=("TARGET", "TOL"))
-    p.add_argument("--max-touchdown-force", type=float, metavar="N")
+    p.add_argument("--max-touchdown-force", type=float, metavar="N",
+                   help="bound on each foot's highest touchdown peak")
+    p.add_argument("--max-touchdown-median", type=float, metavar="N",
+                   help="bound on each foot's median touchdown peak (robust to one hard landing)")
     p.add_argument("--tag", help="output directory name under BUILD/closed_loop (default from the mission)")
     p.add_argument("--drop-percent", type=int, default=0)
     p.add_argument("--realtime", action="store_true")
@@ -206,7 +209,7 @@ def main():
     if a.max_tilt_deg is not None:
         tilt = max(s.get("max_roll_deg", 99), s.get("max_pitch_deg", 99))
         check(tilt <= a.max_tilt_deg, f"max tilt {tilt:.2f} deg <= {a.max_tilt_deg}")
-    if a.max_touchdown_force is not None:
+    if a.max_touchdown_force is not None or a.max_touchdown_median is not None:
         peaks = touchdown_peaks(os.path.join(out, "log.csv"))
         count = sum(len(v) for v in peaks.values())
         check(count > 0, f"touchdowns in locomotion: {count}")
@@ -215,9 +218,14 @@ def main():
                 continue
             ordered = sorted(peaks[leg])
             top, median = ordered[-1], ordered[len(ordered) // 2]
-            check(top <= a.max_touchdown_force,
-                  f"{leg} touchdown peak force {top:.1f} N <= {a.max_touchdown_force:.0f} "
-                  f"(median {median:.1f} N, {len(ordered)} touchdowns)")
+            if a.max_touchdown_force is not None:
+                check(top <= a.max_touchdown_force,
+                      f"{leg} touchdown peak force {top:.1f} N <= {a.max_touchdown_force:.0f} "
+                      f"(median {median:.1f} N, {len(ordered)} touchdowns)")
+            if a.max_touchdown_median is not None:
+                check(median <= a.max_touchdown_median,
+                      f"{leg} median touchdown peak {median:.1f} N <= {a.max_touchdown_median:.0f} "
+                      f"({len(ordered)} touchdowns)")
     if a.via:
         # The bridge numbers its own states (a robot has no RobotState seq to follow), so the
         # runner cannot pair the service's estimates with the sim's truth: not scored here.
