@@ -22,3 +22,26 @@ if(QUADMPC_WITH_SIM)
     QUADMPC_SERVICE_BINARY="$<TARGET_FILE:quadmpc-service>")
   add_dependencies(interop_cyclone_client_sim_test quadmpc-c-client quadmpc-sim quadmpc-service)
 endif()
+
+# Unitree's low-level DDS contract read by a client no one here wrote: a C program on
+# Cyclone DDS, its LowCmd_ type made by idlc from idl/unitree/, checks every rt/lowcmd
+# sample of a trot through the bridge the way unitree_sdk2 builds it (layout, CRC over
+# the sample's memory, header, motor slots).
+if(TARGET quadmpc-bridge AND QUADMPC_WITH_SIM)
+  find_package(CycloneDDS REQUIRED)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  idlc_generate(TARGET quadmpc_cyclone_unitree_types FILES ${QUADMPC_UNITREE_IDL_FILES}
+    INCLUDES ${PROJECT_SOURCE_DIR}/idl/unitree
+    DEFAULT_EXTENSIBILITY final
+    WARNINGS no-implicit-extensibility)
+  add_executable(unitree_lowcmd_check unitree_lowcmd_check.c)
+  target_link_libraries(unitree_lowcmd_check PRIVATE quadmpc_cyclone_unitree_types CycloneDDS::ddsc m)
+  set_target_properties(unitree_lowcmd_check PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
+    C_EXTENSIONS OFF)
+  target_compile_definitions(unitree_lowcmd_check PRIVATE _POSIX_C_SOURCE=200809L)
+  add_test(NAME interop.unitree_lowcmd_contract
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/unitree_lowcmd_contract_test.py
+            --build ${PROJECT_BINARY_DIR} --checker $<TARGET_FILE:unitree_lowcmd_check>
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(interop.unitree_lowcmd_contract PROPERTIES LABELS "loopback;interop" TIMEOUT 600)
+endif()
