@@ -89,7 +89,8 @@ quadmpc_closed_loop_test(trot_forward_lossy missions/test_trot_forward.yaml
 
 # The bridge's faults mid-trot (corrupt UDP both ways, out-of-range commands, the service
 # killed, the bridge killed), each with its counter or its timing.
-if(TARGET quadmpc-bridge AND TARGET bridge_command_injector AND TARGET bridge_estop_publisher)
+if(TARGET quadmpc-bridge AND TARGET bridge_command_injector AND TARGET bridge_estop_publisher
+   AND TARGET bridge_status_listener)
   add_test(NAME closed_loop.bridge_faults
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_faults_test.py --build ${PROJECT_BINARY_DIR}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

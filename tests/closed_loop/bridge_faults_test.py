@@ -14,6 +14,10 @@ UDP, quadmpc-bridge, quadmpc-service and quadmpc-mission, in real time, trotting
 4. an EStop (tests/bridge/estop_publisher.cc) latches the bridge's e-stop mode until an
    EStop clears it (counted);
 5. the bridge killed: the fake robot's own motor watchdog damps (a watchdog trip).
+Throughout, tests/bridge/bridge_status_listener reads quadmpc/bridge_status over DDS, and
+the status the bridge publishes must tell the same story as what was injected: the
+packet and command counters move by exactly the injected counts, the mode turns stale
+after the service's kill, e-stop on the EStop and waiting after its clear.
 
   bridge_faults_test.py --build BUILD [--margin-ms 30]
 Prints every figure it checks; on a failure, the end of each process log.
@@ -42,6 +46,7 @@ BRIDGE_STATUS = re.compile(r"quadmpc-bridge mode=(\S+) states=(\d+) dropped\(siz
 BRIDGE_ESTOP = re.compile(r"quadmpc-bridge mode=(\S+) .* estops=(\d+)")
 DAMPING = re.compile(r"damping command received at wall ([0-9.]+)")
 MEASURED = {}  # figures run_faults hands to main
+DDS_MODE_BOUND_S = 0.5  # status at 10 Hz, plus scheduling on a loaded machine
 ROBOT_PORT = re.compile(r"a1-udp: LowCmds (\d+), dropped (\d+) \(size (\d+), crc (\d+), flag (\d+), range (\d+)\)")
 
 
@@ -73,6 +78,30 @@ def last_match(path, pattern):
     except OSError:
         return None
     return found[-1] if found else None
+
+
+def dds_status(logs):
+    """The BridgeStatus samples the listener took: dicts of wall (float), mode, session
+    (str) and the counters (int)."""
+    rows = []
+    try:
+        lines = open(os.path.join(logs, "bridge_status_dds.log"), errors="replace").readlines()
+    except OSError:
+        return rows
+    for line in lines:
+        row = dict(word.split("=", 1) for word in line.split() if "=" in word)
+        if "mode" not in row or "wall" not in row:
+            continue
+        for key, value in row.items():
+            if key not in ("mode", "session"):
+                row[key] = float(value) if key == "wall" else int(value)
+        rows.append(row)
+    return rows
+
+
+def last_before(rows, wall):
+    earlier = [r for r in rows if r["wall"] < wall]
+    return earlier[-1] if earlier else None
 
 
 def wait_sim_time(log, t, timeout):
@@ -122,6 +151,8 @@ def main():
     sim_args = subprocess.run([b("clients/mission", "quadmpc-mission"), "--print-sim-args", MISSION],
                               capture_output=True, text=True, check=True).stdout.split()
     procs = {
+        "status": start("status_listener", [os.path.join(a.build, "tests", "bridge", "bridge_status_listener"),
+                                            str(domain), os.path.join(logs, "bridge_status_dds.log")], logs, env),
         "mission": start("mission", [b("clients/mission", "quadmpc-mission"), MISSION, "--out", out,
                                      "--duration", "30"] + dds, logs, env),
         "service": start("service", [b("service/node", "quadmpc-service"), "--realtime",
@@ -174,6 +205,7 @@ def run_faults(a, procs, logs, domain, robot_port, bridge_port, check):
     if t is None:
         return
     before = last_match(bridge_log, BRIDGE_STATUS)
+    injected_at = time.time()
     inject_udp(bridge_port, robot_port)
     injector = subprocess.run([os.path.join(a.build, "tests", "bridge", "bridge_command_injector"),
                                str(domain), "5"], capture_output=True, text=True, timeout=60)
@@ -196,6 +228,7 @@ def run_faults(a, procs, logs, domain, robot_port, bridge_port, check):
         check(q_clamps >= 5 and tau_clamps >= 5,
               f"bridge clamped the injected commands: q_des clamps +{q_clamps} >= 5, tau_ff clamps "
               f"+{tau_clamps} >= 5 ({clamped} commands clamped in all)")
+    check_dds_counters(logs, injected_at, check)
     sim_status = last_match(sim_log, SIM_STATUS)
     print(f"info fake robot watchdog trips while the bridge runs: {sim_status and sim_status[1]} "
           f"(0 unless the OS holds the bridge up for 0.25 s)", flush=True)
@@ -214,7 +247,8 @@ def run_faults(a, procs, logs, domain, robot_port, bridge_port, check):
           f"service killed: damping arrived at the fake robot "
           f"{'%.1f' % (after[0] * 1e3) if after else None} ms after the kill <= {bound * 1e3:.0f} ms "
           f"(staleness 20 ms + margin)")
-    check_estop(a, domain, bridge_log, check)
+    check_dds_stale(logs, killed_at, check)
+    check_estop(a, domain, bridge_log, logs, check)
     time.sleep(0.2)
     sim_status = last_match(sim_log, SIM_STATUS)
     MEASURED["trips_before_bridge_kill"] = int(sim_status[1]) if sim_status else None
@@ -222,8 +256,46 @@ def run_faults(a, procs, logs, domain, robot_port, bridge_port, check):
     time.sleep(0.8)
 
 
-def check_estop(a, domain, bridge_log, check):
-    """An EStop latches the bridge's e-stop mode (damping) until an EStop clears it."""
+def check_dds_counters(logs, injected_at, check):
+    """quadmpc/bridge_status over DDS: the counters moved by the injected counts."""
+    rows = dds_status(logs)
+    before, after = last_before(rows, injected_at), rows[-1] if rows else None
+    check(before is not None and after is not None and after["wall"] > injected_at,
+          f"bridge_status over DDS: {len(rows)} samples, one before and one after the injections")
+    if before is None or after is None:
+        return
+    delta = {k: after[k] - before[k] for k in ("wrong_size", "bad_crc", "bad_flag", "rejected",
+                                                "position_clamps", "torque_clamps", "states", "sent")}
+    check(delta["wrong_size"] == 20 and delta["bad_crc"] == 10 and delta["bad_flag"] == 0,
+          f"bridge_status: packets_wrong_size +{delta['wrong_size']} == 20, packets_bad_crc "
+          f"+{delta['bad_crc']} == 10, packets_bad_flag +{delta['bad_flag']} == 0")
+    check(delta["rejected"] == 10, f"bridge_status: commands_rejected +{delta['rejected']} == 10")
+    check(delta["position_clamps"] >= 5 and delta["torque_clamps"] >= 5,
+          f"bridge_status: position_clamps +{delta['position_clamps']} >= 5, torque_clamps "
+          f"+{delta['torque_clamps']} >= 5")
+    check(delta["states"] > 0 and delta["sent"] > 0 and after["seq"] > before["seq"]
+          and after["session"] == before["session"] and after["dry_run"] == 0,
+          f"bridge_status: states +{delta['states']}, commands sent +{delta['sent']}, seq "
+          f"{before['seq']} -> {after['seq']}, one session {after['session']}, not a dry run")
+
+
+def check_dds_stale(logs, killed_at, check):
+    """quadmpc/bridge_status over DDS: stale (damping) soon after the service's kill."""
+    time.sleep(DDS_MODE_BOUND_S + 0.2)
+    rows = dds_status(logs)
+    before = last_before(rows, killed_at)
+    stale = [r for r in rows if r["wall"] > killed_at and r["mode"] == "stale"]
+    after = stale[0]["wall"] - killed_at if stale else None
+    check(before is not None and bool(stale) and after <= DDS_MODE_BOUND_S
+          and stale[0]["stale_trips"] == before["stale_trips"] + 1,
+          f"bridge_status: mode stale {'%.3f' % after if stale else None} s after the kill "
+          f"<= {DDS_MODE_BOUND_S} s, stale_trips {before and before['stale_trips']} -> "
+          f"{stale[0]['stale_trips'] if stale else None}")
+
+
+def check_estop(a, domain, bridge_log, logs, check):
+    """An EStop latches the bridge's e-stop mode (damping) until an EStop clears it; the
+    status over DDS says so."""
     publisher = os.path.join(a.build, "tests", "bridge", "bridge_estop_publisher")
     for action, modes in (("engage", ("e-stop",)), ("clear", ("waiting",))):
         run = subprocess.run([publisher, str(domain), action], capture_output=True, text=True, timeout=60)
@@ -232,6 +304,11 @@ def check_estop(a, domain, bridge_log, check):
         check(run.returncode == 0 and status is not None and status[0] in modes,
               f"EStop {action}: bridge mode {status and status[0]} in {modes}, e-stops "
               f"{status and status[1]} ({run.stdout.strip()}{run.stderr.strip()})")
+        rows = dds_status(logs)
+        dds_mode = rows[-1]["mode"] if rows else None
+        check(dds_mode == ("estop" if action == "engage" else "waiting"),
+              f"EStop {action}: bridge_status over DDS says mode {dds_mode}, e-stops "
+              f"{rows[-1]['estops'] if rows else None}")
     status = last_match(bridge_log, BRIDGE_ESTOP)
     check(status is not None and status[1] == "1", f"e-stop engagements counted: {status and status[1]} == 1")
 
