@@ -4,24 +4,22 @@
 //
 //   estop_publisher DOMAIN engage|clear
 // Exit: 0 sent and acknowledged, 1 no reader or no acknowledgement within 10 s, 2 bad
-// arguments.
+// arguments, 3 refused: the participant or its EStop writer could not be made (under the
+// secure profile: an identity without the grant to publish quadmpc/estop); the reason
+// is printed.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
+#include <optional>
 
 #include "idl/dds/participant.h"
 
-int main(int argc, char** argv) {
-  const bool engage = argc == 3 && std::strcmp(argv[2], "engage") == 0;
-  if (argc != 3 || (!engage && std::strcmp(argv[2], "clear") != 0)) {
-    std::fprintf(stderr, "usage: estop_publisher DOMAIN engage|clear\n");
-    return 2;
-  }
-  quadmpc::dds::DdsOptions options = quadmpc::dds::DdsOptions::FromEnvironment("teleop");
-  options.domain = std::atoi(argv[1]);
-  quadmpc::dds::Participant participant(options, "estop_publisher");
-  auto writer = participant.MakeWriter<quadmpc::msg::EStop>();
+namespace {
+
+/// Sends one EStop once a reader is matched and waits for its acknowledgement.
+int Publish(quadmpc::dds::Writer<quadmpc::msg::EStop>& writer, bool engage) {
   if (!writer.WaitForMatch(std::chrono::seconds(10))) {
     std::fprintf(stderr, "estop_publisher: no EStop reader within 10 s\n");
     return 1;
@@ -42,4 +40,26 @@ int main(int argc, char** argv) {
   }
   std::printf("estop_publisher: %s\n", engage ? "engaged" : "cleared");
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool engage = argc == 3 && std::strcmp(argv[2], "engage") == 0;
+  if (argc != 3 || (!engage && std::strcmp(argv[2], "clear") != 0)) {
+    std::fprintf(stderr, "usage: estop_publisher DOMAIN engage|clear\n");
+    return 2;
+  }
+  quadmpc::dds::DdsOptions options = quadmpc::dds::DdsOptions::FromEnvironment("teleop");
+  options.domain = std::atoi(argv[1]);
+  std::optional<quadmpc::dds::Participant> participant;
+  std::optional<quadmpc::dds::Writer<quadmpc::msg::EStop>> writer;
+  try {
+    participant.emplace(options, "estop_publisher");
+    writer.emplace(participant->MakeWriter<quadmpc::msg::EStop>());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "estop_publisher: refused: %s\n", e.what());
+    return 3;
+  }
+  return Publish(*writer, engage);
 }

@@ -60,8 +60,9 @@ add_executable(operator_probe operator_probe.cc)
 target_link_libraries(operator_probe PRIVATE quadmpc_dds)
 target_include_directories(operator_probe PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(operator_probe quadmpc-teleop)
+# estop_secure: under the secure profile, with tests/bridge's EStop publisher as a monitor.
 foreach(case two_operators owner_killed mission_killed estop_behind_apply_at damp_behind_apply_at
-             command_flood service_killed service_sigstop sim_restart)
+             command_flood service_killed service_sigstop sim_restart estop_secure)
   add_test(NAME faults.authority_${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/authority_test.py
             --build ${PROJECT_BINARY_DIR} --case ${case}

@@ -26,6 +26,11 @@ Cases (each asserts the safe outcome and the counter that shows it; times are si
                          stale event, the robot trots on
   sim_restart            the sim killed with -9 mid-trot and started again: the service goes
                          stale (damp), then takes the new session and stands the new robot up
+  estop_secure           under the secure profile (material from deploy/secure-init.sh in the
+                         case's folder, each program with its role's identity): a monitor
+                         identity's EStop writer is refused (nothing latches); the probe, with
+                         the teleop identity, engages the e-stop mid-trot: damp at once, latched
+                         until its clear
 """
 import argparse
 import json
@@ -51,9 +56,12 @@ WALL_LIMIT = 150.0  # s: no case waits longer for anything
 class Run:
     """The participants of one case, their logs in `out`, and the probe's lines."""
 
-    def __init__(self, build, out, domain):
+    def __init__(self, build, out, domain, profile="loopback"):
         self.build, self.out, self.domain = build, out, domain
-        self.dds = ["--domain", str(domain), "--profile", "loopback"]
+        self.dds = ["--domain", str(domain), "--profile", profile]
+        self.env = dict(os.environ, QUADMPC_PROFILE=profile)
+        if profile == "secure":
+            self.env["QUADMPC_SECURE_DIR"] = make_secure_material(out)
         self.procs = {}
         self.probe_log = os.path.join(out, "probe.log")
 
@@ -67,9 +75,10 @@ class Run:
             sys.exit(f"FAIL: {name} is not built")
         return path
 
-    def start(self, name, argv):
+    def start(self, name, argv, role=None):
         log = open(os.path.join(self.out, f"{name}.log"), "w")
-        self.procs[name] = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT)
+        env = dict(self.env, QUADMPC_ROLE=role) if role else self.env
+        self.procs[name] = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, env=env)
         return self.procs[name]
 
     def start_service(self, extra=()):
@@ -81,7 +90,8 @@ class Run:
 
     def start_probe(self, t_end, steps=()):
         probe = os.path.join(self.build, "tests", "faults", "operator_probe")
-        self.start("probe", [probe, str(self.domain), self.probe_log, str(t_end)] + list(steps))
+        # An operator: the teleop's identity under the secure profile.
+        self.start("probe", [probe, str(self.domain), self.probe_log, str(t_end)] + list(steps), role="teleop")
 
     def start_mission(self, duration):
         self.start("mission", [self.program("quadmpc-mission"), MISSION, "--out", os.path.join(self.out, "mission"),
@@ -159,6 +169,16 @@ class Run:
     def log(self, name):
         path = os.path.join(self.out, f"{name}.log")
         return open(path).read() if os.path.exists(path) else ""
+
+
+def make_secure_material(out):
+    """A fresh CA, identities and signed grants (deploy/secure-init.sh) in out/secure."""
+    secure = os.path.join(out, "secure")
+    init = subprocess.run([os.path.join(ROOT, "deploy", "secure-init.sh"), "--force", secure],
+                          capture_output=True, text=True, timeout=120)
+    if init.returncode != 0:
+        sys.exit(f"FAIL: secure init: {init.stderr.strip()}")
+    return secure
 
 
 def first(rows, predicate, after=-1e9):
@@ -302,6 +322,40 @@ def case_flood(run, check):
     check(all(r["source"] == SOURCE["mission"] for r in rows if r["t"] > 3.0 and r["held"]), "the mission kept authority")
 
 
+def case_estop_secure(run, check):
+    steps = ["5.0:estop", "5.5:cmd,mode=stand,source=teleop", "6.0:clear", "6.5:cmd,mode=stand,source=teleop"]
+    standard(run, duration=20.0, probe_end=8.0, probe_steps=steps)
+    run.wait_time(3.0)  # trotting (the mission trots from 2.5 s)
+    publisher = os.path.join(run.build, "tests", "bridge", "bridge_estop_publisher")
+    monitor = subprocess.run([publisher, str(run.domain), "engage"], capture_output=True, text=True,
+                             timeout=60, env=dict(run.env, QUADMPC_ROLE="monitor"))
+    said = " ".join(line for line in (monitor.stdout + monitor.stderr).splitlines() if "estop_publisher" in line)
+    t_monitor = run.now()
+    check(monitor.returncode == 3 and "cannot create DDS writer on quadmpc/estop" in said
+          and "role 'monitor'" in said,
+          f"the monitor identity's EStop writer was refused (exit {monitor.returncode}: {said[:300]})")
+    check(t_monitor < 5.0, f"the monitor's attempt ended at t={t_monitor:.2f}, before the teleop's e-stop at 5.0")
+    run.wait("probe", timeout=WALL_LIMIT)
+    rows = run.lines()
+    before = [r for r in rows if 3.0 <= r["t"] < 5.0]
+    check(before and all(r["estop"] == 0 and r["engaged"] == 0 for r in before)
+          and before[-1]["state"] == STATE["locomotion"],
+          f"nothing latched before the teleop's e-stop: still trotting at t={before[-1]['t'] if before else None}")
+    latched = first(rows, lambda r: r["estop"] == 1)
+    check(latched is not None and 5.0 <= latched["t"] <= 5.02,
+          f"the teleop identity's e-stop latched at t={latched['t'] if latched else None} (sent at 5.0)")
+    damp = first(rows, lambda r: r["state"] == STATE["damp"], after=4.9)
+    check(damp is not None and damp["t"] - 5.0 <= 0.02, f"the service damps at t={damp['t'] if damp else None}")
+    check(all(r["estop"] == 1 and r["state"] == STATE["damp"] for r in rows if 5.05 <= r["t"] < 6.0),
+          "latched and damped until the clear (the stand at 5.5 did not undo it)")
+    # The probe acts on the first state at or after 6.0 (its clear reached the service at
+    # 6.06 in one run): the release is checked from 6.2 on.
+    check(rows and all(r["estop"] == 0 for r in rows if r["t"] >= 6.2), "the teleop's clear released the latch")
+    last = rows[-1] if rows else {}
+    check(last.get("engaged") == 1 and last.get("cleared") == 1,
+          f"estops_engaged {last.get('engaged')}, estops_cleared {last.get('cleared')} (the monitor's not among them)")
+
+
 def case_service_killed(run, check):
     # The sim waits at most 0.1 s (wall) per state for an answer, then steps on the last
     # command: its motor watchdog (0.05 s of sim time) then damps.
@@ -367,6 +421,7 @@ CASES = {
     "service_killed": case_service_killed,
     "service_sigstop": case_service_sigstop,
     "sim_restart": case_sim_restart,
+    "estop_secure": case_estop_secure,
 }
 
 
@@ -379,7 +434,7 @@ def main():
     out = os.path.join(build, "faults", "authority_" + a.case)
     os.makedirs(out, exist_ok=True)
     claim = dds_domain.claim_domain()
-    run = Run(build, out, claim.domain)
+    run = Run(build, out, claim.domain, "secure" if a.case.endswith("_secure") else "loopback")
     check = Checks()
     started = time.time()
     try:

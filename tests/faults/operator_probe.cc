@@ -136,7 +136,9 @@ struct Probe {
   static quadmpc::dds::DdsOptions Options(int domain) {
     quadmpc::dds::DdsOptions o = quadmpc::dds::DdsOptions::FromEnvironment("operator_probe");
     o.domain = domain;
-    o.profile = "loopback";
+    // The tests' profile: loopback, unless QUADMPC_PROFILE names another (secure).
+    const char* profile = std::getenv("QUADMPC_PROFILE");
+    if (profile == nullptr || *profile == '\0') o.profile = "loopback";
     return o;
   }
 

@@ -237,6 +237,33 @@ TEST_F(SecureProfile, MonitorOnlyReads) {
   EXPECT_NO_THROW((void)monitor.MakeReader<msg::RobotState>());
 }
 
+// quadmpc/estop: exactly the operators (teleop, mission) may write it, and exactly the
+// roles that act on it (the service; the sim or robot bridge) and the monitor may read
+// it. Checked against the plugin itself, which refuses an endpoint the grant lacks.
+TEST_F(SecureProfile, OnlyOperatorsMayWriteTheEStop) {
+  const std::vector<std::string> writers{"teleop", "mission"};
+  const std::vector<std::string> readers{"sim", "service", "monitor"};
+  const auto listed = [](const std::vector<std::string>& roles, const std::string& role) {
+    return std::find(roles.begin(), roles.end(), role) != roles.end();
+  };
+  for (const std::string role : {"sim", "service", "teleop", "mission", "monitor"}) {
+    Participant participant(Secure(role), "security_test_estop_" + role);
+    bool can_write = true, can_read = true;
+    try {
+      (void)participant.MakeWriter<msg::EStop>();
+    } catch (const std::runtime_error& e) {
+      can_write = false;
+      EXPECT_NE(std::string(e.what()).find("role '" + role + "' have the grant"), std::string::npos)
+          << e.what();
+    }
+    try {
+      (void)participant.MakeReader<msg::EStop>();
+    } catch (const std::runtime_error&) { can_read = false; }
+    EXPECT_EQ(can_write, listed(writers, role)) << "role " << role << " writing quadmpc/estop";
+    EXPECT_EQ(can_read, listed(readers, role)) << "role " << role << " reading quadmpc/estop";
+  }
+}
+
 TEST_F(SecureProfile, MissingFilesAndRolesAreClearErrors) {
   DdsOptions options = Secure("sim");
   options.secure_dir = *temp_dir_ + "/nothing_here";
