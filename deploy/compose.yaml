@@ -15,7 +15,8 @@
 # Environment (all optional):
 #   QUADMPC_IMAGE    image to run                      (default quadmpc:latest)
 #   QUADMPC_DOMAIN   DDS domain id 0..232              (default 0)
-#   QUADMPC_PROFILE  loopback | default                (default loopback)
+#   QUADMPC_PROFILE  loopback | default                (default loopback; for secure, add
+#                    -f deploy/compose.secure.yaml: each role's identity mounted read-only)
 #   QUADMPC_MISSION  mission of the mission service    (default demo; a name in missions/)
 #   QUADMPC_SIM_MODE lockstep | realtime               (default lockstep)
 #   QUADMPC_SIM_WAIT_READERS  the sim starts stepping once this many RobotState readers

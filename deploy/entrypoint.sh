@@ -14,6 +14,12 @@
 #   anything else               run as a command (e.g. sh)
 # Domain and profile come from QUADMPC_DOMAIN and QUADMPC_PROFILE (image default:
 # loopback, so containers on the host network talk over 127.0.0.1 only).
+# QUADMPC_PROFILE=secure (DDS Security; deploy/compose.secure.yaml): each role uses its
+# own identity (QUADMPC_ROLE, default the role: sim, service, mission, teleop), read from
+# $QUADMPC_SECURE_DIR (default /run/quadmpc/secure, where compose.secure.yaml mounts the
+# role's files read-only): ca_cert.pem, governance.p7s, permissions.p7s,
+# <role>_cert.pem, <role>_key.pem. A missing or unreadable file, or the CA's private key
+# in the container, stops it before the program starts (exit 78, the file named).
 set -eu
 
 home=${QUADMPC_HOME:-/opt/quadmpc}
@@ -25,8 +31,42 @@ mission_file() {
   esac
 }
 
+secure_fail() {
+  echo "[quadmpc] secure profile: $*" >&2
+  exit 78
+}
+
+# Under the secure profile: the identity of $1 must be in the container, readable by its
+# user, and the CA's private key must not (it can mint identities).
+secure_check() {
+  [ "${QUADMPC_PROFILE:-loopback}" = secure ] || return 0
+  export QUADMPC_ROLE="${QUADMPC_ROLE:-$1}"
+  export QUADMPC_SECURE_DIR="${QUADMPC_SECURE_DIR:-/run/quadmpc/secure}"
+  dir=$QUADMPC_SECURE_DIR
+  hint="make it on the host with ./quadmpc secure init DIR, then run compose with
+  QUADMPC_SECURE_DIR=DIR and -f deploy/compose.yaml -f deploy/compose.secure.yaml"
+  [ -d "$dir" ] || secure_fail "no security material: $dir does not exist in the container ($hint)"
+  for file in ca_cert.pem governance.p7s permissions.p7s "${QUADMPC_ROLE}_cert.pem" \
+              "${QUADMPC_ROLE}_key.pem"; do
+    [ -e "$dir/$file" ] || secure_fail "role '$QUADMPC_ROLE' needs $dir/$file, which is missing ($hint)"
+    [ -r "$dir/$file" ] || secure_fail "role '$QUADMPC_ROLE' cannot read $dir/$file as uid $(id -u) \
+(the keys secure init makes are readable by their owner only: run the containers as that \
+user, QUADMPC_UID=\$(id -u) QUADMPC_GID=\$(id -g), as compose.secure.yaml does)"
+  done
+  [ ! -e "$dir/ca_key.pem" ] || secure_fail "$dir/ca_key.pem (the CA's private key) is in the \
+container: mount only the role's files (compose.secure.yaml does), never the CA key"
+  echo "[quadmpc] secure profile: role $QUADMPC_ROLE, identity from $dir" >&2
+}
+
 role=${1:-help}
 [ $# -gt 0 ] && shift
+case "$role" in
+  sim|service|mission|teleop) secure_check "$role" ;;
+  health|c-client)
+    # The probe and the C client are on Cyclone DDS, which is not given an identity.
+    [ "${QUADMPC_PROFILE:-loopback}" != secure ] \
+      || secure_fail "'$role' runs the Cyclone DDS C client, which cannot join the secure profile" ;;
+esac
 case "$role" in
   sim)
     if [ "${1:-}" = "--mission" ]; then

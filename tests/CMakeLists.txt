@@ -24,3 +24,4 @@ if(QUADMPC_WITH_DDS)
 endif()
 # After the programs' folders: it runs whichever of them are built.
 add_subdirectory(faults)
+add_subdirectory(deploy)
