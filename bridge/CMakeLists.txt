@@ -5,7 +5,8 @@ add_library(quadmpc_bridge_core STATIC
   core/safety_settings.cc
   core/safety_layer.cc
   core/a1_conversion.cc
-  core/unitree_conversion.cc)
+  core/unitree_conversion.cc
+  core/robot_clock.cc)
 target_include_directories(quadmpc_bridge_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quadmpc_bridge_core PUBLIC quadmpc_robot quadmpc_model)
 

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "bridge/core/latency_histogram.h"
+#include "bridge/core/robot_clock.h"
 #include "bridge/core/safety_layer.h"
 #include "bridge/node/a1_udp_link.h"
 #include "bridge/node/messages.h"
@@ -88,6 +89,7 @@ class BridgeNode::Impl {
   Clock::time_point start_;
   std::uint32_t session_;
   // Receiver thread only.
+  RobotClock clock_;  // SensorState stamps from the robot's tick
   RobotSensors sensors_;
   msg::SensorState sensor_msg_;
   std::uint64_t seq_ = 0;
@@ -96,6 +98,8 @@ class BridgeNode::Impl {
   std::atomic<std::uint64_t> states_{0};
   std::atomic<std::uint32_t> rejected_commands_{0};
   std::atomic<std::uint32_t> stale_trips_{0};
+  std::atomic<std::uint64_t> clock_discontinuities_{0};
+  std::atomic<bool> on_reception_clock_{false};
   // Commander thread only.
   msg::JointCommand command_msg_;
   msg::EStop estop_msg_;
@@ -112,7 +116,9 @@ class BridgeNode::Impl {
 void BridgeNode::Impl::PublishState(std::uint32_t tick, double received) {
   SensorHeader header;
   header.seq = ++seq_;
-  header.stamp = received;
+  header.stamp = clock_.Stamp(tick, received);
+  clock_discontinuities_.store(clock_.discontinuities());
+  on_reception_clock_.store(clock_.on_reception_clock());
   header.session = session_;
   header.rejected_commands = rejected_commands_.load();
   header.stale_trips = stale_trips_.load();
@@ -240,7 +246,7 @@ void BridgeNode::Impl::PrintStatus() {
       "quadmpc-bridge%s mode=%s states=%llu dropped(size/crc/flag)=%llu/%llu/%llu commands=%llu "
       "(rejected %llu, clamped %llu) clamps(q/qd/tau/gain)=%llu/%llu/%llu/%llu sent=%llu (damping "
       "%llu, withheld %llu) stale_trips=%u "
-      "estops=%u soft_starts=%u latency p50 %.3f p99 %.3f ms\n",
+      "estops=%u soft_starts=%u latency p50 %.3f p99 %.3f ms clock_jumps=%llu%s\n",
       options_.dry_run ? " DRY RUN" : "", std::string(ToString(safety_.mode())).c_str(),
       static_cast<unsigned long long>(s.states_received()),
       static_cast<unsigned long long>(s.packets_wrong_size()),
@@ -256,7 +262,10 @@ void BridgeNode::Impl::PrintStatus() {
       static_cast<unsigned long long>(commands_sent_),
       static_cast<unsigned long long>(damping_sent_), static_cast<unsigned long long>(withheld_),
       c.stale_trips, c.estop_engagements, c.soft_starts, s.latency_p50() * 1e3,
-      s.latency_p99() * 1e3);
+      s.latency_p99() * 1e3, static_cast<unsigned long long>(clock_discontinuities_.load()),
+      on_reception_clock_.load()
+          ? " (stamps on the reception clock: the robot's tick is implausible)"
+          : "");
   std::fflush(stdout);
 }
 

@@ -5,9 +5,9 @@
 //
 // Two threads. The receiver takes each state the link accepts (the link drops and counts
 // bad packets) and publishes it at once as SensorState with seq +1 and stamp = the
-// bridge's steady clock at reception (seconds since the bridge started: monotonic,
-// whatever the robot's tick does; the robot's tick goes back in the command, see
-// bridge/core/a1_conversion.h). The commander sends a command for every fresh
+// robot's own clock, its tick unwrapped (bridge/core/robot_clock.h: strictly increasing,
+// on the reception clock where the tick is implausible); the tick also goes back in the
+// command, see bridge/core/a1_conversion.h. The commander sends a command for every fresh
 // JointCommand at once (the latency state received → command sent is timed by the
 // command's state_seq) and, when none came, the safety layer's current output every
 // 1.25 periods (the A1's board answers commands with state): damping while waiting,

@@ -1,6 +1,6 @@
 # The bridge core (bridge/core): safety layer and A1 message conversion, no DDS, no sockets.
 quadmpc_add_test(bridge_test
-  SOURCES safety_layer_test.cc a1_conversion_test.cc
+  SOURCES safety_layer_test.cc a1_conversion_test.cc robot_clock_test.cc
   LIBS quadmpc_bridge_core quadmpc_test_support)
 target_compile_definitions(bridge_test PRIVATE QUADMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
