@@ -62,6 +62,16 @@ if(TARGET quadmpc-bridge)
   quadmpc_closed_loop_test(trot_via_unitree_dds missions/test_trot_realtime.yaml --via unitree-dds
     --tag test_trot_via_unitree_dds --rt-priority 10 --max-unanswered-percent 20 --track vx 1.0 0.25
     --bridge-arg=--staleness-timeout=0.1)
+  # The demo mission direct, via a1-udp and via unitree-dds, one after the other in real
+  # time (each on a domain of its own): each bridge run's tracking errors within 1.25 x
+  # the direct run's plus a floor (the script says which); prints the latency at the robot.
+  # Staleness 0.25 s, the direct path's own (the sim's motor watchdog): with 0.1 s one
+  # service stall beside other agents' load damped the 1 m/s trot until it fell.
+  add_test(NAME closed_loop.bridge_vs_direct
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_vs_direct_test.py
+            --build ${PROJECT_BINARY_DIR} --bridge-arg=--staleness-timeout=0.25
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(closed_loop.bridge_vs_direct PROPERTIES LABELS "closed_loop;loopback" TIMEOUT 900)
 endif()
 
 # The service survives a sim restart mid-run: damps on the silence, sees the new sim_session,
