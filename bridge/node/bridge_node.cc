@@ -8,7 +8,7 @@
 #include <random>
 #include <thread>
 
-#include "bridge/core/latency_histogram.h"
+#include "idl/dds/latency_histogram.h"
 #include "bridge/core/safety_layer.h"
 #include "bridge/node/a1_udp_link.h"
 #include "bridge/node/messages.h"
@@ -102,7 +102,7 @@ class BridgeNode::Impl {
   msg::BridgeStatus status_msg_;
   JointTargets targets_;
   JointTargets output_;
-  LatencyHistogram latency_;
+  dds::LatencyHistogram latency_;
   std::uint64_t commands_sent_ = 0;
   std::uint64_t damping_sent_ = 0;
   std::uint64_t withheld_ = 0;
@@ -167,9 +167,14 @@ void BridgeNode::Impl::TakeEStops() {
 
 std::uint64_t BridgeNode::Impl::TakeCommands() {
   std::uint64_t answered = 0;
-  while (command_reader_.Take(&command_msg_)) {
+  dds::SampleTimes times;
+  while (command_reader_.Take(&command_msg_, &times)) {
     FromJointCommand(command_msg_, &targets_);
-    const CommandVerdict verdict = safety_.Accept(targets_, Now());
+    // Staleness counts from when the command reached us, not from when this thread got
+    // to take it: after the OS held the bridge up, commands that came meanwhile are fresh.
+    const double now = Now();
+    const double waited = std::max(0.0, dds::RealTimeClockNow() - times.received);
+    const CommandVerdict verdict = safety_.Accept(targets_, std::max(0.0, now - waited));
     const SafetyCounters& c = safety_.counters();
     if (verdict == CommandVerdict::kAccepted || verdict == CommandVerdict::kClamped) {
       answered = command_msg_.state_seq();
@@ -240,7 +245,7 @@ void BridgeNode::Impl::PrintStatus() {
       "quadmpc-bridge%s mode=%s states=%llu dropped(size/crc/flag)=%llu/%llu/%llu commands=%llu "
       "(rejected %llu, clamped %llu) clamps(q/qd/tau/gain)=%llu/%llu/%llu/%llu sent=%llu (damping "
       "%llu, withheld %llu) stale_trips=%u "
-      "estops=%u soft_starts=%u latency p50 %.3f p99 %.3f ms\n",
+      "estops=%u soft_starts=%u quick_resumes=%u latency p50 %.3f p99 %.3f ms\n",
       options_.dry_run ? " DRY RUN" : "", std::string(ToString(safety_.mode())).c_str(),
       static_cast<unsigned long long>(s.states_received()),
       static_cast<unsigned long long>(s.packets_wrong_size()),
@@ -255,7 +260,7 @@ void BridgeNode::Impl::PrintStatus() {
       static_cast<unsigned long long>(c.gain_clamps),
       static_cast<unsigned long long>(commands_sent_),
       static_cast<unsigned long long>(damping_sent_), static_cast<unsigned long long>(withheld_),
-      c.stale_trips, c.estop_engagements, c.soft_starts, s.latency_p50() * 1e3,
+      c.stale_trips, c.estop_engagements, c.soft_starts, c.quick_resumes, s.latency_p50() * 1e3,
       s.latency_p99() * 1e3);
   std::fflush(stdout);
 }

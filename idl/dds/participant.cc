@@ -224,6 +224,12 @@ void ApplyQos(bool reliable, bool transient_local, bool keep_all, int depth, Qos
 }
 }  // namespace
 
+double RealTimeClockNow() {
+  eprosima::fastrtps::rtps::Time_t now;
+  eprosima::fastrtps::rtps::Time_t::now(now);
+  return static_cast<double>(now.to_ns()) * 1e-9;
+}
+
 fdds::DataWriter* Participant::CreateWriter(fdds::Topic* topic, const TopicQos& topic_qos,
                                             const EndpointOptions& options) {
   fdds::DataWriterQos qos = publisher_->get_default_datawriter_qos();

@@ -58,6 +58,18 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
 
+/// When a sample was written (by the writer, at write()) and received (by this
+/// process's middleware thread), in seconds of the system's real-time clock (Fast DDS's
+/// SampleInfo source and reception timestamps): one clock for every process of a host,
+/// so `received - written` is the transport's delay and `RealTimeClockNow() - received`
+/// the time the sample waited to be taken.
+struct SampleTimes {
+  double written = 0.0;
+  double received = 0.0;
+};
+/// Now, on the clock of SampleTimes [s].
+double RealTimeClockNow();
+
 /// Reader of one message type on its contract topic.
 template <class T>
 class Reader {
@@ -83,10 +95,27 @@ class Reader {
     }
     return false;
   }
+  /// As Take; *times = when it was written and received.
+  bool Take(T* out, SampleTimes* times) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(out, &info) == ReturnOk()) {
+      if (!info.valid_data) continue;
+      times->written = static_cast<double>(info.source_timestamp.to_ns()) * 1e-9;
+      times->received = static_cast<double>(info.reception_timestamp.to_ns()) * 1e-9;
+      return true;
+    }
+    return false;
+  }
   /// Takes every unread sample, keeping the newest in *out; false when there was none.
   bool TakeLatest(T* out) {
     bool any = false;
     while (Take(out)) any = true;
+    return any;
+  }
+  /// As TakeLatest; *times = those of the newest.
+  bool TakeLatest(T* out, SampleTimes* times) {
+    bool any = false;
+    while (Take(out, times)) any = true;
     return any;
   }
   /// Blocks until an unread sample is available or the timeout passes.

@@ -5,7 +5,7 @@ if(NOT TARGET quadmpc_control)
 endif()
 find_package(CLI11 REQUIRED)
 
-add_library(quadmpc_node STATIC command_queue.cc message_conversion.cc service_node.cc
+add_library(quadmpc_node STATIC answer_timing.cc command_queue.cc message_conversion.cc service_node.cc
             service_commands.cc)
 target_include_directories(quadmpc_node PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quadmpc_node PUBLIC quadmpc_control quadmpc_dds)

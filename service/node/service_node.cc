@@ -163,6 +163,7 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
     // that came meanwhile are still to be delivered by the middleware's thread, so one gap
     // between two passes counts at most kMaxCountedLoopGapS.
     const Clock::time_point now = Clock::now();
+    loop_passes_.Add(Seconds(now - last_loop_wall_));
     silence_s_ += std::min(Seconds(now - last_loop_wall_), kMaxCountedLoopGapS);
     last_loop_wall_ = now;
     if (have_session_ && silence_s_ > options_.stale_timeout_s &&
@@ -175,30 +176,51 @@ int ServiceNode::Run(const std::atomic<bool>& stop) {
   const control::ControllerOutput& out = controller_->Damp();
   Publish(out, last_state_seq_, last_stamp_);
   Report(true);
+  std::fprintf(stderr,
+               "[service] answer timing: %s; loop passes p50/p99/max %.2f/%.2f/%.1f ms, %llu over "
+               "%.0f ms\n",
+               timing_.DescribeAll().c_str(), loop_passes_.Quantile(0.5) * 1e3,
+               loop_passes_.Quantile(0.99) * 1e3, loop_passes_.max() * 1e3,
+               static_cast<unsigned long long>(loop_passes_.CountAbove(kMaxCountedLoopGapS)),
+               kMaxCountedLoopGapS * 1e3);
   return 0;
 }
 
 bool ServiceNode::TakeState() {
   // Lock-step: one sample at a time. Real-time: only the newest matters.
   constexpr std::chrono::milliseconds kWait(2);
+  dds::SampleTimes times;
   if (from_sensors_) {
     if (!sensor_reader_.WaitForData(kWait)) return false;
-    const bool got = options_.realtime ? sensor_reader_.TakeLatest(&sensor_msg_)
-                                       : sensor_reader_.Take(&sensor_msg_);
+    const bool got = options_.realtime ? sensor_reader_.TakeLatest(&sensor_msg_, &times)
+                                       : sensor_reader_.Take(&sensor_msg_, &times);
     if (got) {
       in_ = {sensor_msg_.sim_session(), sensor_msg_.seq(), sensor_msg_.stamp(),
              sensor_msg_.rejected_commands()};
+      timing_.Taken(times, dds::RealTimeClockNow());
     }
     return got;
   }
   if (!state_reader_.WaitForData(kWait)) return false;
-  const bool got =
-      options_.realtime ? state_reader_.TakeLatest(&state_msg_) : state_reader_.Take(&state_msg_);
+  const bool got = options_.realtime ? state_reader_.TakeLatest(&state_msg_, &times)
+                                     : state_reader_.Take(&state_msg_, &times);
   if (got) {
     in_ = {state_msg_.sim_session(), state_msg_.seq(), state_msg_.stamp(),
            state_msg_.rejected_commands()};
+    timing_.Taken(times, dds::RealTimeClockNow());
   }
   return got;
+}
+
+void ServiceNode::NoteAnswerTime(std::uint64_t state_seq) {
+  if (state_seq != in_.seq || !timing_.Answered(dds::RealTimeClockNow())) return;
+  // One line for each of the first kLoggedSlowStates, then one per 100.
+  constexpr std::uint64_t kLoggedSlowStates = 20;
+  const std::uint64_t n = timing_.slow_states();
+  if (n > kLoggedSlowStates && n % 100 != 0) return;
+  std::fprintf(stderr, "[service] slow answer to state seq %llu (t=%.3f): %s (%llu slow so far)\n",
+               static_cast<unsigned long long>(state_seq), in_.stamp,
+               timing_.DescribeLast().c_str(), static_cast<unsigned long long>(n));
 }
 
 void ServiceNode::BuildSample() {
@@ -370,6 +392,7 @@ void ServiceNode::Publish(const control::ControllerOutput& out, std::uint64_t st
             state_seq, stamp, &status_msg_);
   status_msg_.mpc_dt(settings_.mpc.dt);
   if (!joint_writer_.Write(joint_msg_)) ++write_failures_;
+  NoteAnswerTime(state_seq);
   if (!forces_writer_.Write(forces_msg_)) ++write_failures_;
   if (!status_writer_.Write(status_msg_)) ++write_failures_;
 }

@@ -55,6 +55,7 @@
 #include "service/control/locomotion_controller.h"
 #include "service/control/stop_ramp.h"
 #include "service/model/robot_description.h"
+#include "service/node/answer_timing.h"
 #include "service/node/command_queue.h"
 #include "service/node/message_conversion.h"
 
@@ -156,6 +157,8 @@ class ServiceNode {
   void NoteMotorRefusals();
   void HandleStale();
   void Publish(const control::ControllerOutput& out, std::uint64_t state_seq, double stamp);
+  /// After the JointCommand answering `state_seq` was written: its timing, a slow one logged.
+  void NoteAnswerTime(std::uint64_t state_seq);
   void Report(bool force);
   void WorkerLoop();
 
@@ -236,6 +239,8 @@ class ServiceNode {
   double silence_s_ = 0.0;
   static constexpr double kMaxCountedLoopGapS = 0.01;
   std::chrono::steady_clock::time_point last_loop_wall_;
+  dds::LatencyHistogram loop_passes_;  ///< wall time between passes of Run's loop
+  AnswerTiming timing_;                ///< state written → taken → answered
   std::chrono::steady_clock::time_point last_damp_wall_;  // last damp sent while stale
   std::chrono::steady_clock::time_point last_report_wall_;
   std::uint64_t states_at_last_report_ = 0;

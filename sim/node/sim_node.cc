@@ -8,6 +8,7 @@
 #include <random>
 #include <thread>
 
+#include "idl/dds/latency_histogram.h"
 #include "idl/dds/participant.h"
 #include "sim/node/a1_udp_robot_port.h"
 #include "sim/node/dds_robot_port.h"
@@ -22,37 +23,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-/// Latencies in 10 us bins up to 50 ms (the last bin holds the rest); no allocation.
-class LatencyHistogram {
- public:
-  void Add(double seconds) {
-    const int bin = static_cast<int>(std::min(seconds / kBinS, static_cast<double>(kBins - 1)));
-    ++bins_[std::max(bin, 0)];
-    ++count_;
-    max_ = std::max(max_, seconds);
-  }
-  /// Upper edge of the bin holding quantile q [s]; NaN without samples.
-  double Quantile(double q) const {
-    if (count_ == 0) return std::nan("");
-    const std::uint64_t rank =
-        static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(count_)));
-    std::uint64_t seen = 0;
-    for (int i = 0; i < kBins; ++i) {
-      seen += bins_[i];
-      if (seen >= std::max<std::uint64_t>(rank, 1)) return std::min((i + 1) * kBinS, max_);
-    }
-    return max_;
-  }
-  double max() const { return count_ > 0 ? max_ : std::nan(""); }
-
- private:
-  static constexpr double kBinS = 10e-6;
-  static constexpr int kBins = 5000;
-  std::array<std::uint64_t, kBins> bins_{};
-  std::uint64_t count_ = 0;
-  double max_ = 0.0;
-};
 
 Clock::duration ToDuration(double seconds) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
@@ -134,7 +104,7 @@ class SimNode::Impl {
   Clock::duration resend_period_;    // lock-step
   Clock::time_point due_;            // real time: end of the current period
   Clock::time_point published_;      // when state seq_ was first published
-  LatencyHistogram answer_latency_;  // state published -> its first answer taken
+  dds::LatencyHistogram answer_latency_;  // state published -> its first answer taken
   static constexpr std::uint64_t kPublishTimes = 256;             // periods an answer is timed back
   std::array<Clock::time_point, kPublishTimes> publish_times_{};  // by seq % kPublishTimes
   std::uint64_t last_published_seq_ = 0;

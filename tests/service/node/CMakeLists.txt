@@ -1,5 +1,5 @@
-# The service's DDS node: message conversions.
-quadmpc_add_test(node_test SOURCES command_queue_test.cc message_conversion_test.cc
+# The service's DDS node: answer timing, the command queue, message conversions.
+quadmpc_add_test(node_test SOURCES answer_timing_test.cc command_queue_test.cc message_conversion_test.cc
   LIBS quadmpc_node)
 
 # The service as a process over DDS loopback, this test playing the lock-step sim.
