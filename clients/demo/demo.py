@@ -13,6 +13,7 @@ import ctypes
 import json
 import os
 import re
+import resource
 import select
 import shutil
 import signal
@@ -39,6 +40,58 @@ DIRECT_PROGRAMS = ("quadmpc-sim", "quadmpc-service", "quadmpc-mission")
 BRIDGE_SUMMARY = re.compile(r"quadmpc-bridge summary: states (\d+), packets dropped (\d+), commands (\d+), "
                             r"sent (\d+) \(damping (\d+)\), stale trips (\d+), latency state received -> command sent "
                             r"p50 (\S+) p99 (\S+) ms")
+
+
+# --realtime without --rt-priority: SCHED_FIFO 80 and locked memory for the sim, the
+# service (its MPC worker at 79) and the bridge, and RECORDER_PRIORITY_BELOW lower for the
+# mission runner (so a loaded machine does not starve the recorder, whose catching up then
+# costs the loop's programs repair traffic, and it never preempts the loop).
+DEFAULT_RT_PRIORITY = 80
+RECORDER_PRIORITY_BELOW = 30
+CAP_SYS_NICE = 23
+
+
+def realtime_refusal(priority):
+    """Why this process may not use SCHED_FIFO `priority` (None: it may): root, the
+    CAP_SYS_NICE capability or an RLIMIT_RTPRIO of at least `priority` allow it."""
+    if os.geteuid() == 0:
+        return None
+    try:
+        with open("/proc/self/status") as f:
+            caps = next((int(line.split()[1], 16) for line in f if line.startswith("CapEff:")), 0)
+        if caps & (1 << CAP_SYS_NICE):
+            return None
+    except OSError:
+        pass
+
+    soft, _ = resource.getrlimit(resource.RLIMIT_RTPRIO)
+    if soft == resource.RLIM_INFINITY or soft >= priority:
+        return None
+    return (f"not root, no CAP_SYS_NICE, and the real-time priority limit is {soft} "
+            f"(ulimit -r; rtprio in /etc/security/limits.conf)")
+
+
+def choose_realtime_scheduling(args):
+    """--realtime: the SCHED_FIFO priority and mlockall the programs get (args updated);
+    says what it chose, and why not when the OS does not allow it."""
+    if args.rt_priority is None:
+        refusal = realtime_refusal(DEFAULT_RT_PRIORITY) if args.realtime else "off"
+        if args.realtime and refusal:
+            say(f"real-time scheduling not permitted ({refusal}): the programs run on the default "
+                f"scheduler, and a loaded machine will make the robot miss states and may make it "
+                f"fall (README: Real time)")
+        args.rt_priority = DEFAULT_RT_PRIORITY if not refusal else 0
+        args.mlockall = args.mlockall or not refusal
+    if not 0 <= args.rt_priority <= 99:
+        raise ValueError(f"--rt-priority must be in [0, 99], got {args.rt_priority}")
+    if args.rt_priority:
+        say(f"real-time scheduling: SCHED_FIFO {args.rt_priority} for the sim and the service"
+            f"{' and the bridge' if args.via else ''}, the mission runner at "
+            f"{recorder_priority(args.rt_priority)}{', memory locked' if args.mlockall else ''}")
+
+
+def recorder_priority(priority):
+    return max(1, priority - RECORDER_PRIORITY_BELOW)
 
 
 def bridge_ports(domain):
@@ -340,10 +393,13 @@ def main():
     parser.add_argument("--config", help="controller settings YAML for the service (default deploy/config/a1.yaml)")
     parser.add_argument("--realtime", action="store_true",
                         help="sim on the wall clock and the MPC on a worker thread (default: lock-step)")
-    parser.add_argument("--rt-priority", type=int, default=0,
-                        help="SCHED_FIFO priority 1-99 for the sim and the service (the service's MPC "
-                             "worker one lower); 0 = off (default)")
-    parser.add_argument("--mlockall", action="store_true", help="lock the sim's and the service's memory")
+    parser.add_argument("--rt-priority", type=int,
+                        help="SCHED_FIFO priority 1-99 for the sim, the service (its MPC worker one "
+                             "lower) and the bridge, the mission runner 30 lower; 0 = off. Default: "
+                             f"{DEFAULT_RT_PRIORITY} with --realtime where the OS permits it (root, "
+                             "CAP_SYS_NICE or ulimit -r), else off; lock-step: off")
+    parser.add_argument("--mlockall", action="store_true",
+                        help="lock the programs' memory (on by default with --realtime's default priority)")
     parser.add_argument("--sim-cpu", type=int, help="pin the sim to this CPU")
     parser.add_argument("--service-cpu", type=int, help="pin the service to this CPU")
     parser.add_argument("--viz", action="store_true", help="open the Simbody visualizer (needs a display)")
@@ -457,13 +513,18 @@ def main():
                        "--robot-domain", str(domain)] + env_dds
     if bridge_argv:
         bridge_argv += args.bridge_arg
-    if not 0 <= args.rt_priority <= 99:
-        parser.error(f"--rt-priority must be in [0, 99], got {args.rt_priority}")
-    for argv, cpu in ((sim_argv, args.sim_cpu), (service_argv, args.service_cpu), (bridge_argv, None)):
+    try:
+        choose_realtime_scheduling(args)
+    except ValueError as e:
+        parser.error(str(e))
+    for argv, cpu, priority in ((sim_argv, args.sim_cpu, args.rt_priority),
+                                (service_argv, args.service_cpu, args.rt_priority),
+                                (bridge_argv, None, args.rt_priority),
+                                (mission_argv, None, recorder_priority(args.rt_priority))):
         if argv is None:
             continue
         if args.rt_priority:
-            argv += ["--rt-priority", str(args.rt_priority)]
+            argv += ["--rt-priority", str(priority)]
         if args.mlockall:
             argv.append("--mlockall")
         if cpu is not None:

@@ -15,6 +15,7 @@
 #include "clients/common/msg_names.h"
 #include "clients/mission/mission_file.h"
 #include "clients/mission/mission_runner.h"
+#include "idl/dds/realtime.h"
 
 namespace {
 
@@ -65,6 +66,12 @@ int main(int argc, char** argv) {
   app.add_option("--settling", options.metrics.settling_time,
                  "s after each command change left out of the RMS errors (default 1)")
       ->check(CLI::NonNegativeNumber);
+  quadmpc::dds::RealTimeOptions scheduling;
+  app.add_option("--rt-priority", scheduling.priority,
+                 "SCHED_FIFO priority 1-99 for the recorder's threads, below the sim's and the "
+                 "service's (0 = off): a loaded machine then does not starve it")
+      ->check(CLI::Range(0, 99));
+  app.add_flag("--mlockall", scheduling.lock_memory, "lock the recorder's memory (mlockall)");
   app.add_flag("--check", check_only, "only parse and check the file, print it resolved");
   app.add_flag("--print-sim-args", print_sim_args,
                "print the quadmpc-sim flags for the mission's start pose and pushes, then exit");
@@ -129,6 +136,13 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 
+  // Before the participant exists, so that the middleware's threads inherit it.
+  for (const std::string& failure : quadmpc::dds::ApplyRealTime(scheduling)) {
+    std::fprintf(stderr, "quadmpc-mission: %s\n", failure.c_str());
+  }
+  if (scheduling.any()) {
+    std::fprintf(stderr, "quadmpc-mission: %s\n", quadmpc::dds::DescribeRealTime().c_str());
+  }
   nlohmann::json summary;
   RunOutcome outcome;
   try {

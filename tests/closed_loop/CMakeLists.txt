@@ -39,12 +39,15 @@ quadmpc_closed_loop_test(push missions/test_push.yaml)
 quadmpc_closed_loop_test(trot_fast missions/test_trot_fast.yaml --track vx 1.5 0.10)
 quadmpc_closed_loop_test(push_strong missions/test_push_strong.yaml)
 
-# Real time: the sim on the wall clock, the MPC on a worker thread, SCHED_FIFO where
-# permitted. Asserts what holds on a loaded machine (checked beside two CPU hogs, with and
-# without the priority): no fall, tracking within 20 %, at most 20 % of states unanswered
-# (measured: 0.2 % with SCHED_FIFO, 7 % without, two hogs).
-quadmpc_closed_loop_test(trot_realtime missions/test_trot_realtime.yaml --realtime --rt-priority 10
-  --max-unanswered-percent 20 --track vx 1.0 0.20)
+# Real time: the sim on the wall clock, the MPC on a worker thread, the demo's real-time
+# scheduling (SCHED_FIFO 80, mlockall; the recorder at 50). Where that is permitted, two
+# CPU hogs run beside it and it must hold: no fall, tracking within 20 %, SCHED_FIFO in
+# force, at most 5 % of the states unanswered (README, Real time: 0.03-0.24 % in 60 s runs
+# beside two hogs). Where it is not, no hogs (the default scheduler beside two hogs fell
+# in 5 of 6 60 s runs) and at most 20 %. Serial: the hogs must not slow the other tests.
+quadmpc_closed_loop_test(trot_realtime missions/test_trot_realtime.yaml --realtime
+  --max-unanswered-percent 20 --hogs 2 --rt-max-unanswered-percent 5 --track vx 1.0 0.20)
+set_tests_properties(closed_loop.trot_realtime PROPERTIES RUN_SERIAL TRUE)
 
 # Through the robot bridge: the sim plays an A1 on loopback UDP (legged_sdk 3.3 low level),
 # quadmpc-bridge (safety layer) between it and the service, in real time. The same mission

@@ -5,12 +5,16 @@ loopback (lock-step), started by the demo orchestrator, then the mission summary
   run_mission_test.py --build BUILD --mission missions/test_trot_forward.yaml \
       [--formulation F --solver S] [--estimation sensors|ground_truth] [--track vx 0.5 0.10] [--max-tilt-deg 3] [--height 0.28 0.02]
       [--max-touchdown-force 130] [--tag NAME] [--drop-percent P]
-      [--realtime [--rt-priority N] --max-unanswered-percent P]
+      [--realtime [--rt-priority N] --max-unanswered-percent P [--hogs N --rt-max-unanswered-percent Q]]
 
 Always required: the robot stood up and did not fall, and the sim missed no command
 (lock-step) or left at most P % of its states unanswered (--realtime: the sim on the wall
-clock; --rt-priority N asks for SCHED_FIFO, which, where not permitted, is said in the
-logs and skipped, so the bound must hold on the default scheduler too).
+clock; the demo's default real-time scheduling, or --rt-priority N, 0 = off).
+--hogs N: where real-time scheduling is permitted (root, CAP_SYS_NICE or ulimit -r), N CPU
+hogs run beside the mission, the service's log must show SCHED_FIFO in force, and at most Q
+% (--rt-max-unanswered-percent) of the states may go unanswered; where it is not
+permitted, no hogs (the default scheduler does not hold a trot beside them) and P applies,
+which the output says.
 --track KEY VALUE REL: in the locomotion segment(s) commanded KEY=VALUE (after the 1 s
 settling window), the mean measured KEY is within REL*|VALUE| of VALUE.
 --max-touchdown-force N: in locomotion, the largest measured normal force of any foot within
@@ -28,10 +32,15 @@ import argparse
 import csv
 import json
 import os
+import contextlib
 import subprocess
 import sys
 
+from cpu_hogs import cpu_hogs
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "clients", "demo"))
+from demo import DEFAULT_RT_PRIORITY, realtime_refusal  # noqa: E402
 LEGS = ("FR", "FL", "RR", "RL")
 TOUCHDOWN_WINDOW_S = 0.02
 
@@ -121,8 +130,12 @@ def main():
     p.add_argument("--realtime", action="store_true")
     p.add_argument("--via", choices=["a1-udp", "unitree-dds"], help="through quadmpc-bridge (implies --realtime)")
     p.add_argument("--bridge-arg", action="append", default=[], help="a flag for the bridge (--bridge-arg=--x=1)")
-    p.add_argument("--rt-priority", type=int, default=0)
+    p.add_argument("--rt-priority", type=int, help="passed to the demo (default: the demo's)")
     p.add_argument("--max-unanswered-percent", type=float, default=0.0)
+    p.add_argument("--hogs", type=int, default=0,
+                   help="CPU hogs beside a real-time run, where real-time scheduling is permitted")
+    p.add_argument("--rt-max-unanswered-percent", type=float,
+                   help="the bound with --hogs and real-time scheduling in force")
     p.add_argument("--sim-config", help="the sim's YAML (e.g. a platform), passed to the demo")
     p.add_argument("--estimation-bound", nargs=2, action="append", default=[], metavar=("KEY", "BOUND"),
                    help="this run's bound on estimation.KEY instead of ESTIMATION_BOUNDS'")
@@ -148,15 +161,26 @@ def main():
         cmd += ["--via", a.via] + [f"--bridge-arg={x}" for x in a.bridge_arg]
     if a.realtime:
         cmd.append("--realtime")
-    if a.rt_priority:
+    if a.rt_priority is not None:
         cmd += ["--rt-priority", str(a.rt_priority)]
+    hogs = 0
+    if a.hogs:
+        refusal = realtime_refusal(a.rt_priority or DEFAULT_RT_PRIORITY)
+        if refusal or a.rt_priority == 0:
+            print(f"no CPU hogs: real-time scheduling {'is off' if a.rt_priority == 0 else 'not permitted (' + refusal + ')'}; "
+                  f"the bound is {a.max_unanswered_percent} % on an unloaded machine")
+        else:
+            hogs = a.hogs
+            a.max_unanswered_percent = a.rt_max_unanswered_percent
+            print(f"{hogs} CPU hogs beside the run, SCHED_FIFO expected, bound {a.max_unanswered_percent} %")
     env = dict(os.environ)
     if a.drop_percent:
         env["QUADMPC_DDS_DROP_PERCENT"] = str(a.drop_percent)
     print("$ " + (f"QUADMPC_DDS_DROP_PERCENT={a.drop_percent} " if a.drop_percent else "") + " ".join(cmd),
           flush=True)
-    run = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                         timeout=600, env=env)
+    with cpu_hogs(hogs) if hogs else contextlib.nullcontext():
+        run = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                             timeout=600, env=env)
     print(run.stdout[-4000:])
 
     def print_logs():
@@ -191,6 +215,14 @@ def main():
     else:
         check(s.get("missed_commands", 1) == 0, f"missed commands: {s.get('missed_commands')}")
     check(s.get("outcome") == "completed", f"outcome: {s.get('outcome')}")
+    if hogs:
+        service_log = open(os.path.join(out, "logs", "service.log"), errors="replace").read()
+        start = [line for line in service_log.splitlines() if line.startswith("[service] domain")]
+        check(bool(start) and "SCHED_FIFO" in start[0],
+              f"the service ran under SCHED_FIFO beside the hogs: {start[0].rsplit(';', 1)[-1].strip() if start else 'no start line'}")
+        timing = [line for line in service_log.splitlines() if "answer timing" in line]
+        if timing:
+            print(timing[-1])
     if a.via:
         b = s.get("bridge") or {}
         check(b.get("states", 0) > 0 and b.get("packets_dropped") == 0,
