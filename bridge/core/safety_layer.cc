@@ -118,8 +118,14 @@ CommandVerdict SafetyLayer::Accept(const JointTargets& command, double now) {
     ++counters_.stale_trips;  // went stale between two Output() calls
     mode_ = SafetyMode::kStale;
   }
+  const bool quick =
+      mode_ == SafetyMode::kStale && now - last_command_time_ <= settings_.quick_resume_within;
   last_command_time_ = now;
-  if (mode_ == SafetyMode::kWaiting || mode_ == SafetyMode::kStale) {
+  if (quick) {
+    // A short gap: control goes on where its ramp was (soft_start_begin_ unchanged).
+    mode_ = SafetyMode::kSoftStart;
+    ++counters_.quick_resumes;
+  } else if (mode_ == SafetyMode::kWaiting || mode_ == SafetyMode::kStale) {
     mode_ = SafetyMode::kSoftStart;
     soft_start_begin_ = now;
     ++counters_.soft_starts;

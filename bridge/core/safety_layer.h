@@ -52,6 +52,7 @@ struct SafetyCounters {
   std::uint32_t stale_trips = 0;
   std::uint32_t estop_engagements = 0;
   std::uint32_t soft_starts = 0;
+  std::uint32_t quick_resumes = 0;  ///< stale trips ended within quick_resume_within: no ramp
 };
 
 class SafetyLayer {

@@ -33,6 +33,7 @@ std::vector<std::string> SafetySettings::Validate() const {
   std::vector<std::string> errors;
   CheckRange(&errors, "staleness_timeout", staleness_timeout, 0.0, 1.0, true, "s");
   CheckRange(&errors, "soft_start_time", soft_start_time, 0.0, 10.0, false, "s");
+  CheckRange(&errors, "quick_resume_within", quick_resume_within, 0.0, 1.0, false, "s");
   CheckRange(&errors, "max_kp", max_kp, 0.0, 1000.0, false, "N·m/rad");
   CheckRange(&errors, "max_kd", max_kd, 0.0, 100.0, false, "N·m·s/rad");
   CheckRange(&errors, "damping_kd", damping_kd, 0.0, max_kd, false, "N·m·s/rad");

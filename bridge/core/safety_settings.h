@@ -19,6 +19,13 @@ struct SafetySettings {
   /// Gains and feed-forward ramp linearly from damping to the command over this long
   /// when control begins (first command, after stale or after an e-stop) [s], in [0, 10].
   double soft_start_time = 1.0;
+  /// Commands that come back within this long of the last one, after a stale trip, resume
+  /// at once instead of ramping in again [s], in [0, 1]; 0 = always a soft start. A trot
+  /// rides through a short damping gap, not a 1 s ramp from damping (which dropped it:
+  /// with SCHED_FIFO the middleware still delivered a command 35–100 ms late now and then).
+  /// 0.25 s: the service's own stale timeout in real time; longer is a controller that
+  /// stopped, and control begins again softly.
+  double quick_resume_within = 0.25;
   /// The damping command's kd (kp = 0, τ = 0, qd_des = 0) [N·m·s/rad], in [0, max_kd].
   double damping_kd = 2.0;
   /// Largest kp and kd passed on [N·m/rad, N·m·s/rad] (robot/a1_low_level.h CommandBounds).

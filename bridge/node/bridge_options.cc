@@ -12,6 +12,7 @@ SafetySettings BridgeOptions::Safety(const model::RobotDescription& robot) const
   SafetySettings settings = SafetySettings::FromRobot(robot);
   settings.staleness_timeout = staleness_timeout;
   settings.soft_start_time = soft_start_time;
+  settings.quick_resume_within = quick_resume_within;
   settings.damping_kd = damping_kd;
   return settings;
 }
@@ -53,6 +54,10 @@ int ParseBridgeCommandLine(int argc, char** argv, BridgeOptions* o) {
       ->capture_default_str();
   app.add_option("--soft-start", o->soft_start_time,
                  "s over which gains ramp in when control begins")
+      ->capture_default_str();
+  app.add_option("--quick-resume", o->quick_resume_within,
+                 "s: commands back within this long after a stale trip resume without a soft "
+                 "start (0 = always soft)")
       ->capture_default_str();
   app.add_option("--damping-kd", o->damping_kd, "kd of the damping command, N·m·s/rad")
       ->capture_default_str();

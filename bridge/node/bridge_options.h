@@ -29,6 +29,7 @@ struct BridgeOptions {
       network_interface;  ///< unitree-dds: IPv4 address(es) to bind, "any"; empty = the profile's
   double staleness_timeout = 0.020;  ///< s, SafetySettings::staleness_timeout
   double soft_start_time = 1.0;      ///< s, SafetySettings::soft_start_time
+  double quick_resume_within = 0.25;  ///< s, SafetySettings::quick_resume_within
   double damping_kd = 2.0;           ///< N·m·s/rad, SafetySettings::damping_kd
   bool dry_run = false;              ///< send only the passive (motors off) command
   double rate = 500.0;               ///< Hz: a command at least every 1.25 / rate s

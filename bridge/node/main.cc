@@ -45,11 +45,11 @@ int main(int argc, char** argv) {
   try {
     std::unique_ptr<quadmpc::bridge::RobotLink> link = quadmpc::bridge::MakeRobotLink(options);
     std::printf(
-        "quadmpc-bridge: %s%s, staleness %.3f s, soft start %.2f s, damping kd %.2f, "
-        "domain %d, profile %s\n",
+        "quadmpc-bridge: %s%s, staleness %.3f s, quick resume within %.2f s, soft start %.2f s, "
+        "damping kd %.2f, domain %d, profile %s\n",
         link->Describe().c_str(), options.dry_run ? ", DRY RUN (motors off)" : "",
-        safety.staleness_timeout, safety.soft_start_time, safety.damping_kd, options.dds.domain,
-        options.dds.profile.c_str());
+        safety.staleness_timeout, safety.quick_resume_within, safety.soft_start_time,
+        safety.damping_kd, options.dds.domain, options.dds.profile.c_str());
     std::fflush(stdout);
     quadmpc::bridge::BridgeNode bridge(options, safety, std::move(link));
     const quadmpc::bridge::BridgeSummary s = bridge.Run(g_stop);

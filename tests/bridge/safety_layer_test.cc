@@ -121,6 +121,44 @@ TEST(SafetyLayer, AGapBetweenCommandsIsAStaleTripEvenWithoutAnOutputInBetween) {
   EXPECT_EQ(out.kp[0], 0.0);
 }
 
+TEST(SafetyLayer, AShortStaleGapDampsThenResumesWithoutARamp) {
+  SafetySettings s = A1Settings();
+  s.soft_start_time = 0.5;
+  s.staleness_timeout = 0.020;
+  s.quick_resume_within = 0.25;
+  SafetyLayer safety(s);
+  JointTargets out;
+  ASSERT_EQ(safety.Accept(Standing(), 1.0), CommandVerdict::kAccepted);
+  EXPECT_EQ(safety.Output(1.6, &out), SafetyMode::kStale);  // ramped in, then 0.6 s silent
+  ASSERT_EQ(safety.Accept(Standing(), 1.61), CommandVerdict::kAccepted);  // a long gap: soft
+  EXPECT_EQ(safety.Output(1.61, &out), SafetyMode::kSoftStart);
+  for (int i = 1; i <= 59; ++i) {  // a command every 10 ms until the ramp is done
+    ASSERT_EQ(safety.Accept(Standing(), 1.61 + 0.01 * i), CommandVerdict::kAccepted);
+  }
+  EXPECT_EQ(safety.Output(2.2, &out), SafetyMode::kActive);
+  EXPECT_EQ(safety.Output(2.25, &out), SafetyMode::kStale);  // damped within the timeout
+  ExpectDamping(out, 2.0);
+  ASSERT_EQ(safety.Accept(Standing(), 2.3), CommandVerdict::kAccepted);  // back after 0.1 s
+  EXPECT_EQ(safety.Output(2.3, &out), SafetyMode::kActive);              // at once, full gains
+  EXPECT_EQ(out.kp[0], Standing().kp[0]);
+  EXPECT_EQ(safety.counters().stale_trips, 2u);
+  EXPECT_EQ(safety.counters().quick_resumes, 1u);
+  EXPECT_EQ(safety.counters().soft_starts, 2u);
+}
+
+TEST(SafetyLayer, QuickResumeZeroAlwaysRampsAgain) {
+  SafetySettings s = A1Settings();
+  s.soft_start_time = 0.0;
+  s.staleness_timeout = 0.020;
+  s.quick_resume_within = 0.0;
+  SafetyLayer safety(s);
+  ASSERT_EQ(safety.Accept(Standing(), 1.0), CommandVerdict::kAccepted);
+  ASSERT_EQ(safety.Accept(Standing(), 1.05), CommandVerdict::kAccepted);  // after a 50 ms gap
+  EXPECT_EQ(safety.counters().stale_trips, 1u);
+  EXPECT_EQ(safety.counters().soft_starts, 2u);
+  EXPECT_EQ(safety.counters().quick_resumes, 0u);
+}
+
 TEST(SafetyLayer, EStopLatchesDampingUntilClearedThenRestartsWithTheNextCommand) {
   SafetySettings s = A1Settings();
   s.soft_start_time = 0.0;

@@ -52,19 +52,17 @@ set_tests_properties(closed_loop.trot_realtime PROPERTIES RUN_SERIAL TRUE)
 # Through the robot bridge: the sim plays an A1 on loopback UDP (legged_sdk 3.3 low level),
 # quadmpc-bridge (safety layer) between it and the service, in real time. The same mission
 # and bounds as trot_realtime, tracking within 25 %; prints the latency at the robot
-# (LowState sent -> the LowCmd answering it) and in the bridge. Staleness 0.1 s, not the
-# 20 ms default: beside two CPU hogs the service stalls for up to 100 ms, and 20 ms then
-# damps the trotting robot until it falls (seen: height < 0.15 m at 173 damping commands).
-# closed_loop.bridge_faults keeps the default and times it.
+# (LowState sent -> the LowCmd answering it) and in the bridge. The bridge's defaults (20 ms
+# staleness, quick resume within 0.25 s) and the demo's real-time scheduling: beside two
+# CPU hogs that held 3 of 3 runs up (docs/robots.md), where 20 ms with a soft start after
+# every trip dropped 2 of 3.
 if(TARGET quadmpc-bridge)
   quadmpc_closed_loop_test(trot_via_a1_udp missions/test_trot_realtime.yaml --via a1-udp
-    --tag test_trot_via_a1_udp --rt-priority 10 --max-unanswered-percent 20 --track vx 1.0 0.25
-    --bridge-arg=--staleness-timeout=0.1)
+    --tag test_trot_via_a1_udp --max-unanswered-percent 20 --track vx 1.0 0.25)
   # The same through Unitree's low-level DDS contract (rt/lowstate, rt/lowcmd, CRC checked
   # by the fake robot as unitree_sdk2 computes it).
   quadmpc_closed_loop_test(trot_via_unitree_dds missions/test_trot_realtime.yaml --via unitree-dds
-    --tag test_trot_via_unitree_dds --rt-priority 10 --max-unanswered-percent 20 --track vx 1.0 0.25
-    --bridge-arg=--staleness-timeout=0.1)
+    --tag test_trot_via_unitree_dds --max-unanswered-percent 20 --track vx 1.0 0.25)
 endif()
 
 # The service survives a sim restart mid-run: damps on the silence, sees the new sim_session,

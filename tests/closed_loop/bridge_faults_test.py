@@ -181,7 +181,7 @@ def run_faults(a, procs, logs, domain, robot_port, bridge_port, check):
     time.sleep(0.6)
     status = last_match(bridge_log, BRIDGE_STATUS)
     # Controlling, not necessarily active at this instant: beside two CPU hogs the service
-    # stalls past the 20 ms staleness now and then (a stale trip, then a soft start).
+    # stalls past the 20 ms staleness now and then (a stale trip, then a quick resume).
     check(status is not None and int(status[5]) > 1000,
           f"bridge passing commands: {status and status[5]} commands, mode {status and status[0]}")
     if status:
