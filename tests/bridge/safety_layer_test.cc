@@ -121,12 +121,24 @@ TEST(SafetyLayer, AGapBetweenCommandsIsAStaleTripEvenWithoutAnOutputInBetween) {
   EXPECT_EQ(out.kp[0], 0.0);
 }
 
-TEST(SafetyLayer, AShortStaleGapDampsThenResumesWithoutARamp) {
+/// A1 limits, 20 ms staleness, the given soft start and quick resume [s].
+SafetySettings StaleTiming(double soft_start_time, double quick_resume_within) {
   SafetySettings s = A1Settings();
-  s.soft_start_time = 0.5;
   s.staleness_timeout = 0.020;
-  s.quick_resume_within = 0.25;
-  SafetyLayer safety(s);
+  s.soft_start_time = soft_start_time;
+  s.quick_resume_within = quick_resume_within;
+  return s;
+}
+
+void ExpectRestarts(const SafetyCounters& c, std::uint32_t stale_trips,
+                    std::uint32_t quick_resumes, std::uint32_t soft_starts) {
+  EXPECT_EQ(c.stale_trips, stale_trips);
+  EXPECT_EQ(c.quick_resumes, quick_resumes);
+  EXPECT_EQ(c.soft_starts, soft_starts);
+}
+
+TEST(SafetyLayer, AShortStaleGapDampsThenResumesWithoutARamp) {
+  SafetyLayer safety(StaleTiming(0.5, 0.25));
   JointTargets out;
   ASSERT_EQ(safety.Accept(Standing(), 1.0), CommandVerdict::kAccepted);
   EXPECT_EQ(safety.Output(1.6, &out), SafetyMode::kStale);  // ramped in, then 0.6 s silent
@@ -141,22 +153,14 @@ TEST(SafetyLayer, AShortStaleGapDampsThenResumesWithoutARamp) {
   ASSERT_EQ(safety.Accept(Standing(), 2.3), CommandVerdict::kAccepted);  // back after 0.1 s
   EXPECT_EQ(safety.Output(2.3, &out), SafetyMode::kActive);              // at once, full gains
   EXPECT_EQ(out.kp[0], Standing().kp[0]);
-  EXPECT_EQ(safety.counters().stale_trips, 2u);
-  EXPECT_EQ(safety.counters().quick_resumes, 1u);
-  EXPECT_EQ(safety.counters().soft_starts, 2u);
+  ExpectRestarts(safety.counters(), 2, 1, 2);
 }
 
 TEST(SafetyLayer, QuickResumeZeroAlwaysRampsAgain) {
-  SafetySettings s = A1Settings();
-  s.soft_start_time = 0.0;
-  s.staleness_timeout = 0.020;
-  s.quick_resume_within = 0.0;
-  SafetyLayer safety(s);
+  SafetyLayer safety(StaleTiming(0.0, 0.0));
   ASSERT_EQ(safety.Accept(Standing(), 1.0), CommandVerdict::kAccepted);
   ASSERT_EQ(safety.Accept(Standing(), 1.05), CommandVerdict::kAccepted);  // after a 50 ms gap
-  EXPECT_EQ(safety.counters().stale_trips, 1u);
-  EXPECT_EQ(safety.counters().soft_starts, 2u);
-  EXPECT_EQ(safety.counters().quick_resumes, 0u);
+  ExpectRestarts(safety.counters(), 1, 0, 2);
 }
 
 TEST(SafetyLayer, EStopLatchesDampingUntilClearedThenRestartsWithTheNextCommand) {
