@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
                  "s after each command change left out of the RMS errors (default 1)")
       ->check(CLI::NonNegativeNumber);
   quadmpc::dds::RealTimeOptions scheduling;
+  // The runner writes its summary in one burst at the end, without blocking (killed by
+  // SIGXCPU at the loops' 0.5 s under load).
+  scheduling.runaway_cpu_s = 5.0;
   app.add_option("--rt-priority", scheduling.priority,
                  "SCHED_FIFO priority 1-99 for the recorder's threads, below the sim's and the "
                  "service's (0 = off): a loaded machine then does not starve it")

@@ -46,9 +46,9 @@ std::string CpuList(const cpu_set_t& set) {
   return out.empty() ? "none" : out;
 }
 
-std::string SetPriority(int priority, std::vector<std::string>* failures) {
+std::string SetPriority(int priority, double runaway_cpu_s, std::vector<std::string>* failures) {
   // The guard first: a SCHED_FIFO thread that spins is stopped by the kernel.
-  const rlim_t runaway_us = static_cast<rlim_t>(kRunawayCpuS * 1e6);
+  const rlim_t runaway_us = static_cast<rlim_t>(runaway_cpu_s * 1e6);
   rlimit rttime{runaway_us, 2 * runaway_us};
   rlimit current{};
   if (getrlimit(RLIMIT_RTTIME, &current) == 0 && current.rlim_max != RLIM_INFINITY &&
@@ -116,6 +116,9 @@ std::vector<std::string> RealTimeOptions::Validate() const {
     e.push_back("rt_priority must be in [0, 99] (0 = off), got " + std::to_string(priority));
   }
   if (cpu < -1) e.push_back("cpu must be >= 0 (-1 = any), got " + std::to_string(cpu));
+  if (!(runaway_cpu_s >= 0.1 && runaway_cpu_s <= 60.0)) {
+    e.push_back("runaway_cpu_s must be in [0.1, 60] s, got " + std::to_string(runaway_cpu_s));
+  }
   return e;
 }
 
@@ -126,7 +129,9 @@ std::vector<std::string> ApplyRealTime(const RealTimeOptions& options) {
   };
   if (options.cpu >= 0) note(SetCpu(options.cpu));
   if (options.lock_memory) note(LockMemory());
-  if (options.priority > 0) note(SetPriority(options.priority, &failures));
+  if (options.priority > 0) {
+    note(SetPriority(options.priority, options.runaway_cpu_s, &failures));
+  }
   return failures;
 }
 

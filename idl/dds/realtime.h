@@ -10,7 +10,7 @@
 // it (a robot that runs a little less deterministically beats one that does not start).
 // A SCHED_FIFO thread that never blocks would starve everything below it on its CPU; our
 // loops sleep or wait every period, and, as a guard, ApplyRealTime sets RLIMIT_RTTIME so
-// that a thread which runs kRunawayCpuS without blocking is killed by the kernel
+// that a thread which runs runaway_cpu_s (0.5 s) without blocking is killed by the kernel
 // (SIGXCPU at the soft limit, SIGKILL at the hard one).
 #pragma once
 
@@ -26,14 +26,18 @@ struct RealTimeOptions {
   bool lock_memory = false;
   /// Run on this CPU only (sched_setaffinity), >= 0; -1 = any CPU.
   int cpu = -1;
+  /// CPU time a SCHED_FIFO thread may use without blocking before the kernel stops it
+  /// (RLIMIT_RTTIME soft limit; the hard one twice that) [s], in [0.1, 60]. The loops
+  /// block every period; a recorder that formats its whole log at the end needs more.
+  double runaway_cpu_s = 0.5;
 
   /// One message per bad field ("rt_priority must be in [0, 99], got 120"); empty if valid.
   std::vector<std::string> Validate() const;
   bool any() const { return priority > 0 || lock_memory || cpu >= 0; }
 };
 
-/// CPU time a SCHED_FIFO thread may use without blocking before the kernel stops it, s.
-inline constexpr double kRunawayCpuS = 0.5;
+/// The default RealTimeOptions::runaway_cpu_s [s].
+inline constexpr double kRunawayCpuS = RealTimeOptions{}.runaway_cpu_s;
 
 /// Applies `options` to the calling thread and the process (see the header comment).
 /// Returns one line per part that failed, naming the call, the errno and how to allow it

@@ -130,8 +130,8 @@ SafetySettings StaleTiming(double soft_start_time, double quick_resume_within) {
   return s;
 }
 
-void ExpectRestarts(const SafetyCounters& c, std::uint32_t stale_trips,
-                    std::uint32_t quick_resumes, std::uint32_t soft_starts) {
+void ExpectRestarts(const SafetyCounters& c, std::uint32_t stale_trips, std::uint32_t quick_resumes,
+                    std::uint32_t soft_starts) {
   EXPECT_EQ(c.stale_trips, stale_trips);
   EXPECT_EQ(c.quick_resumes, quick_resumes);
   EXPECT_EQ(c.soft_starts, soft_starts);

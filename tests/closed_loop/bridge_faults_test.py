@@ -32,7 +32,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "clients", "demo"))
 import dds_domain  # noqa: E402
-from demo import bridge_ports  # noqa: E402
+from demo import DEFAULT_RT_PRIORITY, bridge_ports, realtime_refusal, recorder_priority  # noqa: E402
 
 MISSION = os.path.join(ROOT, "missions", "test_trot_realtime.yaml")
 STALENESS_S = 0.020
@@ -118,21 +118,28 @@ def main():
     os.makedirs(logs, exist_ok=True)
     env = dict(os.environ, QUADMPC_DOMAIN=str(domain), QUADMPC_PROFILE="loopback")
     dds = ["--domain", str(domain), "--profile", "loopback"]
+    # The demo's real-time scheduling where permitted: the timings below are the loop's,
+    # not how long a loaded machine keeps a default-scheduler program waiting (on the
+    # default scheduler beside other tests the kill was damped after 130-176 ms).
+    refusal = realtime_refusal(DEFAULT_RT_PRIORITY)
+    rt = [] if refusal else ["--rt-priority", str(DEFAULT_RT_PRIORITY), "--mlockall"]
+    rt_recorder = [] if refusal else ["--rt-priority", str(recorder_priority(DEFAULT_RT_PRIORITY))]
+    print(f"info scheduling: {'default (' + refusal + ')' if refusal else ' '.join(rt)}", flush=True)
     b = lambda sub, name: os.path.join(a.build, sub, name)  # noqa: E731
     sim_args = subprocess.run([b("clients/mission", "quadmpc-mission"), "--print-sim-args", MISSION],
                               capture_output=True, text=True, check=True).stdout.split()
     procs = {
         "mission": start("mission", [b("clients/mission", "quadmpc-mission"), MISSION, "--out", out,
-                                     "--duration", "30"] + dds, logs, env),
+                                     "--duration", "30"] + dds + rt_recorder, logs, env),
         "service": start("service", [b("service/node", "quadmpc-service"), "--realtime",
-                                     "--report-period", "0"] + dds, logs, env),
+                                     "--report-period", "0"] + dds + rt, logs, env),
         "bridge": start("bridge", [b("bridge", "quadmpc-bridge"), "--robot-address", "127.0.0.1",
                                    "--robot-port", str(robot_port), "--local-address", "127.0.0.1",
-                                   "--local-port", str(bridge_port), "--print-period", "0.2"] + dds,
+                                   "--local-port", str(bridge_port), "--print-period", "0.2"] + dds + rt,
                         logs, env),
         "sim": start("sim", [b("sim/node", "quadmpc-sim"), "--mode", "realtime"] + sim_args + dds +
                      ["--wait-readers", "1", "--status-period", "0.1", "--robot-interface", "a1-udp",
-                      "--a1-address", "127.0.0.1", "--a1-port", str(robot_port)], logs, env),
+                      "--a1-address", "127.0.0.1", "--a1-port", str(robot_port)] + rt, logs, env),
     }
     failures = []
 
