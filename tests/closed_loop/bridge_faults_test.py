@@ -182,8 +182,10 @@ def run_faults(a, procs, logs, domain, robot_port, bridge_port, check):
         return
     before = last_match(bridge_log, BRIDGE_STATUS)
     inject_udp(bridge_port, robot_port)
-    injector = subprocess.run([os.path.join(a.build, "tests", "bridge", "bridge_command_injector"),
-                               str(domain), "5"], capture_output=True, text=True, timeout=60)
+    # At the recorder's priority where the loop runs SCHED_FIFO (starved for 10 s once beside it).
+    chrt = [] if realtime_refusal(DEFAULT_RT_PRIORITY) else ["chrt", "-f", str(recorder_priority(DEFAULT_RT_PRIORITY))]
+    injector = subprocess.run(chrt + [os.path.join(a.build, "tests", "bridge", "bridge_command_injector"),
+                                      str(domain), "5"], capture_output=True, text=True, timeout=60)
     check(injector.returncode == 0, f"command injector: {injector.stdout.strip()} {injector.stderr.strip()}")
     time.sleep(0.6)
     status = last_match(bridge_log, BRIDGE_STATUS)
