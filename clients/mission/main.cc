@@ -17,6 +17,7 @@
 #include "clients/common/msg_names.h"
 #include "clients/mission/mission_file.h"
 #include "clients/mission/mission_runner.h"
+#include "idl/dds/realtime.h"
 
 namespace {
 
@@ -40,6 +41,7 @@ struct CommandLine {
   double duration = 0.0;
   bool check_only = false, print_sim_args = false;
   quadmpc::clients::RunnerOptions options;
+  quadmpc::dds::RealTimeOptions scheduling;  ///< --rt-priority, --mlockall
 };
 
 /// Parses argv into *cl; returns the exit code when the program should stop (help, error).
@@ -70,6 +72,15 @@ std::optional<int> ParseCommandLine(int argc, char** argv, CommandLine* cl) {
   app.add_option("--settling", options.metrics.settling_time,
                  "s after each command change left out of the RMS errors (default 1)")
       ->check(CLI::NonNegativeNumber);
+  quadmpc::dds::RealTimeOptions& scheduling = cl->scheduling;
+  // The runner writes its summary in one burst at the end, without blocking (killed by
+  // SIGXCPU at the loops' 0.5 s under load).
+  scheduling.runaway_cpu_s = 5.0;
+  app.add_option("--rt-priority", scheduling.priority,
+                 "SCHED_FIFO priority 1-99 for the recorder's threads, below the sim's and the "
+                 "service's (0 = off): a loaded machine then does not starve it")
+      ->check(CLI::Range(0, 99));
+  app.add_flag("--mlockall", scheduling.lock_memory, "lock the recorder's memory (mlockall)");
   app.add_flag("--check", cl->check_only, "only parse and check the file, print it resolved");
   app.add_flag("--print-sim-args", cl->print_sim_args,
                "print the quadmpc-sim flags for the mission's start pose and pushes, then exit");
@@ -192,7 +203,13 @@ int main(int argc, char** argv) {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
-
+  // Before the participant exists, so that the middleware's threads inherit it.
+  for (const std::string& failure : quadmpc::dds::ApplyRealTime(cl.scheduling)) {
+    std::fprintf(stderr, "quadmpc-mission: %s\n", failure.c_str());
+  }
+  if (cl.scheduling.any()) {
+    std::fprintf(stderr, "quadmpc-mission: %s\n", quadmpc::dds::DescribeRealTime().c_str());
+  }
   nlohmann::json summary;
   RunOutcome outcome;
   try {

@@ -121,6 +121,48 @@ TEST(SafetyLayer, AGapBetweenCommandsIsAStaleTripEvenWithoutAnOutputInBetween) {
   EXPECT_EQ(out.kp[0], 0.0);
 }
 
+/// A1 limits, 20 ms staleness, the given soft start and quick resume [s].
+SafetySettings StaleTiming(double soft_start_time, double quick_resume_within) {
+  SafetySettings s = A1Settings();
+  s.staleness_timeout = 0.020;
+  s.soft_start_time = soft_start_time;
+  s.quick_resume_within = quick_resume_within;
+  return s;
+}
+
+void ExpectRestarts(const SafetyCounters& c, std::uint32_t stale_trips, std::uint32_t quick_resumes,
+                    std::uint32_t soft_starts) {
+  EXPECT_EQ(c.stale_trips, stale_trips);
+  EXPECT_EQ(c.quick_resumes, quick_resumes);
+  EXPECT_EQ(c.soft_starts, soft_starts);
+}
+
+TEST(SafetyLayer, AShortStaleGapDampsThenResumesWithoutARamp) {
+  SafetyLayer safety(StaleTiming(0.5, 0.25));
+  JointTargets out;
+  ASSERT_EQ(safety.Accept(Standing(), 1.0), CommandVerdict::kAccepted);
+  EXPECT_EQ(safety.Output(1.6, &out), SafetyMode::kStale);  // ramped in, then 0.6 s silent
+  ASSERT_EQ(safety.Accept(Standing(), 1.61), CommandVerdict::kAccepted);  // a long gap: soft
+  EXPECT_EQ(safety.Output(1.61, &out), SafetyMode::kSoftStart);
+  for (int i = 1; i <= 59; ++i) {  // a command every 10 ms until the ramp is done
+    ASSERT_EQ(safety.Accept(Standing(), 1.61 + 0.01 * i), CommandVerdict::kAccepted);
+  }
+  EXPECT_EQ(safety.Output(2.2, &out), SafetyMode::kActive);
+  EXPECT_EQ(safety.Output(2.25, &out), SafetyMode::kStale);  // damped within the timeout
+  ExpectDamping(out, 2.0);
+  ASSERT_EQ(safety.Accept(Standing(), 2.3), CommandVerdict::kAccepted);  // back after 0.1 s
+  EXPECT_EQ(safety.Output(2.3, &out), SafetyMode::kActive);              // at once, full gains
+  EXPECT_EQ(out.kp[0], Standing().kp[0]);
+  ExpectRestarts(safety.counters(), 2, 1, 2);
+}
+
+TEST(SafetyLayer, QuickResumeZeroAlwaysRampsAgain) {
+  SafetyLayer safety(StaleTiming(0.0, 0.0));
+  ASSERT_EQ(safety.Accept(Standing(), 1.0), CommandVerdict::kAccepted);
+  ASSERT_EQ(safety.Accept(Standing(), 1.05), CommandVerdict::kAccepted);  // after a 50 ms gap
+  ExpectRestarts(safety.counters(), 1, 0, 2);
+}
+
 TEST(SafetyLayer, EStopLatchesDampingUntilClearedThenRestartsWithTheNextCommand) {
   SafetySettings s = A1Settings();
   s.soft_start_time = 0.0;

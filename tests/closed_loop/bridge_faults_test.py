@@ -36,7 +36,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "clients", "demo"))
 import dds_domain  # noqa: E402
-from demo import bridge_ports  # noqa: E402
+from demo import DEFAULT_RT_PRIORITY, bridge_ports, realtime_refusal, recorder_priority  # noqa: E402
 
 MISSION = os.path.join(ROOT, "missions", "test_trot_realtime.yaml")
 STALENESS_S = 0.020
@@ -147,6 +147,13 @@ def main():
     os.makedirs(logs, exist_ok=True)
     env = dict(os.environ, QUADMPC_DOMAIN=str(domain), QUADMPC_PROFILE="loopback")
     dds = ["--domain", str(domain), "--profile", "loopback"]
+    # The demo's real-time scheduling where permitted: the timings below are the loop's,
+    # not how long a loaded machine keeps a default-scheduler program waiting (on the
+    # default scheduler beside other tests the kill was damped after 130-176 ms).
+    refusal = realtime_refusal(DEFAULT_RT_PRIORITY)
+    rt = [] if refusal else ["--rt-priority", str(DEFAULT_RT_PRIORITY), "--mlockall"]
+    rt_recorder = [] if refusal else ["--rt-priority", str(recorder_priority(DEFAULT_RT_PRIORITY))]
+    print(f"info scheduling: {'default (' + refusal + ')' if refusal else ' '.join(rt)}", flush=True)
     b = lambda sub, name: os.path.join(a.build, sub, name)  # noqa: E731
     sim_args = subprocess.run([b("clients/mission", "quadmpc-mission"), "--print-sim-args", MISSION],
                               capture_output=True, text=True, check=True).stdout.split()
@@ -154,16 +161,16 @@ def main():
         "status": start("status_listener", [os.path.join(a.build, "tests", "bridge", "bridge_status_listener"),
                                             str(domain), os.path.join(logs, "bridge_status_dds.log")], logs, env),
         "mission": start("mission", [b("clients/mission", "quadmpc-mission"), MISSION, "--out", out,
-                                     "--duration", "30"] + dds, logs, env),
+                                     "--duration", "30"] + dds + rt_recorder, logs, env),
         "service": start("service", [b("service/node", "quadmpc-service"), "--realtime",
-                                     "--report-period", "0"] + dds, logs, env),
+                                     "--report-period", "0"] + dds + rt, logs, env),
         "bridge": start("bridge", [b("bridge", "quadmpc-bridge"), "--robot-address", "127.0.0.1",
                                    "--robot-port", str(robot_port), "--local-address", "127.0.0.1",
-                                   "--local-port", str(bridge_port), "--print-period", "0.2"] + dds,
+                                   "--local-port", str(bridge_port), "--print-period", "0.2"] + dds + rt,
                         logs, env),
         "sim": start("sim", [b("sim/node", "quadmpc-sim"), "--mode", "realtime"] + sim_args + dds +
                      ["--wait-readers", "1", "--status-period", "0.1", "--robot-interface", "a1-udp",
-                      "--a1-address", "127.0.0.1", "--a1-port", str(robot_port)], logs, env),
+                      "--a1-address", "127.0.0.1", "--a1-port", str(robot_port)] + rt, logs, env),
     }
     failures = []
 
@@ -207,13 +214,15 @@ def run_faults(a, procs, logs, domain, robot_port, bridge_port, check):
     before = last_match(bridge_log, BRIDGE_STATUS)
     injected_at = time.time()
     inject_udp(bridge_port, robot_port)
-    injector = subprocess.run([os.path.join(a.build, "tests", "bridge", "bridge_command_injector"),
-                               str(domain), "5"], capture_output=True, text=True, timeout=60)
+    # At the recorder's priority where the loop runs SCHED_FIFO (starved for 10 s once beside it).
+    chrt = [] if realtime_refusal(DEFAULT_RT_PRIORITY) else ["chrt", "-f", str(recorder_priority(DEFAULT_RT_PRIORITY))]
+    injector = subprocess.run(chrt + [os.path.join(a.build, "tests", "bridge", "bridge_command_injector"),
+                                      str(domain), "5"], capture_output=True, text=True, timeout=60)
     check(injector.returncode == 0, f"command injector: {injector.stdout.strip()} {injector.stderr.strip()}")
     time.sleep(0.6)
     status = last_match(bridge_log, BRIDGE_STATUS)
     # Controlling, not necessarily active at this instant: beside two CPU hogs the service
-    # stalls past the 20 ms staleness now and then (a stale trip, then a soft start).
+    # stalls past the 20 ms staleness now and then (a stale trip, then a quick resume).
     check(status is not None and int(status[5]) > 1000,
           f"bridge passing commands: {status and status[5]} commands, mode {status and status[0]}")
     if status:
