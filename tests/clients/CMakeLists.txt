@@ -37,6 +37,11 @@ if(QUADMPC_DEBIAN_PYTHON)
             ${PROJECT_BINARY_DIR} $<TARGET_FILE:fake_robot>
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(demo_front_end PROPERTIES LABELS loopback TIMEOUT 300)
+  # The capability matrix's scoring (clients/demo/sweep.py) on hand-made logs.
+  add_test(NAME sweep_scoring
+    COMMAND ${QUADMPC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_scoring_test.py
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sweep_scoring PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 
 # ./quadmpc and demo.py find each program at its place in the build tree.

@@ -176,14 +176,20 @@ class DemoTest(unittest.TestCase):
         claim = dds_domain.claim_domain()  # held until the test ends
         with tempfile.TemporaryDirectory() as out:
             proc = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "clients", "demo", "sweep.py"),
-                                   "--build", BUILD, "--fake-robot", FAKE, "--speeds", "0.5", "--pushes", "",
+                                   "--build", BUILD, "--fake-robot", FAKE, "--kinds", "speed", "--gaits", "trot",
+                                   "--speeds", "0.5", "--trot-fast-speeds", "",
                                    "--domain", str(claim.domain), "--out", out],
                                   capture_output=True, text=True, timeout=120)
             self.assertEqual(proc.returncode, 0, proc.stdout + proc.stderr)
-            self.assertEqual([(r["kind"], r["value"]) for r in json.load(open(os.path.join(out, "sweep.json")))],
-                             [("speed", 0.5)])
+            cells = json.load(open(os.path.join(out, "sweep.json")))["cells"]
+            self.assertEqual([(r["kind"], r["gait"], r["value"], r["goal"]) for r in cells],
+                             [("speed", "trot", 0.5, "steady")])
+            # The table names the cell's row and column.
+            table = open(os.path.join(out, "sweep.md")).read()
+            self.assertIn("| gait | 0.5 |", table)
+            self.assertIn("| trot | ", table)
             # The runner's command line, first line of its log.
-            first = open(os.path.join(out, "speed_0.5", "logs", "mission.log")).readline()
+            first = open(os.path.join(out, "speed_trot_0.5", "logs", "mission.log")).readline()
             self.assertIn(f"--domain {claim.domain} ", first)
 
     def test_drive_without_a_terminal_says_so(self):
