@@ -23,6 +23,10 @@ mpc:
   velocity_integral_gain: 1.0   # 1/s; MPC reference velocity += gain * integral(cmd - measured)
   velocity_integral_limit: 0.3  # m/s, bound of that correction (vx, vy)
   yaw_rate_integral_limit: 0.5  # rad/s (yaw rate)
+  height_integral_gain: 2.0     # 1/s, [0, 20]; MPC height reference += gain * integral(cmd - measured)
+  height_integral_limit: 0.05   # m, [0, 0.1], bound of that correction
+  reference_blend_accel: 5.0    # m/s^2, [0, 50]: the reference velocity starts at the measured one
+                                # and reaches the command at this rate (0 = the command at once)
 
 gait:
   period:                     # s, per gait
@@ -31,8 +35,15 @@ gait:
     walk: 0.6
     pace: 0.22
     bound: 0.24
-    pronk: 0.4
-    gallop: 0.4
+    pronk: 0.25               # issue 20: 0.4 (duty 0.5) fell at 0.5-2.0 m/s
+    gallop: 0.3               # issue 20: 0.4 (duty 0.4) fell 0.3 s after it started
+  duty:                       # stance fraction per gait, [0.2, 0.95] (stand: always 1)
+    trot: 0.5
+    walk: 0.75
+    pace: 0.5
+    bound: 0.5
+    pronk: 0.7                # flight 0.3 x 0.25 s = 75 ms
+    gallop: 0.6
   step_height: 0.08           # default swing apex above the foothold, m
   liftoff_window: 0.25        # a leg may lift off this late (fraction of its swing)
   early_contact_min_progress: 0.5   # contact believed after this fraction of a swing

@@ -176,6 +176,9 @@ std::vector<std::string> ControllerSettings::Validate() const {
   c.Range("mpc.velocity_integral_gain", mpc.velocity_integral_gain, 0.0, 20.0);
   c.Range("mpc.velocity_integral_limit", mpc.velocity_integral_limit, 0.0, 2.0);
   c.Range("mpc.yaw_rate_integral_limit", mpc.yaw_rate_integral_limit, 0.0, 2.0);
+  c.Range("mpc.reference_blend_accel", mpc.reference_blend_accel, 0.0, 50.0);
+  c.Range("mpc.height_integral_gain", mpc.height_integral_gain, 0.0, 20.0);
+  c.Range("mpc.height_integral_limit", mpc.height_integral_limit, 0.0, 0.1);
   // gait
   for (int i = 0; i < gait::kNumGaitTypes; ++i) {
     const std::string name =
@@ -185,6 +188,8 @@ std::vector<std::string> ControllerSettings::Validate() const {
     } else {
       c.Range(name, gait.period[i], limits.period_min, limits.period_max);
       Coupled(&out, name, "limits.period_min, limits.period_max");
+      c.Range("gait.duty." + std::string(gait::ToString(static_cast<gait::GaitType>(i))),
+              gait.duty[i], 0.2, 0.95);
     }
   }
   c.Range("gait.step_height", gait.step_height, limits.step_height_min, limits.step_height_max);

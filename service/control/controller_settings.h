@@ -52,13 +52,26 @@ struct MpcSettings : mpc::MpcSettings {
   double velocity_integral_gain = 1.0;
   double velocity_integral_limit = 0.3;  ///< |correction| of vx and vy, m/s, >= 0.
   double yaw_rate_integral_limit = 0.5;  ///< |correction| of the yaw rate, rad/s, >= 0.
+  /// The same on the body height: the MPC's height reference is the command plus gain ×
+  /// ∫(command − measured height) dt while walking, |correction| <= the limit. It removes
+  /// the steady sag of the fast and the flight gaits. Gain 1/s, [0, 20] (0 = off); limit
+  /// m, [0, 0.1].
+  double height_integral_gain = 2.0;
+  double height_integral_limit = 0.05;
+  /// The reference velocity starts at the measured one and moves to the command at this
+  /// rate, m/s², [0, 50] (0 = the command from the first step; mpc/reference_trajectory.h).
+  double reference_blend_accel = 5.0;
 };
 
 /// Gait timing.
 struct GaitSettings {
   /// Default period per gait, s, indexed by GaitType (stand, trot, walk, pace, bound,
   /// pronk, gallop); each in [period_min, period_max] (stand: > 0).
-  std::array<double, gait::kNumGaitTypes> period{0.5, 0.36, 0.6, 0.22, 0.24, 0.4, 0.4};
+  std::array<double, gait::kNumGaitTypes> period{0.5, 0.36, 0.6, 0.22, 0.24, 0.25, 0.3};
+  /// Stance fraction (duty factor) per gait, indexed by GaitType, in [0.2, 0.95] (stand:
+  /// always 1, not settable). Default: each gait's own (gait_pattern.h: trot, pace, bound
+  /// 0.5, walk 0.75, pronk 0.7, gallop 0.6).
+  std::array<double, gait::kNumGaitTypes> duty = gait::DefaultDuties();
   double step_height = 0.08;  ///< Default swing apex above the foothold, m.
   gait::GaitSchedulerSettings scheduler;
   gait::FootholdSettings foothold;  ///< nominal_foot_B is replaced from the robot model.

@@ -91,6 +91,7 @@ void LocomotionController::Reset() {
   last_time_ = 0.0;
   shaped_vx_ = shaped_vy_ = shaped_yaw_rate_ = 0.0;
   velocity_integral_.setZero();
+  height_integral_ = 0.0;
   shaped_height_ = settings_.posture.stand_height;
   step_height_ = settings_.gait.step_height;
   scheduler_.Reset(0.0, gait::MakeGaitPattern(gait::GaitType::kStand, settings_.gait.period[0]));
@@ -250,6 +251,7 @@ void LocomotionController::ShapeCommand(const RobotStateSample& s, double dt,
   shaped_yaw_rate_ = RateLimit(shaped_yaw_rate_, wz, l.yaw_accel_max * dt);
   shaped_height_ = RateLimit(shaped_height_, cmd.height, l.height_rate_max * dt);
   step_height_ = cmd.step_height;
+  UpdateHeightIntegral(s, dt, moving);
   // Integral of the velocity error, heading frame, only while walking.
   const MpcSettings& m = settings_.mpc;
   if (!moving || m.velocity_integral_gain <= 0.0) {
@@ -267,6 +269,17 @@ void LocomotionController::ShapeCommand(const RobotStateSample& s, double dt,
       (velocity_integral_ + m.velocity_integral_gain * dt * error).cwiseMax(-limit).cwiseMin(limit);
 }
 
+void LocomotionController::UpdateHeightIntegral(const RobotStateSample& s, double dt, bool moving) {
+  const MpcSettings& m = settings_.mpc;
+  if (!moving || m.height_integral_gain <= 0.0) {
+    height_integral_ = 0.0;
+    return;
+  }
+  const double error = shaped_height_ - (s.p_WB.z() - ground_z_);
+  height_integral_ = std::clamp(height_integral_ + m.height_integral_gain * dt * error,
+                                -m.height_integral_limit, m.height_integral_limit);
+}
+
 void LocomotionController::EnterLocomotion(const RobotStateSample& s) {
   scheduler_.Reset(s.time, gait::MakeGaitPattern(gait::GaitType::kStand, settings_.gait.period[0]));
   double ground = 0.0;
@@ -274,6 +287,7 @@ void LocomotionController::EnterLocomotion(const RobotStateSample& s) {
   ground_z_ = ground / kLegs;
   shaped_vx_ = shaped_vy_ = shaped_yaw_rate_ = 0.0;
   velocity_integral_.setZero();
+  height_integral_ = 0.0;
   shaped_height_ =
       std::clamp(s.p_WB.z() - ground_z_, settings_.limits.height_min, settings_.limits.height_max);
   plan_.steps = 0;
@@ -317,7 +331,8 @@ void LocomotionController::LocomotionTick(const RobotStateSample& s, const Locom
     type = gait::GaitType::kStand;
     period = settings_.gait.period[0];
   }
-  scheduler_.Request(gait::MakeGaitPattern(type, period));
+  scheduler_.Request(
+      gait::MakeGaitPattern(type, period, settings_.gait.duty[static_cast<int>(type)]));
   scheduler_.Update(s.time, s.contact);
 
   // Ground height from the feet that are down.
@@ -420,13 +435,15 @@ void LocomotionController::BuildProblem(const RobotStateSample& s, bool new_requ
   p.x0.segment<3>(mpc::kAngularVelocity) = s.w_WB_W;
   p.x0.segment<3>(mpc::kLinearVelocity) = s.v_WB_W + s.w_WB_W.cross(c_W);
   mpc::MotionCommand mc;
-  // Command plus the integral correction, still inside the operator limits.
-  const LimitSettings& l = settings_.limits;
-  mc.vx = std::clamp(shaped_vx_ + velocity_integral_.x(), -l.vx_max, l.vx_max);
-  mc.vy = std::clamp(shaped_vy_ + velocity_integral_.y(), -l.vy_max, l.vy_max);
-  mc.yaw_rate =
-      std::clamp(shaped_yaw_rate_ + velocity_integral_.z(), -l.yaw_rate_max, l.yaw_rate_max);
-  mc.body_height = ground_z_ + shaped_height_ + p_BCom_.z();  // COM height of a level trunk
+  // Command plus the integral correction. The operator limits bound the command (clamped
+  // already), not the correction (bounded by its own mpc.*_integral_limit): clamping the
+  // sum stopped the tracking short at the speed limit.
+  mc.vx = shaped_vx_ + velocity_integral_.x();
+  mc.vy = shaped_vy_ + velocity_integral_.y();
+  mc.yaw_rate = shaped_yaw_rate_ + velocity_integral_.z();
+  // COM height of a level trunk, plus the integral correction of a steady sag.
+  mc.body_height = ground_z_ + shaped_height_ + height_integral_ + p_BCom_.z();
+  mc.blend_accel = settings_.mpc.reference_blend_accel;
   mpc::GenerateReference(p.x0, mc, p.dt, n, &p.x_ref);
 
   scheduler_.PredictHorizon(p.dt, n, &horizon_);

@@ -156,6 +156,8 @@ class LocomotionController {
   /// Takes the pose at s as the start of the posture a mode transition began.
   void StartPosture(const RobotStateSample& s, PostureStart posture);
   void ShapeCommand(const RobotStateSample& s, double dt, const LocomotionCommand& cmd);
+  /// Integrates the body height error while walking (mpc.height_integral_gain, _limit).
+  void UpdateHeightIntegral(const RobotStateSample& s, double dt, bool moving);
   void EnterLocomotion(const RobotStateSample& s);
   void PosturePhase(const RobotStateSample& s, double duration, bool feed_forward);
   void LocomotionTick(const RobotStateSample& s, const LocomotionCommand& cmd);
@@ -201,6 +203,7 @@ class LocomotionController {
   // Shaped command (what the MPC and footholds track), heading frame.
   double shaped_vx_ = 0.0, shaped_vy_ = 0.0, shaped_yaw_rate_ = 0.0, shaped_height_ = 0.28;
   Eigen::Vector3d velocity_integral_ = Eigen::Vector3d::Zero();  // (vx, vy, yaw rate) correction
+  double height_integral_ = 0.0;  // body height correction, m (mpc.height_integral_*)
   double step_height_ = 0.08;
   LocomotionCommand clamped_;
   bool took_command_ = false;

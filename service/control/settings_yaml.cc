@@ -184,6 +184,9 @@ std::map<std::string, Section> Schema(ControllerSettings* s) {
       {"velocity_integral_gain", Number(&m.velocity_integral_gain)},
       {"velocity_integral_limit", Number(&m.velocity_integral_limit)},
       {"yaw_rate_integral_limit", Number(&m.yaw_rate_integral_limit)},
+      {"reference_blend_accel", Number(&m.reference_blend_accel)},
+      {"height_integral_gain", Number(&m.height_integral_gain)},
+      {"height_integral_limit", Number(&m.height_integral_limit)},
   };
   GaitSettings& g = s->gait;
   Section gait = {
@@ -203,8 +206,9 @@ std::map<std::string, Section> Schema(ControllerSettings* s) {
       {"max_reach_down", Number(&g.swing.max_reach_down)},
   };
   for (int i = 0; i < gait::kNumGaitTypes; ++i) {
-    gait["period." + std::string(gait::ToString(static_cast<gait::GaitType>(i)))] =
-        Number(&g.period[i]);
+    const std::string name(gait::ToString(static_cast<gait::GaitType>(i)));
+    gait["period." + name] = Number(&g.period[i]);
+    if (i != 0) gait["duty." + name] = Number(&g.duty[i]);  // the stand gait: always 1
   }
   schema["gait"] = gait;
   GainSettings& k = s->gains;

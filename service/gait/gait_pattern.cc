@@ -61,15 +61,29 @@ GaitPattern MakeGaitPattern(GaitType type, double period) {
       p.offset = {0.0, 0.0, 0.5, 0.5};
       break;
     case GaitType::kPronk:
-      p.duty = 0.5;
+      p.duty = 0.7;
       p.offset = {0.0, 0.0, 0.0, 0.0};
       break;
     case GaitType::kGallop:
-      p.duty = 0.4;
+      p.duty = 0.6;
       p.offset = {0.4, 0.5, 0.0, 0.9};
       break;
   }
   return p;
+}
+
+GaitPattern MakeGaitPattern(GaitType type, double period, double duty) {
+  GaitPattern p = MakeGaitPattern(type, period);
+  if (type != GaitType::kStand) p.duty = duty;
+  return p;
+}
+
+std::array<double, kNumGaitTypes> DefaultDuties() {
+  std::array<double, kNumGaitTypes> duty{};
+  for (int i = 0; i < kNumGaitTypes; ++i) {
+    duty[i] = MakeGaitPattern(static_cast<GaitType>(i), 1.0).duty;
+  }
+  return duty;
 }
 
 double LegPhase(const GaitPattern& pattern, int leg, double global_phase) {

@@ -15,16 +15,16 @@ namespace quadmpc::gait {
 
 inline constexpr int kNumLegs = 4;
 
-/// The gaits the scheduler knows. Offsets and duty factors are fixed per gait; the
-/// period comes from the settings or the command.
+/// The gaits the scheduler knows. Offsets are fixed per gait; the period and the duty
+/// factor come from the settings (the duty factor has a default per gait, below).
 enum class GaitType : std::uint8_t {
   kStand,   ///< All four feet on the ground (duty 1).
   kTrot,    ///< Diagonal pairs FR+RL, FL+RR alternate; duty 0.5.
   kWalk,    ///< Lateral-sequence four-beat walk RL, FL, RR, FR; duty 0.75.
   kPace,    ///< Lateral pairs FR+RR, FL+RL alternate; duty 0.5.
   kBound,   ///< Front pair, then rear pair; duty 0.5.
-  kPronk,   ///< All four together with a flight phase; duty 0.5.
-  kGallop,  ///< Rotary gallop FR, FL, RL, RR; duty 0.4.
+  kPronk,   ///< All four together with a flight phase; duty 0.7.
+  kGallop,  ///< Rotary gallop RR, RL, FL, FR; duty 0.6.
 };
 
 inline constexpr int kNumGaitTypes = 7;
@@ -52,10 +52,18 @@ struct GaitPattern {
 ///   walk   d=0.75 o=(0.25, 0.75, 0.5, 0)      touchdowns at φ: RL 0, FL ¼, RR ½, FR ¾
 ///   pace   d=0.5  o=(0, 0.5, 0, 0.5)
 ///   bound  d=0.5  o=(0, 0, 0.5, 0.5)
-///   pronk  d=0.5  o=(0, 0, 0, 0)
-///   gallop d=0.4  o=(0.4, 0.5, 0, 0.9)        rotary: touchdowns RR 0, RL 0.1, FL 0.5, FR 0.6
+///   pronk  d=0.7  o=(0, 0, 0, 0)              flight 0.3·T
+///   gallop d=0.6  o=(0.4, 0.5, 0, 0.9)        rotary: touchdowns RR 0, RL 0.1, FL 0.5, FR 0.6
 /// (leg i touches down at φ = frac(1 − o_i)).
 GaitPattern MakeGaitPattern(GaitType type, double period);
+
+/// The same with duty factor `duty` (in (0, 1]; the stand gait keeps 1): the offsets stay,
+/// so every leg still touches down at the same phase and stays down d·T.
+GaitPattern MakeGaitPattern(GaitType type, double period, double duty);
+
+/// The duty factor MakeGaitPattern(type, period) gives each gait (the table above),
+/// indexed by GaitType.
+std::array<double, kNumGaitTypes> DefaultDuties();
 
 /// Leg i's phase ψ_i = frac(φ + o_i) for global phase φ.
 double LegPhase(const GaitPattern& pattern, int leg, double global_phase);

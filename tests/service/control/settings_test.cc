@@ -50,6 +50,8 @@ TEST(ControllerSettings, OneMessagePerBadField) {
        "mpc.max_iterations must be >= 0, got -1"},
       {[](ControllerSettings* s) { s->gait.period[1] = 5.0; },
        "gait.period.trot must be in [0.2, 1], got 5"},
+      {[](ControllerSettings* s) { s->gait.duty[5] = 1.0; },
+       "gait.duty.pronk must be in [0.2, 0.95], got 1"},
       {[](ControllerSettings* s) { s->gait.scheduler.liftoff_window = 0.9; },
        "gait.liftoff_window must be in [0, 0.5], got 0.9"},
       {[](ControllerSettings* s) { s->gains.swing_kp[1] = -1; },
@@ -159,6 +161,7 @@ TEST(SettingsYaml, ShippedA1FileLoadsAndMatchesDefaults) {
   EXPECT_EQ(s.mpc.force_weight, d.mpc.force_weight);
   EXPECT_EQ(s.mpc.mu, d.mpc.mu);
   EXPECT_EQ(s.gait.period, d.gait.period);
+  EXPECT_EQ(s.gait.duty, d.gait.duty);
   EXPECT_EQ(s.gains.swing_kp, d.gains.swing_kp);
   EXPECT_EQ(s.posture.sit_joint, d.posture.sit_joint);
   EXPECT_EQ(s.limits.vx_max, 2.0);
@@ -207,9 +210,10 @@ TEST(SettingsYaml, ValuesAreApplied) {
   ControllerSettings s;
   const auto errors = ParseControllerSettings(
       "mpc:\n  mu: 0.6\n  horizon_steps: 16\n  force_weight: [1e-4, 1e-4, 2e-4]\n"
-      "gait:\n  period:\n    bound: 0.3\n  use_contact_sensing: false\n",
+      "gait:\n  period:\n    bound: 0.3\n  duty:\n    pronk: 0.7\n  use_contact_sensing: false\n",
       &s);
   ASSERT_TRUE(errors.empty()) << Joined(errors);
+  EXPECT_EQ(s.gait.duty[static_cast<int>(gait::GaitType::kPronk)], 0.7);
   EXPECT_EQ(s.mpc.mu, 0.6);
   EXPECT_EQ(s.mpc.horizon_steps, 16);
   EXPECT_EQ(s.mpc.force_weight.z(), 2e-4);

@@ -44,14 +44,34 @@ TEST(GaitPattern, DutyFactorsBySampling) {
     GaitType type;
     double duty;
   } cases[] = {{GaitType::kStand, 1.0}, {GaitType::kTrot, 0.5},  {GaitType::kWalk, 0.75},
-               {GaitType::kPace, 0.5},  {GaitType::kBound, 0.5}, {GaitType::kPronk, 0.5},
-               {GaitType::kGallop, 0.4}};
+               {GaitType::kPace, 0.5},  {GaitType::kBound, 0.5}, {GaitType::kPronk, 0.7},
+               {GaitType::kGallop, 0.6}};
   for (const auto& c : cases) {
     const GaitPattern p = MakeGaitPattern(c.type, 0.4);
     for (int leg = 0; leg < kNumLegs; ++leg) {
       EXPECT_NEAR(SampledDuty(p, leg), c.duty, 2e-4) << ToString(c.type) << " leg " << leg;
     }
     EXPECT_NEAR(p.stance_duration() + p.swing_duration(), 0.4, 1e-12);
+  }
+}
+
+// A duty factor of the settings: every leg still touches down at its phase, and stays
+// down d·T; the stand gait stays all stance.
+TEST(GaitPattern, DutyFromTheSettings) {
+  const GaitPattern pronk = MakeGaitPattern(GaitType::kPronk, 0.3, 0.7);
+  const GaitPattern gallop = MakeGaitPattern(GaitType::kGallop, 0.3, 0.6);
+  const GaitPattern gallop_default = MakeGaitPattern(GaitType::kGallop, 0.3);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    EXPECT_NEAR(SampledDuty(pronk, leg), 0.7, 2e-4) << leg;
+    EXPECT_NEAR(SampledDuty(gallop, leg), 0.6, 2e-4) << leg;
+    EXPECT_NEAR(SampledTouchdown(gallop, leg), SampledTouchdown(gallop_default, leg), 1e-3) << leg;
+  }
+  EXPECT_NEAR(pronk.stance_duration(), 0.21, 1e-12);
+  EXPECT_EQ(MakeGaitPattern(GaitType::kStand, 0.5, 0.6).duty, 1.0);
+  const std::array<double, kNumGaitTypes> duties = DefaultDuties();
+  for (int i = 0; i < kNumGaitTypes; ++i) {
+    const auto type = static_cast<GaitType>(i);
+    EXPECT_EQ(duties[i], MakeGaitPattern(type, 0.4).duty) << ToString(type);
   }
 }
 

@@ -1,4 +1,5 @@
 // MpcProblem validation (one message per bad field) and reference generation.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -122,6 +123,37 @@ TEST(ReferenceTrajectoryTest, IntegratesYawAndHeadingFrameVelocity) {
     EXPECT_NEAR(ref(i, 10), std::sin(yaw) * 0.4 + std::cos(yaw) * 0.1, 1e-12);
     EXPECT_EQ(ref(i, 11), 0.0);
   }
+}
+
+// blend_accel: the velocity starts at x0's and moves to the command by at most a·dt per
+// step; the positions integrate that velocity. Hand-computed: from 2.0 m/s sideways to the
+// command (0.5, 0) at a = 5 m/s², dt = 0.1 s.
+TEST(ReferenceTrajectoryTest, BlendsFromTheMeasuredVelocity) {
+  Vector12d x0 = Vector12d::Zero();
+  x0 << 0, 0, 0, 1.0, 2.0, 0.25, 0, 0, 0, 0.5, 2.0, 0.3;
+  MotionCommand cmd{0.5, 0.0, 0.0, 0.3};
+  cmd.blend_accel = 5.0;
+  const double dt = 0.1;
+  TrajectoryMatrix ref;
+  GenerateReference(x0, cmd, dt, 6, &ref);
+  Eigen::Vector2d xy(1.0, 2.0);
+  for (int i = 0; i < 6; ++i) {
+    const double vy = std::max(2.0 - 0.5 * (i + 1), 0.0);  // |Δv| = a·dt = 0.5 per step
+    xy += dt * Eigen::Vector2d(0.5, vy);
+    EXPECT_NEAR(ref(i, 9), 0.5, 1e-12) << i;
+    EXPECT_NEAR(ref(i, 10), vy, 1e-12) << i;
+    EXPECT_NEAR(ref(i, 3), xy.x(), 1e-12) << i;
+    EXPECT_NEAR(ref(i, 4), xy.y(), 1e-12) << i;
+    EXPECT_EQ(ref(i, 11), 0.0);  // no vertical velocity in the reference
+  }
+  // At the command already: the same reference as without blending.
+  x0[10] = 0.0;
+  TrajectoryMatrix plain;
+  cmd.blend_accel = 0.0;
+  GenerateReference(x0, cmd, dt, 6, &plain);
+  cmd.blend_accel = 5.0;
+  GenerateReference(x0, cmd, dt, 6, &ref);
+  EXPECT_TRUE(ref.isApprox(plain, 1e-12));
 }
 
 }  // namespace
