@@ -50,6 +50,10 @@ TEST(ControllerSettings, OneMessagePerBadField) {
        "mpc.max_iterations must be >= 0, got -1"},
       {[](ControllerSettings* s) { s->gait.period[1] = 5.0; },
        "gait.period.trot must be in [0.2, 1], got 5"},
+      {[](ControllerSettings* s) { s->mpc.height_integral_limit = 0.5; },
+       "mpc.height_integral_limit must be in [0, 0.1], got 0.5"},
+      {[](ControllerSettings* s) { s->mpc.reference_blend_accel = -1; },
+       "mpc.reference_blend_accel must be in [0, 50], got -1"},
       {[](ControllerSettings* s) { s->gait.duty[5] = 1.0; },
        "gait.duty.pronk must be in [0.2, 0.95], got 1"},
       {[](ControllerSettings* s) { s->gait.scheduler.liftoff_window = 0.9; },
@@ -162,6 +166,9 @@ TEST(SettingsYaml, ShippedA1FileLoadsAndMatchesDefaults) {
   EXPECT_EQ(s.mpc.mu, d.mpc.mu);
   EXPECT_EQ(s.gait.period, d.gait.period);
   EXPECT_EQ(s.gait.duty, d.gait.duty);
+  EXPECT_EQ(s.mpc.height_integral_gain, d.mpc.height_integral_gain);
+  EXPECT_EQ(s.mpc.height_integral_limit, d.mpc.height_integral_limit);
+  EXPECT_EQ(s.mpc.reference_blend_accel, d.mpc.reference_blend_accel);
   EXPECT_EQ(s.gains.swing_kp, d.gains.swing_kp);
   EXPECT_EQ(s.posture.sit_joint, d.posture.sit_joint);
   EXPECT_EQ(s.limits.vx_max, 2.0);
