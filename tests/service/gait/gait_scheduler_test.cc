@@ -75,7 +75,11 @@ TEST(GaitScheduler, PredictionMatchesExecution) {
     double t = 0.0;
     s.Reset(t, MakeGaitPattern(GaitType::kTrot, 0.36));
     RunTicks(&s, &t, 0.5);
-    s.Request(MakeGaitPattern(next, 0.4));
+    // The gallop at duty 0.4 (its default before issue 20): at its default 0.6 every
+    // liftoff of a T = 0.4 s gallop falls on a 30 ms step boundary, where the one-tick
+    // shift below flips a whole row (4 rows).
+    s.Request(next == GaitType::kGallop ? MakeGaitPattern(next, 0.4, 0.4)
+                                        : MakeGaitPattern(next, 0.4));
     const double dt = 0.03;
     const int steps = 40;
     HorizonSchedule h;
