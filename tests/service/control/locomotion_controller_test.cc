@@ -200,7 +200,10 @@ TEST(LocomotionController, ClampIsReportedAndReferenceLimited) {
   const auto& ref = c.last_problem().x_ref;
   const double yaw = ref(0, 2);
   const double v_heading = std::cos(yaw) * ref(0, 9) + std::sin(yaw) * ref(0, 10);
-  EXPECT_LE(v_heading, 2.0 + 1e-9);
+  // The command is clamped to vx_max; the integral correction on top is bounded by its own
+  // limit, not by vx_max (issue 20: clamping the sum stopped the tracking short at vx_max).
+  const double limit = 2.0 + ControllerSettings{}.mpc.velocity_integral_limit;
+  EXPECT_LE(v_heading, limit + 1e-9);
 }
 
 // τ_ff of a stance leg: τ = −Jᵀ f by virtual work (finite differences of the FK), plus — when switched on — the
