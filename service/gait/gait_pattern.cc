@@ -39,36 +39,36 @@ GaitPattern MakeGaitPattern(GaitType type, double period) {
   GaitPattern p;
   p.type = type;
   p.period = period;
+  p.duty = kDefaultDuty[static_cast<int>(type)];
   switch (type) {
     case GaitType::kStand:
-      p.duty = 1.0;
       p.offset = {0.0, 0.0, 0.0, 0.0};
       break;
     case GaitType::kTrot:
-      p.duty = 0.5;
       p.offset = {0.0, 0.5, 0.5, 0.0};
       break;
     case GaitType::kWalk:
-      p.duty = 0.75;
       p.offset = {0.25, 0.75, 0.5, 0.0};
       break;
     case GaitType::kPace:
-      p.duty = 0.5;
       p.offset = {0.0, 0.5, 0.0, 0.5};
       break;
     case GaitType::kBound:
-      p.duty = 0.5;
       p.offset = {0.0, 0.0, 0.5, 0.5};
       break;
     case GaitType::kPronk:
-      p.duty = 0.5;
       p.offset = {0.0, 0.0, 0.0, 0.0};
       break;
     case GaitType::kGallop:
-      p.duty = 0.4;
       p.offset = {0.4, 0.5, 0.0, 0.9};
       break;
   }
+  return p;
+}
+
+GaitPattern MakeGaitPattern(GaitType type, double period, double duty) {
+  GaitPattern p = MakeGaitPattern(type, period);
+  if (type != GaitType::kStand) p.duty = duty;
   return p;
 }
 
