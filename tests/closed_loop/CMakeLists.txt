@@ -1,9 +1,6 @@
 # Closed-loop tests: the real sim, service and mission runner over DDS loopback, lock-step.
 # Each runs one mission through clients/demo/demo.py and checks its summary.
-if(NOT TARGET quadmpc-service OR NOT TARGET quadmpc-sim OR NOT TARGET quadmpc-mission)
-  message(STATUS "closed-loop tests skipped: need quadmpc-service, quadmpc-sim and quadmpc-mission")
-  return()
-endif()
+# (Added with QUADMPC_WITH_DDS and QUADMPC_WITH_SIM: every program they run is built.)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 function(quadmpc_closed_loop_test name mission)
@@ -69,24 +66,22 @@ set_tests_properties(closed_loop.trot_realtime PROPERTIES RUN_SERIAL TRUE)
 # staleness, quick resume within 0.25 s) and the demo's real-time scheduling: beside two
 # CPU hogs that held 3 of 3 runs up (docs/robots.md), where 20 ms with a soft start after
 # every trip dropped 2 of 3.
-if(TARGET quadmpc-bridge)
-  quadmpc_closed_loop_test(trot_via_a1_udp missions/test_trot_realtime.yaml --via a1-udp
-    --tag test_trot_via_a1_udp --max-unanswered-percent 20 --track vx 1.0 0.25)
-  # The same through Unitree's low-level DDS contract (rt/lowstate, rt/lowcmd, CRC checked
-  # by the fake robot as unitree_sdk2 computes it).
-  quadmpc_closed_loop_test(trot_via_unitree_dds missions/test_trot_realtime.yaml --via unitree-dds
-    --tag test_trot_via_unitree_dds --max-unanswered-percent 20 --track vx 1.0 0.25)
-  # The demo mission direct, via a1-udp and via unitree-dds, one after the other in real
-  # time (each on a domain of its own): each bridge run's tracking errors within 1.25 x
-  # the direct run's plus a floor (the script says which); prints the latency at the robot.
-  # Staleness 0.25 s, the direct path's own (the sim's motor watchdog): with 0.1 s one
-  # service stall beside other agents' load damped the 1 m/s trot until it fell.
-  add_test(NAME closed_loop.bridge_vs_direct
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_vs_direct_test.py
-            --build ${PROJECT_BINARY_DIR} --bridge-arg=--staleness-timeout=0.25
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(closed_loop.bridge_vs_direct PROPERTIES LABELS "closed_loop;loopback" TIMEOUT 900)
-endif()
+quadmpc_closed_loop_test(trot_via_a1_udp missions/test_trot_realtime.yaml --via a1-udp
+  --tag test_trot_via_a1_udp --max-unanswered-percent 20 --track vx 1.0 0.25)
+# The same through Unitree's low-level DDS contract (rt/lowstate, rt/lowcmd, CRC checked
+# by the fake robot as unitree_sdk2 computes it).
+quadmpc_closed_loop_test(trot_via_unitree_dds missions/test_trot_realtime.yaml --via unitree-dds
+  --tag test_trot_via_unitree_dds --max-unanswered-percent 20 --track vx 1.0 0.25)
+# The demo mission direct, via a1-udp and via unitree-dds, one after the other in real
+# time (each on a domain of its own): each bridge run's tracking errors within 1.25 x
+# the direct run's plus a floor (the script says which); prints the latency at the robot.
+# Staleness 0.25 s, the direct path's own (the sim's motor watchdog): with 0.1 s one
+# service stall beside other agents' load damped the 1 m/s trot until it fell.
+add_test(NAME closed_loop.bridge_vs_direct
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_vs_direct_test.py
+          --build ${PROJECT_BINARY_DIR} --bridge-arg=--staleness-timeout=0.25
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(closed_loop.bridge_vs_direct PROPERTIES LABELS "closed_loop;loopback" TIMEOUT 900)
 
 # The service survives a sim restart mid-run: damps on the silence, sees the new sim_session,
 # stands the new robot up.
@@ -113,10 +108,7 @@ quadmpc_closed_loop_test(trot_forward_lossy missions/test_trot_forward.yaml
 
 # The bridge's faults mid-trot (corrupt UDP both ways, out-of-range commands, the service
 # killed, the bridge killed), each with its counter or its timing.
-if(TARGET quadmpc-bridge AND TARGET bridge_command_injector AND TARGET bridge_estop_publisher
-   AND TARGET bridge_status_listener)
-  add_test(NAME closed_loop.bridge_faults
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_faults_test.py --build ${PROJECT_BINARY_DIR}
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(closed_loop.bridge_faults PROPERTIES LABELS "closed_loop;loopback;faults" TIMEOUT 300)
-endif()
+add_test(NAME closed_loop.bridge_faults
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_faults_test.py --build ${PROJECT_BINARY_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(closed_loop.bridge_faults PROPERTIES LABELS "closed_loop;loopback;faults" TIMEOUT 300)
