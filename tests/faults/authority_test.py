@@ -208,7 +208,7 @@ def standard(run, readers=3, duration=6.5, probe_end=None, probe_steps=(), servi
 def case_two_operators(run, check, kill):
     # Long enough for a teleop that starts slowly on a loaded machine (--send first reads
     # the bus for up to 4 s of wall time): the mission must outlive it to take over.
-    standard(run, duration=25.0)
+    standard(run, duration=60.0)
     run.wait_time(3.5)  # trotting
     run.start_teleop(["mode=stand"], ["--lease", "1", "--keep", "-1" if kill else "3"])
     take = run.wait_until("the teleop's authority",
