@@ -9,7 +9,6 @@
 #include <stdexcept>
 
 #include "service/qp/dense_cholesky.h"
-#include "service/qp/simd.h"
 #include "service/qp/sparsity_pattern.h"
 
 namespace quadmpc::qp {
@@ -414,7 +413,7 @@ bool DualActiveSetSolver::CompressRows() {
       for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) sum += row_value_[k] * row_value_[k];
       norm2[i] = sum > 0.0 ? 1.0 / std::sqrt(sum) : 1.0;
     }
-    return !simd::AnyNonFinite(row_value_.data(), pattern_nnz_);
+    return AllFinite(row_value_.head(pattern_nnz_));
   }
   pattern_nnz_ = -1;
   // By columns first (one contiguous pass over A), with the squared row norms and the
@@ -462,7 +461,7 @@ bool DualActiveSetSolver::CompressRows() {
     for (; i < m; ++i) keep(i);
   }
   if (dense_rows_) {  // fairly dense A: Eigen's matrix-vector products beat index loops
-    finite = !simd::AnyNonFinite(qp.A.data(), m * n);
+    finite = AllFinite(qp.A);
     for (int i = 0; i < m; ++i) norm2[i] = qp.A.row(i).squaredNorm();
   }
   for (int i = 0; i < m; ++i)
@@ -640,7 +639,7 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
   x_.head(n).setZero();
   y_.head(m).setZero();
   z_.head(n).setZero();
-  bool finite = !simd::AnyNonFinite(qp.g.data(), n);
+  bool finite = AllFinite(qp.g);
   bool ordered = true;
   for (int j = 0; j < n; ++j) {
     const double lo = qp.lb[j], hi = qp.ub[j];
@@ -657,9 +656,9 @@ SolveStatus DualActiveSetSolver::Solve(const DenseQp& qp) {
     lower_[n + i] = lo <= -kInfinity ? -kInf : lo;
     upper_[n + i] = hi >= kInfinity ? kInf : hi;
   }
-  // All of H finite (one vectorised scan over the contiguous matrix: a scan per column
-  // paid a horizontal reduction each), then its lower triangle into the factor's storage.
-  finite = finite && !simd::AnyNonFinite(qp.H.data(), n * n);
+  // All of H finite (one vectorised sum over the contiguous matrix: a sum per column paid
+  // a horizontal reduction each), then its lower triangle into the factor's storage.
+  finite = finite && AllFinite(qp.H);
   MatrixMap L(l_.data(), n, n);
   for (int j = 0; j < n; ++j) L.col(j).tail(n - j) = qp.H.col(j).tail(n - j);
   finite = CompressRows() && finite;

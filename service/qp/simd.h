@@ -2,7 +2,7 @@
 // register (GCC vector extensions, so the code also builds, slower, without AVX), loads and
 // stores that need no alignment, a 4x4 transpose, row-loop bodies written once for one row
 // (double) and four rows (Vec4), compile-time unrolling, and a branch-free scan for
-// non-finite entries. Header-only, inline; included by the solvers' .cc files only.
+// non-finite entries. Header-only, inline; included by the Riccati IPM's .cc files only.
 #pragma once
 
 #include <algorithm>
@@ -92,12 +92,5 @@ inline bool NonFinite(const Bits4& acc) {
   return (((acc[0] | acc[1]) | (acc[2] | acc[3])) & kExponent) != 0;
 }
 using Mask4 = decltype(Vec4{} != Vec4{});
-
-/// True when an entry of p[0:n) is NaN or ±Inf.
-inline bool AnyNonFinite(const double* p, int n) {
-  Bits4 acc = {0, 0, 0, 0};
-  OrTimesZero(p, n, acc);
-  return NonFinite(acc);
-}
 
 }  // namespace quadmpc::qp::simd
