@@ -3,8 +3,8 @@
 # (./quadmpc secure init runs it). With Debian's openssl it makes, in DIR:
 #   ca_cert.pem, ca_key.pem         the CA (ECDSA P-256, self-signed, 10 years): it signs the
 #                                   identities, the governance and the permissions
-#   <role>_cert.pem, <role>_key.pem one identity per role (sim service teleop mission monitor),
-#                                   subject CN=quadmpc-<role>,O=quadmpc
+#   <role>_cert.pem, <role>_key.pem one identity per role (sim bridge service teleop
+#                                   mission monitor), CN=quadmpc-<role>,O=quadmpc
 #   governance.xml, governance.p7s  what the domain protects (signed S/MIME: the .p7s is what
 #                                   the participants load)
 #   permissions.xml, permissions.p7s  what each role may publish and subscribe (signed)
@@ -16,7 +16,7 @@ set -euo pipefail
 say() { printf '[quadmpc] %s\n' "$*" >&2; }
 die() { printf '[quadmpc] error: %s\n' "$*" >&2; exit 1; }
 
-ROLES=(sim service teleop mission monitor)
+ROLES=(sim bridge service teleop mission monitor)
 DOMAINS_MAX=232   # idl/dds/options.h kMaxDomainId
 
 force=0
@@ -24,7 +24,7 @@ dir=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --force) force=1 ;;
-    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) die "secure init: unknown option '$1' (usage: ./quadmpc secure init [--force] [DIR])" ;;
     *) [ -z "$dir" ] || die "secure init: one DIR only (got '$dir' and '$1')"; dir=$1 ;;
   esac
@@ -97,10 +97,13 @@ EOF
 
 # ---------------------------------------------------------------- permissions
 # What each role's job needs (DESIGN.md §4); anything else is denied.
-# Operators (teleop, mission) may publish the e-stop; the service and the robot bridge (the
-# sim role) subscribe to it; a monitor only reads.
+# The sensors come from the sim or from the robot bridge (quadmpc-bridge: a real robot's
+# SensorState; only the sim has a ground truth, RobotState). Operators (teleop, mission)
+# may publish the e-stop; the service, the sim and the bridge act on it; a monitor only
+# reads. The bridge's other side, the robot's own DDS network, is plain (no grants).
 declare -A PUBLISH=(
   [sim]="robot_state sensor_state"
+  [bridge]="sensor_state bridge_status"
   [service]="joint_command foot_forces controller_status"
   [teleop]="gait_command estop"
   [mission]="gait_command estop"
@@ -108,10 +111,12 @@ declare -A PUBLISH=(
 )
 declare -A SUBSCRIBE=(
   [sim]="joint_command estop"
+  [bridge]="joint_command estop"
   [service]="robot_state sensor_state gait_command estop"
   [teleop]="robot_state controller_status foot_forces gait_command"
   [mission]="robot_state sensor_state joint_command foot_forces controller_status"
-  [monitor]="robot_state sensor_state gait_command joint_command foot_forces controller_status estop"
+  [monitor]="robot_state sensor_state gait_command joint_command foot_forces controller_status
+             estop bridge_status"
 )
 topics_xml() {  # topics_xml publish|subscribe "name name ..."
   local kind=$1 t

@@ -329,8 +329,8 @@ BridgeSummary BridgeNode::Run(const std::atomic<bool>& stop) { return impl_->Run
 
 std::unique_ptr<RobotLink> MakeRobotLink(const BridgeOptions& options) {
   if (options.robot_interface == "unitree-dds") {
-    dds::DdsOptions robot = options.dds;
-    robot.domain = options.robot_domain;
+    // The robot's network is plain DDS: the secure profile secures our side only.
+    dds::DdsOptions robot = dds::RobotNetworkOptions(options.dds, options.robot_domain);
     if (!options.network_interface.empty()) robot.interfaces = options.network_interface;
     return std::make_unique<UnitreeDdsLink>(robot);
   }

@@ -58,6 +58,15 @@ DdsOptions DdsOptions::FromEnvironment(const std::string& program_role) {
   return options;
 }
 
+DdsOptions RobotNetworkOptions(const DdsOptions& quadmpc_side, int domain) {
+  DdsOptions robot = quadmpc_side;
+  robot.domain = domain;
+  if (robot.profile == "secure") robot.profile = "loopback";
+  robot.role.clear();
+  robot.secure_dir.clear();
+  return robot;
+}
+
 namespace {
 fs::path ExecutableDir() {
   std::error_code ec;

@@ -54,6 +54,13 @@ int ParseDomainId(std::string_view text, std::string_view what);
 /// when it is not an integer in [0, 100].
 int ParsePercent(std::string_view text, std::string_view what);
 
+/// The options of a participant on a Unitree robot's own DDS network (rt/lowstate,
+/// rt/lowcmd): those of `quadmpc_side` on `domain`, without DDS Security, which the
+/// robot's firmware does not speak: the `secure` profile becomes `loopback` (the same
+/// transport without the plugins), the role and secure directory are cleared; other
+/// profiles and the interfaces are kept. Used by the bridge and by the sim playing a robot.
+DdsOptions RobotNetworkOptions(const DdsOptions& quadmpc_side, int domain);
+
 /// The XML file of a profile name or path; throws std::runtime_error listing the places
 /// searched when it does not exist.
 std::string ResolveProfileFile(const std::string& profile);

@@ -33,8 +33,9 @@ std::unique_ptr<RobotPort> MakeRobotPort(const SimConfig& config, dds::Participa
     return std::make_unique<A1UdpRobotPort>(config.a1_address, config.a1_port, config.rate);
   }
   if (config.robot_interface == RobotInterface::kUnitreeDds) {
-    dds::DdsOptions robot = config.dds;
-    if (config.unitree_domain >= 0) robot.domain = config.unitree_domain;
+    // As a Go2's firmware: plain DDS, also when our side runs the secure profile.
+    const int domain = config.unitree_domain >= 0 ? config.unitree_domain : config.dds.domain;
+    dds::DdsOptions robot = dds::RobotNetworkOptions(config.dds, domain);
     return std::make_unique<UnitreeDdsRobotPort>(robot, config.rate);
   }
   return std::make_unique<DdsRobotPort>(participant);

@@ -237,31 +237,93 @@ TEST_F(SecureProfile, MonitorOnlyReads) {
   EXPECT_NO_THROW((void)monitor.MakeReader<msg::RobotState>());
 }
 
-// quadmpc/estop: exactly the operators (teleop, mission) may write it, and exactly the
-// roles that act on it (the service; the sim or robot bridge) and the monitor may read
-// it. Checked against the plugin itself, which refuses an endpoint the grant lacks.
-TEST_F(SecureProfile, OnlyOperatorsMayWriteTheEStop) {
-  const std::vector<std::string> writers{"teleop", "mission"};
-  const std::vector<std::string> readers{"sim", "service", "monitor"};
-  const auto listed = [](const std::vector<std::string>& roles, const std::string& role) {
-    return std::find(roles.begin(), roles.end(), role) != roles.end();
+// What each role may write and read, as DESIGN.md §4 and issue 21 say (the spec, written
+// here by hand, not read from secure-init.sh): only the sim writes the ground truth; the
+// sim or the robot bridge the sensors; only the service joint commands; only operators
+// (teleop, mission) gait commands and the e-stop; a monitor only reads.
+struct Grants {
+  std::string role;
+  std::vector<std::string> writes, reads;  // topic names without "quadmpc/"
+};
+const std::vector<Grants>& ExpectedGrants() {
+  static const std::vector<Grants> grants{
+      {"sim", {"robot_state", "sensor_state"}, {"joint_command", "estop"}},
+      {"bridge", {"sensor_state", "bridge_status"}, {"joint_command", "estop"}},
+      {"service",
+       {"joint_command", "foot_forces", "controller_status"},
+       {"robot_state", "sensor_state", "gait_command", "estop"}},
+      {"teleop",
+       {"gait_command", "estop"},
+       {"robot_state", "controller_status", "foot_forces", "gait_command"}},
+      {"mission",
+       {"gait_command", "estop"},
+       {"robot_state", "sensor_state", "joint_command", "foot_forces", "controller_status"}},
+      {"monitor",
+       {},
+       {"robot_state", "sensor_state", "gait_command", "joint_command", "foot_forces",
+        "controller_status", "estop", "bridge_status"}},
   };
-  for (const std::string role : {"sim", "service", "teleop", "mission", "monitor"}) {
-    Participant participant(Secure(role), "security_test_estop_" + role);
-    bool can_write = true, can_read = true;
-    try {
-      (void)participant.MakeWriter<msg::EStop>();
-    } catch (const std::runtime_error& e) {
-      can_write = false;
-      EXPECT_NE(std::string(e.what()).find("role '" + role + "' have the grant"), std::string::npos)
-          << e.what();
-    }
-    try {
-      (void)participant.MakeReader<msg::EStop>();
-    } catch (const std::runtime_error&) { can_read = false; }
-    EXPECT_EQ(can_write, listed(writers, role)) << "role " << role << " writing quadmpc/estop";
-    EXPECT_EQ(can_read, listed(readers, role)) << "role " << role << " reading quadmpc/estop";
+  return grants;
+}
+
+// Whether the access-control plugin lets `participant` create a writer (reader) of T: it
+// refuses, at creation, an endpoint the role's grant lacks.
+template <class T>
+std::pair<bool, bool> MayWriteAndRead(Participant& participant) {
+  std::pair<bool, bool> may{true, true};
+  try {
+    (void)participant.MakeWriter<T>();
+  } catch (const std::runtime_error& e) {
+    may.first = false;
+    EXPECT_NE(std::string(e.what()).find("have the grant"), std::string::npos) << e.what();
   }
+  try {
+    (void)participant.MakeReader<T>();
+  } catch (const std::runtime_error&) { may.second = false; }
+  return may;
+}
+
+template <class T>
+void ExpectGrant(Participant& participant, const Grants& grants) {
+  const std::string topic = std::string(TopicTraits<T>::kName).substr(sizeof("quadmpc/") - 1);
+  const auto listed = [&topic](const std::vector<std::string>& topics) {
+    return std::find(topics.begin(), topics.end(), topic) != topics.end();
+  };
+  const auto [may_write, may_read] = MayWriteAndRead<T>(participant);
+  EXPECT_EQ(may_write, listed(grants.writes)) << "role " << grants.role << " writing " << topic;
+  EXPECT_EQ(may_read, listed(grants.reads)) << "role " << grants.role << " reading " << topic;
+}
+
+// Every role against every quadmpc topic, asked of the plugin itself.
+TEST_F(SecureProfile, EachRoleWritesAndReadsExactlyWhatItsJobNeeds) {
+  for (const Grants& grants : ExpectedGrants()) {
+    Participant participant(Secure(grants.role), "security_test_grants_" + grants.role);
+    ExpectGrant<msg::RobotState>(participant, grants);
+    ExpectGrant<msg::SensorState>(participant, grants);
+    ExpectGrant<msg::GaitCommand>(participant, grants);
+    ExpectGrant<msg::JointCommand>(participant, grants);
+    ExpectGrant<msg::FootForces>(participant, grants);
+    ExpectGrant<msg::ControllerStatus>(participant, grants);
+    ExpectGrant<msg::EStop>(participant, grants);
+    ExpectGrant<msg::BridgeStatus>(participant, grants);
+  }
+}
+
+// The bridge's robot side, the robot's own DDS network, is plain DDS whatever our side's
+// profile: a Go2 speaks no DDS Security.
+TEST_F(SecureProfile, TheRobotNetworkIsPlain) {
+  DdsOptions ours = Secure("bridge");
+  ours.interfaces = "127.0.0.1";
+  const DdsOptions robot = RobotNetworkOptions(ours, 7);
+  EXPECT_EQ(robot.profile, "loopback");
+  EXPECT_EQ(robot.domain, 7);
+  EXPECT_EQ(robot.interfaces, "127.0.0.1");
+  EXPECT_TRUE(robot.role.empty());
+  EXPECT_TRUE(robot.secure_dir.empty());
+  EXPECT_EQ(RobotNetworkOptions(Plain(), 3).profile, "loopback");
+  Participant robot_side(RobotNetworkOptions(Secure("bridge"), testing::TestDomainId()),
+                         "security_test_robot_network");
+  EXPECT_FALSE(robot_side.secure());
 }
 
 TEST_F(SecureProfile, MissingFilesAndRolesAreClearErrors) {
