@@ -71,3 +71,16 @@ services:
       - ${QUADMPC_SECURE_DIR:?name the directory ./quadmpc secure init made}/permissions.p7s:/run/quadmpc/secure/permissions.p7s:ro
       - ${QUADMPC_SECURE_DIR:?name the directory ./quadmpc secure init made}/teleop_cert.pem:/run/quadmpc/secure/teleop_cert.pem:ro
       - ${QUADMPC_SECURE_DIR:?name the directory ./quadmpc secure init made}/teleop_key.pem:/run/quadmpc/secure/teleop_key.pem:ro
+
+  bridge:
+    <<: *secure
+    environment:
+      QUADMPC_PROFILE: secure
+      QUADMPC_ROLE: bridge
+      QUADMPC_SECURE_DIR: /run/quadmpc/secure
+    volumes:
+      - ${QUADMPC_SECURE_DIR:?name the directory ./quadmpc secure init made}/ca_cert.pem:/run/quadmpc/secure/ca_cert.pem:ro
+      - ${QUADMPC_SECURE_DIR:?name the directory ./quadmpc secure init made}/governance.p7s:/run/quadmpc/secure/governance.p7s:ro
+      - ${QUADMPC_SECURE_DIR:?name the directory ./quadmpc secure init made}/permissions.p7s:/run/quadmpc/secure/permissions.p7s:ro
+      - ${QUADMPC_SECURE_DIR:?name the directory ./quadmpc secure init made}/bridge_cert.pem:/run/quadmpc/secure/bridge_cert.pem:ro
+      - ${QUADMPC_SECURE_DIR:?name the directory ./quadmpc secure init made}/bridge_key.pem:/run/quadmpc/secure/bridge_key.pem:ro

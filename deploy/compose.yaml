@@ -24,7 +24,8 @@
 #                    sees its timeline from t = 0; use 1 to run sim + service alone)
 #   QUADMPC_OUT      host folder for summary.json and log.csv (default ../out/compose;
 #                    it must be writable by uid 10001)
-#   QUADMPC_SIM_ARGS, QUADMPC_SERVICE_ARGS  extra arguments of the sim and the service
+#   QUADMPC_SIM_ARGS, QUADMPC_SERVICE_ARGS, QUADMPC_BRIDGE_ARGS  extra arguments of the
+#                    sim, the service and the robot bridge
 #
 # The mission service ends when the mission does; `up --abort-on-container-exit
 # --exit-code-from mission` then stops the others and returns the mission's exit code
@@ -32,6 +33,11 @@
 # The teleop and the C client are in the "tools" profile:
 #   docker compose -f deploy/compose.yaml run --rm teleop
 #   docker compose -f deploy/compose.yaml run --rm c-client
+# A real robot instead of the sim (docs/robots.md): the service and the robot bridge, in
+# real time, the bridge's robot side on the robot's network ("robot" profile):
+#   QUADMPC_SIM_MODE=realtime QUADMPC_BRIDGE_ARGS="--robot-interface unitree-dds
+#     --network-interface 192.168.123.99" docker compose -f deploy/compose.yaml
+#     --profile robot up service bridge
 
 x-quadmpc: &quadmpc
   image: ${QUADMPC_IMAGE:-quadmpc:latest}
@@ -42,6 +48,7 @@ x-quadmpc: &quadmpc
     QUADMPC_PROFILE: ${QUADMPC_PROFILE:-loopback}
     QUADMPC_SIM_ARGS: ${QUADMPC_SIM_ARGS:-}
     QUADMPC_SERVICE_ARGS: ${QUADMPC_SERVICE_ARGS:-}
+    QUADMPC_BRIDGE_ARGS: ${QUADMPC_BRIDGE_ARGS:-}
     QUADMPC_SIM_MODE: ${QUADMPC_SIM_MODE:-lockstep}   # the service follows the sim's mode
 
 services:
@@ -90,3 +97,8 @@ services:
     <<: *quadmpc
     profiles: ["tools"]
     command: ["c-client"]
+
+  bridge:
+    <<: *quadmpc
+    profiles: ["robot"]
+    command: ["bridge"]

@@ -8,6 +8,8 @@
 #                               --stale-timeout 5 (unless the arguments set either)
 #   mission FILE ARGS           quadmpc-mission; FILE may be a name in missions/ ("demo")
 #   teleop ARGS                 quadmpc-teleop (needs a terminal: docker run -it)
+#   bridge ARGS                 quadmpc-bridge (a real robot's low-level interface), then
+#                               $QUADMPC_BRIDGE_ARGS
 #   c-client ARGS               quadmpc-c-client (the C client on Cyclone DDS)
 #   health                      exit 0 when a ControllerStatus arrives within 4 s
 #   help                        this text and the programs in the image
@@ -15,7 +17,7 @@
 # Domain and profile come from QUADMPC_DOMAIN and QUADMPC_PROFILE (image default:
 # loopback, so containers on the host network talk over 127.0.0.1 only).
 # QUADMPC_PROFILE=secure (DDS Security; deploy/compose.secure.yaml): each role uses its
-# own identity (QUADMPC_ROLE, default the role: sim, service, mission, teleop), read from
+# own identity (QUADMPC_ROLE, default the role: sim, service, mission, teleop, bridge), from
 # $QUADMPC_SECURE_DIR (default /run/quadmpc/secure, where compose.secure.yaml mounts the
 # role's files read-only): ca_cert.pem, governance.p7s, permissions.p7s,
 # <role>_cert.pem, <role>_key.pem. A missing or unreadable file, or the CA's private key
@@ -61,7 +63,7 @@ container: mount only the role's files (compose.secure.yaml does), never the CA 
 role=${1:-help}
 [ $# -gt 0 ] && shift
 case "$role" in
-  sim|service|mission|teleop) secure_check "$role" ;;
+  sim|service|mission|teleop|bridge) secure_check "$role" ;;
   health|c-client)
     # The probe and the C client are on Cyclone DDS, which is not given an identity.
     [ "${QUADMPC_PROFILE:-loopback}" != secure ] \
@@ -98,6 +100,9 @@ case "$role" in
     shift
     exec quadmpc-mission "$file" "$@" ;;
   teleop) exec quadmpc-teleop "$@" ;;
+  bridge)
+    # shellcheck disable=SC2086
+    exec quadmpc-bridge "$@" ${QUADMPC_BRIDGE_ARGS:-} ;;
   c-client) exec quadmpc-c-client "$@" ;;
   health) exec quadmpc-c-client --probe --wait 4 ;;
   help|-h|--help)

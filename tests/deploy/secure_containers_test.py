@@ -22,11 +22,11 @@ import yaml
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DEPLOY = os.path.join(ROOT, "deploy")
 MOUNT = "/run/quadmpc/secure"
-ROLES = ("sim", "service", "mission", "teleop")
+ROLES = ("sim", "service", "mission", "teleop", "bridge")
 SHARED = ("ca_cert.pem", "governance.p7s", "permissions.p7s")
 SECURE_EXIT = 78
 PROGRAMS = {"sim": "quadmpc-sim", "service": "quadmpc-service", "mission": "quadmpc-mission",
-            "teleop": "quadmpc-teleop"}
+            "teleop": "quadmpc-teleop", "bridge": "quadmpc-bridge"}
 
 failures = []
 
