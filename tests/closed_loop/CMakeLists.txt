@@ -72,6 +72,17 @@ quadmpc_closed_loop_test(trot_via_a1_udp missions/test_trot_realtime.yaml --via 
 # by the fake robot as unitree_sdk2 computes it).
 quadmpc_closed_loop_test(trot_via_unitree_dds missions/test_trot_realtime.yaml --via unitree-dds
   --tag test_trot_via_unitree_dds --max-unanswered-percent 20 --track vx 1.0 0.25)
+# Both under the secure profile (issue 21), material made for the run: the lock-step trot,
+# every program with its own identity; and the trot through the bridge with the `bridge`
+# identity on our side while its robot side (rt/lowstate, rt/lowcmd, here the sim playing
+# a Go2) stays plain DDS, as a Go2's firmware speaks no DDS Security.
+quadmpc_closed_loop_test(trot_forward_secure missions/test_trot_forward.yaml --profile secure
+  --tag test_trot_forward_secure --track vx 0.5 0.10)
+quadmpc_closed_loop_test(trot_via_unitree_dds_secure missions/test_trot_realtime.yaml
+  --via unitree-dds --profile secure --tag test_trot_via_unitree_dds_secure
+  --max-unanswered-percent 20 --track vx 1.0 0.25)
+set_tests_properties(closed_loop.trot_forward_secure closed_loop.trot_via_unitree_dds_secure
+  PROPERTIES LABELS "closed_loop;loopback;security")
 # The demo mission direct, via a1-udp and via unitree-dds, one after the other in real
 # time (each on a domain of its own): each bridge run's tracking errors within 1.25 x
 # the direct run's plus a floor (the script says which); prints the latency at the robot.

@@ -5,6 +5,7 @@ loopback (lock-step), started by the demo orchestrator, then the mission summary
   run_mission_test.py --build BUILD --mission missions/test_trot_forward.yaml \
       [--formulation F --solver S] [--estimation sensors|ground_truth] [--track vx 0.5 0.10] [--max-tilt-deg 3] [--height 0.28 0.02]
       [--max-touchdown-force 136] [--max-touchdown-median 122] [--tag NAME] [--drop-percent P]
+      [--profile secure]
       [--realtime [--rt-priority N] --max-unanswered-percent P [--hogs N --rt-max-unanswered-percent Q]]
 
 Always required: the robot stood up and did not fall, and the sim missed no command
@@ -19,6 +20,8 @@ which the output says.
 settling window), the mean measured KEY is within REL*|VALUE| of VALUE.
 --max-touchdown-force N: in locomotion, the largest measured normal force of any foot within
 20 ms after its contact begins (log.csv, one row per RobotState) is at most N newtons.
+--profile secure: every program under DDS Security, each with its own role's identity,
+from material deploy/secure-init.sh makes in the run's output directory for this run.
 --drop-percent P: every participant drops P % of the DATA messages it sends
 (QUADMPC_DDS_DROP_PERCENT, a lossy loopback transport): lost samples must be repaired by
 DDS fast enough that the lock-step sim still misses no command.
@@ -114,6 +117,16 @@ def touchdown_peaks(log_file):
     return peaks
 
 
+def make_secure_material(out):
+    """A fresh CA, identities and signed grants for this run (deploy/secure-init.sh)."""
+    secure = os.path.join(out, "secure")
+    init = subprocess.run([os.path.join(ROOT, "deploy", "secure-init.sh"), "--force", secure],
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if init.returncode != 0:
+        sys.exit(f"FAIL: secure init: {init.stdout.strip()}")
+    return secure
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--build", required=True)
@@ -130,6 +143,7 @@ def main():
                    help="bound on each foot's median touchdown peak (robust to one hard landing)")
     p.add_argument("--tag", help="output directory name under BUILD/closed_loop (default from the mission)")
     p.add_argument("--drop-percent", type=int, default=0)
+    p.add_argument("--profile", choices=["loopback", "secure"], default="loopback")
     p.add_argument("--realtime", action="store_true")
     p.add_argument("--via", choices=["a1-udp", "unitree-dds"], help="through quadmpc-bridge (implies --realtime)")
     p.add_argument("--bridge-arg", action="append", default=[], help="a flag for the bridge (--bridge-arg=--x=1)")
@@ -166,6 +180,10 @@ def main():
         cmd.append("--realtime")
     if a.rt_priority is not None:
         cmd += ["--rt-priority", str(a.rt_priority)]
+    env = dict(os.environ)
+    if a.profile == "secure":
+        cmd += ["--profile", "secure"]
+        env["QUADMPC_SECURE_DIR"] = make_secure_material(out)
     hogs = 0
     if a.hogs:
         refusal = realtime_refusal(a.rt_priority or DEFAULT_RT_PRIORITY)
@@ -176,7 +194,6 @@ def main():
             hogs = a.hogs
             a.max_unanswered_percent = a.rt_max_unanswered_percent
             print(f"{hogs} CPU hogs beside the run, SCHED_FIFO expected, bound {a.max_unanswered_percent} %")
-    env = dict(os.environ)
     if a.drop_percent:
         env["QUADMPC_DDS_DROP_PERCENT"] = str(a.drop_percent)
     print("$ " + (f"QUADMPC_DDS_DROP_PERCENT={a.drop_percent} " if a.drop_percent else "") + " ".join(cmd),
