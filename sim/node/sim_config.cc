@@ -11,9 +11,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -439,148 +441,181 @@ std::string ResolveUrdfPath(const std::string& path) {
   return QUADMPC_SOURCE_DIR "/models/a1.urdf";
 }
 
+namespace {
+
+/// The flags of quadmpc-sim. Each replaces one setting of the YAML file (--config), which is
+/// read after the command line: a flag's value is kept and applied over the file's, and the
+/// file's line for that key is forgotten (an error about the value is then not the file's).
+class FlagOverrides {
+ public:
+  explicit FlagOverrides(CLI::App* app) : app_(app) {}
+
+  /// --name VALUE replaces the file's `key` by set(value, config).
+  template <class T, class Set>
+  CLI::Option* Add(const std::string& name, const std::string& help, const char* key, Set set) {
+    auto value = std::make_shared<T>();
+    CLI::Option* option = app_->add_option(name, *value, help);
+    Keep(option, key, [value, set](SimConfig* c) { set(*value, c); });
+    return option;
+  }
+  /// --name (no value) sets a bool setting.
+  template <class Set>
+  CLI::Option* AddFlag(const std::string& name, const std::string& help, const char* key, Set set) {
+    auto value = std::make_shared<bool>(false);
+    CLI::Option* option = app_->add_flag(name, *value, help);
+    Keep(option, key, [value, set](SimConfig* c) { set(*value, c); });
+    return option;
+  }
+  /// The given flags over `config` (in the order they were added).
+  void ApplyTo(SimConfig* config) const {
+    for (const Override& o : overrides_) {
+      if (o.option->count() == 0) continue;
+      if (o.key != nullptr) config->source_lines.erase(o.key);
+      o.apply(config);
+    }
+  }
+
+ private:
+  struct Override {
+    CLI::Option* option;
+    const char* key;
+    std::function<void(SimConfig*)> apply;
+  };
+  void Keep(CLI::Option* option, const char* key, std::function<void(SimConfig*)> apply) {
+    overrides_.push_back({option, key, std::move(apply)});
+  }
+  CLI::App* app_;
+  std::vector<Override> overrides_;
+};
+
+void AddStepFlags(FlagOverrides* f) {
+  f->Add<double>("--rate", "RobotState / control rate [Hz] (500)", "rate",
+                 [](double v, SimConfig* c) { c->rate = v; });
+  f->Add<double>("--step", "physics step [s] (0.0005)", "step",
+                 [](double v, SimConfig* c) { c->plant.step_size = v; });
+  f->Add<std::string>("--mode", "lockstep (default) or realtime", "mode",
+                      [](const std::string& v, SimConfig* c) { c->mode = ParseMode(v); });
+  f->Add<double>("--duration", "sim time to run [s]; 0 = until SIGINT (0)", "duration",
+                 [](double v, SimConfig* c) { c->duration = v; });
+  f->Add<double>("--command-timeout", "lock-step wait for each JointCommand [s wall] (1.0)",
+                 "command_timeout", [](double v, SimConfig* c) { c->command_timeout = v; });
+  f->Add<double>("--resend-period",
+                 "lock-step: publish an unanswered state again after [s wall] (0.05)",
+                 "resend_period", [](double v, SimConfig* c) { c->resend_period = v; });
+  f->Add<int>("--wait-readers",
+              "start stepping once this many RobotState + SensorState readers are matched (1)",
+              "wait_readers", [](int v, SimConfig* c) { c->wait_readers = v; });
+  f->Add<double>("--watchdog-timeout",
+                 "motor watchdog: damp after this long without a command [s sim time] "
+                 "(0.05 lock-step, 0.25 real time)",
+                 "watchdog_timeout", [](double v, SimConfig* c) { c->watchdog_timeout = v; });
+  f->Add<double>("--status-period", "status line period [s wall]; 0 = off (1)", "status_period",
+                 [](double v, SimConfig* c) { c->status_period = v; });
+  f->Add<int>("--rt-priority", "SCHED_FIFO priority 1-99 for the sim's threads (0 = off)",
+              "rt_priority", [](int v, SimConfig* c) { c->scheduling.priority = v; });
+  f->AddFlag("--mlockall", "lock the sim's memory (mlockall)", "mlockall",
+             [](bool v, SimConfig* c) { c->scheduling.lock_memory = v; });
+  f->Add<int>("--cpu", "run on this CPU only (affinity); -1 = any", "cpu",
+              [](int v, SimConfig* c) { c->scheduling.cpu = v; });
+}
+
+void AddWorldFlags(FlagOverrides* f) {
+  f->Add<std::string>(
+      "--start-pose", "standing (default) or lying", "start_pose",
+      [](const std::string& v, SimConfig* c) { c->start_pose = ParseStartPose(v); });
+  f->Add<double>("--friction", "ground friction coefficient (0.8)", "friction",
+                 [](double v, SimConfig* c) { c->plant.friction_coefficient = v; });
+  // Pushes add to the file's.
+  f->Add<std::vector<std::string>>("--push",
+                                   "push on the trunk, e.g. t=5.0,fy=60,duration=0.1 (repeatable)",
+                                   nullptr, [](const std::vector<std::string>& v, SimConfig* c) {
+                                     for (const std::string& p : v)
+                                       c->plant.pushes.push_back(ParsePush(p));
+                                   });
+  f->Add<std::string>(
+      "--platform",
+      "raised platform for the feet, e.g. x_min=1.0,x_max=3.0,height=0.02 "
+      "(a box across every y; off by default)",
+      "platform", [](const std::string& v, SimConfig* c) { c->plant.platform = ParsePlatform(v); });
+  f->Add<std::string>("--urdf", "robot URDF (models/a1.urdf)", "urdf",
+                      [](const std::string& v, SimConfig* c) { c->plant.urdf_path = v; });
+  f->AddFlag("--visualize", "open the Simbody visualizer (needs a display)", "visualize",
+             [](bool v, SimConfig* c) { c->plant.visualize = v; });
+}
+
+void AddSensorFlags(FlagOverrides* f) {
+  const char* group = "Sensor model (SensorState)";
+  f->Add<std::string>("--sensor-noise", "on (default) or off: perfect sensors (the delay stays)",
+                      "sensor_noise",
+                      [](const std::string& v, SimConfig* c) {
+                        c->sensors.noise = ParseOnOff("--sensor-noise", v);
+                      })
+      ->group(group);
+  f->Add<int>("--sensor-delay", "sensor delay [control periods] (1)", "sensor_delay",
+              [](int v, SimConfig* c) { c->sensors.delay_periods = v; })
+      ->group(group);
+  f->Add<std::uint64_t>("--sensor-seed", "seed of the sensor noise (1)", "sensor_seed",
+                        [](std::uint64_t v, SimConfig* c) { c->sensors.seed = v; })
+      ->group(group);
+  f->Add<std::string>("--foot-force-along-calf",
+                      "on (default): the foot sensor reads the force along the calf",
+                      "foot_force_along_calf",
+                      [](const std::string& v, SimConfig* c) {
+                        c->sensors.foot_force_along_calf = ParseOnOff("--foot-force-along-calf", v);
+                      })
+      ->group(group);
+  for (const SensorKey& key : kSensorKeys) {
+    std::ostringstream help;
+    help << key.help << " (" << SensorSettings{}.*(key.field) << ")";
+    f->Add<double>(FlagName(key.key), help.str(), key.key,
+                   [field = key.field](double v, SimConfig* c) { c->sensors.*field = v; })
+        ->group(group);
+  }
+}
+
+void AddDdsAndRobotFlags(FlagOverrides* f, CLI::App* app, SimConfig* config) {
+  f->Add<int>("--domain", "DDS domain id (QUADMPC_DOMAIN, 0)", "domain",
+              [](int v, SimConfig* c) { c->dds.domain = v; });
+  f->Add<std::string>("--profile", "DDS profile: default, loopback or FILE.xml (QUADMPC_PROFILE)",
+                      "profile", [](const std::string& v, SimConfig* c) { c->dds.profile = v; });
+  f->Add<std::string>("--robot-interface",
+                      "dds (default: SensorState/JointCommand), a1-udp (a fake A1 on UDP) or "
+                      "unitree-dds (rt/lowstate + rt/lowcmd); the last two real time only",
+                      nullptr,
+                      [](const std::string& v, SimConfig* c) {
+                        if (v == "a1-udp") c->robot_interface = RobotInterface::kA1Udp;
+                        if (v == "unitree-dds") c->robot_interface = RobotInterface::kUnitreeDds;
+                      })
+      ->check(CLI::IsMember({"dds", "a1-udp", "unitree-dds"}));
+  // Flags only (no file key): they write the config directly.
+  app->add_option("--unitree-domain", config->unitree_domain,
+                  "unitree-dds: DDS domain of rt/lowstate and rt/lowcmd (default: --domain)")
+      ->check(CLI::Range(-1, dds::kMaxDomainId));
+  app->add_option("--a1-address", config->a1_address, "a1-udp: IPv4 address to bind (127.0.0.1)");
+  app->add_option("--a1-port", config->a1_port, "a1-udp: UDP port to bind (8007)")
+      ->check(CLI::Range(1, 65535));
+}
+
+}  // namespace
+
 int ParseCommandLine(int argc, char** argv, SimConfig* config) {
   CLI::App app{
       "quadmpc-sim: the Simbody A1 as a DDS participant (RobotState and SensorState out, "
       "JointCommand in)"};
-  std::string config_file, mode, start_pose, urdf, profile;
-  std::vector<std::string> pushes;
-  double rate = 0, step = 0, friction = 0, duration = 0, command_timeout = 0, status_period = 0;
-  double resend_period = 0, watchdog_timeout = 0;
-  int domain = 0, wait_readers = 0, rt_priority = 0, cpu = 0;
-  bool visualize = false, mlockall = false;
+  std::string config_file;
   app.add_option("--config", config_file, "YAML config file (flags override it)");
-  auto* o_rate = app.add_option("--rate", rate, "RobotState / control rate [Hz] (500)");
-  auto* o_step = app.add_option("--step", step, "physics step [s] (0.0005)");
-  auto* o_mode = app.add_option("--mode", mode, "lockstep (default) or realtime");
-  auto* o_pose = app.add_option("--start-pose", start_pose, "standing (default) or lying");
-  auto* o_friction = app.add_option("--friction", friction, "ground friction coefficient (0.8)");
-  auto* o_duration =
-      app.add_option("--duration", duration, "sim time to run [s]; 0 = until SIGINT (0)");
-  auto* o_timeout = app.add_option("--command-timeout", command_timeout,
-                                   "lock-step wait for each JointCommand [s wall] (1.0)");
-  auto* o_resend =
-      app.add_option("--resend-period", resend_period,
-                     "lock-step: publish an unanswered state again after [s wall] (0.05)");
-  auto* o_wait = app.add_option(
-      "--wait-readers", wait_readers,
-      "start stepping once this many RobotState + SensorState readers are matched (1)");
-  auto* o_watchdog =
-      app.add_option("--watchdog-timeout", watchdog_timeout,
-                     "motor watchdog: damp after this long without a command [s sim time] "
-                     "(0.05 lock-step, 0.25 real time)");
-  auto* o_priority = app.add_option("--rt-priority", rt_priority,
-                                    "SCHED_FIFO priority 1-99 for the sim's threads (0 = off)");
-  auto* o_mlockall = app.add_flag("--mlockall", mlockall, "lock the sim's memory (mlockall)");
-  auto* o_cpu = app.add_option("--cpu", cpu, "run on this CPU only (affinity); -1 = any");
-  auto* o_status =
-      app.add_option("--status-period", status_period, "status line period [s wall]; 0 = off (1)");
-  auto* o_push = app.add_option("--push", pushes,
-                                "push on the trunk, e.g. t=5.0,fy=60,duration=0.1 (repeatable)");
-  std::string platform;
-  auto* o_platform =
-      app.add_option("--platform", platform,
-                     "raised platform for the feet, e.g. x_min=1.0,x_max=3.0,height=0.02 "
-                     "(a box across every y; off by default)");
-  auto* o_urdf = app.add_option("--urdf", urdf, "robot URDF (models/a1.urdf)");
-  auto* o_domain = app.add_option("--domain", domain, "DDS domain id (QUADMPC_DOMAIN, 0)");
-  auto* o_profile = app.add_option("--profile", profile,
-                                   "DDS profile: default, loopback or FILE.xml (QUADMPC_PROFILE)");
-  auto* o_viz =
-      app.add_flag("--visualize", visualize, "open the Simbody visualizer (needs a display)");
-  std::string robot_interface;
-  app.add_option(
-         "--robot-interface", robot_interface,
-         "dds (default: SensorState/JointCommand), a1-udp (a fake A1 on UDP) or unitree-dds "
-         "(rt/lowstate + rt/lowcmd); the last two real time only")
-      ->check(CLI::IsMember({"dds", "a1-udp", "unitree-dds"}));
-  app.add_option("--unitree-domain", config->unitree_domain,
-                 "unitree-dds: DDS domain of rt/lowstate and rt/lowcmd (default: --domain)")
-      ->check(CLI::Range(-1, dds::kMaxDomainId));
-  app.add_option("--a1-address", config->a1_address, "a1-udp: IPv4 address to bind (127.0.0.1)");
-  app.add_option("--a1-port", config->a1_port, "a1-udp: UDP port to bind (8007)")
-      ->check(CLI::Range(1, 65535));
-  std::string sensor_noise, along_calf;
-  int sensor_delay = 0;
-  std::uint64_t sensor_seed = 0;
-  auto* o_sensor_noise = app.add_option("--sensor-noise", sensor_noise,
-                                        "on (default) or off: perfect sensors (the delay stays)")
-                             ->group("Sensor model (SensorState)");
-  auto* o_sensor_delay =
-      app.add_option("--sensor-delay", sensor_delay, "sensor delay [control periods] (1)")
-          ->group("Sensor model (SensorState)");
-  auto* o_sensor_seed = app.add_option("--sensor-seed", sensor_seed, "seed of the sensor noise (1)")
-                            ->group("Sensor model (SensorState)");
-  auto* o_along_calf =
-      app.add_option("--foot-force-along-calf", along_calf,
-                     "on (default): the foot sensor reads the force along the calf")
-          ->group("Sensor model (SensorState)");
-  std::array<double, std::size(kSensorKeys)> sensor_values{};
-  std::array<CLI::Option*, std::size(kSensorKeys)> sensor_options{};
-  for (std::size_t i = 0; i < std::size(kSensorKeys); ++i) {
-    std::ostringstream help;
-    help << kSensorKeys[i].help << " (" << SensorSettings{}.*(kSensorKeys[i].field) << ")";
-    sensor_options[i] = app.add_option(FlagName(kSensorKeys[i].key), sensor_values[i], help.str())
-                            ->group("Sensor model (SensorState)");
-  }
+  FlagOverrides flags(&app);
+  AddStepFlags(&flags);
+  AddWorldFlags(&flags);
+  AddDdsAndRobotFlags(&flags, &app, config);
+  AddSensorFlags(&flags);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) { return app.exit(e); }
   try {
     config->dds = dds::DdsOptions::FromEnvironment("sim");
     if (!config_file.empty()) ApplyYamlFile(config_file, config);
-    // A flag replaces the file's value, so an error about it is not the file's.
-    const std::pair<CLI::Option*, const char*> overrides[] = {{o_rate, "rate"},
-                                                              {o_step, "step"},
-                                                              {o_friction, "friction"},
-                                                              {o_duration, "duration"},
-                                                              {o_timeout, "command_timeout"},
-                                                              {o_resend, "resend_period"},
-                                                              {o_status, "status_period"},
-                                                              {o_wait, "wait_readers"},
-                                                              {o_urdf, "urdf"},
-                                                              {o_domain, "domain"}};
-    for (const auto& [option, key] : overrides) {
-      if (option->count()) config->source_lines.erase(key);
-    }
-    if (o_sensor_delay->count()) config->source_lines.erase("sensor_delay");
-    for (std::size_t i = 0; i < std::size(kSensorKeys); ++i) {
-      if (sensor_options[i]->count()) {
-        config->source_lines.erase(kSensorKeys[i].key);
-        config->sensors.*(kSensorKeys[i].field) = sensor_values[i];
-      }
-    }
-    if (o_sensor_noise->count()) config->sensors.noise = ParseOnOff("--sensor-noise", sensor_noise);
-    if (o_sensor_delay->count()) config->sensors.delay_periods = sensor_delay;
-    if (o_sensor_seed->count()) config->sensors.seed = sensor_seed;
-    if (o_along_calf->count())
-      config->sensors.foot_force_along_calf = ParseOnOff("--foot-force-along-calf", along_calf);
-    if (o_rate->count()) config->rate = rate;
-    if (o_step->count()) config->plant.step_size = step;
-    if (o_mode->count()) config->mode = ParseMode(mode);
-    if (o_pose->count()) config->start_pose = ParseStartPose(start_pose);
-    if (o_friction->count()) config->plant.friction_coefficient = friction;
-    if (o_duration->count()) config->duration = duration;
-    if (o_timeout->count()) config->command_timeout = command_timeout;
-    if (o_resend->count()) config->resend_period = resend_period;
-    if (o_status->count()) config->status_period = status_period;
-    if (o_wait->count()) config->wait_readers = wait_readers;
-    if (o_watchdog->count()) config->watchdog_timeout = watchdog_timeout;
-    if (o_priority->count()) config->scheduling.priority = rt_priority;
-    if (o_mlockall->count()) config->scheduling.lock_memory = mlockall;
-    if (o_cpu->count()) config->scheduling.cpu = cpu;
-    for (const std::string& p : pushes) config->plant.pushes.push_back(ParsePush(p));
-    if (o_platform->count()) {
-      config->source_lines.erase("platform");
-      config->plant.platform = ParsePlatform(platform);
-    }
-    (void)o_push;
-    if (o_urdf->count()) config->plant.urdf_path = urdf;
-    if (o_domain->count()) config->dds.domain = domain;
-    if (o_profile->count()) config->dds.profile = profile;
-    if (o_viz->count()) config->plant.visualize = visualize;
-    if (robot_interface == "a1-udp") config->robot_interface = RobotInterface::kA1Udp;
-    if (robot_interface == "unitree-dds") config->robot_interface = RobotInterface::kUnitreeDds;
+    flags.ApplyTo(config);
     config->plant.urdf_path = ResolveUrdfPath(config->plant.urdf_path);
     const std::vector<std::string> errors = config->Validate();
     if (!errors.empty()) {
