@@ -14,12 +14,11 @@ keeps answering every real state (the controller is neither frozen nor disabled)
 the sim missed no command. Prints the figures it checked.
 """
 import argparse
-import json
 import os
 import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from fault_run import ROOT, answer_failures, read_summary, report, run_demo
 sys.path.insert(0, os.path.join(ROOT, "clients", "demo"))
 import dds_domain  # noqa: E402
 
@@ -39,7 +38,6 @@ REASON = {
     "sensor_joint_range": "joint_range",
 }
 INJECT_AT = 4.0
-MISSION = os.path.join(ROOT, "missions", "test_fault_trot.yaml")
 
 
 def main():
@@ -57,22 +55,15 @@ def main():
          str(INJECT_AT), str(a.count)],
         stdout=open(os.path.join(out, "injector.log"), "w"), stderr=subprocess.STDOUT)
     try:
-        demo = subprocess.run(
-            [sys.executable, os.path.join(ROOT, "clients", "demo", "demo.py"), "--build", build,
-             "--mission", MISSION, "--domain", str(claim.domain), "--no-plots", "--out", out,
-             "--extra-state-readers", "1",
-             "--estimation", "sensors" if a.kind.startswith("sensor_") else "ground_truth"],
-            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+        demo = run_demo(build, out, "--domain", str(claim.domain), "--extra-state-readers", "1",
+                        "--estimation", "sensors" if a.kind.startswith("sensor_") else "ground_truth")
     finally:
         injector.terminate()
         injector.wait(timeout=10)
     injected = open(os.path.join(out, "injector.log")).read()
-    summary_path = os.path.join(out, "summary.json")
-    if not os.path.exists(summary_path):
-        print(demo.stdout[-3000:])
-        print(f"FAIL: no summary (demo exit {demo.returncode})")
+    s = read_summary(out, demo)
+    if s is None:
         return 1
-    s = json.load(open(summary_path))
     run, counters = s.get("run", {}), s.get("fault_counters", {})
     reason = REASON[a.kind]
     rejected = counters.get("rejections", {}).get(reason, 0)
@@ -97,17 +88,7 @@ def main():
     if "invalid_state" not in faults:
         failures.append("no invalid_state fault reported")
     # Each real state is answered; the injected ones may take a real state's row.
-    if run.get("states_unanswered_in_log", 1) > a.count:
-        failures.append(f"{run.get('states_unanswered_in_log')} rows without the controller's answer")
-    if s.get("missed_commands", 1) != 0:
-        failures.append(f"the sim missed {s.get('missed_commands')} commands")
-    for f in failures:
-        print(f"FAIL: {f}")
-    if failures:
-        print(demo.stdout[-2000:])
-        return 1
-    print("PASS")
-    return 0
+    return report(failures + answer_failures(s, unanswered_allowed=a.count), demo)
 
 
 if __name__ == "__main__":

@@ -15,17 +15,15 @@ no command and the mission runs to its end. Prints the figures it checked.
 """
 import argparse
 import csv
-import json
 import math
 import os
-import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from fault_run import answer_failures, read_summary, report, run_demo
+
 STUCK_AT = 4.0
 # 50 identical readings (stuck_imu_samples) + 25 held (max_held_samples) at 2 ms, + margin.
 DAMPED_BY = STUCK_AT + (50 + 25) * 0.002 + 0.2
-MISSION = os.path.join(ROOT, "missions", "test_fault_trot.yaml")
 
 
 def main():
@@ -38,18 +36,10 @@ def main():
     sim_config = os.path.join(out, "sim.yaml")
     with open(sim_config, "w") as f:
         f.write(f"imu_stuck_at: {STUCK_AT}\n")
-    demo = subprocess.run(
-        [sys.executable, os.path.join(ROOT, "clients", "demo", "demo.py"), "--build", build,
-         "--mission", MISSION, "--sim-config", sim_config, "--estimation", "sensors",
-         "--no-plots", "--out", out],
-        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
-    summary_path = os.path.join(out, "summary.json")
-    if not os.path.exists(summary_path):
-        print(demo.stdout[-3000:])
-        print(f"FAIL: no summary (demo exit {demo.returncode})")
+    demo = run_demo(build, out, "--sim-config", sim_config, "--estimation", "sensors")
+    s = read_summary(out, demo)
+    if s is None:
         return 1
-    with open(summary_path) as f:
-        s = json.load(f)
     with open(os.path.join(out, "log.csv")) as f:
         rows = list(csv.DictReader(f))
     counters, run = s.get("fault_counters", {}), s.get("run", {})
@@ -81,17 +71,7 @@ def main():
         failures.append(f"tipped over: {tilt:.1f} deg")
     if s.get("outcome") != "completed":
         failures.append(f"outcome {s.get('outcome')}")
-    if run.get("states_unanswered_in_log", 1) != 0:
-        failures.append(f"{run.get('states_unanswered_in_log')} rows without the controller's answer")
-    if s.get("missed_commands", 1) != 0:
-        failures.append(f"the sim missed {s.get('missed_commands')} commands")
-    for f in failures:
-        print(f"FAIL: {f}")
-    if failures:
-        print(demo.stdout[-2000:])
-        return 1
-    print("PASS")
-    return 0
+    return report(failures + answer_failures(s), demo)
 
 
 if __name__ == "__main__":
