@@ -9,10 +9,11 @@ function(quadmpc_add_bench name)
   set_property(GLOBAL APPEND PROPERTY QUADMPC_BENCHES ${name})
 endfunction()
 
+add_subdirectory(estimation)  # estimation_bench; accuracy.py is the closed-loop measurement
 add_subdirectory(model)
 add_subdirectory(mpc)
 add_subdirectory(qp)
-add_subdirectory(sim)   # bench/estimation is a script (accuracy.py), not a program
+add_subdirectory(sim)
 
 # Every benchmark program (./quadmpc bench builds this target).
 get_property(benches GLOBAL PROPERTY QUADMPC_BENCHES)

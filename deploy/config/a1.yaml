@@ -104,7 +104,9 @@ state_check:
 estimation:
   source: sensors
   filter: bias_kf             # kf: p, v, four feet (18 states, MIT Cheetah 3 style);
-                              # bias_kf: the same + the accelerometer's bias (21 states)
+                              # bias_kf: the same + the accelerometer's bias (21 states);
+                              # inekf: right-invariant EKF over R, v, p, four feet, gyro and
+                              # accelerometer biases (27; Hartley et al. 2020): its own attitude
   noise:                      # standard deviations of the Kalman filter
     accel: 0.5                # process: acceleration, m/s^2 per step
     position: 0.001           # process: trunk position, m per step
@@ -115,6 +117,21 @@ estimation:
     zero_velocity: 0.02       # measurement while stationary with < 2 feet down, m/s
     accel_bias_walk: 3.0e-3   # bias_kf: accelerometer bias random walk, m/s^2/sqrt(s) (the sim's)
     accel_bias_initial: 0.1   # bias_kf: bias std at a start, m/s^2 (the sim draws 0.05)
+  inekf:                      # noise of the invariant EKF (filter: inekf)
+    gyro: 1.0e-3              # process: gyro white noise, rad/s/sqrt(Hz) (the sim's 2.44e-4 x 4)
+    accel: 0.05               # process: accelerometer, m/s^2/sqrt(Hz) (sim 1.72e-3 + shaking)
+    foot: 0.02                # process: a stance foot creeping, m/s/sqrt(Hz)
+    gyro_bias_walk: 2.0e-5    # process: gyro bias random walk, rad/s/sqrt(s) (the sim's)
+    accel_bias_walk: 3.0e-3   # process: accelerometer bias random walk, m/s^2/sqrt(s) (the sim's)
+    gyro_bias_initial: 2.0e-3 # gyro bias std at a start, rad/s (the sim's residual: 1e-3)
+    accel_bias_initial: 0.1   # accelerometer bias std at a start, m/s^2 (the sim draws 0.05)
+    orientation_initial: 0.02 # attitude std at a start (from the AHRS), rad
+    kinematics_position: 0.003  # measurement: foot relative to trunk, m
+    kinematics_velocity: 0.08 # measurement: trunk velocity from a stance foot, m/s
+    foot_height: 0.005        # measurement: stance foot on the ground plane, m
+    zero_velocity: 0.02       # measurement while stationary with < 2 feet down, m/s
+    ahrs_heading: 0.02        # measurement: the AHRS's yaw (unobservable otherwise), rad; 0 = off
+    ahrs_tilt: 0.0            # measurement: the AHRS's roll and pitch, rad; 0 = off (own tilt)
   contact:
     force_offset: [0.0, 0.0, 0.0, 0.0]  # raw reading of an unloaded foot (counts)
     force_gain: [0.2, 0.2, 0.2, 0.2]    # N per count (the sim's nominal 5 counts/N)

@@ -87,6 +87,25 @@ void Coupled(std::vector<std::string>* out, const std::string& field, const std:
   }
 }
 
+// The invariant EKF's noise (filter inekf): positive, but for the bias walks and the AHRS's
+// (0 = a bias held fixed, a rotation not measured).
+void ValidateInvariantEkf(const estimation::InvariantEkfNoise& n, Checker* c) {
+  c->Range("estimation.inekf.gyro", n.gyro, 0.0, 1.0, true);
+  c->Range("estimation.inekf.accel", n.accel, 0.0, 100.0, true);
+  c->Range("estimation.inekf.foot", n.foot, 0.0, 10.0, true);
+  c->Range("estimation.inekf.gyro_bias_walk", n.gyro_bias_walk, 0.0, 1.0);
+  c->Range("estimation.inekf.accel_bias_walk", n.accel_bias_walk, 0.0, 1.0);
+  c->Range("estimation.inekf.gyro_bias_initial", n.gyro_bias_initial, 0.0, 1.0);
+  c->Range("estimation.inekf.accel_bias_initial", n.accel_bias_initial, 0.0, 10.0);
+  c->Range("estimation.inekf.orientation_initial", n.orientation_initial, 0.0, 3.2, true);
+  c->Range("estimation.inekf.kinematics_position", n.kinematics_position, 0.0, 1.0, true);
+  c->Range("estimation.inekf.kinematics_velocity", n.kinematics_velocity, 0.0, 10.0, true);
+  c->Range("estimation.inekf.foot_height", n.foot_height, 0.0, 1.0, true);
+  c->Range("estimation.inekf.zero_velocity", n.zero_velocity, 0.0, 10.0, true);
+  c->Range("estimation.inekf.ahrs_heading", n.ahrs_heading, 0.0, 3.2);
+  c->Range("estimation.inekf.ahrs_tilt", n.ahrs_tilt, 0.0, 3.2);
+}
+
 // The estimator's settings: noise figures positive (a zero would make the filter trust a
 // measurement or model absolutely), thresholds ordered (hysteresis).
 void ValidateEstimation(const estimation::EstimationSettings& e, Checker* c) {
@@ -100,6 +119,7 @@ void ValidateEstimation(const estimation::EstimationSettings& e, Checker* c) {
   c->Range("estimation.noise.zero_velocity", n.zero_velocity, 0.0, 10.0, true);
   c->Range("estimation.noise.accel_bias_walk", n.accel_bias_walk, 0.0, 1.0);
   c->Range("estimation.noise.accel_bias_initial", n.accel_bias_initial, 0.0, 10.0);
+  ValidateInvariantEkf(e.inekf, c);
   const estimation::ContactSettings& k = e.contact;
   for (int leg = 0; leg < 4; ++leg) {
     const std::string i = "[" + std::to_string(leg) + "]";

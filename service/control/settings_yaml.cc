@@ -118,7 +118,7 @@ Setter FormulationName(mpc::Formulation* v) {
 Setter Filter(estimation::Filter* v) {
   return [v](const YAML::Node& n, std::string* why) {
     if (n.IsScalar() && estimation::ParseFilter(n.Scalar(), v)) return true;
-    *why = "expected kf or bias_kf, got " + Text(n);
+    *why = "expected kf, bias_kf or inekf, got " + Text(n);
     return false;
   };
 }
@@ -129,6 +129,7 @@ Section EstimationSection(estimation::EstimationSettings* e) {
   estimation::KalmanNoise& n = e->noise;
   estimation::ContactSettings& c = e->contact;
   estimation::DivergenceSettings& d = e->divergence;
+  estimation::InvariantEkfNoise& i = e->inekf;
   return {
       {"source", Source(&e->source)},
       {"filter", Filter(&e->filter)},
@@ -141,6 +142,20 @@ Section EstimationSection(estimation::EstimationSettings* e) {
       {"noise.zero_velocity", Number(&n.zero_velocity)},
       {"noise.accel_bias_walk", Number(&n.accel_bias_walk)},
       {"noise.accel_bias_initial", Number(&n.accel_bias_initial)},
+      {"inekf.gyro", Number(&i.gyro)},
+      {"inekf.accel", Number(&i.accel)},
+      {"inekf.foot", Number(&i.foot)},
+      {"inekf.gyro_bias_walk", Number(&i.gyro_bias_walk)},
+      {"inekf.accel_bias_walk", Number(&i.accel_bias_walk)},
+      {"inekf.gyro_bias_initial", Number(&i.gyro_bias_initial)},
+      {"inekf.accel_bias_initial", Number(&i.accel_bias_initial)},
+      {"inekf.orientation_initial", Number(&i.orientation_initial)},
+      {"inekf.kinematics_position", Number(&i.kinematics_position)},
+      {"inekf.kinematics_velocity", Number(&i.kinematics_velocity)},
+      {"inekf.foot_height", Number(&i.foot_height)},
+      {"inekf.zero_velocity", Number(&i.zero_velocity)},
+      {"inekf.ahrs_heading", Number(&i.ahrs_heading)},
+      {"inekf.ahrs_tilt", Number(&i.ahrs_tilt)},
       {"contact.force_offset", Array<4>(&c.force_offset)},
       {"contact.force_gain", Array<4>(&c.force_gain)},
       {"contact.force_on_stance", Number(&c.force_on_stance)},

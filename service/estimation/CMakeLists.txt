@@ -2,6 +2,8 @@
 # (plain C++ + Eigen; no DDS).
 add_library(quadmpc_estimation STATIC
   base_kalman_filter.cc
+  invariant_ekf.cc
+  leg_measurement.cc
   contact_estimator.cc
   state_estimator.cc)
 target_include_directories(quadmpc_estimation PUBLIC ${PROJECT_SOURCE_DIR})

@@ -15,18 +15,6 @@ constexpr double kMinTrust = 0.05;
 
 double Square(double v) { return v * v; }
 
-/// Per axis, the median of the first n of `v`.
-Eigen::Vector3d Median(std::array<Eigen::Vector3d, 4> v, int n) {
-  Eigen::Vector3d m;
-  for (int axis = 0; axis < 3; ++axis) {
-    std::array<double, 4> a{};
-    for (int i = 0; i < n; ++i) a[i] = v[i][axis];
-    std::sort(a.begin(), a.begin() + n);
-    m[axis] = n % 2 ? a[n / 2] : 0.5 * (a[n / 2 - 1] + a[n / 2]);
-  }
-  return m;
-}
-
 }  // namespace
 
 BaseKalmanFilter::BaseKalmanFilter(const KalmanNoise& noise, double slip_velocity,
@@ -93,13 +81,8 @@ const Innovation& BaseKalmanFilter::Update(const Eigen::Matrix3d& R_WB, const Le
   // What each foot in contact says the trunk's velocity is; a foot that disagrees with
   // the others' median by more than slip_velocity slides.
   std::array<Eigen::Vector3d, 4> v_by_leg{};
-  std::array<Eigen::Vector3d, 4> v_feet{};
-  int in_contact = 0;
-  for (int leg = 0; leg < 4; ++leg) {
-    v_by_leg[leg] = legs.v_roll_W[leg] - R_WB * legs.v_BF[leg];
-    if (legs.contact[leg]) v_feet[in_contact++] = v_by_leg[leg];
-  }
-  const Eigen::Vector3d v_median = Median(v_feet, std::max(in_contact, 1));
+  for (int leg = 0; leg < 4; ++leg) v_by_leg[leg] = legs.v_roll_W[leg] - R_WB * legs.v_BF[leg];
+  const std::array<bool, 4> slipping = SlippingFeet(v_by_leg, legs.contact, slip_velocity_);
   for (int leg = 0; leg < 4; ++leg) {
     const Eigen::Vector3d rel_W = R_WB * legs.p_BF[leg];
     if (!legs.contact[leg]) {
@@ -107,7 +90,7 @@ const Innovation& BaseKalmanFilter::Update(const Eigen::Matrix3d& R_WB, const Le
       continue;
     }
     const Eigen::Vector3d& v_meas = v_by_leg[leg];
-    if ((v_meas - v_median).norm() > slip_velocity_) {
+    if (slipping[leg]) {
       Unanchor(leg, position() + rel_W);
       ++innovation_.slips;
       ++slips_;

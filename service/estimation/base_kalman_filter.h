@@ -35,31 +35,9 @@
 #include <Eigen/Core>
 
 #include "service/estimation/estimation_settings.h"
+#include "service/estimation/leg_measurement.h"
 
 namespace quadmpc::estimation {
-
-/// What the legs measure in one sample, in the trunk frame.
-struct LegMeasurement {
-  std::array<Eigen::Vector3d, 4> p_BF{};  ///< Foot centre relative to the trunk, m.
-  std::array<Eigen::Vector3d, 4> v_BF{};  ///< Its velocity relative to the trunk (ω×p + J q̇), m/s.
-  std::array<Eigen::Vector3d, 4>
-      v_roll_W{};  ///< Centre velocity of a foot rolling on the ground, world, m/s.
-  std::array<bool, 4> contact{false, false, false, false};
-  /// Trust in each foot's kinematics, (0, 1]: the velocity and height measurements' std is
-  /// divided by it (ContactPrior::trust).
-  std::array<double, 4> trust{1.0, 1.0, 1.0, 1.0};
-  /// How far each loaded foot's centre sits below its radius above the ground (the
-  /// foot's compression under its load), m, >= 0.
-  std::array<double, 4> compression{0.0, 0.0, 0.0, 0.0};
-};
-
-/// Innovations of the last update (before the correction), stance feet used.
-struct Innovation {
-  double position_rms = 0.0;  ///< m
-  double velocity_rms = 0.0;  ///< m/s
-  int feet_used = 0;
-  int slips = 0;  ///< Stance feet left out for slipping.
-};
 
 class BaseKalmanFilter {
  public:

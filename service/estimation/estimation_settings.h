@@ -18,13 +18,17 @@ std::string_view ToString(Source source);
 /// "sensors" / "ground_truth"; false for anything else.
 bool ParseSource(std::string_view text, Source* out);
 
-/// Which filter estimates the trunk's position and velocity (BaseKalmanFilter).
+/// Which filter estimates the trunk's state.
 enum class Filter : std::uint8_t {
-  kKalman,      ///< "kf": p, v and four feet (18 states), MIT Cheetah 3 style.
+  kKalman,      ///< "kf": p, v and four feet (18 states), MIT Cheetah 3 style (BaseKalmanFilter).
   kBiasKalman,  ///< "bias_kf": the same plus the accelerometer's bias, body frame (21 states).
+  /// "inekf": right-invariant EKF over R, v, p, four feet and the gyro's and the
+  /// accelerometer's biases (27 error states; Hartley et al. 2020; InvariantEkf): the
+  /// orientation is the filter's, not the AHRS's.
+  kInvariant,
 };
 std::string_view ToString(Filter filter);
-/// "kf" / "bias_kf"; false for anything else.
+/// "kf" / "bias_kf" / "inekf"; false for anything else.
 bool ParseFilter(std::string_view text, Filter* out);
 
 /// Standard deviations of the linear Kalman filter (trunk position and velocity, four foot
@@ -42,6 +46,45 @@ struct KalmanNoise {
   double accel_bias_walk = 3e-3;
   /// bias_kf only. The bias' std at a start, m/s² (the sim draws 0.05 per axis).
   double accel_bias_initial = 0.1;
+};
+
+/// Noise of the invariant EKF (filter inekf). Process noise as spectral densities (the
+/// white noise driving the continuous model), measurement noise as standard deviations.
+/// The IMU's figures are the sim's sensors' (sim/README.md: BMI088-class white noise,
+/// EuRoC ADIS16448 bias walks) inflated for what the model leaves out; the legs' as the
+/// linear KF's (KalmanNoise).
+struct InvariantEkfNoise {
+  /// Process: gyro white noise, rad/s/√Hz (the sim's 2.44e-4, × 4).
+  double gyro = 1e-3;
+  /// Process: accelerometer white noise, m/s²/√Hz (the sim's 1.72e-3; the rest is the
+  /// trunk's unmodelled shaking and the IMU's offset from the trunk's origin).
+  double accel = 0.05;
+  /// Process: a stance foot creeping (rolling not modelled, the ground's give), m/s/√Hz.
+  double foot = 0.02;
+  /// Process: the gyro's bias random walk, rad/s/√s (the sim's 2e-5).
+  double gyro_bias_walk = 2e-5;
+  /// Process: the accelerometer's bias random walk, m/s²/√s (the sim's 3e-3).
+  double accel_bias_walk = 3e-3;
+  /// The gyro's bias std at a start, rad/s (the sim's 1e-3 residual of a boot calibration).
+  double gyro_bias_initial = 2e-3;
+  /// The accelerometer's bias std at a start, m/s² (the sim draws 0.05).
+  double accel_bias_initial = 0.1;
+  /// The orientation's std at a start (started from the AHRS), rad.
+  double orientation_initial = 0.02;
+  /// Measurement: foot relative to the trunk (leg kinematics, trunk frame), m.
+  double kinematics_position = 0.003;
+  /// Measurement: the trunk's velocity from a stance foot, m/s.
+  double kinematics_velocity = 0.08;
+  /// Measurement: a stance foot on the ground plane, m.
+  double foot_height = 0.005;
+  /// Measurement while stationary with < 2 feet down, m/s.
+  double zero_velocity = 0.02;
+  /// Measurement: the AHRS heading (yaw, which the IMU and the legs cannot observe), rad;
+  /// 0 = not measured (the heading then drifts with the gyro's z bias).
+  double ahrs_heading = 0.02;
+  /// Measurement: the AHRS roll and pitch, rad; 0 = not measured (the filter's own, from
+  /// the gyro, gravity and the legs).
+  double ahrs_tilt = 0.0;
 };
 
 /// Foot contact from the raw foot force and the gait schedule.
@@ -82,7 +125,8 @@ struct EstimationSettings {
   /// bias_kf: the accelerometer's bias estimated too (bench/estimation/accuracy.py, 3
   /// seeds: velocity RMS 0.010 vs 0.017 m/s at 0.5 m/s, 0.015 vs 0.022 at 1.0 m/s).
   Filter filter = Filter::kBiasKalman;
-  KalmanNoise noise;
+  KalmanNoise noise;        ///< kf and bias_kf
+  InvariantEkfNoise inekf;  ///< inekf
   ContactSettings contact;
   DivergenceSettings divergence;
   /// Stationary (zero-velocity pseudo-measurement when fewer than two feet are down):

@@ -25,13 +25,25 @@ std::string_view ToString(Source source) {
   return source == Source::kSensors ? "sensors" : "ground_truth";
 }
 
-std::string_view ToString(Filter filter) { return filter == Filter::kKalman ? "kf" : "bias_kf"; }
+std::string_view ToString(Filter filter) {
+  switch (filter) {
+    case Filter::kKalman:
+      return "kf";
+    case Filter::kBiasKalman:
+      return "bias_kf";
+    case Filter::kInvariant:
+      return "inekf";
+  }
+  return "?";
+}
 
 bool ParseFilter(std::string_view text, Filter* out) {
   if (text == "kf") {
     *out = Filter::kKalman;
   } else if (text == "bias_kf") {
     *out = Filter::kBiasKalman;
+  } else if (text == "inekf") {
+    *out = Filter::kInvariant;
   } else {
     return false;
   }
@@ -55,7 +67,8 @@ StateEstimator::StateEstimator(const model::RobotDescription& robot,
       settings_(settings),
       contacts_(settings.contact),
       filter_(settings.noise, settings.divergence.slip_velocity, robot.leg(0).foot_radius,
-              settings.filter == Filter::kBiasKalman) {
+              settings.filter == Filter::kBiasKalman),
+      inekf_(settings.inekf, settings.divergence.slip_velocity, robot.leg(0).foot_radius) {
   report_.from_sensors = true;
   report_.health = Health::kConverging;
 }
@@ -96,7 +109,12 @@ void StateEstimator::Kinematics(const SensorSample& s, const Eigen::Matrix3d& R_
 void StateEstimator::Start(const SensorSample& s, const Eigen::Matrix3d& R_WB) {
   double z = 0.0;  // the trunk's height above the lowest foot, that foot on the ground
   for (int leg = 0; leg < 4; ++leg) z = std::max(z, -(R_WB * legs_.p_BF[leg]).z());
-  filter_.Reset(Eigen::Vector3d(0.0, 0.0, z + robot_.leg(0).foot_radius), R_WB, legs_);
+  const Eigen::Vector3d p(0.0, 0.0, z + robot_.leg(0).foot_radius);
+  if (invariant()) {
+    inekf_.Reset(p, R_WB, legs_);
+  } else {
+    filter_.Reset(p, R_WB, legs_);
+  }
   started_ = true;
   start_time_ = last_time_ = s.time;
   beyond_bounds_s_ = 0.0;
@@ -104,8 +122,10 @@ void StateEstimator::Start(const SensorSample& s, const Eigen::Matrix3d& R_WB) {
 }
 
 const StateEstimate& StateEstimator::Step(const SensorSample& s, const ContactPrior& prior) {
-  const Eigen::Quaterniond q_WB = s.imu_orientation.normalized();
-  const Eigen::Matrix3d R_WB = q_WB.toRotationMatrix();
+  const Eigen::Matrix3d R_ahrs = s.imu_orientation.normalized().toRotationMatrix();
+  // The kinematics are rotated with the AHRS's orientation, or the invariant EKF's (its
+  // estimate before this sample; the AHRS's at a start).
+  const Eigen::Matrix3d R_WB = invariant() && started_ ? inekf_.rotation() : R_ahrs;
   Kinematics(s, R_WB);
   if (!started_) Start(s, R_WB);
   const double dt = std::clamp(s.time - last_time_, 0.0, kMaxStep);
@@ -118,15 +138,12 @@ const StateEstimate& StateEstimator::Step(const SensorSample& s, const ContactPr
     legs_.compression[leg] = FootCompression(contacts_.force()[leg], robot_.leg(leg).foot_radius,
                                              settings_.foot_contact_modulus);
   }
-  const Eigen::Vector3d a_W =
-      R_WB * (s.imu_accel - filter_.accel_bias()) - Eigen::Vector3d(0.0, 0.0, kGravity);
-  filter_.Predict(a_W, R_WB, legs_, dt);
   const bool stationary = s.imu_gyro.norm() < settings_.stationary_gyro &&
                           std::abs(s.imu_accel.norm() - kGravity) < settings_.stationary_accel;
-  const Innovation& innovation = filter_.Update(R_WB, legs_, stationary);
+  const Innovation& innovation =
+      invariant() ? StepInvariant(s, R_ahrs, dt, stationary) : StepKalman(s, R_WB, dt, stationary);
   UpdateHealth(s.time, dt, innovation);
 
-  Extrapolate(s, q_WB, a_W);
   estimate_.contact = contacts_.contact();
   estimate_.contact_age = settings_.sensor_delay;
   estimate_.foot_force = contacts_.force();
@@ -136,22 +153,46 @@ const StateEstimate& StateEstimator::Step(const SensorSample& s, const ContactPr
   return estimate_;
 }
 
-void StateEstimator::Extrapolate(const SensorSample& s, const Eigen::Quaterniond& q_WB,
-                                 const Eigen::Vector3d& a_W) {
-  // To the time the command answering `s` takes effect, sensor_delay later: constant
-  // body rate and acceleration over so short a time.
+const Innovation& StateEstimator::StepKalman(const SensorSample& s, const Eigen::Matrix3d& R_WB,
+                                             double dt, bool stationary) {
+  const Eigen::Vector3d a_W =
+      R_WB * (s.imu_accel - filter_.accel_bias()) - Eigen::Vector3d(0.0, 0.0, kGravity);
+  filter_.Predict(a_W, R_WB, legs_, dt);
+  const Innovation& innovation = filter_.Update(R_WB, legs_, stationary);
+  Extrapolate(s.time, s.imu_gyro, Eigen::Quaterniond(s.imu_orientation.normalized()),
+              filter_.position(), filter_.velocity(), a_W);
+  return innovation;
+}
+
+const Innovation& StateEstimator::StepInvariant(const SensorSample& s,
+                                                const Eigen::Matrix3d& R_ahrs, double dt,
+                                                bool stationary) {
+  inekf_.Predict(s.imu_gyro, s.imu_accel, legs_, dt);
+  const Innovation& innovation = inekf_.Update(legs_, R_ahrs, stationary);
+  const Eigen::Matrix3d& R_WB = inekf_.rotation();
+  const Eigen::Vector3d a_W =
+      R_WB * (s.imu_accel - inekf_.accel_bias()) - Eigen::Vector3d(0.0, 0.0, kGravity);
+  Extrapolate(s.time, s.imu_gyro - inekf_.gyro_bias(), Eigen::Quaterniond(R_WB), inekf_.position(),
+              inekf_.velocity(), a_W);
+  return innovation;
+}
+
+void StateEstimator::Extrapolate(double time, const Eigen::Vector3d& w_B,
+                                 const Eigen::Quaterniond& q_WB, const Eigen::Vector3d& p,
+                                 const Eigen::Vector3d& v, const Eigen::Vector3d& a_W) {
+  // To the time the command answering the sample takes effect, sensor_delay later:
+  // constant body rate and acceleration over so short a time.
   const double tau = settings_.sensor_delay;
-  const Eigen::Vector3d v = filter_.velocity();
-  const double angle = s.imu_gyro.norm() * tau;
+  const double angle = w_B.norm() * tau;
   const Eigen::Quaterniond turn =
-      angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, s.imu_gyro.normalized()))
+      angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w_B.normalized()))
                   : Eigen::Quaterniond::Identity();
-  estimate_.time = s.time;
+  estimate_.time = time;
   estimate_.q_WB = (q_WB * turn).normalized();
-  estimate_.p_WB = filter_.position() + tau * v + 0.5 * tau * tau * a_W;
+  estimate_.p_WB = p + tau * v + 0.5 * tau * tau * a_W;
   estimate_.v_WB_W = v + tau * a_W;
-  estimate_.w_WB_B = s.imu_gyro;
-  estimate_.w_WB_W = estimate_.q_WB * s.imu_gyro;
+  estimate_.w_WB_B = w_B;
+  estimate_.w_WB_W = estimate_.q_WB * w_B;
 }
 
 void StateEstimator::UpdateHealth(double time, double dt, const Innovation& innovation) {

@@ -1,12 +1,15 @@
 // The state estimator: from what a real A1 senses (SensorSample) to the trunk state the
 // controller steps on.
 //
-//   orientation, body rates   the IMU's AHRS quaternion and gyro, as they are (roll and
-//                             pitch are referenced to gravity; the yaw drifts, and with
-//                             it the estimator's world frame)
+//   orientation, body rates   kf, bias_kf: the IMU's AHRS quaternion and gyro, as they
+//                             are (roll and pitch are referenced to gravity; the yaw
+//                             drifts, and with it the estimator's world frame);
+//                             inekf: the filter's orientation (gyro-integrated, roll and
+//                             pitch observed through gravity and the legs, the heading
+//                             held to the AHRS's) and the gyro less its estimated bias
 //   contacts                  ContactEstimator: foot force + the gait schedule's prior
-//   position, velocity        BaseKalmanFilter: IMU acceleration in, leg kinematics of the
-//                             feet in contact as measurement
+//   position, velocity        BaseKalmanFilter (kf, bias_kf) or InvariantEkf (inekf): IMU
+//                             in, leg kinematics of the feet in contact as measurement
 //   delay                     the estimate handed out is extrapolated by sensor_delay
 //                             (gyro for the attitude, v and the IMU's acceleration for
 //                             position and velocity), to when the command applies;
@@ -37,6 +40,7 @@
 #include "service/estimation/contact_estimator.h"
 #include "service/estimation/estimation_settings.h"
 #include "service/estimation/estimator_report.h"
+#include "service/estimation/invariant_ekf.h"
 #include "service/estimation/sensor_sample.h"
 #include "service/model/robot_description.h"
 
@@ -73,21 +77,32 @@ class StateEstimator {
 
   const StateEstimate& estimate() const { return estimate_; }
   const EstimatorReport& report() const { return report_; }
+  /// The linear KF (kf, bias_kf; idle with inekf).
   const BaseKalmanFilter& filter() const { return filter_; }
+  /// The invariant EKF (inekf; idle otherwise).
+  const InvariantEkf& invariant_filter() const { return inekf_; }
   const ContactEstimator& contacts() const { return contacts_; }
 
  private:
   void Kinematics(const SensorSample& s, const Eigen::Matrix3d& R_WB);
   void Start(const SensorSample& s, const Eigen::Matrix3d& R_WB);
-  /// The estimate handed out: the filter's, carried sensor_delay ahead.
-  void Extrapolate(const SensorSample& s, const Eigen::Quaterniond& q_WB,
-                   const Eigen::Vector3d& a_W);
+  bool invariant() const { return settings_.filter == Filter::kInvariant; }
+  /// Predict and update of the filter in use, then Extrapolate.
+  const Innovation& StepKalman(const SensorSample& s, const Eigen::Matrix3d& R_WB, double dt,
+                               bool stationary);
+  const Innovation& StepInvariant(const SensorSample& s, const Eigen::Matrix3d& R_ahrs, double dt,
+                                  bool stationary);
+  /// The estimate handed out: the filter's (time, body rate w_B, attitude, p, v and the
+  /// acceleration a_W, world, gravity removed), carried sensor_delay ahead.
+  void Extrapolate(double time, const Eigen::Vector3d& w_B, const Eigen::Quaterniond& q_WB,
+                   const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& a_W);
   void UpdateHealth(double time, double dt, const Innovation& innovation);
 
   const model::RobotDescription& robot_;
   EstimationSettings settings_;
   ContactEstimator contacts_;
   BaseKalmanFilter filter_;
+  InvariantEkf inekf_;
   LegMeasurement legs_;
   std::array<double, 4> calf_vertical_{1.0, 1.0, 1.0, 1.0};  ///< knee-to-foot axis, −z component
   StateEstimate estimate_;

@@ -98,6 +98,14 @@ TEST(ControllerSettings, OneMessagePerBadField) {
        "estimation.divergence.max_time must be in (0, 10], got nan"},
       {[](ControllerSettings* s) { s->estimation.noise.accel_bias_walk = -1; },
        "estimation.noise.accel_bias_walk must be in [0, 1], got -1"},
+      {[](ControllerSettings* s) { s->estimation.inekf.gyro = 0; },
+       "estimation.inekf.gyro must be in (0, 1], got 0"},
+      {[](ControllerSettings* s) { s->estimation.inekf.accel_bias_walk = -1; },
+       "estimation.inekf.accel_bias_walk must be in [0, 1], got -1"},
+      {[](ControllerSettings* s) { s->estimation.inekf.orientation_initial = std::nan(""); },
+       "estimation.inekf.orientation_initial must be in (0, 3.2], got nan"},
+      {[](ControllerSettings* s) { s->estimation.inekf.ahrs_heading = -0.1; },
+       "estimation.inekf.ahrs_heading must be in [0, 3.2], got -0.1"},
       {[](ControllerSettings* s) { s->estimation.sensor_delay = 0.1; },
        "estimation.sensor_delay must be in [0, 0.05], got 0.1"},
       {[](ControllerSettings* s) { s->estimation.foot_contact_modulus = -1; },
@@ -185,6 +193,9 @@ TEST(SettingsYaml, ShippedA1FileLoadsAndMatchesDefaults) {
             d.estimation.divergence.max_velocity_innovation);
   EXPECT_EQ(s.estimation.filter, d.estimation.filter);
   EXPECT_EQ(s.estimation.noise.accel_bias_walk, d.estimation.noise.accel_bias_walk);
+  EXPECT_EQ(s.estimation.inekf.accel, d.estimation.inekf.accel);
+  EXPECT_EQ(s.estimation.inekf.foot, d.estimation.inekf.foot);
+  EXPECT_EQ(s.estimation.inekf.ahrs_heading, d.estimation.inekf.ahrs_heading);
   EXPECT_EQ(s.estimation.sensor_delay, d.estimation.sensor_delay);
   EXPECT_EQ(s.estimation.foot_contact_modulus, d.estimation.foot_contact_modulus);
 }
@@ -206,11 +217,17 @@ TEST(SettingsYaml, EstimationSection) {
       errors[0].find("<yaml>:2: estimation.source: expected sensors or ground_truth, got 'truth'"),
       std::string::npos)
       << errors[0];
-  errors = ParseControllerSettings("estimation:\n  filter: inekf\n", &s);
+  errors = ParseControllerSettings("estimation:\n  filter: ukf\n", &s);
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_NE(errors[0].find("estimation.filter: expected kf or bias_kf, got 'inekf'"),
+  EXPECT_NE(errors[0].find("estimation.filter: expected kf, bias_kf or inekf, got 'ukf'"),
             std::string::npos)
       << errors[0];
+  errors = ParseControllerSettings(
+      "estimation:\n  filter: inekf\n  inekf:\n    gyro: 2.0e-3\n    ahrs_tilt: 0.01\n", &s);
+  EXPECT_TRUE(errors.empty()) << errors[0];
+  EXPECT_EQ(s.estimation.filter, estimation::Filter::kInvariant);
+  EXPECT_EQ(s.estimation.inekf.gyro, 2.0e-3);
+  EXPECT_EQ(s.estimation.inekf.ahrs_tilt, 0.01);
 }
 
 TEST(SettingsYaml, ValuesAreApplied) {

@@ -227,11 +227,17 @@ TEST(StateEstimator, StepDoesNotAllocate) {
   EstimationSettings bias = EstimationSettings{};
   bias.filter = Filter::kBiasKalman;
   StateEstimator bias_kf(A1(), bias);
+  EstimationSettings invariant = EstimationSettings{};
+  invariant.filter = Filter::kInvariant;
+  StateEstimator inekf(A1(), invariant);
   const quadmpc::testing::AllocationCounter counter;
   for (const SensorSample& s : samples) est.Step(s, prior);
   est.Reset();
   for (const SensorSample& s : samples) est.Step(s, prior);
   for (const SensorSample& s : samples) bias_kf.Step(s, prior);
+  for (const SensorSample& s : samples) inekf.Step(s, prior);
+  inekf.Reset();
+  for (const SensorSample& s : samples) inekf.Step(s, prior);
   EXPECT_EQ(counter.count(), 0);
 }
 
