@@ -119,7 +119,7 @@ estimation:
     accel_bias_initial: 0.1   # bias_kf: bias std at a start, m/s^2 (the sim draws 0.05)
   inekf:                      # noise of the invariant EKF (filter: inekf)
     gyro: 1.0e-3              # process: gyro white noise, rad/s/sqrt(Hz) (the sim's 2.44e-4 x 4)
-    accel: 0.05               # process: accelerometer, m/s^2/sqrt(Hz) (sim 1.72e-3 + shaking)
+    accel: 0.01               # process: accelerometer, m/s^2/sqrt(Hz) (the sim's 1.72e-3 x 6)
     foot: 0.02                # process: a stance foot creeping, m/s/sqrt(Hz)
     gyro_bias_walk: 2.0e-5    # process: gyro bias random walk, rad/s/sqrt(s) (the sim's)
     accel_bias_walk: 3.0e-3   # process: accelerometer bias random walk, m/s^2/sqrt(s) (the sim's)
@@ -128,10 +128,10 @@ estimation:
     orientation_initial: 0.02 # attitude std at a start (from the AHRS), rad
     kinematics_position: 0.003  # measurement: foot relative to trunk, m
     kinematics_velocity: 0.08 # measurement: trunk velocity from a stance foot, m/s
-    foot_height: 0.005        # measurement: stance foot on the ground plane, m
+    foot_height: 0.002        # measurement: stance foot on the ground plane, m
     zero_velocity: 0.02       # measurement while stationary with < 2 feet down, m/s
     ahrs_heading: 0.02        # measurement: the AHRS's yaw (unobservable otherwise), rad; 0 = off
-    ahrs_tilt: 0.0            # measurement: the AHRS's roll and pitch, rad; 0 = off (own tilt)
+    ahrs_tilt: 0.005          # measurement: the AHRS's roll and pitch, rad; 0 = off (own tilt)
   contact:
     force_offset: [0.0, 0.0, 0.0, 0.0]  # raw reading of an unloaded foot (counts)
     force_gain: [0.2, 0.2, 0.2, 0.2]    # N per count (the sim's nominal 5 counts/N)

@@ -56,10 +56,12 @@ struct KalmanNoise {
 struct InvariantEkfNoise {
   /// Process: gyro white noise, rad/s/√Hz (the sim's 2.44e-4, × 4).
   double gyro = 1e-3;
-  /// Process: accelerometer white noise, m/s²/√Hz (the sim's 1.72e-3; the rest is the
-  /// trunk's unmodelled shaking and the IMU's offset from the trunk's origin).
-  double accel = 0.05;
-  /// Process: a stance foot creeping (rolling not modelled, the ground's give), m/s/√Hz.
+  /// Process: accelerometer white noise, m/s²/√Hz: the sim's 1.72e-3 × 6 for the trunk's
+  /// unmodelled shaking and the IMU's offset from the trunk's origin (tuned on
+  /// bench/estimation/accuracy.py with sensor seed 4, which the reported seeds are not).
+  double accel = 0.01;
+  /// Process: a stance foot creeping (rolling not modelled, the ground's give), m/s/√Hz
+  /// (0.005 to 0.05 measured alike on the bench).
   double foot = 0.02;
   /// Process: the gyro's bias random walk, rad/s/√s (the sim's 2e-5).
   double gyro_bias_walk = 2e-5;
@@ -69,22 +71,26 @@ struct InvariantEkfNoise {
   double gyro_bias_initial = 2e-3;
   /// The accelerometer's bias std at a start, m/s² (the sim draws 0.05).
   double accel_bias_initial = 0.1;
-  /// The orientation's std at a start (started from the AHRS), rad.
+  /// The orientation's std at a start (started from the AHRS: the sim's tilt noise is
+  /// 1.7e-3 per sample), rad.
   double orientation_initial = 0.02;
   /// Measurement: foot relative to the trunk (leg kinematics, trunk frame), m.
   double kinematics_position = 0.003;
   /// Measurement: the trunk's velocity from a stance foot, m/s.
   double kinematics_velocity = 0.08;
-  /// Measurement: a stance foot on the ground plane, m.
-  double foot_height = 0.005;
+  /// Measurement: a stance foot on the ground plane, m (the KF's 0.005 left the height
+  /// 0.1-0.2 mm worse on the bench, seed 4).
+  double foot_height = 0.002;
   /// Measurement while stationary with < 2 feet down, m/s.
   double zero_velocity = 0.02;
-  /// Measurement: the AHRS heading (yaw, which the IMU and the legs cannot observe), rad;
-  /// 0 = not measured (the heading then drifts with the gyro's z bias).
+  /// Measurement: the AHRS heading (yaw, which the IMU and the legs cannot observe), rad
+  /// per sample; 0 = not measured (the heading then drifts with the gyro's z bias, up to
+  /// 3.4 deg/min at the sim's 1e-3 rad/s, against the AHRS's 0.5 deg/min).
   double ahrs_heading = 0.02;
-  /// Measurement: the AHRS roll and pitch, rad; 0 = not measured (the filter's own, from
-  /// the gyro, gravity and the legs).
-  double ahrs_tilt = 0.0;
+  /// Measurement: the AHRS roll and pitch, rad per sample (the sim's tilt noise 1.7e-3,
+  /// × 3); 0 = not measured: the filter's own, from the gyro, gravity and the legs (12-26 %
+  /// more velocity error on the bench).
+  double ahrs_tilt = 0.005;
 };
 
 /// Foot contact from the raw foot force and the gait schedule.
@@ -124,6 +130,8 @@ struct EstimationSettings {
   Source source = Source::kSensors;
   /// bias_kf: the accelerometer's bias estimated too (bench/estimation/accuracy.py, 3
   /// seeds: velocity RMS 0.010 vs 0.017 m/s at 0.5 m/s, 0.015 vs 0.022 at 1.0 m/s).
+  /// Not inekf: half bias_kf's velocity error, but the height estimate and the tracking
+  /// of vx and height are no better (README, "State estimation").
   Filter filter = Filter::kBiasKalman;
   KalmanNoise noise;        ///< kf and bias_kf
   InvariantEkfNoise inekf;  ///< inekf

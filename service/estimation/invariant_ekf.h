@@ -23,7 +23,8 @@
 //
 // Yaw (and the gyro's z bias while level) cannot be observed from the IMU and the legs;
 // the AHRS's heading keeps it (noise.ahrs_heading). Roll and pitch are observed through
-// gravity: the accelerometer's integral against the legs' velocity.
+// gravity (the accelerometer's integral against the legs' velocity) and the feet on the
+// ground plane; the AHRS's tilt may be measured as well (noise.ahrs_tilt).
 //
 // A foot not in contact (or slipping: SlippingFeet) is put where the kinematics say,
 // d = p̂ + R̂ p_BF: its error is then the trunk's, ξ_d = ξ_p + R̂ n (n the kinematics'

@@ -5,8 +5,9 @@
 //                             are (roll and pitch are referenced to gravity; the yaw
 //                             drifts, and with it the estimator's world frame);
 //                             inekf: the filter's orientation (gyro-integrated, roll and
-//                             pitch observed through gravity and the legs, the heading
-//                             held to the AHRS's) and the gyro less its estimated bias
+//                             pitch observed through gravity and the legs and corrected
+//                             by the AHRS's, the heading held to the AHRS's) and the gyro
+//                             less its estimated bias
 //   contacts                  ContactEstimator: foot force + the gait schedule's prior
 //   position, velocity        BaseKalmanFilter (kf, bias_kf) or InvariantEkf (inekf): IMU
 //                             in, leg kinematics of the feet in contact as measurement

@@ -133,8 +133,9 @@ TEST(InvariantEkf, RollAndPitchAreObservedThroughGravity) {
   // Started from an AHRS 0.05 rad off in roll and pitch (its tilt not measured later, and
   // the feet's heights, which would show the tilt too, as good as unmeasured): the
   // accelerometer's integral disagrees with the legs until the filter's tilt is right.
-  // Turning in place, as a tilt and an accelerometer bias are told apart only when the
-  // trunk turns about the vertical (standing still, 20 % of the tilt stays as bias).
+  // Turning in place, ±0.5 rad (the feet stay put), as a tilt and an accelerometer bias
+  // are told apart only when the trunk turns about the vertical (standing still, 20 % of
+  // the tilt stays as bias).
   TrunkState start;
   start.w = Eigen::Vector3d(0.0, 0.0, 0.5);
   SyntheticRobot robot(start);
@@ -145,11 +146,11 @@ TEST(InvariantEkf, RollAndPitchAreObservedThroughGravity) {
   std::uint64_t seq = 0;
   const Eigen::Quaterniond tilted(Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, 1, 0).normalized()));
   RunSamples(
-      &robot, &est, 2500, &seq,
+      &robot, &est, 5000, &seq,
       [&](int k, SensorSample* s) {
         if (k == 0) s->imu_orientation = tilted * s->imu_orientation;
       },
-      kNothing);
+      [&](int k) { robot.trunk().w.z() = ((k + 500) / 1000) % 2 ? -0.5 : 0.5; });
   EXPECT_LT(AngleBetween(est.estimate().q_WB, robot.trunk().q), 0.002);
   EXPECT_LT(est.estimate().v_WB_W.norm(), 0.01);
 }
