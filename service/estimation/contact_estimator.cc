@@ -10,6 +10,7 @@ ContactEstimator::ContactEstimator(const ContactSettings& settings) : settings_(
 
 void ContactEstimator::Reset() {
   offset_ = settings_.force_offset;
+  tracked_time_.fill(0.0);
   projection_.fill(1.0);
   above_.fill(0);
   force_.fill(0.0);
@@ -44,8 +45,13 @@ void ContactEstimator::Update(const std::array<double, 4>& raw,
     }
     if (contact_[leg]) above_[leg] = 0;
     // An unloaded foot reads its offset: follow it slowly while the foot is surely up.
+    // The mean of the unloaded readings until offset_tracking_time of them are in, then a
+    // low-pass with that time constant: the first swing learns the offset (a foot whose
+    // zero is 10 N off read a touchdown in its first flight, with the low-pass alone).
     if (prior.mid_swing[leg] && !contact_[leg] && settings_.offset_tracking_time > 0.0) {
-      const double a = std::clamp(dt / settings_.offset_tracking_time, 0.0, 1.0);
+      tracked_time_[leg] += dt;
+      const double span = std::min(tracked_time_[leg], settings_.offset_tracking_time);
+      const double a = span > 0.0 ? std::clamp(dt / span, 0.0, 1.0) : 0.0;
       offset_[leg] += a * (raw[leg] - offset_[leg]);
     }
   }

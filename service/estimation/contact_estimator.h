@@ -10,7 +10,9 @@
 // bound's flight started with 0.45 m/s of false vertical speed). The result is what the gait scheduler gets: a late touchdown keeps a leg
 // in stance once it lands, an early one ends the swing at once (GaitScheduler).
 // The offset is tracked in mid-swing (the foot unloaded), so a drifting sensor zero does
-// not turn into false contacts.
+// not turn into false contacts: the mean of the unloaded readings until
+// offset_tracking_time of them are in (the first swing replaces the configured offset),
+// then a low-pass with that time constant.
 //
 // Allocation: none. Not thread-safe.
 #pragma once
@@ -39,7 +41,7 @@ class ContactEstimator {
  public:
   explicit ContactEstimator(const ContactSettings& settings);
 
-  /// No contact believed; offsets back to the settings'.
+  /// No contact believed; offsets back to the settings' (none tracked yet).
   void Reset();
 
   /// One sample: calibrates `raw` (counts), updates the belief; dt (s) drives the offset
@@ -59,6 +61,7 @@ class ContactEstimator {
  private:
   ContactSettings settings_;
   std::array<double, 4> offset_{};
+  std::array<double, 4> tracked_time_{};  ///< s of unloaded readings in the offset, per foot
   std::array<double, 4> projection_{1.0, 1.0, 1.0, 1.0};  ///< what the sensor reads of N
   std::array<int, 4> above_{0, 0, 0, 0};  ///< samples in a row above the touchdown threshold
   std::array<double, 4> force_{};

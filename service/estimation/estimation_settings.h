@@ -55,7 +55,8 @@ struct ContactSettings {
   double force_on_stance = 8.0;  ///< N: contact begins, for a leg the schedule has down.
   double force_on_swing = 25.0;  ///< N: contact begins, for a leg the schedule has in the air.
   double force_off = 4.0;        ///< N: contact ends (below both thresholds: hysteresis).
-  /// Time constant of the offset tracking in mid-swing, s; 0 = the offset stays fixed.
+  /// Time constant of the offset tracking in mid-swing, s (the readings of a foot's first
+  /// this long in mid-swing are averaged); 0 = the offset stays fixed.
   double offset_tracking_time = 0.1;
   /// The sensor reads the ground force along the calf (the A1's foot sensor; the sim's
   /// model): the reading is divided by the calf's vertical component (at least 0.5), so

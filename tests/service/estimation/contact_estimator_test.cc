@@ -104,5 +104,31 @@ TEST(ContactEstimator, OffsetIsTrackedInMidSwingOnly) {
   EXPECT_EQ(c.offset()[0], 0.0);
 }
 
+TEST(ContactEstimator, TheFirstSwingLearnsTheOffset) {
+  ContactSettings settings;  // 0.2 N per count
+  settings.offset_tracking_time = 0.1;
+  ContactEstimator c(settings);
+  ContactPrior swing = Expect(false);
+  swing.mid_swing.fill(true);
+  // 10 samples (20 ms, a pronk's mid-flight) of a foot whose zero is 50 counts (10 N), +-3.
+  for (int k = 0; k < 10; ++k) {
+    const double raw = 50.0 + (k % 2 ? 3.0 : -3.0);
+    c.Update({raw, raw, raw, raw}, kUpright, swing, 0.002);
+  }
+  EXPECT_NEAR(c.offset()[0], 50.0, 0.5) << "the mean, not 18 % of the way (a 0.1 s low-pass)";
+  ContactPrior late_swing = Expect(true);
+  late_swing.in_swing.fill(true);
+  c.Update({52, 52, 52, 52}, kUpright, late_swing, 0.002);  // 0.4 N (8.6 N off 9 counts)
+  c.Update({52, 52, 52, 52}, kUpright, late_swing, 0.002);
+  EXPECT_FALSE(c.contact()[0]) << "an unloaded foot late in its swing is no touchdown";
+  // Past offset_tracking_time: a low-pass (0.002 / 0.1 of the way per sample).
+  for (int k = 0; k < 50; ++k) c.Update({50, 50, 50, 50}, kUpright, swing, 0.002);
+  c.Update({150, 150, 150, 150}, kUpright, swing, 0.002);
+  EXPECT_NEAR(c.offset()[0], 52.0, 0.5);
+  c.Reset();
+  for (int k = 0; k < 3; ++k) c.Update({-20, -20, -20, -20}, kUpright, swing, 0.002);
+  EXPECT_DOUBLE_EQ(c.offset()[0], -20.0) << "after a reset, learned afresh";
+}
+
 }  // namespace
 }  // namespace quadmpc::estimation
