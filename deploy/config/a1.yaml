@@ -135,5 +135,6 @@ estimation:
   sensor_delay: 0.002         # s the sensors lag the command's start: the estimate is
                               # extrapolated by it, sensed touchdowns dated back by it
                               # (the sim's 1 period; 0 = off)
-  foot_contact_modulus: 5.0e6 # Pa, Hertz E* of a loaded foot: it sinks (3F/(4E*sqrt r))^(2/3)
-                              # (the sim's default contact; calibrate a robot's; 0 = rigid)
+  foot_contact_modulus: 3.54e6 # Pa, Hertz E* of a loaded foot: it sinks (3F/(4E*sqrt r))^(2/3)
+                              # (the sim's default contact, 1e7 / 2^1.5 as Simbody combines
+                              # two 1e7 surfaces; calibrate a robot's; 0 = rigid)

@@ -103,10 +103,12 @@ struct EstimationSettings {
   double sensor_delay = 0.002;
   /// Effective Hertz modulus E* of a loaded foot on the ground (Pa, 0 = rigid): a foot
   /// pressed with force F sits δ = (3F / (4 E* √r))^(2/3) deeper than its radius r, and the
-  /// foot-height measurement says so. 5e6 = the sim's default contact (1e7 Pa on both
-  /// surfaces, in series); a robot's rubber feet are calibrated (the trunk's height at
-  /// stand against a tape). Uncompensated, the sim's trot was estimated 2.1 mm high.
-  double foot_contact_modulus = 5e6;
+  /// foot-height measurement says so. 3.54e6 = the sim's default contact: 1e7 Pa on both
+  /// surfaces, combined as Simbody does, E* = (E^(2/3) / 2)^(3/2) = E / 2^(3/2)
+  /// (tests/sim/a1_plant_test.cc); a robot's rubber feet are calibrated (the trunk's
+  /// height at stand against a tape). Uncompensated, the sim's trot was estimated 2.1 mm
+  /// high.
+  double foot_contact_modulus = 3.54e6;
 };
 
 }  // namespace quadmpc::estimation

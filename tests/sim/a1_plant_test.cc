@@ -261,6 +261,28 @@ TEST(A1PlantTest, StandingPdHoldCarriesTheWeightAtTheKinematicHeight) {
   EXPECT_NEAR(std::abs(s.quat_WB.w()), 1.0, 1e-4);
 }
 
+// A standing foot sinks as Hertz's sphere on a flat does, F = 4/3 E* sqrt(r) d^(3/2), with
+// Simbody's E* for two surfaces of modulus E: their E^(2/3) in series, E* = (E^(2/3) / 2)^(3/2)
+// = E / 2^(3/2) (HuntCrossleyForce's documentation), 3.54e6 Pa for the default 1e7; not the
+// textbook E / 2 (5e6) of two Poisson-ratio-0 halves. estimation.foot_contact_modulus is it.
+TEST(A1PlantTest, StandingFeetSinkAsHertzWithSimbodysEffectiveModulus) {
+  A1Plant plant(DefaultSettings());
+  HoldStand(plant, 2.0);
+  const double modulus = plant.settings().contact_stiffness / std::pow(2.0, 1.5);
+  EXPECT_NEAR(modulus, 3.5355e6, 1e2);
+  const PlantSample& s = plant.sample();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const double r = plant.info().foot_radius[leg];
+    const double depth = r - s.p_WF[leg].z();
+    ASSERT_GT(depth, 0.0) << "leg " << leg;
+    const double measured =
+        3.0 * s.foot_normal_force[leg] / (4.0 * std::sqrt(r) * std::pow(depth, 1.5));
+    EXPECT_NEAR(measured / modulus, 1.0, 1e-3)
+        << "leg " << leg << ": E* " << measured << " Pa, " << s.foot_normal_force[leg]
+        << " N, sinks " << depth * 1e3 << " mm";
+  }
+}
+
 TEST(A1PlantTest, ImuAtRestReadsGravityUp) {
   A1Plant plant(DefaultSettings());
   HoldStand(plant, 1.0);
