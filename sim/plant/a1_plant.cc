@@ -641,11 +641,14 @@ Vec3 A1Plant::Impl::PlatformForce(const State& s, int leg, Vec3* p_W_contact) co
     depth = r + nearest;
     *p_W_contact = p + nearest * normal_W;
   }
-  const Vec3 v = foot.findStationVelocityInGround(s, p_BF_[leg]);
+  // The foot's material point at the contact: a foot rolling on the top does not slip
+  // (its centre's velocity, ω × r of rolling, would be braked as a slip).
+  const Vec3 v =
+      foot.findStationVelocityInGround(s, foot.findStationAtGroundPoint(s, *p_W_contact));
   const double v_normal = ~v * normal_W;
-  // Hertz with Hunt-Crossley dissipation, both surfaces of the contact material (in series:
-  // half the stiffness), as Simbody's compliant contact does for a sphere on the ground.
-  const double stiffness = 0.5 * settings_.contact_stiffness;
+  // Hertz with Hunt-Crossley dissipation, both surfaces of the contact material, combined as
+  // Simbody's compliant contact does for a sphere on the ground: E* = (E^(2/3) / 2)^(3/2).
+  const double stiffness = settings_.contact_stiffness / std::pow(2.0, 1.5);
   const double elastic = 4.0 / 3.0 * stiffness * std::sqrt(r) * depth * std::sqrt(depth);
   const double pressing =
       std::max(0.0, elastic * (1.0 - 1.5 * settings_.contact_dissipation * v_normal));

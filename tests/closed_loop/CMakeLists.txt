@@ -25,11 +25,10 @@ quadmpc_closed_loop_test(trot_forward missions/test_trot_forward.yaml --track vx
 # ground, 9 here). (Late ones are not checked: on flat ground too the swing lands 10-20 ms
 # after its planned touchdown, ~100 counted in this mission, in ground truth as well.)
 # The estimator's foot-height measurement assumes flat ground: on the platform its height
-# is off by up to 2 cm (about 1 cm RMS) and its xy drift is about 3 %.
+# is off by up to 2 cm (about 1 cm RMS); its xy drift is 0.3-0.4 % (the default bound).
 quadmpc_closed_loop_test(trot_platform missions/test_trot_forward.yaml --tag test_trot_platform
   --sim-config tests/closed_loop/data/platform_2cm.yaml --track vx 0.5 0.10
-  --min-contacts early 4
-  --estimation-bound xy_drift_per_m 0.05 --estimation-bound height_rms_error 0.015)
+  --min-contacts early 4 --estimation-bound height_rms_error 0.015)
 quadmpc_closed_loop_test(trot_forward_riccati_ipm missions/test_trot_forward.yaml
   --formulation sparse_stance --solver riccati_ipm --track vx 0.5 0.10)
 quadmpc_closed_loop_test(turn missions/test_turn.yaml --track yaw_rate 1.0 0.15)

@@ -565,7 +565,8 @@ TEST(A1PlantTest, ARobotOnThePlatformStandsItsHeightHigher) {
   EXPECT_NEAR(raised.foot_normal_force.sum(), mg, 0.02 * mg) << "the platform carries the robot";
   for (int leg = 0; leg < kNumLegs; ++leg) {
     EXPECT_TRUE(raised.foot_contact[leg]) << "leg " << leg;
-    EXPECT_NEAR(raised.p_WF[leg].z(), ground.p_WF[leg].z() + 0.02, 1e-3) << "leg " << leg;
+    // The same load sinks a foot as deep (0.26 mm less with the platform at E / 2).
+    EXPECT_NEAR(raised.p_WF[leg].z(), ground.p_WF[leg].z() + 0.02, 5e-5) << "leg " << leg;
   }
   EXPECT_LT(raised.v_WB_W.norm(), 1e-2);
   std::printf("on the platform: trunk %.4f m (ground %.4f m), feet load %.1f N (m g %.1f N)\n",
@@ -622,8 +623,8 @@ TEST(A1PlantTest, APlatformsSideStopsAFootThatSlidesIntoIt) {
   const double without = front_foot_travel(false, &load_without);
   const double with = front_foot_travel(true, &load_with);
   EXPECT_GT(without, 0.005) << "the push makes the feet creep";
-  // 1 mm of gap plus the Hertz indentation under 60 N, (60 / (4/3 * 5e6 * sqrt(0.02)))^(2/3)
-  // = 1.6 mm: 2.6 mm.
+  // 1 mm of gap plus the Hertz indentation under 60 N, (60 / (4/3 * 3.54e6 * sqrt(0.02)))^(2/3)
+  // = 2.0 mm: 3.0 mm.
   EXPECT_LT(with, 0.004) << "the side stops them within its compliance";
   EXPECT_EQ(load_with, 0.0) << "no foot was lifted onto the top";
   std::printf("front feet creep %.4f m on the ground, %.4f m against the platform's side\n",
