@@ -5,7 +5,7 @@ stepping on the sensors' estimate (the default) and on the sim's ground truth, l
 and the tracking errors of the two compared (ratio sensors / ground truth).
 
   /usr/bin/python3 bench/estimation/tracking.py [--build build] [--out out/bench/estimation]
-      [--seeds 1,2,3] [--missions demo,turn,...] [--config CONFIG.yaml] [--jobs 2]
+      [--seeds 1,2,3] [--missions demo,turn,...] [--config CONFIG.yaml] [--jobs 2] [--reuse]
 
 Per mission: the RMS tracking errors of the summary (vx, vy, yaw rate, height; the trunk's
 true motion against the command, after each command's settling window) and the max tilt
@@ -19,7 +19,9 @@ criterion is on them, the others are shown as well.
 of the mission's own sim config); the ground-truth run does not depend on the seed and
 runs once. Lock-step runs repeat bit for bit for a binary and seed: the spread comes from
 the seeds. --jobs N: N runs at a time (each demo claims its own DDS domain and writes its
-own directory). A progress line per run on stderr.
+own directory). A progress line per run on stderr. A run whose command lease (wall
+clock) lapsed mid-mission, its runner starved on a loaded machine, is run again (up to 3
+times): the robot slowed to a stand says nothing about the estimate.
 
 Writes OUT/tracking.json and OUT/tracking.md. A measurement, not a test: the exit status
 is 0 unless a run wrote no summary (closed_loop.estimation_vs_truth is the test).
@@ -28,20 +30,25 @@ import argparse
 import concurrent.futures
 import json
 import os
+import re
 import subprocess
 import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 RATIO = 1.25
+LAPSE = re.compile(r"\[service\] lease .* lapsed at t=(\S+)")
+ATTEMPTS = 3  # runs of one job whose command lease lapsed (a starved runner) are repeated
 # quantity -> (summary key or None for the tilt, label, absolute floor added to the bound).
-# The floors: about the seed-to-seed spread of the ground-truth-sized errors in lock-step
-# runs, so that a near-zero error may grow by that much without failing.
+# The floors: what a near-zero error may grow by without failing; the near-zero ones
+# measured (a bound's vy and yaw rate, a pronk's, a stand's tilt) grew by up to 0.003 m/s,
+# 0.003 rad/s and 0.4 deg from ground truth to the sensors. The test
+# (tests/closed_loop/estimation_vs_truth_test.py) uses the same.
 QUANTITIES = {
-    "vx": ("vx_rms_error", "vx RMS m/s", 0.01),
-    "vy": ("vy_rms_error", "vy RMS m/s", 0.01),
-    "yaw_rate": ("yaw_rate_rms_error", "yaw rate RMS rad/s", 0.02),
-    "height": ("height_rms_error", "height RMS m", 0.002),
+    "vx": ("vx_rms_error", "vx RMS m/s", 0.005),
+    "vy": ("vy_rms_error", "vy RMS m/s", 0.005),
+    "yaw_rate": ("yaw_rate_rms_error", "yaw rate RMS rad/s", 0.01),
+    "height": ("height_rms_error", "height RMS m", 0.0005),
     "tilt": (None, "max tilt deg", 0.5),
 }
 # name -> (mission file, extra demo flags, the quantities its closed_loop test checks).
@@ -108,16 +115,34 @@ def run(a, job):
     if a.config:
         argv += ["--config", a.config]
     summary_file = os.path.join(out, "summary.json")
-    if os.path.exists(summary_file):
-        os.remove(summary_file)
     start = time.monotonic()
-    done = subprocess.run(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    job = dict(job, wall_s=time.monotonic() - start, out=out)
-    if os.path.isfile(summary_file):
+    job = dict(job, out=out, lapsed_attempts=0)
+    if a.reuse and os.path.isfile(summary_file):
+        return dict(job, summary=json.load(open(summary_file)), wall_s=0.0)
+    for _ in range(ATTEMPTS):
+        if os.path.exists(summary_file):
+            os.remove(summary_file)
+        done = subprocess.run(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if not os.path.isfile(summary_file):
+            job["error"] = f"no summary (demo exit {done.returncode}): {done.stdout[-1500:]}"
+            break
         job["summary"] = json.load(open(summary_file))
-    else:
-        job["error"] = f"no summary (demo exit {done.returncode}): {done.stdout[-1500:]}"
+        if not lease_lapsed(out, job["summary"]):
+            break
+        job["lapsed_attempts"] += 1
+    job["wall_s"] = time.monotonic() - start
     return job
+
+
+def lease_lapsed(out, summary):
+    """The service's command lease (wall clock) lapsed before the mission's end: the mission
+    runner was starved on a loaded machine and the robot slowed to a stand, so the run says
+    nothing about the estimate."""
+    try:
+        text = open(os.path.join(out, "logs", "service.log"), errors="replace").read()
+    except OSError:
+        return False
+    return any(float(t) < summary.get("mission_duration_s", 0.0) for t in LAPSE.findall(text))
 
 
 def judge(truth, runs, quantity):
@@ -180,6 +205,8 @@ def main():
     p.add_argument("--missions", default=",".join(MISSIONS), help="comma-separated, of: " + ", ".join(MISSIONS))
     p.add_argument("--config", help="service config for every run (default deploy/config/a1.yaml)")
     p.add_argument("--jobs", type=int, default=1, help="runs at a time (default 1)")
+    p.add_argument("--reuse", action="store_true",
+                   help="take the summaries already in OUT/runs (re-judge, no run) where there are")
     a = p.parse_args()
     a.build, a.out = os.path.abspath(a.build), os.path.abspath(a.out)
     if a.config:
@@ -200,6 +227,11 @@ def main():
         for n, f in enumerate(concurrent.futures.as_completed(futures), 1):
             j = f.result()
             s = j.get("summary") or {}
+            if j.get("lapsed_attempts"):
+                print(f"[bench] {j['mission']} {j['source']} {j['seed']}: command lease lapsed in "
+                      f"{j['lapsed_attempts']} attempt(s) (a starved runner), "
+                      + ("run again" if j["lapsed_attempts"] < ATTEMPTS else "kept as is"),
+                      file=sys.stderr, flush=True)
             state = j.get("error", "no summary") if not s else (
                 f"fell {s.get('fell')}, vx {s.get('vx_rms_error') or 0:.4f} vy {s.get('vy_rms_error') or 0:.4f} "
                 f"yaw {s.get('yaw_rate_rms_error') or 0:.4f} z {s.get('height_rms_error') or 0:.4f} "
@@ -218,6 +250,8 @@ def main():
         results[m] = {"checked": MISSIONS[m][2], "ground_truth_fell": truth.get("fell"),
                       "sensors_fell": [r.get("fell") for r in runs], "seeds": seeds,
                       "estimation": [r.get("estimation") for r in runs],
+                      "lease_lapsed_runs": sum(done[(m, src, sd)].get("lapsed_attempts", 0)
+                                               for src, sd in [("ground_truth", None)] + [("sensors", x) for x in seeds]),
                       "quantities": {q: judge(truth, runs, q) for q in QUANTITIES}}
         checked_ok = all(x["ok"] is not False for q in MISSIONS[m][2] for x in results[m]["quantities"][q]["seeds"])
         results[m]["checked_pass"] = checked_ok and not truth.get("fell") and not any(results[m]["sensors_fell"])
