@@ -48,6 +48,18 @@ quadmpc_closed_loop_test(pronk missions/test_pronk.yaml --track vx 0.5 0.10 --ma
 quadmpc_closed_loop_test(gallop missions/test_gallop.yaml --track vx 1.0 0.10 --max-tilt-deg 20
   --height 0.28 0.02)
 
+# The estimate judged by the walking (issue 16): trot_forward lock-step on the ground truth
+# and on the sensors (the default sensor model), the sensors run's vx and height RMS
+# tracking errors within 1.25 x the ground-truth run's + a floor (0.005 m/s, 0.5 mm). It
+# fails with a sim sensor_delay of 7 periods (14 ms; the estimator expects 2): height RMS
+# 1.63 x. bench/estimation/tracking.py measures every mission above so, over sensor seeds.
+add_test(NAME closed_loop.estimation_vs_truth
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/estimation_vs_truth_test.py
+          --build ${PROJECT_BINARY_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(closed_loop.estimation_vs_truth PROPERTIES LABELS "closed_loop;loopback"
+  TIMEOUT 600)
+
 # Real time: the sim on the wall clock, the MPC on a worker thread, the demo's real-time
 # scheduling (SCHED_FIFO 80, mlockall; the recorder at 50). Where that is permitted, two
 # CPU hogs run beside it and it must hold: no fall, tracking within 20 %, SCHED_FIFO in
