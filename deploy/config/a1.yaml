@@ -111,7 +111,8 @@ estimation:
     foot: 0.002               # process: a stance foot creeping, m per step
     kinematics_position: 0.003  # measurement: foot relative to trunk, m
     kinematics_velocity: 0.08 # measurement: trunk velocity from a stance foot, m/s
-    foot_height: 0.005        # measurement: stance foot on the ground plane, m
+    foot_height: 0.02         # measurement: stance foot on the ground plane, m (how far
+                              # the ground may be off it: a 2 cm step)
     zero_velocity: 0.02       # measurement while stationary with < 2 feet down, m/s
     accel_bias_walk: 3.0e-3   # bias_kf: accelerometer bias random walk, m/s^2/sqrt(s) (the sim's)
     accel_bias_initial: 0.1   # bias_kf: bias std at a start, m/s^2 (the sim draws 0.05)

@@ -35,8 +35,10 @@ struct KalmanNoise {
   double foot = 0.002;                 ///< Process: a stance foot creeping, m per step.
   double kinematics_position = 0.003;  ///< Measurement: foot relative to trunk, m.
   double kinematics_velocity = 0.08;   ///< Measurement: trunk velocity from a stance foot, m/s.
-  double foot_height = 0.005;          ///< Measurement: stance foot on the ground plane, m.
-  double zero_velocity = 0.02;         ///< Measurement while stationary with < 2 feet down, m/s.
+  /// Measurement: stance foot on the ground plane z = 0, m: how far the ground under a
+  /// foot may be off that plane (0.02: a 2 cm step).
+  double foot_height = 0.02;
+  double zero_velocity = 0.02;  ///< Measurement while stationary with < 2 feet down, m/s.
   /// bias_kf only. Process: the accelerometer bias' random walk, m/s²/√s (the sim's 3e-3,
   /// EuRoC's ADIS16448: sim/README.md).
   double accel_bias_walk = 3e-3;
