@@ -51,8 +51,8 @@ quadmpc_closed_loop_test(gallop missions/test_gallop.yaml --track vx 1.0 0.10 --
 # The estimate judged by the walking (issue 16): trot_forward lock-step on the ground truth
 # and on the sensors (the default sensor model), the sensors run's vx and height RMS
 # tracking errors within 1.25 x the ground-truth run's + a floor (0.005 m/s, 0.5 mm). It
-# fails with a sim sensor_delay of 7 periods (14 ms; the estimator expects 2): height RMS
-# 1.63 x. bench/estimation/tracking.py measures every mission above so, over sensor seeds.
+# fails with a sim sensor_delay of 7 periods (14 ms; the estimator expects 2): vx RMS
+# 1.39 x, height 1.64 x. bench/estimation/tracking.py measures every mission above so.
 add_test(NAME closed_loop.estimation_vs_truth
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/estimation_vs_truth_test.py
           --build ${PROJECT_BINARY_DIR}
