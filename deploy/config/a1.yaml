@@ -113,7 +113,8 @@ estimation:
     foot: 0.002               # process: a stance foot creeping, m per step
     kinematics_position: 0.003  # measurement: foot relative to trunk, m
     kinematics_velocity: 0.08 # measurement: trunk velocity from a stance foot, m/s
-    foot_height: 0.005        # measurement: stance foot on the ground plane, m
+    foot_height: 0.02         # measurement: stance foot on the ground plane, m (how far
+                              # the ground may be off it: a 2 cm step)
     zero_velocity: 0.02       # measurement while stationary with < 2 feet down, m/s
     accel_bias_walk: 3.0e-3   # bias_kf: accelerometer bias random walk, m/s^2/sqrt(s) (the sim's)
     accel_bias_initial: 0.1   # bias_kf: bias std at a start, m/s^2 (the sim draws 0.05)
@@ -152,5 +153,6 @@ estimation:
   sensor_delay: 0.002         # s the sensors lag the command's start: the estimate is
                               # extrapolated by it, sensed touchdowns dated back by it
                               # (the sim's 1 period; 0 = off)
-  foot_contact_modulus: 5.0e6 # Pa, Hertz E* of a loaded foot: it sinks (3F/(4E*sqrt r))^(2/3)
-                              # (the sim's default contact; calibrate a robot's; 0 = rigid)
+  foot_contact_modulus: 3.54e6 # Pa, Hertz E* of a loaded foot: it sinks (3F/(4E*sqrt r))^(2/3)
+                              # (the sim's default contact, 1e7 / 2^1.5 as Simbody combines
+                              # two 1e7 surfaces; calibrate a robot's; 0 = rigid)

@@ -39,8 +39,10 @@ struct KalmanNoise {
   double foot = 0.002;                 ///< Process: a stance foot creeping, m per step.
   double kinematics_position = 0.003;  ///< Measurement: foot relative to trunk, m.
   double kinematics_velocity = 0.08;   ///< Measurement: trunk velocity from a stance foot, m/s.
-  double foot_height = 0.005;          ///< Measurement: stance foot on the ground plane, m.
-  double zero_velocity = 0.02;         ///< Measurement while stationary with < 2 feet down, m/s.
+  /// Measurement: stance foot on the ground plane z = 0, m: how far the ground under a
+  /// foot may be off that plane (0.02: a 2 cm step).
+  double foot_height = 0.02;
+  double zero_velocity = 0.02;  ///< Measurement while stationary with < 2 feet down, m/s.
   /// bias_kf only. Process: the accelerometer bias' random walk, m/s²/√s (the sim's 3e-3,
   /// EuRoC's ADIS16448: sim/README.md).
   double accel_bias_walk = 3e-3;
@@ -104,7 +106,8 @@ struct ContactSettings {
   double force_on_stance = 8.0;  ///< N: contact begins, for a leg the schedule has down.
   double force_on_swing = 25.0;  ///< N: contact begins, for a leg the schedule has in the air.
   double force_off = 4.0;        ///< N: contact ends (below both thresholds: hysteresis).
-  /// Time constant of the offset tracking in mid-swing, s; 0 = the offset stays fixed.
+  /// Time constant of the offset tracking in mid-swing, s (the readings of a foot's first
+  /// this long in mid-swing are averaged); 0 = the offset stays fixed.
   double offset_tracking_time = 0.1;
   /// The sensor reads the ground force along the calf (the A1's foot sensor; the sim's
   /// model): the reading is divided by the calf's vertical component (at least 0.5), so
@@ -154,10 +157,12 @@ struct EstimationSettings {
   double sensor_delay = 0.002;
   /// Effective Hertz modulus E* of a loaded foot on the ground (Pa, 0 = rigid): a foot
   /// pressed with force F sits δ = (3F / (4 E* √r))^(2/3) deeper than its radius r, and the
-  /// foot-height measurement says so. 5e6 = the sim's default contact (1e7 Pa on both
-  /// surfaces, in series); a robot's rubber feet are calibrated (the trunk's height at
-  /// stand against a tape). Uncompensated, the sim's trot was estimated 2.1 mm high.
-  double foot_contact_modulus = 5e6;
+  /// foot-height measurement says so. 3.54e6 = the sim's default contact: 1e7 Pa on both
+  /// surfaces, combined as Simbody does, E* = (E^(2/3) / 2)^(3/2) = E / 2^(3/2)
+  /// (tests/sim/a1_plant_test.cc); a robot's rubber feet are calibrated (the trunk's
+  /// height at stand against a tape). Uncompensated, the sim's trot was estimated 2.1 mm
+  /// high.
+  double foot_contact_modulus = 3.54e6;
 };
 
 }  // namespace quadmpc::estimation

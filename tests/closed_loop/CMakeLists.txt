@@ -25,11 +25,10 @@ quadmpc_closed_loop_test(trot_forward missions/test_trot_forward.yaml --track vx
 # ground, 9 here). (Late ones are not checked: on flat ground too the swing lands 10-20 ms
 # after its planned touchdown, ~100 counted in this mission, in ground truth as well.)
 # The estimator's foot-height measurement assumes flat ground: on the platform its height
-# is off by up to 2 cm (about 1 cm RMS) and its xy drift is about 3 %.
+# is off by up to 2 cm (about 1 cm RMS); its xy drift is 0.3-0.4 % (the default bound).
 quadmpc_closed_loop_test(trot_platform missions/test_trot_forward.yaml --tag test_trot_platform
   --sim-config tests/closed_loop/data/platform_2cm.yaml --track vx 0.5 0.10
-  --min-contacts early 4
-  --estimation-bound xy_drift_per_m 0.05 --estimation-bound height_rms_error 0.015)
+  --min-contacts early 4 --estimation-bound height_rms_error 0.015)
 quadmpc_closed_loop_test(trot_forward_riccati_ipm missions/test_trot_forward.yaml
   --formulation sparse_stance --solver riccati_ipm --track vx 0.5 0.10)
 quadmpc_closed_loop_test(turn missions/test_turn.yaml --track yaw_rate 1.0 0.15)
@@ -48,6 +47,18 @@ quadmpc_closed_loop_test(pronk missions/test_pronk.yaml --track vx 0.5 0.10 --ma
   --height 0.28 0.02)
 quadmpc_closed_loop_test(gallop missions/test_gallop.yaml --track vx 1.0 0.10 --max-tilt-deg 20
   --height 0.28 0.02)
+
+# The estimate judged by the walking (issue 16): trot_forward lock-step on the ground truth
+# and on the sensors (the default sensor model), the sensors run's vx and height RMS
+# tracking errors within 1.25 x the ground-truth run's + a floor (0.005 m/s, 0.5 mm). It
+# fails with a sim sensor_delay of 7 periods (14 ms; the estimator expects 2): vx RMS
+# 1.39 x, height 1.64 x. bench/estimation/tracking.py measures every mission above so.
+add_test(NAME closed_loop.estimation_vs_truth
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/estimation_vs_truth_test.py
+          --build ${PROJECT_BINARY_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(closed_loop.estimation_vs_truth PROPERTIES LABELS "closed_loop;loopback"
+  TIMEOUT 600)
 
 # Real time: the sim on the wall clock, the MPC on a worker thread, the demo's real-time
 # scheduling (SCHED_FIFO 80, mlockall; the recorder at 50). Where that is permitted, two

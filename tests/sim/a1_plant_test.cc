@@ -261,6 +261,28 @@ TEST(A1PlantTest, StandingPdHoldCarriesTheWeightAtTheKinematicHeight) {
   EXPECT_NEAR(std::abs(s.quat_WB.w()), 1.0, 1e-4);
 }
 
+// A standing foot sinks as Hertz's sphere on a flat does, F = 4/3 E* sqrt(r) d^(3/2), with
+// Simbody's E* for two surfaces of modulus E: their E^(2/3) in series, E* = (E^(2/3) / 2)^(3/2)
+// = E / 2^(3/2) (HuntCrossleyForce's documentation), 3.54e6 Pa for the default 1e7; not the
+// textbook E / 2 (5e6) of two Poisson-ratio-0 halves. estimation.foot_contact_modulus is it.
+TEST(A1PlantTest, StandingFeetSinkAsHertzWithSimbodysEffectiveModulus) {
+  A1Plant plant(DefaultSettings());
+  HoldStand(plant, 2.0);
+  const double modulus = plant.settings().contact_stiffness / std::pow(2.0, 1.5);
+  EXPECT_NEAR(modulus, 3.5355e6, 1e2);
+  const PlantSample& s = plant.sample();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const double r = plant.info().foot_radius[leg];
+    const double depth = r - s.p_WF[leg].z();
+    ASSERT_GT(depth, 0.0) << "leg " << leg;
+    const double measured =
+        3.0 * s.foot_normal_force[leg] / (4.0 * std::sqrt(r) * std::pow(depth, 1.5));
+    EXPECT_NEAR(measured / modulus, 1.0, 1e-3)
+        << "leg " << leg << ": E* " << measured << " Pa, " << s.foot_normal_force[leg]
+        << " N, sinks " << depth * 1e3 << " mm";
+  }
+}
+
 TEST(A1PlantTest, ImuAtRestReadsGravityUp) {
   A1Plant plant(DefaultSettings());
   HoldStand(plant, 1.0);
@@ -543,7 +565,8 @@ TEST(A1PlantTest, ARobotOnThePlatformStandsItsHeightHigher) {
   EXPECT_NEAR(raised.foot_normal_force.sum(), mg, 0.02 * mg) << "the platform carries the robot";
   for (int leg = 0; leg < kNumLegs; ++leg) {
     EXPECT_TRUE(raised.foot_contact[leg]) << "leg " << leg;
-    EXPECT_NEAR(raised.p_WF[leg].z(), ground.p_WF[leg].z() + 0.02, 1e-3) << "leg " << leg;
+    // The same load sinks a foot as deep (0.26 mm less with the platform at E / 2).
+    EXPECT_NEAR(raised.p_WF[leg].z(), ground.p_WF[leg].z() + 0.02, 5e-5) << "leg " << leg;
   }
   EXPECT_LT(raised.v_WB_W.norm(), 1e-2);
   std::printf("on the platform: trunk %.4f m (ground %.4f m), feet load %.1f N (m g %.1f N)\n",
@@ -600,8 +623,8 @@ TEST(A1PlantTest, APlatformsSideStopsAFootThatSlidesIntoIt) {
   const double without = front_foot_travel(false, &load_without);
   const double with = front_foot_travel(true, &load_with);
   EXPECT_GT(without, 0.005) << "the push makes the feet creep";
-  // 1 mm of gap plus the Hertz indentation under 60 N, (60 / (4/3 * 5e6 * sqrt(0.02)))^(2/3)
-  // = 1.6 mm: 2.6 mm.
+  // 1 mm of gap plus the Hertz indentation under 60 N, (60 / (4/3 * 3.54e6 * sqrt(0.02)))^(2/3)
+  // = 2.0 mm: 3.0 mm.
   EXPECT_LT(with, 0.004) << "the side stops them within its compliance";
   EXPECT_EQ(load_with, 0.0) << "no foot was lifted onto the top";
   std::printf("front feet creep %.4f m on the ground, %.4f m against the platform's side\n",
