@@ -5,7 +5,7 @@
 mpc:
   formulation: condensed      # condensed | sparse_all_legs | sparse_stance
   solver: dual_active_set     # dual_active_set (condensed) | admm (sparse_*) | riccati_ipm (sparse_stance)
-  horizon_steps: 12           # N, [1, 200]; 12 x 0.03 s = 0.36 s = one trot cycle
+  horizon_steps: 12           # N, [1, 200]; 12 x 0.03 s = 0.36 s, a trot cycle and a bit
   dt: 0.03                    # MPC step and re-plan period, s, [0.005, 0.1]
   eps_abs: 1.0e-6             # QP absolute tolerance
   eps_rel: 1.0e-6             # QP relative tolerance
@@ -31,7 +31,7 @@ mpc:
 gait:
   period:                     # s, per gait
     stand: 0.5
-    trot: 0.36
+    trot: 0.28                # issue 20: 0.36 fell from 30 N*s forward pushes at 0.5 m/s
     walk: 0.6
     pace: 0.22
     bound: 0.24
@@ -56,7 +56,7 @@ gait:
   capture_point_gain: 1.0
   centripetal_gain: 0.5
   max_offset: 0.25            # horizontal foothold reach from the hip, m
-  touchdown_velocity: 0.25    # downward foot speed at touchdown, m/s
+  touchdown_velocity: 0.35    # downward foot speed at touchdown, m/s (0.25 stalled the 0.28 s trot at a 2 cm step)
   max_reach_down: 0.08        # a late foot reaches at most this below its foothold, m
 
 gains:                        # kp in [0, 1000], kd in [0, 100]: what the motors accept

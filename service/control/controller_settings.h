@@ -67,7 +67,7 @@ struct MpcSettings : mpc::MpcSettings {
 struct GaitSettings {
   /// Default period per gait, s, indexed by GaitType (stand, trot, walk, pace, bound,
   /// pronk, gallop); each in [period_min, period_max] (stand: > 0).
-  std::array<double, gait::kNumGaitTypes> period{0.5, 0.36, 0.6, 0.22, 0.24, 0.25, 0.3};
+  std::array<double, gait::kNumGaitTypes> period{0.5, 0.28, 0.6, 0.22, 0.24, 0.25, 0.3};
   /// Stance fraction (duty factor) per gait, indexed by GaitType, in [0.2, 0.95] (stand:
   /// always 1, not settable). Default: each gait's own (gait_pattern.h: trot, pace, bound
   /// 0.5, walk 0.75, pronk 0.7, gallop 0.6).

@@ -20,7 +20,7 @@
 namespace quadmpc::gait {
 
 struct SwingSettings {
-  double touchdown_velocity = 0.25;  ///< Downward foot speed at touchdown, m/s, >= 0.
+  double touchdown_velocity = 0.35;  ///< Downward foot speed at touchdown, m/s, >= 0.
   double max_reach_down = 0.08;      ///< How far a late foot reaches below its foothold, m, >= 0.
 };
 

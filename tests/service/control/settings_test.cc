@@ -293,7 +293,7 @@ TEST(SettingsYaml, RangeErrorsNameTheLineOfTheKey) {
       "  stand_kp: [80, 5000, 80]\n"  // 2
       "  torque_limit: 1000\n"        // 3
       "limits:\n"                     // 4
-      "  period_max: 0.3\n"           // 5  trot's default 0.36 now beyond it
+      "  period_max: 0.25\n"          // 5  trot's default 0.28 now beyond it
       "  height_min: 0.5\n"           // 6  above height_max
       "state_check:\n"                // 7
       "  max_speed: 1.0e300\n";       // 8
@@ -303,7 +303,7 @@ TEST(SettingsYaml, RangeErrorsNameTheLineOfTheKey) {
   EXPECT_TRUE(Contains(errors, "x.yaml:3: gains.torque_limit must be in (0, 33.5], got 1000"))
       << Joined(errors);
   EXPECT_TRUE(Contains(errors,
-                       "x.yaml:5: gait.period.trot must be in [0.2, 0.3], got 0.36 (bounds from "
+                       "x.yaml:5: gait.period.trot must be in [0.2, 0.25], got 0.28 (bounds from "
                        "limits.period_min, limits.period_max)"))
       << Joined(errors);
   EXPECT_TRUE(Contains(errors, "x.yaml:6: limits.height_min must be < limits.height_max"))
