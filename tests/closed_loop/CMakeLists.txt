@@ -41,7 +41,7 @@ quadmpc_closed_loop_test(push missions/test_push.yaml)
 quadmpc_closed_loop_test(trot_fast missions/test_trot_fast.yaml --track vx 1.5 0.10)
 quadmpc_closed_loop_test(push_strong missions/test_push_strong.yaml)
 # Issue 20: a 30 N·s forward push at 0.5 m/s (2.2 m/s of sudden speed); with the trot
-# period 0.36 s the trot fell 0.6 s after it, at 0.28 s max roll 11 deg, pitch 8 deg.
+# period 0.36 s the trot fell 0.6 s after it; at 0.28 s its max roll is 7 deg, pitch 8.
 quadmpc_closed_loop_test(push_forward missions/test_push_forward.yaml --max-tilt-deg 25)
 # Issue 20's weakest cells (./quadmpc sweep): the gallop fell 0.3 s after it started at
 # every speed, the pronk fell forward and rolled up in place. The pronk is held to the
