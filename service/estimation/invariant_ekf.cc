@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 
+#include "service/estimation/sensor_sample.h"
+
 namespace quadmpc::estimation {
 namespace {
 
@@ -23,7 +25,7 @@ constexpr double kMinTrust = 0.05;
 /// Initial std of the trunk's position and velocity, m and m/s (as the linear KF).
 constexpr double kInitialPositionStd = 0.01;
 constexpr double kInitialVelocityStd = 0.1;
-const Eigen::Vector3d kGravity_W(0.0, 0.0, -9.81);
+const Eigen::Vector3d kGravity_W(0.0, 0.0, -kGravity);
 
 constexpr int FootIndex(int leg) { return kFeet + 3 * leg; }
 double Square(double v) { return v * v; }

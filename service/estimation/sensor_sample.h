@@ -11,6 +11,9 @@
 
 namespace quadmpc::estimation {
 
+/// Gravity, m/s², along −z of the world: at rest the accelerometer reads +kGravity up.
+inline constexpr double kGravity = 9.81;
+
 struct SensorSample {
   std::uint64_t seq = 0;  ///< Sample counter.
   double time = 0.0;      ///< s, the sensing side's clock.

@@ -8,7 +8,6 @@
 namespace quadmpc::estimation {
 namespace {
 
-constexpr double kGravity = 9.81;
 /// A gap between samples longer than this is integrated as this long (s): the border
 /// bounds time jumps; this keeps one long gap from throwing the velocity off.
 constexpr double kMaxStep = 0.02;
